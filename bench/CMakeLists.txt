@@ -1,0 +1,14 @@
+# Google Benchmark programs. Figures measured on the 2-core build machine are
+# recorded in docs/benchmarks.md. Inputs from ../shared/bench are optional:
+# a benchmark whose input is absent skips itself.
+function(macchia_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"
+    MACCHIA_SHARED_BENCH="${PROJECT_SOURCE_DIR}/../shared/bench")
+  macchia_target_settings(${name})
+endfunction()
+
+macchia_add_bench(georef_bench SOURCES georef_bench.cpp LIBS macchia::core)

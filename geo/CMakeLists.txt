@@ -1,0 +1,17 @@
+# geo: rasters, georeferencing, the local frame, terrain parameters (GDAL, GeographicLib).
+add_library(macchia_geo STATIC
+  local_frame.cpp
+  raster_source.cpp
+  warp.cpp
+  geotiff.cpp
+  terrain_params.cpp
+  noise.cpp
+  synthetic_terrain.cpp
+  hillshade.cpp
+)
+target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(macchia_geo
+  PUBLIC TBB::tbb
+  PRIVATE GDAL::GDAL GeographicLib::GeographicLib)
+macchia_target_settings(macchia_geo)
+add_library(macchia::geo ALIAS macchia_geo)

@@ -1,0 +1,370 @@
+#include "geo/raster_source.hpp"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <gdal_priv.h>
+#include <gdal_utils.h>
+#include <ogr_spatialref.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+
+#include "geo/error.hpp"
+#include "geo/gdal_util.hpp"
+
+namespace macchia::geo {
+
+using detail::DatasetPtr;
+
+namespace detail {
+std::string lastGdalError() {
+  const char* msg = CPLGetLastErrorMsg();
+  return (msg && *msg) ? std::string(msg) : std::string("no details from GDAL");
+}
+void check(CPLErr err, const std::string& what) {
+  if (err != CE_None) throw InputError(what + " (" + lastGdalError() + ")");
+}
+OGRSpatialReference wgs84LonLat() {
+  OGRSpatialReference s;
+  s.SetWellKnownGeogCS("WGS84");
+  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return s;
+}
+} // namespace detail
+
+void initGdal() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // No .aux.xml side files beside inputs or outputs: outputs must be exactly
+    // what we write, and inputs are never touched.
+    CPLSetConfigOption("GDAL_PAM_ENABLED", "NO");
+    CPLSetConfigOption("GDAL_NUM_THREADS", "1");
+    CPLSetErrorHandler(CPLQuietErrorHandler);
+    GDALAllRegister();
+  });
+}
+
+struct RasterSource::Impl {
+  std::vector<std::string> paths;
+  std::string what;
+  // Files and views that `ds` reads through. A view reads its file, a mosaic its
+  // tiles: close in reverse order of opening.
+  std::vector<DatasetPtr> parts;
+  DatasetPtr ds;
+  ~Impl() {
+    ds.reset();
+    while (!parts.empty()) parts.pop_back();
+  }
+  OGRSpatialReference srs;
+  std::array<double, 6> gt{};
+  std::array<double, 6> invGt{};
+  std::unique_ptr<OGRCoordinateTransformation> toLonLat;
+  std::unique_ptr<OGRCoordinateTransformation> fromLonLat;
+
+  GDALDatasetH h() const { return ds.get(); }
+
+  void finish() {
+    GDALGetGeoTransform(h(), gt.data());
+    if (!GDALInvGeoTransform(gt.data(), invGt.data()))
+      throw InputError(what + ": " + paths[0] + " has a degenerate geotransform");
+    srs = *GDALDataset::FromHandle(h())->GetSpatialRef();
+    srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    OGRSpatialReference ll = detail::wgs84LonLat();
+    toLonLat.reset(OGRCreateCoordinateTransformation(&srs, &ll));
+    fromLonLat.reset(OGRCreateCoordinateTransformation(&ll, &srs));
+    if (!toLonLat || !fromLonLat)
+      throw InputError(what + ": " + paths[0] + ": its CRS cannot be transformed to WGS 84 (" +
+                       detail::lastGdalError() + ")");
+  }
+};
+
+namespace {
+
+// An opened file and, where the scene supplies georeferencing or nodata, a
+// virtual view of it that carries them. The view reads through the file's
+// dataset, so both live together.
+struct Opened {
+  DatasetPtr file;
+  DatasetPtr view;
+  GDALDatasetH handle() const { return view ? view.get() : file.get(); }
+};
+
+Opened openChecked(const std::string& path, const SourceOptions& o) {
+  initGdal();
+  if (!std::filesystem::exists(path))
+    throw InputError(o.what + ": file not found: " + path);
+  CPLErrorReset();
+  DatasetPtr ds(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr,
+                           nullptr));
+  if (!ds)
+    throw InputError(o.what + ": GDAL cannot open " + path + " as a raster (" +
+                     detail::lastGdalError() + ")");
+  if (GDALGetRasterCount(ds.get()) < 1)
+    throw InputError(o.what + ": " + path + " has no raster bands");
+
+  double gt[6];
+  const bool hasGt = GDALGetGeoTransform(ds.get(), gt) == CE_None;
+  const bool hasCrs = GDALGetSpatialRef(ds.get()) != nullptr;
+  const bool needsCopy = o.boundsLonLat || o.crs || o.nodata;
+  if (!needsCopy) {
+    if (!hasGt)
+      throw InputError(o.what + ": " + path +
+                       " has no georeferencing (no geotransform or world file); give its corners "
+                       "as bounds_lonlat = [west, south, east, north]");
+    if (!hasCrs)
+      throw InputError(o.what + ": " + path +
+                       " has a geotransform but no CRS (a world file?); give it as crs = "
+                       "\"EPSG:...\"");
+    return {std::move(ds), nullptr};
+  }
+
+  // Georeferencing from the scene: a virtual copy carries it, the file is untouched.
+  DatasetPtr vrt(GDALCreateCopy(GDALGetDriverByName("VRT"), "", ds.get(), FALSE, nullptr,
+                                nullptr, nullptr));
+  if (!vrt) throw InputError(o.what + ": cannot wrap " + path + " (" + detail::lastGdalError() + ")");
+  GDALDataset* v = GDALDataset::FromHandle(vrt.get());
+  if (o.boundsLonLat) {
+    const LonLatBox& b = *o.boundsLonLat;
+    if (!b.valid())
+      throw InputError(o.what + ".bounds_lonlat: expected west < east and south < north");
+    double g[6] = {b.west, (b.east - b.west) / v->GetRasterXSize(), 0.0, b.north, 0.0,
+                   -(b.north - b.south) / v->GetRasterYSize()};
+    v->SetGeoTransform(g);
+    OGRSpatialReference ll = detail::wgs84LonLat();
+    v->SetSpatialRef(&ll);
+  } else if (!hasGt) {
+    throw InputError(o.what + ": " + path +
+                     " has no georeferencing (no geotransform or world file); give its corners as "
+                     "bounds_lonlat = [west, south, east, north]");
+  }
+  if (o.crs) {
+    OGRSpatialReference s;
+    if (s.SetFromUserInput(o.crs->c_str()) != OGRERR_NONE)
+      throw InputError(o.what + ".crs: GDAL does not know the CRS \"" + *o.crs + "\"");
+    v->SetSpatialRef(&s);
+  } else if (!hasCrs && !o.boundsLonLat) {
+    throw InputError(o.what + ": " + path +
+                     " has a geotransform but no CRS (a world file?); give it as crs = "
+                     "\"EPSG:...\"");
+  }
+  if (o.nodata)
+    for (int b = 1; b <= v->GetRasterCount(); ++b) v->GetRasterBand(b)->SetNoDataValue(*o.nodata);
+  return {std::move(ds), std::move(vrt)};
+}
+
+} // namespace
+
+RasterSource::RasterSource(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RasterSource::RasterSource(RasterSource&&) noexcept = default;
+RasterSource& RasterSource::operator=(RasterSource&&) noexcept = default;
+RasterSource::~RasterSource() = default;
+
+RasterSource RasterSource::open(const std::string& path, const SourceOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->paths = {path};
+  impl->what = options.what;
+  Opened o = openChecked(path, options);
+  if (o.view) {
+    impl->parts.push_back(std::move(o.file));
+    impl->ds = std::move(o.view);
+  } else {
+    impl->ds = std::move(o.file);
+  }
+  impl->finish();
+  return RasterSource(std::move(impl));
+}
+
+RasterSource RasterSource::mosaic(const std::vector<std::string>& paths,
+                                  const SourceOptions& options) {
+  if (paths.empty()) throw InputError(options.what + ": no raster paths given");
+  if (paths.size() == 1) return open(paths[0], options);
+  auto impl = std::make_unique<Impl>();
+  impl->paths = paths;
+  impl->what = options.what;
+  std::vector<GDALDatasetH> handles;
+  const OGRSpatialReference* first = nullptr;
+  int bands = 0;
+  for (const std::string& p : paths) {
+    Opened o = openChecked(p, options);
+    GDALDatasetH h = o.handle();
+    impl->parts.push_back(std::move(o.file));
+    if (o.view) impl->parts.push_back(std::move(o.view));
+    const OGRSpatialReference* s = GDALDataset::FromHandle(h)->GetSpatialRef();
+    if (!first) {
+      first = s;
+      bands = GDALGetRasterCount(h);
+    } else {
+      if (!s->IsSame(first))
+        throw InputError(options.what + ": tiles must share one CRS, but " + p +
+                         " differs from " + paths[0]);
+      if (GDALGetRasterCount(h) != bands)
+        throw InputError(options.what + ": tiles must have the same band count, but " + p +
+                         " has " + std::to_string(GDALGetRasterCount(h)));
+    }
+    handles.push_back(h);
+  }
+  CPLErrorReset();
+  int usageError = FALSE;
+  GDALBuildVRTOptions* vo = GDALBuildVRTOptionsNew(nullptr, nullptr);
+  impl->ds.reset(GDALBuildVRT("", int(handles.size()), handles.data(), nullptr, vo, &usageError));
+  GDALBuildVRTOptionsFree(vo);
+  if (!impl->ds)
+    throw InputError(options.what + ": GDAL could not mosaic the tiles (" +
+                     detail::lastGdalError() + ")");
+  impl->finish();
+  return RasterSource(std::move(impl));
+}
+
+const std::vector<std::string>& RasterSource::paths() const { return impl_->paths; }
+std::string RasterSource::driver() const {
+  if (impl_->paths.size() > 1) return "VRT mosaic of " + std::to_string(impl_->paths.size()) + " tiles";
+  GDALDriverH d = GDALGetDatasetDriver(impl_->h());
+  return d ? GDALGetDriverShortName(d) : "unknown";
+}
+int RasterSource::width() const { return GDALGetRasterXSize(impl_->h()); }
+int RasterSource::height() const { return GDALGetRasterYSize(impl_->h()); }
+int RasterSource::bandCount() const { return GDALGetRasterCount(impl_->h()); }
+std::string RasterSource::dataType(int band) const {
+  return GDALGetDataTypeName(GDALGetRasterDataType(GDALGetRasterBand(impl_->h(), band)));
+}
+bool RasterSource::isByte(int band) const {
+  return GDALGetRasterDataType(GDALGetRasterBand(impl_->h(), band)) == GDT_Byte;
+}
+std::string RasterSource::crsName() const {
+  const char* n = impl_->srs.GetName();
+  return n ? n : "unnamed CRS";
+}
+std::optional<int> RasterSource::epsg() const {
+  OGRSpatialReference s = impl_->srs;
+  if (s.GetAuthorityCode(nullptr) == nullptr) s.AutoIdentifyEPSG();
+  const char* auth = s.GetAuthorityName(nullptr);
+  const char* code = s.GetAuthorityCode(nullptr);
+  if (auth && code && std::string(auth) == "EPSG") return std::atoi(code);
+  return std::nullopt;
+}
+std::string RasterSource::crsWkt() const {
+  char* wkt = nullptr;
+  impl_->srs.exportToWkt(&wkt);
+  std::string out = wkt ? wkt : "";
+  CPLFree(wkt);
+  return out;
+}
+bool RasterSource::crsIsGeographic() const { return impl_->srs.IsGeographic(); }
+std::array<double, 6> RasterSource::geoTransform() const { return impl_->gt; }
+void* RasterSource::gdalHandle() const { return impl_->h(); }
+
+std::array<double, 2> RasterSource::fromLonLat(double lon, double lat) const {
+  double x = lon, y = lat;
+  impl_->fromLonLat->Transform(1, &x, &y);
+  return {x, y};
+}
+std::array<double, 2> RasterSource::toLonLat(double x, double y) const {
+  impl_->toLonLat->Transform(1, &x, &y);
+  return {x, y};
+}
+
+LonLatBox RasterSource::boundsLonLat() const {
+  const auto& g = impl_->gt;
+  const double w = width(), hgt = height();
+  double xs[4] = {g[0], g[0] + w * g[1], g[0] + hgt * g[2], g[0] + w * g[1] + hgt * g[2]};
+  double ys[4] = {g[3], g[3] + w * g[4], g[3] + hgt * g[5], g[3] + w * g[4] + hgt * g[5]};
+  const double xmin = *std::min_element(xs, xs + 4), xmax = *std::max_element(xs, xs + 4);
+  const double ymin = *std::min_element(ys, ys + 4), ymax = *std::max_element(ys, ys + 4);
+  LonLatBox b;
+  if (!impl_->toLonLat->TransformBounds(xmin, ymin, xmax, ymax, &b.west, &b.south, &b.east,
+                                        &b.north, 21))
+    throw InputError(impl_->what + ": cannot compute the lon/lat bounds of " + impl_->paths[0]);
+  return b;
+}
+
+std::array<double, 2> RasterSource::pixelSizeMeters() const {
+  const auto& g = impl_->gt;
+  const double cx = width() / 2.0, cy = height() / 2.0;
+  auto at = [&](double c, double r) {
+    return toLonLat(g[0] + c * g[1] + r * g[2], g[3] + c * g[4] + r * g[5]);
+  };
+  const auto p = at(cx, cy), px = at(cx + 1, cy), py = at(cx, cy + 1);
+  const GeographicLib::Geodesic& geod = GeographicLib::Geodesic::WGS84();
+  double dx = 0, dy = 0;
+  geod.Inverse(p[1], p[0], px[1], px[0], dx);
+  geod.Inverse(p[1], p[0], py[1], py[0], dy);
+  return {dx, dy};
+}
+
+std::optional<double> RasterSource::nodata(int band) const {
+  int has = FALSE;
+  const double v = GDALGetRasterNoDataValue(GDALGetRasterBand(impl_->h(), band), &has);
+  if (has) return v;
+  return std::nullopt;
+}
+
+BandStats RasterSource::stats(int band) const {
+  GDALRasterBandH b = GDALGetRasterBand(impl_->h(), band);
+  BandStats s;
+  s.nodataValue = nodata(band);
+  s.min = std::numeric_limits<double>::infinity();
+  s.max = -std::numeric_limits<double>::infinity();
+  const int w = width(), hgt = height();
+  std::vector<double> row(static_cast<std::size_t>(w));
+  for (int r = 0; r < hgt; ++r) {
+    if (GDALRasterIO(b, GF_Read, 0, r, w, 1, row.data(), w, 1, GDT_Float64, 0, 0) != CE_None)
+      throw InputError(impl_->what + ": read error in " + impl_->paths[0] + " (" +
+                       detail::lastGdalError() + ")");
+    for (double v : row) {
+      if (std::isnan(v) || (s.nodataValue && v == *s.nodataValue)) {
+        ++s.nodata;
+        continue;
+      }
+      ++s.valid;
+      s.min = std::min(s.min, v);
+      s.max = std::max(s.max, v);
+    }
+  }
+  if (s.valid == 0) s.min = s.max = std::numeric_limits<double>::quiet_NaN();
+  return s;
+}
+
+bool RasterSource::hasDataIn(const LonLatBox& box, int band) const {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  if (!impl_->fromLonLat->TransformBounds(box.west, box.south, box.east, box.north, &x0, &y0, &x1,
+                                          &y1, 21))
+    return true; // cannot tell: let the warp decide
+  double c[4], r[4];
+  GDALApplyGeoTransform(impl_->invGt.data(), x0, y0, &c[0], &r[0]);
+  GDALApplyGeoTransform(impl_->invGt.data(), x1, y1, &c[1], &r[1]);
+  GDALApplyGeoTransform(impl_->invGt.data(), x0, y1, &c[2], &r[2]);
+  GDALApplyGeoTransform(impl_->invGt.data(), x1, y0, &c[3], &r[3]);
+  const int cmin = std::max(0, int(std::floor(*std::min_element(c, c + 4))));
+  const int rmin = std::max(0, int(std::floor(*std::min_element(r, r + 4))));
+  const int cmax = std::min(width(), int(std::ceil(*std::max_element(c, c + 4))));
+  const int rmax = std::min(height(), int(std::ceil(*std::max_element(r, r + 4))));
+  if (cmax <= cmin || rmax <= rmin) return false;
+  const int bw = std::min(cmax - cmin, 2048), bh = std::min(rmax - rmin, 2048);
+  std::vector<float> buf(static_cast<std::size_t>(bw) * bh);
+  if (GDALRasterIO(GDALGetRasterBand(impl_->h(), band), GF_Read, cmin, rmin, cmax - cmin,
+                   rmax - rmin, buf.data(), bw, bh, GDT_Float32, 0, 0) != CE_None)
+    return true;
+  const auto nd = nodata(band);
+  for (float v : buf)
+    if (!std::isnan(v) && !(nd && double(v) == *nd)) return true;
+  return false;
+}
+
+std::optional<double> RasterSource::valueAt(double lon, double lat, int band) const {
+  const auto xy = fromLonLat(lon, lat);
+  double col = 0, row = 0;
+  GDALApplyGeoTransform(impl_->invGt.data(), xy[0], xy[1], &col, &row);
+  const int c = int(std::floor(col)), r = int(std::floor(row));
+  if (c < 0 || r < 0 || c >= width() || r >= height()) return std::nullopt;
+  double v = 0;
+  if (GDALRasterIO(GDALGetRasterBand(impl_->h(), band), GF_Read, c, r, 1, 1, &v, 1, 1,
+                   GDT_Float64, 0, 0) != CE_None)
+    return std::nullopt;
+  return v;
+}
+
+} // namespace macchia::geo

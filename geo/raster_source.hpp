@@ -1,0 +1,85 @@
+#pragma once
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geo/local_frame.hpp"
+
+namespace macchia::geo {
+
+// How a source raster is georeferenced when the file itself does not say
+// (the scene's `crs` / `bounds_lonlat` keys). `what` names the scene key for
+// error messages, e.g. "scene.toml dem".
+struct SourceOptions {
+  std::optional<std::string> crs;             // e.g. "EPSG:32636", for world files
+  std::optional<LonLatBox> boundsLonLat;      // plain image: its outer corners
+  std::optional<double> nodata;               // overrides the file's nodata value
+  std::string what = "raster";
+};
+
+struct BandStats {
+  double min = 0.0, max = 0.0;
+  std::size_t valid = 0, nodata = 0;
+  std::optional<double> nodataValue;
+};
+
+// An opened georeferenced raster (one file, or a seamless mosaic of several
+// tiles in one CRS). GDAL stays inside the .cpp; this type speaks in numbers.
+class RasterSource {
+public:
+  // Opens and validates: the file exists and opens, it has georeferencing and a
+  // CRS (or `options` supply them). Throws InputError naming the file otherwise.
+  static RasterSource open(const std::string& path, const SourceOptions& options = {});
+  // Several tiles mosaicked into one virtual raster with GDAL (no seam, no gap
+  // where tiles share an edge row/column); all tiles must share one CRS.
+  static RasterSource mosaic(const std::vector<std::string>& paths, const SourceOptions& options = {});
+
+  RasterSource(RasterSource&&) noexcept;
+  RasterSource& operator=(RasterSource&&) noexcept;
+  ~RasterSource();
+
+  const std::vector<std::string>& paths() const;
+  std::string driver() const;
+  int width() const;
+  int height() const;
+  int bandCount() const;
+  std::string dataType(int band = 1) const; // GDAL name: Byte, Int16, Float32, ...
+  bool isByte(int band = 1) const;
+  std::string crsName() const;
+  std::optional<int> epsg() const;
+  std::string crsWkt() const;
+  bool crsIsGeographic() const;
+  // GDAL geotransform (corner convention): x = gt0 + col*gt1 + row*gt2, ...
+  std::array<double, 6> geoTransform() const;
+  // Bounds in WGS 84 lon/lat (GDAL's TransformBounds over a densified edge).
+  LonLatBox boundsLonLat() const;
+  // Pixel size in metres (x, y) near the raster centre.
+  std::array<double, 2> pixelSizeMeters() const;
+  std::optional<double> nodata(int band = 1) const;
+  // Exact statistics over every pixel of a band (nodata and NaN excluded).
+  BandStats stats(int band = 1) const;
+  // The value of the pixel that contains lon/lat (nearest, no interpolation),
+  // or nullopt when outside. For tests and `info`.
+  std::optional<double> valueAt(double lon, double lat, int band = 1) const;
+  // Whether any pixel inside a lon/lat box holds data (not nodata, not NaN).
+  // Reads the window at up to 2048² samples: a cheap check before real work.
+  bool hasDataIn(const LonLatBox& box, int band = 1) const;
+  // Native-CRS coordinates of WGS84 lon/lat.
+  std::array<double, 2> fromLonLat(double lon, double lat) const;
+  std::array<double, 2> toLonLat(double x, double y) const;
+
+  // For the warper: the GDALDatasetH behind this source.
+  void* gdalHandle() const;
+
+private:
+  struct Impl;
+  explicit RasterSource(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// GDAL is registered once per process, quietly (its errors become our InputErrors).
+void initGdal();
+
+} // namespace macchia::geo

@@ -1,0 +1,193 @@
+#include "geo/warp.hpp"
+
+#include <gdal_alg.h>
+#include <gdal_priv.h>
+#include <gdalwarper.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geo/error.hpp"
+#include "geo/gdal_util.hpp"
+
+namespace macchia::geo {
+
+namespace {
+
+struct TransformContext {
+  const LocalFrame* frame = nullptr;
+  GridSpec target;
+  double srcGt[6];
+  double srcInvGt[6];
+  OGRCoordinateTransformation* fromLonLat = nullptr; // null: source is WGS 84 lon/lat
+  OGRCoordinateTransformation* toLonLat = nullptr;
+};
+
+// GDALTransformerFunc: pixel/line of the target <-> pixel/line of the source.
+int localFrameTransform(void* arg, int dstToSrc, int count, double* x, double* y, double* z,
+                        int* success) {
+  auto* ctx = static_cast<TransformContext*>(arg);
+  const GridSpec& t = ctx->target;
+  for (int i = 0; i < count; ++i) {
+    if (z) z[i] = 0.0;
+    if (dstToSrc) {
+      const LonLat ll = ctx->frame->toLonLat(t.xMinM + x[i] * t.cellM, t.yMaxM - y[i] * t.cellM);
+      double sx = ll.lon, sy = ll.lat;
+      if (ctx->fromLonLat && !ctx->fromLonLat->Transform(1, &sx, &sy)) {
+        success[i] = FALSE;
+        continue;
+      }
+      GDALApplyGeoTransform(ctx->srcInvGt, sx, sy, &x[i], &y[i]);
+    } else {
+      double sx = 0, sy = 0;
+      GDALApplyGeoTransform(ctx->srcGt, x[i], y[i], &sx, &sy);
+      if (ctx->toLonLat && !ctx->toLonLat->Transform(1, &sx, &sy)) {
+        success[i] = FALSE;
+        continue;
+      }
+      const LocalXY p = ctx->frame->toLocal(sy, sx);
+      x[i] = (p.x - t.xMinM) / t.cellM;
+      y[i] = (t.yMaxM - p.y) / t.cellM;
+    }
+    success[i] = TRUE;
+  }
+  return TRUE;
+}
+
+int gdalProgress(double fraction, const char*, void* arg) {
+  const auto* fn = static_cast<const ProgressFn*>(arg);
+  if (fn && *fn) (*fn)(fraction);
+  return TRUE;
+}
+
+GDALResampleAlg toGdal(Resampling r) {
+  switch (r) {
+  case Resampling::Nearest: return GRA_NearestNeighbour;
+  case Resampling::Cubic: return GRA_Cubic;
+  case Resampling::Bilinear: break;
+  }
+  return GRA_Bilinear;
+}
+
+} // namespace
+
+std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vector<int>& bands,
+                                     const LocalFrame& frame, const GridSpec& target,
+                                     Resampling resampling, const ProgressFn& progress) {
+  initGdal();
+  auto* src = static_cast<GDALDatasetH>(source.gdalHandle());
+  const int n = int(bands.size());
+  detail::DatasetPtr dst(GDALCreate(GDALGetDriverByName("MEM"), "", target.width, target.height, n,
+                                    GDT_Float32, nullptr));
+  if (!dst) throw InputError("warp: cannot allocate a " + std::to_string(target.width) + "x" +
+                             std::to_string(target.height) + " grid");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int b = 1; b <= n; ++b) GDALSetRasterNoDataValue(GDALGetRasterBand(dst.get(), b), nan);
+
+  TransformContext ctx;
+  ctx.frame = &frame;
+  ctx.target = target;
+  const auto gt = source.geoTransform();
+  std::copy(gt.begin(), gt.end(), ctx.srcGt);
+  if (!GDALInvGeoTransform(ctx.srcGt, ctx.srcInvGt))
+    throw InputError("warp: " + source.paths()[0] + " has a degenerate geotransform");
+  const OGRSpatialReference* srcSrs = GDALDataset::FromHandle(src)->GetSpatialRef();
+  OGRSpatialReference ll = detail::wgs84LonLat();
+  OGRSpatialReference s = *srcSrs;
+  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> fromLL, toLL;
+  if (!s.IsSame(&ll)) {
+    fromLL.reset(OGRCreateCoordinateTransformation(&ll, &s));
+    toLL.reset(OGRCreateCoordinateTransformation(&s, &ll));
+    ctx.fromLonLat = fromLL.get();
+    ctx.toLonLat = toLL.get();
+  }
+
+  GDALWarpOptions* wo = GDALCreateWarpOptions();
+  wo->hSrcDS = src;
+  wo->hDstDS = dst.get();
+  wo->nBandCount = n;
+  wo->panSrcBands = static_cast<int*>(CPLMalloc(sizeof(int) * n));
+  wo->panDstBands = static_cast<int*>(CPLMalloc(sizeof(int) * n));
+  wo->padfSrcNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double) * n));
+  wo->padfDstNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double) * n));
+  bool anyNodata = false;
+  for (int i = 0; i < n; ++i) {
+    wo->panSrcBands[i] = bands[i];
+    wo->panDstBands[i] = i + 1;
+    const auto nd = source.nodata(bands[i]);
+    // Float sources without a declared nodata still mark holes with NaN.
+    wo->padfSrcNoDataReal[i] = nd ? *nd : std::numeric_limits<double>::quiet_NaN();
+    anyNodata = anyNodata || nd.has_value() || source.dataType(bands[i]).starts_with("Float");
+    wo->padfDstNoDataReal[i] = nan;
+  }
+  if (!anyNodata) {
+    CPLFree(wo->padfSrcNoDataReal);
+    wo->padfSrcNoDataReal = nullptr;
+  }
+  wo->eResampleAlg = toGdal(resampling);
+  wo->eWorkingDataType = GDT_Float32;
+  // GDAL's approximator interpolates the exact mapping along scanlines where it
+  // is linear to within 1/1000 of a source pixel (under 10 cm for SRTM): the
+  // geodesy is evaluated at a few points per row instead of every cell.
+  void* approx = GDALCreateApproxTransformer(localFrameTransform, &ctx, 0.001);
+  wo->pfnTransformer = GDALApproxTransform;
+  wo->pTransformerArg = approx;
+  wo->pfnProgress = gdalProgress;
+  wo->pProgressArg = const_cast<ProgressFn*>(&progress);
+  wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", "NO_DATA");
+  // A pixel is a hole only where every band is nodata (image edge wedges).
+  wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "UNIFIED_SRC_NODATA", "YES");
+
+  GDALWarpOperation op;
+  CPLErrorReset();
+  CPLErr err = op.Initialize(wo);
+  if (err == CE_None) err = op.ChunkAndWarpImage(0, 0, target.width, target.height);
+  GDALDestroyWarpOptions(wo);
+  GDALDestroyApproxTransformer(approx);
+  if (err != CE_None)
+    throw InputError("warp: GDAL failed to resample " + source.paths()[0] + " (" +
+                     detail::lastGdalError() + ")");
+
+  std::vector<Grid<float>> out;
+  for (int b = 1; b <= n; ++b) {
+    Grid<float> g(target);
+    if (GDALRasterIO(GDALGetRasterBand(dst.get(), b), GF_Read, 0, 0, target.width, target.height,
+                     g.values().data(), target.width, target.height, GDT_Float32, 0, 0) != CE_None)
+      throw InputError("warp: cannot read back the resampled grid (" + detail::lastGdalError() + ")");
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+std::size_t fillHoles(Grid<float>& grid, const char* what) {
+  initGdal();
+  std::size_t holes = 0;
+  for (float v : grid.values()) holes += std::isnan(v) ? 1 : 0;
+  if (holes == 0) return 0;
+  if (holes == grid.values().size())
+    throw InputError(std::string(what) + ": no valid value inside the scene extent (all nodata)");
+  const GridSpec& s = grid.spec();
+  detail::DatasetPtr ds(
+      GDALCreate(GDALGetDriverByName("MEM"), "", s.width, s.height, 1, GDT_Float32, nullptr));
+  GDALRasterBandH band = GDALGetRasterBand(ds.get(), 1);
+  GDALSetRasterNoDataValue(band, std::numeric_limits<double>::quiet_NaN());
+  detail::check(GDALRasterIO(band, GF_Write, 0, 0, s.width, s.height, grid.values().data(),
+                             s.width, s.height, GDT_Float32, 0, 0),
+                std::string(what) + ": cannot stage the grid for hole filling");
+  // Grow the search distance until every hole is reached: small voids stay cheap.
+  for (double dist = 32;; dist *= 4) {
+    if (GDALFillNodata(band, nullptr, dist, 0, 0, nullptr, nullptr, nullptr) != CE_None)
+      throw InputError(std::string(what) + ": GDAL could not fill nodata holes (" +
+                       detail::lastGdalError() + ")");
+    detail::check(GDALRasterIO(band, GF_Read, 0, 0, s.width, s.height, grid.values().data(),
+                               s.width, s.height, GDT_Float32, 0, 0),
+                  std::string(what) + ": cannot read the filled grid");
+    bool left = false;
+    for (float v : grid.values()) left = left || std::isnan(v);
+    if (!left || dist > std::max(s.width, s.height)) break;
+  }
+  return holes;
+}
+
+} // namespace macchia::geo

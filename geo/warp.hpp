@@ -1,0 +1,26 @@
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "geo/grid.hpp"
+#include "geo/local_frame.hpp"
+#include "geo/progress.hpp"
+#include "geo/raster_source.hpp"
+
+namespace macchia::geo {
+
+enum class Resampling { Nearest, Bilinear, Cubic };
+
+// Resamples bands of `source` onto `target` (a grid of `frame`) with GDAL's
+// warper. The pixel mapping is ours: target cell -> local metres -> lon/lat
+// (GeographicLib, the project's one frame) -> the source CRS (PROJ) -> source
+// pixel. Cells with no source data are NaN; nothing is filled here.
+std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vector<int>& bands,
+                                     const LocalFrame& frame, const GridSpec& target,
+                                     Resampling resampling, const ProgressFn& progress = {});
+
+// Fills NaN holes of a grid with GDAL's inverse-distance FillNodata; returns the
+// number of cells filled. Throws when the grid has no valid cell at all.
+std::size_t fillHoles(Grid<float>& grid, const char* what);
+
+} // namespace macchia::geo

@@ -1,0 +1,28 @@
+# The core pipeline stages as a library, and the `macchia` executable in app/.
+add_library(macchia_core STATIC
+  scene/toml_reader.cpp
+  scene/scene_file.cpp
+  stages/georeference.cpp
+  io/image_file.cpp
+  io/output_bundle.cpp
+  pipeline/previews.cpp
+  pipeline/report.cpp
+  pipeline/build.cpp
+)
+target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(macchia_core
+  PUBLIC macchia::geo tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE OpenImageIO::OpenImageIO)
+macchia_target_settings(macchia_core)
+add_library(macchia::core ALIAS macchia_core)
+
+add_executable(macchia
+  app/main.cpp
+  app/progress_line.cpp
+  app/cmd_info.cpp
+  app/cmd_build.cpp
+)
+target_link_libraries(macchia PRIVATE macchia::core CLI11::CLI11)
+macchia_target_settings(macchia)
+# build/macchia, as the README promises.
+set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,42 @@
+// `macchia build SCENE -o DIR`: every stage that exists, into one bundle.
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "app/progress_line.hpp"
+#include "pipeline/build.hpp"
+#include "scene/scene.hpp"
+
+namespace macchia::app {
+
+void addBuildCommand(CLI::App& app, int& exitCode) {
+  auto* cmd = app.add_subcommand("build", "Build a scene: georeference, ... and write DIR "
+                                          "(GeoTIFFs, previews, report.json)");
+  auto scenePath = std::make_shared<std::string>();
+  auto outDir = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("SCENE", *scenePath, "Scene file (TOML)")->required();
+  cmd->add_option("-o,--output", *outDir, "Output folder (the scene bundle)")->required();
+  cmd->add_flag("-q,--quiet", *quiet, "No progress or summary");
+  cmd->callback([=, &exitCode] {
+    const Scene scene = loadScene(*scenePath);
+    ProgressLine line;
+    BuildOptions options;
+    if (!*quiet) options.progress = [&line](const std::string& s, double f) { line.update(s, f); };
+    const BuildResult r = buildScene(scene, *outDir, options);
+    line.done();
+    if (!*quiet) {
+      std::printf("built %s into %s/\n", scene.name.c_str(), r.dir.string().c_str());
+      for (const auto& f : r.files) std::printf("  %s\n", f.c_str());
+      std::printf("stage timings:\n");
+      double total = 0;
+      for (const auto& s : r.stages) {
+        std::printf("  %-14s %8.3f s%s\n", s.name.c_str(), s.seconds, s.reused ? "  (reused)" : "");
+        total += s.seconds;
+      }
+      std::printf("  %-14s %8.3f s\n", "total", total);
+    }
+    exitCode = 0;
+  });
+}
+
+} // namespace macchia::app

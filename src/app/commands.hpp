@@ -1,0 +1,10 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace macchia::app {
+
+// Each subcommand registers its options and a callback that returns the exit code.
+void addInfoCommand(CLI::App& app, int& exitCode);
+void addBuildCommand(CLI::App& app, int& exitCode);
+
+} // namespace macchia::app

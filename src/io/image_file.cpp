@@ -1,0 +1,57 @@
+#include "io/image_file.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+
+#include "geo/error.hpp"
+
+namespace macchia::io {
+
+void writeImage(const std::string& path, int width, int height, int channels,
+                const std::uint8_t* pixels) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw InputError("output: no image writer for " + path + " (" + OIIO::geterror() + ")");
+  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  // No timestamps or software tags: identical pixels give identical files.
+  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels) || !out->close())
+    throw InputError("output: cannot write " + path + " (" + out->geterror() + ")");
+}
+
+void writeImage(const std::string& path, const Image8& image) {
+  writeImage(path, image.width, image.height, image.channels, image.pixels.data());
+}
+
+namespace {
+std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError("image: file not found: " + path);
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError("image: cannot read " + path + " (" + OIIO::geterror() + ")");
+  return in;
+}
+} // namespace
+
+Image8 readImage8(const std::string& path) {
+  auto in = openInput(path);
+  const OIIO::ImageSpec& spec = in->spec();
+  Image8 img{spec.width, spec.height, spec.nchannels, {}};
+  img.pixels.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, img.pixels.data()))
+    throw InputError("image: cannot decode " + path + " (" + in->geterror() + ")");
+  return img;
+}
+
+Image16 readImage16(const std::string& path) {
+  auto in = openInput(path);
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.format != OIIO::TypeDesc::UINT16 && spec.format != OIIO::TypeDesc::UINT8)
+    throw InputError("image: " + path + " is " + std::string(spec.format.c_str()) +
+                     ", expected 8- or 16-bit integer pixels");
+  Image16 img{spec.width, spec.height, spec.nchannels, {}};
+  img.pixels.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, img.pixels.data()))
+    throw InputError("image: cannot decode " + path + " (" + in->geterror() + ")");
+  return img;
+}
+
+} // namespace macchia::io

@@ -1,0 +1,33 @@
+#pragma once
+// Image files (PNG, JPEG, ...) through OpenImageIO. Georeferenced rasters go
+// through geo/ (GDAL) instead.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace macchia::io {
+
+struct Image8 {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::uint8_t> pixels; // row-major, interleaved, row 0 at the top
+  std::uint8_t* at(int x, int y) { return pixels.data() + (std::size_t(y) * width + x) * channels; }
+  const std::uint8_t* at(int x, int y) const {
+    return pixels.data() + (std::size_t(y) * width + x) * channels;
+  }
+};
+
+struct Image16 {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::uint16_t> pixels;
+};
+
+// Writes 8-bit pixels; the format follows the extension. Throws InputError on failure.
+void writeImage(const std::string& path, const Image8& image);
+void writeImage(const std::string& path, int width, int height, int channels,
+                const std::uint8_t* pixels);
+// Reads any image as 8-bit (integer data scaled by OIIO) with its channel count.
+Image8 readImage8(const std::string& path);
+// Reads an image keeping 16-bit integer values as they are (heightmaps).
+Image16 readImage16(const std::string& path);
+
+} // namespace macchia::io

@@ -1,0 +1,34 @@
+#pragma once
+// `macchia build`: runs the stages of a scene and writes the DIR bundle.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace macchia {
+
+struct StageRun {
+  std::string name;
+  double seconds = 0.0;
+  bool reused = false;
+};
+
+struct BuildOptions {
+  // Progress of the named stage in [0, 1]; empty: silent.
+  std::function<void(const std::string& stage, double fraction)> progress;
+};
+
+struct BuildResult {
+  std::filesystem::path dir;
+  std::vector<std::string> files; // relative to dir, in write order
+  std::vector<StageRun> stages;
+};
+
+// Validates everything first (InputError before any output exists), runs the
+// stages, then moves all outputs into `dir` at once.
+BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
+                       const BuildOptions& options = {});
+
+} // namespace macchia

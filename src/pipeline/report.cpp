@@ -1,0 +1,51 @@
+#include "pipeline/report.hpp"
+
+#include <cmath>
+
+namespace macchia {
+
+namespace {
+// Rounded so reports stay readable and stable: 1e-9 degrees is 0.1 mm.
+double r9(double v) { return std::round(v * 1e9) / 1e9; }
+double r3(double v) { return std::round(v * 1e3) / 1e3; }
+} // namespace
+
+nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo) {
+  nlohmann::ordered_json j;
+  j["scene"] = scene.name;
+  j["seed"] = scene.seed;
+  const auto& g = geo.elevationM.spec();
+  j["frame"] = {
+      {"origin_lat", r9(geo.frame.originLat())},
+      {"origin_lon", r9(geo.frame.originLon())},
+      {"projection", geo.frame.projection() == geo::Projection::Utm ? "utm" : "enu"},
+      {"crs", geo.frame.crsName()},
+      {"cell_m", g.cellM},
+      {"width", g.width},
+      {"height", g.height},
+      {"x_min_m", r3(g.xMinM)},
+      {"y_max_m", r3(g.yMaxM)},
+      {"extent_lonlat", {r9(geo.extent.west), r9(geo.extent.south), r9(geo.extent.east), r9(geo.extent.north)}},
+  };
+  j["dem"] = {{"min_m", r3(geo.dem.minM)},
+              {"max_m", r3(geo.dem.maxM)},
+              {"nodata_filled", geo.dem.nodataFilled},
+              {"sources", geo.dem.sources}};
+  if (geo.image) {
+    const auto& s = geo.image->rgb.spec();
+    j["image"] = {{"source", scene.image->pathsAsWritten[0]},
+                  {"width", s.width},
+                  {"height", s.height},
+                  {"cell_m", s.cellM},
+                  {"valid_fraction", r9(double(geo.image->validPixels) / double(s.cells()))}};
+  }
+  return j;
+}
+
+nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const StageRun& r : runs) j[r.name] = {{"seconds", r3(r.seconds)}, {"reused", r.reused}};
+  return j;
+}
+
+} // namespace macchia

@@ -1,0 +1,64 @@
+#pragma once
+// The scene file, parsed: everything the pipeline does is decided by this plus its seed.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geo/local_frame.hpp"
+#include "geo/raster_source.hpp"
+#include "geo/synthetic_terrain.hpp"
+#include "geo/warp.hpp"
+
+namespace macchia {
+
+struct RasterInput {
+  std::vector<std::filesystem::path> paths;   // resolved against the scene file's folder
+  std::vector<std::string> pathsAsWritten;    // as in the scene (stable across checkouts)
+  geo::SourceOptions options;
+  std::vector<int> bands;                     // 1-based; DEM: one band, image: R, G, B
+  std::optional<std::array<double, 2>> valueRange; // image: source values mapped to 0..255
+  geo::Resampling resampling = geo::Resampling::Bilinear;
+};
+
+struct SyntheticInput {
+  double originLat = 0.0, originLon = 0.0;
+  int width = 0, height = 0; // cells
+  double cellM = 10.0;
+  geo::SyntheticTerrainParams params;
+};
+
+struct FrameSettings {
+  geo::Projection projection = geo::Projection::Enu;
+  std::optional<double> cellM;
+  std::optional<geo::LonLatBox> extent;
+};
+
+struct Limits {
+  std::size_t maxCells = 50'000'000;        // DEM grid cells of the scene
+  std::size_t maxImagePixels = 200'000'000; // co-registered image pixels
+};
+
+struct OutputSettings {
+  bool hillshade = true;
+};
+
+struct Scene {
+  std::filesystem::path file;       // the scene file, as given
+  std::filesystem::path dir;        // its folder: relative paths start here
+  std::string name;
+  std::uint64_t seed = 1;
+  std::optional<RasterInput> dem;
+  std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic
+  std::optional<RasterInput> image;
+  FrameSettings frame;
+  Limits limits;
+  OutputSettings output;
+};
+
+// Reads and validates a scene file. Every error is an InputError naming
+// `file:line key.path` and what was expected.
+Scene loadScene(const std::filesystem::path& file);
+
+} // namespace macchia

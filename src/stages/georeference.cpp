@@ -1,0 +1,255 @@
+#include "stages/georeference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "geo/error.hpp"
+#include "geo/noise.hpp"
+#include "geo/raster_source.hpp"
+#include "geo/synthetic_terrain.hpp"
+#include "geo/warp.hpp"
+
+namespace macchia {
+
+namespace {
+
+std::string boxText(const geo::LonLatBox& b) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "lon %.6f..%.6f, lat %.6f..%.6f", b.west, b.east, b.south,
+                b.north);
+  return buf;
+}
+
+// The local rectangle that holds a lon/lat box: its edges are projected at many
+// points because meridians and parallels are curves in the local frame.
+geo::GridSpec gridOver(const geo::LocalFrame& f, const geo::LonLatBox& b, double cellM) {
+  double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+  const int n = 64;
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const double lon = b.west + t * (b.east - b.west), lat = b.south + t * (b.north - b.south);
+    for (const geo::LocalXY p : {f.toLocal(b.south, lon), f.toLocal(b.north, lon),
+                                 f.toLocal(lat, b.west), f.toLocal(lat, b.east)}) {
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+  }
+  geo::GridSpec g;
+  g.cellM = cellM;
+  g.width = std::max(1, int(std::ceil((x1 - x0) / cellM - 1e-6)));
+  g.height = std::max(1, int(std::ceil((y1 - y0) / cellM - 1e-6)));
+  // Centre the whole-cell grid on the box so both sides overhang alike.
+  g.xMinM = 0.5 * (x0 + x1) - 0.5 * g.width * cellM;
+  g.yMaxM = 0.5 * (y0 + y1) + 0.5 * g.height * cellM;
+  return g;
+}
+
+double finerSpacing(const geo::RasterSource& s) {
+  const auto px = s.pixelSizeMeters();
+  return std::min(px[0], px[1]);
+}
+
+// A "nice" cell size: round spacings to 3 significant digits so that 30.0001 m
+// from a projection round-trip becomes 30 m.
+double roundCell(double c) {
+  const double mag = std::pow(10.0, std::floor(std::log10(c)) - 2);
+  return std::round(c / mag) * mag;
+}
+
+std::uint8_t toByte(float v, double lo, double hi) {
+  const double t = (double(v) - lo) / (hi - lo);
+  return std::uint8_t(std::clamp(std::lround(t * 255.0), 0l, 255l));
+}
+
+} // namespace
+
+struct Georeferencer::Sources {
+  std::optional<geo::RasterSource> dem;
+  std::optional<geo::RasterSource> image;
+};
+
+Georeferencer::~Georeferencer() = default;
+
+Georeferencer::Georeferencer(const Scene& scene)
+    : scene_(scene), sources_(std::make_unique<Sources>()) {
+  const std::string sceneName = scene.file.filename().string();
+  auto toStrings = [](const std::vector<std::filesystem::path>& ps) {
+    std::vector<std::string> out;
+    for (const auto& p : ps) out.push_back(p.string());
+    return out;
+  };
+
+  if (scene.dem) {
+    sources_->dem = geo::RasterSource::mosaic(toStrings(scene.dem->paths), scene.dem->options);
+    const int band = scene.dem->bands[0];
+    if (band > sources_->dem->bandCount())
+      throw InputError(sceneName + " dem.bands: band " + std::to_string(band) + " asked, but " +
+                       scene.dem->pathsAsWritten[0] + " has " +
+                       std::to_string(sources_->dem->bandCount()));
+  }
+  if (scene.image) {
+    sources_->image = geo::RasterSource::open(scene.image->paths[0].string(), scene.image->options);
+    if (scene.image->paths.size() > 1)
+      throw InputError(sceneName + " image.paths: expected one image file, got " +
+                       std::to_string(scene.image->paths.size()));
+    const int have = sources_->image->bandCount();
+    for (int b : scene.image->bands)
+      if (b > have)
+        throw InputError(sceneName + " image: expected an RGB image with at least 3 bands, but " +
+                         scene.image->pathsAsWritten[0] + " has " + std::to_string(have) +
+                         (have == 1 ? " (a single-band raster: is this the DEM?)" : ""));
+    if (!sources_->image->isByte(scene.image->bands[0]) && !scene.image->valueRange)
+      throw InputError(sceneName + " image.value_range: " + scene.image->pathsAsWritten[0] +
+                       " has " + sources_->image->dataType(scene.image->bands[0]) +
+                       " bands; give the source values that map to 0 and 255, e.g. [0.0, 0.25]");
+  }
+
+  if (scene.synthetic) {
+    const SyntheticInput& syn = *scene.synthetic;
+    plan_.frame = scene.frame.projection == geo::Projection::Utm
+                      ? geo::LocalFrame::utm(syn.originLat, syn.originLon)
+                      : geo::LocalFrame::enu(syn.originLat, syn.originLon);
+    plan_.demGrid = {syn.width, syn.height, -0.5 * syn.width * syn.cellM,
+                     0.5 * syn.height * syn.cellM, syn.cellM};
+    geo::LonLatBox b{180, 90, -180, -90};
+    const auto& g = plan_.demGrid;
+    for (int i = 0; i <= 16; ++i)
+      for (int j = 0; j <= 16; ++j) {
+        if (i != 0 && i != 16 && j != 0 && j != 16) continue;
+        const geo::LonLat p =
+            plan_.frame.toLonLat(g.xMinM + g.widthM() * i / 16.0, g.yMaxM - g.heightM() * j / 16.0);
+        b = {std::min(b.west, p.lon), std::min(b.south, p.lat), std::max(b.east, p.lon),
+             std::max(b.north, p.lat)};
+      }
+    plan_.extent = b;
+  } else {
+    const geo::LonLatBox demBox = sources_->dem->boundsLonLat();
+    geo::LonLatBox extent = demBox;
+    if (sources_->image) {
+      const geo::LonLatBox imgBox = sources_->image->boundsLonLat();
+      extent = demBox.intersect(imgBox);
+      if (!extent.valid())
+        throw InputError(sceneName + ": the DEM and the image do not overlap: DEM " +
+                         boxText(demBox) + "; image " + boxText(imgBox));
+    }
+    if (scene.frame.extent) {
+      const geo::LonLatBox given = *scene.frame.extent;
+      const geo::LonLatBox inside = given.intersect(demBox);
+      const double tol = 1e-9;
+      if (inside.west > given.west + tol || inside.east < given.east - tol ||
+          inside.south > given.south + tol || inside.north < given.north - tol)
+        throw InputError(sceneName + " frame.extent_lonlat: " + boxText(given) +
+                         " reaches outside the DEM " + boxText(demBox));
+      if (sources_->image && !given.intersect(sources_->image->boundsLonLat()).valid())
+        throw InputError(sceneName + " frame.extent_lonlat: " + boxText(given) +
+                         " does not overlap the image " +
+                         boxText(sources_->image->boundsLonLat()));
+      extent = given;
+    }
+    plan_.extent = extent;
+    const geo::LonLat c = extent.centre();
+    plan_.frame = scene.frame.projection == geo::Projection::Utm ? geo::LocalFrame::utm(c.lat, c.lon)
+                                                                 : geo::LocalFrame::enu(c.lat, c.lon);
+    double cell = scene.frame.cellM.value_or(0.0);
+    if (cell <= 0) {
+      cell = finerSpacing(*sources_->dem);
+      if (sources_->image) cell = std::min(cell, finerSpacing(*sources_->image));
+      cell = roundCell(cell);
+    }
+    plan_.demGrid = gridOver(plan_.frame, extent, cell);
+  }
+
+  if (sources_->dem && !sources_->dem->hasDataIn(plan_.extent, scene.dem->bands[0]))
+    throw InputError(sceneName + " dem: " + scene.dem->pathsAsWritten[0] +
+                     (scene.dem->paths.size() > 1 ? " (and the other tiles)" : "") +
+                     ": no valid value inside the scene extent (all nodata)");
+
+  const geo::GridSpec& g = plan_.demGrid;
+  if (g.cells() > scene.limits.maxCells)
+    throw InputError(sceneName + " limits.max_cells: the scene grid would be " +
+                     std::to_string(g.width) + " x " + std::to_string(g.height) + " = " +
+                     std::to_string(g.cells()) + " cells at " + std::to_string(g.cellM) +
+                     " m, over the limit of " + std::to_string(scene.limits.maxCells) +
+                     "; raise frame.cell_m, narrow frame.extent_lonlat or raise the limit");
+
+  if (sources_->image) {
+    // The image keeps its own resolution, snapped to a whole ratio of the DEM
+    // cell so both grids share the same extent and origin.
+    const double res = finerSpacing(*sources_->image);
+    geo::GridSpec ig = g;
+    if (res <= g.cellM) {
+      const int k = std::max(1, int(std::lround(g.cellM / res)));
+      ig.cellM = g.cellM / k;
+      ig.width = g.width * k;
+      ig.height = g.height * k;
+    } else {
+      const int k = std::max(1, int(std::lround(res / g.cellM)));
+      ig.cellM = g.cellM * k;
+      ig.width = (g.width + k - 1) / k;
+      ig.height = (g.height + k - 1) / k;
+    }
+    if (ig.cells() > scene.limits.maxImagePixels)
+      throw InputError(sceneName + " limits.max_image_pixels: the co-registered image would be " +
+                       std::to_string(ig.width) + " x " + std::to_string(ig.height) +
+                       " pixels, over the limit of " + std::to_string(scene.limits.maxImagePixels));
+    plan_.imageGrid = ig;
+  }
+}
+
+Georeferenced Georeferencer::run(const ProgressFn& progress) const {
+  Georeferenced out;
+  out.frame = plan_.frame;
+  out.extent = plan_.extent;
+  const double imageShare = sources_->image ? 0.4 : 0.0;
+  auto part = [&](double lo, double hi) -> ProgressFn {
+    if (!progress) return {};
+    return [=](double f) { progress(lo + f * (hi - lo)); };
+  };
+
+  if (scene_.synthetic) {
+    geo::SyntheticTerrainParams p = scene_.synthetic->params;
+    p.seed = geo::mix64(scene_.seed ^ 0x7465727261696Eull); // stream "terrain"
+    out.elevationM = geo::makeSyntheticTerrain(plan_.demGrid, p);
+    out.dem.sources = {"synthetic fBm"};
+  } else {
+    auto bands = geo::warpToLocal(*sources_->dem, {scene_.dem->bands[0]}, plan_.frame,
+                                  plan_.demGrid, scene_.dem->resampling, part(0, 0.6 - imageShare));
+    out.elevationM = std::move(bands[0]);
+    out.dem.nodataFilled = geo::fillHoles(out.elevationM, (scene_.file.filename().string() + " dem").c_str());
+    out.dem.sources = scene_.dem->pathsAsWritten;
+  }
+  out.dem.minM = std::numeric_limits<double>::max();
+  out.dem.maxM = std::numeric_limits<double>::lowest();
+  for (float v : out.elevationM.values()) {
+    out.dem.minM = std::min(out.dem.minM, double(v));
+    out.dem.maxM = std::max(out.dem.maxM, double(v));
+  }
+
+  if (sources_->image) {
+    const RasterInput& in = *scene_.image;
+    auto bands = geo::warpToLocal(*sources_->image, in.bands, plan_.frame, *plan_.imageGrid,
+                                  in.resampling, part(0.6 - imageShare, 0.6));
+    ImageLayer img{geo::Grid<geo::Rgb8>(*plan_.imageGrid), geo::Grid<std::uint8_t>(*plan_.imageGrid, 0)};
+    const double lo = in.valueRange ? (*in.valueRange)[0] : 0.0;
+    const double hi = in.valueRange ? (*in.valueRange)[1] : 255.0;
+    const std::size_t n = img.rgb.values().size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const float r = bands[0].values()[i], gch = bands[1].values()[i], b = bands[2].values()[i];
+      if (std::isnan(r) || std::isnan(gch) || std::isnan(b)) continue;
+      img.rgb.values()[i] = {toByte(r, lo, hi), toByte(gch, lo, hi), toByte(b, lo, hi)};
+      img.valid.values()[i] = 1;
+      ++img.validPixels;
+    }
+    if (img.validPixels == 0)
+      throw InputError(scene_.file.filename().string() + " image: " + in.pathsAsWritten[0] +
+                       " has no valid pixel inside the scene extent");
+    out.image = std::move(img);
+  }
+
+  out.terrain = geo::computeTerrainParams(out.elevationM);
+  if (progress) progress(1.0);
+  return out;
+}
+
+} // namespace macchia

@@ -1,0 +1,37 @@
+# The test suite (GoogleTest via ctest). Tests mirror the modules; tests that
+# need an OpenGL context carry the "gl" label so a machine without GL can skip
+# them (ctest -LE gl); CI runs them all.
+include(GoogleTest)
+
+set(MACCHIA_TEST_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP})
+
+add_library(macchia_test_support STATIC support/test_support.cpp)
+target_include_directories(macchia_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(macchia_test_support PUBLIC
+  MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"
+  MACCHIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MACCHIA_TEST_TMP="${MACCHIA_TEST_TMP}"
+  MACCHIA_EXE="$<TARGET_FILE:macchia>")
+target_link_libraries(macchia_test_support PUBLIC GTest::gtest)
+add_dependencies(macchia_test_support macchia)
+
+# macchia_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
+function(macchia_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE macchia_test_support GTest::gtest_main ${T_LIBS})
+  macchia_target_settings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "GDAL_PAM_ENABLED=NO")
+endfunction()
+
+macchia_add_test(geo_tests
+  SOURCES geo/local_frame_test.cpp geo/raster_source_test.cpp geo/terrain_params_test.cpp
+          geo/synthetic_terrain_test.cpp
+  LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
+
+macchia_add_test(core_tests
+  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
+          core/bad_input_test.cpp
+  LIBS macchia::core GDAL::GDAL)

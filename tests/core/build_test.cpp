@@ -1,0 +1,99 @@
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "geo/raster_source.hpp"
+#include "support/test_support.hpp"
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+// Builds the sample once per test binary into `name`.
+fs::path buildSample(const std::string& name) {
+  const fs::path out = test::freshDir(name) / "haifa";
+  const auto r = test::runMacchia({"build", test::sampleScene().string(), "-o", out.string()});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return out;
+}
+
+const fs::path& sampleBuild() {
+  static const fs::path p = buildSample("build_a");
+  return p;
+}
+
+nlohmann::json withoutTimings(nlohmann::json j) {
+  j.erase("stages");
+  return j;
+}
+} // namespace
+
+TEST(Build, writesTheBundleAndEveryGeoTiffHasItsCrs) {
+  for (const char* f : {"dem_local.tif", "slope.tif", "aspect.tif", "image_local.tif",
+                        "hillshade.png", "report.json"})
+    EXPECT_TRUE(fs::exists(sampleBuild() / f)) << f;
+  geo::initGdal();
+  for (const char* f : {"dem_local.tif", "slope.tif", "aspect.tif", "image_local.tif"}) {
+    GDALDataset* ds = GDALDataset::Open((sampleBuild() / f).c_str(), GDAL_OF_RASTER);
+    ASSERT_TRUE(ds) << f;
+    ASSERT_TRUE(ds->GetSpatialRef()) << f;
+    EXPECT_TRUE(ds->GetSpatialRef()->IsProjected()) << f;
+    GDALClose(ds);
+  }
+  // GDAL places the local DEM exactly over the source image.
+  const geo::RasterSource dem = geo::RasterSource::open((sampleBuild() / "dem_local.tif").string());
+  const geo::RasterSource img =
+      geo::RasterSource::open((test::sampleDir() / "landsat8_rgb.tif").string());
+  EXPECT_LT(dem.boundsLonLat().west, img.boundsLonLat().west + 1e-6);
+  EXPECT_GT(dem.boundsLonLat().east, img.boundsLonLat().east - 1e-6);
+  EXPECT_NEAR(dem.boundsLonLat().west, img.boundsLonLat().west, 3e-4); // within a cell
+  EXPECT_EQ(img.bandCount(), 3);
+  const geo::RasterSource local = geo::RasterSource::open((sampleBuild() / "image_local.tif").string());
+  EXPECT_EQ(local.bandCount(), 4); // RGB + alpha mask of the nodata wedges
+}
+
+TEST(Build, reportCarriesTheContractKeys) {
+  const auto j = nlohmann::json::parse(test::readFile(sampleBuild() / "report.json"));
+  EXPECT_EQ(j["seed"], 20160527);
+  for (const char* k : {"origin_lat", "origin_lon", "cell_m", "width", "height", "crs", "extent_lonlat"})
+    EXPECT_TRUE(j["frame"].contains(k)) << k;
+  for (const char* k : {"min_m", "max_m", "nodata_filled", "sources"})
+    EXPECT_TRUE(j["dem"].contains(k)) << k;
+  EXPECT_EQ(j["dem"]["sources"].size(), 2u);
+  EXPECT_TRUE(j["stages"]["georeference"].contains("seconds"));
+  EXPECT_EQ(j["frame"]["extent_lonlat"].size(), 4u);
+}
+
+TEST(Build, sameSceneGivesByteIdenticalOutputs) {
+  const fs::path again = buildSample("build_b");
+  std::size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(sampleBuild())) {
+    const std::string name = e.path().filename().string();
+    const fs::path other = again / name;
+    ASSERT_TRUE(fs::exists(other)) << name;
+    if (name == "report.json") {
+      EXPECT_EQ(withoutTimings(nlohmann::json::parse(test::readFile(e.path()))),
+                withoutTimings(nlohmann::json::parse(test::readFile(other))));
+    } else {
+      EXPECT_EQ(test::readFile(e.path()), test::readFile(other)) << name << " differs";
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 6u);
+}
+
+TEST(Build, leavesNoStagingFolderBehind) {
+  for (const auto& e : fs::directory_iterator(sampleBuild().parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST(Info, describesTheSrtmTile) {
+  const auto r = test::runMacchia({"info", "--json", (test::sampleDir() / "srtm3_tiles/N32E035.hgt").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 1201);
+  EXPECT_EQ(j["epsg"], 4326);
+  EXPECT_EQ(j["bands"][0]["nodata_count"], 5); // the 5 voids PROVENANCE.md reports
+  EXPECT_EQ(j["bands"][0]["min"], -370);
+  EXPECT_EQ(j["bands"][0]["max"], 1243);
+}

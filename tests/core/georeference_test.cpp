@@ -1,0 +1,180 @@
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geo/raster_source.hpp"
+#include "scene/scene.hpp"
+#include "stages/georeference.hpp"
+#include "support/test_support.hpp"
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+const Georeferenced& sample() {
+  static const Scene scene = loadScene(test::sampleScene());
+  static const Georeferenced g = Georeferencer(scene).run();
+  return g;
+}
+
+fs::path writeScene(const std::string& name, const std::string& toml) {
+  const fs::path dir = test::freshDir(name);
+  test::writeFile(dir / "scene.toml", toml);
+  return dir / "scene.toml";
+}
+
+std::string samplePath(const char* f) { return (test::sampleDir() / f).string(); }
+} // namespace
+
+TEST(Georeference, extentIsTheOverlapOfDemAndImage) {
+  const geo::RasterSource img = geo::RasterSource::open(samplePath("landsat8_rgb.tif"));
+  const geo::LonLatBox b = img.boundsLonLat(); // the DEM tiles contain the whole image
+  EXPECT_NEAR(sample().extent.west, b.west, 1e-9);
+  EXPECT_NEAR(sample().extent.east, b.east, 1e-9);
+  EXPECT_NEAR(sample().extent.south, b.south, 1e-9);
+  EXPECT_NEAR(sample().extent.north, b.north, 1e-9);
+  EXPECT_NEAR(sample().frame.originLat(), 0.5 * (b.south + b.north), 1e-9);
+}
+
+TEST(Georeference, gridCoversTheExtentAtThirtyMetres) {
+  const geo::GridSpec& g = sample().elevationM.spec();
+  EXPECT_EQ(g.cellM, 30.0);
+  // ~7.9 x 7.4 km (the lon/lat box of a UTM rectangle is a little larger).
+  EXPECT_NEAR(g.widthM(), 7890, 60);
+  EXPECT_NEAR(g.heightM(), 7380, 60);
+  for (const auto& [lon, lat] : {std::pair{sample().extent.west, sample().extent.south},
+                                std::pair{sample().extent.east, sample().extent.north}}) {
+    const geo::LocalXY p = sample().frame.toLocal(lat, lon);
+    EXPECT_TRUE(g.contains(p.x, p.y));
+  }
+  EXPECT_EQ(sample().dem.nodataFilled, 0u);
+}
+
+// Against GDAL's own warp of the same tiles onto the Landsat grid (PROVENANCE.md):
+// the same heights at the same places, so the frame is neither shifted nor flipped.
+TEST(Georeference, localDemAgreesWithGdalwarpOfTheSameTiles) {
+  const geo::RasterSource ref = geo::RasterSource::open(samplePath("dem_srtm3_utm36n_30m.tif"));
+  const auto& z = sample().elevationM;
+  double sumAbs = 0;
+  int n = 0;
+  for (int r = 5; r < z.height() - 5; r += 7)
+    for (int c = 5; c < z.width() - 5; c += 7) {
+      const geo::LonLat ll = sample().frame.toLonLat(z.spec().centreX(c), z.spec().centreY(r));
+      const auto v = ref.valueAt(ll.lon, ll.lat);
+      if (!v || *v < -1000) continue;
+      sumAbs += std::abs(*v - z(c, r));
+      ++n;
+    }
+  ASSERT_GT(n, 800);
+  // Both are bilinear from a 90 m grid, sampled up to 15 m apart on slopes.
+  EXPECT_LT(sumAbs / n, 1.5);
+  EXPECT_NEAR(sample().dem.maxM, 355.0, 5.0);
+  EXPECT_NEAR(sample().dem.minM, -3.0, 5.0);
+}
+
+TEST(Georeference, imageIsCoRegisteredAndItsNodataIsMasked) {
+  ASSERT_TRUE(sample().image);
+  const ImageLayer& img = *sample().image;
+  EXPECT_EQ(img.rgb.spec(), sample().elevationM.spec()); // 30 m image on a 30 m grid
+  const geo::RasterSource ref = geo::RasterSource::open(samplePath("landsat8_rgb.tif"));
+  double sumAbs = 0;
+  int n = 0, masked = 0;
+  for (int r = 0; r < img.rgb.height(); r += 3)
+    for (int c = 0; c < img.rgb.width(); c += 3) {
+      const geo::LonLat ll = sample().frame.toLonLat(img.rgb.spec().centreX(c), img.rgb.spec().centreY(r));
+      const auto v = ref.valueAt(ll.lon, ll.lat, 1);
+      if (!v || *v == 0) {
+        masked += img.valid(c, r) ? 0 : 1;
+        continue;
+      }
+      if (!img.valid(c, r)) continue; // bilinear edge of a wedge
+      sumAbs += std::abs(*v - img.rgb(c, r).r);
+      ++n;
+    }
+  ASSERT_GT(n, 5000);
+  EXPECT_LT(sumAbs / n, 12.0); // bilinear vs nearest on 8-bit urban texture
+  EXPECT_GT(masked, 100);      // the wedges and the corners outside the image
+  EXPECT_LT(img.validPixels, img.rgb.values().size());
+}
+
+TEST(Georeference, utmFrameGivesTheSameTerrain) {
+  const fs::path p = writeScene("geo_utm",
+                                "[dem]\npaths = [\"" + samplePath("srtm3_tiles/N32E034.hgt") +
+                                    "\", \"" + samplePath("srtm3_tiles/N32E035.hgt") +
+                                    "\"]\n[image]\npath = \"" + samplePath("landsat8_rgb.tif") +
+                                    "\"\n[frame]\nprojection = \"utm\"\ncell_m = 30\n");
+  const Scene s = loadScene(p);
+  const Georeferenced g = Georeferencer(s).run();
+  EXPECT_EQ(g.frame.utmZone(), 36);
+  // The same heights at the same places, though the two grids are rotated ~1.1°.
+  const auto& z = sample().elevationM;
+  double sumAbs = 0;
+  int n = 0;
+  for (int r = 10; r < z.height() - 10; r += 5)
+    for (int c = 10; c < z.width() - 10; c += 5) {
+      const geo::LonLat ll = sample().frame.toLonLat(z.spec().centreX(c), z.spec().centreY(r));
+      const geo::LocalXY u = g.frame.toLocal(ll.lat, ll.lon);
+      sumAbs += std::abs(geo::sampleBilinear(g.elevationM, u.x, u.y) - z(c, r));
+      ++n;
+    }
+  EXPECT_LT(sumAbs / n, 1.0);
+}
+
+TEST(Georeference, syntheticTerrainNeedsNoFilesAndHasNoImage) {
+  const fs::path p = writeScene("geo_synthetic",
+                                "[scene]\nseed = 5\n[synthetic]\norigin_lat = 43.5\norigin_lon = 16.4\n"
+                                "width = 128\nheight = 96\ncell_m = 20\nisland_falloff = 0.3\n");
+  const Georeferenced g = Georeferencer(loadScene(p)).run();
+  EXPECT_FALSE(g.image);
+  EXPECT_EQ(g.elevationM.width(), 128);
+  EXPECT_NEAR(g.frame.originLat(), 43.5, 1e-12);
+  EXPECT_LT(g.elevationM(0, 0), 0.0f);
+  EXPECT_GT(g.dem.maxM, 50.0);
+  EXPECT_TRUE(g.extent.west < 16.4 && g.extent.east > 16.4);
+}
+
+TEST(Georeference, asciiGridAndWorldFileImagesAreRead) {
+  geo::initGdal();
+  const fs::path dir = test::freshDir("geo_formats");
+  // ESRI ASCII grid without a .prj: the scene names its CRS.
+  GDALDatasetH dem = GDALOpen(samplePath("dem_srtm3_wgs84.tif").c_str(), GA_ReadOnly);
+  GDALClose(GDALCreateCopy(GDALGetDriverByName("AAIGrid"), (dir / "dem.asc").c_str(), dem, FALSE,
+                           nullptr, nullptr, nullptr));
+  GDALClose(dem);
+  fs::remove(dir / "dem.prj");
+  // PNG with a world file (.wld): georeferenced, but without a CRS.
+  GDALDatasetH img = GDALOpen(samplePath("landsat8_rgb.tif").c_str(), GA_ReadOnly);
+  const char* opts[] = {"WORLDFILE=YES", nullptr};
+  GDALClose(GDALCreateCopy(GDALGetDriverByName("PNG"), (dir / "img.png").c_str(), img, FALSE,
+                           const_cast<char**>(opts), nullptr, nullptr));
+  GDALClose(img);
+  fs::remove(dir / "img.png.aux.xml");
+  test::writeFile(dir / "scene.toml", "[dem]\npath = \"dem.asc\"\ncrs = \"EPSG:4326\"\n"
+                                      "[image]\npath = \"img.png\"\ncrs = \"EPSG:32636\"\nnodata = 0\n"
+                                      "[frame]\ncell_m = 30\n");
+  const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml")).run();
+  EXPECT_EQ(g.elevationM.spec(), sample().elevationM.spec());
+  double maxDiff = 0;
+  for (std::size_t i = 0; i < g.elevationM.values().size(); ++i)
+    maxDiff = std::max(maxDiff, double(std::abs(g.elevationM.values()[i] - sample().elevationM.values()[i])));
+  EXPECT_LT(maxDiff, 1e-3); // the same heights, read through another driver
+  ASSERT_TRUE(g.image);
+  EXPECT_EQ(g.image->validPixels, sample().image->validPixels);
+}
+
+TEST(Georeference, plainImageWithCornersFromTheScene) {
+  geo::initGdal();
+  const fs::path dir = test::freshDir("geo_plain");
+  GDALDatasetH img = GDALOpen(samplePath("preview_landsat8_rgb.png").c_str(), GA_ReadOnly);
+  ASSERT_TRUE(img);
+  GDALClose(img);
+  test::writeFile(dir / "scene.toml",
+                  "[dem]\npath = \"" + samplePath("dem_srtm3_wgs84.tif") +
+                      "\"\n[image]\npath = \"" + samplePath("preview_landsat8_rgb.png") +
+                      "\"\nbounds_lonlat = [34.95, 32.79, 35.01, 32.84]\n");
+  const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml")).run();
+  EXPECT_NEAR(g.extent.west, 34.95, 1e-9);
+  EXPECT_NEAR(g.extent.north, 32.84, 1e-9);
+  ASSERT_TRUE(g.image);
+}

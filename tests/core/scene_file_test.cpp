@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "geo/error.hpp"
+#include "scene/scene.hpp"
+#include "support/test_support.hpp"
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+std::string errorOf(const std::string& toml) {
+  const fs::path dir = test::freshDir("scene_file");
+  test::writeFile(dir / "s.toml", toml);
+  try {
+    loadScene(dir / "s.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(SceneFile, sampleSceneParsesWithPathsRelativeToTheFile) {
+  const Scene s = loadScene(test::sampleScene());
+  ASSERT_TRUE(s.dem);
+  ASSERT_TRUE(s.image);
+  EXPECT_EQ(s.dem->paths.size(), 2u);
+  EXPECT_TRUE(fs::exists(s.dem->paths[0]));
+  EXPECT_EQ(s.dem->pathsAsWritten[0], "srtm3_tiles/N32E034.hgt");
+  EXPECT_EQ(s.seed, 20160527u);
+}
+
+TEST(SceneFile, unknownKeyIsAnErrorWithFileLineAndKeyPath) {
+  const std::string e = errorOf("[dem]\npath = \"x.tif\"\n\n[frame]\ncell_m = 30\ncel_size = 3\n");
+  EXPECT_NE(e.find("s.toml:6 frame.cel_size: unknown key"), std::string::npos) << e;
+}
+
+TEST(SceneFile, wrongTypeIsAnErrorWithFileLineAndKeyPath) {
+  const std::string e = errorOf("[dem]\npath = \"x.tif\"\n[frame]\ncell_m = \"thirty\"\n");
+  EXPECT_NE(e.find("s.toml:4 frame.cell_m: expected a number, got a string"), std::string::npos) << e;
+}
+
+TEST(SceneFile, unknownTopLevelTableIsAnError) {
+  const std::string e = errorOf("[dem]\npath = \"x.tif\"\n[texturez]\na = 1\n");
+  EXPECT_NE(e.find("s.toml:3 texturez: unknown key"), std::string::npos) << e;
+}
+
+TEST(SceneFile, sceneWithoutTerrainIsAnError) {
+  const std::string e = errorOf("[scene]\nname = \"x\"\n");
+  EXPECT_NE(e.find("needs a [dem] table"), std::string::npos) << e;
+}
+
+TEST(SceneFile, invalidValuesNameTheirKey) {
+  EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[frame]\ncell_m = -3\n")
+                .find("frame.cell_m: expected a number > 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[frame]\nprojection = \"mercator\"\n")
+                .find("frame.projection: expected one of \"enu\", \"utm\""),
+            std::string::npos);
+  EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[frame]\nextent_lonlat = [35, 32, 34, 33]\n")
+                .find("frame.extent_lonlat: expected [west, south, east, north] with west < east"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[image]\npath = \"y.tif\"\nbands = [1, 2]\n")
+                .find("image.bands: expected an array of 3 numbers, got 2"),
+            std::string::npos);
+  EXPECT_NE(errorOf("this is = not toml ="). find("TOML syntax error"), std::string::npos);
+}

@@ -1,0 +1,71 @@
+#include "support/test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace macchia::test {
+
+namespace fs = std::filesystem;
+
+fs::path sampleDir() { return fs::path(MACCHIA_SAMPLES) / "haifa_carmel"; }
+fs::path sampleScene() { return sampleDir() / "scene.toml"; }
+fs::path macchiaExe() { return fs::path(MACCHIA_EXE); }
+
+fs::path freshDir(const std::string& name) {
+  // ctest runs tests in parallel processes: the test's own name keeps folders apart.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string owner = info ? std::string(info->test_suite_name()) + "." + info->name() : "x";
+  const fs::path p = fs::path(MACCHIA_TEST_TMP) / owner / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+namespace {
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+} // namespace
+
+RunResult runMacchia(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path errFile = fs::path(MACCHIA_TEST_TMP) / ("stderr-" + std::to_string(::getpid()) +
+                                                         "-" + std::to_string(counter++) + ".txt");
+  std::string cmd = quote(macchiaExe().string());
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " 2>" + quote(errFile.string());
+  RunResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = readFile(errFile);
+  fs::remove(errFile);
+  return r;
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void writeFile(const fs::path& p, const std::string& contents) {
+  fs::create_directories(p.parent_path());
+  std::ofstream f(p, std::ios::binary);
+  f << contents;
+}
+
+bool dirIsEmptyOrMissing(const fs::path& p) { return !fs::exists(p) || fs::is_empty(p); }
+
+} // namespace macchia::test

@@ -1,0 +1,29 @@
+#pragma once
+// Shared helpers for the test suite: temporary folders, running the CLI,
+// comparing files. Paths to the sample and the binary come from CMake.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace macchia::test {
+
+std::filesystem::path sampleDir();     // data_samples/haifa_carmel
+std::filesystem::path sampleScene();   // .../scene.toml
+std::filesystem::path macchiaExe();
+
+// A fresh empty folder under the build tree, removed at process exit? No: kept
+// for inspection after a failure; recreated on each call with the same name.
+std::filesystem::path freshDir(const std::string& name);
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out, err;
+};
+// Runs `macchia ARGS...` (arguments are shell-quoted).
+RunResult runMacchia(const std::vector<std::string>& args);
+
+std::string readFile(const std::filesystem::path& p);
+void writeFile(const std::filesystem::path& p, const std::string& contents);
+bool dirIsEmptyOrMissing(const std::filesystem::path& p);
+
+} // namespace macchia::test
