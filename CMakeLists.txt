@@ -20,7 +20,7 @@ include(MacchiaCompilerSettings)
 include(MacchiaDependencies)
 
 add_subdirectory(geo)
-#add_subdirectory(classify)
+add_subdirectory(classify)
 add_subdirectory(src)
 #add_subdirectory(render)
 

@@ -12,3 +12,4 @@ function(macchia_add_bench name)
 endfunction()
 
 macchia_add_bench(georef_bench SOURCES georef_bench.cpp LIBS macchia::core)
+macchia_add_bench(classify_bench SOURCES classify_bench.cpp LIBS macchia::core opencv_core opencv_imgproc)

@@ -1,10 +1,10 @@
 // Georeferencing: load + mosaic + resample the full two-tile SRTM DEM
 // (2401 x 1201 source cells, ~190 x 110 km) onto the local frame, then slope/aspect.
-#include <benchmark/benchmark.h>
-
 #include "geo/terrain_params.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
+
+#include <benchmark/benchmark.h>
 
 namespace {
 
@@ -44,13 +44,14 @@ BENCHMARK(georeferenceFullDem)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->M
 void slopeAspectOnly(benchmark::State& state) {
   macchia::geo::Grid<float> z(macchia::geo::GridSpec{2401, 1201, 0, 1201 * 80.0, 80.0});
   for (int r = 0; r < z.height(); ++r)
-    for (int c = 0; c < z.width(); ++c) z(c, r) = float(100 * std::sin(c * 0.01) * std::cos(r * 0.013));
+    for (int c = 0; c < z.width(); ++c)
+      z(c, r) = float(100 * std::sin(c * 0.01) * std::cos(r * 0.013));
   for (auto _ : state) {
     auto t = macchia::geo::computeTerrainParams(z);
     benchmark::DoNotOptimize(t.slopeDeg.values().data());
   }
-  state.counters["Mcells/s"] = benchmark::Counter(double(z.values().size()) * state.iterations() / 1e6,
-                                                  benchmark::Counter::kIsRate);
+  state.counters["Mcells/s"] = benchmark::Counter(
+      double(z.values().size()) * state.iterations() / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(slopeAspectOnly)->Unit(benchmark::kMillisecond);
 

@@ -8,6 +8,9 @@ add_library(macchia_geo STATIC
   noise.cpp
   synthetic_terrain.cpp
   hillshade.cpp
+  contour.cpp
+  geojson.cpp
+  rgb_image.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo

@@ -1,9 +1,8 @@
 #pragma once
 // Internal to geo/: small helpers around GDAL handles. Not a public header.
 #include <gdal.h>
-#include <ogr_spatialref.h>
-
 #include <memory>
+#include <ogr_spatialref.h>
 #include <string>
 
 namespace macchia::geo::detail {

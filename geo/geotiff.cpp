@@ -1,12 +1,11 @@
 #include "geo/geotiff.hpp"
 
-#include <gdal_priv.h>
-
-#include <cmath>
-
 #include "geo/error.hpp"
 #include "geo/gdal_util.hpp"
 #include "geo/raster_source.hpp"
+
+#include <cmath>
+#include <gdal_priv.h>
 
 namespace macchia::geo {
 
@@ -30,11 +29,12 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
                                    int(bands.size()), type, opts));
   CSLDestroy(opts);
   if (!ds) throw InputError("output: cannot create " + path + " (" + detail::lastGdalError() + ")");
-  double gt[6] = {s.xMinM + frame.crsOffsetX(), s.cellM, 0.0, s.yMaxM + frame.crsOffsetY(), 0.0,
-                  -s.cellM};
+  double gt[6] = {s.xMinM + frame.crsOffsetX(), s.cellM, 0.0,
+                  s.yMaxM + frame.crsOffsetY(), 0.0,     -s.cellM};
   GDALSetGeoTransform(ds.get(), gt);
   GDALSetProjection(ds.get(), frame.crsWkt().c_str());
-  if (!o.description.empty()) GDALSetMetadataItem(ds.get(), "TIFFTAG_IMAGEDESCRIPTION", o.description.c_str(), nullptr);
+  if (!o.description.empty())
+    GDALSetMetadataItem(ds.get(), "TIFFTAG_IMAGEDESCRIPTION", o.description.c_str(), nullptr);
   for (std::size_t b = 0; b < bands.size(); ++b) {
     if (!(bands[b]->spec() == s)) throw std::logic_error("writeGeoTiff: bands differ in geometry");
     GDALRasterBandH band = GDALGetRasterBand(ds.get(), int(b + 1));
@@ -50,7 +50,8 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
       GDALDestroyColorTable(ct);
       if (!o.categoryNames.empty()) {
         char** names = nullptr;
-        for (const auto& n : o.categoryNames) names = CSLAddString(names, n.c_str());
+        for (const auto& n : o.categoryNames)
+          names = CSLAddString(names, n.c_str());
         GDALSetRasterCategoryNames(band, names);
         CSLDestroy(names);
       }
@@ -85,8 +86,8 @@ Grid<float> readLocalGeoTiff(const std::string& path, const LocalFrame& frame, i
   if (GDALGetGeoTransform(ds.get(), gt) != CE_None || gt[2] != 0 || gt[4] != 0 ||
       std::abs(gt[1] + gt[5]) > 1e-9)
     throw InputError(path + ": not a north-up square-cell grid of the local frame");
-  GridSpec s{GDALGetRasterXSize(ds.get()), GDALGetRasterYSize(ds.get()),
-             gt[0] - frame.crsOffsetX(), gt[3] - frame.crsOffsetY(), gt[1]};
+  GridSpec s{GDALGetRasterXSize(ds.get()), GDALGetRasterYSize(ds.get()), gt[0] - frame.crsOffsetX(),
+             gt[3] - frame.crsOffsetY(), gt[1]};
   Grid<float> g(s);
   if (band > GDALGetRasterCount(ds.get()) ||
       GDALRasterIO(GDALGetRasterBand(ds.get(), band), GF_Read, 0, 0, s.width, s.height,

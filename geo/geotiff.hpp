@@ -1,12 +1,12 @@
 #pragma once
+#include "geo/grid.hpp"
+#include "geo/local_frame.hpp"
+
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include "geo/grid.hpp"
-#include "geo/local_frame.hpp"
 
 namespace macchia::geo {
 

@@ -40,7 +40,9 @@ struct GridSpec {
 template <class T> class Grid {
 public:
   Grid() = default;
-  explicit Grid(const GridSpec& spec, T fill = T{}) : spec_(spec), values_(spec.cells(), fill) {}
+  explicit Grid(const GridSpec& spec, T fill = T{})
+      : spec_(spec)
+      , values_(spec.cells(), fill) {}
 
   const GridSpec& spec() const { return spec_; }
   int width() const { return spec_.width; }

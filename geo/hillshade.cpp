@@ -1,11 +1,11 @@
 #include "geo/hillshade.hpp"
 
-#include <gdal_priv.h>
-#include <gdal_utils.h>
-
 #include "geo/error.hpp"
 #include "geo/gdal_util.hpp"
 #include "geo/raster_source.hpp"
+
+#include <gdal_priv.h>
+#include <gdal_utils.h>
 
 namespace macchia::geo {
 
@@ -23,8 +23,7 @@ Grid<std::uint8_t> hillshade(const Grid<float>& z) {
   const char* args[] = {"-of", "MEM", "-multidirectional", "-compute_edges", "-z", "1.5", nullptr};
   GDALDEMProcessingOptions* opts = GDALDEMProcessingOptionsNew(const_cast<char**>(args), nullptr);
   int usage = FALSE;
-  detail::DatasetPtr shade(
-      GDALDEMProcessing("", src.get(), "hillshade", nullptr, opts, &usage));
+  detail::DatasetPtr shade(GDALDEMProcessing("", src.get(), "hillshade", nullptr, opts, &usage));
   GDALDEMProcessingOptionsFree(opts);
   if (!shade) throw InputError("hillshade: GDAL failed (" + detail::lastGdalError() + ")");
   Grid<std::uint8_t> out(s);

@@ -1,7 +1,7 @@
 #pragma once
-#include <cstdint>
-
 #include "geo/grid.hpp"
+
+#include <cstdint>
 
 namespace macchia::geo {
 

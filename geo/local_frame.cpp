@@ -1,15 +1,14 @@
 #include "geo/local_frame.hpp"
 
+#include "geo/error.hpp"
+
 #include <GeographicLib/LocalCartesian.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
 #include <GeographicLib/UTMUPS.hpp>
-#include <ogr_spatialref.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include "geo/error.hpp"
+#include <ogr_spatialref.h>
 
 namespace macchia::geo {
 
@@ -20,12 +19,15 @@ LonLatBox LonLatBox::intersect(const LonLatBox& o) const {
 
 struct LocalFrame::Impl {
   GeographicLib::LocalCartesian enu;
-  explicit Impl(double lat, double lon) : enu(lat, lon, 0.0) {}
+  explicit Impl(double lat, double lon)
+      : enu(lat, lon, 0.0) {}
 };
 
 LocalFrame::LocalFrame(Projection p, double lat, double lon)
-    : projection_(p), originLat_(lat), originLon_(lon),
-      impl_(std::make_shared<const Impl>(lat, lon)) {
+    : projection_(p)
+    , originLat_(lat)
+    , originLon_(lon)
+    , impl_(std::make_shared<const Impl>(lat, lon)) {
   if (!(lat >= -90 && lat <= 90 && lon >= -180 && lon <= 180))
     throw InputError("frame: origin lat/lon out of range: " + std::to_string(lat) + ", " +
                      std::to_string(lon));
@@ -40,8 +42,12 @@ LocalFrame::LocalFrame(Projection p, double lat, double lon)
   }
 }
 
-LocalFrame LocalFrame::enu(double lat, double lon) { return LocalFrame(Projection::Enu, lat, lon); }
-LocalFrame LocalFrame::utm(double lat, double lon) { return LocalFrame(Projection::Utm, lat, lon); }
+LocalFrame LocalFrame::enu(double lat, double lon) {
+  return LocalFrame(Projection::Enu, lat, lon);
+}
+LocalFrame LocalFrame::utm(double lat, double lon) {
+  return LocalFrame(Projection::Utm, lat, lon);
+}
 
 LocalXY LocalFrame::toLocal(double lat, double lon) const {
   if (projection_ == Projection::Utm) {
@@ -50,7 +56,8 @@ LocalXY LocalFrame::toLocal(double lat, double lon) const {
     double x = 0, y = 0;
     GeographicLib::UTMUPS::Forward(lat, lon, zone, north, x, y, zone_);
     // A southern point in a northern-origin frame: keep one continuous northing.
-    if (north != north_) y += north_ ? -GeographicLib::UTMUPS::UTMShift() : GeographicLib::UTMUPS::UTMShift();
+    if (north != north_)
+      y += north_ ? -GeographicLib::UTMUPS::UTMShift() : GeographicLib::UTMUPS::UTMShift();
     return {x - offsetX_, y - offsetY_};
   }
   double x = 0, y = 0, z = 0;
@@ -101,9 +108,10 @@ std::string LocalFrame::crsName() const {
   if (projection_ == Projection::Utm)
     std::snprintf(buf, sizeof buf, "EPSG:%d", (north_ ? 32600 : 32700) + zone_);
   else
-    std::snprintf(buf, sizeof buf,
-                  "+proj=ortho +lat_0=%.9f +lon_0=%.9f +x_0=0 +y_0=0 +ellps=WGS84 +units=m +no_defs",
-                  originLat_, originLon_);
+    std::snprintf(
+        buf, sizeof buf,
+        "+proj=ortho +lat_0=%.9f +lon_0=%.9f +x_0=0 +y_0=0 +ellps=WGS84 +units=m +no_defs",
+        originLat_, originLon_);
   return buf;
 }
 

@@ -5,16 +5,18 @@
 namespace macchia::geo {
 
 namespace {
-double fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+double fade(double t) {
+  return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
 
 // Gradient at a lattice point: one of 16 unit directions chosen by hash, so the
 // result never depends on a library's trigonometry.
 double lattice(std::uint64_t seed, std::int64_t ix, std::int64_t iy, double dx, double dy) {
   static constexpr double kDirs[16][2] = {
-      {1, 0},          {0.92388, 0.38268},   {0.70711, 0.70711},   {0.38268, 0.92388},
-      {0, 1},          {-0.38268, 0.92388},  {-0.70711, 0.70711},  {-0.92388, 0.38268},
-      {-1, 0},         {-0.92388, -0.38268}, {-0.70711, -0.70711}, {-0.38268, -0.92388},
-      {0, -1},         {0.38268, -0.92388},  {0.70711, -0.70711},  {0.92388, -0.38268}};
+      {1, 0},  {0.92388, 0.38268},   {0.70711, 0.70711},   {0.38268, 0.92388},
+      {0, 1},  {-0.38268, 0.92388},  {-0.70711, 0.70711},  {-0.92388, 0.38268},
+      {-1, 0}, {-0.92388, -0.38268}, {-0.70711, -0.70711}, {-0.38268, -0.92388},
+      {0, -1}, {0.38268, -0.92388},  {0.70711, -0.70711},  {0.92388, -0.38268}};
   const std::uint64_t h =
       mix64(seed ^ mix64(std::uint64_t(ix) * 0x9E3779B97F4A7C15ull + std::uint64_t(iy)));
   const double* g = kDirs[h & 15u];

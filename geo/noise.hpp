@@ -16,7 +16,7 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
 double gradientNoise(std::uint64_t seed, double x, double y);
 
 struct FbmParams {
-  double scaleM = 1000.0;   // wavelength of the first octave, metres
+  double scaleM = 1000.0; // wavelength of the first octave, metres
   int octaves = 6;
   double persistence = 0.5; // amplitude factor per octave
   double lacunarity = 2.0;  // frequency factor per octave

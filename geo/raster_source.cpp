@@ -1,20 +1,19 @@
 #include "geo/raster_source.hpp"
 
-#include <GeographicLib/Geodesic.hpp>
-#include <cpl_conv.h>
-#include <cpl_error.h>
-#include <gdal_priv.h>
-#include <gdal_utils.h>
-#include <ogr_spatialref.h>
-
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <limits>
-#include <mutex>
-
 #include "geo/error.hpp"
 #include "geo/gdal_util.hpp"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <filesystem>
+#include <gdal_priv.h>
+#include <gdal_utils.h>
+#include <limits>
+#include <mutex>
+#include <ogr_spatialref.h>
 
 namespace macchia::geo {
 
@@ -57,7 +56,8 @@ struct RasterSource::Impl {
   DatasetPtr ds;
   ~Impl() {
     ds.reset();
-    while (!parts.empty()) parts.pop_back();
+    while (!parts.empty())
+      parts.pop_back();
   }
   OGRSpatialReference srs;
   std::array<double, 6> gt{};
@@ -95,11 +95,10 @@ struct Opened {
 
 Opened openChecked(const std::string& path, const SourceOptions& o) {
   initGdal();
-  if (!std::filesystem::exists(path))
-    throw InputError(o.what + ": file not found: " + path);
+  if (!std::filesystem::exists(path)) throw InputError(o.what + ": file not found: " + path);
   CPLErrorReset();
-  DatasetPtr ds(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr,
-                           nullptr));
+  DatasetPtr ds(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
   if (!ds)
     throw InputError(o.what + ": GDAL cannot open " + path + " as a raster (" +
                      detail::lastGdalError() + ")");
@@ -123,16 +122,17 @@ Opened openChecked(const std::string& path, const SourceOptions& o) {
   }
 
   // Georeferencing from the scene: a virtual copy carries it, the file is untouched.
-  DatasetPtr vrt(GDALCreateCopy(GDALGetDriverByName("VRT"), "", ds.get(), FALSE, nullptr,
-                                nullptr, nullptr));
-  if (!vrt) throw InputError(o.what + ": cannot wrap " + path + " (" + detail::lastGdalError() + ")");
+  DatasetPtr vrt(
+      GDALCreateCopy(GDALGetDriverByName("VRT"), "", ds.get(), FALSE, nullptr, nullptr, nullptr));
+  if (!vrt)
+    throw InputError(o.what + ": cannot wrap " + path + " (" + detail::lastGdalError() + ")");
   GDALDataset* v = GDALDataset::FromHandle(vrt.get());
   if (o.boundsLonLat) {
     const LonLatBox& b = *o.boundsLonLat;
     if (!b.valid())
       throw InputError(o.what + ".bounds_lonlat: expected west < east and south < north");
-    double g[6] = {b.west, (b.east - b.west) / v->GetRasterXSize(), 0.0, b.north, 0.0,
-                   -(b.north - b.south) / v->GetRasterYSize()};
+    double g[6] = {b.west, (b.east - b.west) / v->GetRasterXSize(),   0.0, b.north,
+                   0.0,    -(b.north - b.south) / v->GetRasterYSize()};
     v->SetGeoTransform(g);
     OGRSpatialReference ll = detail::wgs84LonLat();
     v->SetSpatialRef(&ll);
@@ -152,13 +152,15 @@ Opened openChecked(const std::string& path, const SourceOptions& o) {
                      "\"EPSG:...\"");
   }
   if (o.nodata)
-    for (int b = 1; b <= v->GetRasterCount(); ++b) v->GetRasterBand(b)->SetNoDataValue(*o.nodata);
+    for (int b = 1; b <= v->GetRasterCount(); ++b)
+      v->GetRasterBand(b)->SetNoDataValue(*o.nodata);
   return {std::move(ds), std::move(vrt)};
 }
 
 } // namespace
 
-RasterSource::RasterSource(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RasterSource::RasterSource(std::unique_ptr<Impl> impl)
+    : impl_(std::move(impl)) {}
 RasterSource::RasterSource(RasterSource&&) noexcept = default;
 RasterSource& RasterSource::operator=(RasterSource&&) noexcept = default;
 RasterSource::~RasterSource() = default;
@@ -199,8 +201,8 @@ RasterSource RasterSource::mosaic(const std::vector<std::string>& paths,
       bands = GDALGetRasterCount(h);
     } else {
       if (!s->IsSame(first))
-        throw InputError(options.what + ": tiles must share one CRS, but " + p +
-                         " differs from " + paths[0]);
+        throw InputError(options.what + ": tiles must share one CRS, but " + p + " differs from " +
+                         paths[0]);
       if (GDALGetRasterCount(h) != bands)
         throw InputError(options.what + ": tiles must have the same band count, but " + p +
                          " has " + std::to_string(GDALGetRasterCount(h)));
@@ -219,15 +221,24 @@ RasterSource RasterSource::mosaic(const std::vector<std::string>& paths,
   return RasterSource(std::move(impl));
 }
 
-const std::vector<std::string>& RasterSource::paths() const { return impl_->paths; }
+const std::vector<std::string>& RasterSource::paths() const {
+  return impl_->paths;
+}
 std::string RasterSource::driver() const {
-  if (impl_->paths.size() > 1) return "VRT mosaic of " + std::to_string(impl_->paths.size()) + " tiles";
+  if (impl_->paths.size() > 1)
+    return "VRT mosaic of " + std::to_string(impl_->paths.size()) + " tiles";
   GDALDriverH d = GDALGetDatasetDriver(impl_->h());
   return d ? GDALGetDriverShortName(d) : "unknown";
 }
-int RasterSource::width() const { return GDALGetRasterXSize(impl_->h()); }
-int RasterSource::height() const { return GDALGetRasterYSize(impl_->h()); }
-int RasterSource::bandCount() const { return GDALGetRasterCount(impl_->h()); }
+int RasterSource::width() const {
+  return GDALGetRasterXSize(impl_->h());
+}
+int RasterSource::height() const {
+  return GDALGetRasterYSize(impl_->h());
+}
+int RasterSource::bandCount() const {
+  return GDALGetRasterCount(impl_->h());
+}
 std::string RasterSource::dataType(int band) const {
   return GDALGetDataTypeName(GDALGetRasterDataType(GDALGetRasterBand(impl_->h(), band)));
 }
@@ -253,9 +264,15 @@ std::string RasterSource::crsWkt() const {
   CPLFree(wkt);
   return out;
 }
-bool RasterSource::crsIsGeographic() const { return impl_->srs.IsGeographic(); }
-std::array<double, 6> RasterSource::geoTransform() const { return impl_->gt; }
-void* RasterSource::gdalHandle() const { return impl_->h(); }
+bool RasterSource::crsIsGeographic() const {
+  return impl_->srs.IsGeographic();
+}
+std::array<double, 6> RasterSource::geoTransform() const {
+  return impl_->gt;
+}
+void* RasterSource::gdalHandle() const {
+  return impl_->h();
+}
 
 std::array<double, 2> RasterSource::fromLonLat(double lon, double lat) const {
   double x = lon, y = lat;
@@ -361,8 +378,8 @@ std::optional<double> RasterSource::valueAt(double lon, double lat, int band) co
   const int c = int(std::floor(col)), r = int(std::floor(row));
   if (c < 0 || r < 0 || c >= width() || r >= height()) return std::nullopt;
   double v = 0;
-  if (GDALRasterIO(GDALGetRasterBand(impl_->h(), band), GF_Read, c, r, 1, 1, &v, 1, 1,
-                   GDT_Float64, 0, 0) != CE_None)
+  if (GDALRasterIO(GDALGetRasterBand(impl_->h(), band), GF_Read, c, r, 1, 1, &v, 1, 1, GDT_Float64,
+                   0, 0) != CE_None)
     return std::nullopt;
   return v;
 }

@@ -1,11 +1,11 @@
 #pragma once
+#include "geo/local_frame.hpp"
+
 #include <array>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include "geo/local_frame.hpp"
 
 namespace macchia::geo {
 
@@ -13,9 +13,9 @@ namespace macchia::geo {
 // (the scene's `crs` / `bounds_lonlat` keys). `what` names the scene key for
 // error messages, e.g. "scene.toml dem".
 struct SourceOptions {
-  std::optional<std::string> crs;             // e.g. "EPSG:32636", for world files
-  std::optional<LonLatBox> boundsLonLat;      // plain image: its outer corners
-  std::optional<double> nodata;               // overrides the file's nodata value
+  std::optional<std::string> crs;        // e.g. "EPSG:32636", for world files
+  std::optional<LonLatBox> boundsLonLat; // plain image: its outer corners
+  std::optional<double> nodata;          // overrides the file's nodata value
   std::string what = "raster";
 };
 
@@ -34,7 +34,8 @@ public:
   static RasterSource open(const std::string& path, const SourceOptions& options = {});
   // Several tiles mosaicked into one virtual raster with GDAL (no seam, no gap
   // where tiles share an edge row/column); all tiles must share one CRS.
-  static RasterSource mosaic(const std::vector<std::string>& paths, const SourceOptions& options = {});
+  static RasterSource mosaic(const std::vector<std::string>& paths,
+                             const SourceOptions& options = {});
 
   RasterSource(RasterSource&&) noexcept;
   RasterSource& operator=(RasterSource&&) noexcept;

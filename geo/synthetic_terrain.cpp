@@ -1,9 +1,8 @@
 #include "geo/synthetic_terrain.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
+#include <tbb/parallel_for.h>
 
 namespace macchia::geo {
 

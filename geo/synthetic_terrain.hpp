@@ -1,8 +1,8 @@
 #pragma once
-#include <cstdint>
-
 #include "geo/grid.hpp"
 #include "geo/noise.hpp"
+
+#include <cstdint>
 
 namespace macchia::geo {
 

@@ -1,9 +1,8 @@
 #include "geo/terrain_params.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include <cmath>
 #include <limits>
+#include <tbb/parallel_for.h>
 
 namespace macchia::geo {
 
@@ -19,11 +18,13 @@ TerrainParams computeTerrainParams(const Grid<float>& z) {
       const double dxM = (ce - cw) * s.cellM;
       double dzdx = 0.0, dzdy = 0.0;
       if (dxM > 0)
-        dzdx = ((z(ce, rn) + 2.0 * z(ce, r) + z(ce, rs)) - (z(cw, rn) + 2.0 * z(cw, r) + z(cw, rs))) /
-               (4.0 * dxM);
+        dzdx =
+            ((z(ce, rn) + 2.0 * z(ce, r) + z(ce, rs)) - (z(cw, rn) + 2.0 * z(cw, r) + z(cw, rs))) /
+            (4.0 * dxM);
       if (dyM > 0) // rows run south, so north minus south is +y
-        dzdy = ((z(cw, rn) + 2.0 * z(c, rn) + z(ce, rn)) - (z(cw, rs) + 2.0 * z(c, rs) + z(ce, rs))) /
-               (4.0 * dyM);
+        dzdy =
+            ((z(cw, rn) + 2.0 * z(c, rn) + z(ce, rn)) - (z(cw, rs) + 2.0 * z(c, rs) + z(ce, rs))) /
+            (4.0 * dyM);
       out.slopeDeg(c, r) = float(std::atan(std::hypot(dzdx, dzdy)) * toDeg);
       if (dzdx == 0.0 && dzdy == 0.0) {
         out.aspectDeg(c, r) = std::numeric_limits<float>::quiet_NaN();

@@ -1,14 +1,13 @@
 #include "geo/warp.hpp"
 
+#include "geo/error.hpp"
+#include "geo/gdal_util.hpp"
+
+#include <cmath>
 #include <gdal_alg.h>
 #include <gdal_priv.h>
 #include <gdalwarper.h>
-
-#include <cmath>
 #include <limits>
-
-#include "geo/error.hpp"
-#include "geo/gdal_util.hpp"
 
 namespace macchia::geo {
 
@@ -62,9 +61,12 @@ int gdalProgress(double fraction, const char*, void* arg) {
 
 GDALResampleAlg toGdal(Resampling r) {
   switch (r) {
-  case Resampling::Nearest: return GRA_NearestNeighbour;
-  case Resampling::Cubic: return GRA_Cubic;
-  case Resampling::Bilinear: break;
+  case Resampling::Nearest:
+    return GRA_NearestNeighbour;
+  case Resampling::Cubic:
+    return GRA_Cubic;
+  case Resampling::Bilinear:
+    break;
   }
   return GRA_Bilinear;
 }
@@ -79,10 +81,12 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   const int n = int(bands.size());
   detail::DatasetPtr dst(GDALCreate(GDALGetDriverByName("MEM"), "", target.width, target.height, n,
                                     GDT_Float32, nullptr));
-  if (!dst) throw InputError("warp: cannot allocate a " + std::to_string(target.width) + "x" +
-                             std::to_string(target.height) + " grid");
+  if (!dst)
+    throw InputError("warp: cannot allocate a " + std::to_string(target.width) + "x" +
+                     std::to_string(target.height) + " grid");
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int b = 1; b <= n; ++b) GDALSetRasterNoDataValue(GDALGetRasterBand(dst.get(), b), nan);
+  for (int b = 1; b <= n; ++b)
+    GDALSetRasterNoDataValue(GDALGetRasterBand(dst.get(), b), nan);
 
   TransformContext ctx;
   ctx.frame = &frame;
@@ -154,7 +158,8 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
     Grid<float> g(target);
     if (GDALRasterIO(GDALGetRasterBand(dst.get(), b), GF_Read, 0, 0, target.width, target.height,
                      g.values().data(), target.width, target.height, GDT_Float32, 0, 0) != CE_None)
-      throw InputError("warp: cannot read back the resampled grid (" + detail::lastGdalError() + ")");
+      throw InputError("warp: cannot read back the resampled grid (" + detail::lastGdalError() +
+                       ")");
     out.push_back(std::move(g));
   }
   return out;
@@ -163,7 +168,8 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
 std::size_t fillHoles(Grid<float>& grid, const char* what) {
   initGdal();
   std::size_t holes = 0;
-  for (float v : grid.values()) holes += std::isnan(v) ? 1 : 0;
+  for (float v : grid.values())
+    holes += std::isnan(v) ? 1 : 0;
   if (holes == 0) return 0;
   if (holes == grid.values().size())
     throw InputError(std::string(what) + ": no valid value inside the scene extent (all nodata)");
@@ -172,8 +178,8 @@ std::size_t fillHoles(Grid<float>& grid, const char* what) {
       GDALCreate(GDALGetDriverByName("MEM"), "", s.width, s.height, 1, GDT_Float32, nullptr));
   GDALRasterBandH band = GDALGetRasterBand(ds.get(), 1);
   GDALSetRasterNoDataValue(band, std::numeric_limits<double>::quiet_NaN());
-  detail::check(GDALRasterIO(band, GF_Write, 0, 0, s.width, s.height, grid.values().data(),
-                             s.width, s.height, GDT_Float32, 0, 0),
+  detail::check(GDALRasterIO(band, GF_Write, 0, 0, s.width, s.height, grid.values().data(), s.width,
+                             s.height, GDT_Float32, 0, 0),
                 std::string(what) + ": cannot stage the grid for hole filling");
   // Grow the search distance until every hole is reached: small voids stay cheap.
   for (double dist = 32;; dist *= 4) {
@@ -184,7 +190,8 @@ std::size_t fillHoles(Grid<float>& grid, const char* what) {
                                s.width, s.height, GDT_Float32, 0, 0),
                   std::string(what) + ": cannot read the filled grid");
     bool left = false;
-    for (float v : grid.values()) left = left || std::isnan(v);
+    for (float v : grid.values())
+      left = left || std::isnan(v);
     if (!left || dist > std::max(s.width, s.height)) break;
   }
   return holes;

@@ -1,11 +1,11 @@
 #pragma once
-#include <cstddef>
-#include <vector>
-
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
 #include "geo/progress.hpp"
 #include "geo/raster_source.hpp"
+
+#include <cstddef>
+#include <vector>
 
 namespace macchia::geo {
 

@@ -3,15 +3,18 @@ add_library(macchia_core STATIC
   scene/toml_reader.cpp
   scene/scene_file.cpp
   stages/georeference.cpp
+  stages/classification.cpp
+  stages/coastline.cpp
   io/image_file.cpp
   io/output_bundle.cpp
   pipeline/previews.cpp
+  pipeline/outputs.cpp
   pipeline/report.cpp
   pipeline/build.cpp
 )
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
-  PUBLIC macchia::geo tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PUBLIC macchia::geo macchia::classify tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PRIVATE OpenImageIO::OpenImageIO)
 macchia_target_settings(macchia_core)
 add_library(macchia::core ALIAS macchia_core)
@@ -21,6 +24,7 @@ add_executable(macchia
   app/progress_line.cpp
   app/cmd_info.cpp
   app/cmd_build.cpp
+  app/cmd_classify.cpp
 )
 target_link_libraries(macchia PRIVATE macchia::core CLI11::CLI11)
 macchia_target_settings(macchia)

@@ -31,7 +31,11 @@ macchia_add_test(geo_tests
           geo/synthetic_terrain_test.cpp
   LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
 
+macchia_add_test(classify_tests
+  SOURCES classify/classifier_test.cpp classify/haze_test.cpp classify/coast_test.cpp
+  LIBS macchia::classify opencv_core opencv_imgproc)
+
 macchia_add_test(core_tests
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
-          core/bad_input_test.cpp
+          core/bad_input_test.cpp core/classification_test.cpp
   LIBS macchia::core GDAL::GDAL)

@@ -1,10 +1,10 @@
 // `macchia build SCENE -o DIR`: every stage that exists, into one bundle.
-#include <cstdio>
-
 #include "app/commands.hpp"
 #include "app/progress_line.hpp"
 #include "pipeline/build.hpp"
 #include "scene/scene.hpp"
+
+#include <cstdio>
 
 namespace macchia::app {
 
@@ -26,7 +26,8 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     line.done();
     if (!*quiet) {
       std::printf("built %s into %s/\n", scene.name.c_str(), r.dir.string().c_str());
-      for (const auto& f : r.files) std::printf("  %s\n", f.c_str());
+      for (const auto& f : r.files)
+        std::printf("  %s\n", f.c_str());
       std::printf("stage timings:\n");
       double total = 0;
       for (const auto& s : r.stages) {

@@ -1,9 +1,9 @@
 // `macchia info RASTER`: a short gdalinfo in the terms Macchia uses.
-#include <cstdio>
-#include <nlohmann/json.hpp>
-
 #include "app/commands.hpp"
 #include "geo/raster_source.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace macchia::app {
 
@@ -47,17 +47,21 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
       std::printf("%s\n  driver      %s\n  crs         %s", path->c_str(), src.driver().c_str(),
                   src.crsName().c_str());
       if (auto e = src.epsg()) std::printf(" (EPSG:%d)", *e);
-      std::printf("\n  size        %d x %d, %d band(s)\n", src.width(), src.height(), src.bandCount());
+      std::printf("\n  size        %d x %d, %d band(s)\n", src.width(), src.height(),
+                  src.bandCount());
       std::printf("  resolution  %.9g x %.9g (native units), about %.2f x %.2f m\n", gt[1], -gt[5],
                   m[0], m[1]);
       std::printf("  bounds      lon %.7f .. %.7f, lat %.7f .. %.7f\n", b.west, b.east, b.south,
                   b.north);
       for (const auto& band : j["bands"]) {
-        std::printf("  band %d      %s", band["band"].get<int>(), band["type"].get<std::string>().c_str());
+        std::printf("  band %d      %s", band["band"].get<int>(),
+                    band["type"].get<std::string>().c_str());
         if (band.contains("min"))
-          std::printf(", values %.6g .. %.6g", band["min"].get<double>(), band["max"].get<double>());
+          std::printf(", values %.6g .. %.6g", band["min"].get<double>(),
+                      band["max"].get<double>());
         std::printf(", %zu nodata pixel(s)", band["nodata_count"].get<std::size_t>());
-        if (band.contains("nodata_value")) std::printf(" (nodata = %g)", band["nodata_value"].get<double>());
+        if (band.contains("nodata_value"))
+          std::printf(" (nodata = %g)", band["nodata_value"].get<double>());
         std::printf("\n");
       }
     }

@@ -6,5 +6,6 @@ namespace macchia::app {
 // Each subcommand registers its options and a callback that returns the exit code.
 void addInfoCommand(CLI::App& app, int& exitCode);
 void addBuildCommand(CLI::App& app, int& exitCode);
+void addClassifyCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app

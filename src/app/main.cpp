@@ -1,9 +1,9 @@
 // The `macchia` command line. Bad input or data: one clear line, exit 2.
-#include <CLI/CLI.hpp>
-#include <cstdio>
-
 #include "app/commands.hpp"
 #include "geo/error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
 
 int main(int argc, char** argv) {
   CLI::App app{"Macchia: real Mediterranean landscapes from public geodata"};
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   int exitCode = 0;
   macchia::app::addInfoCommand(app, exitCode);
   macchia::app::addBuildCommand(app, exitCode);
+  macchia::app::addClassifyCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

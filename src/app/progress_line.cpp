@@ -1,12 +1,12 @@
 #include "app/progress_line.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
+#include <unistd.h>
 
 namespace macchia::app {
 
-ProgressLine::ProgressLine() : tty_(::isatty(STDERR_FILENO)) {}
+ProgressLine::ProgressLine()
+    : tty_(::isatty(STDERR_FILENO)) {}
 
 void ProgressLine::update(const std::string& stage, double fraction) {
   const int pct = int(fraction * 100.0 + 0.5);

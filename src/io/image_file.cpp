@@ -1,10 +1,9 @@
 #include "io/image_file.hpp"
 
-#include <OpenImageIO/imageio.h>
-
-#include <filesystem>
-
 #include "geo/error.hpp"
+
+#include <OpenImageIO/imageio.h>
+#include <filesystem>
 
 namespace macchia::io {
 

@@ -1,17 +1,17 @@
 #include "io/output_bundle.hpp"
 
-#include <unistd.h>
+#include "geo/error.hpp"
 
 #include <algorithm>
 #include <fstream>
-
-#include "geo/error.hpp"
+#include <unistd.h>
 
 namespace macchia::io {
 
 namespace fs = std::filesystem;
 
-OutputBundle::OutputBundle(fs::path dir) : dir_(std::move(dir)) {
+OutputBundle::OutputBundle(fs::path dir)
+    : dir_(std::move(dir)) {
   const fs::path parent = dir_.parent_path().empty() ? fs::path(".") : dir_.parent_path();
   if (fs::exists(dir_) && !fs::is_directory(dir_))
     throw InputError("output: " + dir_.string() + " exists and is not a folder");
@@ -24,7 +24,8 @@ OutputBundle::OutputBundle(fs::path dir) : dir_(std::move(dir)) {
   staging_ = parent / name;
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
-  if (ec) throw InputError("output: cannot create " + staging_.string() + " (" + ec.message() + ")");
+  if (ec)
+    throw InputError("output: cannot create " + staging_.string() + " (" + ec.message() + ")");
 }
 
 OutputBundle::~OutputBundle() {

@@ -1,11 +1,11 @@
 #pragma once
 // `macchia build`: runs the stages of a scene and writes the DIR bundle.
+#include "scene/scene.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include "scene/scene.hpp"
 
 namespace macchia {
 

@@ -22,7 +22,8 @@ std::array<double, 3> tint(double h) {
     if (h <= kRamp[i].h) {
       const double t = (h - kRamp[i - 1].h) / (kRamp[i].h - kRamp[i - 1].h);
       std::array<double, 3> c;
-      for (int k = 0; k < 3; ++k) c[k] = kRamp[i - 1].rgb[k] + t * (kRamp[i].rgb[k] - kRamp[i - 1].rgb[k]);
+      for (int k = 0; k < 3; ++k)
+        c[k] = kRamp[i - 1].rgb[k] + t * (kRamp[i].rgb[k] - kRamp[i - 1].rgb[k]);
       return c;
     }
   return kRamp[std::size(kRamp) - 1].rgb;
@@ -43,7 +44,8 @@ io::Image8 reliefPreview(const geo::Grid<float>& z, const geo::Grid<std::uint8_t
       }
       const auto col = tint(h - seaLevelM);
       const double s = 0.35 + 0.65 * shade(c, r) / 255.0;
-      for (int k = 0; k < 3; ++k) p[k] = std::uint8_t(std::clamp(col[k] * s, 0.0, 255.0));
+      for (int k = 0; k < 3; ++k)
+        p[k] = std::uint8_t(std::clamp(col[k] * s, 0.0, 255.0));
     }
   return img;
 }

@@ -6,8 +6,12 @@ namespace macchia {
 
 namespace {
 // Rounded so reports stay readable and stable: 1e-9 degrees is 0.1 mm.
-double r9(double v) { return std::round(v * 1e9) / 1e9; }
-double r3(double v) { return std::round(v * 1e3) / 1e3; }
+double r9(double v) {
+  return std::round(v * 1e9) / 1e9;
+}
+double r3(double v) {
+  return std::round(v * 1e3) / 1e3;
+}
 } // namespace
 
 nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo) {
@@ -25,7 +29,8 @@ nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo
       {"height", g.height},
       {"x_min_m", r3(g.xMinM)},
       {"y_max_m", r3(g.yMaxM)},
-      {"extent_lonlat", {r9(geo.extent.west), r9(geo.extent.south), r9(geo.extent.east), r9(geo.extent.north)}},
+      {"extent_lonlat",
+       {r9(geo.extent.west), r9(geo.extent.south), r9(geo.extent.east), r9(geo.extent.north)}},
   };
   j["dem"] = {{"min_m", r3(geo.dem.minM)},
               {"max_m", r3(geo.dem.maxM)},
@@ -42,9 +47,33 @@ nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo
   return j;
 }
 
+nlohmann::ordered_json classesReport(const Classification& c) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < c.classes.classes.size(); ++k)
+    j[c.classes.classes[k].name] = r9(c.fractions[k]);
+  return j;
+}
+
+nlohmann::ordered_json hazeReport(const Scene& scene, const Classification& c) {
+  return {{"enabled", scene.classify.haze.enabled},
+          {"dark_object", {c.haze.darkObject[0], c.haze.darkObject[1], c.haze.darkObject[2]}},
+          {"subtracted", {r3(c.haze.haze[0]), r3(c.haze.haze[1]), r3(c.haze.haze[2])}},
+          {"speckle_pixels_merged", c.speckleRemoved}};
+}
+
+nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast) {
+  return {{"sea_level_m", scene.sea.seaLevelM},
+          {"coast_height_m", scene.sea.coastHeightM},
+          {"rings", coast.rings},
+          {"length_m", r3(coast.coastLengthM)},
+          {"land_area_km2", r9(coast.landAreaM2 / 1e6)},
+          {"sea_fraction", r9(coast.seaFraction)}};
+}
+
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const StageRun& r : runs) j[r.name] = {{"seconds", r3(r.seconds)}, {"reused", r.reused}};
+  for (const StageRun& r : runs)
+    j[r.name] = {{"seconds", r3(r.seconds)}, {"reused", r.reused}};
   return j;
 }
 

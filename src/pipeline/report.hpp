@@ -1,15 +1,22 @@
 #pragma once
 // report.json: the contract every stage extends (docs/report.md).
+#include "classify/coast.hpp"
+#include "pipeline/build.hpp"
+#include "stages/classification.hpp"
+#include "stages/georeference.hpp"
+
 #include <nlohmann/json.hpp>
 #include <vector>
-
-#include "pipeline/build.hpp"
-#include "stages/georeference.hpp"
 
 namespace macchia {
 
 // "seed", "scene", "frame", "dem", "image".
 nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo);
+// "classes": share of the valid image per class name (sums to 1).
+nlohmann::ordered_json classesReport(const Classification& c);
+nlohmann::ordered_json hazeReport(const Scene& scene, const Classification& c);
+// "coast": sea_level_m, coast_height_m, rings, length_m, land_area_km2, sea_fraction.
+nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
 // "stages": per stage its seconds — the only place timings are written.
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs);
 

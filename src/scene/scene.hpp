@@ -1,23 +1,26 @@
 #pragma once
 // The scene file, parsed: everything the pipeline does is decided by this plus its seed.
+#include "classify/coast.hpp"
+#include "classify/haze.hpp"
+#include "classify/hsv_classes.hpp"
+#include "geo/local_frame.hpp"
+#include "geo/raster_source.hpp"
+#include "geo/synthetic_terrain.hpp"
+#include "geo/warp.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "geo/local_frame.hpp"
-#include "geo/raster_source.hpp"
-#include "geo/synthetic_terrain.hpp"
-#include "geo/warp.hpp"
-
 namespace macchia {
 
 struct RasterInput {
-  std::vector<std::filesystem::path> paths;   // resolved against the scene file's folder
-  std::vector<std::string> pathsAsWritten;    // as in the scene (stable across checkouts)
+  std::vector<std::filesystem::path> paths; // resolved against the scene file's folder
+  std::vector<std::string> pathsAsWritten;  // as in the scene (stable across checkouts)
   geo::SourceOptions options;
-  std::vector<int> bands;                     // 1-based; DEM: one band, image: R, G, B
+  std::vector<int> bands;                          // 1-based; DEM: one band, image: R, G, B
   std::optional<std::array<double, 2>> valueRange; // image: source values mapped to 0..255
   geo::Resampling resampling = geo::Resampling::Bilinear;
 };
@@ -40,19 +43,28 @@ struct Limits {
   std::size_t maxImagePixels = 200'000'000; // co-registered image pixels
 };
 
+struct ClassifySettings {
+  classify::ClassSet classes; // empty: no classification (no image)
+  classify::HazeSettings haze;
+  int minAreaPx = 4;        // speckle below this many pixels is merged away
+  double smoothingM = 60.0; // class weights ramp across borders over this width
+};
+
 struct OutputSettings {
   bool hillshade = true;
 };
 
 struct Scene {
-  std::filesystem::path file;       // the scene file, as given
-  std::filesystem::path dir;        // its folder: relative paths start here
+  std::filesystem::path file; // the scene file, as given
+  std::filesystem::path dir;  // its folder: relative paths start here
   std::string name;
   std::uint64_t seed = 1;
   std::optional<RasterInput> dem;
   std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic
   std::optional<RasterInput> image;
   FrameSettings frame;
+  ClassifySettings classify;
+  classify::SeaSettings sea;
   Limits limits;
   OutputSettings output;
 };

@@ -1,6 +1,5 @@
-#include "scene/scene.hpp"
-
 #include "geo/error.hpp"
+#include "scene/scene.hpp"
 #include "scene/toml_reader.hpp"
 
 namespace macchia {
@@ -16,12 +15,13 @@ geo::Resampling readResampling(TomlTable& t) {
   return geo::Resampling::Bilinear;
 }
 
-geo::LonLatBox readBox(TomlTable& t, std::string_view key) {
+geo::LonLatBox readLonLatBox(TomlTable& t, std::string_view key) {
   auto v = t.optNumbers(key, 4);
   geo::LonLatBox b{(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
   if (!(b.west >= -180 && b.east <= 180 && b.south >= -90 && b.north <= 90))
     t.fail(key, "expected [west, south, east, north] in degrees within -180..180 / -90..90");
-  if (!b.valid()) t.fail(key, "expected [west, south, east, north] with west < east and south < north");
+  if (!b.valid())
+    t.fail(key, "expected [west, south, east, north] with west < east and south < north");
   return b;
 }
 
@@ -40,7 +40,7 @@ RasterInput readRaster(TomlTable& t, const Scene& s, const std::string& what, in
   }
   in.options.what = s.file.filename().string() + " " + what;
   in.options.crs = t.optString("crs");
-  if (t.has("bounds_lonlat")) in.options.boundsLonLat = readBox(t, "bounds_lonlat");
+  if (t.has("bounds_lonlat")) in.options.boundsLonLat = readLonLatBox(t, "bounds_lonlat");
   in.options.nodata = t.optNumber("nodata");
   if (auto b = t.optNumbers("bands", std::size_t(bandCount))) {
     for (double v : *b) {
@@ -48,7 +48,8 @@ RasterInput readRaster(TomlTable& t, const Scene& s, const std::string& what, in
       in.bands.push_back(int(v));
     }
   } else {
-    for (int i = 1; i <= bandCount; ++i) in.bands.push_back(i);
+    for (int i = 1; i <= bandCount; ++i)
+      in.bands.push_back(i);
   }
   in.resampling = readResampling(t);
   return in;
@@ -82,6 +83,117 @@ SyntheticInput readSynthetic(TomlTable& t) {
   t.requireRange("island_falloff", p.islandFalloff, 0.0, 1.0);
   t.finish();
   return s;
+}
+
+classify::Range readRange(TomlTable& t, std::string_view key, double lo, double hi, bool hue,
+                          classify::Range fallback) {
+  auto v = t.optNumbers(key, 2);
+  if (!v) return fallback;
+  const classify::Range r{(*v)[0], (*v)[1]};
+  const std::string unit = hue ? "degrees 0..360" : "0..1";
+  if (r.lo < lo || r.lo > hi || r.hi < lo || r.hi > hi)
+    t.fail(key, "expected [low, high] in " + unit + ", got [" + std::to_string(r.lo) + ", " +
+                    std::to_string(r.hi) + "]");
+  if (r.lo == r.hi) t.fail(key, "empty range: low equals high");
+  if (!hue && r.lo > r.hi)
+    t.fail(key, "inverted range: expected low < high (only hue may wrap through 0)");
+  return r;
+}
+
+classify::HsvBox readBox(TomlTable& t) {
+  classify::HsvBox b;
+  b.hue = readRange(t, "hue", 0, 360, true, b.hue);
+  b.sat = readRange(t, "sat", 0, 1, false, b.sat);
+  b.val = readRange(t, "val", 0, 1, false, b.val);
+  return b;
+}
+
+std::array<std::uint8_t, 3> readColour(TomlTable& t, std::string_view key,
+                                       std::array<std::uint8_t, 3> fallback) {
+  auto v = t.optNumbers(key, 3);
+  if (!v) return fallback;
+  std::array<std::uint8_t, 3> c{};
+  for (int i = 0; i < 3; ++i) {
+    if ((*v)[i] < 0 || (*v)[i] > 255) t.fail(key, "expected [r, g, b] in 0..255");
+    c[i] = std::uint8_t((*v)[i]);
+  }
+  return c;
+}
+
+void readClasses(TomlTable& top, Scene& s) {
+  auto tables = top.tables("classes");
+  if (int(tables.size()) > classify::kMaxClasses)
+    top.fail("classes", "at most " + std::to_string(classify::kMaxClasses) + " classes");
+  for (TomlTable& t : tables) {
+    classify::ClassDef c;
+    c.name = t.string("name");
+    for (const auto& other : s.classify.classes.classes)
+      if (other.name == c.name) t.fail("name", "class \"" + c.name + "\" is defined twice");
+    const std::string cover = t.choice("cover", classify::coverNames(), "");
+    if (cover.empty())
+      throw InputError(t.whereTable() + ": missing key 'cover' (one of the cover types)");
+    c.cover = *classify::coverFromName(cover);
+    c.colour = readColour(t, "colour", classify::defaultCoverColour(c.cover));
+    const bool direct = t.has("hue") || t.has("sat") || t.has("val");
+    if (direct) c.boxes.push_back(readBox(t));
+    for (TomlTable& r : t.tables("ranges")) {
+      c.boxes.push_back(readBox(r));
+      r.finish();
+    }
+    t.finish();
+    s.classify.classes.classes.push_back(std::move(c));
+  }
+}
+
+void readClassifySettings(TomlTable& t, Scene& s) {
+  auto& c = s.classify;
+  if (auto f = t.optString("fallback")) {
+    int idx = -1;
+    for (std::size_t i = 0; i < c.classes.classes.size(); ++i)
+      if (c.classes.classes[i].name == *f) idx = int(i);
+    if (idx < 0) t.fail("fallback", "no class is named \"" + *f + "\"");
+    c.classes.fallback = idx;
+  }
+  c.minAreaPx = int(t.integer("min_area_px", c.minAreaPx));
+  if (c.minAreaPx < 0) t.fail("min_area_px", "expected an integer >= 0");
+  c.smoothingM = t.number("smoothing_m", c.smoothingM);
+  if (c.smoothingM < 0) t.fail("smoothing_m", "expected a number >= 0");
+  if (auto h = t.optTable("haze")) {
+    auto& z = c.haze;
+    z.enabled = h->boolean("enabled", z.enabled);
+    z.darkPercentile = h->number("percentile", z.darkPercentile);
+    h->requireRange("percentile", z.darkPercentile, 0.0, 50.0);
+    z.scatteringExponent = h->number("scattering_exponent", z.scatteringExponent);
+    h->requireRange("scattering_exponent", z.scatteringExponent, 0.0, 6.0);
+    if (auto w = h->optNumbers("wavelengths_nm", 3)) {
+      for (int i = 0; i < 3; ++i) {
+        if (!((*w)[i] > 100 && (*w)[i] < 3000))
+          h->fail("wavelengths_nm", "expected wavelengths in nm (100..3000)");
+        z.wavelengthsNm[i] = (*w)[i];
+      }
+    }
+    z.strength = h->number("strength", z.strength);
+    h->requireRange("strength", z.strength, 0.0, 1.0);
+    h->finish();
+  }
+  t.finish();
+}
+
+void readSea(TomlTable& t, Scene& s) {
+  auto& z = s.sea;
+  z.seaLevelM = t.number("sea_level_m", z.seaLevelM);
+  z.coastHeightM = t.number("coast_height_m", z.coastHeightM);
+  if (z.coastHeightM < z.seaLevelM)
+    t.fail("coast_height_m", "expected coast_height_m >= sea_level_m");
+  z.coastBlendM = t.number("coast_blend_m", z.coastBlendM);
+  if (z.coastBlendM < 0) t.fail("coast_blend_m", "expected a number >= 0");
+  z.minAreaM2 = t.number("min_area_m2", z.minAreaM2);
+  if (z.minAreaM2 < 0) t.fail("min_area_m2", "expected a number >= 0");
+  z.minImageShare = t.number("min_image_share", z.minImageShare);
+  t.requireRange("min_image_share", z.minImageShare, 0.0, 1.0);
+  z.waterShare = t.number("water_share", z.waterShare);
+  t.requireRange("water_share", z.waterShare, 0.0, 1.0);
+  t.finish();
 }
 
 } // namespace
@@ -131,11 +243,28 @@ Scene loadScene(const std::filesystem::path& file) {
       t->requirePositive("cell_m", *c);
       s.frame.cellM = *c;
     }
-    if (t->has("extent_lonlat")) s.frame.extent = readBox(*t, "extent_lonlat");
+    if (t->has("extent_lonlat")) s.frame.extent = readLonLatBox(*t, "extent_lonlat");
     if (s.synthetic && s.frame.extent)
       t->fail("extent_lonlat", "a synthetic terrain's extent is given by its size and origin");
     t->finish();
   }
+
+  readClasses(top, s);
+  if (!s.classify.classes.classes.empty())
+    s.classify.classes.fallback = int(s.classify.classes.classes.size()) - 1; // the catch-all
+  if (auto t = top.optTable("classify")) readClassifySettings(*t, s);
+  for (std::size_t i = 0; i < s.classify.classes.classes.size(); ++i)
+    if (s.classify.classes.classes[i].boxes.empty() && int(i) != s.classify.classes.fallback)
+      throw InputError(file.string() + " classes[" + std::to_string(i) + "] (" +
+                       s.classify.classes.classes[i].name +
+                       "): no hue/sat/val and no ranges, so it can never match; only the "
+                       "classify.fallback class may have none");
+  if (s.image && s.classify.classes.classes.empty())
+    throw InputError(file.string() +
+                     ": the scene has an [image] but no [[classes]]: give HSV class "
+                     "rules (the Mediterranean set in "
+                     "data_samples/haifa_carmel/scene.toml is a start)");
+  if (auto t = top.optTable("sea")) readSea(*t, s);
 
   if (auto t = top.optTable("limits")) {
     if (auto m = t->optInteger("max_cells")) {

@@ -1,24 +1,31 @@
 #include "scene/toml_reader.hpp"
 
+#include "geo/error.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
-
-#include "geo/error.hpp"
 
 namespace macchia::scene {
 
 namespace {
 std::string typeName(const toml::node& n) {
   switch (n.type()) {
-  case toml::node_type::string: return "a string";
-  case toml::node_type::integer: return "an integer";
-  case toml::node_type::floating_point: return "a number";
-  case toml::node_type::boolean: return "a boolean";
-  case toml::node_type::array: return "an array";
-  case toml::node_type::table: return "a table";
-  default: return "a date/time";
+  case toml::node_type::string:
+    return "a string";
+  case toml::node_type::integer:
+    return "an integer";
+  case toml::node_type::floating_point:
+    return "a number";
+  case toml::node_type::boolean:
+    return "a boolean";
+  case toml::node_type::array:
+    return "an array";
+  case toml::node_type::table:
+    return "a table";
+  default:
+    return "a date/time";
   }
 }
 std::string num(double v) {
@@ -38,7 +45,9 @@ std::string shown(const toml::node& n) {
 
 TomlTable::TomlTable(const toml::table& table, std::string keyPath,
                      std::shared_ptr<const std::string> file)
-    : table_(&table), path_(std::move(keyPath)), file_(std::move(file)) {}
+    : table_(&table)
+    , path_(std::move(keyPath))
+    , file_(std::move(file)) {}
 
 std::string TomlTable::lineOf(const toml::source_region& r) const {
   return *file_ + (r.begin.line ? ":" + std::to_string(r.begin.line) : std::string());
@@ -58,7 +67,9 @@ void TomlTable::fail(std::string_view key, const std::string& message) const {
   throw InputError(where(key) + ": " + message);
 }
 
-bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
+bool TomlTable::has(std::string_view key) const {
+  return table_->contains(key);
+}
 
 const toml::node* TomlTable::get(std::string_view key) {
   used_.insert(std::string(key));
@@ -110,7 +121,8 @@ std::string TomlTable::choice(std::string_view key, const std::vector<std::strin
   for (const auto& c : choices)
     if (c == *v) return *v;
   std::string list;
-  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+  for (const auto& c : choices)
+    list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
   fail(key, "expected one of " + list + ", got \"" + *v + "\"");
 }
 
@@ -118,8 +130,8 @@ std::optional<std::vector<double>> TomlTable::optNumbers(std::string_view key, s
   const toml::node* n = get(key);
   if (!n) return std::nullopt;
   const toml::array* a = n->as_array();
-  const std::string want =
-      count ? "an array of " + std::to_string(count) + " numbers" : std::string("an array of numbers");
+  const std::string want = count ? "an array of " + std::to_string(count) + " numbers"
+                                 : std::string("an array of numbers");
   if (!a) fail(key, "expected " + want + ", got " + shown(*n));
   std::vector<double> out;
   for (const toml::node& e : *a) {
@@ -141,7 +153,8 @@ std::optional<std::vector<std::string>> TomlTable::optStrings(std::string_view k
   if (!a) fail(key, "expected a string or an array of strings, got " + shown(*n));
   std::vector<std::string> out;
   for (const toml::node& e : *a) {
-    if (!e.is_string()) fail(key, "expected an array of strings, got an element that is " + shown(e));
+    if (!e.is_string())
+      fail(key, "expected an array of strings, got an element that is " + shown(e));
     out.push_back(*e.value<std::string>());
   }
   if (out.empty()) fail(key, "expected at least one string");
@@ -196,7 +209,8 @@ std::vector<std::pair<std::string, TomlTable>> TomlTable::namedTables(std::strin
 void TomlTable::finish() const {
   for (auto&& [k, v] : *table_) {
     if (!used_.count(k.str())) {
-      const std::string full = path_.empty() ? std::string(k.str()) : path_ + "." + std::string(k.str());
+      const std::string full =
+          path_.empty() ? std::string(k.str()) : path_ + "." + std::string(k.str());
       throw InputError(lineOf(k.source()) + " " + full + ": unknown key");
     }
   }
@@ -216,8 +230,8 @@ toml::table parseTomlFile(const std::string& path) {
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
   }
 }
 

@@ -1,12 +1,11 @@
 #pragma once
 // Strict typed access to a TOML table: every error names `file:line key.path`,
 // and keys nobody asked for are errors too (typos must not be ignored silently).
-#include <toml++/toml.h>
-
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <toml++/toml.h>
 #include <vector>
 
 namespace macchia::scene {

@@ -1,15 +1,15 @@
 #include "stages/georeference.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <limits>
-
 #include "geo/error.hpp"
 #include "geo/noise.hpp"
 #include "geo/raster_source.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "geo/warp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 
 namespace macchia {
 
@@ -32,7 +32,8 @@ geo::GridSpec gridOver(const geo::LocalFrame& f, const geo::LonLatBox& b, double
     const double lon = b.west + t * (b.east - b.west), lat = b.south + t * (b.north - b.south);
     for (const geo::LocalXY p : {f.toLocal(b.south, lon), f.toLocal(b.north, lon),
                                  f.toLocal(lat, b.west), f.toLocal(lat, b.east)}) {
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
     }
   }
   geo::GridSpec g;
@@ -57,11 +58,6 @@ double roundCell(double c) {
   return std::round(c / mag) * mag;
 }
 
-std::uint8_t toByte(float v, double lo, double hi) {
-  const double t = (double(v) - lo) / (hi - lo);
-  return std::uint8_t(std::clamp(std::lround(t * 255.0), 0l, 255l));
-}
-
 } // namespace
 
 struct Georeferencer::Sources {
@@ -72,11 +68,13 @@ struct Georeferencer::Sources {
 Georeferencer::~Georeferencer() = default;
 
 Georeferencer::Georeferencer(const Scene& scene)
-    : scene_(scene), sources_(std::make_unique<Sources>()) {
+    : scene_(scene)
+    , sources_(std::make_unique<Sources>()) {
   const std::string sceneName = scene.file.filename().string();
   auto toStrings = [](const std::vector<std::filesystem::path>& ps) {
     std::vector<std::string> out;
-    for (const auto& p : ps) out.push_back(p.string());
+    for (const auto& p : ps)
+      out.push_back(p.string());
     return out;
   };
 
@@ -143,14 +141,14 @@ Georeferencer::Georeferencer(const Scene& scene)
                          " reaches outside the DEM " + boxText(demBox));
       if (sources_->image && !given.intersect(sources_->image->boundsLonLat()).valid())
         throw InputError(sceneName + " frame.extent_lonlat: " + boxText(given) +
-                         " does not overlap the image " +
-                         boxText(sources_->image->boundsLonLat()));
+                         " does not overlap the image " + boxText(sources_->image->boundsLonLat()));
       extent = given;
     }
     plan_.extent = extent;
     const geo::LonLat c = extent.centre();
-    plan_.frame = scene.frame.projection == geo::Projection::Utm ? geo::LocalFrame::utm(c.lat, c.lon)
-                                                                 : geo::LocalFrame::enu(c.lat, c.lon);
+    plan_.frame = scene.frame.projection == geo::Projection::Utm
+                      ? geo::LocalFrame::utm(c.lat, c.lon)
+                      : geo::LocalFrame::enu(c.lat, c.lon);
     double cell = scene.frame.cellM.value_or(0.0);
     if (cell <= 0) {
       cell = finerSpacing(*sources_->dem);
@@ -216,7 +214,8 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     auto bands = geo::warpToLocal(*sources_->dem, {scene_.dem->bands[0]}, plan_.frame,
                                   plan_.demGrid, scene_.dem->resampling, part(0, 0.6 - imageShare));
     out.elevationM = std::move(bands[0]);
-    out.dem.nodataFilled = geo::fillHoles(out.elevationM, (scene_.file.filename().string() + " dem").c_str());
+    out.dem.nodataFilled =
+        geo::fillHoles(out.elevationM, (scene_.file.filename().string() + " dem").c_str());
     out.dem.sources = scene_.dem->pathsAsWritten;
   }
   out.dem.minM = std::numeric_limits<double>::max();
@@ -230,17 +229,9 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     const RasterInput& in = *scene_.image;
     auto bands = geo::warpToLocal(*sources_->image, in.bands, plan_.frame, *plan_.imageGrid,
                                   in.resampling, part(0.6 - imageShare, 0.6));
-    ImageLayer img{geo::Grid<geo::Rgb8>(*plan_.imageGrid), geo::Grid<std::uint8_t>(*plan_.imageGrid, 0)};
     const double lo = in.valueRange ? (*in.valueRange)[0] : 0.0;
     const double hi = in.valueRange ? (*in.valueRange)[1] : 255.0;
-    const std::size_t n = img.rgb.values().size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const float r = bands[0].values()[i], gch = bands[1].values()[i], b = bands[2].values()[i];
-      if (std::isnan(r) || std::isnan(gch) || std::isnan(b)) continue;
-      img.rgb.values()[i] = {toByte(r, lo, hi), toByte(gch, lo, hi), toByte(b, lo, hi)};
-      img.valid.values()[i] = 1;
-      ++img.validPixels;
-    }
+    ImageLayer img = geo::toRgbImage(bands, lo, hi);
     if (img.validPixels == 0)
       throw InputError(scene_.file.filename().string() + " image: " + in.pathsAsWritten[0] +
                        " has no valid pixel inside the scene extent");

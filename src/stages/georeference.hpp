@@ -1,25 +1,22 @@
 #pragma once
 // Stage 1: DEM and image into one local metric frame (PIPELINE.md §1).
+#include "geo/grid.hpp"
+#include "geo/local_frame.hpp"
+#include "geo/progress.hpp"
+#include "geo/rgb_image.hpp"
+#include "geo/terrain_params.hpp"
+#include "scene/scene.hpp"
+
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "geo/grid.hpp"
-#include "geo/local_frame.hpp"
-#include "geo/progress.hpp"
-#include "geo/terrain_params.hpp"
-#include "scene/scene.hpp"
-
 namespace macchia {
 
 // The co-registered image: RGB at its own resolution over the DEM grid's
 // extent, and where it has data. Nodata is a mask, never filled.
-struct ImageLayer {
-  geo::Grid<geo::Rgb8> rgb;
-  geo::Grid<std::uint8_t> valid; // 1 = image data, 0 = nodata
-  std::size_t validPixels = 0;
-};
+using ImageLayer = geo::RgbImage;
 
 struct DemSummary {
   double minM = 0.0, maxM = 0.0;

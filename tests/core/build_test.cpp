@@ -1,9 +1,9 @@
+#include "geo/raster_source.hpp"
+#include "support/test_support.hpp"
+
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include "geo/raster_source.hpp"
-#include "support/test_support.hpp"
 
 using namespace macchia;
 namespace fs = std::filesystem;
@@ -48,14 +48,16 @@ TEST(Build, writesTheBundleAndEveryGeoTiffHasItsCrs) {
   EXPECT_GT(dem.boundsLonLat().east, img.boundsLonLat().east - 1e-6);
   EXPECT_NEAR(dem.boundsLonLat().west, img.boundsLonLat().west, 3e-4); // within a cell
   EXPECT_EQ(img.bandCount(), 3);
-  const geo::RasterSource local = geo::RasterSource::open((sampleBuild() / "image_local.tif").string());
+  const geo::RasterSource local =
+      geo::RasterSource::open((sampleBuild() / "image_local.tif").string());
   EXPECT_EQ(local.bandCount(), 4); // RGB + alpha mask of the nodata wedges
 }
 
 TEST(Build, reportCarriesTheContractKeys) {
   const auto j = nlohmann::json::parse(test::readFile(sampleBuild() / "report.json"));
   EXPECT_EQ(j["seed"], 20160527);
-  for (const char* k : {"origin_lat", "origin_lon", "cell_m", "width", "height", "crs", "extent_lonlat"})
+  for (const char* k :
+       {"origin_lat", "origin_lon", "cell_m", "width", "height", "crs", "extent_lonlat"})
     EXPECT_TRUE(j["frame"].contains(k)) << k;
   for (const char* k : {"min_m", "max_m", "nodata_filled", "sources"})
     EXPECT_TRUE(j["dem"].contains(k)) << k;
@@ -88,7 +90,8 @@ TEST(Build, leavesNoStagingFolderBehind) {
 }
 
 TEST(Info, describesTheSrtmTile) {
-  const auto r = test::runMacchia({"info", "--json", (test::sampleDir() / "srtm3_tiles/N32E035.hgt").string()});
+  const auto r = test::runMacchia(
+      {"info", "--json", (test::sampleDir() / "srtm3_tiles/N32E035.hgt").string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["width"], 1201);

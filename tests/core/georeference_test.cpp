@@ -1,12 +1,11 @@
-#include <gdal_priv.h>
-#include <gtest/gtest.h>
-
-#include <cmath>
-
 #include "geo/raster_source.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 #include "support/test_support.hpp"
+
+#include <cmath>
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
 
 using namespace macchia;
 namespace fs = std::filesystem;
@@ -20,11 +19,13 @@ const Georeferenced& sample() {
 
 fs::path writeScene(const std::string& name, const std::string& toml) {
   const fs::path dir = test::freshDir(name);
-  test::writeFile(dir / "scene.toml", toml);
+  test::writeFile(dir / "scene.toml", toml + test::kMinimalClasses);
   return dir / "scene.toml";
 }
 
-std::string samplePath(const char* f) { return (test::sampleDir() / f).string(); }
+std::string samplePath(const char* f) {
+  return (test::sampleDir() / f).string();
+}
 } // namespace
 
 TEST(Georeference, extentIsTheOverlapOfDemAndImage) {
@@ -44,7 +45,7 @@ TEST(Georeference, gridCoversTheExtentAtThirtyMetres) {
   EXPECT_NEAR(g.widthM(), 7890, 60);
   EXPECT_NEAR(g.heightM(), 7380, 60);
   for (const auto& [lon, lat] : {std::pair{sample().extent.west, sample().extent.south},
-                                std::pair{sample().extent.east, sample().extent.north}}) {
+                                 std::pair{sample().extent.east, sample().extent.north}}) {
     const geo::LocalXY p = sample().frame.toLocal(lat, lon);
     EXPECT_TRUE(g.contains(p.x, p.y));
   }
@@ -82,7 +83,8 @@ TEST(Georeference, imageIsCoRegisteredAndItsNodataIsMasked) {
   int n = 0, masked = 0;
   for (int r = 0; r < img.rgb.height(); r += 3)
     for (int c = 0; c < img.rgb.width(); c += 3) {
-      const geo::LonLat ll = sample().frame.toLonLat(img.rgb.spec().centreX(c), img.rgb.spec().centreY(r));
+      const geo::LonLat ll =
+          sample().frame.toLonLat(img.rgb.spec().centreX(c), img.rgb.spec().centreY(r));
       const auto v = ref.valueAt(ll.lon, ll.lat, 1);
       if (!v || *v == 0) {
         masked += img.valid(c, r) ? 0 : 1;
@@ -99,11 +101,11 @@ TEST(Georeference, imageIsCoRegisteredAndItsNodataIsMasked) {
 }
 
 TEST(Georeference, utmFrameGivesTheSameTerrain) {
-  const fs::path p = writeScene("geo_utm",
-                                "[dem]\npaths = [\"" + samplePath("srtm3_tiles/N32E034.hgt") +
-                                    "\", \"" + samplePath("srtm3_tiles/N32E035.hgt") +
-                                    "\"]\n[image]\npath = \"" + samplePath("landsat8_rgb.tif") +
-                                    "\"\n[frame]\nprojection = \"utm\"\ncell_m = 30\n");
+  const fs::path p =
+      writeScene("geo_utm", "[dem]\npaths = [\"" + samplePath("srtm3_tiles/N32E034.hgt") +
+                                "\", \"" + samplePath("srtm3_tiles/N32E035.hgt") +
+                                "\"]\n[image]\npath = \"" + samplePath("landsat8_rgb.tif") +
+                                "\"\n[frame]\nprojection = \"utm\"\ncell_m = 30\n");
   const Scene s = loadScene(p);
   const Georeferenced g = Georeferencer(s).run();
   EXPECT_EQ(g.frame.utmZone(), 36);
@@ -122,9 +124,9 @@ TEST(Georeference, utmFrameGivesTheSameTerrain) {
 }
 
 TEST(Georeference, syntheticTerrainNeedsNoFilesAndHasNoImage) {
-  const fs::path p = writeScene("geo_synthetic",
-                                "[scene]\nseed = 5\n[synthetic]\norigin_lat = 43.5\norigin_lon = 16.4\n"
-                                "width = 128\nheight = 96\ncell_m = 20\nisland_falloff = 0.3\n");
+  const fs::path p = writeScene(
+      "geo_synthetic", "[scene]\nseed = 5\n[synthetic]\norigin_lat = 43.5\norigin_lon = 16.4\n"
+                       "width = 128\nheight = 96\ncell_m = 20\nisland_falloff = 0.3\n");
   const Georeferenced g = Georeferencer(loadScene(p)).run();
   EXPECT_FALSE(g.image);
   EXPECT_EQ(g.elevationM.width(), 128);
@@ -150,14 +152,17 @@ TEST(Georeference, asciiGridAndWorldFileImagesAreRead) {
                            const_cast<char**>(opts), nullptr, nullptr));
   GDALClose(img);
   fs::remove(dir / "img.png.aux.xml");
-  test::writeFile(dir / "scene.toml", "[dem]\npath = \"dem.asc\"\ncrs = \"EPSG:4326\"\n"
-                                      "[image]\npath = \"img.png\"\ncrs = \"EPSG:32636\"\nnodata = 0\n"
-                                      "[frame]\ncell_m = 30\n");
+  test::writeFile(dir / "scene.toml",
+                  "[dem]\npath = \"dem.asc\"\ncrs = \"EPSG:4326\"\n"
+                  "[image]\npath = \"img.png\"\ncrs = \"EPSG:32636\"\nnodata = 0\n"
+                  "[frame]\ncell_m = 30\n" +
+                      std::string(test::kMinimalClasses));
   const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml")).run();
   EXPECT_EQ(g.elevationM.spec(), sample().elevationM.spec());
   double maxDiff = 0;
   for (std::size_t i = 0; i < g.elevationM.values().size(); ++i)
-    maxDiff = std::max(maxDiff, double(std::abs(g.elevationM.values()[i] - sample().elevationM.values()[i])));
+    maxDiff = std::max(
+        maxDiff, double(std::abs(g.elevationM.values()[i] - sample().elevationM.values()[i])));
   EXPECT_LT(maxDiff, 1e-3); // the same heights, read through another driver
   ASSERT_TRUE(g.image);
   EXPECT_EQ(g.image->validPixels, sample().image->validPixels);
@@ -172,7 +177,7 @@ TEST(Georeference, plainImageWithCornersFromTheScene) {
   test::writeFile(dir / "scene.toml",
                   "[dem]\npath = \"" + samplePath("dem_srtm3_wgs84.tif") +
                       "\"\n[image]\npath = \"" + samplePath("preview_landsat8_rgb.png") +
-                      "\"\nbounds_lonlat = [34.95, 32.79, 35.01, 32.84]\n");
+                      "\"\nbounds_lonlat = [34.95, 32.79, 35.01, 32.84]\n" + test::kMinimalClasses);
   const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml")).run();
   EXPECT_NEAR(g.extent.west, 34.95, 1e-9);
   EXPECT_NEAR(g.extent.north, 32.84, 1e-9);

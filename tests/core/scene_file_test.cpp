@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
-
 #include "geo/error.hpp"
 #include "scene/scene.hpp"
 #include "support/test_support.hpp"
+
+#include <gtest/gtest.h>
 
 using namespace macchia;
 namespace fs = std::filesystem;
@@ -37,7 +37,8 @@ TEST(SceneFile, unknownKeyIsAnErrorWithFileLineAndKeyPath) {
 
 TEST(SceneFile, wrongTypeIsAnErrorWithFileLineAndKeyPath) {
   const std::string e = errorOf("[dem]\npath = \"x.tif\"\n[frame]\ncell_m = \"thirty\"\n");
-  EXPECT_NE(e.find("s.toml:4 frame.cell_m: expected a number, got a string"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:4 frame.cell_m: expected a number, got a string"), std::string::npos)
+      << e;
 }
 
 TEST(SceneFile, unknownTopLevelTableIsAnError) {
@@ -63,5 +64,5 @@ TEST(SceneFile, invalidValuesNameTheirKey) {
   EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[image]\npath = \"y.tif\"\nbands = [1, 2]\n")
                 .find("image.bands: expected an array of 3 numbers, got 2"),
             std::string::npos);
-  EXPECT_NE(errorOf("this is = not toml ="). find("TOML syntax error"), std::string::npos);
+  EXPECT_NE(errorOf("this is = not toml =").find("TOML syntax error"), std::string::npos);
 }

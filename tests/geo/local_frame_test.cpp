@@ -1,11 +1,10 @@
-#include <GeographicLib/Geodesic.hpp>
-#include <gtest/gtest.h>
-#include <ogr_spatialref.h>
-
-#include <memory>
-
 #include "geo/local_frame.hpp"
 #include "geo/raster_source.hpp"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <gtest/gtest.h>
+#include <memory>
+#include <ogr_spatialref.h>
 
 using namespace macchia::geo;
 
@@ -20,7 +19,8 @@ double metresBetween(LonLat a, LonLat b) {
 std::vector<LonLat> pointsAround(double lat, double lon) {
   std::vector<LonLat> pts;
   for (int i = -5; i <= 5; ++i)
-    for (int j = -5; j <= 5; ++j) pts.push_back({lon + i * 0.11 + j * 0.003, lat + j * 0.1 - i * 0.002});
+    for (int j = -5; j <= 5; ++j)
+      pts.push_back({lon + i * 0.11 + j * 0.003, lat + j * 0.1 - i * 0.002});
   return pts;
 }
 } // namespace

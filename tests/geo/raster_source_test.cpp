@@ -1,11 +1,11 @@
+#include "geo/error.hpp"
+#include "geo/raster_source.hpp"
+#include "support/test_support.hpp"
+
 #include <cpl_conv.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include "geo/error.hpp"
-#include "geo/raster_source.hpp"
-#include "support/test_support.hpp"
 
 using namespace macchia;
 using namespace macchia::geo;
@@ -104,8 +104,9 @@ TEST(RasterSource, missingFileNamesTheFile) {
     RasterSource::open("/nonexistent/N99E999.hgt", o);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("scene.toml dem: file not found: /nonexistent/N99E999.hgt"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("scene.toml dem: file not found: /nonexistent/N99E999.hgt"),
+        std::string::npos)
         << e.what();
   }
 }

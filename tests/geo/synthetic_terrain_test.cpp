@@ -1,7 +1,7 @@
-#include <gtest/gtest.h>
-
 #include "geo/noise.hpp"
 #include "geo/synthetic_terrain.hpp"
+
+#include <gtest/gtest.h>
 
 using namespace macchia::geo;
 
@@ -25,7 +25,8 @@ TEST(SyntheticTerrain, heightsStayInRangeAndIslandEdgesSinkBelowSeaLevel) {
   p.fbm.scaleM = 600;
   const Grid<float> g = makeSyntheticTerrain(s, p);
   float lo = 1e9f, hi = -1e9f;
-  for (float v : g.values()) lo = std::min(lo, v), hi = std::max(hi, v);
+  for (float v : g.values())
+    lo = std::min(lo, v), hi = std::max(hi, v);
   EXPECT_GE(lo, -25.0f);
   EXPECT_LE(hi, 300.0f);
   EXPECT_GT(hi, 100.0f); // there is an island

@@ -1,11 +1,10 @@
+#include "geo/raster_source.hpp"
+#include "geo/terrain_params.hpp"
+
+#include <cmath>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
-
-#include <cmath>
-
-#include "geo/raster_source.hpp"
-#include "geo/terrain_params.hpp"
 
 using namespace macchia::geo;
 
@@ -38,8 +37,10 @@ TEST(TerrainParams, tiltedPlaneSlopeIsExactEverywhereIncludingTheBorder) {
 
 TEST(TerrainParams, flatGroundHasZeroSlopeAndNoAspect) {
   const TerrainParams t = computeTerrainParams(Grid<float>(GridSpec{8, 8, 0, 80, 10}, 5.0f));
-  for (float s : t.slopeDeg.values()) EXPECT_EQ(s, 0.0f);
-  for (float a : t.aspectDeg.values()) EXPECT_TRUE(std::isnan(a));
+  for (float s : t.slopeDeg.values())
+    EXPECT_EQ(s, 0.0f);
+  for (float a : t.aspectDeg.values())
+    EXPECT_TRUE(std::isnan(a));
 }
 
 TEST(TerrainParams, aspectFacesDownhill) {

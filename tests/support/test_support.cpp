@@ -1,19 +1,24 @@
 #include "support/test_support.hpp"
 
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
+#include <sys/wait.h>
 
 namespace macchia::test {
 
 namespace fs = std::filesystem;
 
-fs::path sampleDir() { return fs::path(MACCHIA_SAMPLES) / "haifa_carmel"; }
-fs::path sampleScene() { return sampleDir() / "scene.toml"; }
-fs::path macchiaExe() { return fs::path(MACCHIA_EXE); }
+fs::path sampleDir() {
+  return fs::path(MACCHIA_SAMPLES) / "haifa_carmel";
+}
+fs::path sampleScene() {
+  return sampleDir() / "scene.toml";
+}
+fs::path macchiaExe() {
+  return fs::path(MACCHIA_EXE);
+}
 
 fs::path freshDir(const std::string& name) {
   // ctest runs tests in parallel processes: the test's own name keeps folders apart.
@@ -28,7 +33,8 @@ fs::path freshDir(const std::string& name) {
 namespace {
 std::string quote(const std::string& s) {
   std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  for (char c : s)
+    q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 } // namespace
@@ -38,14 +44,16 @@ RunResult runMacchia(const std::vector<std::string>& args) {
   const fs::path errFile = fs::path(MACCHIA_TEST_TMP) / ("stderr-" + std::to_string(::getpid()) +
                                                          "-" + std::to_string(counter++) + ".txt");
   std::string cmd = quote(macchiaExe().string());
-  for (const auto& a : args) cmd += " " + quote(a);
+  for (const auto& a : args)
+    cmd += " " + quote(a);
   cmd += " 2>" + quote(errFile.string());
   RunResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;
   char buf[4096];
   std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0)
+    r.out.append(buf, n);
   const int status = ::pclose(pipe);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = readFile(errFile);
@@ -66,6 +74,8 @@ void writeFile(const fs::path& p, const std::string& contents) {
   f << contents;
 }
 
-bool dirIsEmptyOrMissing(const fs::path& p) { return !fs::exists(p) || fs::is_empty(p); }
+bool dirIsEmptyOrMissing(const fs::path& p) {
+  return !fs::exists(p) || fs::is_empty(p);
+}
 
 } // namespace macchia::test

@@ -7,13 +7,18 @@
 
 namespace macchia::test {
 
-std::filesystem::path sampleDir();     // data_samples/haifa_carmel
-std::filesystem::path sampleScene();   // .../scene.toml
+std::filesystem::path sampleDir();   // data_samples/haifa_carmel
+std::filesystem::path sampleScene(); // .../scene.toml
 std::filesystem::path macchiaExe();
 
 // A fresh empty folder under the build tree, removed at process exit? No: kept
 // for inspection after a failure; recreated on each call with the same name.
 std::filesystem::path freshDir(const std::string& name);
+
+// Two HSV classes (water / everything else): enough for scenes with an [image].
+inline const char* kMinimalClasses =
+    "\n[[classes]]\nname = \"sea\"\ncover = \"water\"\nhue = [150, 260]\nval = [0.0, 0.5]\n"
+    "\n[[classes]]\nname = \"land\"\ncover = \"bare\"\n";
 
 struct RunResult {
   int exitCode = -1;

@@ -1,0 +1,17 @@
+# classify: HSV land-cover classification, haze correction, clean-up, class
+# weights, and the sea / coastline definition (OpenCV).
+add_library(macchia_classify STATIC
+  cover.cpp
+  classifier.cpp
+  haze.cpp
+  cleanup.cpp
+  class_weights.cpp
+  coast.cpp
+  preview.cpp
+)
+target_include_directories(macchia_classify PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(macchia_classify
+  PUBLIC macchia::geo
+  PRIVATE opencv_core opencv_imgproc TBB::tbb)
+macchia_target_settings(macchia_classify)
+add_library(macchia::classify ALIAS macchia_classify)

@@ -1,0 +1,162 @@
+#include "classify/coast.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace macchia::classify {
+
+namespace {
+
+// Connected areas of `mask` (8-connected) smaller than minCells flip to the
+// other side, so the mask and the traced rings agree.
+void dropSmallAreas(cv::Mat& mask, std::uint8_t value, int minCells) {
+  cv::Mat m = (mask == value), labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+  std::vector<std::uint8_t> flip(std::size_t(n), 0);
+  bool any = false;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < minCells) flip[i] = 1, any = true;
+  if (!any) return;
+  for (int r = 0; r < mask.rows; ++r) {
+    const int* lab = labels.ptr<int>(r);
+    std::uint8_t* p = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < mask.cols; ++c)
+      if (flip[lab[c]]) p[c] = std::uint8_t(1 - value);
+  }
+}
+
+} // namespace
+
+Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
+                       const SeaSettings& s) {
+  const geo::GridSpec& g = z.spec();
+  const int w = g.width, h = g.height;
+  Coast out;
+  out.sea = geo::Grid<std::uint8_t>(g, 0);
+
+  cv::Mat low(h, w, CV_8U);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      low.at<std::uint8_t>(r, c) = z(c, r) <= s.seaLevelM ? 255 : 0;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(low, labels, stats, centroids, 8, CV_32S);
+
+  // Per low area: cells, cells with image data, water cells among them.
+  std::vector<std::size_t> imaged(std::size_t(n), 0), water(std::size_t(n), 0);
+  if (image && image->classMap) {
+    const geo::Grid<std::uint8_t>& cm = *image->classMap;
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        const int lab = labels.at<int>(r, c);
+        if (lab == 0) continue;
+        const int ic = int(std::floor(cm.spec().colOf(g.centreX(c)) + 0.5));
+        const int ir = int(std::floor(cm.spec().rowOf(g.centreY(r)) + 0.5));
+        if (ic < 0 || ir < 0 || ic >= cm.width() || ir >= cm.height()) continue;
+        const std::uint8_t k = cm(ic, ir);
+        if (k == kNoClass) continue;
+        ++imaged[lab];
+        if (k < image->isWater.size() && image->isWater[k]) ++water[lab];
+      }
+  }
+  std::vector<std::uint8_t> isSea(std::size_t(n), 0);
+  for (int i = 1; i < n; ++i) {
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const int x0 = stats.at<int>(i, cv::CC_STAT_LEFT), y0 = stats.at<int>(i, cv::CC_STAT_TOP);
+    const bool edge = x0 == 0 || y0 == 0 || x0 + stats.at<int>(i, cv::CC_STAT_WIDTH) == w ||
+                      y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT) == h;
+    if (imaged[i] >= s.minImageShare * area)
+      isSea[i] = water[i] >= s.waterShare * double(imaged[i]);
+    else
+      isSea[i] = edge;
+  }
+  cv::Mat sea(h, w, CV_8U);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      sea.at<std::uint8_t>(r, c) = isSea[labels.at<int>(r, c)];
+  const int minCells = std::max(1, int(std::ceil(s.minAreaM2 / (g.cellM * g.cellM))));
+  dropSmallAreas(sea, 1, minCells); // sea pockets
+  dropSmallAreas(sea, 0, minCells); // islets
+  std::copy(sea.datastart, sea.dataend, out.sea.values().begin());
+
+  // Signed distance to the shore (OpenCV's exact Euclidean transform).
+  cv::Mat land = (sea == 0) / 255, seaOnly = sea.clone(), dLand, dSea;
+  cv::distanceTransform(land, dLand, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::distanceTransform(seaOnly, dSea, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  out.distanceToShoreM = geo::Grid<float>(g);
+  out.classInfluence = geo::Grid<float>(g);
+  std::size_t seaCells = 0;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const bool isSeaCell = sea.at<std::uint8_t>(r, c);
+      seaCells += isSeaCell;
+      // Half a cell: the shore runs between the last land and the first sea centre.
+      out.distanceToShoreM(c, r) = float(
+          (isSeaCell ? -(dSea.at<float>(r, c) - 0.5) : (dLand.at<float>(r, c) - 0.5)) * g.cellM);
+      double inf = 0.0;
+      if (!isSeaCell) {
+        const double t = s.coastBlendM > 0
+                             ? (z(c, r) - (s.coastHeightM - s.coastBlendM)) / s.coastBlendM
+                             : (z(c, r) >= s.coastHeightM ? 1.0 : 0.0);
+        const double u = std::clamp(t, 0.0, 1.0);
+        inf = u * u * (3 - 2 * u);
+      }
+      out.classInfluence(c, r) = float(inf);
+    }
+  out.seaFraction = double(seaCells) / double(g.cells());
+
+  // Shoreline rings: the level sea_level_m of the DEM, with sea cells kept just
+  // below it and low land just above, so rings follow the sea mask exactly and
+  // pass through the DEM's own sea-level crossings.
+  geo::Grid<float> field(g);
+  const float eps = 1e-3f;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const float f = z(c, r) - float(s.seaLevelM);
+      field(c, r) = sea.at<std::uint8_t>(r, c) ? std::min(f, -eps) : std::max(f, eps);
+    }
+  out.land = geo::regionsAtOrAbove(field, 0.0);
+  for (const geo::RegionPolygon& p : out.land) {
+    out.landAreaM2 += p.outer.areaM2();
+    out.rings += 1 + p.holes.size();
+    for (const auto& part : coastParts(p.outer, g))
+      for (std::size_t i = 1; i < part.size(); ++i)
+        out.coastLengthM += std::hypot(part[i].x - part[i - 1].x, part[i].y - part[i - 1].y);
+    for (const geo::Ring& hole : p.holes) {
+      out.landAreaM2 -= hole.areaM2();
+      out.coastLengthM += hole.lengthM(); // holes are inside the grid: all coast
+    }
+  }
+  return out;
+}
+
+std::vector<std::vector<geo::LocalXY>> coastParts(const geo::Ring& ring,
+                                                  const geo::GridSpec& grid) {
+  const std::size_t n = ring.points.size();
+  std::vector<std::vector<geo::LocalXY>> parts;
+  if (n < 2) return parts;
+  // Start right after an edge segment so a coast run is never split at points[0].
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (geo::onGridEdge(grid, ring.points[i], ring.points[(i + 1) % n])) {
+      start = (i + 1) % n;
+      break;
+    }
+  std::vector<geo::LocalXY> cur;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = (start + k) % n;
+    const geo::LocalXY& a = ring.points[i];
+    const geo::LocalXY& b = ring.points[(i + 1) % n];
+    if (geo::onGridEdge(grid, a, b)) {
+      if (cur.size() >= 2) parts.push_back(std::move(cur));
+      cur.clear();
+      continue;
+    }
+    if (cur.empty()) cur.push_back(a);
+    cur.push_back(b);
+  }
+  if (cur.size() >= 2) parts.push_back(std::move(cur));
+  return parts;
+}
+
+} // namespace macchia::classify

@@ -1,0 +1,53 @@
+#pragma once
+#include "classify/hsv_classes.hpp"
+#include "geo/contour.hpp"
+#include "geo/grid.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace macchia::classify {
+
+struct SeaSettings {
+  double seaLevelM = 0.5;     // SRTM writes the sea as exactly 0 m
+  double coastHeightM = 5.0;  // h_c: below it class factors count as 1
+  double coastBlendM = 2.0;   // class influence ramps in over [h_c - blend, h_c]
+  double minAreaM2 = 20000.0; // smaller islets and sea pockets merge into their surroundings
+  double minImageShare = 0.2; // image must cover this share of a low area to decide it
+  double waterShare = 0.5;    // ... and this share of it must be water for it to be sea
+};
+
+// The image's say about the sea: its class map (on its own grid) and which
+// classes are water.
+struct ImageWater {
+  const geo::Grid<std::uint8_t>* classMap = nullptr;
+  std::vector<bool> isWater; // per class index
+};
+
+// One sea definition for every later stage.
+//
+// The rule: the low land is every DEM cell at or below sea_level_m, split into
+// 8-connected areas. An area the image covers (at least minImageShare of it
+// has image data) is sea when at least waterShare of its imaged cells are water
+// classes; an area the image does not cover is sea when it touches the scene
+// edge (open sea runs off the map). The image never turns DEM land into sea:
+// the water surface sits at sea_level_m and must meet the terrain there.
+struct Coast {
+  geo::Grid<std::uint8_t> sea;          // DEM grid: 1 sea, 0 land
+  geo::Grid<float> distanceToShoreM;    // > 0 on land, < 0 at sea
+  geo::Grid<float> classInfluence;      // 0 at sea and below h_c - blend, 1 above h_c
+  std::vector<geo::RegionPolygon> land; // shoreline rings, closed along the scene edge
+  double coastLengthM = 0.0;            // ring length without the scene-edge parts
+  double landAreaM2 = 0.0;              // area inside the rings
+  double seaFraction = 0.0;             // sea cells / all cells
+  std::size_t rings = 0;
+};
+
+Coast reconstructCoast(const geo::Grid<float>& elevationM, const std::optional<ImageWater>& image,
+                       const SeaSettings& settings);
+
+// The coast parts of a ring: runs of segments that are not on the scene edge.
+std::vector<std::vector<geo::LocalXY>> coastParts(const geo::Ring& ring, const geo::GridSpec& grid);
+
+} // namespace macchia::classify

@@ -1,0 +1,26 @@
+#pragma once
+#include "classify/hsv_classes.hpp"
+#include "geo/contour.hpp"
+#include "geo/grid.hpp"
+
+#include <string>
+#include <vector>
+
+namespace macchia::classify {
+
+// The class map in class colours (nodata black), scaled up `scale` times, with
+// a legend panel: swatch, class name, cover type and share of the image.
+geo::Grid<geo::Rgb8> classPreview(const geo::Grid<std::uint8_t>& classMap, const ClassSet& classes,
+                                  const std::vector<double>& fractions, int scale);
+
+// Two images side by side with a caption over each (the haze before/after).
+geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::string& leftCaption,
+                                const geo::Grid<geo::Rgb8>& right, const std::string& rightCaption,
+                                const geo::Grid<std::uint8_t>* valid, int scale);
+
+// Draws rings (local metres) over a picture of grid `spec` scaled `scale` times:
+// coast in `coast` colour, parts on the scene edge thin and grey.
+geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const geo::GridSpec& spec,
+                                   const std::vector<geo::RegionPolygon>& land, int scale);
+
+} // namespace macchia::classify

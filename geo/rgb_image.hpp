@@ -1,0 +1,25 @@
+#pragma once
+#include "geo/grid.hpp"
+#include "geo/raster_source.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace macchia::geo {
+
+// An 8-bit RGB image on a grid and where it has data (nodata is a mask, never filled).
+struct RgbImage {
+  Grid<Rgb8> rgb;
+  Grid<std::uint8_t> valid; // 1 = data
+  std::size_t validPixels = 0;
+};
+
+// Three float bands (NaN = no data) to 8-bit: [lo, hi] maps to 0..255.
+RgbImage toRgbImage(const std::vector<Grid<float>>& bands, double lo, double hi);
+
+// Reads bands of a raster on its own pixel grid (no resampling), NaN at nodata;
+// the grid's metres are the raster's pixels (cell 1, origin at the top left).
+std::vector<Grid<float>> readNativeBands(const RasterSource& source, const std::vector<int>& bands);
+
+} // namespace macchia::geo

@@ -1,0 +1,74 @@
+// `macchia classify IMAGE --scene SCENE -o classes.png`: try class rules on an
+// image without the rest of the pipeline.
+#include "app/commands.hpp"
+#include "geo/error.hpp"
+#include "geo/raster_source.hpp"
+#include "geo/rgb_image.hpp"
+#include "pipeline/outputs.hpp"
+#include "scene/scene.hpp"
+#include "stages/classification.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace macchia::app {
+
+void addClassifyCommand(CLI::App& app, int& exitCode) {
+  auto* cmd = app.add_subcommand(
+      "classify", "Classify an image with a scene's class rules (haze correction, clean-up) and "
+                  "write the class map with its legend; prints the share of each class");
+  auto image = std::make_shared<std::string>();
+  auto scenePath = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto noHaze = std::make_shared<bool>(false);
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("IMAGE", *image, "An RGB raster (any GDAL format; no georeferencing needed)")
+      ->required();
+  cmd->add_option("--scene", *scenePath, "Scene file whose [[classes]] and [classify] to use")
+      ->required();
+  cmd->add_option("-o,--output", *out, "Class map PNG with legend")->required();
+  cmd->add_flag("--no-haze", *noHaze, "Skip the haze correction");
+  cmd->add_flag("--json", *json, "Print the class shares as JSON");
+  cmd->callback([=, &exitCode] {
+    const Scene scene = loadScene(*scenePath);
+    if (scene.classify.classes.classes.empty())
+      throw InputError(*scenePath + ": no [[classes]] to classify with");
+    ClassifySettings settings = scene.classify;
+    if (*noHaze) settings.haze.enabled = false;
+    geo::SourceOptions o;
+    o.what = "classify";
+    // Plain pictures are fine here: georeferencing is not needed.
+    o.boundsLonLat = geo::LonLatBox{0, 0, 1, 1};
+    const geo::RasterSource src = geo::RasterSource::open(*image, o);
+    const std::vector<int> bands = scene.image ? scene.image->bands : std::vector<int>{1, 2, 3};
+    for (int b : bands)
+      if (b > src.bandCount())
+        throw InputError("classify: expected an RGB image with at least 3 bands, but " + *image +
+                         " has " + std::to_string(src.bandCount()));
+    if (!src.isByte(bands[0]) && !(scene.image && scene.image->valueRange))
+      throw InputError("classify: " + *image + " is " + src.dataType(bands[0]) +
+                       "; give image.value_range in the scene");
+    const auto range = scene.image && scene.image->valueRange ? *scene.image->valueRange
+                                                              : std::array<double, 2>{0.0, 255.0};
+    const geo::RgbImage img = geo::toRgbImage(geo::readNativeBands(src, bands), range[0], range[1]);
+    const Classification c = classifyRgb(settings, img.rgb, img.valid, nullptr);
+    writeClassPreview(*out, c);
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < c.classes.classes.size(); ++k)
+      j[c.classes.classes[k].name] = c.fractions[k];
+    if (*json) {
+      std::printf("%s\n", j.dump(2).c_str());
+    } else {
+      std::printf("%s: %zu valid pixels, haze removed R %.1f G %.1f B %.1f\n", image->c_str(),
+                  img.validPixels, c.haze.haze[0], c.haze.haze[1], c.haze.haze[2]);
+      for (std::size_t k = 0; k < c.classes.classes.size(); ++k)
+        std::printf("  %-22s %-6s %6.2f %%\n", c.classes.classes[k].name.c_str(),
+                    std::string(classify::coverName(c.classes.classes[k].cover)).c_str(),
+                    100.0 * c.fractions[k]);
+      std::printf("wrote %s\n", out->c_str());
+    }
+    exitCode = 0;
+  });
+}
+
+} // namespace macchia::app

@@ -1,0 +1,139 @@
+#include "pipeline/outputs.hpp"
+
+#include "classify/preview.hpp"
+#include "geo/geojson.hpp"
+#include "geo/geotiff.hpp"
+#include "geo/hillshade.hpp"
+#include "io/image_file.hpp"
+#include "pipeline/previews.hpp"
+
+#include <limits>
+
+namespace macchia {
+
+namespace {
+io::Image8 toImage(const geo::Grid<geo::Rgb8>& g) {
+  return rgbImage(g, nullptr);
+}
+
+// Previews of small scenes are scaled up so they can be read.
+int previewScale(const geo::GridSpec& s) {
+  return std::max(1, 600 / std::max(s.width, s.height));
+}
+} // namespace
+
+void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
+                        const classify::Coast& coast) {
+  geo::GeoTiffOptions demOpts;
+  demOpts.description = "Macchia DEM in the local frame, metres above sea level";
+  geo::writeGeoTiff(bundle.path("dem_local.tif"), {&geo.elevationM}, geo.frame, demOpts);
+  geo::GeoTiffOptions slopeOpts;
+  slopeOpts.description = "Macchia slope, degrees";
+  geo::writeGeoTiff(bundle.path("slope.tif"), {&geo.terrain.slopeDeg}, geo.frame, slopeOpts);
+  geo::GeoTiffOptions aspectOpts;
+  aspectOpts.description = "Macchia aspect, degrees clockwise from grid north (NaN: flat)";
+  aspectOpts.nodata = std::numeric_limits<double>::quiet_NaN();
+  geo::writeGeoTiff(bundle.path("aspect.tif"), {&geo.terrain.aspectDeg}, geo.frame, aspectOpts);
+  if (geo.image) {
+    geo::Grid<std::uint8_t> r(geo.image->rgb.spec()), g(r.spec()), b(r.spec()), a(r.spec());
+    for (std::size_t i = 0; i < r.values().size(); ++i) {
+      const geo::Rgb8 v = geo.image->rgb.values()[i];
+      r.values()[i] = v.r, g.values()[i] = v.g, b.values()[i] = v.b;
+      a.values()[i] = geo.image->valid.values()[i] ? 255 : 0;
+    }
+    geo::GeoTiffOptions imgOpts;
+    imgOpts.alpha = true;
+    geo::writeGeoTiff(bundle.path("image_local.tif"), {&r, &g, &b, &a}, geo.frame, imgOpts);
+    io::writeImage(bundle.path("image_local.png"), rgbImage(geo.image->rgb, &geo.image->valid));
+  }
+  if (scene.output.hillshade) {
+    // Sea in blue exactly where the one sea mask says so.
+    geo::Grid<float> z = geo.elevationM;
+    for (std::size_t i = 0; i < z.values().size(); ++i)
+      if (coast.sea.values()[i]) z.values()[i] = -1e9f;
+    io::writeImage(bundle.path("hillshade.png"),
+                   reliefPreview(z, geo::hillshade(geo.elevationM), -1e8));
+  }
+}
+
+void writeClassPreview(const std::string& path, const Classification& c) {
+  io::writeImage(path, toImage(classify::classPreview(c.classMap, c.classes, c.fractions,
+                                                      previewScale(c.classMap.spec()))));
+}
+
+void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
+                       const Classification& c) {
+  geo::GeoTiffOptions o;
+  o.nodata = classify::kNoClass;
+  o.description = "Macchia land-cover classes (see the category names)";
+  o.colourTable.assign(256, {0, 0, 0, 0});
+  for (std::size_t k = 0; k < c.classes.classes.size(); ++k) {
+    const auto& col = c.classes.classes[k].colour;
+    o.colourTable[k] = {col[0], col[1], col[2], 255};
+    o.categoryNames.push_back(c.classes.classes[k].name);
+  }
+  geo::writeGeoTiff(bundle.path("classes.tif"), {&c.classMap}, geo.frame, o);
+  writeClassPreview(bundle.path("classes.png"), c);
+  char before[96], after[160];
+  std::snprintf(before, sizeof before, "before: image as read");
+  std::snprintf(after, sizeof after, "after: haze removed (R %.0f, G %.0f, B %.0f)", c.haze.haze[0],
+                c.haze.haze[1], c.haze.haze[2]);
+  io::writeImage(bundle.path("haze_before_after.png"),
+                 toImage(classify::sideBySide(geo.image->rgb, before, c.corrected, after,
+                                              &geo.image->valid, previewScale(c.classMap.spec()))));
+}
+
+void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
+                       const classify::Coast& coast, const std::optional<Classification>& classes) {
+  // The shoreline over the image (or the relief when there is none).
+  geo::Grid<geo::Rgb8> base;
+  geo::GridSpec baseSpec = geo.elevationM.spec();
+  if (geo.image) {
+    base = classes ? classes->corrected : geo.image->rgb;
+    baseSpec = base.spec();
+  } else {
+    const io::Image8 relief = reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0);
+    base = geo::Grid<geo::Rgb8>(baseSpec);
+    for (std::size_t i = 0; i < base.values().size(); ++i)
+      base.values()[i] = {relief.pixels[3 * i], relief.pixels[3 * i + 1], relief.pixels[3 * i + 2]};
+  }
+  io::writeImage(
+      bundle.path("coast.png"),
+      toImage(classify::drawShoreline(base, baseSpec, coast.land, previewScale(baseSpec))));
+
+  geo::GeoTiffOptions o;
+  o.description = "Macchia sea mask: 1 sea, 0 land";
+  geo::writeGeoTiff(bundle.path("sea_mask.tif"), {&coast.sea}, geo.frame, o);
+  std::vector<geo::Feature> features;
+  const geo::GridSpec& g = geo.elevationM.spec();
+  for (std::size_t i = 0; i < coast.land.size(); ++i) {
+    const geo::RegionPolygon& p = coast.land[i];
+    geo::Feature f;
+    f.kind = geo::Feature::Kind::Polygon;
+    f.parts.push_back(p.outer.points);
+    double area = p.outer.areaM2();
+    for (const geo::Ring& h : p.holes) {
+      f.parts.push_back(h.points);
+      area -= h.areaM2();
+    }
+    f.properties = {
+        {"kind", std::string("land")}, {"id", std::int64_t(i)}, {"area_km2", area / 1e6}};
+    features.push_back(std::move(f));
+  }
+  geo::Feature line;
+  line.kind = geo::Feature::Kind::MultiLineString;
+  for (const geo::RegionPolygon& p : coast.land) {
+    for (auto& part : classify::coastParts(p.outer, g))
+      line.parts.push_back(std::move(part));
+    for (const geo::Ring& h : p.holes) {
+      auto pts = h.points;
+      pts.push_back(pts.front());
+      line.parts.push_back(std::move(pts));
+    }
+  }
+  line.properties = {{"kind", std::string("coastline")}, {"length_km", coast.coastLengthM / 1e3}};
+  if (!line.parts.empty()) features.push_back(std::move(line));
+  geo::writeGeoJson(bundle.path("coast.geojson"), features, geo.frame, "coast");
+}
+
+} // namespace macchia

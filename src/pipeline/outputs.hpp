@@ -1,0 +1,22 @@
+#pragma once
+// The files each stage adds to the bundle (docs/report.md lists them).
+#include "classify/coast.hpp"
+#include "io/output_bundle.hpp"
+#include "scene/scene.hpp"
+#include "stages/classification.hpp"
+#include "stages/georeference.hpp"
+
+#include <optional>
+
+namespace macchia {
+
+void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
+                        const classify::Coast& coast);
+void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Classification& c);
+void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
+                       const classify::Coast& coast, const std::optional<Classification>& classes);
+
+// The class map PNG with its legend (also `macchia classify`).
+void writeClassPreview(const std::string& path, const Classification& c);
+
+} // namespace macchia

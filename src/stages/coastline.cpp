@@ -1,0 +1,18 @@
+#include "stages/coastline.hpp"
+
+namespace macchia {
+
+classify::Coast reconstructCoastline(const Scene& scene, const Georeferenced& geo,
+                                     const std::optional<Classification>& classes) {
+  std::optional<classify::ImageWater> water;
+  if (classes) {
+    classify::ImageWater w;
+    w.classMap = &classes->classMap;
+    for (const auto& c : classes->classes.classes)
+      w.isWater.push_back(c.cover == classify::Cover::Water);
+    water = w;
+  }
+  return classify::reconstructCoast(geo.elevationM, water, scene.sea);
+}
+
+} // namespace macchia

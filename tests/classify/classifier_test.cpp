@@ -1,0 +1,126 @@
+#include "classify/class_weights.hpp"
+#include "classify/classifier.hpp"
+#include "classify/cleanup.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+using namespace macchia;
+using namespace macchia::classify;
+
+namespace {
+// An RGB colour with the given HSV (hue degrees, s and v 0..1), through OpenCV.
+geo::Rgb8 fromHsv(double h, double s, double v) {
+  cv::Mat hsv(1, 1, CV_32FC3, cv::Scalar(h, s, v)), rgb;
+  cv::cvtColor(hsv, rgb, cv::COLOR_HSV2RGB);
+  const cv::Vec3f c = rgb.at<cv::Vec3f>(0, 0);
+  auto b = [](float x) { return std::uint8_t(std::lround(std::clamp(x, 0.f, 1.f) * 255)); };
+  return {b(c[0]), b(c[1]), b(c[2])};
+}
+
+ClassSet testClasses() {
+  ClassSet set;
+  set.classes = {
+      {"red", Cover::Built, {HsvBox{{340, 20}, {0.5, 1}, {0.3, 1}}}, {255, 0, 0}}, // wraps 0°
+      {"sea", Cover::Water, {HsvBox{{190, 250}, {0.3, 1}, {0.1, 0.6}}}, {0, 0, 255}},
+      {"green",
+       Cover::Shrub,
+       {HsvBox{{70, 140}, {0.3, 1}, {0.1, 1}}, HsvBox{{40, 70}, {0.8, 1}, {0.1, 0.3}}},
+       {0, 255, 0}},
+      {"rest", Cover::Bare, {}, {128, 128, 128}},
+  };
+  set.fallback = 3;
+  return set;
+}
+} // namespace
+
+TEST(Classifier, knownHsvPatchesClassifyExactlyIncludingHueWrapAtRed) {
+  const Classifier c(testClasses());
+  struct Probe {
+    double h, s, v;
+    int expected;
+  };
+  const Probe probes[] = {
+      {350, 0.8, 0.8, 0}, {5, 0.8, 0.8, 0},   {0, 0.9, 0.5, 0},  // red on both sides of 0°
+      {330, 0.8, 0.8, 3}, {30, 0.8, 0.8, 3},                     // just outside the wrap
+      {220, 0.6, 0.3, 1}, {220, 0.6, 0.8, 3},                    // sea only when dark
+      {100, 0.5, 0.5, 2}, {55, 0.9, 0.2, 2},  {55, 0.5, 0.2, 3}, // either green box
+      {350, 0.2, 0.8, 3},                                        // red hue, too grey
+  };
+  for (const Probe& p : probes)
+    EXPECT_EQ(int(c.classOf(fromHsv(p.h, p.s, p.v))), p.expected)
+        << p.h << " " << p.s << " " << p.v;
+}
+
+TEST(Classifier, earlierClassesWinAndNodataIsNeverClassified) {
+  ClassSet set = testClasses();
+  set.classes.insert(
+      set.classes.begin(),
+      ClassDef{"any_bright", Cover::Sand, {HsvBox{{0, 360}, {0, 1}, {0.95, 1}}}, {}});
+  set.fallback = 4;
+  const Classifier c(set);
+  EXPECT_EQ(int(c.classOf(fromHsv(5, 0.8, 1.0))), 0);
+  geo::Grid<geo::Rgb8> img(geo::GridSpec{4, 1, 0, 1, 1}, fromHsv(100, 0.5, 0.5));
+  geo::Grid<std::uint8_t> valid(img.spec(), 1);
+  valid(2, 0) = 0;
+  const auto m = c.classify(img, &valid, nullptr);
+  EXPECT_EQ(int(m(0, 0)), 3);
+  EXPECT_EQ(m(2, 0), kNoClass);
+  const auto f = classFractions(m, 5);
+  EXPECT_DOUBLE_EQ(f[3], 1.0); // nodata is not counted
+}
+
+TEST(Cleanup, speckleBelowTheMinimumAreaTakesItsSurroundingClass) {
+  geo::Grid<std::uint8_t> m(geo::GridSpec{20, 20, 0, 20, 1}, 0);
+  for (int r = 0; r < 20; ++r)
+    for (int c = 10; c < 20; ++c)
+      m(c, r) = 1;
+  m(3, 3) = 1;             // a 1-pixel speck of 1 inside 0
+  m(15, 15) = 0;           // and of 0 inside 1
+  m(16, 4) = m(17, 4) = 2; // a 2-pixel patch of 2
+  m(0, 19) = kNoClass;     // nodata stays
+  for (int r = 8; r < 12; ++r)
+    for (int c = 4; c < 7; ++c)
+      m(c, r) = 2; // 12 pixels: kept
+  const std::size_t changed = removeSpeckle(m, 3, 4);
+  EXPECT_EQ(changed, 4u);
+  EXPECT_EQ(m(3, 3), 0);
+  EXPECT_EQ(m(15, 15), 1);
+  EXPECT_EQ(m(16, 4), 1);
+  EXPECT_EQ(m(17, 4), 1);
+  EXPECT_EQ(m(5, 9), 2);
+  EXPECT_EQ(m(0, 19), kNoClass);
+}
+
+TEST(ClassWeights, areOneInsideZeroOutsideAndRampAcrossTheBorder) {
+  const geo::GridSpec s{200, 10, 0, 100, 10.0}; // 10 m pixels
+  geo::Grid<std::uint8_t> m(s, 0);
+  for (int r = 0; r < 10; ++r)
+    for (int c = 100; c < 200; ++c)
+      m(c, r) = 1;
+  const ClassWeights w = classWeights(m, 2, 60.0);
+  EXPECT_NEAR(w.perClass[1](20, 5), 0.0, 1e-4);
+  EXPECT_NEAR(w.perClass[1](180, 5), 1.0, 1e-4);
+  // The border lies between columns 99 and 100: weights cross 0.5 there and
+  // go from 10 % to 90 % over ~60 m (6 pixels).
+  EXPECT_NEAR(0.5 * (w.perClass[1](99, 5) + w.perClass[1](100, 5)), 0.5, 0.02);
+  int rampPx = 0;
+  for (int c = 0; c < 200; ++c)
+    rampPx += (w.perClass[1](c, 5) > 0.1f && w.perClass[1](c, 5) < 0.9f);
+  EXPECT_GE(rampPx, 5);
+  EXPECT_LE(rampPx, 7);
+  for (int c = 0; c < 200; ++c)
+    EXPECT_NEAR(w.perClass[0](c, 5) + w.perClass[1](c, 5), 1.0, 1e-5);
+}
+
+TEST(ClassWeights, nodataNeitherDilutesNorCountsForAClass) {
+  const geo::GridSpec s{60, 1, 0, 1, 10.0};
+  geo::Grid<std::uint8_t> m(s, 1);
+  for (int c = 30; c < 60; ++c)
+    m(c, 0) = kNoClass;
+  const ClassWeights w = classWeights(m, 2, 60.0);
+  EXPECT_NEAR(w.perClass[1](29, 0), 1.0, 1e-5); // no fading into nodata
+  EXPECT_NEAR(w.perClass[1](59, 0), 0.0, 1e-6);
+  EXPECT_NEAR(w.coverage(5, 0), 1.0, 1e-4);
+  EXPECT_NEAR(w.coverage(59, 0), 0.0, 1e-4);
+}

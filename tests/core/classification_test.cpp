@@ -1,0 +1,216 @@
+#include "classify/classifier.hpp"
+#include "geo/error.hpp"
+#include "geo/raster_source.hpp"
+#include "scene/scene.hpp"
+#include "stages/classification.hpp"
+#include "stages/coastline.hpp"
+#include "support/test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <ogrsf_frmts.h>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+struct Sample {
+  Scene scene = loadScene(test::sampleScene());
+  Georeferenced geo = Georeferencer(scene).run();
+  std::optional<Classification> classes = classifyImage(scene, geo);
+  classify::Coast coast = reconstructCoastline(scene, geo, classes);
+};
+const Sample& sample() {
+  static const Sample s;
+  return s;
+}
+
+std::string sceneError(const std::string& extra) {
+  const fs::path dir = test::freshDir("cls_scene");
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
+                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+                                      "\"\n" + extra);
+  try {
+    loadScene(dir / "s.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(SampleClassification, openSeaIsClassedAsWater) {
+  const Sample& s = sample();
+  ASSERT_TRUE(s.classes);
+  const auto& cm = s.classes->classMap;
+  ASSERT_EQ(cm.spec(), s.geo.elevationM.spec());
+  std::size_t open = 0, water = 0;
+  for (int r = 0; r < cm.height(); ++r)
+    for (int c = 0; c < cm.width(); ++c) {
+      if (cm(c, r) == classify::kNoClass) continue;
+      if (!(s.geo.elevationM(c, r) <= 0.5f)) continue;
+      if (s.coast.distanceToShoreM(c, r) > -3 * cm.spec().cellM) continue;
+      ++open;
+      water += s.classes->classes.classes[cm(c, r)].cover == classify::Cover::Water;
+    }
+  ASSERT_GT(open, 10000u);
+  EXPECT_GE(double(water) / double(open), 0.95) << water << " of " << open;
+}
+
+TEST(SampleClassification, everyDefaultCoverIsFoundAndFractionsSumToOne) {
+  const Sample& s = sample();
+  double sum = 0;
+  for (double f : s.classes->fractions)
+    sum += f;
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  // The Mediterranean set: each class holds a visible share of this scene.
+  for (std::size_t k = 0; k < s.classes->classes.classes.size(); ++k) {
+    const std::string& name = s.classes->classes.classes[k].name;
+    if (name == "green_grass" || name == "beach_sand") continue; // thin here, but present
+    EXPECT_GT(s.classes->fractions[k], 0.02) << name;
+  }
+  EXPECT_GT(s.classes->haze.haze[2], s.classes->haze.haze[0]); // blue shift removed more in blue
+}
+
+TEST(SampleClassification, openSeaIsWaterAndDowntownIsBuilt) {
+  const Sample& s = sample();
+  auto coverAt = [&](double lat, double lon) {
+    const geo::LocalXY p = s.geo.frame.toLocal(lat, lon);
+    const auto& cm = s.classes->classMap;
+    const int c = int(cm.spec().colOf(p.x) + 0.5), r = int(cm.spec().rowOf(p.y) + 0.5);
+    return s.classes->classes.classes[cm(c, r)].cover;
+  };
+  using classify::Cover;
+  EXPECT_EQ(coverAt(32.835, 34.945), Cover::Water); // open sea, north-west
+  EXPECT_EQ(coverAt(32.818, 35.005), Cover::Built); // downtown by the port
+}
+
+TEST(SampleCoast, landInsideTheRingsMatchesTheLandCells) {
+  const Sample& s = sample();
+  std::size_t land = 0;
+  for (std::uint8_t v : s.coast.sea.values())
+    land += v == 0;
+  const double cellArea = s.geo.elevationM.spec().cellM * s.geo.elevationM.spec().cellM;
+  EXPECT_NEAR(s.coast.landAreaM2 / (land * cellArea), 1.0, 0.05);
+  EXPECT_GT(s.coast.coastLengthM, 15000.0); // ~8 km west coast + the cape + Haifa Bay
+  EXPECT_LT(s.coast.coastLengthM, 40000.0);
+  EXPECT_NEAR(s.coast.seaFraction, 0.40, 0.04); // PROVENANCE: ~40 % at or below 1 m
+}
+
+TEST(SampleCoast, everyRingIsClosedAndFreeOfSelfIntersections) {
+  const Sample& s = sample();
+  geo::initGdal();
+  ASSERT_FALSE(s.coast.land.empty());
+  for (const geo::RegionPolygon& p : s.coast.land) {
+    OGRPolygon poly;
+    for (const geo::Ring* r : [&] {
+           std::vector<const geo::Ring*> v{&p.outer};
+           for (const auto& h : p.holes)
+             v.push_back(&h);
+           return v;
+         }()) {
+      ASSERT_GE(r->points.size(), 3u);
+      OGRLinearRing ring;
+      for (const auto& q : r->points)
+        ring.addPoint(q.x, q.y);
+      ring.closeRings();
+      EXPECT_TRUE(ring.get_IsClosed());
+      OGRLinearRing* copy = new OGRLinearRing(ring);
+      poly.addRingDirectly(copy);
+      // The ring alone: simple (no self-intersection).
+      OGRPolygon single;
+      single.addRing(&ring);
+      EXPECT_TRUE(single.IsValid()) << "ring of " << r->points.size() << " points";
+    }
+    EXPECT_TRUE(poly.IsValid());
+  }
+}
+
+TEST(SampleCoast, geoJsonOpensInGdalWithItsCrs) {
+  const fs::path out = test::freshDir("coast_json") / "b";
+  const auto r =
+      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  geo::initGdal();
+  GDALDataset* ds = GDALDataset::Open((out / "coast.geojson").c_str(), GDAL_OF_VECTOR);
+  ASSERT_TRUE(ds);
+  OGRLayer* layer = ds->GetLayer(0);
+  ASSERT_TRUE(layer->GetSpatialRef());
+  EXPECT_TRUE(layer->GetSpatialRef()->IsGeographic());
+  EXPECT_GE(layer->GetFeatureCount(), 2);
+  OGREnvelope env;
+  ASSERT_EQ(layer->GetExtent(&env), OGRERR_NONE);
+  EXPECT_GT(env.MinX, 34.93);
+  EXPECT_LT(env.MaxX, 35.03);
+  GDALClose(ds);
+  for (const char* f :
+       {"classes.tif", "classes.png", "haze_before_after.png", "coast.png", "sea_mask.tif"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  GDALDataset* cls = GDALDataset::Open((out / "classes.tif").c_str(), GDAL_OF_RASTER);
+  ASSERT_TRUE(cls);
+  EXPECT_TRUE(cls->GetSpatialRef());
+  EXPECT_TRUE(cls->GetRasterBand(1)->GetColorTable());
+  GDALClose(cls);
+}
+
+TEST(Classification, syntheticTerrainWithoutImageSkipsClassificationButHasACoast) {
+  const fs::path dir = test::freshDir("cls_synth");
+  test::writeFile(dir / "s.toml", "[synthetic]\norigin_lat = 43.0\norigin_lon = 16.0\nwidth = 96\n"
+                                  "height = 96\ncell_m = 20\nisland_falloff = 0.4\n");
+  const Scene scene = loadScene(dir / "s.toml");
+  const Georeferenced g = Georeferencer(scene).run();
+  const auto c = classifyImage(scene, g);
+  EXPECT_FALSE(c);
+  const classify::Coast coast = reconstructCoastline(scene, g, c);
+  EXPECT_GT(coast.seaFraction, 0.1);
+  EXPECT_LT(coast.seaFraction, 0.9);
+  EXPECT_GE(coast.land.size(), 1u);
+  const auto r =
+      test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "coast.geojson"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "classes.tif"));
+}
+
+TEST(ClassRules, badRulesAreClearErrorsNamingTheKey) {
+  EXPECT_NE(sceneError("[[classes]]\nname = \"a\"\ncover = \"water\"\nsat = [0.8, 0.2]\n")
+                .find("s.toml:6 classes[0].sat: inverted range"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[classes]]\nname = \"a\"\ncover = \"water\"\nval = [0.3, 0.3]\n")
+                .find("classes[0].val: empty range"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[classes]]\nname = \"a\"\ncover = \"lava\"\nval = [0.3, 0.5]\n")
+                .find("classes[0].cover: expected one of \"water\", \"sand\""),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[classes]]\nname = \"a\"\ncover = \"water\"\nhue = [10, 400]\n")
+                .find("classes[0].hue: expected [low, high] in degrees 0..360"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[classes]]\nname = \"a\"\ncover = \"water\"\nval = [0.1, 0.5]\n"
+                       "[classify]\nfallback = \"b\"\n")
+                .find("classify.fallback: no class is named \"b\""),
+            std::string::npos);
+  EXPECT_NE(sceneError("[image]\npath = \"x.tif\"\n").find("no [[classes]]"), std::string::npos);
+}
+
+TEST(ClassRules, classifyCommandRejectsAnImageWithTheWrongBandCount) {
+  const auto r = test::runMacchia({"classify", (test::sampleDir() / "dem_srtm3_wgs84.tif").string(),
+                                   "--scene", test::sampleScene().string(), "-o",
+                                   (test::freshDir("cls_bands") / "c.png").string()});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("expected an RGB image with at least 3 bands"), std::string::npos) << r.err;
+}
+
+TEST(ClassRules, classifyCommandPrintsTheShares) {
+  const fs::path out = test::freshDir("cls_cmd") / "c.png";
+  const auto r =
+      test::runMacchia({"classify", (test::sampleDir() / "landsat8_rgb.tif").string(), "--scene",
+                        test::sampleScene().string(), "-o", out.string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  double sum = 0;
+  for (auto& [k, v] : j.items())
+    sum += v.get<double>();
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  EXPECT_GT(j["deep_sea"].get<double>(), 0.1);
+  EXPECT_TRUE(fs::exists(out));
+}
