@@ -13,3 +13,4 @@ endfunction()
 
 macchia_add_bench(georef_bench SOURCES georef_bench.cpp LIBS macchia::core)
 macchia_add_bench(classify_bench SOURCES classify_bench.cpp LIBS macchia::core opencv_core opencv_imgproc)
+macchia_add_bench(texturing_bench SOURCES texturing_bench.cpp LIBS macchia::core)

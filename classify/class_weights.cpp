@@ -21,6 +21,13 @@ ClassWeights classWeights(const geo::Grid<std::uint8_t>& classMap, int classCoun
   cv::Mat(cls != kNoClass).convertTo(valid, CV_32F, 1.0 / 255.0);
   blur(valid, validBlur);
 
+  // Blurring leaves float dust (0.99999994, 3e-8) where a weight is exactly 1 or
+  // 0: snap it, so "off its class" is exactly 0 and "inside the image" exactly 1.
+  auto snap = [](cv::Mat& m) {
+    m.setTo(1.0f, m > 1.0f - 1e-5f);
+    m.setTo(0.0f, m < 1e-5f);
+  };
+  snap(validBlur);
   ClassWeights out;
   out.coverage = geo::Grid<float>(classMap.spec());
   validBlur.copyTo(cv::Mat(h, w, CV_32F, out.coverage.values().data()));
@@ -35,6 +42,7 @@ ClassWeights classWeights(const geo::Grid<std::uint8_t>& classMap, int classCoun
     cv::divide(mb, denom, dst);
     dst.setTo(0.0f, validBlur < 1e-4);
     cv::min(dst, 1.0, dst);
+    snap(dst);
     out.perClass.push_back(std::move(g));
   }
   return out;

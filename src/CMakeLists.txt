@@ -5,6 +5,18 @@ add_library(macchia_core STATIC
   stages/georeference.cpp
   stages/classification.cpp
   stages/coastline.cpp
+  stages/texturing.cpp
+  weights/curve.cpp
+  weights/factor.cpp
+  weights/parameters.cpp
+  weights/weighting.cpp
+  texturing/procedural_textures.cpp
+  texturing/texture_io.cpp
+  texturing/splat.cpp
+  scene/weights_reader.cpp
+  cache/stage_cache.cpp
+  cache/stage_codec.cpp
+  pipeline/stage_keys.cpp
   io/image_file.cpp
   io/output_bundle.cpp
   pipeline/previews.cpp
@@ -30,3 +42,9 @@ target_link_libraries(macchia PRIVATE macchia::core CLI11::CLI11)
 macchia_target_settings(macchia)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The weighting loops are selects over floats; GCC only if-converts (and so
+# vectorises) them when FP operations may not trap. This changes no result: it
+# is not -ffast-math (no reassociation, NaN and rounding rules kept).
+set_source_files_properties(weights/weighting.cpp texturing/splat.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

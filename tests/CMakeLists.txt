@@ -23,7 +23,8 @@ function(macchia_add_test name)
   target_link_libraries(${name} PRIVATE macchia_test_support GTest::gtest_main ${T_LIBS})
   macchia_target_settings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "GDAL_PAM_ENABLED=NO")
+    PROPERTIES LABELS "${T_LABELS}"
+    ENVIRONMENT "GDAL_PAM_ENABLED=NO;MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache")
 endfunction()
 
 macchia_add_test(geo_tests
@@ -35,7 +36,11 @@ macchia_add_test(classify_tests
   SOURCES classify/classifier_test.cpp classify/haze_test.cpp classify/coast_test.cpp
   LIBS macchia::classify opencv_core opencv_imgproc)
 
+macchia_add_test(weights_tests
+  SOURCES weights/weights_test.cpp
+  LIBS macchia::core)
+
 macchia_add_test(core_tests
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
-          core/bad_input_test.cpp core/classification_test.cpp
+          core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp
   LIBS macchia::core GDAL::GDAL)

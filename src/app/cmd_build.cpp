@@ -14,13 +14,22 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
   auto scenePath = std::make_shared<std::string>();
   auto outDir = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
+  auto noCache = std::make_shared<bool>(false);
+  auto cacheDir = std::make_shared<std::string>();
   cmd->add_option("SCENE", *scenePath, "Scene file (TOML)")->required();
   cmd->add_option("-o,--output", *outDir, "Output folder (the scene bundle)")->required();
   cmd->add_flag("-q,--quiet", *quiet, "No progress or summary");
+  cmd->add_flag("--no-cache", *noCache, "Recompute every stage and store nothing");
+  cmd->add_option("--cache-dir", *cacheDir,
+                  "Stage cache folder (default $MACCHIA_CACHE_DIR, $XDG_CACHE_HOME/macchia or "
+                  "~/.cache/macchia)");
   cmd->callback([=, &exitCode] {
     const Scene scene = loadScene(*scenePath);
     ProgressLine line;
     BuildOptions options;
+    if (!*noCache)
+      options.cache =
+          cacheDir->empty() ? cache::StageCache::defaultLocation() : cache::StageCache(*cacheDir);
     if (!*quiet) options.progress = [&line](const std::string& s, double f) { line.update(s, f); };
     const BuildResult r = buildScene(scene, *outDir, options);
     line.done();

@@ -12,6 +12,9 @@ void writeImage(const std::string& path, int width, int height, int channels,
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw InputError("output: no image writer for " + path + " (" + OIIO::geterror() + ")");
   OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  // Our 4-channel images are data (splat weights) or straight alpha: OIIO must
+  // not un-premultiply them on the way out.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   // No timestamps or software tags: identical pixels give identical files.
   if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels) || !out->close())
     throw InputError("output: cannot write " + path + " (" + out->geterror() + ")");
@@ -24,7 +27,10 @@ void writeImage(const std::string& path, const Image8& image) {
 namespace {
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError("image: file not found: " + path);
-  auto in = OIIO::ImageInput::open(path);
+  // Keep 4-channel pixels as stored (no premultiplication by alpha).
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) throw InputError("image: cannot read " + path + " (" + OIIO::geterror() + ")");
   return in;
 }

@@ -1,11 +1,14 @@
 #include "pipeline/build.hpp"
 
+#include "cache/stage_codec.hpp"
 #include "io/output_bundle.hpp"
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
+#include "pipeline/stage_keys.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
 #include "stages/georeference.hpp"
+#include "stages/texturing.hpp"
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -14,22 +17,29 @@ namespace macchia {
 
 namespace {
 
-class StageTimer {
-public:
-  StageTimer(std::vector<StageRun>& runs, std::string name)
-      : runs_(runs)
-      , name_(std::move(name)) {}
-  ~StageTimer() {
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    runs_.push_back({name_, s, false});
+// Runs a stage through the cache: decode the stored result when its key is
+// known, otherwise compute, time and store it.
+template <class T, class Compute, class Decode>
+T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCache& cache,
+              std::vector<StageRun>& runs, Compute compute, Decode decode) {
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (auto bytes = cache.get(name, key)) {
+    try {
+      T value = decode(*bytes);
+      runs.push_back({name, seconds(), true});
+      return value;
+    } catch (const std::exception&) {
+      // A damaged entry is a miss.
+    }
   }
-
-private:
-  std::vector<StageRun>& runs_;
-  std::string name_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
+  T value = compute();
+  runs.push_back({name, seconds(), false});
+  if (cache.enabled()) cache.put(name, key, cache::encode(value));
+  return value;
+}
 
 } // namespace
 
@@ -46,27 +56,40 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   Georeferencer georeferencer(scene);
   io::OutputBundle bundle(dir);
 
-  Georeferenced geo;
-  {
-    StageTimer t(result.stages, "georeference");
-    geo = georeferencer.run(progressOf("georeference"));
-  }
+  const StageKeys keys = stageKeys(scene);
+  const cache::StageCache& cache = options.cache;
+
+  Georeferenced geo = cachedStage<Georeferenced>(
+      "georeference", keys.georeference, cache, result.stages,
+      [&] { return georeferencer.run(progressOf("georeference")); }, cache::decodeGeoreferenced);
+  // Names as this scene writes them (the cached entry may come from a copy elsewhere).
+  if (scene.dem) geo.dem.sources = scene.dem->pathsAsWritten;
+
   std::optional<Classification> classes;
-  if (geo.image) {
-    StageTimer t(result.stages, "classify");
-    classes = classifyImage(scene, geo);
-  }
-  classify::Coast coast;
-  {
-    StageTimer t(result.stages, "coast");
-    coast = reconstructCoastline(scene, geo, classes);
-  }
+  if (geo.image)
+    classes = cachedStage<Classification>(
+        "classify", keys.classify, cache, result.stages, [&] { return *classifyImage(scene, geo); },
+        [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene); });
+
+  const classify::Coast coast = cachedStage<classify::Coast>(
+      "coast", keys.coast, cache, result.stages,
+      [&] { return reconstructCoastline(scene, geo, classes); }, cache::decodeCoast);
+
+  std::optional<Texturing> textured;
+  if (!scene.texturing.textures.empty())
+    textured = cachedStage<Texturing>(
+        "texture", keys.texture, cache, result.stages,
+        [&] { return *textureTerrain(scene, geo, classes, coast); }, cache::decodeTexturing);
 
   {
-    StageTimer t(result.stages, "write");
+    const auto start = std::chrono::steady_clock::now();
     writeGeorefOutputs(bundle, scene, geo, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
     writeCoastOutputs(bundle, geo, coast, classes);
+    if (textured) writeTexturingOutputs(bundle, geo, *textured);
+    result.stages.push_back(
+        {"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+         false});
   }
 
   nlohmann::ordered_json report = georefReport(scene, geo);
@@ -75,6 +98,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["haze"] = hazeReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);
+  if (textured) report["splat"] = splatReport(scene, *textured);
   report["stages"] = stagesReport(result.stages);
   io::writeFileAtomic(bundle.path("report.json"), report.dump(2) + "\n");
   bundle.commit();

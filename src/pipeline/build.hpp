@@ -1,5 +1,6 @@
 #pragma once
 // `macchia build`: runs the stages of a scene and writes the DIR bundle.
+#include "cache/stage_cache.hpp"
 #include "scene/scene.hpp"
 
 #include <filesystem>
@@ -18,6 +19,8 @@ struct StageRun {
 struct BuildOptions {
   // Progress of the named stage in [0, 1]; empty: silent.
   std::function<void(const std::string& stage, double fraction)> progress;
+  // Where stage results are reused from and stored (disabled by default).
+  cache::StageCache cache;
 };
 
 struct BuildResult {

@@ -56,6 +56,34 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
   }
 }
 
+void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Texturing& t) {
+  for (const texturing::Texture& tex : t.textures)
+    io::writeImage(bundle.path("textures/" + tex.name + ".png"), tex.width, tex.height, 3,
+                   reinterpret_cast<const std::uint8_t*>(tex.pixels.data()));
+  const geo::GridSpec& g = t.splat.grid;
+  for (std::size_t m = 0; m < t.splat.maps.size(); ++m) {
+    const auto& map = t.splat.maps[m];
+    const std::string name = "splat_" + std::to_string(m);
+    io::writeImage(bundle.path(name + ".png"), g.width, g.height, 4, map.data());
+    std::vector<geo::Grid<std::uint8_t>> ch(4, geo::Grid<std::uint8_t>(g));
+    for (std::size_t i = 0; i < g.cells(); ++i)
+      for (int c = 0; c < 4; ++c)
+        ch[std::size_t(c)].values()[i] = map[i * 4 + std::size_t(c)];
+    geo::GeoTiffOptions o;
+    o.description = "Macchia splat map " + std::to_string(m) + ": texture weights, 255 = 1";
+    geo::writeGeoTiff(bundle.path(name + ".tif"), {&ch[0], &ch[1], &ch[2], &ch[3]}, geo.frame, o);
+  }
+  io::writeImage(bundle.path("colormap.png"), toImage(t.splat.colourMap));
+  geo::Grid<std::uint8_t> r(g), gr(g), b(g);
+  for (std::size_t i = 0; i < g.cells(); ++i) {
+    const geo::Rgb8 v = t.splat.colourMap.values()[i];
+    r.values()[i] = v.r, gr.values()[i] = v.g, b.values()[i] = v.b;
+  }
+  geo::GeoTiffOptions o;
+  o.description = "Macchia colour map: weighted mean texture colours";
+  geo::writeGeoTiff(bundle.path("colormap.tif"), {&r, &gr, &b}, geo.frame, o);
+}
+
 void writeClassPreview(const std::string& path, const Classification& c) {
   io::writeImage(path, toImage(classify::classPreview(c.classMap, c.classes, c.fractions,
                                                       previewScale(c.classMap.spec()))));

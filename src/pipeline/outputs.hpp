@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/texturing.hpp"
 
 #include <optional>
 
@@ -15,6 +16,8 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
 void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Classification& c);
 void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
                        const classify::Coast& coast, const std::optional<Classification>& classes);
+
+void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Texturing& t);
 
 // The class map PNG with its legend (also `macchia classify`).
 void writeClassPreview(const std::string& path, const Classification& c);

@@ -70,6 +70,37 @@ nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& co
           {"sea_fraction", r9(coast.seaFraction)}};
 }
 
+nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
+  nlohmann::ordered_json j;
+  j["cell_m"] = t.splat.grid.cellM;
+  j["width"] = t.splat.grid.width;
+  j["height"] = t.splat.grid.height;
+  j["maps"] = t.splat.maps.size();
+  j["textures"] = nlohmann::ordered_json::array();
+  nlohmann::ordered_json coverage = nlohmann::ordered_json::object();
+  nlohmann::ordered_json zero = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < t.textures.size(); ++k) {
+    const TextureDef& d = scene.texturing.textures[k];
+    const auto& m = t.textures[k].meanSrgb;
+    j["textures"].push_back(
+        {{"name", d.name},
+         {"file", "textures/" + d.name + ".png"},
+         {"source", d.procedural ? "procedural:" + texturing::proceduralNames()[std::size_t(d.kind)]
+                                 : d.pathAsWritten},
+         {"tile_m", d.tileM},
+         {"map", k / 4},
+         {"channel", k % 4},
+         {"mean_colour", {r3(m[0]), r3(m[1]), r3(m[2])}}});
+    coverage[d.name] = r9(t.splat.coverage[k]);
+    if (t.splat.everywhereZero[k]) zero.push_back(d.name);
+  }
+  j["coverage"] = coverage;
+  j["zero_weight_textures"] = zero;
+  j["fallback"] = scene.texturing.textures[std::size_t(scene.texturing.fallback)].name;
+  j["uncovered_fraction"] = r9(t.splat.uncoveredFraction);
+  return j;
+}
+
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const StageRun& r : runs)

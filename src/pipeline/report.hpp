@@ -4,6 +4,7 @@
 #include "pipeline/build.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/texturing.hpp"
 
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -17,6 +18,8 @@ nlohmann::ordered_json classesReport(const Classification& c);
 nlohmann::ordered_json hazeReport(const Scene& scene, const Classification& c);
 // "coast": sea_level_m, coast_height_m, rings, length_m, land_area_km2, sea_fraction.
 nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
+// "splat": textures (name, file, tile_m, map, channel, mean colour), maps, coverage.
+nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t);
 // "stages": per stage its seconds — the only place timings are written.
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs);
 

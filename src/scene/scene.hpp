@@ -7,6 +7,8 @@
 #include "geo/raster_source.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "geo/warp.hpp"
+#include "texturing/texture.hpp"
+#include "weights/factor.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -50,6 +52,29 @@ struct ClassifySettings {
   double smoothingM = 60.0; // class weights ramp across borders over this width
 };
 
+// A raster parameter (moisture, wind, ...), co-registered onto the DEM grid.
+struct CustomRaster {
+  std::string name;
+  RasterInput input;
+};
+
+struct TextureDef {
+  std::string name;
+  bool procedural = true;
+  texturing::Procedural kind = texturing::Procedural::TerraRossa;
+  std::filesystem::path path; // a user texture (PNG/JPEG)
+  std::string pathAsWritten;
+  double tileM = 4.0; // the texture repeats every tile_m metres
+  weights::WeightSpec weights;
+};
+
+struct TexturingSettings {
+  std::optional<double> cellM; // splat texel size; default a third of the DEM cell
+  int textureSize = 512;       // procedural texture pixels (a power of two)
+  int fallback = 0;            // texture index where no texture has weight
+  std::vector<TextureDef> textures;
+};
+
 struct OutputSettings {
   bool hillshade = true;
 };
@@ -65,9 +90,15 @@ struct Scene {
   FrameSettings frame;
   ClassifySettings classify;
   classify::SeaSettings sea;
+  std::vector<CustomRaster> rasters;
+  TexturingSettings texturing;
   Limits limits;
   OutputSettings output;
 };
+
+// The stream seed of a named object (texture, species): independent of the
+// object's position in the file.
+std::uint64_t objectSeed(std::uint64_t sceneSeed, const std::string& name, std::uint64_t salt);
 
 // Reads and validates a scene file. Every error is an InputError naming
 // `file:line key.path` and what was expected.

@@ -1,6 +1,8 @@
 #include "geo/error.hpp"
+#include "geo/noise.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_reader.hpp"
+#include "scene/weights_reader.hpp"
 
 namespace macchia {
 
@@ -196,7 +198,89 @@ void readSea(TomlTable& t, Scene& s) {
   t.finish();
 }
 
+void readRasters(TomlTable& top, Scene& s) {
+  for (TomlTable& t : top.tables("rasters")) {
+    CustomRaster r;
+    r.name = t.string("name");
+    for (const auto& o : s.rasters)
+      if (o.name == r.name) t.fail("name", "raster \"" + r.name + "\" is defined twice");
+    r.input = readRaster(t, s, "rasters." + r.name, 1);
+    t.finish();
+    s.rasters.push_back(std::move(r));
+  }
+}
+
+void readTexturing(TomlTable& top, Scene& s) {
+  auto& tx = s.texturing;
+  std::optional<std::string> fallbackName;
+  std::string fallbackWhere;
+  if (auto t = top.optTable("texturing")) {
+    if (auto c = t->optNumber("cell_m")) {
+      t->requirePositive("cell_m", *c);
+      tx.cellM = *c;
+    }
+    tx.textureSize = int(t->integer("texture_size", tx.textureSize));
+    if (tx.textureSize < 16 || tx.textureSize > 4096 || (tx.textureSize & (tx.textureSize - 1)))
+      t->fail("texture_size", "expected a power of two in 16..4096");
+    fallbackName = t->optString("fallback");
+    fallbackWhere = t->where("fallback");
+    t->finish();
+  }
+  for (TomlTable& t : top.tables("textures")) {
+    TextureDef d;
+    d.name = t.string("name");
+    for (const auto& o : tx.textures)
+      if (o.name == d.name) t.fail("name", "texture \"" + d.name + "\" is defined twice");
+    const auto proc = t.optString("procedural");
+    const auto path = t.optString("path");
+    if (proc && path) t.fail("path", "give either procedural or path, not both");
+    if (!proc && !path)
+      throw InputError(t.whereTable() + ": a texture needs procedural = \"...\" (one of " + [] {
+        std::string l;
+        for (const auto& n : texturing::proceduralNames())
+          l += (l.empty() ? "" : ", ") + n;
+        return l;
+      }() + ") or path = \"image.png\"");
+    if (proc) {
+      if (!texturing::proceduralFromName(*proc, d.kind)) {
+        std::string l;
+        for (const auto& n : texturing::proceduralNames())
+          l += (l.empty() ? "" : ", ") + ("\"" + n + "\"");
+        t.fail("procedural", "expected one of " + l + ", got \"" + *proc + "\"");
+      }
+    } else {
+      d.procedural = false;
+      d.pathAsWritten = *path;
+      const std::filesystem::path p(*path);
+      d.path = p.is_absolute() ? p : s.dir / p;
+      if (!std::filesystem::exists(d.path))
+        t.fail("path", "texture file not found: " + d.path.string());
+    }
+    d.tileM = t.number("tile_m", d.tileM);
+    t.requirePositive("tile_m", d.tileM);
+    d.weights = scene::readWeights(t, s, "texture:" + d.name);
+    t.finish();
+    tx.textures.push_back(std::move(d));
+  }
+  if (tx.textures.size() > 16) top.fail("textures", "at most 16 textures (4 splat maps)");
+  if (fallbackName) {
+    int idx = -1;
+    for (std::size_t i = 0; i < tx.textures.size(); ++i)
+      if (tx.textures[i].name == *fallbackName) idx = int(i);
+    if (idx < 0)
+      throw InputError(fallbackWhere + ": no texture is named \"" + *fallbackName + "\"");
+    tx.fallback = idx;
+  }
+}
+
 } // namespace
+
+std::uint64_t objectSeed(std::uint64_t sceneSeed, const std::string& name, std::uint64_t salt) {
+  std::uint64_t h = 0xcbf29ce484222325ull; // FNV-1a of the name
+  for (unsigned char c : name)
+    h = (h ^ c) * 0x100000001b3ull;
+  return geo::mix64(sceneSeed ^ geo::mix64(h ^ geo::mix64(salt)));
+}
 
 Scene loadScene(const std::filesystem::path& file) {
   Scene s;
@@ -265,6 +349,9 @@ Scene loadScene(const std::filesystem::path& file) {
                      "rules (the Mediterranean set in "
                      "data_samples/haifa_carmel/scene.toml is a start)");
   if (auto t = top.optTable("sea")) readSea(*t, s);
+
+  readRasters(top, s);
+  readTexturing(top, s);
 
   if (auto t = top.optTable("limits")) {
     if (auto m = t->optInteger("max_cells")) {

@@ -63,6 +63,7 @@ double roundCell(double c) {
 struct Georeferencer::Sources {
   std::optional<geo::RasterSource> dem;
   std::optional<geo::RasterSource> image;
+  std::vector<geo::RasterSource> custom; // in scene.rasters order
 };
 
 Georeferencer::~Georeferencer() = default;
@@ -101,6 +102,17 @@ Georeferencer::Georeferencer(const Scene& scene)
       throw InputError(sceneName + " image.value_range: " + scene.image->pathsAsWritten[0] +
                        " has " + sources_->image->dataType(scene.image->bands[0]) +
                        " bands; give the source values that map to 0 and 255, e.g. [0.0, 0.25]");
+  }
+
+  for (const CustomRaster& r : scene.rasters) {
+    std::vector<std::string> paths;
+    for (const auto& p : r.input.paths)
+      paths.push_back(p.string());
+    sources_->custom.push_back(geo::RasterSource::mosaic(paths, r.input.options));
+    if (r.input.bands[0] > sources_->custom.back().bandCount())
+      throw InputError(sceneName + " rasters." + r.name + ".bands: band " +
+                       std::to_string(r.input.bands[0]) + " asked, but the raster has " +
+                       std::to_string(sources_->custom.back().bandCount()));
   }
 
   if (scene.synthetic) {
@@ -157,6 +169,12 @@ Georeferencer::Georeferencer(const Scene& scene)
     }
     plan_.demGrid = gridOver(plan_.frame, extent, cell);
   }
+
+  for (std::size_t i = 0; i < scene.rasters.size(); ++i)
+    if (!sources_->custom[i].boundsLonLat().intersect(plan_.extent).valid())
+      throw InputError(sceneName + " rasters." + scene.rasters[i].name + ": " +
+                       scene.rasters[i].input.pathsAsWritten[0] +
+                       " does not overlap the scene extent " + boxText(plan_.extent));
 
   if (sources_->dem && !sources_->dem->hasDataIn(plan_.extent, scene.dem->bands[0]))
     throw InputError(sceneName + " dem: " + scene.dem->pathsAsWritten[0] +
@@ -236,6 +254,14 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
       throw InputError(scene_.file.filename().string() + " image: " + in.pathsAsWritten[0] +
                        " has no valid pixel inside the scene extent");
     out.image = std::move(img);
+  }
+
+  for (std::size_t i = 0; i < scene_.rasters.size(); ++i) {
+    const CustomRaster& r = scene_.rasters[i];
+    auto bands = geo::warpToLocal(sources_->custom[i], {r.input.bands[0]}, plan_.frame,
+                                  plan_.demGrid, r.input.resampling);
+    geo::fillHoles(bands[0], (scene_.file.filename().string() + " rasters." + r.name).c_str());
+    out.custom.emplace(r.name, std::move(bands[0]));
   }
 
   out.terrain = geo::computeTerrainParams(out.elevationM);

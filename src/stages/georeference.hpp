@@ -8,6 +8,7 @@
 #include "scene/scene.hpp"
 
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,8 @@ struct Georeferenced {
   geo::TerrainParams terrain;
   std::optional<ImageLayer> image;
   DemSummary dem;
+  // The scene's [[rasters]] on the DEM grid, holes filled (name -> grid).
+  std::map<std::string, geo::Grid<float>> custom;
 };
 
 // Everything a georeferencing run needs, checked before any work: files open,

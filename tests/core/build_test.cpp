@@ -12,7 +12,9 @@ namespace {
 // Builds the sample once per test binary into `name`.
 fs::path buildSample(const std::string& name) {
   const fs::path out = test::freshDir(name) / "haifa";
-  const auto r = test::runMacchia({"build", test::sampleScene().string(), "-o", out.string()});
+  // No cache: both builds compute every stage, so this checks determinism.
+  const auto r =
+      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "--no-cache"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   return out;
 }
@@ -69,8 +71,9 @@ TEST(Build, reportCarriesTheContractKeys) {
 TEST(Build, sameSceneGivesByteIdenticalOutputs) {
   const fs::path again = buildSample("build_b");
   std::size_t compared = 0;
-  for (const auto& e : fs::directory_iterator(sampleBuild())) {
-    const std::string name = e.path().filename().string();
+  for (const auto& e : fs::recursive_directory_iterator(sampleBuild())) {
+    if (e.is_directory()) continue;
+    const std::string name = fs::relative(e.path(), sampleBuild()).string();
     const fs::path other = again / name;
     ASSERT_TRUE(fs::exists(other)) << name;
     if (name == "report.json") {
@@ -81,7 +84,7 @@ TEST(Build, sameSceneGivesByteIdenticalOutputs) {
     }
     ++compared;
   }
-  EXPECT_GE(compared, 6u);
+  EXPECT_GE(compared, 25u);
 }
 
 TEST(Build, leavesNoStagingFolderBehind) {

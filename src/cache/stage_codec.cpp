@@ -1,0 +1,207 @@
+#include "cache/stage_codec.hpp"
+
+#include "cache/binary_io.hpp"
+
+namespace macchia::cache {
+
+namespace {
+
+void putRing(Writer& w, const geo::Ring& r) {
+  w.vec(r.points);
+}
+geo::Ring getRing(Reader& r) {
+  return geo::Ring{r.vec<geo::LocalXY>()};
+}
+
+template <class T> void putGrids(Writer& w, const std::vector<geo::Grid<T>>& gs) {
+  w.pod(std::uint64_t(gs.size()));
+  for (const auto& g : gs)
+    w.grid(g);
+}
+template <class T> std::vector<geo::Grid<T>> getGrids(Reader& r) {
+  std::vector<geo::Grid<T>> gs(r.pod<std::uint64_t>());
+  for (auto& g : gs)
+    g = r.grid<T>();
+  return gs;
+}
+
+} // namespace
+
+std::vector<char> encode(const Georeferenced& g) {
+  Writer w;
+  w.pod(g.frame.projection());
+  w.pod(g.frame.originLat());
+  w.pod(g.frame.originLon());
+  w.pod(g.extent);
+  w.grid(g.elevationM);
+  w.grid(g.terrain.slopeDeg);
+  w.grid(g.terrain.aspectDeg);
+  w.pod(std::uint8_t(g.image ? 1 : 0));
+  if (g.image) {
+    w.grid(g.image->rgb);
+    w.grid(g.image->valid);
+    w.pod(std::uint64_t(g.image->validPixels));
+  }
+  w.pod(g.dem.minM);
+  w.pod(g.dem.maxM);
+  w.pod(std::uint64_t(g.dem.nodataFilled));
+  w.pod(std::uint64_t(g.dem.sources.size()));
+  for (const auto& s : g.dem.sources)
+    w.str(s);
+  w.pod(std::uint64_t(g.custom.size()));
+  for (const auto& [name, grid] : g.custom) {
+    w.str(name);
+    w.grid(grid);
+  }
+  return std::move(w.buffer());
+}
+
+Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  Georeferenced g;
+  const auto p = r.pod<geo::Projection>();
+  const double lat = r.pod<double>(), lon = r.pod<double>();
+  g.frame =
+      p == geo::Projection::Utm ? geo::LocalFrame::utm(lat, lon) : geo::LocalFrame::enu(lat, lon);
+  g.extent = r.pod<geo::LonLatBox>();
+  g.elevationM = r.grid<float>();
+  g.terrain.slopeDeg = r.grid<float>();
+  g.terrain.aspectDeg = r.grid<float>();
+  if (r.pod<std::uint8_t>()) {
+    ImageLayer img;
+    img.rgb = r.grid<geo::Rgb8>();
+    img.valid = r.grid<std::uint8_t>();
+    img.validPixels = r.pod<std::uint64_t>();
+    g.image = std::move(img);
+  }
+  g.dem.minM = r.pod<double>();
+  g.dem.maxM = r.pod<double>();
+  g.dem.nodataFilled = r.pod<std::uint64_t>();
+  g.dem.sources.resize(r.pod<std::uint64_t>());
+  for (auto& s : g.dem.sources)
+    s = r.str();
+  const auto n = r.pod<std::uint64_t>();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    std::string name = r.str();
+    g.custom.emplace(std::move(name), r.grid<float>());
+  }
+  return g;
+}
+
+std::vector<char> encode(const Classification& c) {
+  Writer w;
+  w.pod(c.haze);
+  w.grid(c.corrected);
+  w.grid(c.classMap);
+  putGrids(w, c.weights.perClass);
+  w.grid(c.weights.coverage);
+  w.vec(c.fractions);
+  w.pod(std::uint64_t(c.speckleRemoved));
+  return std::move(w.buffer());
+}
+
+Classification decodeClassification(const std::vector<char>& bytes, const Scene& scene) {
+  Reader r(bytes);
+  Classification c;
+  c.classes = scene.classify.classes;
+  c.haze = r.pod<classify::HazeCorrection>();
+  c.corrected = r.grid<geo::Rgb8>();
+  c.classMap = r.grid<std::uint8_t>();
+  c.weights.perClass = getGrids<float>(r);
+  c.weights.coverage = r.grid<float>();
+  c.fractions = r.vec<double>();
+  c.speckleRemoved = r.pod<std::uint64_t>();
+  return c;
+}
+
+std::vector<char> encode(const classify::Coast& c) {
+  Writer w;
+  w.grid(c.sea);
+  w.grid(c.distanceToShoreM);
+  w.grid(c.classInfluence);
+  w.pod(std::uint64_t(c.land.size()));
+  for (const auto& p : c.land) {
+    putRing(w, p.outer);
+    w.pod(std::uint64_t(p.holes.size()));
+    for (const auto& h : p.holes)
+      putRing(w, h);
+  }
+  w.pod(c.coastLengthM);
+  w.pod(c.landAreaM2);
+  w.pod(c.seaFraction);
+  w.pod(std::uint64_t(c.rings));
+  return std::move(w.buffer());
+}
+
+classify::Coast decodeCoast(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  classify::Coast c;
+  c.sea = r.grid<std::uint8_t>();
+  c.distanceToShoreM = r.grid<float>();
+  c.classInfluence = r.grid<float>();
+  c.land.resize(r.pod<std::uint64_t>());
+  for (auto& p : c.land) {
+    p.outer = getRing(r);
+    p.holes.resize(r.pod<std::uint64_t>());
+    for (auto& h : p.holes)
+      h = getRing(r);
+  }
+  c.coastLengthM = r.pod<double>();
+  c.landAreaM2 = r.pod<double>();
+  c.seaFraction = r.pod<double>();
+  c.rings = r.pod<std::uint64_t>();
+  return c;
+}
+
+std::vector<char> encode(const Texturing& t) {
+  Writer w;
+  w.pod(std::uint64_t(t.textures.size()));
+  for (const auto& x : t.textures) {
+    w.str(x.name);
+    w.pod(x.width);
+    w.pod(x.height);
+    w.vec(x.pixels);
+    w.pod(x.meanSrgb);
+    w.pod(x.mipLevels);
+  }
+  const auto& s = t.splat;
+  w.pod(s.grid);
+  w.pod(s.textureCount);
+  w.pod(std::uint64_t(s.maps.size()));
+  for (const auto& m : s.maps)
+    w.vec(m);
+  w.grid(s.colourMap);
+  w.vec(s.coverage);
+  std::vector<std::uint8_t> zero(s.everywhereZero.begin(), s.everywhereZero.end());
+  w.vec(zero);
+  w.pod(s.uncoveredFraction);
+  return std::move(w.buffer());
+}
+
+Texturing decodeTexturing(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  Texturing t;
+  t.textures.resize(r.pod<std::uint64_t>());
+  for (auto& x : t.textures) {
+    x.name = r.str();
+    x.width = r.pod<int>();
+    x.height = r.pod<int>();
+    x.pixels = r.vec<geo::Rgb8>();
+    x.meanSrgb = r.pod<std::array<double, 3>>();
+    x.mipLevels = r.pod<int>();
+  }
+  auto& s = t.splat;
+  s.grid = r.pod<geo::GridSpec>();
+  s.textureCount = r.pod<int>();
+  s.maps.resize(r.pod<std::uint64_t>());
+  for (auto& m : s.maps)
+    m = r.vec<std::uint8_t>();
+  s.colourMap = r.grid<geo::Rgb8>();
+  s.coverage = r.vec<double>();
+  const auto zero = r.vec<std::uint8_t>();
+  s.everywhereZero.assign(zero.begin(), zero.end());
+  s.uncoveredFraction = r.pod<double>();
+  return t;
+}
+
+} // namespace macchia::cache

@@ -1,0 +1,34 @@
+#pragma once
+// Stage 4: weights (Eq. 1) -> splat maps and the colour map (PIPELINE.md §4-5).
+#include "classify/coast.hpp"
+#include "scene/scene.hpp"
+#include "stages/classification.hpp"
+#include "stages/georeference.hpp"
+#include "texturing/splat.hpp"
+#include "texturing/texture.hpp"
+#include "weights/parameters.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace macchia {
+
+struct Texturing {
+  std::vector<texturing::Texture> textures; // in scene order
+  texturing::SplatMaps splat;
+};
+
+// The parameter rasters every weight reads, from the earlier stages.
+weights::ParameterInputs parameterInputs(const Georeferenced& geo,
+                                         const std::optional<Classification>& classes,
+                                         const classify::Coast& coast);
+
+// The splat grid: the DEM grid's extent at texturing.cell_m (default: a third of the DEM cell).
+geo::GridSpec splatGrid(const Scene& scene, const geo::GridSpec& dem);
+
+// nullopt when the scene declares no textures.
+std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced& geo,
+                                        const std::optional<Classification>& classes,
+                                        const classify::Coast& coast);
+
+} // namespace macchia

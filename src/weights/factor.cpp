@@ -1,0 +1,53 @@
+#include "weights/factor.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace macchia::weights {
+
+std::string ParamRef::key() const {
+  char buf[200];
+  switch (kind) {
+  case Kind::Elevation:
+    return "elevation";
+  case Kind::Slope:
+    return "slope";
+  case Kind::Aspect:
+    return "aspect";
+  case Kind::ShoreDistance:
+    return "shore_distance";
+  case Kind::Custom:
+    return "custom:" + custom;
+  case Kind::Class: {
+    std::string k = "class:";
+    for (int c : classes)
+      k += std::to_string(c) + ",";
+    return k;
+  }
+  case Kind::Spread:
+    std::snprintf(buf, sizeof buf, "spread:%llu:%.9g:%d:%.9g:%.9g",
+                  static_cast<unsigned long long>(spreadSeed), spread.scaleM, spread.octaves,
+                  spread.persistence, spread.lacunarity);
+    return buf;
+  }
+  return "?";
+}
+
+double Factor::operator()(double v) const {
+  if (std::isnan(v)) return 1.0;
+  if (param.direct()) return v;
+  double t;
+  if (param.circular() && min > max) {
+    const double span = max + 360.0 - min;
+    double d = std::fmod(v - min, 360.0);
+    if (d < 0) d += 360.0;
+    if (d > span) return 0.0;
+    t = d / span;
+  } else {
+    if (v < min || v > max) return 0.0;
+    t = (v - min) / (max - min);
+  }
+  return curve(t);
+}
+
+} // namespace macchia::weights

@@ -1,0 +1,222 @@
+#include "geo/error.hpp"
+#include "io/image_file.hpp"
+#include "scene/scene.hpp"
+#include "stages/coastline.hpp"
+#include "stages/texturing.hpp"
+#include "support/test_support.hpp"
+#include "weights/weighting.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path buildInto(const fs::path& scene, const fs::path& out,
+                   const std::vector<std::string>& extra) {
+  std::vector<std::string> args{"build", scene.string(), "-o", out.string(), "-q"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = test::runMacchia(args);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return out;
+}
+
+nlohmann::json report(const fs::path& dir) {
+  return nlohmann::json::parse(test::readFile(dir / "report.json"));
+}
+
+std::string sceneError(const std::string& textures) {
+  const fs::path dir = test::freshDir("tex_scene");
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
+                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+                                      "\"\n" + textures);
+  try {
+    loadScene(dir / "s.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The sample scene with one texture parameter changed.
+fs::path editedSample(const fs::path& dir) {
+  std::string s = test::readFile(test::sampleScene());
+  const std::string from =
+      "{ param = \"slope\", min = 20, max = 90, curve = \"trapezoid\", ramp = [0.2, 0.0] }";
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos);
+  s.replace(at, from.size(),
+            "{ param = \"slope\", min = 12, max = 90, curve = \"trapezoid\", ramp = [0.3, 0.0] }");
+  // Paths stay valid: the copy sits beside the sample and names its files absolutely.
+  for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif"}) {
+    const std::string q = "\"" + std::string(f) + "\"";
+    s.replace(s.find(q), q.size(), "\"" + (test::sampleDir() / f).string() + "\"");
+  }
+  test::writeFile(dir / "edited.toml", s);
+  return dir / "edited.toml";
+}
+} // namespace
+
+TEST(SampleTexturing, splatChannelsSumTo255OnEveryTexel) {
+  const fs::path out =
+      buildInto(test::sampleScene(), test::freshDir("tex_sum") / "b", {"--no-cache"});
+  const auto j = report(out);
+  const int maps = j["splat"]["maps"];
+  ASSERT_EQ(maps, 2); // 8 textures
+  std::vector<io::Image8> imgs;
+  for (int m = 0; m < maps; ++m)
+    imgs.push_back(io::readImage8((out / ("splat_" + std::to_string(m) + ".png")).string()));
+  const std::size_t texels = std::size_t(imgs[0].width) * imgs[0].height;
+  EXPECT_EQ(imgs[0].width, j["splat"]["width"].get<int>());
+  for (std::size_t i = 0; i < texels; ++i) {
+    int sum = 0;
+    for (const auto& im : imgs)
+      for (int c = 0; c < 4; ++c)
+        sum += im.pixels[i * 4 + std::size_t(c)];
+    ASSERT_EQ(sum, 255) << "texel " << i;
+  }
+  double cover = 0;
+  for (auto& [k, v] : j["splat"]["coverage"].items())
+    cover += v.get<double>();
+  EXPECT_NEAR(cover, 1.0, 1e-6);
+  EXPECT_TRUE(j["splat"]["zero_weight_textures"].empty());
+  for (const auto& t : j["splat"]["textures"])
+    EXPECT_TRUE(fs::exists(out / t["file"].get<std::string>()));
+  EXPECT_TRUE(fs::exists(out / "colormap.tif"));
+  EXPECT_TRUE(fs::exists(out / "splat_1.tif"));
+}
+
+TEST(SampleTexturing, aClassLimitedTextureHasNoWeightOffItsClassesAboveTheCoastalHeight) {
+  const Scene scene = loadScene(test::sampleScene());
+  const Georeferenced geo = Georeferencer(scene).run();
+  const auto classes = classifyImage(scene, geo);
+  const auto coast = reconstructCoastline(scene, geo, classes);
+  const weights::Parameters params(parameterInputs(geo, classes, coast));
+  const TextureDef* litter = nullptr;
+  for (const auto& t : scene.texturing.textures)
+    if (t.name == "maquis_litter") litter = &t;
+  ASSERT_TRUE(litter);
+  const geo::GridSpec grid = splatGrid(scene, geo.elevationM.spec());
+  const auto w = weights::GridWeighting({litter->weights}, params, grid).grids()[0];
+  std::vector<int> shrubOrTrees;
+  for (std::size_t k = 0; k < classes->classes.classes.size(); ++k) {
+    const auto c = classes->classes.classes[k].cover;
+    if (c == classify::Cover::Shrub || c == classify::Cover::Trees) shrubOrTrees.push_back(int(k));
+  }
+  int checkedOff = 0, checkedBelow = 0;
+  for (int r = 0; r < grid.height; ++r)
+    for (int c = 0; c < grid.width; ++c) {
+      const double x = grid.centreX(c), y = grid.centreY(r);
+      double m = 0;
+      for (int k : shrubOrTrees)
+        m += geo::sampleBilinear(classes->weights.perClass[std::size_t(k)], x, y);
+      const double infl = geo::sampleBilinear(coast.classInfluence, x, y) *
+                          geo::sampleBilinear(classes->weights.coverage, x, y);
+      if (m == 0.0 && infl >= 0.999999) {
+        EXPECT_EQ(w(c, r), 0.0f);
+        ++checkedOff;
+      }
+      const double z = geo::sampleBilinear(geo.elevationM, x, y);
+      if (infl == 0.0 && z > 2.5 && geo::sampleBilinear(geo.terrain.slopeDeg, x, y) < 30) {
+        EXPECT_GT(w(c, r), 0.0f); // below h_c the class factor is 1
+        ++checkedBelow;
+      }
+    }
+  EXPECT_GT(checkedOff, 10000);
+  EXPECT_GT(checkedBelow, 10);
+}
+
+TEST(StageCache, isReusedWhenNothingChangedAndOnlyDownstreamStagesRerun) {
+  const fs::path dir = test::freshDir("cache_reuse");
+  const std::string cache = (dir / "cache").string();
+  const auto first = report(buildInto(test::sampleScene(), dir / "a", {"--cache-dir", cache}));
+  for (const char* s : {"georeference", "classify", "coast", "texture"})
+    EXPECT_FALSE(first["stages"][s]["reused"]) << s;
+  const auto second = report(buildInto(test::sampleScene(), dir / "b", {"--cache-dir", cache}));
+  for (const char* s : {"georeference", "classify", "coast", "texture"})
+    EXPECT_TRUE(second["stages"][s]["reused"]) << s;
+  for (const char* f :
+       {"splat_0.png", "colormap.tif", "classes.tif", "dem_local.tif", "coast.geojson"})
+    EXPECT_EQ(test::readFile(dir / "a" / f), test::readFile(dir / "b" / f)) << f;
+
+  // A texture parameter changes: texturing reruns, the rest is reused, and the
+  // result equals a build without any cache.
+  const fs::path edited = editedSample(dir);
+  const auto third = report(buildInto(edited, dir / "c", {"--cache-dir", cache}));
+  for (const char* s : {"georeference", "classify", "coast"})
+    EXPECT_TRUE(third["stages"][s]["reused"]) << s;
+  EXPECT_FALSE(third["stages"]["texture"]["reused"]);
+  buildInto(edited, dir / "d", {"--no-cache"});
+  for (const char* f :
+       {"splat_0.png", "splat_1.png", "colormap.png", "colormap.tif", "classes.tif"})
+    EXPECT_EQ(test::readFile(dir / "c" / f), test::readFile(dir / "d" / f)) << f;
+  EXPECT_NE(test::readFile(dir / "a" / "splat_0.png"), test::readFile(dir / "c" / "splat_0.png"));
+}
+
+TEST(StageCache, aDamagedEntryIsAMissNotAnError) {
+  const fs::path dir = test::freshDir("cache_damaged");
+  const std::string cache = (dir / "cache").string();
+  buildInto(test::sampleScene(), dir / "a", {"--cache-dir", cache});
+  for (const auto& e : fs::directory_iterator(cache)) {
+    std::string bytes = test::readFile(e.path());
+    bytes[bytes.size() / 2] ^= 0x5A;
+    test::writeFile(e.path(), bytes);
+  }
+  const auto j = report(buildInto(test::sampleScene(), dir / "b", {"--cache-dir", cache}));
+  EXPECT_FALSE(j["stages"]["georeference"]["reused"]);
+  EXPECT_EQ(test::readFile(dir / "a" / "splat_0.png"), test::readFile(dir / "b" / "splat_0.png"));
+}
+
+TEST(TextureRules, badTexturesAreClearErrorsNamingTheKey) {
+  const std::string head = "[[textures]]\nname = \"t\"\nprocedural = \"limestone\"\n";
+  EXPECT_NE(sceneError(head + "weights = [{ param = \"slope\", min = 40, max = 10 }]\n")
+                .find("s.toml:6 textures[0].weights[0].max: inverted range: expected min < max, "
+                      "got min 40, max 10"),
+            std::string::npos);
+  EXPECT_NE(sceneError(head + "weights = [{ param = \"moisture\", min = 0, max = 1 }]\n")
+                .find("textures[0].weights[0].param: expected one of \"elevation\""),
+            std::string::npos);
+  EXPECT_NE(sceneError(head +
+                       "weights = [{ param = \"slope\", min = 0, max = 30, curve = \"points\", "
+                       "points = [0.0, 1.0, 0.6, 0.5, 0.4, 0.0] }]\n")
+                .find("points: curve points out of order"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[textures]]\nname = \"t\"\npath = \"nowhere/rock.png\"\n")
+                .find("textures[0].path: texture file not found: "),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[textures]]\nname = \"t\"\nprocedural = \"granite\"\n")
+                .find("textures[0].procedural: expected one of \"limestone\""),
+            std::string::npos);
+  EXPECT_NE(
+      sceneError(head + "weights = [{ param = \"custom\", raster = \"wind\", min = 0, max = 1 }]\n")
+          .find("no [[rasters]] entry is named \"wind\""),
+      std::string::npos);
+  EXPECT_NE(sceneError(head + "weights = [{ param = \"class\", classes = [\"maquis\"] }]\n")
+                .find("no class is named \"maquis\""),
+            std::string::npos);
+}
+
+TEST(Texturing, customRastersAndUserTexturesWork) {
+  geo::initGdal();
+  const fs::path dir = test::freshDir("tex_custom");
+  // A user texture (PNG) and a "moisture" raster: the DEM itself rescaled.
+  io::Image8 tex{8, 8, 3, std::vector<std::uint8_t>(8 * 8 * 3, 90)};
+  io::writeImage((dir / "moss.png").string(), tex);
+  test::writeFile(
+      dir / "s.toml",
+      "[dem]\npath = \"" + (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+          "\"\n[frame]\nextent_lonlat = [34.95, 32.78, 35.0, 32.83]\ncell_m = 60\n"
+          "[[rasters]]\nname = \"moisture\"\npath = \"" +
+          (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+          "\"\n[[textures]]\nname = \"moss\"\npath = \"moss.png\"\n"
+          "weights = [{ param = \"custom\", raster = \"moisture\", min = 100, max = 1000 }]\n"
+          "[[textures]]\nname = \"sand\"\nprocedural = \"beach_sand\"\n"
+          "weights = [{ param = \"elevation\", min = -10, max = 100 }]\n");
+  const auto out = buildInto(dir / "s.toml", dir / "out", {"--no-cache"});
+  const auto j = report(out);
+  EXPECT_GT(j["splat"]["coverage"]["moss"].get<double>(), 0.05);
+  EXPECT_GT(j["splat"]["coverage"]["sand"].get<double>(), 0.05);
+  EXPECT_EQ(j["splat"]["textures"][0]["source"], "moss.png");
+  EXPECT_NEAR(j["splat"]["textures"][0]["mean_colour"][0].get<double>(), 90.0, 0.5);
+}
