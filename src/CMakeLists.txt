@@ -14,6 +14,14 @@ add_library(macchia_core STATIC
   texturing/texture_io.cpp
   texturing/splat.cpp
   scene/weights_reader.cpp
+  scatter/plants.cpp
+  scatter/grass_scatter.cpp
+  scatter/spatial_grid.cpp
+  scatter/collision_scatter.cpp
+  scatter/survival.cpp
+  scatter/plot.cpp
+  scatter/cover_files.cpp
+  stages/scattering.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp
@@ -27,7 +35,7 @@ add_library(macchia_core STATIC
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
   PUBLIC macchia::geo macchia::classify tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO)
+  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc)
 macchia_target_settings(macchia_core)
 add_library(macchia::core ALIAS macchia_core)
 

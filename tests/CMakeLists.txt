@@ -40,7 +40,11 @@ macchia_add_test(weights_tests
   SOURCES weights/weights_test.cpp
   LIBS macchia::core)
 
+macchia_add_test(scatter_tests
+  SOURCES scatter/scatter_test.cpp
+  LIBS macchia::core TBB::tbb)
+
 macchia_add_test(core_tests
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
-          core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp
+          core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
   LIBS macchia::core GDAL::GDAL)

@@ -153,6 +153,41 @@ classify::Coast decodeCoast(const std::vector<char>& bytes) {
   return c;
 }
 
+std::vector<char> encode(const Scattering& s) {
+  Writer w;
+  w.pod(s.grass.regions);
+  w.pod(std::uint64_t(s.grass.candidates));
+  w.pod(std::uint64_t(s.grass.perRegion.size()));
+  for (const auto& r : s.grass.perRegion)
+    w.vec(r);
+  w.vec(s.plants);
+  w.vec(s.collisionOnly);
+  w.pod(s.collisionStats);
+  w.pod(s.survivalStats);
+  w.pod(s.gridSeconds);
+  w.pod(s.collisionSeconds);
+  w.pod(s.survivalSeconds);
+  return std::move(w.buffer());
+}
+
+Scattering decodeScattering(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  Scattering s;
+  s.grass.regions = r.pod<scatter::RegionGrid>();
+  s.grass.candidates = r.pod<std::uint64_t>();
+  s.grass.perRegion.resize(r.pod<std::uint64_t>());
+  for (auto& g : s.grass.perRegion)
+    g = r.vec<scatter::GrassInstance>();
+  s.plants = r.vec<scatter::Plant>();
+  s.collisionOnly = r.vec<scatter::Plant>();
+  s.collisionStats = r.pod<scatter::CollisionStats>();
+  s.survivalStats = r.pod<scatter::SurvivalStats>();
+  s.gridSeconds = r.pod<double>();
+  s.collisionSeconds = r.pod<double>();
+  s.survivalSeconds = r.pod<double>();
+  return s;
+}
+
 std::vector<char> encode(const Texturing& t) {
   Writer w;
   w.pod(std::uint64_t(t.textures.size()));

@@ -4,6 +4,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
 #include <vector>
@@ -19,6 +20,9 @@ Classification decodeClassification(const std::vector<char>& bytes, const Scene&
 
 std::vector<char> encode(const classify::Coast& c);
 classify::Coast decodeCoast(const std::vector<char>& bytes);
+
+std::vector<char> encode(const Scattering& s);
+Scattering decodeScattering(const std::vector<char>& bytes);
 
 std::vector<char> encode(const Texturing& t);
 Texturing decodeTexturing(const std::vector<char>& bytes);

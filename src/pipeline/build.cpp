@@ -8,6 +8,7 @@
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
 #include "stages/georeference.hpp"
+#include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
 #include <chrono>
@@ -81,12 +82,19 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         "texture", keys.texture, cache, result.stages,
         [&] { return *textureTerrain(scene, geo, classes, coast); }, cache::decodeTexturing);
 
+  std::optional<Scattering> scattered;
+  if (!scene.species.empty())
+    scattered = cachedStage<Scattering>(
+        "scatter", keys.scatter, cache, result.stages,
+        [&] { return *scatterCover(scene, geo, classes, coast); }, cache::decodeScattering);
+
   {
     const auto start = std::chrono::steady_clock::now();
     writeGeorefOutputs(bundle, scene, geo, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
     writeCoastOutputs(bundle, geo, coast, classes);
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
+    if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered);
     result.stages.push_back(
         {"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
          false});
@@ -99,6 +107,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   }
   report["coast"] = coastReport(scene, coast);
   if (textured) report["splat"] = splatReport(scene, *textured);
+  if (scattered) {
+    report["plants"] = plantsReport(scene, *scattered);
+    report["scatter"] = scatterReport(scene, *scattered);
+  }
   report["stages"] = stagesReport(result.stages);
   io::writeFileAtomic(bundle.path("report.json"), report.dump(2) + "\n");
   bundle.commit();

@@ -6,7 +6,12 @@
 #include "geo/hillshade.hpp"
 #include "io/image_file.hpp"
 #include "pipeline/previews.hpp"
+#include "scatter/cover_files.hpp"
+#include "scatter/plot.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 
 namespace macchia {
@@ -82,6 +87,106 @@ void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, c
   geo::GeoTiffOptions o;
   o.description = "Macchia colour map: weighted mean texture colours";
   geo::writeGeoTiff(bundle.path("colormap.tif"), {&r, &gr, &b}, geo.frame, o);
+}
+
+void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
+                         const classify::Coast& coast, const Scattering& sc) {
+  std::vector<scatter::SpeciesDef> defs;
+  std::vector<std::string> names;
+  for (const auto& s : scene.species)
+    defs.push_back(s.def), names.push_back(s.def.name);
+  static const char* kKinds[] = {"grass", "shrub", "tree", "rock"};
+
+  // plants.csv: one row per high-cover plant.
+  {
+    std::ofstream f(bundle.path("plants.csv"));
+    f << "species,kind,x_m,y_m,z_m,lon,lat,elevation_m,rotation_deg,scale,age,radius_m,height_m\n";
+    char buf[512];
+    for (const scatter::Plant& p : sc.plants) {
+      const auto& d = defs[p.species];
+      const double z = geo::sampleBilinear(geo.elevationM, p.x, p.y);
+      const geo::LonLat ll = geo.frame.toLonLat(p.x, p.y);
+      const double scale = p.radiusM / d.radiusM;
+      std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.3f,%.3f,%.8f,%.8f,%.3f,%.2f,%.4f,%d,%.3f,%.3f\n",
+                    d.name.c_str(), kKinds[int(d.kind)], double(p.x), double(p.y), z, ll.lon,
+                    ll.lat, z, p.rotation * 360.0 / 256.0, scale, int(p.age), double(p.radiusM),
+                    p.heightM * scale);
+      f << buf;
+    }
+  }
+  // plants.geojson: the same in lon/lat for QGIS.
+  {
+    std::vector<geo::Feature> features;
+    features.reserve(sc.plants.size());
+    for (const scatter::Plant& p : sc.plants) {
+      const auto& d = defs[p.species];
+      geo::Feature f;
+      f.kind = geo::Feature::Kind::Point;
+      f.parts = {{{double(p.x), double(p.y)}}};
+      const double scale = p.radiusM / d.radiusM;
+      f.properties = {{"species", d.name},
+                      {"kind", std::string(kKinds[int(d.kind)])},
+                      {"height_m", std::round(p.heightM * scale * 1000.0) / 1000.0},
+                      {"radius_m", std::round(double(p.radiusM) * 1000.0) / 1000.0},
+                      {"age", std::int64_t(p.age)}};
+      features.push_back(std::move(f));
+    }
+    geo::writeGeoJson(bundle.path("plants.geojson"), features, geo.frame, "plants");
+  }
+  // Grass: every instance in grass.bin; a per-region summary in grass_regions.csv.
+  scatter::writeGrassFile(bundle.path("grass.bin"), sc.grass, names);
+  {
+    std::ofstream f(bundle.path("grass_regions.csv"));
+    f << "region,col,row,x_min_m,y_max_m,count";
+    std::vector<int> grassSpecies;
+    for (std::size_t i = 0; i < defs.size(); ++i)
+      if (!defs[i].highCover()) grassSpecies.push_back(int(i)), f << "," << defs[i].name;
+    f << "\n";
+    const auto& rg = sc.grass.regions;
+    for (int r = 0; r < rg.count(); ++r) {
+      std::vector<std::size_t> per(defs.size(), 0);
+      for (const auto& g : sc.grass.perRegion[std::size_t(r)])
+        ++per[g.species];
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%d,%d,%d,%.3f,%.3f,%zu", r, r % rg.cols, r / rg.cols,
+                    rg.x0(r % rg.cols), rg.y1(r / rg.cols),
+                    sc.grass.perRegion[std::size_t(r)].size());
+      f << buf;
+      for (int s : grassSpecies)
+        f << "," << per[std::size_t(s)];
+      f << "\n";
+    }
+  }
+  // The paper's Fig. 4 on a window of the scene: centred on the region with the
+  // most high cover (or the scene centre).
+  scatter::PlotWindow w;
+  w.sizeM = scene.scatter.plotWindowM;
+  {
+    const auto& rg = sc.grass.regions;
+    std::vector<std::size_t> count(std::size_t(rg.count()), 0);
+    for (const auto& p : sc.plants)
+      ++count[std::size_t(rg.indexOf(p.x, p.y))];
+    const auto best = std::max_element(count.begin(), count.end()) - count.begin();
+    const geo::GridSpec& g = geo.elevationM.spec();
+    double cx = 0.5 * (g.xMinM + g.xMaxM()), cy = 0.5 * (g.yMinM() + g.yMaxM);
+    if (!sc.plants.empty()) {
+      cx = rg.x0(int(best) % rg.cols) + 0.5 * rg.regionM;
+      cy = rg.y1(int(best) / rg.cols) - 0.5 * rg.regionM;
+    }
+    w.x0 = cx - 0.5 * w.sizeM;
+    w.y1 = cy + 0.5 * w.sizeM;
+  }
+  io::writeImage(bundle.path("scatter_grid.png"),
+                 toImage(scatter::plotGrass(w, sc.grass, scene.scatter.grassCellM, defs, coast.sea,
+                                            "grass: jittered grid, roulette wheel")));
+  io::writeImage(bundle.path("scatter_collision.png"),
+                 toImage(scatter::plotPlants(w, sc.collisionOnly, defs, coast.sea,
+                                             "high cover: random placement with collisions")));
+  io::writeImage(
+      bundle.path("scatter_survival.png"),
+      toImage(scatter::plotPlants(w, sc.plants, defs, coast.sea,
+                                  scene.scatter.survival ? "high cover: survival simulation"
+                                                         : "high cover (survival off)")));
 }
 
 void writeClassPreview(const std::string& path, const Classification& c) {

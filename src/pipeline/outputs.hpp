@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
 #include <optional>
@@ -18,6 +19,9 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
                        const classify::Coast& coast, const std::optional<Classification>& classes);
 
 void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Texturing& t);
+
+void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
+                         const classify::Coast& coast, const Scattering& sc);
 
 // The class map PNG with its legend (also `macchia classify`).
 void writeClassPreview(const std::string& path, const Classification& c);

@@ -101,6 +101,44 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
   return j;
 }
 
+nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s) {
+  std::vector<std::size_t> n(scene.species.size(), 0);
+  for (const auto& p : s.plants)
+    ++n[p.species];
+  for (const auto& r : s.grass.perRegion)
+    for (const auto& g : r)
+      ++n[g.species];
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < scene.species.size(); ++i)
+    j[scene.species[i].def.name] = n[i];
+  return j;
+}
+
+nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
+  nlohmann::ordered_json j;
+  j["region_m"] = scene.scatter.regionM;
+  j["regions"] = {s.grass.regions.cols, s.grass.regions.rows};
+  j["grid"] = {{"seconds", r3(s.gridSeconds)},
+               {"cell_m", scene.scatter.grassCellM},
+               {"candidates", s.grass.candidates},
+               {"instances", s.grass.total()}};
+  j["collision"] = {{"seconds", r3(s.collisionSeconds)},
+                    {"target", s.collisionStats.target},
+                    {"placed", s.collisionStats.placed},
+                    {"attempts", s.collisionStats.attempts},
+                    {"sorts_rejected_by_collision", s.collisionStats.rejectedByCollision}};
+  if (scene.scatter.survival)
+    j["survival"] = {{"seconds", r3(s.survivalSeconds)},
+                     {"iterations", scene.scatter.survivalIterations},
+                     {"plants", s.plants.size()},
+                     {"seeds_dropped", s.survivalStats.seedsDropped},
+                     {"seeds_off_area", s.survivalStats.seedsOffArea},
+                     {"died_in_competition", s.survivalStats.diedInCompetition},
+                     {"died_of_age", s.survivalStats.diedOfAge}};
+  j["high_cover"] = scene.scatter.survival ? "survival" : "collision";
+  return j;
+}
+
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const StageRun& r : runs)

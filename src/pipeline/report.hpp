@@ -4,6 +4,7 @@
 #include "pipeline/build.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
 #include <nlohmann/json.hpp>
@@ -20,6 +21,9 @@ nlohmann::ordered_json hazeReport(const Scene& scene, const Classification& c);
 nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
 // "splat": textures (name, file, tile_m, map, channel, mean colour), maps, coverage.
 nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t);
+// "plants": count per species (high cover, and grass instances); "scatter": per algorithm.
+nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s);
+nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s);
 // "stages": per stage its seconds — the only place timings are written.
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs);
 

@@ -141,6 +141,30 @@ StageKeys stageKeys(const Scene& s) {
     h.u64(s.limits.maxImagePixels);
     k.texture = h.digest();
   }
+  {
+    Hasher h;
+    h.str("scatter").u64(kFormat).u64(k.georeference).u64(k.classify).u64(k.coast).u64(s.seed);
+    const auto& t = s.texturing; // the weight grid is the splat grid
+    h.boolean(t.cellM.has_value()).f64(t.cellM.value_or(0));
+    const auto& c = s.scatter;
+    h.f64(c.regionM)
+        .f64(c.grassCellM)
+        .f64(c.grassDensity)
+        .boolean(c.survival)
+        .f64(c.attemptsPerPlant);
+    h.u64(std::uint64_t(c.survivalIterations)).f64(c.survivalStart).u64(c.maxPlants);
+    h.u64(s.species.size());
+    for (const auto& sp : s.species) {
+      const auto& d = sp.def;
+      h.str(d.name).u64(std::uint64_t(d.kind)).f64(d.radiusM).f64(d.heightMinM).f64(d.heightMaxM);
+      h.f64(d.densityPerHa).f64(d.seedRadiusM).u64(std::uint64_t(d.seedsPerIteration));
+      h.u64(std::uint64_t(d.maturityAge)).u64(std::uint64_t(d.maxAge)).f64(d.growth);
+      h.u64(sp.weights.factors.size());
+      for (const auto& f : sp.weights.factors)
+        factor(h, f);
+    }
+    k.scatter = h.digest();
+  }
   return k;
 }
 

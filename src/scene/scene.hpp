@@ -7,6 +7,7 @@
 #include "geo/raster_source.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "geo/warp.hpp"
+#include "scatter/plants.hpp"
 #include "texturing/texture.hpp"
 #include "weights/factor.hpp"
 
@@ -75,6 +76,23 @@ struct TexturingSettings {
   std::vector<TextureDef> textures;
 };
 
+struct SpeciesSpec {
+  scatter::SpeciesDef def;
+  weights::WeightSpec weights;
+};
+
+struct ScatterSettings {
+  double regionM = 128.0;    // render regions (and terrain tiles are whole multiples)
+  double grassCellM = 2.0;   // jittered grid cell
+  double grassDensity = 1.0; // scales grass weights (no-grass share below)
+  bool survival = true;      // high cover: survival simulation (else collision scatter)
+  double attemptsPerPlant = 4.0;
+  int survivalIterations = 12;
+  double survivalStart = 0.3; // the survival run starts from this share of the density
+  std::size_t maxPlants = 5'000'000;
+  double plotWindowM = 300.0; // scatter_*.png window
+};
+
 struct OutputSettings {
   bool hillshade = true;
 };
@@ -92,6 +110,8 @@ struct Scene {
   classify::SeaSettings sea;
   std::vector<CustomRaster> rasters;
   TexturingSettings texturing;
+  std::vector<SpeciesSpec> species;
+  ScatterSettings scatter;
   Limits limits;
   OutputSettings output;
 };

@@ -273,6 +273,90 @@ void readTexturing(TomlTable& top, Scene& s) {
   }
 }
 
+void readScatter(TomlTable& top, Scene& s) {
+  auto& sc = s.scatter;
+  if (auto t = top.optTable("scatter")) {
+    sc.regionM = t->number("region_m", sc.regionM);
+    t->requireRange("region_m", sc.regionM, 8.0, 100000.0);
+    sc.grassCellM = t->number("grass_cell_m", sc.grassCellM);
+    t->requireRange("grass_cell_m", sc.grassCellM, 0.05, 1000.0);
+    sc.grassDensity = t->number("grass_density", sc.grassDensity);
+    t->requireRange("grass_density", sc.grassDensity, 0.0, 100.0);
+    sc.survival = t->choice("high_cover", {"survival", "collision"}, "survival") == "survival";
+    sc.attemptsPerPlant = t->number("attempts_per_plant", sc.attemptsPerPlant);
+    t->requireRange("attempts_per_plant", sc.attemptsPerPlant, 0.1, 1000.0);
+    sc.survivalIterations = int(t->integer("survival_iterations", sc.survivalIterations));
+    if (sc.survivalIterations < 0 || sc.survivalIterations > 10000)
+      t->fail("survival_iterations", "expected 0..10000");
+    sc.survivalStart = t->number("survival_start", sc.survivalStart);
+    t->requireRange("survival_start", sc.survivalStart, 0.0, 1.0);
+    if (auto m = t->optInteger("max_plants")) {
+      if (*m < 1) t->fail("max_plants", "expected a positive integer");
+      sc.maxPlants = std::size_t(*m);
+    }
+    sc.plotWindowM = t->number("plot_window_m", sc.plotWindowM);
+    t->requireRange("plot_window_m", sc.plotWindowM, 10.0, 100000.0);
+    t->finish();
+  }
+  double maxRadius = 0;
+  for (TomlTable& t : top.tables("species")) {
+    SpeciesSpec sp;
+    auto& d = sp.def;
+    d.name = t.string("name");
+    for (const auto& o : s.species)
+      if (o.def.name == d.name) t.fail("name", "species \"" + d.name + "\" is defined twice");
+    const std::string kind = t.choice("kind", {"grass", "shrub", "tree", "rock"}, "");
+    if (kind.empty())
+      throw InputError(t.whereTable() + ": missing key 'kind' (grass, shrub, tree or rock)");
+    d.kind = kind == "grass"   ? scatter::SpeciesKind::Grass
+             : kind == "shrub" ? scatter::SpeciesKind::Shrub
+             : kind == "tree"  ? scatter::SpeciesKind::Tree
+                               : scatter::SpeciesKind::Rock;
+    if (auto h = t.optNumbers("height_m", 2)) {
+      d.heightMinM = (*h)[0];
+      d.heightMaxM = (*h)[1];
+      if (!(d.heightMinM > 0 && d.heightMaxM >= d.heightMinM))
+        t.fail("height_m", "expected [min, max] heights with 0 < min <= max");
+    }
+    d.colour = readColour(t, "colour", {120, 140, 60});
+    if (d.highCover()) {
+      d.radiusM = t.number("radius_m");
+      if (!(d.radiusM > 0))
+        t.fail("radius_m", "expected a collision radius > 0 m, got " + std::to_string(d.radiusM));
+      d.densityPerHa = t.number("density_per_ha");
+      if (!(d.densityPerHa > 0))
+        t.fail("density_per_ha", "expected a density > 0 plants per hectare");
+      d.seedRadiusM = t.number("seed_radius_m", 4.0 * d.radiusM);
+      t.requirePositive("seed_radius_m", d.seedRadiusM);
+      d.seedsPerIteration = int(t.integer("seeds_per_iteration", d.seedsPerIteration));
+      if (d.seedsPerIteration < 0 || d.seedsPerIteration > 64)
+        t.fail("seeds_per_iteration", "expected 0..64");
+      d.maturityAge = int(t.integer("maturity_age", d.maturityAge));
+      if (d.maturityAge < 0 || d.maturityAge > 250) t.fail("maturity_age", "expected 0..250");
+      d.maxAge = int(t.integer("max_age", d.maxAge));
+      if (d.maxAge < 1 || d.maxAge > 250) t.fail("max_age", "expected 1..250 iterations");
+      d.growth = t.number("growth", d.growth);
+      t.requireRange("growth", d.growth, 0.0, 1.0);
+      maxRadius = std::max(maxRadius, d.radiusM);
+    } else {
+      for (const char* k : {"radius_m", "density_per_ha", "seed_radius_m", "seeds_per_iteration",
+                            "maturity_age", "max_age", "growth"})
+        if (t.has(k))
+          t.fail(k, "grass is scattered on the jittered grid: this key belongs to shrubs, trees "
+                    "and rocks");
+    }
+    sp.weights = scene::readWeights(t, s, "species:" + d.name);
+    t.finish();
+    s.species.push_back(std::move(sp));
+  }
+  if (s.species.size() > 250) top.fail("species", "at most 250 species");
+  // Regions of one scatter pass must not reach each other (collision_scatter.hpp).
+  if (sc.regionM < 8.0 * maxRadius)
+    top.fail("scatter", "scatter.region_m (" + std::to_string(sc.regionM) +
+                            " m) must be at least 8 x the largest radius_m (" +
+                            std::to_string(maxRadius) + " m)");
+}
+
 } // namespace
 
 std::uint64_t objectSeed(std::uint64_t sceneSeed, const std::string& name, std::uint64_t salt) {
@@ -352,6 +436,7 @@ Scene loadScene(const std::filesystem::path& file) {
 
   readRasters(top, s);
   readTexturing(top, s);
+  readScatter(top, s);
 
   if (auto t = top.optTable("limits")) {
     if (auto m = t->optInteger("max_cells")) {

@@ -1,6 +1,7 @@
 #include "geo/raster_source.hpp"
 #include "support/test_support.hpp"
 
+#include <functional>
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,8 +25,17 @@ const fs::path& sampleBuild() {
   return p;
 }
 
+// Timings are the only thing allowed to differ: every "seconds" key, and the
+// stage list (which says what was reused).
 nlohmann::json withoutTimings(nlohmann::json j) {
   j.erase("stages");
+  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
+    if (!v.is_object()) return;
+    v.erase("seconds");
+    for (auto& [k, child] : v.items())
+      strip(child);
+  };
+  strip(j);
   return j;
 }
 } // namespace

@@ -1,0 +1,31 @@
+#pragma once
+#include "geo/grid.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace macchia::scatter {
+
+// Where cover may grow and how much each species wants a spot: per-species
+// weight rasters (Eq. 1, precomputed) and the one sea mask. Non-owning.
+struct CoverField {
+  geo::GridSpec extent;                         // the DEM grid: nothing outside it
+  const geo::Grid<std::uint8_t>* sea = nullptr; // DEM grid, 1 = sea
+  const geo::Grid<float>* shoreDistanceM = nullptr;
+  std::vector<const geo::Grid<float>*> weights; // per species of the scene
+
+  bool inside(double x, double y) const { return extent.contains(x, y); }
+  // On land: the sea mask's cell is land and the point is on the land side of the shore.
+  bool onLand(double x, double y) const {
+    const auto& s = sea->spec();
+    const int c = std::clamp(int(std::floor(s.colOf(x) + 0.5)), 0, s.width - 1);
+    const int r = std::clamp(int(std::floor(s.rowOf(y) + 0.5)), 0, s.height - 1);
+    if ((*sea)(c, r)) return false;
+    return !shoreDistanceM || geo::sampleBilinear(*shoreDistanceM, x, y) >= 0.0;
+  }
+  double weight(int species, double x, double y) const {
+    return geo::sampleBilinear(*weights[std::size_t(species)], x, y);
+  }
+};
+
+} // namespace macchia::scatter

@@ -1,0 +1,110 @@
+#include "scatter/cover_files.hpp"
+
+#include "geo/error.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace macchia::scatter {
+
+namespace {
+template <class T> void put(std::ofstream& f, const T& v) {
+  f.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T> T get(std::ifstream& f, const std::string& path) {
+  T v;
+  if (!f.read(reinterpret_cast<char*>(&v), sizeof(T)))
+    throw InputError(path + ": truncated grass file");
+  return v;
+}
+} // namespace
+
+void writeGrassFile(const std::string& path, const GrassField& g,
+                    const std::vector<std::string>& names) {
+  std::ofstream f(path, std::ios::binary);
+  f.write("MACGRASS", 8);
+  put(f, std::uint32_t(1));
+  put(f, g.regions.xMinM);
+  put(f, g.regions.yMaxM);
+  put(f, g.regions.regionM);
+  put(f, std::int32_t(g.regions.cols));
+  put(f, std::int32_t(g.regions.rows));
+  put(f, std::uint32_t(names.size()));
+  for (const auto& n : names) {
+    put(f, std::uint16_t(n.size()));
+    f.write(n.data(), std::streamsize(n.size()));
+  }
+  std::uint64_t offset = 0;
+  for (const auto& r : g.perRegion) {
+    put(f, offset);
+    put(f, std::uint32_t(r.size()));
+    offset += r.size();
+  }
+  static_assert(sizeof(GrassInstance) == 8);
+  for (const auto& r : g.perRegion)
+    f.write(reinterpret_cast<const char*>(r.data()),
+            std::streamsize(r.size() * sizeof(GrassInstance)));
+  if (!f) throw InputError("output: cannot write " + path);
+}
+
+GrassField readGrassFile(const std::string& path, std::vector<std::string>* names) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError("grass: cannot open " + path);
+  char magic[8];
+  if (!f.read(magic, 8) || std::memcmp(magic, "MACGRASS", 8) != 0)
+    throw InputError(path + ": not a Macchia grass file");
+  if (get<std::uint32_t>(f, path) != 1) throw InputError(path + ": unsupported grass file version");
+  GrassField g;
+  g.regions.xMinM = get<double>(f, path);
+  g.regions.yMaxM = get<double>(f, path);
+  g.regions.regionM = get<double>(f, path);
+  g.regions.cols = get<std::int32_t>(f, path);
+  g.regions.rows = get<std::int32_t>(f, path);
+  if (g.regions.cols <= 0 || g.regions.rows <= 0 || g.regions.count() > 100'000'000)
+    throw InputError(path + ": bad region grid");
+  const auto n = get<std::uint32_t>(f, path);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::string s(get<std::uint16_t>(f, path), '\0');
+    f.read(s.data(), std::streamsize(s.size()));
+    if (names) names->push_back(std::move(s));
+  }
+  std::vector<std::uint32_t> counts(static_cast<std::size_t>(g.regions.count()));
+  for (auto& c : counts) {
+    get<std::uint64_t>(f, path);
+    c = get<std::uint32_t>(f, path);
+  }
+  g.perRegion.resize(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    g.perRegion[i].resize(counts[i]);
+    if (!f.read(reinterpret_cast<char*>(g.perRegion[i].data()),
+                std::streamsize(counts[i] * sizeof(GrassInstance))))
+      throw InputError(path + ": truncated grass file");
+  }
+  return g;
+}
+
+std::vector<PlantRow> readPlantsCsv(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError("plants: cannot open " + path);
+  std::string line;
+  std::getline(f, line); // header
+  std::vector<PlantRow> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> c;
+    while (std::getline(ss, cell, ','))
+      c.push_back(cell);
+    if (c.size() < 13) throw InputError(path + ": short row: " + line);
+    PlantRow r;
+    r.species = c[0];
+    r.x = std::stod(c[2]), r.y = std::stod(c[3]), r.z = std::stod(c[4]);
+    r.rotationDeg = std::stod(c[8]), r.scale = std::stod(c[9]), r.age = std::stoi(c[10]);
+    r.radiusM = std::stod(c[11]), r.heightM = std::stod(c[12]);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+} // namespace macchia::scatter

@@ -1,0 +1,69 @@
+#include "scatter/grass_scatter.hpp"
+
+#include "scatter/random.hpp"
+
+#include <cmath>
+#include <tbb/parallel_for.h>
+
+namespace macchia::scatter {
+
+GrassField scatterGrass(const CoverField& field, const std::vector<int>& grassSpecies,
+                        const RegionGrid& regions, const GrassSettings& s, std::uint64_t seed) {
+  GrassField out;
+  out.regions = regions;
+  out.perRegion.resize(std::size_t(regions.count()));
+  if (grassSpecies.empty()) return out;
+  const geo::GridSpec& g = field.extent;
+  const int nx = int(std::floor(g.widthM() / s.cellM)), ny = int(std::floor(g.heightM() / s.cellM));
+  std::vector<std::size_t> candidates(std::size_t(regions.count()), 0);
+  const int k = int(grassSpecies.size());
+  tbb::parallel_for(0, regions.count(), [&](int region) {
+    const int rc = region % regions.cols, rr = region / regions.cols;
+    // The grass cells whose centres lie in this region.
+    const double x0 = regions.x0(rc), y1 = regions.y1(rr);
+    const int i0 = std::max(0, int(std::ceil((x0 - g.xMinM) / s.cellM - 0.5)));
+    const int i1 = std::min(nx, int(std::ceil((x0 + regions.regionM - g.xMinM) / s.cellM - 0.5)));
+    const int j0 = std::max(0, int(std::ceil((g.yMaxM - y1) / s.cellM - 0.5)));
+    const int j1 = std::min(ny, int(std::ceil((g.yMaxM - y1 + regions.regionM) / s.cellM - 0.5)));
+    Pcg32 rng(streamOf(seed, 0x4752415353ull /* GRASS */, std::uint64_t(region)));
+    std::vector<double> w(static_cast<std::size_t>(k));
+    auto& dst = out.perRegion[std::size_t(region)];
+    const double step = 65536.0 / regions.regionM;
+    for (int j = j0; j < j1; ++j)
+      for (int i = i0; i < i1; ++i) {
+        const double x = g.xMinM + (i + rng.uniform()) * s.cellM;
+        const double y = g.yMaxM - (j + rng.uniform()) * s.cellM;
+        const double u = rng.uniform();
+        const std::uint32_t bits = rng.next();
+        ++candidates[std::size_t(region)];
+        if (!field.onLand(x, y)) continue;
+        double total = 0;
+        for (int q = 0; q < k; ++q)
+          total += (w[q] = field.weight(grassSpecies[q], x, y));
+        const double grow = std::min(1.0, s.density * total);
+        if (!(u < grow)) continue;
+        // Roulette: u / grow is uniform in [0, 1) given that grass grows.
+        double pick = (u / grow) * total, acc = 0;
+        int chosen = k - 1;
+        for (int q = 0; q < k; ++q) {
+          acc += w[q];
+          if (pick < acc) {
+            chosen = q;
+            break;
+          }
+        }
+        GrassInstance gi;
+        gi.u = std::uint16_t(std::clamp((x - x0) * step, 0.0, 65535.0));
+        gi.v = std::uint16_t(std::clamp((y1 - y) * step, 0.0, 65535.0));
+        gi.species = std::uint8_t(grassSpecies[chosen]);
+        gi.scale = std::uint8_t(bits & 255u);
+        gi.rotation = std::uint8_t((bits >> 8) & 255u);
+        dst.push_back(gi);
+      }
+  });
+  for (std::size_t c : candidates)
+    out.candidates += c;
+  return out;
+}
+
+} // namespace macchia::scatter

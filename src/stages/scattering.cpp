@@ -1,0 +1,82 @@
+#include "stages/scattering.hpp"
+
+#include "scatter/grass_scatter.hpp"
+#include "stages/texturing.hpp"
+#include "weights/weighting.hpp"
+
+#include <chrono>
+
+namespace macchia {
+
+namespace {
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+} // namespace
+
+std::vector<geo::Grid<float>> speciesWeights(const Scene& scene, const Georeferenced& geo,
+                                             const std::optional<Classification>& classes,
+                                             const classify::Coast& coast) {
+  std::vector<weights::WeightSpec> specs;
+  for (const SpeciesSpec& s : scene.species)
+    specs.push_back(s.weights);
+  const weights::Parameters params(parameterInputs(geo, classes, coast));
+  return weights::GridWeighting(specs, params, splatGrid(scene, geo.elevationM.spec())).grids();
+}
+
+std::optional<Scattering> scatterCover(const Scene& scene, const Georeferenced& geo,
+                                       const std::optional<Classification>& classes,
+                                       const classify::Coast& coast) {
+  if (scene.species.empty()) return std::nullopt;
+  const std::vector<geo::Grid<float>> w = speciesWeights(scene, geo, classes, coast);
+  scatter::CoverField field;
+  field.extent = geo.elevationM.spec();
+  field.sea = &coast.sea;
+  field.shoreDistanceM = &coast.distanceToShoreM;
+  for (const auto& g : w)
+    field.weights.push_back(&g);
+  std::vector<scatter::SpeciesDef> defs;
+  std::vector<int> grass, high;
+  for (std::size_t i = 0; i < scene.species.size(); ++i) {
+    defs.push_back(scene.species[i].def);
+    (defs.back().highCover() ? high : grass).push_back(int(i));
+  }
+  const auto& sc = scene.scatter;
+  const scatter::RegionGrid regions = scatter::RegionGrid::over(field.extent, sc.regionM);
+  const std::uint64_t seed = geo::mix64(scene.seed ^ 0x53434154544552ull); // "SCATTER"
+
+  Scattering out;
+  auto t = std::chrono::steady_clock::now();
+  out.grass = scatter::scatterGrass(field, grass, regions, {sc.grassCellM, sc.grassDensity}, seed);
+  out.gridSeconds = since(t);
+
+  t = std::chrono::steady_clock::now();
+  scatter::CollisionSettings cs;
+  cs.attemptsPerPlant = sc.attemptsPerPlant;
+  cs.maxPlants = sc.maxPlants;
+  out.collisionOnly =
+      scatter::scatterHighCover(field, defs, high, regions, cs, seed, &out.collisionStats);
+  out.collisionSeconds = since(t);
+
+  if (sc.survival) {
+    t = std::chrono::steady_clock::now();
+    cs.densityScale = sc.survivalStart;
+    auto start = scatter::scatterHighCover(field, defs, high, regions, cs, geo::mix64(seed + 1));
+    // Start from a population of mixed ages, as in a grown landscape.
+    for (std::size_t i = 0; i < start.size(); ++i) {
+      const auto& d = defs[start[i].species];
+      start[i].age =
+          std::uint8_t((geo::mix64(seed ^ i) % std::uint64_t(std::max(1, d.maxAge / 2))));
+    }
+    const auto capacity = scatter::regionTargets(field, defs, high, regions, 1.0);
+    out.plants = scatter::simulateSurvival(field, defs, std::move(start), regions, capacity,
+                                           {sc.survivalIterations}, geo::mix64(seed + 2),
+                                           &out.survivalStats);
+    out.survivalSeconds = since(t);
+  } else {
+    out.plants = out.collisionOnly;
+  }
+  return out;
+}
+
+} // namespace macchia

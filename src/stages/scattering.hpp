@@ -1,0 +1,36 @@
+#pragma once
+// Stage 5: terrain cover (PIPELINE.md §6).
+#include "classify/coast.hpp"
+#include "scatter/collision_scatter.hpp"
+#include "scatter/plants.hpp"
+#include "scatter/survival.hpp"
+#include "scene/scene.hpp"
+#include "stages/classification.hpp"
+#include "stages/georeference.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace macchia {
+
+struct Scattering {
+  scatter::GrassField grass;          // details, per region
+  std::vector<scatter::Plant> plants; // high cover: the final result
+  std::vector<scatter::Plant>
+      collisionOnly; // the collision scatter at full density (Fig. 4 middle)
+  scatter::CollisionStats collisionStats;
+  scatter::SurvivalStats survivalStats;
+  double gridSeconds = 0, collisionSeconds = 0, survivalSeconds = 0;
+};
+
+// Per-species weight rasters (Eq. 1) on the splat grid, one per scene species.
+std::vector<geo::Grid<float>> speciesWeights(const Scene& scene, const Georeferenced& geo,
+                                             const std::optional<Classification>& classes,
+                                             const classify::Coast& coast);
+
+// nullopt when the scene declares no species.
+std::optional<Scattering> scatterCover(const Scene& scene, const Georeferenced& geo,
+                                       const std::optional<Classification>& classes,
+                                       const classify::Coast& coast);
+
+} // namespace macchia

@@ -1,0 +1,140 @@
+#include "geo/error.hpp"
+#include "geo/raster_source.hpp"
+#include "scatter/cover_files.hpp"
+#include "scene/scene.hpp"
+#include "stages/coastline.hpp"
+#include "stages/scattering.hpp"
+#include "support/test_support.hpp"
+
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <ogrsf_frmts.h>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path& sampleBuild() {
+  static const fs::path out = [] {
+    const fs::path o = test::freshDir("scatter_sample") / "b";
+    const auto r =
+        test::runMacchia({"build", test::sampleScene().string(), "-o", o.string(), "-q"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return o;
+  }();
+  return out;
+}
+
+std::string sceneError(const std::string& species) {
+  const fs::path dir = test::freshDir("species_scene");
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
+                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+                                      "\"\n" + species);
+  try {
+    loadScene(dir / "s.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
+  const auto j = nlohmann::json::parse(test::readFile(sampleBuild() / "report.json"));
+  const auto rows = scatter::readPlantsCsv((sampleBuild() / "plants.csv").string());
+  std::vector<std::string> names;
+  const auto grass = scatter::readGrassFile((sampleBuild() / "grass.bin").string(), &names);
+  const Scene scene = loadScene(test::sampleScene());
+  ASSERT_EQ(names.size(), scene.species.size());
+  std::map<std::string, std::size_t> counted;
+  for (const auto& r : rows)
+    ++counted[r.species];
+  for (const auto& region : grass.perRegion)
+    for (const auto& g : region)
+      ++counted[names[g.species]];
+  for (const auto& s : scene.species)
+    EXPECT_EQ(counted[s.def.name], j["plants"][s.def.name].get<std::size_t>()) << s.def.name;
+  EXPECT_GT(rows.size(), 50000u);       // maquis on the Carmel
+  EXPECT_GT(grass.total(), 1'000'000u); // millions of grass billboards
+  EXPECT_EQ(grass.total(), j["scatter"]["grid"]["instances"].get<std::size_t>());
+  for (const char* f :
+       {"scatter_grid.png", "scatter_collision.png", "scatter_survival.png", "grass_regions.csv"})
+    EXPECT_TRUE(fs::exists(sampleBuild() / f)) << f;
+  // Mediterranean: mostly low shrubs, few tall trees.
+  std::size_t shrubs = 0, trees = 0;
+  for (const auto& s : scene.species) {
+    const auto n = j["plants"][s.def.name].get<std::size_t>();
+    if (s.def.kind == scatter::SpeciesKind::Shrub) shrubs += n;
+    if (s.def.kind == scatter::SpeciesKind::Tree) trees += n;
+  }
+  EXPECT_GT(shrubs, 5 * trees);
+  geo::initGdal();
+  GDALDataset* ds = GDALDataset::Open((sampleBuild() / "plants.geojson").c_str(), GDAL_OF_VECTOR);
+  ASSERT_TRUE(ds);
+  ASSERT_TRUE(ds->GetLayer(0)->GetSpatialRef());
+  EXPECT_EQ(std::size_t(ds->GetLayer(0)->GetFeatureCount()), rows.size());
+  GDALClose(ds);
+}
+
+TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
+  const Scene scene = loadScene(test::sampleScene());
+  const Georeferenced geo = Georeferencer(scene).run();
+  const auto classes = classifyImage(scene, geo);
+  const auto coast = reconstructCoastline(scene, geo, classes);
+  const auto sc = scatterCover(scene, geo, classes, coast);
+  ASSERT_TRUE(sc);
+  const auto w = speciesWeights(scene, geo, classes, coast);
+  const auto& sea = coast.sea;
+  auto seaAt = [&](double x, double y) {
+    const int c = int(std::floor(sea.spec().colOf(x) + 0.5)),
+              r = int(std::floor(sea.spec().rowOf(y) + 0.5));
+    return sea(std::clamp(c, 0, sea.width() - 1), std::clamp(r, 0, sea.height() - 1)) != 0;
+  };
+  for (const auto& p : sc->plants) {
+    ASSERT_FALSE(seaAt(p.x, p.y));
+    ASSERT_GT(geo::sampleBilinear(w[p.species], p.x, p.y), 0.0)
+        << scene.species[p.species].def.name;
+  }
+  std::size_t checked = 0;
+  for (int r = 0; r < sc->grass.regions.count(); ++r)
+    for (const auto& g : sc->grass.perRegion[std::size_t(r)]) {
+      if (++checked % 7) continue;
+      const auto p = sc->grass.position(r, g);
+      ASSERT_FALSE(seaAt(p[0], p[1]));
+      ASSERT_GT(geo::sampleBilinear(w[g.species], p[0], p[1]), 0.0);
+    }
+  // Rocks only on slopes of 12° and more (their slope factor), up to the weight grid's
+  // interpolation.
+  for (const auto& p : sc->plants) {
+    if (scene.species[p.species].def.kind == scatter::SpeciesKind::Rock) {
+      EXPECT_GT(geo::sampleBilinear(geo.terrain.slopeDeg, p.x, p.y), 8.0);
+    }
+  }
+}
+
+TEST(SpeciesRules, badSpeciesAreClearErrorsNamingTheKey) {
+  EXPECT_NE(sceneError(
+                "[[species]]\nname = \"a\"\nkind = \"shrub\"\nradius_m = -1\ndensity_per_ha = 10\n")
+                .find("s.toml:6 species[0].radius_m: expected a collision radius > 0 m"),
+            std::string::npos);
+  EXPECT_NE(
+      sceneError("[[species]]\nname = \"a\"\nkind = \"tree\"\nradius_m = 2\ndensity_per_ha = 0\n")
+          .find("species[0].density_per_ha: expected a density > 0"),
+      std::string::npos);
+  EXPECT_NE(
+      sceneError("[[species]]\nname = \"a\"\nkind = \"shrub\"\nradius_m = 1\ndensity_per_ha = 10\n"
+                 "weights = [{ param = \"rainfall\", min = 0, max = 1 }]\n")
+          .find("species[0].weights[0].param: expected one of"),
+      std::string::npos);
+  EXPECT_NE(sceneError("[[species]]\nname = \"a\"\nkind = \"shrub\"\nradius_m = 1\ndensity_per_ha "
+                       "= 10\nheigth_m = [1, 2]\n")
+                .find("species[0].heigth_m: unknown key"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[species]]\nname = \"a\"\nkind = \"grass\"\nradius_m = 1\n")
+                .find("species[0].radius_m: grass is scattered on the jittered grid"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[[species]]\nname = \"a\"\nkind = \"fern\"\n")
+                .find("species[0].kind: expected one of"),
+            std::string::npos);
+}

@@ -1,0 +1,210 @@
+#include "scatter/collision_scatter.hpp"
+#include "scatter/grass_scatter.hpp"
+#include "scatter/survival.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+using namespace macchia;
+using namespace macchia::scatter;
+
+namespace {
+// 400 x 300 m of land (a strip of sea on the west), weights constant per species.
+struct Field {
+  geo::GridSpec dem{40, 30, 0, 300, 10};
+  geo::Grid<std::uint8_t> sea{dem, 0};
+  geo::Grid<float> shore{dem, 100.0f};
+  std::vector<geo::Grid<float>> w;
+  CoverField field;
+  explicit Field(std::vector<float> weights, bool withSea = true) {
+    if (withSea)
+      for (int r = 0; r < 30; ++r)
+        for (int c = 0; c < 4; ++c)
+          sea(c, r) = 1, shore(c, r) = -50;
+    for (float v : weights)
+      w.emplace_back(geo::GridSpec{80, 60, 0, 300, 5}, v);
+    field.extent = dem;
+    field.sea = &sea;
+    field.shoreDistanceM = &shore;
+    for (auto& g : w)
+      field.weights.push_back(&g);
+  }
+};
+
+SpeciesDef shrub(double radius, double density) {
+  SpeciesDef s;
+  s.kind = SpeciesKind::Shrub;
+  s.radiusM = radius;
+  s.densityPerHa = density;
+  s.seedRadiusM = 4 * radius;
+  s.seedsPerIteration = 3;
+  s.maturityAge = 1;
+  s.maxAge = 60;
+  s.growth = 0.2;
+  return s;
+}
+
+double sameSpeciesNeighbourShare(const std::vector<Plant>& p) {
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double best = 1e18;
+    std::size_t bj = i;
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (i == j) continue;
+      const double d = std::hypot(p[i].x - p[j].x, p[i].y - p[j].y);
+      if (d < best) best = d, bj = j;
+    }
+    same += p[bj].species == p[i].species;
+  }
+  return double(same) / double(p.size());
+}
+
+void expectNoOverlap(const std::vector<Plant>& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      ASSERT_GE(std::hypot(p[i].x - p[j].x, p[i].y - p[j].y), p[i].radiusM + p[j].radiusM - 1e-4)
+          << i << " and " << j;
+}
+} // namespace
+
+TEST(GrassGrid, exactlyOneCandidatePerCellAndEachInstanceInsideItsCell) {
+  Field f({1.0f}, false);
+  const RegionGrid regions = RegionGrid::over(f.dem, 64);
+  const GrassField g = scatterGrass(f.field, {0}, regions, {2.0, 1.0}, 42);
+  EXPECT_EQ(g.candidates, std::size_t(200 * 150));
+  EXPECT_EQ(g.total(), std::size_t(200 * 150)); // weight 1 everywhere: every cell grows grass
+  std::vector<int> perCell(200 * 150, 0);
+  for (int r = 0; r < regions.count(); ++r)
+    for (const auto& gi : g.perRegion[std::size_t(r)]) {
+      const auto p = g.position(r, gi);
+      const int cx = int(std::floor(p[0] / 2.0)), cy = int(std::floor((300.0 - p[1]) / 2.0));
+      ASSERT_TRUE(cx >= 0 && cx < 200 && cy >= 0 && cy < 150);
+      ++perCell[std::size_t(cy) * 200 + std::size_t(cx)];
+      EXPECT_EQ(regions.indexOf(p[0], p[1]), r); // grouped into its own region
+    }
+  for (int n : perCell)
+    ASSERT_EQ(n, 1);
+}
+
+TEST(GrassGrid, rouletteFrequenciesMatchTheWeights) {
+  Field f({0.2f, 0.3f, 0.5f}, false);
+  const GrassField g = scatterGrass(f.field, {0, 1, 2}, RegionGrid::over(f.dem, 64), {1.0, 1.0}, 7);
+  std::array<double, 3> n{};
+  for (const auto& r : g.perRegion)
+    for (const auto& gi : r)
+      ++n[gi.species];
+  const double total = n[0] + n[1] + n[2];
+  EXPECT_EQ(total, 400.0 * 300.0); // the weights sum to 1: no "no grass" share
+  const double expected[3] = {0.2 * total, 0.3 * total, 0.5 * total};
+  double chi2 = 0;
+  for (int k = 0; k < 3; ++k)
+    chi2 += (n[k] - expected[k]) * (n[k] - expected[k]) / expected[k];
+  EXPECT_LT(chi2, 13.8); // chi-square, 2 degrees of freedom, p = 0.001
+}
+
+TEST(GrassGrid, lowTotalWeightLeavesTheNoGrassShareAndNothingGrowsInTheSea) {
+  Field f({0.1f, 0.3f});
+  const GrassField g = scatterGrass(f.field, {0, 1}, RegionGrid::over(f.dem, 64), {1.0, 1.0}, 3);
+  const double landCells = 360.0 * 300.0;
+  EXPECT_NEAR(double(g.total()) / landCells, 0.4, 0.01); // P(grass) = min(1, W) = 0.4
+  for (int r = 0; r < g.regions.count(); ++r)
+    for (const auto& gi : g.perRegion[std::size_t(r)])
+      ASSERT_GE(g.position(r, gi)[0], 40.0);
+}
+
+TEST(HighCover, noTwoPlantsOverlapAndTheTargetDensityIsReached) {
+  Field f({1.0f, 1.0f});
+  const std::vector<SpeciesDef> species{shrub(1.5, 150), shrub(3.0, 60)};
+  CollisionStats stats;
+  const auto plants =
+      scatterHighCover(f.field, species, {0, 1}, RegionGrid::over(f.dem, 64), {}, 11, &stats);
+  expectNoOverlap(plants);
+  EXPECT_NEAR(double(stats.target), (150.0 + 60.0) * 10.8, 2.0); // 10.8 ha of land
+  EXPECT_GE(plants.size(), stats.target * 95 / 100);
+  for (const Plant& p : plants)
+    EXPECT_GE(p.x, 40.0f - 1e-3f);
+}
+
+TEST(HighCover, collisionsHoldAcrossRegionBorders) {
+  Field f({1.0f}, false);
+  // Dense enough that plants crowd every border of the 32 m regions.
+  const auto plants =
+      scatterHighCover(f.field, {shrub(1.0, 1500)}, {0}, RegionGrid::over(f.dem, 32), {}, 5);
+  EXPECT_GT(plants.size(), 10000u);
+  expectNoOverlap(plants);
+}
+
+TEST(HighCover, noPlantWhereItsWeightIsZero) {
+  Field f({1.0f, 0.0f});
+  for (int r = 0; r < 60; ++r)
+    for (int c = 0; c < 40; ++c)
+      f.w[0](c, r) = 0.0f; // species 0 absent from the west half
+  const auto plants = scatterHighCover(f.field, {shrub(1.0, 200), shrub(1.0, 200)}, {0, 1},
+                                       RegionGrid::over(f.dem, 64), {}, 9);
+  EXPECT_GT(plants.size(), 500u);
+  for (const Plant& p : plants) {
+    EXPECT_EQ(p.species, 0);
+    EXPECT_GT(p.x, 195.0f); // the 5 m weight cells ramp over one cell
+  }
+}
+
+TEST(Survival, growsSameSpeciesGrovesWhereCollisionScatteringMixes) {
+  Field f({1.0f, 1.0f}, false);
+  const std::vector<SpeciesDef> species{shrub(1.5, 120), shrub(1.5, 120)};
+  const RegionGrid regions = RegionGrid::over(f.dem, 64);
+  const auto random = scatterHighCover(f.field, species, {0, 1}, regions, {}, 21);
+  CollisionSettings sparse;
+  sparse.densityScale = 0.1;
+  const auto start = scatterHighCover(f.field, species, {0, 1}, regions, sparse, 22);
+  const auto capacity = regionTargets(f.field, species, {0, 1}, regions, 1.0);
+  const auto grown = simulateSurvival(f.field, species, start, regions, capacity, {25}, 23);
+  expectNoOverlap(grown);
+  // At the same density (within 15 %).
+  EXPECT_NEAR(double(grown.size()), double(random.size()), 0.15 * double(random.size()));
+  const double mixed = sameSpeciesNeighbourShare(random), groves = sameSpeciesNeighbourShare(grown);
+  EXPECT_NEAR(mixed, 0.5, 0.06);
+  EXPECT_GT(groves, mixed + 0.2) << "random " << mixed << ", survival " << groves;
+}
+
+TEST(Survival, theOldDieAndRocksStay) {
+  Field f({1.0f, 1.0f}, false);
+  SpeciesDef annual = shrub(1.0, 100);
+  annual.maxAge = 2;
+  annual.seedsPerIteration = 0;
+  SpeciesDef rock = shrub(1.0, 20);
+  rock.kind = SpeciesKind::Rock;
+  const RegionGrid regions = RegionGrid::over(f.dem, 64);
+  const auto start = scatterHighCover(f.field, {annual, rock}, {0, 1}, regions, {}, 1);
+  std::size_t rocks = 0;
+  for (const auto& p : start)
+    rocks += p.species == 1;
+  const auto after =
+      simulateSurvival(f.field, {annual, rock}, start, regions,
+                       regionTargets(f.field, {annual, rock}, {0, 1}, regions, 1.0), {4}, 2);
+  EXPECT_EQ(after.size(), rocks);
+  for (const auto& p : after)
+    EXPECT_EQ(p.species, 1);
+}
+
+TEST(Scatter, sameSeedSamePlantsWithOneAndTwoThreads) {
+  Field f({0.7f, 0.5f, 1.0f});
+  const std::vector<SpeciesDef> species{shrub(1.2, 200), shrub(2.0, 80), SpeciesDef{}};
+  const RegionGrid regions = RegionGrid::over(f.dem, 64);
+  auto run = [&](int threads) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    auto plants = scatterHighCover(f.field, species, {0, 1}, regions, {}, 77);
+    plants = simulateSurvival(f.field, species, plants, regions,
+                              regionTargets(f.field, species, {0, 1}, regions, 1.0), {6}, 78);
+    const GrassField g = scatterGrass(f.field, {2}, regions, {1.5, 1.0}, 79);
+    std::string bytes(reinterpret_cast<const char*>(plants.data()), plants.size() * sizeof(Plant));
+    for (const auto& r : g.perRegion)
+      bytes.append(reinterpret_cast<const char*>(r.data()), r.size() * sizeof(GrassInstance));
+    return bytes;
+  };
+  const std::string one = run(1), two = run(2);
+  EXPECT_GT(one.size(), 1000u);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, run(2));
+}
