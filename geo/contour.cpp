@@ -49,7 +49,7 @@ Ring toRing(const OGRLinearRing* r, const GridSpec& g) {
     LocalXY p{r->getX(i), r->getY(i)};
     // Snap points on the outer edge exactly onto it (the mirror puts them
     // there up to float rounding of the field).
-    const double eps = 1e-4 * g.cellM;
+    const double eps = 0.05 * g.cellM; // only the padding puts points this close to the edge
     if (std::abs(p.x - g.xMinM) < eps) p.x = g.xMinM;
     if (std::abs(p.x - g.xMaxM()) < eps) p.x = g.xMaxM();
     if (std::abs(p.y - g.yMinM()) < eps) p.y = g.yMinM();

@@ -22,6 +22,9 @@ add_library(macchia_core STATIC
   scatter/plot.cpp
   scatter/cover_files.cpp
   stages/scattering.cpp
+  mesh/mesher.cpp
+  mesh/gltf_writer.cpp
+  stages/meshing.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp
@@ -35,7 +38,7 @@ add_library(macchia_core STATIC
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
   PUBLIC macchia::geo macchia::classify tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc)
+  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc CGAL::CGAL)
 macchia_target_settings(macchia_core)
 add_library(macchia::core ALIAS macchia_core)
 
@@ -45,6 +48,7 @@ add_executable(macchia
   app/cmd_info.cpp
   app/cmd_build.cpp
   app/cmd_classify.cpp
+  app/cmd_mesh.cpp
 )
 target_link_libraries(macchia PRIVATE macchia::core CLI11::CLI11)
 macchia_target_settings(macchia)

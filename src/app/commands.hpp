@@ -7,5 +7,6 @@ namespace macchia::app {
 void addInfoCommand(CLI::App& app, int& exitCode);
 void addBuildCommand(CLI::App& app, int& exitCode);
 void addClassifyCommand(CLI::App& app, int& exitCode);
+void addMeshCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app

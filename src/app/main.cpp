@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   macchia::app::addInfoCommand(app, exitCode);
   macchia::app::addBuildCommand(app, exitCode);
   macchia::app::addClassifyCommand(app, exitCode);
+  macchia::app::addMeshCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

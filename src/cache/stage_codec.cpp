@@ -188,6 +188,62 @@ Scattering decodeScattering(const std::vector<char>& bytes) {
   return s;
 }
 
+std::vector<char> encode(const Meshing& m) {
+  Writer w;
+  const auto& t = m.mesh;
+  w.pod(t.cols);
+  w.pod(t.rows);
+  w.vec(t.boundsM);
+  w.pod(t.tileM);
+  w.pod(t.maxErrorM);
+  w.pod(t.rmsErrorM);
+  w.pod(m.seconds);
+  w.pod(std::uint64_t(t.tiles.size()));
+  for (const auto& tile : t.tiles) {
+    w.pod(tile.col);
+    w.pod(tile.row);
+    w.pod(tile.x0), w.pod(tile.y0), w.pod(tile.x1), w.pod(tile.y1);
+    w.pod(std::uint64_t(tile.lods.size()));
+    for (const auto& l : tile.lods) {
+      w.pod(l.errorBoundM);
+      w.vec(l.positions);
+      w.vec(l.normals);
+      w.vec(l.uvs);
+      w.vec(l.indices);
+    }
+  }
+  return std::move(w.buffer());
+}
+
+Meshing decodeMeshing(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  Meshing m;
+  auto& t = m.mesh;
+  t.cols = r.pod<int>();
+  t.rows = r.pod<int>();
+  t.boundsM = r.vec<double>();
+  t.tileM = r.pod<double>();
+  t.maxErrorM = r.pod<double>();
+  t.rmsErrorM = r.pod<double>();
+  m.seconds = r.pod<double>();
+  t.tiles.resize(r.pod<std::uint64_t>());
+  for (auto& tile : t.tiles) {
+    tile.col = r.pod<int>();
+    tile.row = r.pod<int>();
+    tile.x0 = r.pod<double>(), tile.y0 = r.pod<double>(), tile.x1 = r.pod<double>(),
+    tile.y1 = r.pod<double>();
+    tile.lods.resize(r.pod<std::uint64_t>());
+    for (auto& l : tile.lods) {
+      l.errorBoundM = r.pod<double>();
+      l.positions = r.vec<std::array<float, 3>>();
+      l.normals = r.vec<std::array<float, 3>>();
+      l.uvs = r.vec<std::array<float, 2>>();
+      l.indices = r.vec<std::uint32_t>();
+    }
+  }
+  return m;
+}
+
 std::vector<char> encode(const Texturing& t) {
   Writer w;
   w.pod(std::uint64_t(t.textures.size()));

@@ -4,6 +4,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
@@ -23,6 +24,9 @@ classify::Coast decodeCoast(const std::vector<char>& bytes);
 
 std::vector<char> encode(const Scattering& s);
 Scattering decodeScattering(const std::vector<char>& bytes);
+
+std::vector<char> encode(const Meshing& m);
+Meshing decodeMeshing(const std::vector<char>& bytes);
 
 std::vector<char> encode(const Texturing& t);
 Texturing decodeTexturing(const std::vector<char>& bytes);

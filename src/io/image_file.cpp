@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <filesystem>
 
@@ -22,6 +23,18 @@ void writeImage(const std::string& path, int width, int height, int channels,
 
 void writeImage(const std::string& path, const Image8& image) {
   writeImage(path, image.width, image.height, image.channels, image.pixels.data());
+}
+
+std::vector<std::uint8_t> encodePng(const Image8& image) {
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create("png");
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (!out || !out->set_ioproxy(&proxy) || !out->open("memory.png", spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close())
+    throw InputError("output: cannot encode a PNG in memory");
+  return {bytes.begin(), bytes.end()};
 }
 
 namespace {

@@ -25,6 +25,8 @@ struct Image16 {
 void writeImage(const std::string& path, const Image8& image);
 void writeImage(const std::string& path, int width, int height, int channels,
                 const std::uint8_t* pixels);
+// Encodes 8-bit pixels as a PNG in memory (for embedding, e.g. in glTF).
+std::vector<std::uint8_t> encodePng(const Image8& image);
 // Reads any image as 8-bit (integer data scaled by OIIO) with its channel count.
 Image8 readImage8(const std::string& path);
 // Reads an image keeping 16-bit integer values as they are (heightmaps).

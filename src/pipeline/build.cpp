@@ -8,6 +8,7 @@
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
 #include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
@@ -88,6 +89,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         "scatter", keys.scatter, cache, result.stages,
         [&] { return *scatterCover(scene, geo, classes, coast); }, cache::decodeScattering);
 
+  const Meshing meshed = cachedStage<Meshing>(
+      "mesh", keys.mesh, cache, result.stages, [&] { return meshTerrain(scene, geo, coast); },
+      cache::decodeMeshing);
+
   {
     const auto start = std::chrono::steady_clock::now();
     writeGeorefOutputs(bundle, scene, geo, coast);
@@ -95,6 +100,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     writeCoastOutputs(bundle, geo, coast, classes);
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
     if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered);
+    writeMeshOutputs(bundle, geo, meshed, textured);
     result.stages.push_back(
         {"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
          false});
@@ -107,6 +113,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   }
   report["coast"] = coastReport(scene, coast);
   if (textured) report["splat"] = splatReport(scene, *textured);
+  report["mesh"] = meshReport(meshed);
   if (scattered) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);

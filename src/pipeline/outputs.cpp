@@ -5,13 +5,16 @@
 #include "geo/geotiff.hpp"
 #include "geo/hillshade.hpp"
 #include "io/image_file.hpp"
+#include "mesh/gltf_writer.hpp"
 #include "pipeline/previews.hpp"
 #include "scatter/cover_files.hpp"
 #include "scatter/plot.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 namespace macchia {
@@ -187,6 +190,14 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
       toImage(scatter::plotPlants(w, sc.plants, defs, coast.sea,
                                   scene.scatter.survival ? "high cover: survival simulation"
                                                          : "high cover (survival off)")));
+}
+
+void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,
+                      const std::optional<Texturing>& texturing) {
+  mesh::GltfOptions o;
+  o.name = "terrain";
+  if (texturing) o.baseColourPng = io::encodePng(toImage(texturing->splat.colourMap));
+  mesh::writeTerrainGlb(bundle.path("terrain.glb"), m.mesh, &geo.frame, o);
 }
 
 void writeClassPreview(const std::string& path, const Classification& c) {

@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
@@ -22,6 +23,10 @@ void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, c
 
 void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
                          const classify::Coast& coast, const Scattering& sc);
+
+// terrain.glb, textured with the colour map when there is one.
+void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,
+                      const std::optional<Texturing>& texturing);
 
 // The class map PNG with its legend (also `macchia classify`).
 void writeClassPreview(const std::string& path, const Classification& c);

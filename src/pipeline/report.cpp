@@ -139,6 +139,25 @@ nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
   return j;
 }
 
+nlohmann::ordered_json meshReport(const Meshing& m) {
+  const auto& t = m.mesh;
+  nlohmann::ordered_json lodTriangles = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < t.boundsM.size(); ++k)
+    lodTriangles.push_back(t.triangles(int(k)));
+  return {{"triangles", t.triangles()},
+          {"vertices", t.vertices()},
+          {"tiles", t.tiles.size()},
+          {"tile_grid", {t.cols, t.rows}},
+          {"tile_m", t.tileM},
+          {"lods", t.boundsM.size()},
+          {"lod_error_bounds_m", t.boundsM},
+          {"lod_triangles", lodTriangles},
+          {"error_bound_m", t.boundsM.empty() ? 0.0 : t.boundsM[0]},
+          {"max_error_m", std::round(t.maxErrorM * 1e6) / 1e6},
+          {"rms_error_m", std::round(t.rmsErrorM * 1e6) / 1e6},
+          {"seconds", r3(m.seconds)}};
+}
+
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const StageRun& r : runs)

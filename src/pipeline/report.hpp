@@ -4,6 +4,7 @@
 #include "pipeline/build.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
@@ -24,6 +25,8 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t);
 // "plants": count per species (high cover, and grass instances); "scatter": per algorithm.
 nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s);
 nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s);
+// "mesh": triangles, vertices, tiles, lods, error_bound_m, max_error_m, rms_error_m, seconds.
+nlohmann::ordered_json meshReport(const Meshing& m);
 // "stages": per stage its seconds — the only place timings are written.
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs);
 

@@ -165,6 +165,17 @@ StageKeys stageKeys(const Scene& s) {
     }
     k.scatter = h.digest();
   }
+  {
+    Hasher h;
+    h.str("mesh").u64(kFormat).u64(k.georeference).u64(k.coast);
+    const auto& m = s.mesh;
+    h.f64(m.errorM)
+        .u64(std::uint64_t(m.lods))
+        .f64(m.tileM.value_or(8.0 * s.scatter.regionM))
+        .boolean(m.keepShoreline);
+    h.f64(s.sea.seaLevelM);
+    k.mesh = h.digest();
+  }
   return k;
 }
 

@@ -14,6 +14,7 @@ struct StageKeys {
   std::uint64_t coast = 0;
   std::uint64_t texture = 0;
   std::uint64_t scatter = 0;
+  std::uint64_t mesh = 0;
 };
 
 StageKeys stageKeys(const Scene& scene);

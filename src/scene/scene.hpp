@@ -93,6 +93,13 @@ struct ScatterSettings {
   double plotWindowM = 300.0; // scatter_*.png window
 };
 
+struct MeshSettingsScene {
+  double errorM = 1.0;         // LOD 0 vertical error bound
+  int lods = 4;                // bounds doubling
+  std::optional<double> tileM; // default: 8 x scatter.region_m
+  bool keepShoreline = true;   // shoreline points become vertices
+};
+
 struct OutputSettings {
   bool hillshade = true;
 };
@@ -112,6 +119,7 @@ struct Scene {
   TexturingSettings texturing;
   std::vector<SpeciesSpec> species;
   ScatterSettings scatter;
+  MeshSettingsScene mesh;
   Limits limits;
   OutputSettings output;
 };

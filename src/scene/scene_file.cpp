@@ -357,6 +357,26 @@ void readScatter(TomlTable& top, Scene& s) {
                             std::to_string(maxRadius) + " m)");
 }
 
+void readMesh(TomlTable& top, Scene& s) {
+  auto& m = s.mesh;
+  if (auto t = top.optTable("mesh")) {
+    m.errorM = t->number("error_m", m.errorM);
+    t->requireRange("error_m", m.errorM, 0.001, 1000.0);
+    m.lods = int(t->integer("lods", m.lods));
+    if (m.lods < 1 || m.lods > 8) t->fail("lods", "expected 1..8");
+    if (auto tm = t->optNumber("tile_m")) {
+      const double k = *tm / s.scatter.regionM;
+      if (!(k >= 1.0) || std::abs(k - std::round(k)) > 1e-9)
+        t->fail("tile_m", "expected a whole multiple of scatter.region_m (" +
+                              std::to_string(s.scatter.regionM) + " m), got " +
+                              std::to_string(*tm));
+      m.tileM = *tm;
+    }
+    m.keepShoreline = t->boolean("keep_shoreline", m.keepShoreline);
+    t->finish();
+  }
+}
+
 } // namespace
 
 std::uint64_t objectSeed(std::uint64_t sceneSeed, const std::string& name, std::uint64_t salt) {
@@ -437,6 +457,7 @@ Scene loadScene(const std::filesystem::path& file) {
   readRasters(top, s);
   readTexturing(top, s);
   readScatter(top, s);
+  readMesh(top, s);
 
   if (auto t = top.optTable("limits")) {
     if (auto m = t->optInteger("max_cells")) {

@@ -1,0 +1,34 @@
+#pragma once
+#include "geo/grid.hpp"
+#include "mesh/terrain_mesh.hpp"
+
+#include <vector>
+
+namespace macchia::mesh {
+
+struct ForcedPoint {
+  double x = 0, y = 0, z = 0; // local metres: kept as a vertex (the shoreline)
+};
+
+struct MeshSettings {
+  double errorBoundM = 1.0; // vertical error bound of LOD 0, metres
+  int lods = 4;             // LOD k has bound errorBoundM * 2^k
+  double tileM = 512.0;     // tile side, metres
+  // The domain meshed, in lattice units of the heightmap's samples: scenes mesh
+  // the whole grid extent (half a cell beyond the outer samples, heights
+  // clamped); plain heightmaps mesh from the first to the last sample.
+  bool pixelIsArea = true;
+};
+
+// Greedy insertion (Garland & Heckbert): per tile, start from the tile's
+// border vertices and the forced points, then insert the DEM sample with the
+// largest vertical error until every sample is within the bound; Delaunay
+// triangulation by CGAL. Tiles share their border vertices (each tile border is
+// simplified once, at LOD 0's bound, and used by every LOD of both tiles), so
+// any mix of neighbour LODs is crack-free. LODs are snapshots of the same
+// insertion sequence as its error falls below each level's bound. Tiles run in
+// parallel.
+TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings& settings,
+                             const std::vector<ForcedPoint>& forced = {});
+
+} // namespace macchia::mesh

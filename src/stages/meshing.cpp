@@ -1,0 +1,43 @@
+#include "stages/meshing.hpp"
+
+#include "mesh/mesher.hpp"
+
+#include <chrono>
+
+namespace macchia {
+
+Meshing meshTerrain(const Scene& scene, const Georeferenced& geo, const classify::Coast& coast) {
+  const auto t0 = std::chrono::steady_clock::now();
+  mesh::MeshSettings s;
+  s.errorBoundM = scene.mesh.errorM;
+  s.lods = scene.mesh.lods;
+  s.tileM = scene.mesh.tileM.value_or(8.0 * scene.scatter.regionM);
+  s.pixelIsArea = true;
+  // The shoreline's vertices, at sea level: sea meets land where the coast is.
+  std::vector<mesh::ForcedPoint> forced;
+  if (scene.mesh.keepShoreline) {
+    const geo::GridSpec& g = geo.elevationM.spec();
+    for (const geo::RegionPolygon& p : coast.land) {
+      for (const auto& part : classify::coastParts(p.outer, g))
+        for (const geo::LocalXY& q : part)
+          forced.push_back({q.x, q.y, scene.sea.seaLevelM});
+      for (const geo::Ring& h : p.holes)
+        for (const geo::LocalXY& q : h.points)
+          forced.push_back({q.x, q.y, scene.sea.seaLevelM});
+    }
+    // A coast run can repeat its first point at the end.
+    std::sort(forced.begin(), forced.end(),
+              [](const auto& a, const auto& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+    forced.erase(std::unique(forced.begin(), forced.end(),
+                             [](const auto& a, const auto& b) {
+                               return std::abs(a.x - b.x) < 1e-6 && std::abs(a.y - b.y) < 1e-6;
+                             }),
+                 forced.end());
+  }
+  Meshing out;
+  out.mesh = mesh::buildTerrainMesh(geo.elevationM, s, forced);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+} // namespace macchia

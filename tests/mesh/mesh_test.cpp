@@ -1,0 +1,331 @@
+#include <gtest/gtest.h>
+
+// tinygltf as a strict reader; images are checked to be there, not decoded.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include "geo/synthetic_terrain.hpp"
+#include "io/image_file.hpp"
+#include "mesh/gltf_writer.hpp"
+#include "mesh/mesher.hpp"
+#include "scene/scene.hpp"
+#include "stages/coastline.hpp"
+#include "stages/meshing.hpp"
+#include "support/gltf_check.hpp"
+#include "support/test_support.hpp"
+
+#include <OpenImageIO/imageio.h>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tiny_gltf.h>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+
+geo::Grid<float> fbmTerrain(int w, int h, double cell) {
+  geo::SyntheticTerrainParams p;
+  p.fbm.scaleM = 40 * cell;
+  p.minM = -20;
+  p.maxM = 180;
+  p.islandFalloff = 0.3;
+  return geo::makeSyntheticTerrain(geo::GridSpec{w, h, -0.5 * w * cell, 0.5 * h * cell, cell}, p);
+}
+
+// The true error: every DEM sample is located in the triangles of LOD `lod`
+// (barycentric, in double, independent of the mesher's scanlines); it must be
+// covered and within the bound in every triangle that covers it.
+double trueMaxError(const geo::Grid<float>& z, const mesh::TerrainMesh& m, int lod,
+                    std::size_t* uncovered) {
+  const geo::GridSpec& g = z.spec();
+  std::vector<double> worst(g.cells(), -1.0);
+  for (const auto& tile : m.tiles) {
+    const auto& l = tile.lods[std::size_t(lod)];
+    for (std::size_t t = 0; t < l.indices.size(); t += 3) {
+      const auto& a = l.positions[l.indices[t]];
+      const auto& b = l.positions[l.indices[t + 1]];
+      const auto& c = l.positions[l.indices[t + 2]];
+      const double minx = std::min({a[0], b[0], c[0]}), maxx = std::max({a[0], b[0], c[0]});
+      const double miny = std::min({a[1], b[1], c[1]}), maxy = std::max({a[1], b[1], c[1]});
+      const int c0 = std::max(0, int(std::floor(g.colOf(minx)))),
+                c1 = std::min(g.width - 1, int(std::ceil(g.colOf(maxx))));
+      const int r0 = std::max(0, int(std::floor(g.rowOf(maxy)))),
+                r1 = std::min(g.height - 1, int(std::ceil(g.rowOf(miny))));
+      const double det = (double(b[0]) - a[0]) * (double(c[1]) - a[1]) -
+                         (double(c[0]) - a[0]) * (double(b[1]) - a[1]);
+      if (std::abs(det) < 1e-12) continue;
+      for (int r = r0; r <= r1; ++r)
+        for (int cc = c0; cc <= c1; ++cc) {
+          const double x = g.centreX(cc), y = g.centreY(r);
+          const double l1 =
+              ((double(b[0]) - x) * (double(c[1]) - y) - (double(c[0]) - x) * (double(b[1]) - y)) /
+              det;
+          const double l2 =
+              ((double(c[0]) - x) * (double(a[1]) - y) - (double(a[0]) - x) * (double(c[1]) - y)) /
+              det;
+          const double l3 = 1.0 - l1 - l2;
+          const double tol = -1e-6;
+          if (l1 < tol || l2 < tol || l3 < tol) continue;
+          const double zz = l1 * a[2] + l2 * b[2] + l3 * c[2];
+          auto& wv = worst[std::size_t(r) * g.width + cc];
+          wv = std::max(wv, std::abs(zz - z(cc, r)));
+        }
+    }
+  }
+  double maxErr = 0;
+  std::size_t missing = 0;
+  for (double v : worst) {
+    if (v < 0) ++missing;
+    maxErr = std::max(maxErr, v);
+  }
+  if (uncovered) *uncovered = missing;
+  return maxErr;
+}
+
+mesh::TerrainMesh meshOf(const geo::Grid<float>& z, double bound, int lods, double tileM) {
+  mesh::MeshSettings s;
+  s.errorBoundM = bound;
+  s.lods = lods;
+  s.tileM = tileM;
+  return mesh::buildTerrainMesh(z, s);
+}
+
+// Border vertices of a tile LOD on a line (x = c or y = c), sorted along it.
+std::vector<std::array<float, 3>> onLine(const mesh::TileLod& l, bool vertical, double c) {
+  std::vector<std::array<float, 3>> out;
+  for (const auto& p : l.positions)
+    if (std::abs((vertical ? p[0] : p[1]) - c) < 1e-3) out.push_back(p);
+  std::sort(out.begin(), out.end(),
+            [&](const auto& a, const auto& b) { return vertical ? a[1] < b[1] : a[0] < b[0]; });
+  return out;
+}
+
+} // namespace
+
+TEST(Mesher, trueMaxErrorStaysWithinTheBoundAtEveryLodOnSyntheticTerrain) {
+  const auto z = fbmTerrain(181, 137, 10.0);
+  const auto m = meshOf(z, 1.0, 3, 640.0);
+  for (int lod = 0; lod < 3; ++lod) {
+    std::size_t uncovered = 0;
+    const double e = trueMaxError(z, m, lod, &uncovered);
+    EXPECT_EQ(uncovered, 0u) << "lod " << lod;
+    EXPECT_LE(e, m.boundsM[std::size_t(lod)] + 1e-4) << "lod " << lod;
+    EXPECT_GT(e, 0.5 * m.boundsM[std::size_t(lod)]) << "lod " << lod; // a bound, not a far cry
+  }
+  EXPECT_LE(m.maxErrorM, 1.0);
+  EXPECT_GT(m.rmsErrorM, 0.05);
+  EXPECT_LT(m.rmsErrorM, m.maxErrorM);
+  EXPECT_LT(m.triangles(0),
+            std::size_t(180 * 136 * 2) / 2); // it simplifies (rugged: 200 m in 1.8 km)
+  EXPECT_LT(m.triangles(2), m.triangles(0));
+}
+
+TEST(Mesher, tileBordersMatchAtEveryMixOfNeighbourLods) {
+  const auto z = fbmTerrain(161, 121, 10.0);
+  const auto m = meshOf(z, 0.5, 4, 400.0);
+  ASSERT_GE(m.cols, 3);
+  ASSERT_GE(m.rows, 2);
+  std::map<std::pair<int, int>, const mesh::Tile*> at;
+  for (const auto& t : m.tiles)
+    at[{t.col, t.row}] = &t;
+  int checked = 0;
+  for (const auto& t : m.tiles) {
+    for (const auto& [dc, dr] : {std::pair{1, 0}, std::pair{0, 1}}) {
+      auto it = at.find({t.col + dc, t.row + dr});
+      if (it == at.end()) continue;
+      const bool vertical = dc == 1;
+      const double line = vertical ? t.x1 : t.y0;
+      for (std::size_t i = 0; i < t.lods.size(); ++i)
+        for (std::size_t j = 0; j < it->second->lods.size(); ++j) {
+          const auto a = onLine(t.lods[i], vertical, line),
+                     b = onLine(it->second->lods[j], vertical, line);
+          ASSERT_GE(a.size(), 2u);
+          ASSERT_EQ(a, b) << "tiles " << t.col << "," << t.row << " lod " << i << " / lod " << j;
+          ++checked;
+        }
+      // And the border is made of edges between consecutive border vertices, on both sides.
+      for (const auto* side : {&t, it->second}) {
+        const auto& l = side->lods.back();
+        std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+        for (std::size_t k = 0; k < l.indices.size(); k += 3)
+          for (int e = 0; e < 3; ++e) {
+            const auto u = l.indices[k + std::size_t(e)],
+                       v = l.indices[k + std::size_t((e + 1) % 3)];
+            edges.insert({std::min(u, v), std::max(u, v)});
+          }
+        std::vector<std::uint32_t> border;
+        for (std::uint32_t k = 0; k < l.positions.size(); ++k)
+          if (std::abs((vertical ? l.positions[k][0] : l.positions[k][1]) - line) < 1e-3)
+            border.push_back(k);
+        std::sort(border.begin(), border.end(), [&](auto p, auto q) {
+          return vertical ? l.positions[p][1] < l.positions[q][1]
+                          : l.positions[p][0] < l.positions[q][0];
+        });
+        for (std::size_t k = 1; k < border.size(); ++k)
+          EXPECT_TRUE(edges.count(
+              {std::min(border[k - 1], border[k]), std::max(border[k - 1], border[k])}));
+      }
+    }
+  }
+  EXPECT_GT(checked, 7 * 16);
+}
+
+TEST(Mesher, flatGroundIsTwoTrianglesPerTileAndASpikeIsKeptExactly) {
+  geo::Grid<float> flat(geo::GridSpec{65, 65, 0, 650, 10}, 12.0f);
+  const auto m = meshOf(flat, 0.5, 2, 320.0);
+  for (const auto& t : m.tiles) {
+    EXPECT_EQ(t.lods[0].triangles(), 2u);
+    EXPECT_EQ(t.lods[1].triangles(), 2u);
+  }
+  geo::Grid<float> spike = flat;
+  spike(20, 30) = 80.0f;
+  const auto s = meshOf(spike, 0.5, 1, 320.0);
+  bool found = false;
+  for (const auto& t : s.tiles)
+    for (const auto& p : t.lods[0].positions)
+      found = found || (std::abs(p[0] - spike.spec().centreX(20)) < 1e-3 &&
+                        std::abs(p[1] - spike.spec().centreY(30)) < 1e-3 && p[2] == 80.0f);
+  EXPECT_TRUE(found);
+  EXPECT_LE(trueMaxError(spike, s, 0, nullptr), 0.5 + 1e-6);
+}
+
+TEST(Mesher, sameInputGivesTheSameMesh) {
+  const auto z = fbmTerrain(120, 90, 10.0);
+  const auto a = meshOf(z, 1.0, 2, 400.0), b = meshOf(z, 1.0, 2, 400.0);
+  ASSERT_EQ(a.tiles.size(), b.tiles.size());
+  for (std::size_t t = 0; t < a.tiles.size(); ++t)
+    for (std::size_t l = 0; l < 2; ++l) {
+      EXPECT_EQ(a.tiles[t].lods[l].positions, b.tiles[t].lods[l].positions);
+      EXPECT_EQ(a.tiles[t].lods[l].indices, b.tiles[t].lods[l].indices);
+    }
+}
+
+TEST(SampleMesh, keepsTheShorelineAndTheBoundOnTheRealDem) {
+  const Scene scene = loadScene(test::sampleScene());
+  const Georeferenced geo = Georeferencer(scene).run();
+  const auto classes = classifyImage(scene, geo);
+  const auto coast = reconstructCoastline(scene, geo, classes);
+  const Meshing m = meshTerrain(scene, geo, coast);
+  std::size_t uncovered = 0;
+  EXPECT_LE(trueMaxError(geo.elevationM, m.mesh, 0, &uncovered), scene.mesh.errorM + 1e-4);
+  EXPECT_EQ(uncovered, 0u);
+  // Every coast point is a vertex at sea level (float positions: within a centimetre).
+  std::vector<std::array<float, 3>> seaLevel;
+  for (const auto& t : m.mesh.tiles)
+    for (const auto& p : t.lods[0].positions)
+      if (std::abs(p[2] - scene.sea.seaLevelM) < 1e-4) seaLevel.push_back(p);
+  std::sort(seaLevel.begin(), seaLevel.end());
+  std::size_t coastPoints = 0, kept = 0;
+  for (const auto& poly : coast.land)
+    for (const auto& part : classify::coastParts(poly.outer, geo.elevationM.spec()))
+      for (const auto& q : part) {
+        ++coastPoints;
+        auto it = std::lower_bound(seaLevel.begin(), seaLevel.end(),
+                                   std::array<float, 3>{float(q.x) - 0.01f, -1e9f, -1e9f});
+        bool found = false;
+        for (; it != seaLevel.end() && (*it)[0] <= q.x + 0.01; ++it)
+          found = found || std::hypot((*it)[0] - q.x, (*it)[1] - q.y) < 0.01;
+        kept += found;
+      }
+  EXPECT_GT(coastPoints, 500u);
+  EXPECT_EQ(kept, coastPoints);
+  // The mesh covers the whole grid, to its outer edge.
+  double x0 = 1e9, x1 = -1e9;
+  for (const auto& t : m.mesh.tiles)
+    x0 = std::min(x0, t.x0), x1 = std::max(x1, t.x1);
+  EXPECT_NEAR(x0, geo.elevationM.spec().xMinM, 1e-6);
+  EXPECT_NEAR(x1, geo.elevationM.spec().xMaxM(), 1e-6);
+}
+
+TEST(Gltf, terrainGlbPassesTheKhronosValidatorAndParsesBack) {
+  const fs::path out = test::freshDir("gltf") / "b";
+  const auto r =
+      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto report = test::validateGltf(out / "terrain.glb");
+  EXPECT_EQ(report["errors"], 0) << report.dump();
+  EXPECT_EQ(report["warnings"], 0) << report.dump();
+
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(
+      [](tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+         const unsigned char* bytes, int size, void*) {
+        image->image.assign(bytes, bytes + size); // the PNG, undecoded
+        return size > 8;
+      },
+      nullptr);
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (out / "terrain.glb").string()))
+      << err;
+  const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
+  const std::size_t tiles = j["mesh"]["tiles"], lods = j["mesh"]["lods"];
+  EXPECT_EQ(model.nodes.size(), tiles * lods);
+  EXPECT_EQ(model.scenes.at(0).nodes.size(), tiles); // LOD 0 in the scene, the rest via MSFT_lod
+  EXPECT_NE(std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "MSFT_lod"),
+            model.extensionsUsed.end());
+  EXPECT_TRUE(model.extensionsRequired.empty());
+  std::size_t triangles = 0;
+  double topY = -1e9;
+  for (int n : model.scenes[0].nodes) {
+    const auto& prim =
+        model.meshes.at(std::size_t(model.nodes[std::size_t(n)].mesh)).primitives.at(0);
+    const auto& pos = model.accessors.at(std::size_t(prim.attributes.at("POSITION")));
+    const auto& idx = model.accessors.at(std::size_t(prim.indices));
+    triangles += idx.count / 3;
+    // Indices within the vertices; positions within the accessor bounds; +Y up.
+    const auto& iv = model.bufferViews[std::size_t(idx.bufferView)];
+    const auto* ind =
+        reinterpret_cast<const std::uint32_t*>(model.buffers[0].data.data() + iv.byteOffset);
+    for (std::size_t k = 0; k < idx.count; ++k)
+      ASSERT_LT(ind[k], pos.count);
+    const auto& pv = model.bufferViews[std::size_t(pos.bufferView)];
+    const auto* p = reinterpret_cast<const float*>(model.buffers[0].data.data() + pv.byteOffset);
+    for (std::size_t k = 0; k < pos.count; ++k)
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_GE(p[k * 3 + std::size_t(c)], pos.minValues[std::size_t(c)]);
+        ASSERT_LE(p[k * 3 + std::size_t(c)], pos.maxValues[std::size_t(c)]);
+      }
+    topY = std::max(topY, pos.maxValues[1]);
+  }
+  EXPECT_NEAR(topY, j["dem"]["max_m"].get<double>(), 5.0); // +Y is up: the top of the Carmel
+  EXPECT_EQ(triangles, j["mesh"]["triangles"].get<std::size_t>());
+  EXPECT_NEAR(model.asset.extras.Get("origin_lat").GetNumberAsDouble(),
+              j["frame"]["origin_lat"].get<double>(), 1e-9);
+  EXPECT_EQ(model.images.size(), 1u); // the colour map
+}
+
+TEST(MeshCommand, printsTheFiguresAndWritesValidGltf) {
+  const fs::path dir = test::freshDir("mesh_cmd");
+  // A 16-bit heightmap as the benchmarks use: value x zmax / 65535 = metres.
+  const auto z = fbmTerrain(129, 97, 10.0);
+  io::Image16 img{129, 97, 1, {}};
+  std::vector<std::uint16_t> px;
+  for (float v : z.values())
+    px.push_back(std::uint16_t(std::clamp((v + 20.0f) / 500.0f * 65535.0f, 0.0f, 65535.0f)));
+  {
+    OIIO::ImageSpec spec(129, 97, 1, OIIO::TypeDesc::UINT16);
+    auto out = OIIO::ImageOutput::create((dir / "h.png").string());
+    ASSERT_TRUE(out->open((dir / "h.png").string(), spec));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, px.data()));
+    out->close();
+  }
+  const auto r =
+      test::runMacchia({"mesh", (dir / "h.png").string(), "--cell", "10", "--zmax", "500",
+                        "--error", "1", "--lods", "3", "-o", (dir / "h.glb").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"triangles", "vertices", "max_error_m", "rms_error_m", "seconds"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_LE(j["max_error_m"].get<double>(), 1.0);
+  EXPECT_GT(j["triangles"].get<int>(), 100);
+  EXPECT_EQ(test::validateGltf(dir / "h.glb")["errors"], 0);
+  const auto bad =
+      test::runMacchia({"mesh", (dir / "missing.png").string(), "-o", (dir / "x.glb").string()});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("file not found"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
+}
