@@ -22,7 +22,7 @@ include(MacchiaDependencies)
 add_subdirectory(geo)
 add_subdirectory(classify)
 add_subdirectory(src)
-#add_subdirectory(render)
+add_subdirectory(render)
 
 if(MACCHIA_BUILD_TESTS)
   enable_testing()

@@ -16,3 +16,9 @@ macchia_add_bench(classify_bench SOURCES classify_bench.cpp LIBS macchia::core o
 macchia_add_bench(texturing_bench SOURCES texturing_bench.cpp LIBS macchia::core)
 macchia_add_bench(scatter_bench SOURCES scatter_bench.cpp LIBS macchia::core)
 macchia_add_bench(mesh_bench SOURCES mesh_bench.cpp LIBS macchia::core)
+# render-bench needs only GL/EGL/libepoxy (macchia_gl), nothing of the pipeline.
+add_executable(render-bench render_bench_standalone.cpp)
+target_link_libraries(render-bench PRIVATE macchia_gl)
+macchia_target_settings(render-bench)
+set_target_properties(render-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+macchia_add_bench(render_sample_bench SOURCES render_bench.cpp LIBS macchia::render)

@@ -49,8 +49,10 @@ add_executable(macchia
   app/cmd_build.cpp
   app/cmd_classify.cpp
   app/cmd_mesh.cpp
+  app/cmd_render.cpp
+  app/scene_or_bundle.cpp
 )
-target_link_libraries(macchia PRIVATE macchia::core CLI11::CLI11)
+target_link_libraries(macchia PRIVATE macchia::core macchia::render CLI11::CLI11)
 macchia_target_settings(macchia)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

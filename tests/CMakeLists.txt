@@ -6,14 +6,14 @@ include(GoogleTest)
 set(MACCHIA_TEST_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP})
 
-add_library(macchia_test_support STATIC support/test_support.cpp support/gltf_check.cpp)
+add_library(macchia_test_support STATIC support/test_support.cpp support/gltf_check.cpp support/image_compare.cpp)
 target_include_directories(macchia_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"
   MACCHIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MACCHIA_TEST_TMP="${MACCHIA_TEST_TMP}"
   MACCHIA_EXE="$<TARGET_FILE:macchia>")
-target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json)
+target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::core)
 add_dependencies(macchia_test_support macchia)
 
 # macchia_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
@@ -48,6 +48,11 @@ find_package(TinyGLTF CONFIG REQUIRED)
 macchia_add_test(mesh_tests
   SOURCES mesh/mesh_test.cpp
   LIBS macchia::core OpenImageIO::OpenImageIO)
+
+macchia_add_test(render_tests
+  SOURCES render/render_test.cpp
+  LIBS macchia::render
+  LABELS gl)
 
 macchia_add_test(core_tests
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   macchia::app::addBuildCommand(app, exitCode);
   macchia::app::addClassifyCommand(app, exitCode);
   macchia::app::addMeshCommand(app, exitCode);
+  macchia::app::addRenderCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -248,6 +248,9 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
   geo::GeoTiffOptions o;
   o.description = "Macchia sea mask: 1 sea, 0 land";
   geo::writeGeoTiff(bundle.path("sea_mask.tif"), {&coast.sea}, geo.frame, o);
+  geo::GeoTiffOptions d;
+  d.description = "Macchia distance to the shoreline, metres: > 0 on land, < 0 at sea";
+  geo::writeGeoTiff(bundle.path("shore_distance.tif"), {&coast.distanceToShoreM}, geo.frame, d);
   std::vector<geo::Feature> features;
   const geo::GridSpec& g = geo.elevationM.spec();
   for (std::size_t i = 0; i < coast.land.size(); ++i) {

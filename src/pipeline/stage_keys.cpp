@@ -126,7 +126,7 @@ StageKeys stageKeys(const Scene& s) {
     h.str("texture").u64(kFormat).u64(k.georeference).u64(k.classify).u64(k.coast).u64(s.seed);
     const auto& t = s.texturing;
     h.boolean(t.cellM.has_value()).f64(t.cellM.value_or(0)).u64(std::uint64_t(t.textureSize));
-    h.u64(std::uint64_t(t.fallback)).u64(t.textures.size());
+    h.u64(std::uint64_t(t.fallback)).f64(t.imageBlend).u64(t.textures.size());
     for (const auto& d : t.textures) {
       h.str(d.name)
           .boolean(d.procedural)

@@ -65,7 +65,8 @@ struct TextureDef {
   texturing::Procedural kind = texturing::Procedural::TerraRossa;
   std::filesystem::path path; // a user texture (PNG/JPEG)
   std::string pathAsWritten;
-  double tileM = 4.0; // the texture repeats every tile_m metres
+  double tileM = 4.0;                        // the texture repeats every tile_m metres
+  std::array<double, 3> tint{1.0, 1.0, 1.0}; // multiplies the texture's colours
   weights::WeightSpec weights;
 };
 
@@ -73,6 +74,8 @@ struct TexturingSettings {
   std::optional<double> cellM; // splat texel size; default a third of the DEM cell
   int textureSize = 512;       // procedural texture pixels (a power of two)
   int fallback = 0;            // texture index where no texture has weight
+  double imageBlend =
+      0.0; // colour map: share of the (haze-corrected) image colour where it has data
   std::vector<TextureDef> textures;
 };
 

@@ -222,6 +222,8 @@ void readTexturing(TomlTable& top, Scene& s) {
     tx.textureSize = int(t->integer("texture_size", tx.textureSize));
     if (tx.textureSize < 16 || tx.textureSize > 4096 || (tx.textureSize & (tx.textureSize - 1)))
       t->fail("texture_size", "expected a power of two in 16..4096");
+    tx.imageBlend = t->number("image_blend", tx.imageBlend);
+    t->requireRange("image_blend", tx.imageBlend, 0.0, 1.0);
     fallbackName = t->optString("fallback");
     fallbackWhere = t->where("fallback");
     t->finish();
@@ -258,6 +260,13 @@ void readTexturing(TomlTable& top, Scene& s) {
     }
     d.tileM = t.number("tile_m", d.tileM);
     t.requirePositive("tile_m", d.tileM);
+    if (auto tint = t.optNumbers("tint", 3)) {
+      for (int i = 0; i < 3; ++i) {
+        if (!((*tint)[i] >= 0 && (*tint)[i] <= 4))
+          t.fail("tint", "expected [r, g, b] factors in 0..4");
+        d.tint[i] = (*tint)[i];
+      }
+    }
     d.weights = scene::readWeights(t, s, "texture:" + d.name);
     t.finish();
     tx.textures.push_back(std::move(d));

@@ -63,6 +63,47 @@ std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced&
   const weights::Parameters params(parameterInputs(geo, classes, coast));
   const weights::GridWeighting weighting(specs, params, grid);
   out.splat = texturing::computeSplat(weighting, means, scene.texturing.fallback);
+  // Beyond the paper: the colour map (distant terrain) can lean towards the real
+  // image's colour, so the place reads as itself from the air. Mixed in linear
+  // light, where the image has data and above the coastal band.
+  if (classes && scene.texturing.imageBlend > 0) {
+    auto lin = [](double s) {
+      s /= 255.0;
+      return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+    };
+    auto srgb = [](double l) {
+      l = std::clamp(l, 0.0, 1.0);
+      return std::uint8_t(
+          std::lround(255.0 * (l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055)));
+    };
+    const auto& img = classes->corrected;
+    geo::Grid<geo::Rgb8>& cm = out.splat.colourMap;
+    for (int r = 0; r < cm.height(); ++r)
+      for (int c = 0; c < cm.width(); ++c) {
+        const double x = cm.spec().centreX(c), y = cm.spec().centreY(r);
+        const double k = scene.texturing.imageBlend *
+                         geo::sampleBilinear(classes->weights.coverage, x, y) *
+                         geo::sampleBilinear(coast.classInfluence, x, y);
+        if (k <= 0) continue;
+        // The image colour at this texel (bilinear over the image grid).
+        const auto& s = img.spec();
+        const double fc = std::clamp(s.colOf(x), 0.0, s.width - 1.0),
+                     fr = std::clamp(s.rowOf(y), 0.0, s.height - 1.0);
+        const int c0 = std::min(int(fc), s.width - 2), r0 = std::min(int(fr), s.height - 2);
+        const double tx = fc - c0, ty = fr - r0;
+        auto ch = [&](int k3) {
+          auto at = [&](int cc, int rr) {
+            const geo::Rgb8 v = img(cc, rr);
+            return lin(k3 == 0 ? v.r : k3 == 1 ? v.g : v.b);
+          };
+          return (at(c0, r0) * (1 - tx) + at(c0 + 1, r0) * tx) * (1 - ty) +
+                 (at(c0, r0 + 1) * (1 - tx) + at(c0 + 1, r0 + 1) * tx) * ty;
+        };
+        geo::Rgb8& o = cm(c, r);
+        o = {srgb(lin(o.r) * (1 - k) + ch(0) * k), srgb(lin(o.g) * (1 - k) + ch(1) * k),
+             srgb(lin(o.b) * (1 - k) + ch(2) * k)};
+      }
+  }
   return out;
 }
 

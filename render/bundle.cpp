@@ -1,0 +1,137 @@
+#include "render/bundle.hpp"
+
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include "geo/error.hpp"
+#include "geo/geotiff.hpp"
+
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+namespace macchia::render {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path need(const fs::path& dir, const std::string& name) {
+  const fs::path p = dir / name;
+  if (!fs::exists(p))
+    throw InputError("render: " + dir.string() + " is not a complete scene bundle: " + name +
+                     " is missing (build it with macchia build)");
+  return p;
+}
+
+template <class T> const T* accessorData(const tinygltf::Model& m, int index, std::size_t& count) {
+  const auto& a = m.accessors.at(std::size_t(index));
+  const auto& v = m.bufferViews.at(std::size_t(a.bufferView));
+  count = a.count;
+  return reinterpret_cast<const T*>(m.buffers.at(std::size_t(v.buffer)).data.data() + v.byteOffset +
+                                    a.byteOffset);
+}
+
+TileLodData lodFromNode(const tinygltf::Model& m, const tinygltf::Node& node) {
+  TileLodData lod;
+  const auto& prim = m.meshes.at(std::size_t(node.mesh)).primitives.at(0);
+  std::size_t n = 0, nn = 0, nt = 0, ni = 0;
+  const float* pos = accessorData<float>(m, prim.attributes.at("POSITION"), n);
+  const float* nrm = accessorData<float>(m, prim.attributes.at("NORMAL"), nn);
+  const float* uv = accessorData<float>(m, prim.attributes.at("TEXCOORD_0"), nt);
+  const std::uint32_t* idx = accessorData<std::uint32_t>(m, prim.indices, ni);
+  if (nn != n || nt != n) throw InputError("render: terrain.glb: attribute counts differ");
+  lod.vertices.reserve(n * 8);
+  for (std::size_t i = 0; i < n; ++i) {
+    // glTF (x east, y up, z south) back to local (x east, y north, z up).
+    lod.vertices.insert(lod.vertices.end(),
+                        {pos[3 * i], -pos[3 * i + 2], pos[3 * i + 1], nrm[3 * i], -nrm[3 * i + 2],
+                         nrm[3 * i + 1], uv[2 * i], uv[2 * i + 1]});
+  }
+  lod.indices.assign(idx, idx + ni);
+  for (std::uint32_t k : lod.indices)
+    if (k >= n) throw InputError("render: terrain.glb: an index is out of range");
+  if (node.extras.Has("error_bound_m"))
+    lod.errorBoundM = node.extras.Get("error_bound_m").GetNumberAsDouble();
+  return lod;
+}
+
+} // namespace
+
+std::size_t SceneBundle::triangles(int lod) const {
+  std::size_t t = 0;
+  for (const auto& tile : tiles)
+    t += tile.lods[std::size_t(std::min<int>(lod, int(tile.lods.size()) - 1))].indices.size() / 3;
+  return t;
+}
+
+SceneBundle loadBundle(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw InputError("render: no scene bundle at " + dir.string());
+  SceneBundle b;
+  b.dir = dir;
+  nlohmann::json report;
+  try {
+    report = nlohmann::json::parse(std::ifstream(need(dir, "report.json")));
+    const auto& f = report.at("frame");
+    const double lat = f.at("origin_lat"), lon = f.at("origin_lon");
+    b.frame = f.at("projection") == "utm" ? geo::LocalFrame::utm(lat, lon)
+                                          : geo::LocalFrame::enu(lat, lon);
+    b.grid = {f.at("width"), f.at("height"), f.at("x_min_m"), f.at("y_max_m"), f.at("cell_m")};
+    b.seaLevelM = report.at("coast").at("sea_level_m");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("render: " + (dir / "report.json").string() +
+                     " lacks a key the renderer needs (" + e.what() + ")");
+  }
+
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                           const unsigned char*, int, void*) { return true; },
+                        nullptr);
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, need(dir, "terrain.glb").string()))
+    throw InputError("render: cannot read " + (dir / "terrain.glb").string() + " (" + err + ")");
+  for (int n : model.scenes.at(0).nodes) {
+    const tinygltf::Node& node = model.nodes.at(std::size_t(n));
+    TileData t;
+    if (node.extras.Has("tile")) {
+      t.col = node.extras.Get("tile").Get(0).GetNumberAsInt();
+      t.row = node.extras.Get("tile").Get(1).GetNumberAsInt();
+    }
+    t.lods.push_back(lodFromNode(model, node));
+    auto lod = node.extensions.find("MSFT_lod");
+    if (lod != node.extensions.end())
+      for (std::size_t i = 0; i < lod->second.Get("ids").ArrayLen(); ++i)
+        t.lods.push_back(lodFromNode(
+            model,
+            model.nodes.at(std::size_t(lod->second.Get("ids").Get(int(i)).GetNumberAsInt()))));
+    t.boxMin = {1e30f, 1e30f, 1e30f};
+    t.boxMax = {-1e30f, -1e30f, -1e30f};
+    const auto& v = t.lods[0].vertices;
+    for (std::size_t i = 0; i < v.size(); i += 8)
+      for (int k = 0; k < 3; ++k)
+        t.boxMin[k] = std::min(t.boxMin[k], v[i + k]),
+        t.boxMax[k] = std::max(t.boxMax[k], v[i + k]);
+    b.tiles.push_back(std::move(t));
+  }
+
+  if (report.contains("splat")) {
+    const auto& s = report["splat"];
+    for (const auto& t : s.at("textures")) {
+      GroundTexture g;
+      g.name = t.at("name");
+      g.tileM = t.at("tile_m");
+      g.image = io::readImage8(need(dir, t.at("file").get<std::string>()).string());
+      b.textures.push_back(std::move(g));
+    }
+    for (int m = 0; m < s.at("maps").get<int>(); ++m)
+      b.splatMaps.push_back(
+          io::readImage8(need(dir, "splat_" + std::to_string(m) + ".png").string()));
+    b.colourMap = io::readImage8(need(dir, "colormap.png").string());
+  }
+  b.elevationM = geo::readLocalGeoTiff(need(dir, "dem_local.tif").string(), b.frame);
+  b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
+  return b;
+}
+
+} // namespace macchia::render

@@ -1,0 +1,52 @@
+#pragma once
+// The built scene as the renderer needs it, read from a DIR bundle: the
+// renderer draws what the pipeline produced and computes none of it.
+#include "geo/grid.hpp"
+#include "geo/local_frame.hpp"
+#include "io/image_file.hpp"
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace macchia::render {
+
+struct TileLodData {
+  double errorBoundM = 1.0;
+  std::vector<float> vertices; // x, y, z, nx, ny, nz, u, v (local metres, z up)
+  std::vector<std::uint32_t> indices;
+};
+
+struct TileData {
+  int col = 0, row = 0;
+  std::array<float, 3> boxMin{}, boxMax{};
+  std::vector<TileLodData> lods; // finest first
+};
+
+struct GroundTexture {
+  std::string name;
+  double tileM = 4.0;
+  io::Image8 image; // RGB
+};
+
+struct SceneBundle {
+  std::filesystem::path dir;
+  geo::LocalFrame frame = geo::LocalFrame::enu(0, 0);
+  geo::GridSpec grid;
+  double seaLevelM = 0.5;
+  std::vector<TileData> tiles;
+  std::vector<GroundTexture> textures;
+  std::vector<io::Image8> splatMaps; // RGBA; texture k: map k / 4, channel k % 4
+  io::Image8 colourMap;              // RGB
+  geo::Grid<float> elevationM;       // the DEM grid
+  geo::Grid<float> shoreDistanceM;   // > 0 on land, < 0 at sea
+  std::size_t triangles(int lod) const;
+};
+
+// Reads DIR: report.json, terrain.glb, the splat and colour maps, textures/,
+// dem_local.tif and shore_distance.tif. Throws InputError naming a missing or
+// broken file.
+SceneBundle loadBundle(const std::filesystem::path& dir);
+
+} // namespace macchia::render

@@ -1,0 +1,90 @@
+#include "render/camera.hpp"
+
+#include "geo/error.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace macchia::render {
+
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+} // namespace
+
+CameraPose resolveCamera(const SceneBundle& s, const CameraRequest& r) {
+  if (!(r.pitchDeg >= -90 && r.pitchDeg <= 90))
+    throw InputError("render --pitch: expected degrees in -90..90 (negative looks down), got " +
+                     num(r.pitchDeg));
+  if (!(r.fovDeg > 0 && r.fovDeg < 180))
+    throw InputError("render --fov: expected a horizontal field of view in (0, 180) degrees, got " +
+                     num(r.fovDeg));
+  if (r.altM && r.aglM) throw InputError("render: give --alt or --agl, not both");
+  CameraPose p;
+  const geo::GridSpec& g = s.grid;
+  if (r.lat.has_value() != r.lon.has_value()) throw InputError("render: give both --lat and --lon");
+  if (r.lat) {
+    if (!(*r.lat >= -90 && *r.lat <= 90))
+      throw InputError("render --lat: expected -90..90, got " + num(*r.lat));
+    if (!(*r.lon >= -180 && *r.lon <= 180))
+      throw InputError("render --lon: expected -180..180, got " + num(*r.lon));
+    const geo::LocalXY xy = s.frame.toLocal(*r.lat, *r.lon);
+    p.position = {xy.x, xy.y, 0};
+  } else {
+    p.position = {0.5 * (g.xMinM + g.xMaxM()), 0.5 * (g.yMinM() + g.yMaxM), 0};
+  }
+  if (!g.contains(p.position.x, p.position.y)) {
+    const auto a = s.frame.toLonLat(g.xMinM, g.yMinM()), b = s.frame.toLonLat(g.xMaxM(), g.yMaxM);
+    throw InputError("render --lat/--lon: " + num(r.lat.value_or(0)) + ", " +
+                     num(r.lon.value_or(0)) + " is outside the scene (about lat " + num(a.lat) +
+                     ".." + num(b.lat) + ", lon " + num(a.lon) + ".." + num(b.lon) + ")");
+  }
+  const double ground = geo::sampleBilinear(s.elevationM, p.position.x, p.position.y);
+  if (r.altM) {
+    p.position.z = *r.altM;
+    if (*r.altM < std::max(ground, s.seaLevelM))
+      throw InputError("render --alt: " + num(*r.altM) + " m is below the ground (" + num(ground) +
+                       " m) there");
+  } else {
+    const double agl = r.aglM.value_or(2.0);
+    if (!(agl > 0))
+      throw InputError("render --agl: expected metres above the ground > 0, got " + num(agl));
+    p.position.z = std::max(ground, s.seaLevelM) + agl;
+  }
+  p.headingDeg = r.headingDeg;
+  p.pitchDeg = r.pitchDeg;
+  p.fovDeg = r.fovDeg;
+  return p;
+}
+
+glm::dvec3 forwardOf(const SceneBundle& s, const CameraPose& p) {
+  // Headings are true; the frame's +y is grid north.
+  const double az =
+      glm::radians(p.headingDeg - s.frame.gridNorthToTrueDeg(p.position.x, p.position.y));
+  const double pitch = glm::radians(std::clamp(p.pitchDeg, -89.9, 89.9));
+  return {std::sin(az) * std::cos(pitch), std::cos(az) * std::cos(pitch), std::sin(pitch)};
+}
+
+glm::dmat4 viewMatrix(const SceneBundle& s, const CameraPose& p) {
+  return glm::lookAt(p.position, p.position + forwardOf(s, p), glm::dvec3(0, 0, 1));
+}
+
+double verticalFovRad(const CameraPose& p, double aspect) {
+  return 2.0 * std::atan(std::tan(glm::radians(p.fovDeg) * 0.5) / aspect);
+}
+
+glm::dmat4 projectionMatrix(const CameraPose& p, double aspect, double nearM) {
+  const double f = 1.0 / std::tan(verticalFovRad(p, aspect) * 0.5);
+  glm::dmat4 m(0.0);
+  m[0][0] = f / aspect;
+  m[1][1] = f;
+  m[2][3] = -1.0;  // w = -z_eye
+  m[3][2] = nearM; // depth = near / -z_eye
+  return m;
+}
+
+} // namespace macchia::render

@@ -1,0 +1,64 @@
+#pragma once
+// Small RAII wrappers and helpers over OpenGL objects (epoxy).
+#include <epoxy/gl.h>
+#include <string>
+#include <utility>
+
+namespace macchia::render {
+
+class GlObject {
+public:
+  using Deleter = void (*)(GLuint);
+  GlObject() = default;
+  GlObject(GLuint id, Deleter d)
+      : id_(id)
+      , del_(d) {}
+  GlObject(GlObject&& o) noexcept
+      : id_(std::exchange(o.id_, 0))
+      , del_(o.del_) {}
+  GlObject& operator=(GlObject&& o) noexcept {
+    reset();
+    id_ = std::exchange(o.id_, 0);
+    del_ = o.del_;
+    return *this;
+  }
+  ~GlObject() { reset(); }
+  GLuint id() const { return id_; }
+  void reset() {
+    if (id_ && del_) del_(id_);
+    id_ = 0;
+  }
+
+private:
+  GLuint id_ = 0;
+  Deleter del_ = nullptr;
+};
+
+GlObject makeBuffer();
+GlObject makeVertexArray();
+GlObject makeTexture();
+GlObject makeFramebuffer();
+GlObject makeRenderbuffer();
+
+// Compiles and links; throws std::runtime_error with the GL log and the stage name.
+GlObject makeProgram(const char* name, const char* vertex, const char* fragment,
+                     const char* geometry = nullptr);
+
+GLint uniform(GLuint program, const char* name);
+
+// A colour + depth target, multisampled, resolved into a single-sample one for reading.
+class RenderTarget {
+public:
+  RenderTarget(int width, int height, int samples);
+  void bind() const;
+  // Resolves and reads RGBA8 rows top to bottom (sRGB-encoded colour).
+  std::string readPixels() const;
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+private:
+  int w_, h_, samples_;
+  GlObject msFbo_, msColour_, msDepth_, fbo_, colour_;
+};
+
+} // namespace macchia::render

@@ -1,0 +1,359 @@
+#include "render/renderer.hpp"
+
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+#include "render/shader_sources.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <glm/gtc/type_ptr.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace macchia::render {
+
+namespace {
+
+struct TileGpu {
+  std::vector<GlObject> vao, vbo, ibo;
+  std::vector<GLsizei> count;
+};
+
+std::string withCommon(const char* body) {
+  return std::string("#version 410 core\n") + shaders::kCommon + body;
+}
+
+float maxAnisotropy();
+
+GlObject textureArray(int w, int h, const std::vector<const std::uint8_t*>& layers, int channels,
+                      bool srgb) {
+  GlObject t = makeTexture();
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t.id());
+  const int levels = 1 + int(std::floor(std::log2(std::max(w, h))));
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, w, h,
+                 GLsizei(layers.size()));
+  std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4);
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
+      for (int c = 0; c < 4; ++c)
+        rgba[i * 4 + std::size_t(c)] =
+            c < channels ? layers[l][i * std::size_t(channels) + std::size_t(c)] : 255;
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), w, h, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                    rgba.data());
+  }
+  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameterf(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_ANISOTROPY, maxAnisotropy());
+  return t;
+}
+
+// Anisotropic filtering where the GPU has it. Mesa's software rasterisers
+// (llvmpipe) take seconds a frame with it, so they filter isotropically.
+float maxAnisotropy() {
+  static const float a = [] {
+    const std::string r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    if (r.find("llvmpipe") != std::string::npos || r.find("softpipe") != std::string::npos)
+      return 1.0f;
+    GLfloat m = 1.0f;
+    if (epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") ||
+        epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic"))
+      glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &m);
+    return std::min(m, 8.0f);
+  }();
+  return a;
+}
+
+GlObject texture2d(int w, int h, int channels, const void* data, GLenum internal, GLenum format,
+                   GLenum type, bool mipmaps, GLenum wrap) {
+  GlObject t = makeTexture();
+  glBindTexture(GL_TEXTURE_2D, t.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), w, h, 0, format, type, data);
+  (void)channels;
+  if (mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                  mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GLint(wrap));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GLint(wrap));
+  return t;
+}
+
+// Frustum planes (a, b, c, d) from a view-projection matrix with [0, 1] depth.
+std::array<glm::dvec4, 5> frustumPlanes(const glm::dmat4& vp) {
+  const glm::dmat4 m = glm::transpose(vp);
+  return {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1],
+          m[3] - m[2]}; // left, right, bottom, top, near
+}
+
+bool boxVisible(const std::array<glm::dvec4, 5>& planes, const std::array<float, 3>& lo,
+                const std::array<float, 3>& hi) {
+  for (const auto& p : planes) {
+    const glm::dvec3 v(p.x >= 0 ? hi[0] : lo[0], p.y >= 0 ? hi[1] : lo[1],
+                       p.z >= 0 ? hi[2] : lo[2]);
+    if (p.x * v.x + p.y * v.y + p.z * v.z + p.w < 0) return false;
+  }
+  return true;
+}
+
+} // namespace
+
+struct Renderer::Gpu {
+  GlObject terrain, sky, sea;
+  std::vector<TileGpu> tiles;
+  GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
+  int textureCount = 0;
+};
+
+Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
+    : scene_(scene)
+    , lighting_(lighting)
+    , gpu_(std::make_unique<Gpu>()) {
+  if (epoxy_gl_version() < 45 && !epoxy_has_gl_extension("GL_ARB_clip_control"))
+    throw std::runtime_error(
+        "render: OpenGL 4.5 (or ARB_clip_control) is needed for reversed depth");
+  gpu_->terrain = makeProgram("terrain", withCommon(shaders::kTerrainVert).c_str(),
+                              withCommon(shaders::kTerrainFrag).c_str());
+  gpu_->sky = makeProgram("sky", withCommon(shaders::kSkyVert).c_str(),
+                          withCommon(shaders::kSkyFrag).c_str());
+  gpu_->sea = makeProgram("sea", withCommon(shaders::kSeaVert).c_str(),
+                          withCommon(shaders::kSeaFrag).c_str());
+  for (const TileData& t : scene.tiles) {
+    TileGpu g;
+    for (const TileLodData& l : t.lods) {
+      g.vao.push_back(makeVertexArray());
+      g.vbo.push_back(makeBuffer());
+      g.ibo.push_back(makeBuffer());
+      glBindVertexArray(g.vao.back().id());
+      glBindBuffer(GL_ARRAY_BUFFER, g.vbo.back().id());
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(l.vertices.size() * sizeof(float)),
+                   l.vertices.data(), GL_STATIC_DRAW);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo.back().id());
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(l.indices.size() * 4), l.indices.data(),
+                   GL_STATIC_DRAW);
+      for (int a = 0; a < 3; ++a)
+        glEnableVertexAttribArray(GLuint(a));
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(0));
+      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(12));
+      glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(24));
+      g.count.push_back(GLsizei(l.indices.size()));
+    }
+    gpu_->tiles.push_back(std::move(g));
+  }
+  glBindVertexArray(0);
+
+  // Ground textures share one array: resized to the first one's size.
+  gpu_->textureCount = int(scene.textures.size());
+  if (!scene.textures.empty()) {
+    const int tw = scene.textures[0].image.width, th = scene.textures[0].image.height;
+    std::vector<io::Image8> resized;
+    std::vector<const std::uint8_t*> layers;
+    for (const auto& t : scene.textures) {
+      if (t.image.width != tw || t.image.height != th || t.image.channels != 3) {
+        io::Image8 r{tw, th, 3, std::vector<std::uint8_t>(std::size_t(tw) * th * 3)};
+        for (int y = 0; y < th; ++y)
+          for (int x = 0; x < tw; ++x) {
+            const std::uint8_t* s = t.image.at(x * t.image.width / tw, y * t.image.height / th);
+            for (int c = 0; c < 3; ++c)
+              r.at(x, y)[c] = s[std::min(c, t.image.channels - 1)];
+          }
+        resized.push_back(std::move(r));
+        layers.push_back(resized.back().pixels.data());
+      } else {
+        layers.push_back(t.image.pixels.data());
+      }
+    }
+    gpu_->ground = textureArray(tw, th, layers, 3, true);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    std::vector<const std::uint8_t*> maps;
+    for (const auto& m : scene.splatMaps)
+      maps.push_back(m.pixels.data());
+    gpu_->splat = textureArray(scene.splatMaps[0].width, scene.splatMaps[0].height, maps, 4, false);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    const auto& cm = scene.colourMap;
+    gpu_->colourMap = texture2d(cm.width, cm.height, 3, cm.pixels.data(), GL_SRGB8, GL_RGB,
+                                GL_UNSIGNED_BYTE, true, GL_CLAMP_TO_EDGE);
+  } else {
+    // No textures: a neutral colour map from the heights.
+    const std::uint8_t grey[3] = {150, 135, 110};
+    gpu_->colourMap =
+        texture2d(1, 1, 3, grey, GL_SRGB8, GL_RGB, GL_UNSIGNED_BYTE, false, GL_CLAMP_TO_EDGE);
+  }
+  const auto& sd = scene.shoreDistanceM;
+  gpu_->shore = texture2d(sd.width(), sd.height(), 1, sd.values().data(), GL_R32F, GL_RED, GL_FLOAT,
+                          false, GL_CLAMP_TO_EDGE);
+
+  // The sea: a square far beyond the scene, at sea level.
+  const double cx = 0.5 * (scene.grid.xMinM + scene.grid.xMaxM()),
+               cy = 0.5 * (scene.grid.yMinM() + scene.grid.yMaxM);
+  const float r = float(std::max(scene.grid.widthM(), scene.grid.heightM()) + 80000.0);
+  const float quad[8] = {float(cx) - r, float(cy) - r, float(cx) + r, float(cy) - r,
+                         float(cx) + r, float(cy) + r, float(cx) - r, float(cy) + r};
+  gpu_->seaVao = makeVertexArray();
+  gpu_->seaVbo = makeBuffer();
+  glBindVertexArray(gpu_->seaVao.id());
+  glBindBuffer(GL_ARRAY_BUFFER, gpu_->seaVbo.id());
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+  gpu_->emptyVao = makeVertexArray();
+  glBindVertexArray(0);
+}
+
+Renderer::~Renderer() = default;
+
+std::vector<int> Renderer::chooseLods(const CameraPose& cam, int width, int height) const {
+  const double aspect = double(width) / height;
+  const glm::dmat4 vp = projectionMatrix(cam, aspect, 0.5) * viewMatrix(scene_, cam);
+  const auto planes = frustumPlanes(vp);
+  const double pixelsPerRadian = height / (2.0 * std::tan(verticalFovRad(cam, aspect) * 0.5));
+  std::vector<int> out;
+  for (const TileData& t : scene_.tiles) {
+    if (!boxVisible(planes, t.boxMin, t.boxMax)) {
+      out.push_back(-1);
+      continue;
+    }
+    glm::dvec3 q;
+    for (int k = 0; k < 3; ++k)
+      q[k] = std::clamp(cam.position[k], double(t.boxMin[k]), double(t.boxMax[k]));
+    const double d = std::max(glm::length(q - cam.position), 1.0);
+    int lod = 0;
+    for (int k = int(t.lods.size()) - 1; k > 0; --k)
+      if (t.lods[std::size_t(k)].errorBoundM / d * pixelsPerRadian <= pixelError) {
+        lod = k;
+        break;
+      }
+    out.push_back(lod);
+  }
+  return out;
+}
+
+FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FrameStats st;
+  st.tilesTotal = int(scene_.tiles.size());
+  const double aspect = double(width) / height;
+  const glm::dmat4 view = viewMatrix(scene_, cam);
+  const glm::dmat4 vp = projectionMatrix(cam, aspect, 0.5) * view;
+  const glm::mat4 vpf(vp);
+  const glm::mat4 invVp(glm::inverse(vp));
+  const double sa = glm::radians(lighting_.sunAzimuthDeg),
+               se = glm::radians(lighting_.sunElevationDeg);
+  const glm::vec3 sun(float(std::sin(sa) * std::cos(se)), float(std::cos(sa) * std::cos(se)),
+                      float(std::sin(se)));
+  const glm::vec3 sunColour(1.45f, 1.36f, 1.20f), skyAmbient(0.30f, 0.36f, 0.46f);
+  const float haze = float(3.0 / lighting_.visibilityM);
+  const glm::vec3 camf(cam.position);
+
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  glEnable(GL_FRAMEBUFFER_SRGB);
+  glViewport(0, 0, width, height);
+  glClearDepth(0.0);
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  auto common = [&](GLuint p) {
+    glUseProgram(p);
+    glUniform3fv(uniform(p, "uSunDir"), 1, glm::value_ptr(sun));
+    glUniform3fv(uniform(p, "uSunColour"), 1, glm::value_ptr(sunColour));
+    glUniform3fv(uniform(p, "uCamera"), 1, glm::value_ptr(camf));
+    glUniform1f(uniform(p, "uHazeDensity"), haze);
+  };
+
+  const char* skip = std::getenv("MACCHIA_DEBUG_SKIP");
+  const std::string skipS = skip ? skip : "";
+  // Sky behind everything.
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  common(gpu_->sky.id());
+  glUniformMatrix4fv(uniform(gpu_->sky.id(), "uInvViewProj"), 1, GL_FALSE, glm::value_ptr(invVp));
+  glBindVertexArray(gpu_->emptyVao.id());
+  if (skipS.find("sky") == std::string::npos) glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER); // reversed depth
+  glDepthMask(GL_TRUE);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+
+  // Terrain.
+  const GLuint tp = gpu_->terrain.id();
+  common(tp);
+  glUniformMatrix4fv(uniform(tp, "uViewProj"), 1, GL_FALSE, glm::value_ptr(vpf));
+  glUniform1i(uniform(tp, "uTextureCount"), gpu_->textureCount);
+  float tiles[16] = {};
+  for (std::size_t k = 0; k < scene_.textures.size() && k < 16; ++k)
+    tiles[k] = float(scene_.textures[k].tileM);
+  glUniform1fv(uniform(tp, "uTileM"), 16, tiles);
+  glUniform1f(uniform(tp, "uDetailNear"), 250.0f);
+  glUniform1f(uniform(tp, "uDetailFar"), 1600.0f);
+  glUniform1f(uniform(tp, "uSeaLevel"), float(scene_.seaLevelM));
+  glUniform3fv(uniform(tp, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, gpu_->splat.id());
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, gpu_->ground.id());
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, gpu_->colourMap.id());
+  glActiveTexture(GL_TEXTURE3);
+  glBindTexture(GL_TEXTURE_2D, gpu_->shore.id());
+  glUniform1i(uniform(tp, "uSplat"), 0);
+  glUniform1i(uniform(tp, "uGround"), 1);
+  glUniform1i(uniform(tp, "uColourMap"), 2);
+  glUniform1i(uniform(tp, "uShore"), 3);
+  const std::vector<int> lods = chooseLods(cam, width, height);
+  st.tilesPerLod.assign(scene_.tiles.empty() ? 0 : scene_.tiles[0].lods.size(), 0);
+  for (std::size_t t = 0; t < lods.size(); ++t) {
+    if (lods[t] < 0) continue;
+    const TileGpu& g = gpu_->tiles[t];
+    glBindVertexArray(g.vao[std::size_t(lods[t])].id());
+    if (skipS.find("terrain") == std::string::npos)
+      glDrawElements(GL_TRIANGLES, g.count[std::size_t(lods[t])], GL_UNSIGNED_INT, nullptr);
+    st.triangles += std::size_t(g.count[std::size_t(lods[t])] / 3);
+    ++st.tilesDrawn;
+    ++st.tilesPerLod[std::size_t(lods[t])];
+  }
+
+  // The sea, over the terrain below sea level.
+  glDisable(GL_CULL_FACE);
+  const GLuint sp = gpu_->sea.id();
+  common(sp);
+  glUniformMatrix4fv(uniform(sp, "uViewProj"), 1, GL_FALSE, glm::value_ptr(vpf));
+  glUniform1f(uniform(sp, "uSeaLevel"), float(scene_.seaLevelM));
+  const auto& g = scene_.grid;
+  glUniform4f(uniform(sp, "uGridRect"), float(g.xMinM), float(g.yMaxM), float(g.widthM()),
+              float(g.heightM()));
+  glUniform1i(uniform(sp, "uShore"), 3);
+  glBindVertexArray(gpu_->seaVao.id());
+  if (skipS.find("sea") == std::string::npos) glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
+  glBindVertexArray(0);
+  glFinish();
+  st.frameMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera, int width,
+                              int height, const Lighting& lighting) {
+  OffscreenContext ctx;
+  Renderer renderer(scene, lighting);
+  RenderTarget target(width, height, 4);
+  target.bind();
+  RenderedImage img;
+  img.stats = renderer.draw(camera, width, height);
+  const std::string rgba = target.readPixels();
+  img.width = width;
+  img.height = height;
+  img.rgb.resize(std::size_t(width) * height * 3);
+  for (std::size_t i = 0; i < std::size_t(width) * height; ++i)
+    for (int c = 0; c < 3; ++c)
+      img.rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
+  return img;
+}
+
+} // namespace macchia::render

@@ -1,0 +1,56 @@
+#pragma once
+#include "render/bundle.hpp"
+#include "render/camera.hpp"
+
+#include <glm/glm.hpp>
+#include <memory>
+#include <vector>
+
+namespace macchia::render {
+
+struct Lighting {
+  double sunAzimuthDeg = 235; // a Mediterranean summer afternoon
+  double sunElevationDeg = 47;
+  double visibilityM = 40000; // aerial perspective: haze reaches 95 % at sea level here
+};
+
+struct FrameStats {
+  double frameMs = 0;
+  std::size_t triangles = 0; // terrain triangles drawn
+  int tilesDrawn = 0, tilesTotal = 0;
+  std::vector<int> tilesPerLod; // tiles drawn at each LOD
+};
+
+// Draws a scene bundle with OpenGL (a current 4.1+ core context is required):
+// sky, terrain with splat textures fading to the colour map, the sea. Terrain
+// tiles take the coarsest LOD whose error projects to at most
+// `pixelError` pixels, and are culled by the view frustum.
+class Renderer {
+public:
+  explicit Renderer(const SceneBundle& scene, Lighting lighting = {});
+  ~Renderer();
+  // Into the bound framebuffer of the given size.
+  FrameStats draw(const CameraPose& camera, int width, int height);
+  // The LOD each tile would take (-1: culled), for tests and stats.
+  std::vector<int> chooseLods(const CameraPose& camera, int width, int height) const;
+  double pixelError = 1.5;
+  const SceneBundle& scene() const { return scene_; }
+
+private:
+  struct Gpu;
+  const SceneBundle& scene_;
+  Lighting lighting_;
+  std::unique_ptr<Gpu> gpu_;
+};
+
+struct RenderedImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb; // top row first
+  FrameStats stats;
+};
+
+// One offscreen frame (EGL, no window): context, renderer, 4x MSAA target.
+RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera, int width,
+                              int height, const Lighting& lighting = {});
+
+} // namespace macchia::render

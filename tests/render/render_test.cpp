@@ -1,0 +1,190 @@
+// Rendering tests: EGL surfaceless (llvmpipe in CI), small frames. Label "gl".
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
+#include "support/image_compare.hpp"
+#include "support/test_support.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+const render::SceneBundle& sample() {
+  static const render::SceneBundle b = [] {
+    const fs::path out = test::freshDir("render_bundle") / "haifa";
+    const auto r =
+        test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return render::loadBundle(out);
+  }();
+  return b;
+}
+
+render::CameraPose camera(double lat, double lon, double agl, double heading, double pitch,
+                          double fov = 70) {
+  render::CameraRequest r;
+  r.lat = lat;
+  r.lon = lon;
+  r.aglM = agl;
+  r.headingDeg = heading;
+  r.pitchDeg = pitch;
+  r.fovDeg = fov;
+  return render::resolveCamera(sample(), r);
+}
+
+io::Image8 shot(const render::CameraPose& pose, int w, int h, render::FrameStats* stats = nullptr) {
+  auto img = render::renderOffscreen(sample(), pose, w, h);
+  if (stats) *stats = img.stats;
+  return io::Image8{img.width, img.height, 3, img.rgb};
+}
+
+struct Rgb {
+  double r, g, b;
+};
+Rgb meanIn(const io::Image8& img, int y0, int y1) {
+  Rgb m{0, 0, 0};
+  std::size_t n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < img.width; ++x, ++n) {
+      const auto* p = img.at(x, y);
+      m.r += p[0], m.g += p[1], m.b += p[2];
+    }
+  return {m.r / n, m.g / n, m.b / n};
+}
+} // namespace
+
+TEST(Render, fromTheCarmelRidgeTheSeaIsBlueAndTheTopIsSky) {
+  // The camera: about lat 32.80, lon 34.99, 150 m above ground, heading 290°.
+  const auto img = shot(camera(32.80, 34.99, 150, 290, 0), 320, 180);
+  const Rgb sky = meanIn(img, 0, 30);
+  EXPECT_GT(sky.b, sky.r + 15);
+  EXPECT_GT(sky.b, 180);
+  // Below the horizon (row 90) and above the shore, the view crosses 3-8 km of open sea.
+  const Rgb sea = meanIn(img, 100, 110);
+  EXPECT_GT(sea.b, sea.r + 15) << sea.r << " " << sea.g << " " << sea.b;
+  EXPECT_GT(sea.b, sea.g);
+  // The lower part is the ridge's own slope: warm ground, not sky or sea.
+  const Rgb ground = meanIn(img, 130, 180);
+  EXPECT_GT(ground.r, ground.b + 30);
+}
+
+TEST(Render, terrainOccludesTheSkyBehindARidge) {
+  // From the coastal plain south-west of the Carmel, looking north-east at the ridge.
+  const render::CameraPose pose = camera(32.785, 34.955, 2, 60, 2, 60);
+  const auto img = shot(pose, 320, 180);
+  // The ridge's top seen from here: march the DEM along the view direction.
+  const auto& s = sample();
+  const glm::dvec3 f = render::forwardOf(s, pose);
+  const glm::dvec2 dir = glm::normalize(glm::dvec2(f.x, f.y));
+  double ridge = -90;
+  for (double d = 50; d < 6000; d += 10) {
+    const double x = pose.position.x + dir.x * d, y = pose.position.y + dir.y * d;
+    if (!s.grid.contains(x, y)) break;
+    ridge =
+        std::max(ridge, std::atan2(geo::sampleBilinear(s.elevationM, x, y) - pose.position.z, d) *
+                            180 / M_PI);
+  }
+  ASSERT_GT(ridge, 3.0); // the Carmel rises well above the eye here
+  // Image rows of the centre column at elevation angles a, with pitch 2° and a vertical fov from
+  // 60° across.
+  const double vfov = render::verticalFovRad(pose, 320.0 / 180.0) * 180 / M_PI;
+  auto rowOf = [&](double angle) {
+    const double t = std::tan((angle - pose.pitchDeg) * M_PI / 180) / std::tan(vfov * M_PI / 360);
+    return int(std::lround((1 - t) * 0.5 * 180));
+  };
+  const int ridgeRow = rowOf(ridge);
+  ASSERT_GT(ridgeRow, 10);
+  // Below the ridge line: terrain (warm); well above it: sky (cool).
+  const Rgb ground = meanIn(img, ridgeRow + 6, std::min(179, ridgeRow + 16));
+  const Rgb above = meanIn(img, 0, std::max(1, ridgeRow - 25));
+  EXPECT_GT(ground.r, ground.b) << "row " << ridgeRow;
+  EXPECT_GT(above.b, above.r);
+}
+
+TEST(Render, tileLodFallsWithDistance) {
+  render::OffscreenContext ctx;
+  render::Renderer r(sample());
+  const render::CameraPose pose = camera(32.80, 34.99, 150, 290, -5);
+  const auto lods = r.chooseLods(pose, 1280, 720);
+  std::vector<std::pair<double, int>> byDistance;
+  for (std::size_t t = 0; t < lods.size(); ++t) {
+    if (lods[t] < 0) continue;
+    const auto& tile = sample().tiles[t];
+    glm::dvec3 q;
+    for (int k = 0; k < 3; ++k)
+      q[k] = std::clamp(pose.position[k], double(tile.boxMin[k]), double(tile.boxMax[k]));
+    byDistance.emplace_back(glm::length(q - pose.position), lods[t]);
+  }
+  std::sort(byDistance.begin(), byDistance.end());
+  ASSERT_GT(byDistance.size(), 8u);
+  for (std::size_t i = 1; i < byDistance.size(); ++i)
+    EXPECT_GE(byDistance[i].second, byDistance[i - 1].second) << i;
+  EXPECT_EQ(byDistance.front().second, 0);
+  EXPECT_GT(byDistance.back().second, 0);
+  EXPECT_LT(std::count(lods.begin(), lods.end(), -1), long(lods.size())); // some culled, not all
+  EXPECT_GT(std::count(lods.begin(), lods.end(), -1), 0);
+}
+
+TEST(Render, goldenImagesOfTheSample) {
+  struct Shot {
+    const char* name;
+    render::CameraPose pose;
+  };
+  const Shot shots[] = {{"ridge_wnw", camera(32.80, 34.99, 150, 290, -8)},
+                        {"aerial_cape", camera(32.79, 34.995, 2200, 330, -38, 60)},
+                        {"shore_south", camera(32.79, 34.952, 3, 10, -3, 75)}};
+  for (const Shot& s : shots) {
+    const std::string why =
+        test::compareToGolden(shot(s.pose, 320, 180), std::string("render_") + s.name);
+    EXPECT_TRUE(why.empty()) << why;
+  }
+}
+
+TEST(RenderCommand, writesThePngAndStats) {
+  const fs::path dir = test::freshDir("render_cmd");
+  const auto r =
+      test::runMacchia({"render", sample().dir.string(), "--lat", "32.80", "--lon", "34.99",
+                        "--agl", "150", "--heading", "290", "--pitch", "-8", "--size", "160x90",
+                        "-o", (dir / "shot.png").string(), "--stats"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["triangles"].get<int>(), 100);
+  EXPECT_GT(j["tiles_drawn"].get<int>(), 0);
+  EXPECT_GT(j["frame_ms"].get<double>(), 0);
+  const auto img = io::readImage8((dir / "shot.png").string());
+  EXPECT_EQ(img.width, 160);
+  EXPECT_EQ(img.height, 90);
+}
+
+TEST(RenderCommand, badCamerasAndBundlesAreClearErrors) {
+  const std::string dir = sample().dir.string();
+  const std::string out = (test::freshDir("render_bad") / "x.png").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {{"--pitch", "95"}, "render --pitch: expected degrees in -90..90"},
+      {{"--fov", "0"}, "render --fov: expected a horizontal field of view in (0, 180)"},
+      {{"--lat", "40.0", "--lon", "20.0"}, "is outside the scene"},
+      {{"--size", "12xfoo"}, "render --size: expected WxH"},
+      {{"--alt", "1", "--lat", "32.80", "--lon", "34.99"}, "is below the ground"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"render", dir, "-o", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto r = test::runMacchia(args);
+    EXPECT_EQ(r.exitCode, 2) << c.expected;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const fs::path broken = test::freshDir("render_broken");
+  fs::copy(dir, broken / "b", fs::copy_options::recursive);
+  fs::remove(broken / "b" / "terrain.glb");
+  const auto r = test::runMacchia({"render", (broken / "b").string(), "-o", out});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("terrain.glb is missing"), std::string::npos) << r.err;
+}
