@@ -38,12 +38,20 @@ void frame(benchmark::State& state, double lat, double lon, double agl, double h
     st = renderer.draw(pose, 1280, 720);
   state.counters["triangles"] = double(st.triangles);
   state.counters["tiles"] = st.tilesDrawn;
+  state.counters["billboards"] = double(st.billboards);
+  std::size_t instances = 0;
+  for (std::size_t n : st.instancesPerLod)
+    instances += n;
+  state.counters["plants"] = double(instances);
 }
 
 BENCHMARK_CAPTURE(frame, ridge_wnw, 32.80, 34.99, 150.0, 290.0, -8.0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(frame, aerial_cape, 32.79, 34.995, 2200.0, 330.0, -38.0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(frame, maquis_ground, 32.8070, 34.9832, 1.7, 60.0, -4.0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(frame, shore_walk, 32.79, 34.952, 3.0, 10.0, -3.0)

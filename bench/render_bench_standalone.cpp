@@ -122,7 +122,7 @@ void lookAt(float* m, const float* eye, const float* at, float fovY, float aspec
 
 int main(int argc, char** argv) {
   int w = 1280, h = 720, grid = 512, frames = 5;
-  long billboards = 1000000;
+  long billboards = 1000000, trees = 100000;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     if (k == "--size")
@@ -195,6 +195,60 @@ int main(int argc, char** argv) {
   glVertexAttribDivisor(1, 1);
   glBindVertexArray(0);
 
+  // Trees: one low-poly crown on a trunk (an octahedron-ish crown, 5-sided trunk), instanced.
+  std::vector<float> tv;
+  std::vector<unsigned> ti;
+  const int sides = 5;
+  for (int i = 0; i < sides; ++i) {
+    const float a = 6.2832f * float(i) / sides;
+    tv.insert(tv.end(), {0.15f * std::cos(a), 0.15f * std::sin(a), 0.0f, 0.1f * std::cos(a),
+                         0.1f * std::sin(a), 2.5f});
+  }
+  for (int i = 0; i < sides; ++i) {
+    const unsigned a = unsigned(2 * i), b = unsigned(2 * ((i + 1) % sides));
+    ti.insert(ti.end(), {a, b, b + 1, a, b + 1, a + 1});
+  }
+  const unsigned crown = unsigned(tv.size() / 3);
+  for (int i = 0; i < 8; ++i) {
+    const float a = 6.2832f * float(i) / 8;
+    tv.insert(tv.end(), {2.0f * std::cos(a), 2.0f * std::sin(a), 4.0f});
+  }
+  tv.insert(tv.end(), {0, 0, 6.5f, 0, 0, 2.2f});
+  for (unsigned i = 0; i < 8; ++i)
+    ti.insert(ti.end(), {crown + i, crown + (i + 1) % 8, crown + 8, crown + (i + 1) % 8, crown + i,
+                         crown + 9});
+  std::vector<float> tpos;
+  for (long i = 0; i < trees; ++i) {
+    const float x = 1500.0f + rnd() * 1000.0f, y = 1600.0f + rnd() * 1400.0f;
+    tpos.insert(tpos.end(), {x, y, heightAt(x, y), 0.6f + 0.8f * rnd()});
+  }
+  GlObject treeVao = makeVertexArray(), treeVbo = makeBuffer(), treeIbo = makeBuffer(),
+           treeInst = makeBuffer();
+  glBindVertexArray(treeVao.id());
+  glBindBuffer(GL_ARRAY_BUFFER, treeVbo.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(tv.size() * 4), tv.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, treeIbo.id());
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(ti.size() * 4), ti.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, treeInst.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(tpos.size() * 4), tpos.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 16, nullptr);
+  glVertexAttribDivisor(1, 1);
+  glBindVertexArray(0);
+  const char* kTreeVs = R"(#version 410 core
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec4 aInst;
+uniform mat4 uVp;
+out float vH;
+void main() { vH = aPos.z; gl_Position = uVp * vec4(aInst.xyz + aPos * aInst.w, 1.0); })";
+  const char* kTreeFs = R"(#version 410 core
+in float vH;
+out vec4 o;
+void main() { o = vec4(vH < 2.4 ? vec3(0.35, 0.27, 0.2) : vec3(0.2, 0.32, 0.16), 1.0); })";
+  GlObject treeProg = makeProgram("bench trees", kTreeVs, kTreeFs);
+
   GlObject terrain = makeProgram("bench terrain", kTerrainVs, kTerrainFs);
   GlObject gs = makeProgram("bench gs billboards", kGsVs, kBillboardFs, kGsGs);
   GlObject inst = makeProgram("bench instanced billboards", kInstVs, kBillboardFs);
@@ -203,7 +257,8 @@ int main(int argc, char** argv) {
   float vp[16];
   lookAt(vp, eye, at, 50.0f * 3.14159f / 180.0f, float(w) / float(h));
 
-  auto frame = [&](int mode) { // 0 terrain only, 1 + GS billboards, 2 + instanced billboards
+  auto frame = [&](int mode) { // 0 terrain only, 1 + GS billboards, 2 + instanced billboards, 3 +
+                               // instanced trees
     glClearDepth(0.0);
     glClearColor(0.6f, 0.7f, 0.85f, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -225,12 +280,19 @@ int main(int argc, char** argv) {
       glUniform3fv(uniform(inst.id(), "uCam"), 1, eye);
       glBindVertexArray(ivao.id());
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count));
+    } else if (mode == 3) {
+      glUseProgram(treeProg.id());
+      glUniformMatrix4fv(uniform(treeProg.id(), "uVp"), 1, GL_FALSE, vp);
+      glBindVertexArray(treeVao.id());
+      glDrawElementsInstanced(GL_TRIANGLES, GLsizei(ti.size()), GL_UNSIGNED_INT, nullptr,
+                              GLsizei(trees));
     }
     glFinish();
   };
-  const char* names[3] = {"terrain_only", "geometry_shader", "instancing"};
-  std::printf(", \"terrain_triangles\": %zu, \"billboards\": %ld", idx.size() / 3, count);
-  for (int mode = 0; mode < 3; ++mode) {
+  const char* names[4] = {"terrain_only", "geometry_shader", "instancing", "instanced_trees"};
+  std::printf(", \"terrain_triangles\": %zu, \"billboards\": %ld, \"trees\": %ld", idx.size() / 3,
+              count, trees);
+  for (int mode = 0; mode < 4; ++mode) {
     frame(mode); // warm-up: shader compilation
     const auto t0 = std::chrono::steady_clock::now();
     for (int f = 0; f < frames; ++f)

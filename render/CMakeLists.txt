@@ -21,6 +21,8 @@ add_library(macchia_render STATIC
   bundle.cpp
   camera.cpp
   renderer.cpp
+  cover_selection.cpp
+  cover_renderer.cpp
   ${SHADER_HEADER}
 )
 target_include_directories(macchia_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

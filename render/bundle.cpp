@@ -129,6 +129,31 @@ SceneBundle loadBundle(const fs::path& dir) {
           io::readImage8(need(dir, "splat_" + std::to_string(m) + ".png").string()));
     b.colourMap = io::readImage8(need(dir, "colormap.png").string());
   }
+  if (fs::exists(dir / "species.json")) {
+    try {
+      for (const auto& j : nlohmann::json::parse(std::ifstream(dir / "species.json"))) {
+        SpeciesInfo s;
+        s.def.name = j.at("name");
+        const std::string kind = j.at("kind");
+        s.def.kind = kind == "grass"   ? scatter::SpeciesKind::Grass
+                     : kind == "shrub" ? scatter::SpeciesKind::Shrub
+                     : kind == "tree"  ? scatter::SpeciesKind::Tree
+                                       : scatter::SpeciesKind::Rock;
+        s.def.heightMinM = j.at("height_m")[0];
+        s.def.heightMaxM = j.at("height_m")[1];
+        s.def.radiusM = j.at("radius_m");
+        for (int c = 0; c < 3; ++c)
+          s.def.colour[std::size_t(c)] = std::uint8_t(j.at("colour")[std::size_t(c)].get<int>());
+        s.model = j.at("model");
+        b.species.push_back(std::move(s));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("render: " + (dir / "species.json").string() + " is broken (" + e.what() +
+                       ")");
+    }
+    b.grass = scatter::readGrassFile(need(dir, "grass.bin").string());
+    b.plants = scatter::readPlantsCsv(need(dir, "plants.csv").string());
+  }
   b.elevationM = geo::readLocalGeoTiff(need(dir, "dem_local.tif").string(), b.frame);
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
   return b;

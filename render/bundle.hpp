@@ -4,6 +4,8 @@
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
 #include "io/image_file.hpp"
+#include "scatter/cover_files.hpp"
+#include "scatter/plants.hpp"
 
 #include <array>
 #include <filesystem>
@@ -30,6 +32,11 @@ struct GroundTexture {
   io::Image8 image; // RGB
 };
 
+struct SpeciesInfo {
+  scatter::SpeciesDef def; // name, kind, heights, radius, colour
+  std::string model;       // model archetype, or "grass"
+};
+
 struct SceneBundle {
   std::filesystem::path dir;
   geo::LocalFrame frame = geo::LocalFrame::enu(0, 0);
@@ -41,6 +48,10 @@ struct SceneBundle {
   io::Image8 colourMap;              // RGB
   geo::Grid<float> elevationM;       // the DEM grid
   geo::Grid<float> shoreDistanceM;   // > 0 on land, < 0 at sea
+  // Terrain cover, when the scene has species.
+  std::vector<SpeciesInfo> species;
+  scatter::GrassField grass;
+  std::vector<scatter::PlantRow> plants;
   std::size_t triangles(int lod) const;
 };
 

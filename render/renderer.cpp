@@ -1,5 +1,6 @@
 #include "render/renderer.hpp"
 
+#include "render/cover_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
@@ -101,7 +102,8 @@ bool boxVisible(const std::array<glm::dvec4, 5>& planes, const std::array<float,
 } // namespace
 
 struct Renderer::Gpu {
-  GlObject terrain, sky, sea;
+  GlObject terrain, sky, sea, heightProg, heightTex, heightFbo;
+  std::unique_ptr<CoverRenderer> cover;
   std::vector<TileGpu> tiles;
   GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
   int textureCount = 0;
@@ -203,6 +205,49 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
   gpu_->emptyVao = makeVertexArray();
   glBindVertexArray(0);
+
+  if (!scene.species.empty()) {
+    // The drawn terrain's heights from above (LOD 0), so cover stands on the mesh.
+    const auto& gr = scene.grid;
+    const double res = std::max({1.0, gr.widthM() / 4096.0, gr.heightM() / 4096.0});
+    const int hw = int(std::ceil(gr.widthM() / res)), hh = int(std::ceil(gr.heightM() / res));
+    gpu_->heightProg = makeProgram("heightfield", withCommon(shaders::kHeightfieldVert).c_str(),
+                                   withCommon(shaders::kHeightfieldFrag).c_str());
+    gpu_->heightTex = makeTexture();
+    glBindTexture(GL_TEXTURE_2D, gpu_->heightTex.id());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32F, hw, hh);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gpu_->heightFbo = makeFramebuffer();
+    GLint prev = 0, vp[4];
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &prev);
+    glGetIntegerv(GL_VIEWPORT, vp);
+    glBindFramebuffer(GL_FRAMEBUFFER, gpu_->heightFbo.id());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
+                           gpu_->heightTex.id(), 0);
+    glViewport(0, 0, hw, hh);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glClearColor(float(scene.seaLevelM), 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(gpu_->heightProg.id());
+    const glm::vec4 rect(float(gr.xMinM), float(gr.yMaxM), float(hw * res), float(hh * res));
+    glUniform4fv(uniform(gpu_->heightProg.id(), "uRect"), 1, glm::value_ptr(rect));
+    for (const TileGpu& t : gpu_->tiles) {
+      glBindVertexArray(t.vao[0].id());
+      glDrawElements(GL_TRIANGLES, t.count[0], GL_UNSIGNED_INT, nullptr);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
+    glViewport(vp[0], vp[1], vp[2], vp[3]);
+    gpu_->cover = std::make_unique<CoverRenderer>(scene, gpu_->heightTex.id(), rect);
+  }
+}
+
+CoverSettings* Renderer::coverSettings() {
+  return gpu_->cover ? &gpu_->cover->settings : nullptr;
 }
 
 Renderer::~Renderer() = default;
@@ -264,15 +309,13 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
     glUniform1f(uniform(p, "uHazeDensity"), haze);
   };
 
-  const char* skip = std::getenv("MACCHIA_DEBUG_SKIP");
-  const std::string skipS = skip ? skip : "";
   // Sky behind everything.
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_FALSE);
   common(gpu_->sky.id());
   glUniformMatrix4fv(uniform(gpu_->sky.id(), "uInvViewProj"), 1, GL_FALSE, glm::value_ptr(invVp));
   glBindVertexArray(gpu_->emptyVao.id());
-  if (skipS.find("sky") == std::string::npos) glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER); // reversed depth
@@ -312,8 +355,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
     if (lods[t] < 0) continue;
     const TileGpu& g = gpu_->tiles[t];
     glBindVertexArray(g.vao[std::size_t(lods[t])].id());
-    if (skipS.find("terrain") == std::string::npos)
-      glDrawElements(GL_TRIANGLES, g.count[std::size_t(lods[t])], GL_UNSIGNED_INT, nullptr);
+    glDrawElements(GL_TRIANGLES, g.count[std::size_t(lods[t])], GL_UNSIGNED_INT, nullptr);
     st.triangles += std::size_t(g.count[std::size_t(lods[t])] / 3);
     ++st.tilesDrawn;
     ++st.tilesPerLod[std::size_t(lods[t])];
@@ -330,8 +372,16 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
               float(g.heightM()));
   glUniform1i(uniform(sp, "uShore"), 3);
   glBindVertexArray(gpu_->seaVao.id());
-  if (skipS.find("sea") == std::string::npos) glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
+  glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
   glBindVertexArray(0);
+
+  // Terrain cover.
+  if (gpu_->cover) {
+    const CoverStats cs = gpu_->cover->draw(cam.position, vp, common);
+    st.grassRegions = cs.grassRegions;
+    st.billboards = cs.billboards;
+    st.instancesPerLod = cs.instancesPerLod;
+  }
   glFinish();
   st.frameMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

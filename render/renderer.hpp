@@ -1,6 +1,7 @@
 #pragma once
 #include "render/bundle.hpp"
 #include "render/camera.hpp"
+#include "render/cover_selection.hpp"
 
 #include <glm/glm.hpp>
 #include <memory>
@@ -18,7 +19,10 @@ struct FrameStats {
   double frameMs = 0;
   std::size_t triangles = 0; // terrain triangles drawn
   int tilesDrawn = 0, tilesTotal = 0;
-  std::vector<int> tilesPerLod; // tiles drawn at each LOD
+  std::vector<int> tilesPerLod;             // tiles drawn at each LOD
+  int grassRegions = 0;                     // grass regions drawn
+  std::size_t billboards = 0;               // grass billboards drawn
+  std::vector<std::size_t> instancesPerLod; // high cover: meshes LOD 0..2, then the billboard
 };
 
 // Draws a scene bundle with OpenGL (a current 4.1+ core context is required):
@@ -34,6 +38,7 @@ public:
   // The LOD each tile would take (-1: culled), for tests and stats.
   std::vector<int> chooseLods(const CameraPose& camera, int width, int height) const;
   double pixelError = 1.5;
+  CoverSettings* coverSettings(); // null without cover
   const SceneBundle& scene() const { return scene_; }
 
 private:

@@ -25,6 +25,7 @@ add_library(macchia_core STATIC
   mesh/mesher.cpp
   mesh/gltf_writer.cpp
   stages/meshing.cpp
+  models/plant_models.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp

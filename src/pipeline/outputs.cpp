@@ -6,6 +6,7 @@
 #include "geo/hillshade.hpp"
 #include "io/image_file.hpp"
 #include "mesh/gltf_writer.hpp"
+#include "models/plant_models.hpp"
 #include "pipeline/previews.hpp"
 #include "scatter/cover_files.hpp"
 #include "scatter/plot.hpp"
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 namespace macchia {
 
@@ -100,6 +102,21 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
     defs.push_back(s.def), names.push_back(s.def.name);
   static const char* kKinds[] = {"grass", "shrub", "tree", "rock"};
 
+  // species.json: what the renderer and the exports need to draw each species.
+  {
+    nlohmann::ordered_json j = nlohmann::ordered_json::array();
+    for (const auto& sp : scene.species) {
+      const auto& d = sp.def;
+      j.push_back({{"name", d.name},
+                   {"kind", kKinds[int(d.kind)]},
+                   {"model", d.highCover() ? models::archetypeName(models::archetypeOf(sp.model, d))
+                                           : "grass"},
+                   {"height_m", {d.heightMinM, d.heightMaxM}},
+                   {"radius_m", d.radiusM},
+                   {"colour", {d.colour[0], d.colour[1], d.colour[2]}}});
+    }
+    io::writeFileAtomic(bundle.path("species.json"), j.dump(2) + "\n");
+  }
   // plants.csv: one row per high-cover plant.
   {
     std::ofstream f(bundle.path("plants.csv"));

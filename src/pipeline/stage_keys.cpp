@@ -156,7 +156,12 @@ StageKeys stageKeys(const Scene& s) {
     h.u64(s.species.size());
     for (const auto& sp : s.species) {
       const auto& d = sp.def;
-      h.str(d.name).u64(std::uint64_t(d.kind)).f64(d.radiusM).f64(d.heightMinM).f64(d.heightMaxM);
+      h.str(d.name)
+          .u64(std::uint64_t(d.kind))
+          .f64(d.radiusM)
+          .f64(d.heightMinM)
+          .f64(d.heightMaxM)
+          .str(sp.model);
       h.f64(d.densityPerHa).f64(d.seedRadiusM).u64(std::uint64_t(d.seedsPerIteration));
       h.u64(std::uint64_t(d.maturityAge)).u64(std::uint64_t(d.maxAge)).f64(d.growth);
       h.u64(sp.weights.factors.size());

@@ -81,6 +81,8 @@ struct TexturingSettings {
 
 struct SpeciesSpec {
   scatter::SpeciesDef def;
+  std::string
+      model; // high cover: pine, oak, olive, arbutus, shrub, rock (default from name and kind)
   weights::WeightSpec weights;
 };
 

@@ -1,5 +1,6 @@
 #include "geo/error.hpp"
 #include "geo/noise.hpp"
+#include "models/plant_models.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_reader.hpp"
 #include "scene/weights_reader.hpp"
@@ -328,6 +329,14 @@ void readScatter(TomlTable& top, Scene& s) {
         t.fail("height_m", "expected [min, max] heights with 0 < min <= max");
     }
     d.colour = readColour(t, "colour", {120, 140, 60});
+    if (auto m = t.optString("model")) {
+      models::Archetype a;
+      if (!models::archetypeFromName(*m, a))
+        t.fail("model", "expected one of \"pine\", \"oak\", \"olive\", \"arbutus\", \"shrub\", "
+                        "\"rock\", got \"" +
+                            *m + "\"");
+      sp.model = *m;
+    }
     if (d.highCover()) {
       d.radiusM = t.number("radius_m");
       if (!(d.radiusM > 0))

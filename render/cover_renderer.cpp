@@ -1,0 +1,362 @@
+#include "render/cover_renderer.hpp"
+
+#include "geo/noise.hpp"
+#include "models/plant_models.hpp"
+#include "render/gl_util.hpp"
+#include "render/shader_sources.hpp"
+
+#include <cmath>
+#include <functional>
+#include <glm/gtc/type_ptr.hpp>
+#include <map>
+
+namespace macchia::render {
+
+namespace {
+std::string src(const char* body) {
+  return std::string("#version 420 core\n") + shaders::kCommon + shaders::kCover_common + body;
+}
+std::string fragSrc(const char* body) {
+  return std::string("#version 420 core\n") + shaders::kCommon + shaders::kCover_common +
+         shaders::kDither + body;
+}
+std::uint64_t nameSeed(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s)
+    h = (h ^ c) * 0x100000001b3ull;
+  return geo::mix64(h);
+}
+constexpr int kImpostor = 128;
+} // namespace
+
+struct CoverRenderer::Gpu {
+  GlObject grassProg, plantProg, impostorProg;
+  GLuint height = 0;
+  glm::vec4 rect;
+  // Grass: every instance in one buffer, region by region.
+  GlObject grassVao, grassQuad, grassInstances, grassTextures;
+  std::vector<GLuint> regionFirst, regionCount;
+  std::vector<int> grassLayerOf; // species index -> texture layer
+  std::vector<glm::vec2> heightRange;
+  double groundMin = 0, groundMax = 0;
+  // High cover: per species, per mesh LOD.
+  struct SpeciesGpu {
+    int species = -1;
+    std::vector<GlObject> vao, vbo, ibo;
+    std::vector<GLsizei> count;
+    glm::vec2 size{1, 1};
+    double heightM = 1;
+    int layer = 0;
+  };
+  std::vector<SpeciesGpu> high;
+  std::vector<int> highOf; // species index -> entry in `high`, -1 for grass
+  GlObject instanceBuffer, impostorVao, impostors;
+};
+
+CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
+                             const glm::vec4& rect)
+    : scene_(scene)
+    , gpu_(std::make_unique<Gpu>()) {
+  auto& g = *gpu_;
+  g.height = heightTexture;
+  g.rect = rect;
+  g.groundMin = 1e9, g.groundMax = -1e9;
+  for (float v : scene.elevationM.values())
+    g.groundMin = std::min(g.groundMin, double(v)), g.groundMax = std::max(g.groundMax, double(v));
+  g.groundMax += 20;
+  g.grassProg =
+      makeProgram("grass", src(shaders::kGrassVert).c_str(), fragSrc(shaders::kGrassFrag).c_str());
+  g.plantProg =
+      makeProgram("plant", src(shaders::kPlantVert).c_str(), fragSrc(shaders::kPlantFrag).c_str());
+  g.impostorProg = makeProgram("impostor", src(shaders::kImpostorVert).c_str(),
+                               fragSrc(shaders::kImpostorFrag).c_str());
+
+  // --- grass ---
+  g.grassLayerOf.assign(scene.species.size(), -1);
+  std::vector<io::Image8> textures;
+  for (std::size_t i = 0; i < scene.species.size(); ++i) {
+    const auto& d = scene.species[i].def;
+    if (d.highCover()) continue;
+    g.grassLayerOf[i] = int(textures.size());
+    textures.push_back(models::makeGrassTexture(d, nameSeed(d.name)));
+    g.heightRange.emplace_back(float(d.heightMinM), float(d.heightMaxM));
+  }
+  const float quad[8] = {0, 0, 1, 0, 0, 1, 1, 1};
+  g.grassQuad = makeBuffer();
+  glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  if (!textures.empty()) {
+    std::vector<float> inst;
+    inst.reserve(scene.grass.total() * 4);
+    for (int r = 0; r < scene.grass.regions.count(); ++r) {
+      g.regionFirst.push_back(GLuint(inst.size() / 4));
+      for (const auto& gi : scene.grass.perRegion[std::size_t(r)]) {
+        const auto p = scene.grass.position(r, gi);
+        const int layer = gi.species < g.grassLayerOf.size() ? g.grassLayerOf[gi.species] : -1;
+        if (layer < 0) continue;
+        inst.insert(inst.end(), {float(p[0]), float(p[1]), gi.scale / 255.0f, float(layer)});
+      }
+      g.regionCount.push_back(GLuint(inst.size() / 4) - g.regionFirst.back());
+    }
+    g.grassVao = makeVertexArray();
+    g.grassInstances = makeBuffer();
+    glBindVertexArray(g.grassVao.id());
+    glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, g.grassInstances.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(inst.size() * 4), inst.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 16, nullptr);
+    glVertexAttribDivisor(1, 1);
+    glBindVertexArray(0);
+    g.grassTextures = makeTexture();
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.grassTextures.id());
+    const int tw = textures[0].width, th = textures[0].height;
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1 + int(std::log2(std::max(tw, th))), GL_SRGB8_ALPHA8, tw,
+                   th, GLsizei(textures.size()));
+    for (std::size_t l = 0; l < textures.size(); ++l)
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), tw, th, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                      textures[l].pixels.data());
+    glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
+  // --- high cover: models at 3 LODs + an impostor baked from LOD 0 ---
+  g.highOf.assign(scene.species.size(), -1);
+  std::vector<models::PlantModel> built;
+  for (std::size_t i = 0; i < scene.species.size(); ++i) {
+    const auto& sp = scene.species[i];
+    if (!sp.def.highCover()) continue;
+    const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
+                                              nameSeed(sp.def.name));
+    Gpu::SpeciesGpu s;
+    s.species = int(i);
+    s.heightM = model.heightM;
+    s.size = {float(2.2 * model.radiusM), float(1.05 * model.heightM)};
+    s.layer = int(g.high.size());
+    for (const auto& lod : model.lods) {
+      std::vector<float> v;
+      for (std::size_t k = 0; k < lod.positions.size(); ++k) {
+        const auto& p = lod.positions[k];
+        const auto& n = lod.normals[k];
+        const auto& c = lod.colours[k];
+        v.insert(v.end(),
+                 {p[0], p[1], p[2], n[0], n[1], n[2], c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
+      }
+      s.vao.push_back(makeVertexArray());
+      s.vbo.push_back(makeBuffer());
+      s.ibo.push_back(makeBuffer());
+      glBindVertexArray(s.vao.back().id());
+      glBindBuffer(GL_ARRAY_BUFFER, s.vbo.back().id());
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * 4), v.data(), GL_STATIC_DRAW);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, s.ibo.back().id());
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lod.indices.size() * 4), lod.indices.data(),
+                   GL_STATIC_DRAW);
+      for (int a = 0; a < 3; ++a)
+        glEnableVertexAttribArray(GLuint(a));
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 36, reinterpret_cast<void*>(0));
+      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 36, reinterpret_cast<void*>(12));
+      glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 36, reinterpret_cast<void*>(24));
+      s.count.push_back(GLsizei(lod.indices.size()));
+    }
+    g.highOf[i] = int(g.high.size());
+    g.high.push_back(std::move(s));
+    built.push_back(model);
+  }
+  g.instanceBuffer = makeBuffer();
+  // Instance attributes for every mesh VAO and the impostor VAO (set per draw offset).
+  g.impostorVao = makeVertexArray();
+  glBindVertexArray(g.impostorVao.id());
+  glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+  glBindVertexArray(0);
+  if (!g.high.empty()) {
+    // Bake impostors: each model's side view, one layer each.
+    g.impostors = makeTexture();
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.impostors.id());
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1 + int(std::log2(kImpostor)), GL_SRGB8_ALPHA8, kImpostor,
+                   kImpostor, GLsizei(g.high.size()));
+    GlObject bake = makeProgram("impostor bake", src(shaders::kBakeVert).c_str(),
+                                src(shaders::kBakeFrag).c_str());
+    GlObject fbo = makeFramebuffer(), depth = makeRenderbuffer();
+    glBindRenderbuffer(GL_RENDERBUFFER, depth.id());
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, kImpostor, kImpostor);
+    GLint prevFbo = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &prevFbo);
+    GLint vp[4];
+    glGetIntegerv(GL_VIEWPORT, vp);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo.id());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    glViewport(0, 0, kImpostor, kImpostor);
+    glUseProgram(bake.id());
+    glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+    glEnable(GL_FRAMEBUFFER_SRGB);
+    for (std::size_t s = 0; s < g.high.size(); ++s) {
+      glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, g.impostors.id(), 0,
+                                GLint(s));
+      glClearColor(0, 0, 0, 0);
+      glClearDepth(1.0);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LESS);
+      glDisable(GL_CULL_FACE);
+      glUniform2f(uniform(bake.id(), "uSize"), g.high[s].size.x, g.high[s].size.y);
+      glBindVertexArray(g.high[s].vao[0].id());
+      glDrawElements(GL_TRIANGLES, g.high[s].count[0], GL_UNSIGNED_INT, nullptr);
+    }
+    glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prevFbo));
+    glViewport(vp[0], vp[1], vp[2], vp[3]);
+    glBindVertexArray(0);
+  }
+}
+
+CoverRenderer::~CoverRenderer() = default;
+
+CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
+                               const std::function<void(unsigned)>& common) {
+  auto& g = *gpu_;
+  CoverStats st;
+  const glm::mat4 vpf(vp);
+  const glm::vec3 skyAmbient(0.30f, 0.36f, 0.46f);
+  auto bindHeight = [&](GLuint p) {
+    common(p);
+    glUniformMatrix4fv(uniform(p, "uViewProj"), 1, GL_FALSE, glm::value_ptr(vpf));
+    glUniform4fv(uniform(p, "uRect"), 1, glm::value_ptr(g.rect));
+    glUniform3fv(uniform(p, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
+    glActiveTexture(GL_TEXTURE5);
+    glBindTexture(GL_TEXTURE_2D, g.height);
+    glUniform1i(uniform(p, "uHeight"), 5);
+  };
+
+  // High cover: per plant its LOD(s), then one instanced draw per (species, LOD).
+  const int levels = 4; // three meshes and the impostor
+  std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
+                                                    std::vector<std::vector<float>>(levels));
+  lastChoices.assign(scene_.plants.size(), {});
+  const auto& names = scene_.species;
+  std::vector<int> speciesOfRow(scene_.plants.size(), -1);
+  {
+    // Species names to indices once per frame (rows carry names).
+    std::map<std::string, int> idx;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      idx[names[i].def.name] = int(i);
+    for (std::size_t i = 0; i < scene_.plants.size(); ++i) {
+      auto it = idx.find(scene_.plants[i].species);
+      speciesOfRow[i] = it == idx.end() ? -1 : it->second;
+    }
+  }
+  st.instancesPerLod.assign(levels, 0);
+  const glm::dmat4 m = glm::transpose(vp);
+  const glm::dvec4 planes[5] = {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] - m[2]};
+  for (std::size_t i = 0; i < scene_.plants.size(); ++i) {
+    const auto& p = scene_.plants[i];
+    const int sp = speciesOfRow[i];
+    if (sp < 0 || g.highOf[std::size_t(sp)] < 0) continue;
+    const glm::dvec3 c(p.x, p.y, p.z + 0.5 * p.heightM);
+    const double r = std::max(p.radiusM, 0.5 * p.heightM) + 1.0;
+    bool visible = true;
+    for (const auto& pl : planes)
+      if (pl.x * c.x + pl.y * c.y + pl.z * c.z + pl.w < -r * glm::length(glm::dvec3(pl)))
+        visible = false;
+    if (!visible) continue;
+    const double d = glm::length(c - cam);
+    const LodChoice ch = chooseLod(d, p.heightM, levels, settings);
+    lastChoices[i] = ch;
+    auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
+    const float scale = float(std::max(0.05, p.heightM / gs.heightM));
+    const float rot = float(p.rotationDeg * M_PI / 180.0);
+    if (ch.lodA >= 0 && ch.fadeA > 0) {
+      inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].insert(
+          inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].end(),
+          {float(p.x), float(p.y), scale, rot, ch.fadeA});
+      ++st.instancesPerLod[std::size_t(ch.lodA)];
+    }
+    if (ch.lodB >= 0 && ch.fadeB > 0) {
+      inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].insert(
+          inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].end(),
+          {float(p.x), float(p.y), scale, rot, -ch.fadeB});
+      ++st.instancesPerLod[std::size_t(ch.lodB)];
+    }
+  }
+  std::vector<float> all;
+  std::vector<std::vector<std::pair<GLuint, GLsizei>>> ranges(
+      g.high.size(), std::vector<std::pair<GLuint, GLsizei>>(levels));
+  for (std::size_t s = 0; s < g.high.size(); ++s)
+    for (int l = 0; l < levels; ++l) {
+      ranges[s][std::size_t(l)] = {GLuint(all.size() / 5),
+                                   GLsizei(inst[s][std::size_t(l)].size() / 5)};
+      all.insert(all.end(), inst[s][std::size_t(l)].begin(), inst[s][std::size_t(l)].end());
+    }
+  if (!all.empty()) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.instanceBuffer.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STREAM_DRAW);
+    auto instanceAttribs = [&](GLuint vao) {
+      glBindVertexArray(vao);
+      glBindBuffer(GL_ARRAY_BUFFER, g.instanceBuffer.id());
+      glEnableVertexAttribArray(3);
+      glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 20, nullptr);
+      glVertexAttribDivisor(3, 1);
+      glEnableVertexAttribArray(4);
+      glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(16));
+      glVertexAttribDivisor(4, 1);
+    };
+    glEnable(GL_CULL_FACE);
+    bindHeight(g.plantProg.id());
+    for (std::size_t s = 0; s < g.high.size(); ++s)
+      for (int l = 0; l < 3; ++l) {
+        const auto [first, count] = ranges[s][std::size_t(l)];
+        if (!count) continue;
+        instanceAttribs(g.high[s].vao[std::size_t(l)].id());
+        glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].count[std::size_t(l)],
+                                            GL_UNSIGNED_INT, nullptr, count, first);
+      }
+    glDisable(GL_CULL_FACE);
+    bindHeight(g.impostorProg.id());
+    glActiveTexture(GL_TEXTURE6);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.impostors.id());
+    glUniform1i(uniform(g.impostorProg.id(), "uImpostors"), 6);
+    instanceAttribs(g.impostorVao.id());
+    for (std::size_t s = 0; s < g.high.size(); ++s) {
+      const auto [first, count] = ranges[s][3];
+      if (!count) continue;
+      glUniform2f(uniform(g.impostorProg.id(), "uSize"), g.high[s].size.x, g.high[s].size.y);
+      glUniform1f(uniform(g.impostorProg.id(), "uLayer"), float(s));
+      glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, count, first);
+    }
+  }
+
+  // Grass: whole regions, by one distance and one frustum test each.
+  if (g.grassVao.id()) {
+    const auto regions =
+        visibleGrassRegions(scene_.grass.regions, cam, vp, g.groundMin, g.groundMax, settings);
+    bindHeight(g.grassProg.id());
+    const GLuint gp = g.grassProg.id();
+    glUniform2fv(uniform(gp, "uHeightRange"), GLsizei(g.heightRange.size()),
+                 glm::value_ptr(g.heightRange[0]));
+    glUniform1f(uniform(gp, "uDistance"), float(settings.grassDistanceM));
+    glUniform1f(uniform(gp, "uFade"), float(settings.grassFadeM));
+    glActiveTexture(GL_TEXTURE7);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.grassTextures.id());
+    glUniform1i(uniform(gp, "uGrass"), 7);
+    glBindVertexArray(g.grassVao.id());
+    for (int r : regions) {
+      const GLsizei n = GLsizei(g.regionCount[std::size_t(r)]);
+      if (!n) continue;
+      glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, n, g.regionFirst[std::size_t(r)]);
+      ++st.grassRegions;
+      st.billboards += std::size_t(n);
+    }
+  }
+  glBindVertexArray(0);
+  return st;
+}
+
+} // namespace macchia::render

@@ -1,0 +1,13 @@
+in vec2 vUv;
+in vec3 vWorld;
+in float vFade;
+uniform sampler2DArray uImpostors;
+uniform float uLayer;
+uniform vec3 uSkyAmbient;
+out vec4 oColour;
+void main() {
+  vec4 t = texture(uImpostors, vec3(vUv, uLayer));
+  if (t.a < 0.5 || !ditherKeep(vFade)) discard;
+  vec3 c = t.rgb * (uSunColour * (0.35 + 0.5 * max(uSunDir.z, 0.0)) + uSkyAmbient);
+  oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
+}

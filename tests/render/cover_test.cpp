@@ -1,0 +1,136 @@
+// Cover rendering: the selection rules headless, then frames (label "gl").
+#include "render/cover_selection.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+#include "render/renderer.hpp"
+#include "support/image_compare.hpp"
+#include "support/test_support.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+using namespace macchia;
+using namespace macchia::render;
+namespace fs = std::filesystem;
+
+TEST(CoverSelection, grassFadesMonotonicallyToNothingAtTheCullDistance) {
+  CoverSettings s;
+  EXPECT_EQ(grassFade(0, s), 1.0f);
+  EXPECT_EQ(grassFade(s.grassDistanceM - s.grassFadeM - 1, s), 1.0f);
+  EXPECT_EQ(grassFade(s.grassDistanceM, s), 0.0f);
+  EXPECT_EQ(grassFade(s.grassDistanceM + 50, s), 0.0f);
+  float prev = 1.0f;
+  for (double d = 0; d <= s.grassDistanceM + 10; d += 0.5) {
+    const float f = grassFade(d, s);
+    EXPECT_LE(f, prev);
+    prev = f;
+  }
+}
+
+TEST(CoverSelection, regionCullingKeepsNearRegionsAheadAndDropsThoseBehindOrFar) {
+  scatter::RegionGrid rg;
+  rg.xMinM = -1000, rg.yMaxM = 1000, rg.regionM = 100, rg.cols = 20, rg.rows = 20;
+  const glm::dvec3 cam(0, 0, 10);
+  const glm::dmat4 view =
+      glm::lookAt(cam, cam + glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)); // looking north
+  glm::dmat4 proj(0.0);
+  const double f = 1.0 / std::tan(0.5);
+  proj[0][0] = f / 1.5, proj[1][1] = f, proj[2][3] = -1, proj[3][2] = 0.5;
+  CoverSettings s;
+  const auto kept = visibleGrassRegions(rg, cam, proj * view, 0, 50, s);
+  ASSERT_FALSE(kept.empty());
+  for (int r : kept) {
+    const double y0 = rg.y1(r / rg.cols) - rg.regionM, y1 = rg.y1(r / rg.cols);
+    const double x0 = rg.x0(r % rg.cols), x1 = x0 + rg.regionM;
+    EXPECT_GT(y1, -1e-9) << "region " << r << " lies behind the camera";
+    const double dx = std::max({x0 - cam.x, 0.0, cam.x - x1}),
+                 dy = std::max({y0 - cam.y, 0.0, cam.y - y1});
+    EXPECT_LE(std::hypot(dx, dy), s.grassDistanceM + 1e-9);
+  }
+  // The region under the camera and the one ahead are kept; the one behind is not.
+  auto regionAt = [&](double x, double y) { return rg.indexOf(x, y); };
+  EXPECT_NE(std::find(kept.begin(), kept.end(), regionAt(50, 50)), kept.end());
+  EXPECT_EQ(std::find(kept.begin(), kept.end(), regionAt(50, -150)), kept.end());
+}
+
+TEST(CoverSelection, lodFallsWithDistanceAndBothLodsDrawInTheCrossFadeBand) {
+  CoverSettings s;
+  int prev = 0, bands = 0;
+  const double h = 5.0;
+  for (double d = 0; d < s.maxDistanceM + 100; d += 1.0) {
+    const LodChoice c = chooseLod(d, h, 4, s);
+    if (d > s.maxDistanceM) {
+      EXPECT_EQ(c.lodA, -1);
+      continue;
+    }
+    EXPECT_GE(c.lodA, prev);
+    prev = c.lodA;
+    if (c.lodB >= 0) {
+      ++bands;
+      EXPECT_EQ(c.lodB, c.lodA + 1);
+      EXPECT_NEAR(c.fadeA + c.fadeB, 1.0f, 1e-5);
+      EXPECT_GT(c.fadeB, 0.0f);
+    }
+  }
+  EXPECT_EQ(prev, 3);   // ends on the billboard
+  EXPECT_GT(bands, 20); // three bands, each some metres wide
+  // Inside one band the incoming LOD's share rises with distance.
+  const double limit = s.lodDistance[0] * h, band = s.crossFade * limit;
+  EXPECT_LT(chooseLod(limit - 0.8 * band, h, 4, s).fadeB,
+            chooseLod(limit - 0.2 * band, h, 4, s).fadeB);
+}
+
+namespace {
+const SceneBundle& sample() {
+  static const SceneBundle b = [] {
+    const fs::path out = test::freshDir("cover_bundle") / "haifa";
+    const auto r =
+        test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return loadBundle(out);
+  }();
+  return b;
+}
+CameraPose pose(double lat, double lon, double agl, double heading, double pitch, double fov) {
+  CameraRequest r;
+  r.lat = lat, r.lon = lon, r.aglM = agl, r.headingDeg = heading, r.pitchDeg = pitch,
+  r.fovDeg = fov;
+  return resolveCamera(sample(), r);
+}
+} // namespace
+
+TEST(CoverRender, billboardsFallToZeroBeyondTheCullDistance) {
+  OffscreenContext ctx;
+  Renderer renderer(sample());
+  RenderTarget target(160, 90, 4);
+  target.bind();
+  ASSERT_TRUE(renderer.coverSettings());
+  const CameraPose p = pose(32.8070, 34.9832, 1.7, 60, -4, 75);
+  const FrameStats near = renderer.draw(p, 160, 90);
+  EXPECT_GT(near.billboards, 1000u);
+  EXPECT_GT(near.grassRegions, 0);
+  renderer.coverSettings()->grassDistanceM = 1.0; // nothing left within reach
+  renderer.coverSettings()->grassFadeM = 0.5;
+  const FrameStats none = renderer.draw(p, 160, 90);
+  EXPECT_LE(none.grassRegions, 1);
+  // From 600 m up no region is within D.
+  renderer.coverSettings()->grassDistanceM = 110;
+  const FrameStats high = renderer.draw(pose(32.8070, 34.9832, 600, 60, -30, 75), 160, 90);
+  EXPECT_EQ(high.billboards, 0u);
+  EXPECT_GT(near.instancesPerLod.at(0), 0u);
+  EXPECT_GT(near.instancesPerLod.at(3), 0u); // far plants as billboards
+}
+
+TEST(CoverRender, goldenImagesInTheMaquisAndOverAGrove) {
+  const struct {
+    const char* name;
+    CameraPose pose;
+  } shots[] = {{"maquis_ground", pose(32.8070, 34.9832, 1.7, 60, -4, 75)},
+               {"grove_above", pose(32.8090, 34.9935, 40, 45, -25, 70)}};
+  for (const auto& s : shots) {
+    const auto img = renderOffscreen(sample(), s.pose, 320, 180);
+    const std::string why = test::compareToGolden(io::Image8{img.width, img.height, 3, img.rgb},
+                                                  std::string("cover_") + s.name);
+    EXPECT_TRUE(why.empty()) << why;
+  }
+}
