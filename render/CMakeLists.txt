@@ -23,6 +23,8 @@ add_library(macchia_render STATIC
   renderer.cpp
   cover_selection.cpp
   cover_renderer.cpp
+  camera_controller.cpp
+  viewer_app.cpp
   ${SHADER_HEADER}
 )
 target_include_directories(macchia_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -31,3 +33,9 @@ target_link_libraries(macchia_render
   PRIVATE nlohmann_json::nlohmann_json)
 macchia_target_settings(macchia_render)
 add_library(macchia::render ALIAS macchia_render)
+
+# The window: GLFW + Dear ImGui on the same renderer.
+add_library(macchia_viewer STATIC viewer_window.cpp)
+target_include_directories(macchia_viewer PRIVATE /usr/include/imgui/backends)
+target_link_libraries(macchia_viewer PUBLIC macchia_render PRIVATE glfw PkgConfig::imgui)
+macchia_target_settings(macchia_viewer)

@@ -26,6 +26,7 @@ add_library(macchia_core STATIC
   mesh/gltf_writer.cpp
   stages/meshing.cpp
   models/plant_models.cpp
+  editor/scene_editor.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp
@@ -51,9 +52,10 @@ add_executable(macchia
   app/cmd_classify.cpp
   app/cmd_mesh.cpp
   app/cmd_render.cpp
+  app/cmd_view.cpp
   app/scene_or_bundle.cpp
 )
-target_link_libraries(macchia PRIVATE macchia::core macchia::render CLI11::CLI11)
+target_link_libraries(macchia PRIVATE macchia::core macchia::render macchia_viewer CLI11::CLI11)
 macchia_target_settings(macchia)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -54,6 +54,18 @@ macchia_add_test(render_tests
   LIBS macchia::render
   LABELS gl)
 
+macchia_add_test(viewer_tests
+  SOURCES viewer/viewer_test.cpp
+  LIBS macchia::render
+  LABELS gl)
+
+# The window itself starts and draws frames under Xvfb.
+add_test(NAME ViewerWindowSmokeUnderXvfb
+  COMMAND xvfb-run -a -s "-screen 0 1280x720x24" $<TARGET_FILE:macchia> view
+          ${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml --frames 5 --size 640x360)
+set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
+  ENVIRONMENT "MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache")
+
 macchia_add_test(core_tests
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
           core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   macchia::app::addClassifyCommand(app, exitCode);
   macchia::app::addMeshCommand(app, exitCode);
   macchia::app::addRenderCommand(app, exitCode);
+  macchia::app::addViewCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

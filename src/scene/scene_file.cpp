@@ -405,10 +405,13 @@ std::uint64_t objectSeed(std::uint64_t sceneSeed, const std::string& name, std::
 }
 
 Scene loadScene(const std::filesystem::path& file) {
+  return loadSceneTable(scene::parseTomlFile(file.string()), file);
+}
+
+Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file) {
   Scene s;
   s.file = file;
   s.dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
-  const toml::table root = scene::parseTomlFile(file.string());
   TomlTable top(root, "", std::make_shared<const std::string>(file.string()));
 
   if (auto t = top.optTable("scene")) {

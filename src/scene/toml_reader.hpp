@@ -1,6 +1,7 @@
 #pragma once
 // Strict typed access to a TOML table: every error names `file:line key.path`,
 // and keys nobody asked for are errors too (typos must not be ignored silently).
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <set>
@@ -62,6 +63,16 @@ private:
   std::shared_ptr<const std::string> file_;
   std::set<std::string, std::less<>> used_;
 };
+
+} // namespace macchia::scene
+
+namespace macchia {
+struct Scene;
+// A scene from an already parsed (or edited) TOML table; `file` anchors relative paths.
+Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file);
+} // namespace macchia
+
+namespace macchia::scene {
 
 // Parses a file into a root table; syntax errors become InputErrors with file:line.
 toml::table parseTomlFile(const std::string& path);

@@ -1,0 +1,56 @@
+#pragma once
+// The viewer without its window: camera control, live rebuilds swapped in,
+// rendering into whatever framebuffer is bound, the panel's model.
+#include "editor/scene_editor.hpp"
+#include "render/camera_controller.hpp"
+#include "render/renderer.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace macchia::render {
+
+class ViewerApp {
+public:
+  // `input`: a scene file (live editing on) or a bundle folder (view only).
+  ViewerApp(const std::string& input, InputSource& in, Clock& clock);
+  ~ViewerApp();
+  // One frame: input, camera, a finished rebuild swapped in, drawing. Returns false to quit.
+  bool frame(int width, int height);
+  const FrameStats& stats() const { return stats_; }
+  CameraController& camera() { return *controller_; }
+  const SceneBundle& bundle() const { return *bundle_; }
+  editor::SceneEditor* editor() { return editor_.get(); }
+  // Starts a background rebuild of the edited scene (the window keeps drawing).
+  void rebuild();
+  bool rebuilding() const { return editor_ && editor_->building(); }
+  std::uint64_t bundleGeneration() const { return generation_; }
+  const std::vector<StageRun>& lastStages() const { return lastStages_; }
+  const std::string& lastError() const { return lastError_; }
+  // The `macchia render` command line for the current pose, and the shot it makes.
+  std::string renderCommand(const std::string& png, int width, int height) const;
+  void screenshot(const std::string& png, int width, int height);
+  std::string status() const; // lat, lon, altitude, heading for the overlay
+  double frameMs() const { return frameMs_; }
+
+private:
+  void swapIn(const std::filesystem::path& dir);
+  InputSource& in_;
+  Clock& clock_;
+  std::filesystem::path bundleDir_;
+  std::unique_ptr<editor::SceneEditor> editor_;
+  cache::StageCache cache_;
+  std::unique_ptr<SceneBundle> bundle_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<CameraController> controller_;
+  FrameStats stats_;
+  std::vector<StageRun> lastStages_;
+  std::string lastError_;
+  std::uint64_t generation_ = 0;
+  double last_ = -1, frameMs_ = 0;
+  int shots_ = 0;
+};
+
+} // namespace macchia::render

@@ -1,0 +1,12 @@
+#pragma once
+#include <string>
+
+namespace macchia::render {
+
+// `macchia view`: a GLFW window on the renderer, with the Dear ImGui panel.
+// maxFrames > 0 closes the window after that many frames (the CI smoke test).
+// capture: when not empty, the last frame (with the panel) is written there as PNG.
+int runViewerWindow(const std::string& sceneOrDir, int width, int height, int maxFrames,
+                    const std::string& capture = {});
+
+} // namespace macchia::render

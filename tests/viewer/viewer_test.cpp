@@ -1,0 +1,191 @@
+// The viewer without its window: scripted input, a synthetic clock, EGL.
+#include "editor/scene_editor.hpp"
+#include "geo/error.hpp"
+#include "io/image_file.hpp"
+#include "render/camera_controller.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+#include "render/viewer_app.hpp"
+#include "support/test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+using namespace macchia;
+using namespace macchia::render;
+namespace fs = std::filesystem;
+
+namespace {
+class Script : public InputSource {
+public:
+  InputState next;
+  InputState poll() override {
+    InputState s = next;
+    next.toggleWalk = next.screenshot = false; // edges fire once
+    return s;
+  }
+};
+class FakeClock : public Clock {
+public:
+  double t = 0, step = 1.0 / 30.0;
+  double seconds() override { return t += step; }
+};
+
+const SceneBundle& sample() {
+  static const SceneBundle b = [] {
+    const fs::path out = test::freshDir("viewer_bundle") / "haifa";
+    const auto r =
+        test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return loadBundle(out);
+  }();
+  return b;
+}
+
+// A copy of the sample's folder, so edits and saves stay in the scratch area.
+fs::path sampleCopy(const std::string& name) {
+  const fs::path dir = test::freshDir(name) / "haifa";
+  fs::copy(test::sampleDir(), dir, fs::copy_options::recursive);
+  return dir / "scene.toml";
+}
+} // namespace
+
+TEST(Walk, scriptedWalkOf100MetresKeepsEyeHeightAndStaysOutOfTheSea) {
+  CameraRequest r;
+  r.lat = 32.8070, r.lon = 34.9832, r.aglM = 1.7, r.headingDeg = 60;
+  CameraController c(sample(), resolveCamera(sample(), r));
+  c.setWalking(true);
+  InputState in;
+  in.forward = true;
+  in.fast = true; // 7 m/s
+  const glm::dvec3 start = c.pose().position;
+  double walked = 0;
+  for (int i = 0; i < 2000 && walked < 100; ++i) {
+    const glm::dvec3 before = c.pose().position;
+    c.update(in, 1.0 / 30.0);
+    walked += glm::length(glm::dvec2(c.pose().position - before));
+    const auto& p = c.pose().position;
+    ASSERT_NEAR(p.z - c.groundAt(p.x, p.y), 1.7, 1e-9);
+    ASSERT_FALSE(c.inSea(p.x, p.y));
+  }
+  EXPECT_GE(walked, 100.0);
+  EXPECT_NEAR(glm::length(glm::dvec2(c.pose().position - start)), walked, 0.5); // straight ahead
+}
+
+TEST(Walk, aWalkTowardsTheSeaStopsAtTheShore) {
+  CameraRequest r;
+  r.lat = 32.80, r.lon = 34.9605, r.aglM = 1.7,
+  r.headingDeg = 270; // the coastal plain, facing the sea
+  CameraController c(sample(), resolveCamera(sample(), r));
+  ASSERT_FALSE(c.inSea(c.pose().position.x, c.pose().position.y));
+  c.setWalking(true);
+  InputState in;
+  in.forward = true;
+  in.fast = true;
+  for (int i = 0; i < 3000; ++i) {
+    c.update(in, 1.0 / 30.0);
+    ASSERT_FALSE(c.inSea(c.pose().position.x, c.pose().position.y));
+  }
+  // It reached the shore and went no further: within a few metres of the water.
+  const auto& p = c.pose().position;
+  EXPECT_LT(geo::sampleBilinear(sample().shoreDistanceM, p.x, p.y), 10.0);
+  // Flying goes out over the sea.
+  c.setWalking(false);
+  for (int i = 0; i < 300; ++i)
+    c.update(in, 1.0 / 30.0);
+  EXPECT_TRUE(c.inSea(c.pose().position.x, c.pose().position.y));
+}
+
+TEST(Editor, aTextureWeightChangeRerunsTexturingOnlyAndTheNewSplatShowsInTheNextFrame) {
+  const fs::path scene = sampleCopy("viewer_edit");
+  // A cache of its own: what reruns must not depend on what other tests cached.
+  ::setenv("MACCHIA_CACHE_DIR", (scene.parent_path() / "cache").c_str(), 1);
+  OffscreenContext ctx;
+  RenderTarget target(96, 54, 4);
+  target.bind();
+  Script in;
+  FakeClock clock;
+  ViewerApp app(scene.string(), in, clock);
+  ASSERT_TRUE(app.editor());
+  ASSERT_TRUE(app.frame(96, 54));
+  const std::vector<std::uint8_t> before = app.bundle().splatMaps.at(0).pixels;
+  // The limestone texture's slope threshold (textures[2].weights[0].min): 20° -> 8°.
+  const auto params = app.editor()->params();
+  const auto it = std::find_if(params.begin(), params.end(),
+                               [](const auto& p) { return p.label == "limestone: slope min"; });
+  ASSERT_NE(it, params.end());
+  EXPECT_EQ(it->value, 20.0);
+  app.editor()->set(it->path, 8.0);
+  app.rebuild();
+  const std::uint64_t gen = app.bundleGeneration();
+  // The window keeps drawing while the build runs; the new bundle is swapped in when it is done.
+  for (int i = 0; i < 2000 && app.bundleGeneration() == gen; ++i) {
+    ASSERT_TRUE(app.frame(96, 54));
+    if (app.rebuilding()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(app.bundleGeneration(), gen + 1) << app.lastError();
+  std::map<std::string, bool> reused;
+  for (const auto& s : app.lastStages())
+    reused[s.name] = s.reused;
+  EXPECT_FALSE(reused.at("texture"));
+  for (const char* s : {"georeference", "classify", "coast", "scatter", "mesh"})
+    EXPECT_TRUE(reused.at(s)) << s;
+  EXPECT_NE(app.bundle().splatMaps.at(0).pixels, before);
+  // And an invalid edit is refused with the scene key, leaving the scene as it was.
+  EXPECT_THROW(app.editor()->set({"sea", "coast_height_m"}, -20.0), InputError);
+  EXPECT_EQ(app.editor()->scene().sea.coastHeightM, 5.0);
+}
+
+TEST(Editor, aSavedEditedSceneBuildsToTheEditedResultByteForByte) {
+  const fs::path scene = sampleCopy("viewer_save");
+  editor::SceneEditor ed(scene);
+  const auto params = ed.params();
+  const auto it = std::find_if(params.begin(), params.end(), [](const auto& p) {
+    return p.label == "Pistacia lentiscus: density (/ha)";
+  });
+  ASSERT_NE(it, params.end());
+  ed.set(it->path, 60.0);
+  ed.set({"sea", "coast_height_m"}, 7.0);
+  const fs::path dir = scene.parent_path();
+  ed.rebuild(dir / "live", cache::StageCache(dir / "cache"));
+  ed.wait();
+  const auto done = ed.poll();
+  ASSERT_TRUE(done);
+  ASSERT_TRUE(done->error.empty()) << done->error;
+  ed.save(dir / "edited.toml");
+  const auto r = test::runMacchia({"build", (dir / "edited.toml").string(), "-o",
+                                   (dir / "saved").string(), "-q", "--no-cache"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f :
+       {"plants.csv", "grass.bin", "splat_0.png", "colormap.tif", "terrain.glb", "coast.geojson"})
+    EXPECT_EQ(test::readFile(dir / "live" / f), test::readFile(dir / "saved" / f)) << f;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "saved" / "report.json"));
+  EXPECT_EQ(j["coast"]["coast_height_m"], 7.0);
+}
+
+TEST(Viewer, screenshotWritesWhatMacchiaRenderMakesForThatPose) {
+  const fs::path dir = test::freshDir("viewer_shot");
+  OffscreenContext ctx;
+  RenderTarget target(160, 90, 4);
+  target.bind();
+  Script in;
+  FakeClock clock;
+  ViewerApp app(sample().dir.string(), in, clock);
+  in.next.forward = true;
+  for (int i = 0; i < 3; ++i)
+    ASSERT_TRUE(app.frame(160, 90));
+  const std::string png = (dir / "view.png").string();
+  app.screenshot(png, 160, 90);
+  const std::string cmd = app.renderCommand((dir / "render.png").string(), 160, 90);
+  ASSERT_EQ(cmd.rfind("macchia render ", 0), 0u);
+  // Run the printed command line (minus the program name) and compare the pictures.
+  std::vector<std::string> args;
+  std::istringstream words(cmd.substr(std::string("macchia ").size()));
+  for (std::string w; words >> w;)
+    args.push_back(w);
+  const auto r = test::runMacchia(args);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
+}
