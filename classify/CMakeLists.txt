@@ -8,6 +8,7 @@ add_library(macchia_classify STATIC
   class_weights.cpp
   coast.cpp
   preview.cpp
+  sky.cpp
 )
 target_include_directories(macchia_classify PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_classify

@@ -25,12 +25,14 @@ add_library(macchia_render STATIC
   cover_renderer.cpp
   camera_controller.cpp
   viewer_app.cpp
+  photo_compare.cpp
+  walkthrough.cpp
   ${SHADER_HEADER}
 )
 target_include_directories(macchia_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(macchia_render
   PUBLIC macchia::core macchia_gl glm::glm
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO GDAL::GDAL)
 macchia_target_settings(macchia_render)
 add_library(macchia::render ALIAS macchia_render)
 

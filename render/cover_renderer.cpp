@@ -20,12 +20,6 @@ std::string fragSrc(const char* body) {
   return std::string("#version 420 core\n") + shaders::kCommon + shaders::kCover_common +
          shaders::kDither + body;
 }
-std::uint64_t nameSeed(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s)
-    h = (h ^ c) * 0x100000001b3ull;
-  return geo::mix64(h);
-}
 constexpr int kImpostor = 128;
 } // namespace
 
@@ -78,7 +72,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
     const auto& d = scene.species[i].def;
     if (d.highCover()) continue;
     g.grassLayerOf[i] = int(textures.size());
-    textures.push_back(models::makeGrassTexture(d, nameSeed(d.name)));
+    textures.push_back(models::makeGrassTexture(d, models::modelSeed(d.name)));
     g.heightRange.emplace_back(float(d.heightMinM), float(d.heightMaxM));
   }
   const float quad[8] = {0, 0, 1, 0, 0, 1, 1, 1};
@@ -131,7 +125,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
     const auto& sp = scene.species[i];
     if (!sp.def.highCover()) continue;
     const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
-                                              nameSeed(sp.def.name));
+                                              models::modelSeed(sp.def.name));
     Gpu::SpeciesGpu s;
     s.species = int(i);
     s.heightM = model.heightM;

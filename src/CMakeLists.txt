@@ -24,13 +24,16 @@ add_library(macchia_core STATIC
   stages/scattering.cpp
   mesh/mesher.cpp
   mesh/gltf_writer.cpp
+  mesh/glb_builder.cpp
   stages/meshing.cpp
   models/plant_models.cpp
   editor/scene_editor.cpp
+  export/scene_glb.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp
   io/image_file.cpp
+  io/exif.cpp
   io/output_bundle.cpp
   pipeline/previews.cpp
   pipeline/outputs.cpp
@@ -53,6 +56,8 @@ add_executable(macchia
   app/cmd_mesh.cpp
   app/cmd_render.cpp
   app/cmd_view.cpp
+  app/cmd_compare.cpp
+  app/cmd_walk.cpp
   app/scene_or_bundle.cpp
 )
 target_link_libraries(macchia PRIVATE macchia::core macchia::render macchia_viewer CLI11::CLI11)

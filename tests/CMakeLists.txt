@@ -50,7 +50,7 @@ macchia_add_test(mesh_tests
   LIBS macchia::core OpenImageIO::OpenImageIO)
 
 macchia_add_test(render_tests
-  SOURCES render/render_test.cpp render/cover_test.cpp
+  SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
   LIBS macchia::render
   LABELS gl)
 

@@ -10,5 +10,7 @@ void addClassifyCommand(CLI::App& app, int& exitCode);
 void addMeshCommand(CLI::App& app, int& exitCode);
 void addRenderCommand(CLI::App& app, int& exitCode);
 void addViewCommand(CLI::App& app, int& exitCode);
+void addCompareCommand(CLI::App& app, int& exitCode);
+void addWalkCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app

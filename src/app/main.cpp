@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   macchia::app::addMeshCommand(app, exitCode);
   macchia::app::addRenderCommand(app, exitCode);
   macchia::app::addViewCommand(app, exitCode);
+  macchia::app::addCompareCommand(app, exitCode);
+  macchia::app::addWalkCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

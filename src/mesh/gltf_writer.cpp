@@ -1,53 +1,15 @@
 #include "mesh/gltf_writer.hpp"
 
 #include "geo/error.hpp"
+#include "mesh/glb_builder.hpp"
 
 #include <algorithm>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 namespace macchia::mesh {
 
-namespace {
-
 using json = nlohmann::ordered_json;
-
-class GlbBuilder {
-public:
-  // Appends bytes to the binary chunk (4-byte aligned) and returns a bufferView index.
-  int view(const void* data, std::size_t bytes, int target) {
-    while (bin_.size() % 4)
-      bin_.push_back(0);
-    const std::size_t offset = bin_.size();
-    bin_.insert(bin_.end(), static_cast<const char*>(data), static_cast<const char*>(data) + bytes);
-    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
-    if (target) v["target"] = target;
-    views_.push_back(v);
-    return int(views_.size() - 1);
-  }
-  int accessor(int view, int componentType, std::size_t count, const char* type, json min = nullptr,
-               json max = nullptr) {
-    json a = {
-        {"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
-    if (!min.is_null()) a["min"] = min, a["max"] = max;
-    accessors_.push_back(a);
-    return int(accessors_.size() - 1);
-  }
-  json& views() { return views_; }
-  json& accessors() { return accessors_; }
-  std::vector<char>& bin() { return bin_; }
-
-private:
-  std::vector<char> bin_;
-  json views_ = json::array(), accessors_ = json::array();
-};
-
-constexpr int kFloat = 5126, kUint32 = 5125;
-constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
-
-} // namespace
 
 void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const geo::LocalFrame* frame,
                      const GltfOptions& o) {
@@ -167,29 +129,7 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const geo
     root["samplers"] = samplers;
     root["textures"] = textures;
   }
-  root["accessors"] = b.accessors();
-  root["bufferViews"] = b.views();
-  while (b.bin().size() % 4)
-    b.bin().push_back(0);
-  root["buffers"] = {{{"byteLength", b.bin().size()}}};
-
-  std::string text = root.dump();
-  while (text.size() % 4)
-    text.push_back(' ');
-  const std::uint32_t total =
-      12 + 8 + std::uint32_t(text.size()) + 8 + std::uint32_t(b.bin().size());
-  std::ofstream f(path, std::ios::binary);
-  auto u32 = [&](std::uint32_t v) { f.write(reinterpret_cast<const char*>(&v), 4); };
-  u32(0x46546C67); // "glTF"
-  u32(2);
-  u32(total);
-  u32(std::uint32_t(text.size()));
-  u32(0x4E4F534A); // "JSON"
-  f.write(text.data(), std::streamsize(text.size()));
-  u32(std::uint32_t(b.bin().size()));
-  u32(0x004E4942); // "BIN\0"
-  f.write(b.bin().data(), std::streamsize(b.bin().size()));
-  if (!f) throw InputError("output: cannot write " + path);
+  b.write(path, root);
 }
 
 } // namespace macchia::mesh

@@ -238,6 +238,13 @@ bool contains(const std::string& s, const char* k) {
 
 } // namespace
 
+std::uint64_t modelSeed(const std::string& name) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : name)
+    h = (h ^ c) * 0x100000001b3ull;
+  return geo::mix64(h);
+}
+
 const char* archetypeName(Archetype a) {
   static const char* kNames[] = {"pine", "oak", "olive", "arbutus", "shrub", "rock"};
   return kNames[int(a)];

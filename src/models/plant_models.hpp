@@ -33,6 +33,10 @@ struct PlantModel {
   std::vector<PlantMesh> lods;         // finest first; at least 3
 };
 
+// The seed a species' model and grass texture are made from: its name, so the
+// renderer and the exports draw the same plant.
+std::uint64_t modelSeed(const std::string& speciesName);
+
 // Deterministic for a seed: the same species always looks the same.
 PlantModel makePlantModel(const scatter::SpeciesDef& species, Archetype archetype,
                           std::uint64_t seed);

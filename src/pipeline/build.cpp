@@ -1,6 +1,7 @@
 #include "pipeline/build.hpp"
 
 #include "cache/stage_codec.hpp"
+#include "export/scene_glb.hpp"
 #include "io/output_bundle.hpp"
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
@@ -93,6 +94,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       "mesh", keys.mesh, cache, result.stages, [&] { return meshTerrain(scene, geo, coast); },
       cache::decodeMeshing);
 
+  nlohmann::ordered_json exported;
   {
     const auto start = std::chrono::steady_clock::now();
     writeGeorefOutputs(bundle, scene, geo, coast);
@@ -101,6 +103,13 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
     if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered);
     writeMeshOutputs(bundle, geo, meshed, textured);
+    if (scattered) {
+      const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, meshed,
+                                               *scattered, textured);
+      exported = {{"plant_instances", st.plantInstances},
+                  {"grass_instances", st.grassInstances},
+                  {"grass_total", st.grassTotal}};
+    }
     result.stages.push_back(
         {"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
          false});
@@ -114,6 +123,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   report["coast"] = coastReport(scene, coast);
   if (textured) report["splat"] = splatReport(scene, *textured);
   report["mesh"] = meshReport(meshed);
+  if (!exported.is_null()) report["export"] = exported;
   if (scattered) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);

@@ -18,7 +18,9 @@
 #include <OpenImageIO/imageio.h>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <tiny_gltf.h>
 
 using namespace macchia;
@@ -328,4 +330,88 @@ TEST(MeshCommand, printsTheFiguresAndWritesValidGltf) {
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("file not found"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir / "x.glb"));
+}
+
+TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
+  const fs::path out = test::freshDir("scene_glb") / "b";
+  const auto r =
+      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto report = test::validateGltf(out / "scene.glb");
+  EXPECT_EQ(report["errors"], 0) << report.dump();
+  EXPECT_EQ(report["warnings"], 0) << report.dump();
+
+  // plants.csv: count per species and the first plant of each.
+  std::map<std::string, std::size_t> csvCount;
+  std::map<std::string, std::array<double, 3>> csvFirst;
+  {
+    std::istringstream csv(test::readFile(out / "plants.csv"));
+    std::string line;
+    std::getline(csv, line); // header
+    while (std::getline(csv, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');)
+        f.push_back(c);
+      ASSERT_GE(f.size(), 5u) << line;
+      if (!csvCount[f[0]]++) csvFirst[f[0]] = {std::stod(f[2]), std::stod(f[3]), std::stod(f[4])};
+    }
+  }
+  ASSERT_GT(csvCount.size(), 2u);
+
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(
+      [](tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+         const unsigned char* bytes, int size, void*) {
+        image->image.assign(bytes, bytes + size);
+        return size > 8;
+      },
+      nullptr);
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (out / "scene.glb").string())) << err;
+  EXPECT_NE(std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(),
+                      "EXT_mesh_gpu_instancing"),
+            model.extensionsUsed.end());
+  EXPECT_TRUE(model.extensionsRequired.empty()); // viewers without it still open the file
+
+  const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
+  std::map<std::string, std::size_t> glbCount;
+  std::size_t grass = 0;
+  for (const auto& n : model.nodes) {
+    const auto ext = n.extensions.find("EXT_mesh_gpu_instancing");
+    if (ext == n.extensions.end()) continue;
+    const auto& attrs = ext->second.Get("attributes");
+    const int ti = attrs.Get("TRANSLATION").GetNumberAsInt();
+    const auto& acc = model.accessors.at(std::size_t(ti));
+    EXPECT_EQ(model.accessors.at(std::size_t(attrs.Get("ROTATION").GetNumberAsInt())).count,
+              acc.count);
+    EXPECT_EQ(model.accessors.at(std::size_t(attrs.Get("SCALE").GetNumberAsInt())).count,
+              acc.count);
+    const std::string species = n.extras.Get("species").Get<std::string>();
+    if (n.extras.Has("subset_every")) {
+      grass += acc.count;
+      continue;
+    }
+    glbCount[species] += acc.count;
+    // The first plant of the species is an instance (glTF: x east, y up, z south).
+    const auto& v = model.bufferViews[std::size_t(acc.bufferView)];
+    const auto* t = reinterpret_cast<const float*>(model.buffers[0].data.data() + v.byteOffset +
+                                                   acc.byteOffset);
+    const auto want = csvFirst.at(species);
+    bool found = false;
+    for (std::size_t k = 0; k < acc.count && !found; ++k)
+      found = std::abs(t[3 * k] - want[0]) < 0.01 && std::abs(-t[3 * k + 2] - want[1]) < 0.01 &&
+              std::abs(t[3 * k + 1] - want[2]) < 0.05;
+    EXPECT_TRUE(found) << species;
+  }
+  EXPECT_EQ(glbCount, csvCount);
+  std::size_t plants = 0;
+  for (const auto& [name, n] : csvCount)
+    plants += n;
+  EXPECT_EQ(j["export"]["plant_instances"].get<std::size_t>(), plants);
+  EXPECT_EQ(j["scatter"]["survival"]["plants"].get<std::size_t>(), plants);
+  EXPECT_EQ(grass, j["export"]["grass_instances"].get<std::size_t>());
+  EXPECT_GT(grass, 10000u);
+  EXPECT_LE(grass, j["export"]["grass_total"].get<std::size_t>());
 }

@@ -1,0 +1,207 @@
+#include "render/photo_compare.hpp"
+
+#include "classify/sky.hpp"
+#include "geo/error.hpp"
+#include "io/exif.hpp"
+#include "io/image_file.hpp"
+#include "io/output_bundle.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+#include "render/renderer.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace macchia::render {
+
+namespace {
+
+geo::Grid<geo::Rgb8> toGrid(int w, int h, const std::uint8_t* rgb) {
+  geo::Grid<geo::Rgb8> g(geo::GridSpec{w, h, 0, double(h), 1});
+  std::memcpy(g.values().data(), rgb, std::size_t(w) * h * 3);
+  return g;
+}
+
+// The photo at the working size (OpenImageIO's resize), RGB.
+io::Image8 loadPhoto(const std::string& path, int w, int h) {
+  OIIO::ImageBuf in(path);
+  if (!in.read(0, 0, true, OIIO::TypeDesc::UINT8)) throw InputError("compare: cannot read " + path);
+  OIIO::ImageBuf rgb = OIIO::ImageBufAlgo::channels(in, 3, {0, 1, 2});
+  OIIO::ImageBuf out = OIIO::ImageBufAlgo::resize(rgb, "", 0.0f, OIIO::ROI(0, w, 0, h, 0, 1, 0, 3));
+  io::Image8 img{w, h, 3, std::vector<std::uint8_t>(std::size_t(w) * h * 3)};
+  out.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, img.pixels.data());
+  return img;
+}
+
+} // namespace
+
+double horizontalFovFrom35mm(double focal35mm, double aspect) {
+  const double halfDiag = std::hypot(36.0, 24.0) / 2 / focal35mm; // tan of half the diagonal angle
+  return 2 * std::atan(halfDiag * aspect / std::sqrt(1 + aspect * aspect)) * 180 / M_PI;
+}
+
+CameraRequest cameraFromExif(const SceneBundle& scene, const io::PhotoExif& exif,
+                             const CompareOptions& o, const std::string& photo,
+                             std::vector<std::string>& notes) {
+  CameraRequest req;
+  req.lat = o.lat ? o.lat : exif.lat;
+  req.lon = o.lon ? o.lon : exif.lon;
+  if (!req.lat || !req.lon)
+    throw InputError("compare: " + photo +
+                     " has no GPS position in its EXIF; give --lat and --lon");
+  const geo::LocalXY xy = scene.frame.toLocal(*req.lat, *req.lon);
+  if (!scene.grid.contains(xy.x, xy.y))
+    throw InputError("compare: the photo's position (lat " + std::to_string(*req.lat) + ", lon " +
+                     std::to_string(*req.lon) + ") is outside the scene");
+  const double ground =
+      std::max(geo::sampleBilinear(scene.elevationM, xy.x, xy.y), scene.seaLevelM);
+  if (o.aglM)
+    req.aglM = o.aglM;
+  else if (o.altM)
+    req.altM = o.altM;
+  else if (exif.altM && *exif.altM > ground + 0.5)
+    req.altM = exif.altM;
+  else {
+    req.aglM = 1.7;
+    notes.push_back(
+        exif.altM
+            ? "the GPS altitude is at or below the ground here: the camera stands 1.7 m above it"
+            : "no GPS altitude: the camera stands 1.7 m above the ground");
+  }
+  if (o.headingDeg)
+    req.headingDeg = *o.headingDeg;
+  else if (exif.headingDeg) {
+    req.headingDeg = *exif.headingDeg;
+    if (exif.headingMagnetic) {
+      req.headingDeg += o.declinationDeg;
+      notes.push_back("GPSImgDirection is magnetic: " +
+                      std::string(o.declinationDeg == 0 ? "taken as true (give --declination)"
+                                                        : "converted with --declination"));
+    }
+  } else {
+    throw InputError("compare: " + photo + " has no GPSImgDirection; give --heading");
+  }
+  req.pitchDeg = o.pitchDeg.value_or(0.0);
+  // Field of view: 35 mm equivalent focal length (by the 43.3 mm diagonal), or focal length and
+  // sensor width.
+  const double aspect = double(exif.width) / exif.height;
+  if (o.fovDeg)
+    req.fovDeg = *o.fovDeg;
+  else if (exif.focal35mm)
+    req.fovDeg = horizontalFovFrom35mm(*exif.focal35mm, aspect);
+  else if (exif.focalMm && o.sensorWidthMm) {
+    req.fovDeg = 2 * std::atan(*o.sensorWidthMm / (2 * *exif.focalMm)) * 180 / M_PI;
+  } else {
+    throw InputError(
+        "compare: " + photo +
+        " gives no 35 mm focal length; give --fov (or --sensor-width with its focal length)");
+  }
+  return req;
+}
+
+CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
+                           const CompareOptions& o, const std::string& outDir) {
+  const io::PhotoExif exif = io::readExif(photo);
+  CompareResult res;
+  const CameraRequest req = cameraFromExif(scene, exif, o, photo, res.notes);
+  res.exifPose = resolveCamera(scene, req);
+
+  // Refine at a working size; the outputs are at the photo's size.
+  const int outW = o.maxWidth > 0 ? std::min(exif.width, o.maxWidth) : exif.width;
+  const int outH = std::max(8, int(std::lround(double(exif.height) * outW / exif.width)));
+  const int w = std::min(outW, o.refineWidth),
+            h = std::max(8, int(std::lround(double(exif.height) * w / exif.width)));
+  const io::Image8 photoSmall = loadPhoto(photo, w, h);
+  const std::vector<int> photoSky = classify::skyline(toGrid(w, h, photoSmall.pixels.data()));
+
+  OffscreenContext ctx;
+  Renderer renderer(scene);
+  auto renderAt = [&](const CameraPose& p, int rw, int rh) {
+    RenderTarget target(rw, rh, 4);
+    target.bind();
+    renderer.draw(p, rw, rh);
+    const std::string rgba = target.readPixels();
+    std::vector<std::uint8_t> rgb(std::size_t(rw) * rh * 3);
+    for (std::size_t i = 0; i < std::size_t(rw) * rh; ++i)
+      for (int c = 0; c < 3; ++c)
+        rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
+    return rgb;
+  };
+  auto skylineOf = [&](const std::vector<std::uint8_t>& rgb) {
+    return classify::skyline(toGrid(w, h, rgb.data()));
+  };
+  CameraPose pose = res.exifPose;
+  const double vfov = verticalFovRad(pose, double(w) / h) * 180 / M_PI;
+  const int maxDx = int(std::ceil(o.searchHeadingDeg / pose.fovDeg * w)),
+            maxDy = int(std::ceil(o.searchPitchDeg / vfov * h));
+  std::vector<int> renderSky = skylineOf(renderAt(pose, w, h));
+  const auto first = classify::fitSkyline(photoSky, renderSky, h, 0, 0);
+  res.skylineBeforePx = res.skylineAfterPx = first.unshiftedPx;
+  res.skylineColumns = first.columns;
+  for (int it = 0; it < o.iterations; ++it) {
+    const auto fit = classify::fitSkyline(photoSky, renderSky, h, maxDx, maxDy);
+    if (!std::isfinite(fit.errorPx)) {
+      res.notes.push_back(
+          "too little skyline in common (under a quarter of the columns) to refine the camera");
+      break;
+    }
+    if (fit.dx == 0 && fit.dy == 0) break;
+    // Photo content right of the render's: the photo looked further left; lower: it looked further
+    // up.
+    CameraPose next = pose;
+    next.headingDeg -= fit.dx * pose.fovDeg / w;
+    next.pitchDeg += fit.dy * vfov / h;
+    std::vector<int> nextSky = skylineOf(renderAt(next, w, h));
+    const auto check = classify::fitSkyline(photoSky, nextSky, h, 0, 0);
+    if (!(check.unshiftedPx < res.skylineAfterPx)) break; // no better: keep what we have
+    pose = next;
+    renderSky = std::move(nextSky);
+    res.skylineAfterPx = check.unshiftedPx;
+    res.skylineColumns = check.columns;
+    ++res.iterationsUsed;
+  }
+  res.refinedPose = pose;
+  res.width = outW, res.height = outH;
+  const std::vector<std::uint8_t> rgb = renderAt(pose, outW, outH);
+  const io::Image8 photoImg = loadPhoto(photo, outW, outH);
+  const int W = outW, H = outH;
+
+  io::OutputBundle bundle(outDir);
+  io::writeImage(bundle.path("render.png"), W, H, 3, rgb.data());
+  io::Image8 side{2 * W, H, 3, std::vector<std::uint8_t>(std::size_t(2 * W) * H * 3)},
+      blend{W, H, 3, rgb};
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = (std::size_t(y) * W + x) * 3 + std::size_t(c);
+        side.at(x, y)[c] = photoImg.pixels[i];
+        side.at(x + W, y)[c] = rgb[i];
+        blend.pixels[i] = std::uint8_t((int(photoImg.pixels[i]) + int(rgb[i]) + 1) / 2);
+      }
+  io::writeImage(bundle.path("side_by_side.png"), side);
+  io::writeImage(bundle.path("blend.png"), blend);
+  auto poseJson = [&](const CameraPose& p) {
+    const geo::LonLat ll = scene.frame.toLonLat(p.position.x, p.position.y);
+    return nlohmann::ordered_json{{"lat", ll.lat},           {"lon", ll.lon},
+                                  {"alt_m", p.position.z},   {"heading_deg", p.headingDeg},
+                                  {"pitch_deg", p.pitchDeg}, {"fov_deg", p.fovDeg}};
+  };
+  nlohmann::ordered_json j = {
+      {"photo", photo},
+      {"size", {W, H}},
+      {"refine_size", {w, h}},
+      {"camera_exif", poseJson(res.exifPose)},
+      {"camera_refined", poseJson(res.refinedPose)},
+      {"skyline_error_px", {{"before", res.skylineBeforePx}, {"after", res.skylineAfterPx}}},
+      {"skyline_columns", res.skylineColumns},
+      {"refine_iterations", res.iterationsUsed},
+      {"notes", res.notes}};
+  io::writeFileAtomic(bundle.path("compare.json"), j.dump(2) + "\n");
+  bundle.commit();
+  return res;
+}
+
+} // namespace macchia::render

@@ -1,0 +1,48 @@
+#pragma once
+// `macchia walk`: a camera path rendered to a frame sequence (and a video).
+#include "render/bundle.hpp"
+#include "render/camera.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace macchia::render {
+
+struct Waypoint {
+  double x = 0, y = 0;              // local metres
+  std::optional<double> aglM;       // height above ground here
+  std::optional<double> headingDeg; // a fixed heading here (else: ahead, or at the target)
+  std::optional<double> timeS;      // when the camera passes here
+};
+
+struct WalkPath {
+  std::vector<Waypoint> waypoints;
+  bool fly = false;
+  double speedMps = 1.4; // walking; flying defaults to 20
+  double fps = 10;
+  double heightM = 1.7;             // above ground where a waypoint gives none
+  double minClearanceM = 1.0;       // never closer to the ground than this
+  std::optional<glm::dvec3> target; // look at this point (local metres)
+  double fovDeg = 70, pitchDeg = 0;
+  int width = 960, height = 540;
+};
+
+// TOML ([walk] and [[waypoints]] with lat/lon or x/y) or GPX (tracks, routes or
+// waypoints through GDAL). Errors name the file and key.
+WalkPath readWalkPath(const std::string& file, const SceneBundle& scene);
+
+// One pose per frame along a centripetal Catmull-Rom spline through the
+// waypoints: at constant speed (or the waypoints' times), clamped above the
+// terrain, looking ahead along the path (or at the target / the given headings).
+std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene);
+
+struct WalkResult {
+  std::size_t frames = 0;
+  bool video = false;
+  std::string note;
+};
+// Writes frames/frame_00001.png ..., walk.json (the poses) and walk.mp4 when ffmpeg is installed.
+WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir);
+
+} // namespace macchia::render

@@ -1,0 +1,72 @@
+// `macchia compare SCENE_OR_DIR PHOTO -o DIR`: the scene from where a photo was taken.
+#include "app/commands.hpp"
+#include "app/scene_or_bundle.hpp"
+#include "render/photo_compare.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace macchia::app {
+
+void addCompareCommand(CLI::App& app, int& exitCode) {
+  auto* cmd = app.add_subcommand(
+      "compare", "Render the view of a geotagged photo (camera from its EXIF, refined by "
+                 "matching skylines) beside it and blended with it");
+  auto input = std::make_shared<std::string>();
+  auto photo = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto o = std::make_shared<render::CompareOptions>();
+  auto lat = std::make_shared<double>(), lon = std::make_shared<double>();
+  auto alt = std::make_shared<double>(), agl = std::make_shared<double>();
+  auto heading = std::make_shared<double>(), pitch = std::make_shared<double>();
+  auto fov = std::make_shared<double>(), sensor = std::make_shared<double>();
+  auto noRefine = std::make_shared<bool>(false);
+  cmd->add_option("SCENE_OR_DIR", *input, "A scene file (.toml) or a bundle built by macchia build")
+      ->required();
+  cmd->add_option("PHOTO", *photo, "The photo (JPEG or any image OpenImageIO reads)")->required();
+  cmd->add_option("-o,--output", *out, "Output folder")->required();
+  auto* oLat = cmd->add_option("--lat", *lat, "Camera latitude, degrees (overrides the EXIF GPS)");
+  auto* oLon = cmd->add_option("--lon", *lon, "Camera longitude, degrees");
+  auto* oAlt = cmd->add_option("--alt", *alt, "Camera height above sea level, metres");
+  auto* oAgl = cmd->add_option("--agl", *agl, "Camera height above the ground, metres");
+  auto* oHeading = cmd->add_option("--heading", *heading,
+                                   "Degrees clockwise from true north (overrides "
+                                   "GPSImgDirection)");
+  auto* oPitch = cmd->add_option("--pitch", *pitch, "Degrees, negative looks down (default 0)");
+  auto* oFov = cmd->add_option("--fov", *fov, "Horizontal field of view, degrees");
+  auto* oSensor = cmd->add_option("--sensor-width", *sensor,
+                                  "Sensor width, mm: with the EXIF focal length gives the field "
+                                  "of view when there is no 35 mm equivalent");
+  cmd->add_option("--declination", o->declinationDeg,
+                  "Magnetic declination, degrees east: added to a magnetic GPSImgDirection");
+  cmd->add_option("--search-heading", o->searchHeadingDeg,
+                  "Skyline refinement: heading search per step, +- degrees");
+  cmd->add_option("--search-pitch", o->searchPitchDeg,
+                  "Skyline refinement: pitch search per step, +- degrees");
+  cmd->add_option("--max-width", o->maxWidth, "Outputs at most this wide (0: the photo's width)");
+  cmd->add_flag("--no-refine", *noRefine, "Keep the EXIF camera as it is");
+  cmd->callback([=, &exitCode] {
+    render::CompareOptions opt = *o;
+    if (*oLat) opt.lat = *lat;
+    if (*oLon) opt.lon = *lon;
+    if (*oAlt) opt.altM = *alt;
+    if (*oAgl) opt.aglM = *agl;
+    if (*oHeading) opt.headingDeg = *heading;
+    if (*oPitch) opt.pitchDeg = *pitch;
+    if (*oFov) opt.fovDeg = *fov;
+    if (*oSensor) opt.sensorWidthMm = *sensor;
+    if (*noRefine) opt.iterations = 0;
+    const render::SceneBundle bundle = render::loadBundle(bundleFor(*input));
+    const render::CompareResult r = render::comparePhoto(bundle, *photo, opt, *out);
+    std::printf("camera: heading %.2f -> %.2f deg, pitch %.2f -> %.2f deg; skyline error %.2f -> "
+                "%.2f px (%dx%d)\n",
+                r.exifPose.headingDeg, r.refinedPose.headingDeg, r.exifPose.pitchDeg,
+                r.refinedPose.pitchDeg, r.skylineBeforePx, r.skylineAfterPx, r.width, r.height);
+    for (const auto& n : r.notes)
+      std::printf("note: %s\n", n.c_str());
+    std::printf("wrote %s/{render,side_by_side,blend}.png and compare.json\n", out->c_str());
+    exitCode = 0;
+  });
+}
+
+} // namespace macchia::app

@@ -1,0 +1,61 @@
+// `macchia walk SCENE_OR_DIR PATH -o DIR`: a camera path to frames (and a video).
+#include "app/commands.hpp"
+#include "app/scene_or_bundle.hpp"
+#include "geo/error.hpp"
+#include "render/walkthrough.hpp"
+
+#include <cstdio>
+
+namespace macchia::app {
+
+void addWalkCommand(CLI::App& app, int& exitCode) {
+  auto* cmd = app.add_subcommand(
+      "walk", "Render a walk or flight along waypoints (TOML or GPX) to a PNG sequence, and "
+              "to walk.mp4 when ffmpeg is installed");
+  auto input = std::make_shared<std::string>();
+  auto pathFile = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto fps = std::make_shared<double>(), speed = std::make_shared<double>();
+  auto height = std::make_shared<double>();
+  auto size = std::make_shared<std::string>();
+  auto fly = std::make_shared<bool>(false);
+  cmd->add_option("SCENE_OR_DIR", *input, "A scene file (.toml) or a bundle built by macchia build")
+      ->required();
+  cmd->add_option("PATH", *pathFile, "Waypoints: a .toml path file or a .gpx track")->required();
+  cmd->add_option("-o,--output", *out, "Output folder")->required();
+  auto* oFps = cmd->add_option("--fps", *fps, "Frames per second (overrides the path file)");
+  auto* oSpeed = cmd->add_option("--speed", *speed, "Speed along the path, m/s");
+  auto* oHeight = cmd->add_option("--height", *height, "Height above the ground, metres");
+  auto* oSize = cmd->add_option("--size", *size, "Frame size WxH");
+  cmd->add_flag("--fly", *fly, "Flying defaults (20 m/s, 60 m up) for a GPX track");
+  cmd->callback([=, &exitCode] {
+    const render::SceneBundle bundle = render::loadBundle(bundleFor(*input));
+    render::WalkPath path = render::readWalkPath(*pathFile, bundle);
+    if (*fly) {
+      path.fly = true;
+      path.speedMps = 20;
+      path.heightM = 60;
+    }
+    if (*oFps) {
+      if (*fps < 0.1 || *fps > 120) throw InputError("walk --fps: expected 0.1..120");
+      path.fps = *fps;
+    }
+    if (*oSpeed) {
+      if (!(*speed > 0)) throw InputError("walk --speed: expected a positive speed in m/s");
+      path.speedMps = *speed;
+    }
+    if (*oHeight) {
+      if (!(*height > 0)) throw InputError("walk --height: expected a positive height in metres");
+      path.heightM = *height;
+    }
+    if (*oSize && (std::sscanf(size->c_str(), "%dx%d", &path.width, &path.height) != 2 ||
+                   path.width < 8 || path.height < 8 || path.width > 8192 || path.height > 8192))
+      throw InputError("walk --size: expected WxH with 8..8192 pixels each, got \"" + *size + "\"");
+    const render::WalkResult r = render::renderWalk(bundle, path, *out);
+    std::printf("wrote %zu frames to %s/frames/ and walk.json\n%s\n", r.frames, out->c_str(),
+                r.note.c_str());
+    exitCode = 0;
+  });
+}
+
+} // namespace macchia::app

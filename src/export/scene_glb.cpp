@@ -1,0 +1,251 @@
+#include "export/scene_glb.hpp"
+
+#include "io/image_file.hpp"
+#include "mesh/glb_builder.hpp"
+#include "models/plant_models.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace macchia::exporting {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+using mesh::GlbBuilder;
+using mesh::kArrayBuffer;
+using mesh::kElementArrayBuffer;
+using mesh::kFloat;
+using mesh::kUint32;
+
+// Local (x east, y north, z up) to glTF (x east, y up, z south).
+std::array<float, 3> gl(float x, float y, float z) {
+  return {x, z, -y};
+}
+
+int positionsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& p) {
+  std::array<float, 3> lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  for (const auto& v : p)
+    for (int k = 0; k < 3; ++k)
+      lo[std::size_t(k)] = std::min(lo[std::size_t(k)], v[std::size_t(k)]),
+      hi[std::size_t(k)] = std::max(hi[std::size_t(k)], v[std::size_t(k)]);
+  return b.accessor(b.view(p.data(), p.size() * 12, kArrayBuffer), kFloat, p.size(), "VEC3",
+                    {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]});
+}
+
+int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
+  std::uint32_t hi = 0;
+  for (auto i : idx)
+    hi = std::max(hi, i);
+  return b.accessor(b.view(idx.data(), idx.size() * 4, kElementArrayBuffer), kUint32, idx.size(),
+                    "SCALAR", {0}, {hi});
+}
+
+// Instance transforms: translation (glTF axes), rotation about +Y, uniform scale.
+json instancing(GlbBuilder& b, const std::vector<std::array<float, 3>>& t,
+                const std::vector<float>& angle, const std::vector<float>& scale) {
+  std::vector<float> rot, sc;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    rot.insert(rot.end(), {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)});
+    sc.insert(sc.end(), {scale[i], scale[i], scale[i]});
+  }
+  const int at = b.accessor(b.view(t.data(), t.size() * 12, 0), kFloat, t.size(), "VEC3");
+  const int ar = b.accessor(b.view(rot.data(), rot.size() * 4, 0), kFloat, t.size(), "VEC4");
+  const int as = b.accessor(b.view(sc.data(), sc.size() * 4, 0), kFloat, t.size(), "VEC3");
+  return {{"EXT_mesh_gpu_instancing",
+           {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
+}
+
+} // namespace
+
+SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
+                            const Meshing& m, const Scattering& cover,
+                            const std::optional<Texturing>& texturing, std::size_t maxGrass) {
+  SceneGlbStats st;
+  GlbBuilder b;
+  json meshes = json::array(), nodes = json::array(), scene0 = json::array(),
+       materials = json::array(), images = json::array(), textures = json::array(),
+       samplers = json::array();
+  samplers.push_back(
+      {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
+  auto addImage = [&](const io::Image8& img, const std::string& name) {
+    const auto png = io::encodePng(img);
+    images.push_back({{"bufferView", b.view(png.data(), png.size(), 0)},
+                      {"mimeType", "image/png"},
+                      {"name", name}});
+    textures.push_back({{"source", int(images.size() - 1)}, {"sampler", 0}});
+    return int(textures.size() - 1);
+  };
+
+  // Terrain, LOD 0, with the colour map.
+  json terrainMat = {
+      {"name", "terrain"},
+      {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.95}}}};
+  if (texturing) {
+    const auto& cm = texturing->splat.colourMap;
+    io::Image8 img{cm.width(), cm.height(), 3, {}};
+    for (const auto& p : cm.values())
+      img.pixels.insert(img.pixels.end(), {p.r, p.g, p.b});
+    terrainMat["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", addImage(img, "colormap")}};
+  }
+  materials.push_back(terrainMat);
+  json terrainChildren = json::array();
+  for (const auto& tile : m.mesh.tiles) {
+    const auto& l = tile.lods[0];
+    std::vector<std::array<float, 3>> pos, nrm;
+    std::vector<float> uv;
+    for (std::size_t i = 0; i < l.positions.size(); ++i) {
+      pos.push_back(gl(l.positions[i][0], l.positions[i][1], l.positions[i][2]));
+      nrm.push_back(gl(l.normals[i][0], l.normals[i][1], l.normals[i][2]));
+      uv.insert(uv.end(), {l.uvs[i][0], l.uvs[i][1]});
+    }
+    const int ap = positionsAccessor(b, pos);
+    const int an =
+        b.accessor(b.view(nrm.data(), nrm.size() * 12, kArrayBuffer), kFloat, nrm.size(), "VEC3");
+    const int at =
+        b.accessor(b.view(uv.data(), uv.size() * 4, kArrayBuffer), kFloat, pos.size(), "VEC2");
+    meshes.push_back(
+        {{"name", "terrain_" + std::to_string(tile.col) + "_" + std::to_string(tile.row)},
+         {"primitives",
+          {{{"attributes", {{"POSITION", ap}, {"NORMAL", an}, {"TEXCOORD_0", at}}},
+            {"indices", indicesAccessor(b, l.indices)},
+            {"material", 0}}}}});
+    nodes.push_back({{"name", meshes.back()["name"]}, {"mesh", int(meshes.size() - 1)}});
+    terrainChildren.push_back(int(nodes.size() - 1));
+  }
+  nodes.push_back({{"name", "terrain"}, {"children", terrainChildren}});
+  scene0.push_back(int(nodes.size() - 1));
+
+  // High cover: one node per species, its LOD 0 model instanced at every plant.
+  const auto ground = [&](double x, double y) {
+    return float(geo::sampleBilinear(geo.elevationM, x, y));
+  };
+  json coverChildren = json::array();
+  for (std::size_t s = 0; s < scene.species.size(); ++s) {
+    const auto& sp = scene.species[s];
+    if (!sp.def.highCover()) continue;
+    std::vector<std::array<float, 3>> t;
+    std::vector<float> ang, sc;
+    const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
+                                              models::modelSeed(sp.def.name));
+    for (const auto& p : cover.plants) {
+      if (p.species != s) continue;
+      t.push_back(gl(p.x, p.y, ground(p.x, p.y)));
+      ang.push_back(float(p.rotation * 2.0 * M_PI / 256.0));
+      sc.push_back(float(p.heightM * (p.radiusM / sp.def.radiusM) / model.heightM));
+    }
+    if (t.empty()) continue;
+    const auto& lod = model.lods[0];
+    std::vector<std::array<float, 3>> pos, nrm;
+    std::vector<float> col;
+    for (std::size_t i = 0; i < lod.positions.size(); ++i) {
+      pos.push_back(gl(lod.positions[i][0], lod.positions[i][1], lod.positions[i][2]));
+      nrm.push_back(gl(lod.normals[i][0], lod.normals[i][1], lod.normals[i][2]));
+      for (int k = 0; k < 3; ++k)
+        col.push_back(std::pow(lod.colours[i][std::size_t(k)] / 255.0f, 2.2f)); // linear
+    }
+    materials.push_back(
+        {{"name", sp.def.name},
+         {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
+    const int ac =
+        b.accessor(b.view(col.data(), col.size() * 4, kArrayBuffer), kFloat, pos.size(), "VEC3");
+    meshes.push_back({{"name", sp.def.name},
+                      {"primitives",
+                       {{{"attributes",
+                          {{"POSITION", positionsAccessor(b, pos)},
+                           {"NORMAL", b.accessor(b.view(nrm.data(), nrm.size() * 12, kArrayBuffer),
+                                                 kFloat, nrm.size(), "VEC3")},
+                           {"COLOR_0", ac}}},
+                         {"indices", indicesAccessor(b, lod.indices)},
+                         {"material", int(materials.size() - 1)}}}}});
+    nodes.push_back({{"name", sp.def.name},
+                     {"mesh", int(meshes.size() - 1)},
+                     {"extensions", instancing(b, t, ang, sc)},
+                     {"extras", {{"species", sp.def.name}, {"instances", t.size()}}}});
+    coverChildren.push_back(int(nodes.size() - 1));
+    st.plantInstances += t.size();
+  }
+
+  // Grass: a documented subset, as crossed textured quads.
+  st.grassTotal = cover.grass.total();
+  const std::size_t step =
+      std::max<std::size_t>(1, (st.grassTotal + maxGrass - 1) / std::max<std::size_t>(1, maxGrass));
+  for (std::size_t s = 0; s < scene.species.size(); ++s) {
+    const auto& sp = scene.species[s];
+    if (sp.def.highCover()) continue;
+    std::vector<std::array<float, 3>> t;
+    std::vector<float> ang, sc;
+    std::size_t k = 0;
+    for (int r = 0; r < cover.grass.regions.count(); ++r)
+      for (const auto& g : cover.grass.perRegion[std::size_t(r)]) {
+        if (g.species != s) continue;
+        if (k++ % step) continue;
+        const auto p = cover.grass.position(r, g);
+        t.push_back(gl(float(p[0]), float(p[1]), ground(p[0], p[1])));
+        ang.push_back(float(g.rotation * 2.0 * M_PI / 256.0));
+        sc.push_back(
+            float(sp.def.heightMinM + (sp.def.heightMaxM - sp.def.heightMinM) * g.scale / 255.0));
+      }
+    if (t.empty()) continue;
+    // Two unit quads crossed at right angles, 1 m tall.
+    const std::vector<std::array<float, 3>> pos{{-0.5f, 0, 0}, {0.5f, 0, 0},  {0.5f, 1, 0},
+                                                {-0.5f, 1, 0}, {0, 0, -0.5f}, {0, 0, 0.5f},
+                                                {0, 1, 0.5f},  {0, 1, -0.5f}};
+    const std::vector<float> uv{0, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0};
+    const std::vector<std::uint32_t> idx{0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+    const std::vector<std::array<float, 3>> nrm(8, {0, 1, 0});
+    const int tex =
+        addImage(models::makeGrassTexture(sp.def, models::modelSeed(sp.def.name)), sp.def.name);
+    materials.push_back({{"name", sp.def.name},
+                         {"alphaMode", "MASK"},
+                         {"doubleSided", true},
+                         {"pbrMetallicRoughness",
+                          {{"baseColorTexture", {{"index", tex}}},
+                           {"metallicFactor", 0.0},
+                           {"roughnessFactor", 1.0}}}});
+    meshes.push_back({{"name", sp.def.name},
+                      {"primitives",
+                       {{{"attributes",
+                          {{"POSITION", positionsAccessor(b, pos)},
+                           {"NORMAL", b.accessor(b.view(nrm.data(), nrm.size() * 12, kArrayBuffer),
+                                                 kFloat, 8, "VEC3")},
+                           {"TEXCOORD_0", b.accessor(b.view(uv.data(), uv.size() * 4, kArrayBuffer),
+                                                     kFloat, 8, "VEC2")}}},
+                         {"indices", indicesAccessor(b, idx)},
+                         {"material", int(materials.size() - 1)}}}}});
+    nodes.push_back(
+        {{"name", sp.def.name + " (grass, every " + std::to_string(step) + ". instance)"},
+         {"mesh", int(meshes.size() - 1)},
+         {"extensions", instancing(b, t, ang, sc)},
+         {"extras", {{"species", sp.def.name}, {"instances", t.size()}, {"subset_every", step}}}});
+    coverChildren.push_back(int(nodes.size() - 1));
+    st.grassInstances += t.size();
+  }
+  nodes.push_back({{"name", "cover"}, {"children", coverChildren}});
+  scene0.push_back(int(nodes.size() - 1));
+
+  json root = {{"asset",
+                {{"version", "2.0"},
+                 {"generator", "Macchia"},
+                 {"extras",
+                  {{"origin_lat", geo.frame.originLat()},
+                   {"origin_lon", geo.frame.originLon()},
+                   {"crs", geo.frame.crsName()},
+                   {"units", "metres"},
+                   {"axes", "x east, y up, z south of the frame origin"},
+                   {"grass_subset_every", step},
+                   {"grass_total", st.grassTotal}}}}}};
+  root["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  root["scene"] = 0;
+  root["scenes"] = {{{"name", scene.name}, {"nodes", scene0}}};
+  root["nodes"] = nodes;
+  root["meshes"] = meshes;
+  root["materials"] = materials;
+  root["images"] = images;
+  root["samplers"] = samplers;
+  root["textures"] = textures;
+  b.write(path, root);
+  return st;
+}
+
+} // namespace macchia::exporting

@@ -1,0 +1,28 @@
+#pragma once
+// DIR/scene.glb: the whole scene in one glTF — terrain tiles (LOD 0), every
+// high-cover plant as an instance of its species' model (EXT_mesh_gpu_instancing,
+// used but not required), and a documented subset of the grass.
+#include "scene/scene.hpp"
+#include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
+#include "stages/scattering.hpp"
+#include "stages/texturing.hpp"
+
+#include <optional>
+#include <string>
+
+namespace macchia::exporting {
+
+struct SceneGlbStats {
+  std::size_t plantInstances = 0, grassInstances = 0, grassTotal = 0;
+};
+
+// Grass: every k-th instance, k the smallest that keeps at most `maxGrass`
+// (viewers choke on millions of instances); each species a crossed-quad
+// billboard textured with its blade texture (alpha mask).
+SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
+                            const Meshing& mesh, const Scattering& cover,
+                            const std::optional<Texturing>& texturing,
+                            std::size_t maxGrass = 100000);
+
+} // namespace macchia::exporting

@@ -1,0 +1,45 @@
+#pragma once
+// A small GLB (binary glTF 2.0) writer: one buffer, 4-byte aligned views.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace macchia::mesh {
+
+inline constexpr int kFloat = 5126, kUint32 = 5125;
+inline constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+
+class GlbBuilder {
+public:
+  using json = nlohmann::ordered_json;
+  // Appends bytes to the binary chunk (4-byte aligned) and returns a bufferView index.
+  int view(const void* data, std::size_t bytes, int target) {
+    while (bin_.size() % 4)
+      bin_.push_back(0);
+    const std::size_t offset = bin_.size();
+    bin_.insert(bin_.end(), static_cast<const char*>(data), static_cast<const char*>(data) + bytes);
+    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+    if (target) v["target"] = target;
+    views_.push_back(v);
+    return int(views_.size() - 1);
+  }
+  int accessor(int view, int componentType, std::size_t count, const char* type, json min = nullptr,
+               json max = nullptr) {
+    json a = {
+        {"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
+    if (!min.is_null()) a["min"] = min, a["max"] = max;
+    accessors_.push_back(a);
+    return int(accessors_.size() - 1);
+  }
+  json& views() { return views_; }
+  json& accessors() { return accessors_; }
+  std::vector<char>& bin() { return bin_; }
+  // Sets buffers/bufferViews/accessors on root and writes the GLB file.
+  void write(const std::string& path, json& root);
+
+private:
+  std::vector<char> bin_;
+  json views_ = json::array(), accessors_ = json::array();
+};
+
+} // namespace macchia::mesh
