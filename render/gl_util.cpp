@@ -127,4 +127,13 @@ std::string RenderTarget::readPixels() const {
   return flipped;
 }
 
+std::vector<std::uint8_t> RenderTarget::readRgb() const {
+  const std::string rgba = readPixels();
+  std::vector<std::uint8_t> rgb(std::size_t(w_) * h_ * 3);
+  for (std::size_t i = 0; i < std::size_t(w_) * h_; ++i)
+    for (int c = 0; c < 3; ++c)
+      rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
+  return rgb;
+}
+
 } // namespace macchia::render

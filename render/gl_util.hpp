@@ -1,8 +1,10 @@
 #pragma once
 // Small RAII wrappers and helpers over OpenGL objects (epoxy).
+#include <cstdint>
 #include <epoxy/gl.h>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace macchia::render {
 
@@ -53,6 +55,8 @@ public:
   void bind() const;
   // Resolves and reads RGBA8 rows top to bottom (sRGB-encoded colour).
   std::string readPixels() const;
+  // The same, as tightly packed RGB bytes (what PNGs and comparisons take).
+  std::vector<std::uint8_t> readRgb() const;
   int width() const { return w_; }
   int height() const { return h_; }
 

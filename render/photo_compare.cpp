@@ -123,12 +123,7 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
     RenderTarget target(rw, rh, 4);
     target.bind();
     renderer.draw(p, rw, rh);
-    const std::string rgba = target.readPixels();
-    std::vector<std::uint8_t> rgb(std::size_t(rw) * rh * 3);
-    for (std::size_t i = 0; i < std::size_t(rw) * rh; ++i)
-      for (int c = 0; c < 3; ++c)
-        rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
-    return rgb;
+    return target.readRgb();
   };
   auto skylineOf = [&](const std::vector<std::uint8_t>& rgb) {
     return classify::skyline(toGrid(w, h, rgb.data()));

@@ -396,13 +396,9 @@ RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera
   target.bind();
   RenderedImage img;
   img.stats = renderer.draw(camera, width, height);
-  const std::string rgba = target.readPixels();
   img.width = width;
   img.height = height;
-  img.rgb.resize(std::size_t(width) * height * 3);
-  for (std::size_t i = 0; i < std::size_t(width) * height; ++i)
-    for (int c = 0; c < 3; ++c)
-      img.rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
+  img.rgb = target.readRgb();
   return img;
 }
 

@@ -112,12 +112,8 @@ void ViewerApp::screenshot(const std::string& png, int width, int height) {
   RenderTarget target(width, height, 4);
   target.bind();
   renderer_->draw(pose, width, height);
-  const std::string rgba = target.readPixels();
+  const std::vector<std::uint8_t> rgb = target.readRgb();
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
-  std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
-  for (std::size_t i = 0; i < std::size_t(width) * height; ++i)
-    for (int c = 0; c < 3; ++c)
-      rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
   io::writeImage(png, width, height, 3, rgb.data());
 }
 

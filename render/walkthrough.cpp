@@ -254,14 +254,10 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
   Renderer renderer(scene);
   RenderTarget target(path.width, path.height, 4);
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
-  std::vector<std::uint8_t> rgb(std::size_t(path.width) * path.height * 3);
   for (std::size_t f = 0; f < poses.size(); ++f) {
     target.bind();
     renderer.draw(poses[f], path.width, path.height);
-    const std::string rgba = target.readPixels();
-    for (std::size_t i = 0; i < rgb.size() / 3; ++i)
-      for (int c = 0; c < 3; ++c)
-        rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
+    const std::vector<std::uint8_t> rgb = target.readRgb();
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%05zu.png", f + 1);
     io::writeImage(bundle.path(name), path.width, path.height, 3, rgb.data());
