@@ -247,7 +247,8 @@ std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene
   return poses;
 }
 
-WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir) {
+WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
+                      const std::function<void(std::size_t, std::size_t)>& progress) {
   const std::vector<CameraPose> poses = walkPoses(path, scene);
   io::OutputBundle bundle(outDir);
   OffscreenContext ctx;
@@ -272,6 +273,7 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
                       {"above_ground_m", p.position.z - ground},
                       {"heading_deg", p.headingDeg},
                       {"pitch_deg", p.pitchDeg}});
+    if (progress) progress(f + 1, poses.size());
   }
   WalkResult res;
   res.frames = poses.size();

@@ -3,6 +3,7 @@
 #include "render/bundle.hpp"
 #include "render/camera.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,8 @@ struct WalkResult {
   std::string note;
 };
 // Writes frames/frame_00001.png ..., walk.json (the poses) and walk.mp4 when ffmpeg is installed.
-WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir);
+// progress(done, total) is called after each frame (a long walk renders for minutes).
+WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
+                      const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 } // namespace macchia::render

@@ -4,6 +4,7 @@
 #include "geo/error.hpp"
 #include "render/walkthrough.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace macchia::app {
@@ -51,7 +52,13 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
     if (*oSize && (std::sscanf(size->c_str(), "%dx%d", &path.width, &path.height) != 2 ||
                    path.width < 8 || path.height < 8 || path.width > 8192 || path.height > 8192))
       throw InputError("walk --size: expected WxH with 8..8192 pixels each, got \"" + *size + "\"");
-    const render::WalkResult r = render::renderWalk(bundle, path, *out);
+    // Progress on stderr, about every 5 %, so stdout keeps only the summary.
+    const auto progress = [](std::size_t done, std::size_t total) {
+      const std::size_t step = std::max<std::size_t>(1, total / 20);
+      if (done % step == 0 || done == total)
+        std::fprintf(stderr, "walk: frame %zu of %zu\n", done, total);
+    };
+    const render::WalkResult r = render::renderWalk(bundle, path, *out, progress);
     std::printf("wrote %zu frames to %s/frames/ and walk.json\n%s\n", r.frames, out->c_str(),
                 r.note.c_str());
     exitCode = 0;

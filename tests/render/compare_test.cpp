@@ -199,14 +199,20 @@ TEST(Walk, framesAreIdenticalAcrossRunsAndWalkJsonListsThePoses) {
   const fs::path file =
       writePath("short.toml", "[walk]\nspeed_mps = 120\nfps = 1\nsize = \"160x90\"\n");
   const fs::path a = test::freshDir("walk_a") / "w", b = test::freshDir("walk_b") / "w";
+  std::string progress;
   for (const auto& out : {a, b}) {
     const auto r =
         test::runMacchia({"walk", sampleDir().string(), file.string(), "-o", out.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
+    progress = r.err;
   }
   const auto j = nlohmann::json::parse(test::readFile(a / "walk.json"));
   const std::size_t frames = j["frames"];
   ASSERT_GE(frames, 5u);
+  // Progress goes to stderr and ends with the last frame.
+  const std::string last =
+      "walk: frame " + std::to_string(frames) + " of " + std::to_string(frames) + "\n";
+  EXPECT_TRUE(progress.ends_with(last)) << progress;
   for (std::size_t f = 1; f <= frames; ++f) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05zu.png", f);
