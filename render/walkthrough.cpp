@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <gdal_priv.h>
 #include <nlohmann/json.hpp>
 #include <ogrsf_frmts.h>
@@ -255,13 +256,18 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
   Renderer renderer(scene);
   RenderTarget target(path.width, path.height, 4);
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  std::future<void> pendingWrite;
   for (std::size_t f = 0; f < poses.size(); ++f) {
     target.bind();
     renderer.draw(poses[f], path.width, path.height);
-    const std::vector<std::uint8_t> rgb = target.readRgb();
+    std::vector<std::uint8_t> rgb = target.readRgb();
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%05zu.png", f + 1);
-    io::writeImage(bundle.path(name), path.width, path.height, 3, rgb.data());
+    // PNG encoding is single-threaded: overlap it with the next frame's render.
+    if (pendingWrite.valid()) pendingWrite.get();
+    pendingWrite = std::async(std::launch::async,
+                              [file = bundle.path(name), w = path.width, h = path.height,
+                               px = std::move(rgb)] { io::writeImage(file, w, h, 3, px.data()); });
     const auto& p = poses[f];
     const geo::LonLat ll = scene.frame.toLonLat(p.position.x, p.position.y);
     const double ground = std::max(
@@ -275,6 +281,7 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
                       {"pitch_deg", p.pitchDeg}});
     if (progress) progress(f + 1, poses.size());
   }
+  if (pendingWrite.valid()) pendingWrite.get();
   WalkResult res;
   res.frames = poses.size();
   nlohmann::ordered_json j = {{"frames", res.frames},
