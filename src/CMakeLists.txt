@@ -1,4 +1,33 @@
 # The core pipeline stages as a library, and the `macchia` executable in app/.
+
+# The stage cache keys hold a hash of everything that computes stage results,
+# so a cache from another build (older sources, compiler, libraries) misses.
+file(GLOB_RECURSE CODE_HASH_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/geo/*.cpp ${PROJECT_SOURCE_DIR}/geo/*.hpp ${PROJECT_SOURCE_DIR}/geo/CMakeLists.txt
+  ${PROJECT_SOURCE_DIR}/classify/*.cpp ${PROJECT_SOURCE_DIR}/classify/*.hpp
+  ${PROJECT_SOURCE_DIR}/classify/CMakeLists.txt
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt ${PROJECT_SOURCE_DIR}/cmake/MacchiaCompilerSettings.cmake)
+list(FILTER CODE_HASH_SOURCES EXCLUDE REGEX "/src/(app|editor)/")
+# GeographicLib's CMake module gives no version; its Config.h has it.
+find_file(GEOGRAPHICLIB_CONFIG_H GeographicLib/Config.h PATHS ${GeographicLib_INCLUDE_DIRS})
+if(GEOGRAPHICLIB_CONFIG_H)
+  list(APPEND CODE_HASH_SOURCES ${GEOGRAPHICLIB_CONFIG_H})
+endif()
+list(JOIN CODE_HASH_SOURCES "\n" CODE_HASH_LIST)
+set(CODE_HASH_LIST_FILE ${CMAKE_CURRENT_BINARY_DIR}/generated/code_hash_sources.txt)
+file(CONFIGURE OUTPUT ${CODE_HASH_LIST_FILE} CONTENT "${CODE_HASH_LIST}\n")
+set(CODE_HASH_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/pipeline/code_hash.cpp)
+set(CODE_HASH_EXTRA "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} \
+GDAL ${GDAL_VERSION} OpenCV ${OpenCV_VERSION} CGAL ${CGAL_VERSION} \
+TBB ${TBB_VERSION} OIIO ${OpenImageIO_VERSION}")
+add_custom_command(
+  OUTPUT ${CODE_HASH_CPP}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DLIST_FILE=${CODE_HASH_LIST_FILE}
+          "-DEXTRA=${CODE_HASH_EXTRA}" -DOUT_FILE=${CODE_HASH_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/CodeHash.cmake
+  DEPENDS ${CODE_HASH_SOURCES} ${CODE_HASH_LIST_FILE} ${PROJECT_SOURCE_DIR}/cmake/CodeHash.cmake
+  COMMENT "Hashing the stage sources for the stage cache keys")
+
 add_library(macchia_core STATIC
   scene/toml_reader.cpp
   scene/scene_file.cpp
@@ -39,6 +68,7 @@ add_library(macchia_core STATIC
   pipeline/outputs.cpp
   pipeline/report.cpp
   pipeline/build.cpp
+  ${CODE_HASH_CPP}
 )
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core

@@ -70,3 +70,5 @@ macchia_add_test(core_tests
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
           core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
   LIBS macchia::core GDAL::GDAL)
+# The stage cache test runs cmake/CodeHash.cmake itself.
+target_compile_definitions(core_tests PRIVATE MACCHIA_CMAKE="${CMAKE_COMMAND}")

@@ -1,6 +1,7 @@
 #include "pipeline/stage_keys.hpp"
 
 #include "cache/hasher.hpp"
+#include "pipeline/code_hash.hpp"
 
 namespace macchia {
 
@@ -8,7 +9,8 @@ namespace {
 
 using cache::Hasher;
 
-// Bump when a stage's algorithm or cached format changes.
+// Bump when the cached format changes. Algorithm changes need no bump: every
+// key chains from the georeference key, which holds codeHash().
 constexpr std::uint64_t kFormat = 4;
 
 void raster(Hasher& h, const RasterInput& r) {
@@ -48,7 +50,7 @@ StageKeys stageKeys(const Scene& s) {
   StageKeys k;
   {
     Hasher h;
-    h.str("georeference").u64(kFormat);
+    h.str("georeference").u64(kFormat).str(codeHash());
     h.boolean(s.dem.has_value());
     if (s.dem) raster(h, *s.dem);
     h.boolean(s.synthetic.has_value());

@@ -1,11 +1,13 @@
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
+#include "pipeline/code_hash.hpp"
 #include "scene/scene.hpp"
 #include "stages/coastline.hpp"
 #include "stages/texturing.hpp"
 #include "support/test_support.hpp"
 #include "weights/weighting.hpp"
 
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -50,8 +52,11 @@ fs::path editedSample(const fs::path& dir) {
             "{ param = \"slope\", min = 12, max = 90, curve = \"trapezoid\", ramp = [0.3, 0.0] }");
   // Paths stay valid: the copy sits beside the sample and names its files absolutely.
   for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif"}) {
-    const std::string q = "\"" + std::string(f) + "\"";
-    s.replace(s.find(q), q.size(), "\"" + (test::sampleDir() / f).string() + "\"");
+    const std::string q = std::string(1, '"').append(f).append(1, '"'); // (GCC 12 PR105651)
+    const auto pos = s.find(q);
+    EXPECT_NE(pos, std::string::npos) << q;
+    if (pos != std::string::npos)
+      s.replace(pos, q.size(), (test::sampleDir() / f).string().insert(0, 1, '"').append(1, '"'));
   }
   test::writeFile(dir / "edited.toml", s);
   return dir / "edited.toml";
@@ -166,6 +171,43 @@ TEST(StageCache, aDamagedEntryIsAMissNotAnError) {
   const auto j = report(buildInto(test::sampleScene(), dir / "b", {"--cache-dir", cache}));
   EXPECT_FALSE(j["stages"]["georeference"]["reused"]);
   EXPECT_EQ(test::readFile(dir / "a" / "splat_0.png"), test::readFile(dir / "b" / "splat_0.png"));
+}
+
+// A cache written by another build (older sources, another compiler or library
+// version) must miss: every key holds the build's code hash, which
+// cmake/CodeHash.cmake computes from the stage sources and versions.
+TEST(StageCache, keysHoldACodeHashThatChangesWithAnySourceOrVersion) {
+  const std::string own = codeHash();
+  ASSERT_EQ(own.size(), 64u);
+  EXPECT_EQ(own.find_first_not_of("0123456789abcdef"), std::string::npos) << own;
+
+  const fs::path dir = test::freshDir("code_hash");
+  test::writeFile(dir / "a.cpp", "int a = 1;\n");
+  test::writeFile(dir / "b.hpp", "#pragma once\n");
+  test::writeFile(dir / "list.txt", (dir / "b.hpp").string() + "\n" + (dir / "a.cpp").string());
+  auto hash = [&](const std::string& extra) {
+    const fs::path out = dir / "code_hash.cpp";
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on long + chains.
+    std::string cmd;
+    for (const std::string& part :
+         {std::string(MACCHIA_CMAKE), "-DROOT=" + dir.string(),
+          "-DLIST_FILE=" + (dir / "list.txt").string(), "-DEXTRA=" + extra,
+          "-DOUT_FILE=" + out.string(), std::string("-P"),
+          std::string(MACCHIA_SOURCE_DIR) + "/cmake/CodeHash.cmake"})
+      cmd.append("'").append(part).append("' ");
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string text = test::readFile(out);
+    const auto q = text.find("return \"");
+    return q == std::string::npos ? std::string() : text.substr(q + 8, 64);
+  };
+  const std::string h1 = hash("GNU 12.2.0 GDAL 3.6.2");
+  ASSERT_EQ(h1.size(), 64u);
+  EXPECT_EQ(hash("GNU 12.2.0 GDAL 3.6.2"), h1);
+  test::writeFile(dir / "a.cpp", "int a = 2;\n");
+  const std::string h2 = hash("GNU 12.2.0 GDAL 3.6.2");
+  EXPECT_NE(h2, h1);
+  EXPECT_NE(hash("GNU 12.2.0 GDAL 3.6.3"), h2);
+  EXPECT_NE(h1, own);
 }
 
 TEST(TextureRules, badTexturesAreClearErrorsNamingTheKey) {
