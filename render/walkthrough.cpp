@@ -61,6 +61,13 @@ glm::dvec2 catmullRom(glm::dvec2 p0, glm::dvec2 p1, glm::dvec2 p2, glm::dvec2 p3
   return (t2 - u) / (t2 - t1) * b1 + (u - t1) / (t2 - t1) * b2;
 }
 
+// One shell word, whatever the path holds.
+std::string shellQuoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
 } // namespace
 
 WalkPath readWalkPath(const std::string& file, const SceneBundle& scene) {
@@ -295,13 +302,15 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
       fs::path(bundle.path("frames/frame_00001.png")).parent_path().string();
   if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
     const std::string mp4 = bundle.path("walk.mp4");
-    char cmd[2048];
-    std::snprintf(cmd, sizeof cmd,
-                  "ffmpeg -loglevel error -y -framerate %g -i '%s/frame_%%05d.png' -c:v libx264 "
-                  "-pix_fmt yuv420p "
-                  "-fflags +bitexact -flags +bitexact '%s'",
-                  path.fps, staging.c_str(), mp4.c_str());
-    res.video = std::system(cmd) == 0;
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", path.fps);
+    // yuv420p needs even sizes: odd frames are padded by one pixel.
+    const std::string cmd = "ffmpeg -loglevel error -y -framerate " + std::string(rate) + " -i " +
+                            shellQuoted(staging + "/frame_%05d.png") +
+                            " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p"
+                            " -fflags +bitexact -flags +bitexact " +
+                            shellQuoted(mp4);
+    res.video = std::system(cmd.c_str()) == 0;
     res.note = res.video ? "wrote walk.mp4 with ffmpeg" : "ffmpeg failed: the PNG frames are there";
   } else {
     res.note = "ffmpeg is not installed (Debian package ffmpeg): wrote the PNG frames only";

@@ -9,6 +9,7 @@
 #include "support/test_support.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -199,12 +200,13 @@ TEST(Walk, framesAreIdenticalAcrossRunsAndWalkJsonListsThePoses) {
   const fs::path file =
       writePath("short.toml", "[walk]\nspeed_mps = 120\nfps = 1\nsize = \"160x90\"\n");
   const fs::path a = test::freshDir("walk_a") / "w", b = test::freshDir("walk_b") / "w";
-  std::string progress;
+  std::string progress, summary;
   for (const auto& out : {a, b}) {
     const auto r =
         test::runMacchia({"walk", sampleDir().string(), file.string(), "-o", out.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     progress = r.err;
+    summary = r.out;
   }
   const auto j = nlohmann::json::parse(test::readFile(a / "walk.json"));
   const std::size_t frames = j["frames"];
@@ -224,6 +226,27 @@ TEST(Walk, framesAreIdenticalAcrossRunsAndWalkJsonListsThePoses) {
   EXPECT_FALSE(fs::exists(a / "frames" / "frame_00000.png"));
   for (const auto& p : j["poses"])
     EXPECT_GE(p["above_ground_m"].get<double>(), 1.7 - 1e-6);
+
+  // The video: with ffmpeg (scripts/install-deps installs it) an H.264 MP4 of
+  // every frame, byte-identical across runs; without it, a note and no file.
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    ASSERT_TRUE(fs::exists(a / "walk.mp4")) << summary;
+    EXPECT_EQ(test::readFile(a / "walk.mp4"), test::readFile(b / "walk.mp4"));
+    const fs::path probe = test::freshDir("walk_probe") / "probe.txt";
+    const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                            "stream=codec_name,width,height,nb_read_frames -of "
+                            "default=noprint_wrappers=1 '" +
+                            (a / "walk.mp4").string() + "' > '" + probe.string() + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string info = test::readFile(probe);
+    EXPECT_NE(info.find("codec_name=h264"), std::string::npos) << info;
+    EXPECT_NE(info.find("width=160"), std::string::npos) << info;
+    EXPECT_NE(info.find("height=90"), std::string::npos) << info;
+    EXPECT_NE(info.find("nb_read_frames=" + std::to_string(frames)), std::string::npos) << info;
+  } else {
+    EXPECT_FALSE(fs::exists(a / "walk.mp4"));
+    EXPECT_NE(summary.find("ffmpeg is not installed"), std::string::npos) << summary;
+  }
 }
 
 TEST(Walk, badPathFilesNameTheFileAndKey) {
