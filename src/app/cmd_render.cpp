@@ -61,10 +61,16 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     io::writeImage(tmp, img.width, img.height, 3, img.rgb.data());
     std::filesystem::rename(tmp, *out);
     if (*stats) {
-      nlohmann::ordered_json j = {
-          {"frame_ms", img.stats.frameMs},          {"triangles", img.stats.triangles},
-          {"tiles_drawn", img.stats.tilesDrawn},    {"tiles_total", img.stats.tilesTotal},
-          {"tiles_per_lod", img.stats.tilesPerLod}, {"size", {w, h}}};
+      nlohmann::ordered_json j = {{"frame_ms", img.stats.frameMs},
+                                  {"triangles", img.stats.triangles},
+                                  {"tiles_drawn", img.stats.tilesDrawn},
+                                  {"tiles_total", img.stats.tilesTotal},
+                                  {"tiles_per_lod", img.stats.tilesPerLod},
+                                  {"grass_regions", img.stats.grassRegions},
+                                  {"billboards", img.stats.billboards},
+                                  // high cover: meshes LOD 0, 1, 2, then the billboard (impostor)
+                                  {"instances_per_lod", img.stats.instancesPerLod},
+                                  {"size", {w, h}}};
       std::printf("%s\n", j.dump().c_str());
     }
     exitCode = 0;

@@ -157,6 +157,20 @@ TEST(RenderCommand, writesThePngAndStats) {
   const auto img = io::readImage8((dir / "shot.png").string());
   EXPECT_EQ(img.width, 160);
   EXPECT_EQ(img.height, 90);
+
+  // In the maquis at eye height: grass regions and billboards, and plants at
+  // every mesh LOD (near ones as meshes, far ones as impostors).
+  const auto m =
+      test::runMacchia({"render", sample().dir.string(), "--lat", "32.8070", "--lon", "34.9832",
+                        "--agl", "1.7", "--heading", "60", "--pitch", "-4", "--size", "160x90",
+                        "-o", (dir / "maquis.png").string(), "--stats"});
+  ASSERT_EQ(m.exitCode, 0) << m.err;
+  const auto k = nlohmann::json::parse(m.out);
+  EXPECT_GT(k["grass_regions"].get<int>(), 0);
+  EXPECT_GT(k["billboards"].get<int>(), 100);
+  ASSERT_EQ(k["instances_per_lod"].size(), 4u) << k.dump();
+  for (int lod = 0; lod < 4; ++lod)
+    EXPECT_GT(k["instances_per_lod"][lod].get<int>(), 0) << "LOD " << lod << ": " << k.dump();
 }
 
 TEST(RenderCommand, badCamerasAndBundlesAreClearErrors) {
