@@ -95,9 +95,10 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
           (isSeaCell ? -(dSea.at<float>(r, c) - 0.5) : (dLand.at<float>(r, c) - 0.5)) * g.cellM);
       double inf = 0.0;
       if (!isSeaCell) {
-        const double t = s.coastBlendM > 0
-                             ? (z(c, r) - (s.coastHeightM - s.coastBlendM)) / s.coastBlendM
-                             : (z(c, r) >= s.coastHeightM ? 1.0 : 0.0);
+        // Below h_c class factors count as 1 exactly (influence 0); the ramp
+        // that hides the seam lies above h_c.
+        const double t = s.coastBlendM > 0 ? (z(c, r) - s.coastHeightM) / s.coastBlendM
+                                           : (z(c, r) >= s.coastHeightM ? 1.0 : 0.0);
         const double u = std::clamp(t, 0.0, 1.0);
         inf = u * u * (3 - 2 * u);
       }

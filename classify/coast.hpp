@@ -12,7 +12,7 @@ namespace macchia::classify {
 struct SeaSettings {
   double seaLevelM = 0.5;     // SRTM writes the sea as exactly 0 m
   double coastHeightM = 5.0;  // h_c: below it class factors count as 1
-  double coastBlendM = 2.0;   // class influence ramps in over [h_c - blend, h_c]
+  double coastBlendM = 2.0;   // class influence ramps in over [h_c, h_c + blend]
   double minAreaM2 = 20000.0; // smaller islets and sea pockets merge into their surroundings
   double minImageShare = 0.2; // image must cover this share of a low area to decide it
   double waterShare = 0.5;    // ... and this share of it must be water for it to be sea
@@ -36,7 +36,7 @@ struct ImageWater {
 struct Coast {
   geo::Grid<std::uint8_t> sea;          // DEM grid: 1 sea, 0 land
   geo::Grid<float> distanceToShoreM;    // > 0 on land, < 0 at sea
-  geo::Grid<float> classInfluence;      // 0 at sea and below h_c - blend, 1 above h_c
+  geo::Grid<float> classInfluence;      // 0 at sea and below h_c, 1 above h_c + blend
   std::vector<geo::RegionPolygon> land; // shoreline rings, closed along the scene edge
   double coastLengthM = 0.0;            // ring length without the scene-edge parts
   double landAreaM2 = 0.0;              // area inside the rings

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <tbb/parallel_for.h>
+#include <vector>
 
 namespace macchia::geo {
 
@@ -36,6 +37,33 @@ TerrainParams computeTerrainParams(const Grid<float>& z) {
     }
   });
   return out;
+}
+
+void aspectToTrueNorth(Grid<float>& aspectDeg, const LocalFrame& frame) {
+  const GridSpec& s = aspectDeg.spec();
+  constexpr int kStep = 32;
+  const int lw = (s.width - 1) / kStep + 2, lh = (s.height - 1) / kStep + 2;
+  std::vector<double> lattice(std::size_t(lw) * lh);
+  for (int j = 0; j < lh; ++j)
+    for (int i = 0; i < lw; ++i)
+      lattice[std::size_t(j) * lw + i] = frame.gridNorthToTrueDeg(
+          s.centreX(0) + i * kStep * s.cellM, s.centreY(0) - j * kStep * s.cellM);
+  tbb::parallel_for(0, s.height, [&](int r) {
+    const int j = r / kStep;
+    const double v = double(r % kStep) / kStep;
+    for (int c = 0; c < s.width; ++c) {
+      float& a = aspectDeg(c, r);
+      if (std::isnan(a)) continue;
+      const int i = c / kStep;
+      const double u = double(c % kStep) / kStep;
+      const double* l0 = &lattice[std::size_t(j) * lw + i];
+      const double* l1 = l0 + lw;
+      const double g = (1 - v) * ((1 - u) * l0[0] + u * l0[1]) + v * ((1 - u) * l1[0] + u * l1[1]);
+      double t = std::fmod(double(a) + g, 360.0);
+      if (t < 0) t += 360.0;
+      a = float(t >= 360.0 ? 0.0 : t);
+    }
+  });
 }
 
 } // namespace macchia::geo

@@ -54,6 +54,16 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     if (!options.progress) return {};
     return [&options, stage](double f) { options.progress(stage, f); };
   };
+  auto showProgress = [&](const std::string& stage, double f) {
+    if (options.progress) options.progress(stage, f);
+  };
+  // A stage without progress of its own shows 0 % when it starts and 100 % when done.
+  auto shown = [&](const std::string& stage, auto&& compute) {
+    showProgress(stage, 0.0);
+    auto r = compute();
+    showProgress(stage, 1.0);
+    return r;
+  };
 
   // Validation before any work: inputs open, overlap, limits.
   Georeferencer georeferencer(scene);
@@ -71,38 +81,50 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   std::optional<Classification> classes;
   if (geo.image)
     classes = cachedStage<Classification>(
-        "classify", keys.classify, cache, result.stages, [&] { return *classifyImage(scene, geo); },
+        "classify", keys.classify, cache, result.stages,
+        [&] { return shown("classify", [&] { return *classifyImage(scene, geo); }); },
         [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene); });
 
   const classify::Coast coast = cachedStage<classify::Coast>(
       "coast", keys.coast, cache, result.stages,
-      [&] { return reconstructCoastline(scene, geo, classes); }, cache::decodeCoast);
+      [&] { return shown("coast", [&] { return reconstructCoastline(scene, geo, classes); }); },
+      cache::decodeCoast);
 
   std::optional<Texturing> textured;
   if (!scene.texturing.textures.empty())
     textured = cachedStage<Texturing>(
         "texture", keys.texture, cache, result.stages,
-        [&] { return *textureTerrain(scene, geo, classes, coast); }, cache::decodeTexturing);
+        [&] {
+          return shown("texture", [&] { return *textureTerrain(scene, geo, classes, coast); });
+        },
+        cache::decodeTexturing);
 
   std::optional<Scattering> scattered;
   if (!scene.species.empty())
     scattered = cachedStage<Scattering>(
         "scatter", keys.scatter, cache, result.stages,
-        [&] { return *scatterCover(scene, geo, classes, coast); }, cache::decodeScattering);
+        [&] { return shown("scatter", [&] { return *scatterCover(scene, geo, classes, coast); }); },
+        cache::decodeScattering);
 
   const Meshing meshed = cachedStage<Meshing>(
-      "mesh", keys.mesh, cache, result.stages, [&] { return meshTerrain(scene, geo, coast); },
+      "mesh", keys.mesh, cache, result.stages,
+      [&] { return shown("mesh", [&] { return meshTerrain(scene, geo, coast); }); },
       cache::decodeMeshing);
 
   nlohmann::ordered_json exported;
   {
     const auto start = std::chrono::steady_clock::now();
+    showProgress("write", 0.0);
     writeGeorefOutputs(bundle, scene, geo, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
     writeCoastOutputs(bundle, geo, coast, classes);
+    showProgress("write", 0.2);
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
+    showProgress("write", 0.4);
     if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered);
+    showProgress("write", 0.6);
     writeMeshOutputs(bundle, geo, meshed, textured);
+    showProgress("write", 0.7);
     if (scattered) {
       const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, meshed,
                                                *scattered, textured);
@@ -110,6 +132,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
                   {"grass_instances", st.grassInstances},
                   {"grass_total", st.grassTotal}};
     }
+    showProgress("write", 1.0);
     result.stages.push_back(
         {"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
          false});

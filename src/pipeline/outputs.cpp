@@ -41,7 +41,7 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
   slopeOpts.description = "Macchia slope, degrees";
   geo::writeGeoTiff(bundle.path("slope.tif"), {&geo.terrain.slopeDeg}, geo.frame, slopeOpts);
   geo::GeoTiffOptions aspectOpts;
-  aspectOpts.description = "Macchia aspect, degrees clockwise from grid north (NaN: flat)";
+  aspectOpts.description = "Macchia aspect, degrees clockwise from true north (NaN: flat)";
   aspectOpts.nodata = std::numeric_limits<double>::quiet_NaN();
   geo::writeGeoTiff(bundle.path("aspect.tif"), {&geo.terrain.aspectDeg}, geo.frame, aspectOpts);
   if (geo.image) {

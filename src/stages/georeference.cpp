@@ -95,7 +95,8 @@ Georeferencer::Georeferencer(const Scene& scene)
     const int have = sources_->image->bandCount();
     for (int b : scene.image->bands)
       if (b > have)
-        throw InputError(sceneName + " image: expected an RGB image with at least 3 bands, but " +
+        throw InputError(sceneName + " image.path: expected an RGB image with at least 3 bands " +
+                         "(image.bands asks for band " + std::to_string(b) + "), but " +
                          scene.image->pathsAsWritten[0] + " has " + std::to_string(have) +
                          (have == 1 ? " (a single-band raster: is this the DEM?)" : ""));
     if (!sources_->image->isByte(scene.image->bands[0]) && !scene.image->valueRange)
@@ -265,6 +266,7 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
   }
 
   out.terrain = geo::computeTerrainParams(out.elevationM);
+  geo::aspectToTrueNorth(out.terrain.aspectDeg, plan_.frame); // headings are from true north
   if (progress) progress(1.0);
   return out;
 }

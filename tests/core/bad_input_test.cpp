@@ -50,7 +50,8 @@ TEST(BadInput, fileThatIsNotARaster) {
 TEST(BadInput, imageWithTheWrongBandCount) {
   expectCleanFailure({"bands",
                       "[dem]\n" + kTiles + "[image]\npath = \"" + s("dem_srtm3_wgs84.tif") + "\"\n",
-                      "image: expected an RGB image with at least 3 bands, but"});
+                      "image.path: expected an RGB image with at least 3 bands (image.bands asks "
+                      "for band 2), but"});
 }
 
 TEST(BadInput, floatImageWithoutValueRange) {

@@ -80,3 +80,26 @@ TEST(TerrainParams, slopeMatchesGdaldemOnTheSampleDem) {
   GDALClose(slope);
   GDALClose(ds);
 }
+
+// Aspects are from true north: in a UTM frame far from the central meridian a
+// slope falling to true east reads 90°, though it falls a degree off grid east.
+TEST(TerrainParams, aspectIsFromTrueNorthInAUtmFrame) {
+  const LocalFrame f = LocalFrame::utm(32.8, 35.9); // zone 36: 2.9° east of its meridian
+  const double gamma = f.gridNorthToTrueDeg(0, 0);
+  ASSERT_GT(std::abs(gamma), 1.0);
+  // True east, in grid terms: the azimuth 90° − gamma from grid north.
+  const double az = (90.0 - gamma) * M_PI / 180.0;
+  const double slope = 0.3;
+  TerrainParams t = computeTerrainParams(plane(-slope * std::sin(az), -slope * std::cos(az), 10));
+  EXPECT_NEAR(t.aspectDeg(20, 15), 90.0 - gamma, 1e-3);
+  aspectToTrueNorth(t.aspectDeg, f);
+  for (int r = 1; r < 29; r += 7)
+    for (int c = 1; c < 39; c += 9)
+      EXPECT_NEAR(t.aspectDeg(c, r), 90.0, 0.01) << c << "," << r;
+  // Wrapping: a slope facing just west of true north stays in [0, 360).
+  TerrainParams n = computeTerrainParams(plane(0.0, -0.5, 10)); // falls to grid north
+  aspectToTrueNorth(n.aspectDeg, f);
+  EXPECT_NEAR(n.aspectDeg(20, 15), std::fmod(gamma + 360.0, 360.0), 1e-3);
+  EXPECT_GE(n.aspectDeg(20, 15), 0.0f);
+  EXPECT_LT(n.aspectDeg(20, 15), 360.0f);
+}

@@ -157,11 +157,12 @@ TEST(Compare, aPhotoOutsideTheSceneOrWithoutGpsIsAClearError) {
 }
 
 namespace {
-fs::path writePath(const std::string& name, const std::string& walk) {
+fs::path writePath(const std::string& name, const std::string& walk, bool middleHeight = true) {
   const fs::path p = test::freshDir("walk_paths") / name;
-  test::writeFile(p, walk + "\n[[waypoints]]\nlat = 32.790\nlon = 34.990\n"
-                            "\n[[waypoints]]\nlat = 32.796\nlon = 34.985\nheight_m = 12\n"
-                            "\n[[waypoints]]\nlat = 32.800\nlon = 34.986\n");
+  test::writeFile(p, walk + "\n[[waypoints]]\nlat = 32.790\nlon = 34.990\n" +
+                         "\n[[waypoints]]\nlat = 32.796\nlon = 34.985\n" +
+                         (middleHeight ? "height_m = 12\n" : "") +
+                         "\n[[waypoints]]\nlat = 32.800\nlon = 34.986\n");
   return p;
 }
 double groundAt(const glm::dvec3& p) {
@@ -193,7 +194,27 @@ TEST(Walk, theCameraStaysAboveTheRequestedHeightAlongASmoothPath) {
                 15.0);
     }
   }
-  // Waypoint height at least the requested height at every frame, fly mode included.
+  // One height all along: every frame is at least that high above the ground
+  // under it, walking (3 m) and flying (50 m over the smoothed ground).
+  for (const bool fly : {false, true}) {
+    const fs::path file = writePath(fly ? "fly_flat.toml" : "walk_flat.toml",
+                                    fly ? "[walk]\nmode = \"fly\"\nheight_m = 50\nfps = 4\n"
+                                        : "[walk]\nheight_m = 3\nspeed_mps = 20\nfps = 2\n",
+                                    false);
+    const render::WalkPath path = render::readWalkPath(file.string(), sample());
+    const auto poses = render::walkPoses(path, sample());
+    ASSERT_GT(poses.size(), 20u);
+    double lowest = 1e9;
+    for (std::size_t f = 0; f < poses.size(); ++f) {
+      const double above = poses[f].position.z - groundAt(poses[f].position);
+      lowest = std::min(lowest, above);
+      EXPECT_GE(above, path.heightM - 1e-6) << (fly ? "fly" : "walk") << " frame " << f;
+    }
+    // Walking follows the ground exactly; flying may only be higher.
+    if (!fly) {
+      EXPECT_NEAR(lowest, path.heightM, 1e-3);
+    }
+  }
 }
 
 TEST(Walk, framesAreIdenticalAcrossRunsAndWalkJsonListsThePoses) {
