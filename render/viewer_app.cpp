@@ -5,6 +5,7 @@
 #include "io/image_file.hpp"
 #include "render/gl_util.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -40,11 +41,13 @@ ViewerApp::ViewerApp(const std::string& input, InputSource& in, Clock& clock)
 ViewerApp::~ViewerApp() = default;
 
 void ViewerApp::rebuild() {
-  if (editor_) editor_->rebuild(bundleDir_, cache_);
+  if (!editor_) return;
+  // The build rewrites the bundle folder: a load still reading it finishes first.
+  if (loading_.valid()) loading_.wait();
+  editor_->rebuild(bundleDir_, cache_);
 }
 
-void ViewerApp::swapIn(const fs::path& dir) {
-  auto next = std::make_unique<SceneBundle>(loadBundle(dir));
+void ViewerApp::swapIn(std::unique_ptr<SceneBundle> next) {
   auto nextRenderer = std::make_unique<Renderer>(*next);
   renderer_ = std::move(nextRenderer);
   bundle_ = std::move(next);
@@ -64,10 +67,19 @@ bool ViewerApp::frame(int width, int height) {
       if (done->error.empty()) {
         lastStages_ = done->result.stages;
         lastError_.clear();
-        swapIn(bundleDir_);
+        loading_ = std::async(std::launch::async, [dir = bundleDir_] {
+          return std::make_unique<SceneBundle>(loadBundle(dir));
+        });
       } else {
         lastError_ = done->error;
       }
+    }
+  }
+  if (loading_.valid() && loading_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    try {
+      swapIn(loading_.get());
+    } catch (const std::exception& e) {
+      lastError_ = e.what(); // keep drawing the bundle we have
     }
   }
   stats_ = renderer_->draw(controller_->pose(), width, height);

@@ -6,6 +6,7 @@
 #include "render/renderer.hpp"
 
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,7 +26,8 @@ public:
   editor::SceneEditor* editor() { return editor_.get(); }
   // Starts a background rebuild of the edited scene (the window keeps drawing).
   void rebuild();
-  bool rebuilding() const { return editor_ && editor_->building(); }
+  // True from rebuild() until the new bundle is drawn (building, then loading it).
+  bool rebuilding() const { return (editor_ && editor_->building()) || loading_.valid(); }
   std::uint64_t bundleGeneration() const { return generation_; }
   const std::vector<StageRun>& lastStages() const { return lastStages_; }
   const std::string& lastError() const { return lastError_; }
@@ -36,13 +38,16 @@ public:
   double frameMs() const { return frameMs_; }
 
 private:
-  void swapIn(const std::filesystem::path& dir);
+  void swapIn(std::unique_ptr<SceneBundle> next);
   InputSource& in_;
   Clock& clock_;
   std::filesystem::path bundleDir_;
   std::unique_ptr<editor::SceneEditor> editor_;
   cache::StageCache cache_;
   std::unique_ptr<SceneBundle> bundle_;
+  // A rebuilt bundle read from disk on a worker thread, so the window keeps
+  // drawing; only its GL upload (the new Renderer) happens on the draw thread.
+  std::future<std::unique_ptr<SceneBundle>> loading_;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<CameraController> controller_;
   FrameStats stats_;

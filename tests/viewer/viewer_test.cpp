@@ -74,6 +74,46 @@ TEST(Walk, scriptedWalkOf100MetresKeepsEyeHeightAndStaysOutOfTheSea) {
   EXPECT_NEAR(glm::length(glm::dvec2(c.pose().position - start)), walked, 0.5); // straight ahead
 }
 
+// The same walk through the viewer itself: scripted keys (Tab, then W with
+// Shift) and a synthetic 30 fps clock drive ViewerApp, which draws every frame.
+TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
+  OffscreenContext ctx;
+  RenderTarget target(32, 18, 1);
+  target.bind();
+  Script in;
+  FakeClock clock;
+  const fs::path dir = test::freshDir("viewer_walk_bundle") / "haifa";
+  ASSERT_EQ(
+      test::runMacchia({"build", test::sampleScene().string(), "-o", dir.string(), "-q"}).exitCode,
+      0);
+  ViewerApp app(dir.string(), in, clock);
+  CameraRequest r;
+  r.lat = 32.8070, r.lon = 34.9832, r.aglM = 1.7, r.headingDeg = 60;
+  app.camera().setPose(resolveCamera(app.bundle(), r));
+  in.next.toggleWalk = true; // Tab: walk mode
+  ASSERT_TRUE(app.frame(32, 18));
+  ASSERT_TRUE(app.camera().walking());
+  in.next.forward = in.next.fast = true;
+  const glm::dvec3 start = app.camera().pose().position;
+  double walked = 0;
+  int frames = 0;
+  for (; frames < 1000 && walked < 100; ++frames) {
+    const glm::dvec3 before = app.camera().pose().position;
+    ASSERT_TRUE(app.frame(32, 18));
+    EXPECT_GT(app.stats().tilesDrawn, 0);
+    const auto& p = app.camera().pose().position;
+    walked += glm::length(glm::dvec2(p - before));
+    ASSERT_NEAR(p.z - app.camera().groundAt(p.x, p.y), 1.7, 1e-9) << "frame " << frames;
+    ASSERT_FALSE(app.camera().inSea(p.x, p.y));
+  }
+  EXPECT_GE(walked, 100.0);
+  // 7 m/s at 30 frames a second: about 430 frames for 100 m.
+  EXPECT_NEAR(frames, 100.0 / 7.0 * 30.0, 10.0);
+  EXPECT_NEAR(glm::length(glm::dvec2(app.camera().pose().position - start)), walked, 0.5);
+  in.next.quit = true;
+  EXPECT_FALSE(app.frame(32, 18));
+}
+
 TEST(Walk, aWalkTowardsTheSeaStopsAtTheShore) {
   CameraRequest r;
   r.lat = 32.80, r.lon = 34.9605, r.aglM = 1.7,
