@@ -5,6 +5,7 @@
 #include "scene/toml_reader.hpp"
 
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace macchia::editor {
@@ -89,6 +90,22 @@ std::vector<EditableParam> SceneEditor::params() const {
               param == "slope"    ? 90
               : param == "aspect" ? 360
                                   : 3000);
+      // The curve's shape: its ramps (fractions of the range) and its points' weights.
+      auto key = [&](const char* name, std::optional<std::size_t> k = {}) {
+        std::vector<std::string> q{"textures", std::to_string(i), "weights", std::to_string(j),
+                                   name};
+        if (k) q.push_back(std::to_string(*k));
+        return q;
+      };
+      const toml::node* ramp = find(root, key("ramp"));
+      for (std::size_t k = 0; ramp && ramp->as_array() && k < ramp->as_array()->size() && k < 2;
+           ++k)
+        add("Textures", t.name + ": " + param + " ramp " + (k == 0 ? "low" : "high"),
+            key("ramp", k), 0, 0, 1);
+      const toml::node* pts = find(root, key("points"));
+      for (std::size_t k = 1; pts && pts->as_array() && k < pts->as_array()->size(); k += 2)
+        add("Textures", t.name + ": " + param + " point " + std::to_string(k / 2) + " weight",
+            key("points", k), 0, 0, 1);
     }
   }
   for (std::size_t i = 0; i < scene_->species.size(); ++i) {

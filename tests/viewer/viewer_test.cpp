@@ -178,6 +178,33 @@ TEST(Editor, aTextureWeightChangeRerunsTexturingOnlyAndTheNewSplatShowsInTheNext
   EXPECT_EQ(app.editor()->scene().sea.coastHeightM, 5.0);
 }
 
+// Curves are editable too: a ramp of the limestone's slope trapezoid.
+TEST(Editor, aTextureCurveRampIsEditableAndValidated) {
+  const fs::path scene = sampleCopy("viewer_ramp");
+  editor::SceneEditor ed(scene);
+  const auto params = ed.params();
+  const auto it = std::find_if(params.begin(), params.end(), [](const auto& p) {
+    return p.label == "limestone: slope ramp low";
+  });
+  ASSERT_NE(it, params.end());
+  EXPECT_DOUBLE_EQ(it->value, 0.2);
+  EXPECT_EQ(it->lo, 0.0);
+  EXPECT_EQ(it->hi, 1.0);
+  ed.set(it->path, 0.45);
+  const auto& tex = ed.scene().texturing.textures;
+  const auto lime =
+      std::find_if(tex.begin(), tex.end(), [](const auto& t) { return t.name == "limestone"; });
+  ASSERT_NE(lime, tex.end());
+  EXPECT_DOUBLE_EQ(lime->weights.factors.at(0).curve.rampLow, 0.45);
+  // Ramps that overlap (low + high > 1) are refused with the key, and nothing changes.
+  const auto high = std::find_if(params.begin(), params.end(), [](const auto& p) {
+    return p.label == "limestone: slope ramp high";
+  });
+  ASSERT_NE(high, params.end());
+  EXPECT_THROW(ed.set(high->path, 0.9), InputError);
+  EXPECT_DOUBLE_EQ(lime->weights.factors.at(0).curve.rampHigh, 0.0);
+}
+
 TEST(Editor, aSavedEditedSceneBuildsToTheEditedResultByteForByte) {
   const fs::path scene = sampleCopy("viewer_save");
   editor::SceneEditor ed(scene);
