@@ -15,7 +15,7 @@ macchia_add_bench(georef_bench SOURCES georef_bench.cpp LIBS macchia::core)
 macchia_add_bench(classify_bench SOURCES classify_bench.cpp LIBS macchia::core opencv_core opencv_imgproc)
 macchia_add_bench(texturing_bench SOURCES texturing_bench.cpp LIBS macchia::core)
 macchia_add_bench(scatter_bench SOURCES scatter_bench.cpp LIBS macchia::core)
-macchia_add_bench(mesh_bench SOURCES mesh_bench.cpp LIBS macchia::core)
+macchia_add_bench(mesh_bench SOURCES mesh_bench.cpp rtin_baseline.cpp LIBS macchia::core TBB::tbb)
 # render-bench needs only GL/EGL/libepoxy (macchia_gl), nothing of the pipeline.
 add_executable(render-bench render_bench_standalone.cpp)
 target_link_libraries(render-bench PRIVATE macchia_gl)

@@ -3,8 +3,10 @@
 // excludes file I/O. A heightmap that is absent skips its benchmark.
 #include "io/image_file.hpp"
 #include "mesh/mesher.hpp"
+#include "rtin_baseline.hpp"
 
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <filesystem>
 #include <sys/resource.h>
 
@@ -63,6 +65,56 @@ BENCHMARK_CAPTURE(meshHeightmap, island1025_1m, "island1025", 1.0)
     ->UseRealTime()
     ->Iterations(5);
 BENCHMARK_CAPTURE(meshHeightmap, rugged1025_1m, "rugged1025", 1.0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
+
+// The RTIN baseline on the same heightmaps: its midpoint errors are no bound on
+// the true error, so the threshold is bisected (timed apart, as search_s) to
+// the largest whose mesh keeps the true max error within the bound; the timed
+// part is building the error hierarchy and extracting that mesh.
+void rtinHeightmap(benchmark::State& state, const char* name, double bound) {
+  const std::string path = std::string(MACCHIA_SHARED_BENCH) + "/heightmaps/" + name + ".png";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("heightmap not present (../shared/bench/heightmaps)");
+    return;
+  }
+  const geo::Grid<float> h = load(name);
+  const auto t0 = std::chrono::steady_clock::now();
+  const bench::Rtin probe(h);
+  double lo = 0, hi = bound, err = probe.maxError(probe.mesh(float(bound)));
+  if (err > bound)
+    for (int i = 0; i < 14; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (probe.maxError(probe.mesh(float(mid))) <= bound ? lo : hi) = mid;
+    }
+  else
+    lo = bound;
+  const float threshold = float(lo);
+  const double search =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  for (auto _ : state) {
+    const bench::Rtin rtin(h);
+    tris = rtin.mesh(threshold);
+  }
+  state.counters["triangles"] = double(tris.size());
+  state.counters["threshold_m"] = threshold;
+  state.counters["max_error_m"] = probe.maxError(tris);
+  state.counters["search_s"] = search;
+  state.SetLabel(std::string(name) + " @ " + std::to_string(bound).substr(0, 3) +
+                 " m true error, RTIN, 1 thread");
+}
+
+BENCHMARK_CAPTURE(rtinHeightmap, island4097_1m, "island4097", 1.0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(rtinHeightmap, island1025_1m, "island1025", 1.0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
+BENCHMARK_CAPTURE(rtinHeightmap, rugged1025_1m, "rugged1025", 1.0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);
