@@ -47,6 +47,10 @@ void opencvCvtColorAndInRange(benchmark::State& state) {
   cv::setNumThreads(1);
   cv::Mat hsv, mask;
   const int ranges = int(state.range(0));
+  // One untimed pass first: the outputs' first-touch page faults (slow on this
+  // VM) are not the conversion's cost.
+  cv::cvtColor(img, hsv, cv::COLOR_RGB2HSV);
+  cv::inRange(hsv, cv::Scalar(20, 50, 50), cv::Scalar(40, 255, 255), mask);
   for (auto _ : state) {
     cv::cvtColor(img, hsv, cv::COLOR_RGB2HSV);
     for (int k = 0; k < ranges; ++k)
@@ -68,7 +72,8 @@ void macchiaHazeAndAllClasses(benchmark::State& state) {
   const auto haze = macchia::classify::estimateHaze(grid, nullptr, scene.classify.haze);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                               std::size_t(state.range(0)));
-  macchia::geo::Grid<std::uint8_t> classes(grid.spec()); // reused, as the baseline reuses its Mats
+  macchia::geo::Grid<std::uint8_t> classes(grid.spec());  // reused, as the baseline reuses its Mats
+  classifier.classifyInto(grid, nullptr, &haze, classes); // untimed, as for the baseline
   for (auto _ : state) {
     classifier.classifyInto(grid, nullptr, &haze, classes);
     benchmark::DoNotOptimize(classes.values().data());
@@ -78,6 +83,22 @@ void macchiaHazeAndAllClasses(benchmark::State& state) {
                  std::to_string(state.range(0)) + " thread(s)");
 }
 BENCHMARK(macchiaHazeAndAllClasses)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The haze estimate (once per image, before classifying), timed apart.
+void macchiaHazeEstimate(benchmark::State& state) {
+  const cv::Mat& img = bigImage();
+  macchia::geo::Grid<macchia::geo::Rgb8> grid(
+      macchia::geo::GridSpec{kSize, kSize, 0, double(kSize), 1});
+  std::memcpy(grid.values().data(), img.data, std::size_t(kSize) * kSize * 3);
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              std::size_t(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        macchia::classify::estimateHaze(grid, nullptr, sampleScene().classify.haze));
+  setRate(state);
+  state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
+}
+BENCHMARK(macchiaHazeEstimate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void macchiaBuildColourTable(benchmark::State& state) {
   for (auto _ : state) {

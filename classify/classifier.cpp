@@ -75,15 +75,36 @@ void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<s
                       for (int r = rows.begin(); r < rows.end(); ++r) {
                         const auto* in = reinterpret_cast<const std::uint8_t*>(rgb.row(r));
                         std::uint8_t* dst = out.row(r);
-                        for (int c = 0; c < w; ++c, in += 3) {
+                        int c = 0;
+                        // Eight pixels from three 64-bit loads (little endian), so each pixel
+                        // costs its three table lookups and little else.
+                        for (; c + 8 <= w; c += 8, in += 24) {
+                          std::uint64_t a, b, d;
+                          std::memcpy(&a, in, 8);
+                          std::memcpy(&b, in + 8, 8);
+                          std::memcpy(&d, in + 16, 8);
+                          auto px = [&](int k, std::uint32_t redGreen, std::uint32_t blue) {
+                            dst[c + k] = lut[rgt[redGreen] | bl[blue]];
+                          };
+                          px(0, std::uint32_t(a & 0xFFFF), std::uint32_t(a >> 16) & 0xFF);
+                          px(1, std::uint32_t(a >> 24) & 0xFFFF, std::uint32_t(a >> 40) & 0xFF);
+                          px(2, std::uint32_t(a >> 48), std::uint32_t(b) & 0xFF);
+                          px(3, std::uint32_t(b >> 8) & 0xFFFF, std::uint32_t(b >> 24) & 0xFF);
+                          px(4, std::uint32_t(b >> 32) & 0xFFFF, std::uint32_t(b >> 48) & 0xFF);
+                          px(5, std::uint32_t(b >> 56) | (std::uint32_t(d) & 0xFF) << 8,
+                             std::uint32_t(d >> 8) & 0xFF);
+                          px(6, std::uint32_t(d >> 16) & 0xFFFF, std::uint32_t(d >> 32) & 0xFF);
+                          px(7, std::uint32_t(d >> 40) & 0xFFFF, std::uint32_t(d >> 56));
+                        }
+                        for (; c < w; ++c, in += 3) {
                           std::uint16_t redGreen;
                           std::memcpy(&redGreen, in, 2); // little endian: red low, green high
                           dst[c] = lut[rgt[redGreen] | bl[in[2]]];
                         }
                         if (valid) {
                           const std::uint8_t* ok = valid->row(r);
-                          for (int c = 0; c < w; ++c)
-                            if (!ok[c]) dst[c] = kNoClass;
+                          for (int k = 0; k < w; ++k)
+                            if (!ok[k]) dst[k] = kNoClass;
                         }
                       }
                     });
