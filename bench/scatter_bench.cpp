@@ -87,7 +87,7 @@ void survival100k(benchmark::State& state) {
   static Field f(3200, 2); // 1,024 ha
   SpeciesDef a;
   a.radiusM = 1.5;
-  a.densityPerHa = 100;
+  a.densityPerHa = double(state.range(0)); // per species: 50/ha gives 102.4 k plants
   a.seedRadiusM = 6;
   a.seedsPerIteration = 2;
   a.maturityAge = 2;
@@ -111,7 +111,12 @@ void survival100k(benchmark::State& state) {
   state.counters["end_plants"] = double(n);
   state.SetLabel("100 iterations, 2 species, 2 threads");
 }
-BENCHMARK(survival100k)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(survival100k)
+    ->Arg(50)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 } // namespace
 
