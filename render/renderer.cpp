@@ -4,6 +4,7 @@
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
+#include "scene/scene.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -329,10 +330,10 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
   common(tp);
   glUniformMatrix4fv(uniform(tp, "uViewProj"), 1, GL_FALSE, glm::value_ptr(vpf));
   glUniform1i(uniform(tp, "uTextureCount"), gpu_->textureCount);
-  float tiles[16] = {};
-  for (std::size_t k = 0; k < scene_.textures.size() && k < 16; ++k)
+  float tiles[kMaxTextures] = {};
+  for (std::size_t k = 0; k < scene_.textures.size() && k < std::size_t(kMaxTextures); ++k)
     tiles[k] = float(scene_.textures[k].tileM);
-  glUniform1fv(uniform(tp, "uTileM"), 16, tiles);
+  glUniform1fv(uniform(tp, "uTileM"), kMaxTextures, tiles);
   glUniform1f(uniform(tp, "uDetailNear"), 250.0f);
   glUniform1f(uniform(tp, "uDetailFar"), 1600.0f);
   glUniform1f(uniform(tp, "uSeaLevel"), float(scene_.seaLevelM));

@@ -6,7 +6,7 @@ uniform sampler2DArray uGround; // one layer per texture (sRGB)
 uniform sampler2D uColourMap;   // sRGB
 uniform sampler2D uShore;       // signed distance to the shore, metres
 uniform int uTextureCount;
-uniform float uTileM[16];
+uniform float uTileM[32]; // kMaxTextures (src/scene/scene.hpp)
 uniform float uDetailNear;
 uniform float uDetailFar;
 uniform float uSeaLevel;

@@ -70,6 +70,9 @@ struct TextureDef {
   weights::WeightSpec weights;
 };
 
+// Splat maps hold four textures each; the renderer binds them as one array.
+inline constexpr int kMaxTextures = 32;
+
 struct TexturingSettings {
   std::optional<double> cellM; // splat texel size; default a third of the DEM cell
   int textureSize = 512;       // procedural texture pixels (a power of two)

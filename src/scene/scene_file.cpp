@@ -272,7 +272,9 @@ void readTexturing(TomlTable& top, Scene& s) {
     t.finish();
     tx.textures.push_back(std::move(d));
   }
-  if (tx.textures.size() > 16) top.fail("textures", "at most 16 textures (4 splat maps)");
+  if (tx.textures.size() > std::size_t(kMaxTextures))
+    top.fail("textures", "at most " + std::to_string(kMaxTextures) + " textures (" +
+                             std::to_string(kMaxTextures / 4) + " splat maps)");
   if (fallbackName) {
     int idx = -1;
     for (std::size_t i = 0; i < tx.textures.size(); ++i)

@@ -202,3 +202,65 @@ TEST(RenderCommand, badCamerasAndBundlesAreClearErrors) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("terrain.glb is missing"), std::string::npos) << r.err;
 }
+
+// As many splat maps as the textures need: 20 textures give five RGBA maps,
+// every texel's weights over all of them sum to 255, and the renderer draws
+// the scene with all five bound. 33 textures are a clear error.
+TEST(Render, twentyTexturesGiveFiveSplatMapsAndRender) {
+  const fs::path dir = test::freshDir("render_20tex");
+  const char* kinds[] = {"limestone",  "terra_rossa", "dry_grass",    "green_grass",
+                         "beach_sand", "pebbles",     "maquis_litter"};
+  std::string toml = "[scene]\nseed = 3\n[synthetic]\norigin_lat = 43.0\norigin_lon = 16.0\n"
+                     "width = 96\nheight = 96\ncell_m = 20\nmin_m = -30\nmax_m = 400\n"
+                     "island_falloff = 0.4\n[texturing]\ntexture_size = 64\n";
+  for (int i = 0; i < 20; ++i)
+    toml += "[[textures]]\nname = \"t" + std::to_string(i) + "\"\nprocedural = \"" + kinds[i % 7] +
+            "\"\ntint = [" + std::to_string(0.6 + 0.04 * i) + ", 1.0, 1.0]\n" +
+            "weights = [{ param = \"elevation\", min = " + std::to_string(-40 + 14 * i) +
+            ", max = " + std::to_string(10 + 14 * i) + " }]\n";
+  test::writeFile(dir / "s.toml", toml);
+  const fs::path out = dir / "out";
+  auto r = test::runMacchia({"build", (dir / "s.toml").string(), "-o", out.string(), "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto report = nlohmann::json::parse(test::readFile(out / "report.json"));
+  EXPECT_EQ(report["splat"]["maps"], 5);
+  EXPECT_EQ(report["splat"]["textures"].size(), 20u);
+  std::vector<io::Image8> maps;
+  for (int m = 0; m < 5; ++m)
+    maps.push_back(io::readImage8((out / ("splat_" + std::to_string(m) + ".png")).string()));
+  EXPECT_FALSE(fs::exists(out / "splat_5.png"));
+  std::size_t lastMapUsed = 0;
+  for (int y = 0; y < maps[0].height; y += 3)
+    for (int x = 0; x < maps[0].width; x += 3) {
+      int sum = 0;
+      for (auto& m : maps)
+        for (int c = 0; c < 4; ++c)
+          sum += m.at(x, y)[c];
+      ASSERT_EQ(sum, 255) << x << "," << y;
+      lastMapUsed +=
+          maps[4].at(x, y)[0] + maps[4].at(x, y)[1] + maps[4].at(x, y)[2] + maps[4].at(x, y)[3] > 0;
+    }
+  EXPECT_GT(lastMapUsed, 0u); // the high textures (16..19) are somewhere on the island
+
+  r = test::runMacchia({"render", out.string(), "--lat", "43.0", "--lon", "16.0", "--agl", "900",
+                        "--heading", "0", "--pitch", "-60", "--size", "160x90", "-o",
+                        (dir / "shot.png").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto img = io::readImage8((dir / "shot.png").string());
+  double lo = 255, hi = 0;
+  for (int y = 45; y < 90; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const double v = img.pixels[(std::size_t(y) * 160 + x) * 3 + 1];
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  EXPECT_GT(hi - lo, 20.0); // textured ground, not one flat colour
+
+  std::string many = toml;
+  for (int i = 20; i < 33; ++i)
+    many += "[[textures]]\nname = \"t" + std::to_string(i) + "\"\nprocedural = \"pebbles\"\n";
+  test::writeFile(dir / "many.toml", many);
+  r = test::runMacchia({"build", (dir / "many.toml").string(), "-o", (dir / "x").string(), "-q"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("textures: at most 32 textures (8 splat maps)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
