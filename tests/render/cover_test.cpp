@@ -121,6 +121,36 @@ TEST(CoverRender, billboardsFallToZeroBeyondTheCullDistance) {
   EXPECT_GT(near.instancesPerLod.at(3), 0u); // far plants as billboards
 }
 
+// In the renderer itself: with cross-fades, plants inside a band are drawn at
+// both LODs, so the per-LOD draw counts exceed those of hard switches on the
+// same view, and every LOD's count grows or stays.
+TEST(CoverRender, plantsInTheCrossFadeBandsAreDrawnAtBothLods) {
+  OffscreenContext ctx;
+  Renderer renderer(sample());
+  RenderTarget target(160, 90, 4);
+  target.bind();
+  ASSERT_TRUE(renderer.coverSettings());
+  const CameraPose p = pose(32.8070, 34.9832, 1.7, 60, -4, 75);
+  const FrameStats faded = renderer.draw(p, 160, 90);
+  const float band = renderer.coverSettings()->crossFade;
+  ASSERT_GT(band, 0.0f);
+  renderer.coverSettings()->crossFade = 0.0f;
+  const FrameStats hard = renderer.draw(p, 160, 90);
+  renderer.coverSettings()->crossFade = band;
+  ASSERT_EQ(faded.instancesPerLod.size(), hard.instancesPerLod.size());
+  std::size_t both = 0, once = 0;
+  for (std::size_t l = 0; l < faded.instancesPerLod.size(); ++l) {
+    EXPECT_GE(faded.instancesPerLod[l], hard.instancesPerLod[l]) << "LOD " << l;
+    both += faded.instancesPerLod[l];
+    once += hard.instancesPerLod[l];
+  }
+  EXPECT_GT(once, 1000u);
+  // The bands are narrow (crossFade of each switch distance) and most plants in
+  // view are far billboards, so few plants are in one; but some always are here.
+  EXPECT_GT(both, once + 50) << both << " vs " << once;
+  EXPECT_LT(both, 2 * once);
+}
+
 TEST(CoverRender, goldenImagesInTheMaquisAndOverAGrove) {
   const struct {
     const char* name;
