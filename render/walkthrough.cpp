@@ -79,6 +79,8 @@ WalkPath readWalkPath(const std::string& file, const SceneBundle& scene) {
   WalkPath p;
   if (auto t = top.optTable("walk")) {
     p.fly = t->choice("mode", {"walk", "fly"}, "walk") == "fly";
+    p.speedGiven = t->has("speed_mps");
+    p.heightGiven = t->has("height_m");
     p.speedMps = t->number("speed_mps", p.fly ? 20.0 : 1.4);
     t->requirePositive("speed_mps", p.speedMps);
     p.fps = t->number("fps", p.fps);

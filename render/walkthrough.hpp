@@ -27,6 +27,7 @@ struct WalkPath {
   std::optional<glm::dvec3> target; // look at this point (local metres)
   double fovDeg = 70, pitchDeg = 0;
   int width = 960, height = 540;
+  bool speedGiven = false, heightGiven = false; // by the path file (not defaults)
 };
 
 // TOML ([walk] and [[waypoints]] with lat/lon or x/y) or GPX (tracks, routes or

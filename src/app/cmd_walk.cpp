@@ -32,10 +32,10 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
   cmd->callback([=, &exitCode] {
     const render::SceneBundle bundle = render::loadBundle(bundleFor(*input));
     render::WalkPath path = render::readWalkPath(*pathFile, bundle);
-    if (*fly) {
+    if (*fly) { // flying defaults, where the path file does not say
       path.fly = true;
-      path.speedMps = 20;
-      path.heightM = 60;
+      if (!path.speedGiven) path.speedMps = 20;
+      if (!path.heightGiven) path.heightM = 60;
     }
     if (*oFps) {
       if (*fps < 0.1 || *fps > 120) throw InputError("walk --fps: expected 0.1..120");
