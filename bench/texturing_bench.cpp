@@ -60,7 +60,7 @@ std::vector<weights::WeightSpec> eightTexturesFiveParameters() {
   std::vector<weights::WeightSpec> specs;
   for (int t = 0; t < 8; ++t) {
     weights::WeightSpec s;
-    s.name = "t" + std::to_string(t);
+    s.name = std::string("t").append(std::to_string(t)); // (GCC 12 PR105651 with "t" + ...)
     auto add = [&](ParamRef::Kind k, double lo, double hi, weights::Curve::Kind c) {
       weights::Factor f;
       f.param.kind = k;
