@@ -23,12 +23,15 @@ geo::Grid<float> load(const std::string& name) {
   return g;
 }
 
-void meshHeightmap(benchmark::State& state, const char* name, double bound) {
+bool present(benchmark::State& state, const char* name) {
   const std::string path = std::string(MACCHIA_SHARED_BENCH) + "/heightmaps/" + name + ".png";
-  if (!std::filesystem::exists(path)) {
-    state.SkipWithError("heightmap not present (../shared/bench/heightmaps)");
-    return;
-  }
+  if (std::filesystem::exists(path)) return true;
+  state.SkipWithError("heightmap not present (../shared/bench/heightmaps)");
+  return false;
+}
+
+void meshHeightmap(benchmark::State& state, const char* name, double bound) {
+  if (!present(state, name)) return;
   const geo::Grid<float> h = load(name);
   mesh::MeshSettings s;
   s.errorBoundM = bound;
@@ -74,11 +77,7 @@ BENCHMARK_CAPTURE(meshHeightmap, rugged1025_1m, "rugged1025", 1.0)
 // the largest whose mesh keeps the true max error within the bound; the timed
 // part is building the error hierarchy and extracting that mesh.
 void rtinHeightmap(benchmark::State& state, const char* name, double bound) {
-  const std::string path = std::string(MACCHIA_SHARED_BENCH) + "/heightmaps/" + name + ".png";
-  if (!std::filesystem::exists(path)) {
-    state.SkipWithError("heightmap not present (../shared/bench/heightmaps)");
-    return;
-  }
+  if (!present(state, name)) return;
   const geo::Grid<float> h = load(name);
   const auto t0 = std::chrono::steady_clock::now();
   const bench::Rtin probe(h);
