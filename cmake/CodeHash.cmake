@@ -1,8 +1,12 @@
 # Hashes the sources that compute stage results (and the toolchain and library
 # versions) into pipeline/code_hash.cpp in the build tree. The stage cache keys
 # include it, so a cache written by another build of Macchia is never reused.
-# Inputs: ROOT (source root), LIST_FILE (one source path per line), EXTRA, OUT_FILE.
-file(STRINGS "${LIST_FILE}" FILES)
+# Inputs: ROOT (source root), LIST_FILE (one source path per line), EXTRA or
+# EXTRA_FILE (versions), OUT_FILE.
+file(STRINGS "${LIST_FILE}" FILES ENCODING UTF-8)
+if(DEFINED EXTRA_FILE)
+  file(READ "${EXTRA_FILE}" EXTRA)
+endif()
 list(SORT FILES)
 set(ALL "${EXTRA}\n")
 foreach(F ${FILES})

@@ -118,12 +118,13 @@ std::string LocalFrame::crsName() const {
 double LocalFrame::gridNorthToTrueDeg(double xM, double yM) const {
   const LonLat p = toLonLat(xM, yM);
   if (projection_ == Projection::Utm) {
-    // Grid convergence: the true-north azimuth of grid north is -gamma.
+    // Grid convergence: GeographicLib's gamma is the bearing of grid north
+    // clockwise from true north (positive east of the central meridian up north).
     GeographicLib::TransverseMercator const& tm = GeographicLib::TransverseMercator::UTM();
     double x = 0, y = 0, gamma = 0, k = 0;
     const double lon0 = 6.0 * zone_ - 183.0;
     tm.Forward(lon0, p.lat, p.lon, x, y, gamma, k);
-    return -gamma;
+    return gamma;
   }
   // Azimuth of the local +y direction at (x, y): difference of two nearby points.
   const LonLat q = toLonLat(xM, yM + 1.0);

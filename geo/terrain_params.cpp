@@ -61,7 +61,8 @@ void aspectToTrueNorth(Grid<float>& aspectDeg, const LocalFrame& frame) {
       const double g = (1 - v) * ((1 - u) * l0[0] + u * l0[1]) + v * ((1 - u) * l1[0] + u * l1[1]);
       double t = std::fmod(double(a) + g, 360.0);
       if (t < 0) t += 360.0;
-      a = float(t >= 360.0 ? 0.0 : t);
+      const float f = float(t); // may round up to 360 just below it
+      a = f >= 360.0f ? 0.0f : f;
     }
   });
 }

@@ -307,8 +307,8 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
     char rate[32];
     std::snprintf(rate, sizeof rate, "%g", path.fps);
     // yuv420p needs even sizes: odd frames are padded by one pixel.
-    const std::string cmd = "ffmpeg -loglevel error -y -framerate " + std::string(rate) + " -i " +
-                            shellQuoted(staging + "/frame_%05d.png") +
+    const std::string cmd = "ffmpeg -nostdin -loglevel error -y -framerate " + std::string(rate) +
+                            " -i " + shellQuoted(staging + "/frame_%05d.png") +
                             " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p"
                             " -fflags +bitexact -flags +bitexact " +
                             shellQuoted(mp4);

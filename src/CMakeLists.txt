@@ -8,7 +8,12 @@ file(GLOB_RECURSE CODE_HASH_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/classify/CMakeLists.txt
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp
   ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt ${PROJECT_SOURCE_DIR}/cmake/MacchiaCompilerSettings.cmake)
-list(FILTER CODE_HASH_SOURCES EXCLUDE REGEX "/src/(app|editor)/")
+# The app and the editor compute no stage results.
+file(GLOB_RECURSE CODE_HASH_NOT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*
+  ${CMAKE_CURRENT_SOURCE_DIR}/editor/*)
+if(CODE_HASH_NOT)
+  list(REMOVE_ITEM CODE_HASH_SOURCES ${CODE_HASH_NOT})
+endif()
 # GeographicLib's CMake module gives no version; its Config.h has it.
 find_file(GEOGRAPHICLIB_CONFIG_H GeographicLib/Config.h PATHS ${GeographicLib_INCLUDE_DIRS})
 if(GEOGRAPHICLIB_CONFIG_H)
@@ -21,11 +26,15 @@ set(CODE_HASH_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/pipeline/code_hash.cpp)
 set(CODE_HASH_EXTRA "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} \
 GDAL ${GDAL_VERSION} OpenCV ${OpenCV_VERSION} CGAL ${CGAL_VERSION} \
 TBB ${TBB_VERSION} OIIO ${OpenImageIO_VERSION}")
+# In a file, so a new compiler or library version reruns the hash with any generator.
+set(CODE_HASH_EXTRA_FILE ${CMAKE_CURRENT_BINARY_DIR}/generated/code_hash_versions.txt)
+file(CONFIGURE OUTPUT ${CODE_HASH_EXTRA_FILE} CONTENT "${CODE_HASH_EXTRA}")
 add_custom_command(
   OUTPUT ${CODE_HASH_CPP}
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DLIST_FILE=${CODE_HASH_LIST_FILE}
-          "-DEXTRA=${CODE_HASH_EXTRA}" -DOUT_FILE=${CODE_HASH_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/CodeHash.cmake
-  DEPENDS ${CODE_HASH_SOURCES} ${CODE_HASH_LIST_FILE} ${PROJECT_SOURCE_DIR}/cmake/CodeHash.cmake
+          -DEXTRA_FILE=${CODE_HASH_EXTRA_FILE} -DOUT_FILE=${CODE_HASH_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/CodeHash.cmake
+  DEPENDS ${CODE_HASH_SOURCES} ${CODE_HASH_LIST_FILE} ${CODE_HASH_EXTRA_FILE}
+          ${PROJECT_SOURCE_DIR}/cmake/CodeHash.cmake
   COMMENT "Hashing the stage sources for the stage cache keys")
 
 add_library(macchia_core STATIC

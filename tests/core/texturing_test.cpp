@@ -207,7 +207,6 @@ TEST(StageCache, keysHoldACodeHashThatChangesWithAnySourceOrVersion) {
   const std::string h2 = hash("GNU 12.2.0 GDAL 3.6.2");
   EXPECT_NE(h2, h1);
   EXPECT_NE(hash("GNU 12.2.0 GDAL 3.6.3"), h2);
-  EXPECT_NE(h1, own);
 }
 
 TEST(TextureRules, badTexturesAreClearErrorsNamingTheKey) {

@@ -76,3 +76,26 @@ TEST(LocalFrame, writtenCrsAgreesWithTheFrameWithinAMillimetre) {
     }
   }
 }
+
+// The true azimuth of the local +y axis, against the geometry itself: step 1 m
+// along +y and measure the step's direction on the ellipsoid (GeographicLib's
+// geodesic inverse). East of a UTM zone's central meridian grid north lies
+// clockwise of true north; west of it, anticlockwise; ENU's +y is true north at
+// the origin.
+TEST(LocalFrame, gridNorthToTrueMatchesTheDirectionOfAStepAlongY) {
+  const GeographicLib::Geodesic& geod = GeographicLib::Geodesic::WGS84();
+  for (const double lon : {35.9, 30.2, 34.99}) {
+    for (const bool utm : {true, false}) {
+      const LocalFrame f = utm ? LocalFrame::utm(32.8, lon) : LocalFrame::enu(32.8, lon);
+      for (const double x : {0.0, -20000.0, 25000.0}) {
+        const LonLat a = f.toLonLat(x, 5000.0), b = f.toLonLat(x, 5001.0);
+        double s12 = 0, azi1 = 0, azi2 = 0;
+        geod.Inverse(a.lat, a.lon, b.lat, b.lon, s12, azi1, azi2);
+        EXPECT_NEAR(f.gridNorthToTrueDeg(x, 5000.0), azi1, 1e-3)
+            << (utm ? "UTM" : "ENU") << " lon " << lon << " x " << x;
+      }
+    }
+  }
+  EXPECT_GT(LocalFrame::utm(32.8, 35.9).gridNorthToTrueDeg(0, 0), 1.0);  // east of 33°E
+  EXPECT_LT(LocalFrame::utm(32.8, 30.2).gridNorthToTrueDeg(0, 0), -1.0); // west of 33°E
+}
