@@ -26,16 +26,7 @@ const Sample& sample() {
 }
 
 std::string sceneError(const std::string& extra) {
-  const fs::path dir = test::freshDir("cls_scene");
-  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
-                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
-                                      "\"\n" + extra);
-  try {
-    loadScene(dir / "s.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::sceneErrorOnSampleDem(extra, "cls_scene");
 }
 } // namespace
 

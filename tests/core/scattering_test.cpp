@@ -27,16 +27,7 @@ const fs::path& sampleBuild() {
 }
 
 std::string sceneError(const std::string& species) {
-  const fs::path dir = test::freshDir("species_scene");
-  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
-                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
-                                      "\"\n" + species);
-  try {
-    loadScene(dir / "s.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::sceneErrorOnSampleDem(species, "species_scene");
 }
 } // namespace
 

@@ -9,14 +9,7 @@ namespace fs = std::filesystem;
 
 namespace {
 std::string errorOf(const std::string& toml) {
-  const fs::path dir = test::freshDir("scene_file");
-  test::writeFile(dir / "s.toml", toml);
-  try {
-    loadScene(dir / "s.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::sceneErrorOf(toml, "scene_file");
 }
 } // namespace
 

@@ -29,16 +29,7 @@ nlohmann::json report(const fs::path& dir) {
 }
 
 std::string sceneError(const std::string& textures) {
-  const fs::path dir = test::freshDir("tex_scene");
-  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
-                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
-                                      "\"\n" + textures);
-  try {
-    loadScene(dir / "s.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::sceneErrorOnSampleDem(textures, "tex_scene");
 }
 
 // The sample scene with one texture parameter changed.

@@ -1,5 +1,8 @@
 #include "support/test_support.hpp"
 
+#include "geo/error.hpp"
+#include "scene/scene.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -76,6 +79,23 @@ void writeFile(const fs::path& p, const std::string& contents) {
 
 bool dirIsEmptyOrMissing(const fs::path& p) {
   return !fs::exists(p) || fs::is_empty(p);
+}
+
+std::string sceneErrorOf(const std::string& toml, const std::string& dirName) {
+  const fs::path dir = freshDir(dirName);
+  writeFile(dir / "s.toml", toml);
+  try {
+    loadScene(dir / "s.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string sceneErrorOnSampleDem(const std::string& extra, const std::string& dirName) {
+  return sceneErrorOf("[dem]\npath = \"" + (sampleDir() / "dem_srtm3_wgs84.tif").string() + "\"\n" +
+                          extra,
+                      dirName);
 }
 
 } // namespace macchia::test

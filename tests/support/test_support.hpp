@@ -31,4 +31,10 @@ std::string readFile(const std::filesystem::path& p);
 void writeFile(const std::filesystem::path& p, const std::string& contents);
 bool dirIsEmptyOrMissing(const std::filesystem::path& p);
 
+// Writes `toml` as s.toml in a fresh folder `dirName` and loads it: the
+// InputError's message, or "" when the scene is valid.
+std::string sceneErrorOf(const std::string& toml, const std::string& dirName);
+// The same for a scene on the sample's DEM plus `extra` (tables after [dem]).
+std::string sceneErrorOnSampleDem(const std::string& extra, const std::string& dirName);
+
 } // namespace macchia::test
