@@ -6,16 +6,6 @@
 namespace macchia::classify {
 
 namespace {
-geo::Grid<geo::Rgb8> fromMat(const cv::Mat& m) {
-  geo::Grid<geo::Rgb8> g(geo::GridSpec{m.cols, m.rows, 0, double(m.rows), 1.0});
-  for (int r = 0; r < m.rows; ++r)
-    for (int c = 0; c < m.cols; ++c) {
-      const cv::Vec3b v = m.at<cv::Vec3b>(r, c);
-      g(c, r) = {v[0], v[1], v[2]};
-    }
-  return g;
-}
-
 cv::Mat toMat(const geo::Grid<geo::Rgb8>& g, const geo::Grid<std::uint8_t>* valid) {
   cv::Mat m(g.height(), g.width(), CV_8UC3);
   for (int r = 0; r < g.height(); ++r)
@@ -60,7 +50,7 @@ geo::Grid<geo::Rgb8> classPreview(const geo::Grid<std::uint8_t>& classMap, const
     cv::putText(canvas, text, {x0 + 24, y + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kInk, 1,
                 cv::LINE_AA);
   }
-  return fromMat(canvas);
+  return gridFromMat(canvas);
 }
 
 geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::string& leftCaption,
@@ -76,7 +66,7 @@ geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::str
   cv::putText(canvas, leftCaption, {6, 19}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1, cv::LINE_AA);
   cv::putText(canvas, rightCaption, {a.cols + gap + 6, 19}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1,
               cv::LINE_AA);
-  return fromMat(canvas);
+  return gridFromMat(canvas);
 }
 
 geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const geo::GridSpec& spec,
@@ -103,7 +93,17 @@ geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const ge
     for (const auto& h : p.holes)
       draw(h);
   }
-  return fromMat(m);
+  return gridFromMat(m);
+}
+
+geo::Grid<geo::Rgb8> gridFromMat(const cv::Mat& m) {
+  geo::Grid<geo::Rgb8> g(geo::GridSpec{m.cols, m.rows, 0, double(m.rows), 1.0});
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      const cv::Vec3b v = m.at<cv::Vec3b>(r, c);
+      g(c, r) = {v[0], v[1], v[2]};
+    }
+  return g;
 }
 
 } // namespace macchia::classify

@@ -6,7 +6,15 @@
 #include <string>
 #include <vector>
 
+namespace cv {
+class Mat;
+}
+
 namespace macchia::classify {
+
+// An 8-bit 3-channel cv::Mat (R, G, B; row 0 at the top) as a grid of unit
+// cells: for pictures drawn with OpenCV.
+geo::Grid<geo::Rgb8> gridFromMat(const cv::Mat& m);
 
 // The class map in class colours (nodata black), scaled up `scale` times, with
 // a legend panel: swatch, class name, cover type and share of the image.

@@ -1,5 +1,7 @@
 #include "scatter/plot.hpp"
 
+#include "classify/preview.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
@@ -48,16 +50,6 @@ void legend(cv::Mat& m, const std::vector<SpeciesDef>& species, const std::set<i
   }
 }
 
-geo::Grid<geo::Rgb8> toGrid(const cv::Mat& m) {
-  geo::Grid<geo::Rgb8> g(geo::GridSpec{m.cols, m.rows, 0, double(m.rows), 1.0});
-  for (int r = 0; r < m.rows; ++r)
-    for (int c = 0; c < m.cols; ++c) {
-      const cv::Vec3b v = m.at<cv::Vec3b>(r, c);
-      g(c, r) = {v[0], v[1], v[2]};
-    }
-  return g;
-}
-
 } // namespace
 
 geo::Grid<geo::Rgb8> plotPlants(const PlotWindow& w, const std::vector<Plant>& plants,
@@ -80,7 +72,7 @@ geo::Grid<geo::Rgb8> plotPlants(const PlotWindow& w, const std::vector<Plant>& p
     used.insert(p.species);
   }
   legend(m, species, used, title);
-  return toGrid(m);
+  return classify::gridFromMat(m);
 }
 
 geo::Grid<geo::Rgb8> plotGrass(const PlotWindow& w, const GrassField& grass, double cellM,
@@ -105,7 +97,7 @@ geo::Grid<geo::Rgb8> plotGrass(const PlotWindow& w, const GrassField& grass, dou
     }
   }
   legend(m, species, used, title);
-  return toGrid(m);
+  return classify::gridFromMat(m);
 }
 
 } // namespace macchia::scatter
