@@ -10,6 +10,8 @@ using namespace macchia;
 namespace fs = std::filesystem;
 
 namespace {
+std::string firstBuildStderr;
+
 // Builds the sample once per test binary into `name`.
 fs::path buildSample(const std::string& name) {
   const fs::path out = test::freshDir(name) / "haifa";
@@ -17,6 +19,7 @@ fs::path buildSample(const std::string& name) {
   const auto r =
       test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "--no-cache"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
+  if (firstBuildStderr.empty()) firstBuildStderr = r.err;
   return out;
 }
 
@@ -95,6 +98,19 @@ TEST(Build, sameSceneGivesByteIdenticalOutputs) {
     ++compared;
   }
   EXPECT_GE(compared, 25u);
+}
+
+// Every stage that runs shows progress (stderr is not a terminal here: one line
+// per stage as it starts), in pipeline order.
+TEST(Build, showsProgressForEveryStageInOrder) {
+  sampleBuild();
+  std::size_t at = 0;
+  for (const char* stage :
+       {"georeference", "classify", "coast", "texture", "scatter", "mesh", "write"}) {
+    const std::size_t p = firstBuildStderr.find("  " + std::string(stage) + " ...\n", at);
+    ASSERT_NE(p, std::string::npos) << stage << " in:\n" << firstBuildStderr;
+    at = p + 1;
+  }
 }
 
 TEST(Build, leavesNoStagingFolderBehind) {
