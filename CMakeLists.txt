@@ -19,10 +19,14 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MacchiaCompilerSettings)
 include(MacchiaDependencies)
 
+# The layers, lowest first (docs/development.md): each may use only those
+# before it; cmake/CheckLayers.cmake enforces it on includes and links.
 add_subdirectory(geo)
 add_subdirectory(classify)
 add_subdirectory(src)
+add_subdirectory(bundle)
 add_subdirectory(render)
+add_subdirectory(src/app)
 
 if(MACCHIA_BUILD_TESTS)
   enable_testing()

@@ -19,8 +19,8 @@ macchia::Scene fullDemScene(macchia::geo::Projection projection) {
   }
   dem.bands = {1};
   dem.options.what = "bench dem";
-  s.dem = dem;
-  s.frame.projection = projection;
+  s.georeference.dem = dem;
+  s.georeference.frame.projection = projection;
   return s; // cell size: the DEM's own finer spacing (~78 m)
 }
 
@@ -29,7 +29,7 @@ void georeferenceFullDem(benchmark::State& state) {
       fullDemScene(state.range(0) ? macchia::geo::Projection::Utm : macchia::geo::Projection::Enu);
   std::size_t cells = 0;
   for (auto _ : state) {
-    macchia::Georeferencer g(scene); // open + mosaic + validate
+    macchia::Georeferencer g(scene.georeference); // open + mosaic + validate
     macchia::Georeferenced out = g.run();
     cells = out.elevationM.values().size();
     benchmark::DoNotOptimize(out.terrain.slopeDeg.values().data());

@@ -13,22 +13,22 @@ namespace {
 
 using namespace macchia;
 
-const render::SceneBundle& sample() {
-  static const render::SceneBundle b = [] {
+const bundle::SceneBundle& sample() {
+  static const bundle::SceneBundle b = [] {
     const auto dir = std::filesystem::temp_directory_path() / "macchia-render-bench";
     BuildOptions o;
     o.cache = cache::StageCache::defaultLocation();
     buildScene(loadScene(std::string(MACCHIA_SAMPLES) + "/haifa_carmel/scene.toml"), dir, o);
-    return render::loadBundle(dir);
+    return bundle::loadBundle(dir);
   }();
   return b;
 }
 
 void frame(benchmark::State& state, double lat, double lon, double agl, double heading,
            double pitch) {
-  render::CameraRequest r;
+  bundle::CameraRequest r;
   r.lat = lat, r.lon = lon, r.aglM = agl, r.headingDeg = heading, r.pitchDeg = pitch, r.fovDeg = 70;
-  const render::CameraPose pose = render::resolveCamera(sample(), r);
+  const bundle::CameraPose pose = bundle::resolveCamera(sample(), r);
   render::OffscreenContext ctx;
   render::Renderer renderer(sample());
   render::RenderTarget target(1280, 720, 4);

@@ -27,6 +27,7 @@ struct ClassDef {
   Cover cover = Cover::Bare;
   std::vector<HsvBox> boxes; // any box matches; classes are tried in order
   std::array<std::uint8_t, 3> colour{};
+  bool ownBox = false; // boxes[0] is written in the class's own table (not in [[ranges]])
 };
 
 // Value of a class map cell with no image data: never classified, never counted.

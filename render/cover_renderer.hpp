@@ -1,5 +1,5 @@
 #pragma once
-#include "render/bundle.hpp"
+#include "bundle/bundle.hpp"
 #include "render/cover_selection.hpp"
 
 #include <functional>
@@ -8,6 +8,8 @@
 #include <vector>
 
 namespace macchia::render {
+
+using bundle::SceneBundle;
 
 struct CoverStats {
   int grassRegions = 0;                     // regions drawn

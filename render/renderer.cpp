@@ -4,7 +4,7 @@
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
-#include "scene/scene.hpp"
+#include "texturing/texture.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +14,9 @@
 #include <string>
 
 namespace macchia::render {
+
+using bundle::TileData;
+using bundle::TileLodData;
 
 namespace {
 

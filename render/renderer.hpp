@@ -1,6 +1,6 @@
 #pragma once
-#include "render/bundle.hpp"
-#include "render/camera.hpp"
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
 #include "render/cover_selection.hpp"
 
 #include <glm/glm.hpp>
@@ -8,6 +8,10 @@
 #include <vector>
 
 namespace macchia::render {
+
+// The renderer draws a bundle: its types come from the bundle layer.
+using bundle::CameraPose;
+using bundle::SceneBundle;
 
 struct Lighting {
   double sunAzimuthDeg = 235; // a Mediterranean summer afternoon

@@ -1,4 +1,10 @@
-# The core pipeline stages as a library, and the `macchia` executable in app/.
+# The core layer (src/): three libraries, each with one job —
+#   macchia_core      the stages' algorithms and the bundle's file formats
+#                     (weights, texturing, scatter, plant models, image/TOML I/O);
+#   macchia_mesh      the terrain mesher and glTF writing (CGAL stays in here);
+#   macchia_pipeline  the scene file, the stages run from it, the stage cache,
+#                     the bundle writer (`macchia build`).
+# app/ (its own CMakeLists, added after render/) is the CLI, viewer and editor.
 
 # The stage cache keys hold a hash of everything that computes stage results,
 # so a cache from another build (older sources, compiler, libraries) misses.
@@ -8,9 +14,8 @@ file(GLOB_RECURSE CODE_HASH_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/classify/CMakeLists.txt
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp
   ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt ${PROJECT_SOURCE_DIR}/cmake/MacchiaCompilerSettings.cmake)
-# The app and the editor compute no stage results.
-file(GLOB_RECURSE CODE_HASH_NOT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*
-  ${CMAKE_CURRENT_SOURCE_DIR}/editor/*)
+# The app (CLI, viewer, editor) computes no stage results.
+file(GLOB_RECURSE CODE_HASH_NOT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*)
 if(CODE_HASH_NOT)
   list(REMOVE_ITEM CODE_HASH_SOURCES ${CODE_HASH_NOT})
 endif()
@@ -38,12 +43,10 @@ add_custom_command(
   COMMENT "Hashing the stage sources for the stage cache keys")
 
 add_library(macchia_core STATIC
-  scene/toml_reader.cpp
-  scene/scene_file.cpp
-  stages/georeference.cpp
-  stages/classification.cpp
-  stages/coastline.cpp
-  stages/texturing.cpp
+  io/toml_table.cpp
+  io/image_file.cpp
+  io/exif.cpp
+  io/output_bundle.cpp
   weights/curve.cpp
   weights/factor.cpp
   weights/parameters.cpp
@@ -51,7 +54,6 @@ add_library(macchia_core STATIC
   texturing/procedural_textures.cpp
   texturing/texture_io.cpp
   texturing/splat.cpp
-  scene/weights_reader.cpp
   scatter/plants.cpp
   scatter/grass_scatter.cpp
   scatter/spatial_grid.cpp
@@ -59,50 +61,53 @@ add_library(macchia_core STATIC
   scatter/survival.cpp
   scatter/plot.cpp
   scatter/cover_files.cpp
-  stages/scattering.cpp
+  models/plant_models.cpp
+)
+target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(macchia_core
+  PUBLIC macchia::geo macchia::classify tomlplusplus::tomlplusplus
+  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc TBB::tbb)
+macchia_target_settings(macchia_core)
+add_library(macchia::core ALIAS macchia_core)
+
+add_library(macchia_mesh STATIC
   mesh/mesher.cpp
   mesh/gltf_writer.cpp
   mesh/glb_builder.cpp
+)
+target_include_directories(macchia_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(macchia_mesh
+  PUBLIC macchia::geo
+  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb)
+macchia_target_settings(macchia_mesh)
+add_library(macchia::mesh ALIAS macchia_mesh)
+
+add_library(macchia_pipeline STATIC
+  scene/scene_file.cpp
+  scene/scene_fields.cpp
+  scene/weights_reader.cpp
+  stages/georeference.cpp
+  stages/classification.cpp
+  stages/coastline.cpp
+  stages/texturing.cpp
+  stages/scattering.cpp
   stages/meshing.cpp
-  models/plant_models.cpp
-  editor/scene_editor.cpp
   export/scene_glb.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp
-  io/image_file.cpp
-  io/exif.cpp
-  io/output_bundle.cpp
   pipeline/previews.cpp
   pipeline/outputs.cpp
   pipeline/report.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}
 )
-target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(macchia_core
-  PUBLIC macchia::geo macchia::classify tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc CGAL::CGAL)
-macchia_target_settings(macchia_core)
-add_library(macchia::core ALIAS macchia_core)
-
-add_executable(macchia
-  app/main.cpp
-  app/progress_line.cpp
-  app/cmd_info.cpp
-  app/cmd_build.cpp
-  app/cmd_classify.cpp
-  app/cmd_mesh.cpp
-  app/cmd_render.cpp
-  app/cmd_view.cpp
-  app/cmd_compare.cpp
-  app/cmd_walk.cpp
-  app/scene_or_bundle.cpp
-)
-target_link_libraries(macchia PRIVATE macchia::core macchia::render macchia_viewer CLI11::CLI11)
-macchia_target_settings(macchia)
-# build/macchia, as the README promises.
-set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(macchia_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(macchia_pipeline
+  PUBLIC macchia::core macchia::mesh nlohmann_json::nlohmann_json
+  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc TBB::tbb)
+macchia_target_settings(macchia_pipeline)
+add_library(macchia::pipeline ALIAS macchia_pipeline)
 
 # The weighting loops are selects over floats; GCC only if-converts (and so
 # vectorises) them when FP operations may not trap. This changes no result: it

@@ -3,28 +3,59 @@
 # them (ctest -LE gl); CI runs them all.
 include(GoogleTest)
 
-set(MACCHIA_TEST_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+set(MACCHIA_TEST_ROOT ${CMAKE_CURRENT_BINARY_DIR})
+set(MACCHIA_TEST_TMP ${MACCHIA_TEST_ROOT}/tmp)
+set(MACCHIA_TEST_HOME ${MACCHIA_TEST_ROOT}/home)
+# The sample built once per test run (the fixture below), read by every test
+# that only looks at it.
+set(MACCHIA_SAMPLE_BUNDLE ${MACCHIA_TEST_ROOT}/sample-bundle/haifa)
 file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP})
+# Tests run with HOME, caches and TMPDIR here (support/test_env.cpp); plain
+# ctest tests (not GoogleTest) get the same through this environment.
+set(MACCHIA_TEST_ENV
+  HOME=${MACCHIA_TEST_HOME} XDG_CACHE_HOME=${MACCHIA_TEST_HOME}/.cache
+  MESA_SHADER_CACHE_DIR=${MACCHIA_TEST_ROOT}/mesa-shader-cache TMPDIR=${MACCHIA_TEST_TMP}/system
+  MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache GDAL_PAM_ENABLED=NO)
 
 add_library(macchia_test_support STATIC support/test_support.cpp support/gltf_check.cpp support/image_compare.cpp)
 target_include_directories(macchia_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"
   MACCHIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MACCHIA_TEST_ROOT="${MACCHIA_TEST_ROOT}"
   MACCHIA_TEST_TMP="${MACCHIA_TEST_TMP}"
+  MACCHIA_SAMPLE_BUNDLE="${MACCHIA_SAMPLE_BUNDLE}"
   MACCHIA_EXE="$<TARGET_FILE:macchia>")
-target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::core)
+target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::pipeline)
 add_dependencies(macchia_test_support macchia)
+
+# One fixture for the whole run: its setup empties HOME and builds the sample
+# bundle; its cleanup, after every test, checks that HOME is still empty (no
+# test, GL ones included, wrote to the home or the user's cache).
+add_test(NAME Fixture.emptyHomeAndSampleBundle
+  COMMAND ${CMAKE_COMMAND} -DHOME_DIR=${MACCHIA_TEST_HOME} -DEXE=$<TARGET_FILE:macchia>
+          -DSCENE=${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml
+          -DBUNDLE=${MACCHIA_SAMPLE_BUNDLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_setup.cmake)
+add_test(NAME Fixture.homeStayedEmpty
+  COMMAND ${CMAKE_COMMAND} -DHOME_DIR=${MACCHIA_TEST_HOME}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_cleanup.cmake)
+set_tests_properties(Fixture.emptyHomeAndSampleBundle PROPERTIES FIXTURES_SETUP macchia
+  ENVIRONMENT "${MACCHIA_TEST_ENV}")
+set_tests_properties(Fixture.homeStayedEmpty PROPERTIES FIXTURES_CLEANUP macchia)
 
 # macchia_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
 function(macchia_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
+  add_executable(${name} ${T_SOURCES} support/test_env.cpp)
   target_link_libraries(${name} PRIVATE macchia_test_support GTest::gtest_main ${T_LIBS})
   macchia_target_settings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "GDAL_PAM_ENABLED=NO;MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache")
+  # gtest_discover_tests flattens PROPERTIES into one list: only single-valued
+  # properties are safe there (a list value, or an empty LABELS, shifts the rest).
+  set(props FIXTURES_REQUIRED macchia)
+  if(T_LABELS)
+    list(APPEND props LABELS ${T_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 macchia_add_test(geo_tests
@@ -38,25 +69,25 @@ macchia_add_test(classify_tests
 
 macchia_add_test(weights_tests
   SOURCES weights/weights_test.cpp
-  LIBS macchia::core)
+  LIBS macchia::pipeline)
 
 macchia_add_test(scatter_tests
   SOURCES scatter/scatter_test.cpp
-  LIBS macchia::core TBB::tbb)
+  LIBS macchia::pipeline TBB::tbb)
 
 find_package(TinyGLTF CONFIG REQUIRED)
 macchia_add_test(mesh_tests
   SOURCES mesh/mesh_test.cpp
-  LIBS macchia::core OpenImageIO::OpenImageIO)
+  LIBS macchia::pipeline OpenImageIO::OpenImageIO)
 
 macchia_add_test(render_tests
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
-  LIBS macchia::render
+  LIBS macchia::app
   LABELS gl)
 
 macchia_add_test(viewer_tests
   SOURCES viewer/viewer_test.cpp
-  LIBS macchia::render
+  LIBS macchia::app
   LABELS gl)
 
 # The window itself starts and draws frames under Xvfb.
@@ -64,11 +95,11 @@ add_test(NAME ViewerWindowSmokeUnderXvfb
   COMMAND xvfb-run -a -s "-screen 0 1280x720x24" $<TARGET_FILE:macchia> view
           ${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml --frames 5 --size 640x360)
 set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
-  ENVIRONMENT "MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache")
+  FIXTURES_REQUIRED macchia ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
 macchia_add_test(core_tests
-  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp
+  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp
           core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
-  LIBS macchia::core GDAL::GDAL)
+  LIBS macchia::pipeline GDAL::GDAL)
 # The stage cache test runs cmake/CodeHash.cmake itself.
 target_compile_definitions(core_tests PRIVATE MACCHIA_CMAKE="${CMAKE_COMMAND}")

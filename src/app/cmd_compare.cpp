@@ -1,7 +1,7 @@
 // `macchia compare SCENE_OR_DIR PHOTO -o DIR`: the scene from where a photo was taken.
 #include "app/commands.hpp"
 #include "app/scene_or_bundle.hpp"
-#include "render/photo_compare.hpp"
+#include "app/photo_compare.hpp"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -15,7 +15,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
   auto input = std::make_shared<std::string>();
   auto photo = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  auto o = std::make_shared<render::CompareOptions>();
+  auto o = std::make_shared<bundle::CompareOptions>();
   auto lat = std::make_shared<double>(), lon = std::make_shared<double>();
   auto alt = std::make_shared<double>(), agl = std::make_shared<double>();
   auto heading = std::make_shared<double>(), pitch = std::make_shared<double>();
@@ -46,7 +46,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--max-width", o->maxWidth, "Outputs at most this wide (0: the photo's width)");
   cmd->add_flag("--no-refine", *noRefine, "Keep the EXIF camera as it is");
   cmd->callback([=, &exitCode] {
-    render::CompareOptions opt = *o;
+    bundle::CompareOptions opt = *o;
     if (*oLat) opt.lat = *lat;
     if (*oLon) opt.lon = *lon;
     if (*oAlt) opt.altM = *alt;
@@ -56,8 +56,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     if (*oFov) opt.fovDeg = *fov;
     if (*oSensor) opt.sensorWidthMm = *sensor;
     if (*noRefine) opt.iterations = 0;
-    const render::SceneBundle bundle = render::loadBundle(bundleFor(*input));
-    const render::CompareResult r = render::comparePhoto(bundle, *photo, opt, *out);
+    const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
+    const app::CompareResult r = app::comparePhoto(bundle, *photo, opt, *out);
     std::printf("camera: heading %.2f -> %.2f deg, pitch %.2f -> %.2f deg; skyline error %.2f -> "
                 "%.2f px (%dx%d)\n",
                 r.exifPose.headingDeg, r.refinedPose.headingDeg, r.exifPose.pitchDeg,

@@ -18,7 +18,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   auto input = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>("shot.png");
   auto size = std::make_shared<std::string>("1280x720");
-  auto req = std::make_shared<render::CameraRequest>();
+  auto req = std::make_shared<bundle::CameraRequest>();
   auto lat = std::make_shared<double>(), lon = std::make_shared<double>();
   auto alt = std::make_shared<double>(), agl = std::make_shared<double>();
   auto stats = std::make_shared<bool>(false);
@@ -46,13 +46,13 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
         h < 8 || w > 16384 || h > 16384)
       throw InputError("render --size: expected WxH with 8..16384 pixels each, got \"" + *size +
                        "\"");
-    render::CameraRequest r = *req;
+    bundle::CameraRequest r = *req;
     if (*oLat) r.lat = *lat;
     if (*oLon) r.lon = *lon;
     if (*oAlt) r.altM = *alt;
     if (*oAgl) r.aglM = *agl;
-    const render::SceneBundle bundle = render::loadBundle(bundleFor(*input));
-    const render::CameraPose pose = render::resolveCamera(bundle, r);
+    const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
+    const bundle::CameraPose pose = bundle::resolveCamera(bundle, r);
     render::Lighting light;
     light.sunAzimuthDeg = *sunAz;
     light.sunElevationDeg = *sunEl;

@@ -1,7 +1,7 @@
 // `macchia view SCENE_OR_DIR`: the real-time viewer.
 #include "app/commands.hpp"
 #include "geo/error.hpp"
-#include "render/viewer_window.hpp"
+#include "app/viewer/viewer_window.hpp"
 
 #include <cstdio>
 
@@ -25,7 +25,7 @@ void addViewCommand(CLI::App& app, int& exitCode) {
     int w = 0, h = 0;
     if (std::sscanf(size->c_str(), "%dx%d", &w, &h) != 2 || w < 64 || h < 64)
       throw InputError("view --size: expected WxH, got \"" + *size + "\"");
-    exitCode = render::runViewerWindow(*input, w, h, *frames, *capture);
+    exitCode = app::runViewerWindow(*input, w, h, *frames, *capture);
   });
 }
 

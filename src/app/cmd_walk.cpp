@@ -2,7 +2,7 @@
 #include "app/commands.hpp"
 #include "app/scene_or_bundle.hpp"
 #include "geo/error.hpp"
-#include "render/walkthrough.hpp"
+#include "app/walk_video.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -30,8 +30,8 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
   auto* oSize = cmd->add_option("--size", *size, "Frame size WxH");
   cmd->add_flag("--fly", *fly, "Flying defaults (20 m/s, 60 m up) for a GPX track");
   cmd->callback([=, &exitCode] {
-    const render::SceneBundle bundle = render::loadBundle(bundleFor(*input));
-    render::WalkPath path = render::readWalkPath(*pathFile, bundle);
+    const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
+    bundle::WalkPath path = bundle::readWalkPath(*pathFile, bundle);
     if (*fly) { // flying defaults, where the path file does not say
       path.fly = true;
       if (!path.speedGiven) path.speedMps = 20;
@@ -58,7 +58,7 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
       if (done % step == 0 || done == total)
         std::fprintf(stderr, "walk: frame %zu of %zu\n", done, total);
     };
-    const render::WalkResult r = render::renderWalk(bundle, path, *out, progress);
+    const app::WalkResult r = app::renderWalk(bundle, path, *out, progress);
     std::printf("wrote %zu frames to %s/frames/ and walk.json\n%s\n", r.frames, out->c_str(),
                 r.note.c_str());
     exitCode = 0;

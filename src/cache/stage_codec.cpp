@@ -100,10 +100,10 @@ std::vector<char> encode(const Classification& c) {
   return std::move(w.buffer());
 }
 
-Classification decodeClassification(const std::vector<char>& bytes, const Scene& scene) {
+Classification decodeClassification(const std::vector<char>& bytes, const ClassifyOptions& options) {
   Reader r(bytes);
   Classification c;
-  c.classes = scene.classify.classes;
+  c.classes = options.classes;
   c.haze = r.pod<classify::HazeCorrection>();
   c.corrected = r.grid<geo::Rgb8>();
   c.classMap = r.grid<std::uint8_t>();

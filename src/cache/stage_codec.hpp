@@ -17,7 +17,7 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes);
 
 std::vector<char> encode(const Classification& c);
 // The class set is the scene's own (it is part of the key).
-Classification decodeClassification(const std::vector<char>& bytes, const Scene& scene);
+Classification decodeClassification(const std::vector<char>& bytes, const ClassifyOptions& options);
 
 std::vector<char> encode(const classify::Coast& c);
 classify::Coast decodeCoast(const std::vector<char>& bytes);

@@ -121,8 +121,8 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     return float(geo::sampleBilinear(geo.elevationM, x, y));
   };
   json coverChildren = json::array();
-  for (std::size_t s = 0; s < scene.species.size(); ++s) {
-    const auto& sp = scene.species[s];
+  for (std::size_t s = 0; s < scene.scatter.species.size(); ++s) {
+    const auto& sp = scene.scatter.species[s];
     if (!sp.def.highCover()) continue;
     std::vector<std::array<float, 3>> t;
     std::vector<float> ang, sc;
@@ -170,8 +170,8 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
   st.grassTotal = cover.grass.total();
   const std::size_t step =
       std::max<std::size_t>(1, (st.grassTotal + maxGrass - 1) / std::max<std::size_t>(1, maxGrass));
-  for (std::size_t s = 0; s < scene.species.size(); ++s) {
-    const auto& sp = scene.species[s];
+  for (std::size_t s = 0; s < scene.scatter.species.size(); ++s) {
+    const auto& sp = scene.scatter.species[s];
     if (sp.def.highCover()) continue;
     std::vector<std::array<float, 3>> t;
     std::vector<float> ang, sc;

@@ -66,7 +66,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   };
 
   // Validation before any work: inputs open, overlap, limits.
-  Georeferencer georeferencer(scene);
+  Georeferencer georeferencer(scene.georeference);
   io::OutputBundle bundle(dir);
 
   const StageKeys keys = stageKeys(scene);
@@ -76,18 +76,18 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       "georeference", keys.georeference, cache, result.stages,
       [&] { return georeferencer.run(progressOf("georeference")); }, cache::decodeGeoreferenced);
   // Names as this scene writes them (the cached entry may come from a copy elsewhere).
-  if (scene.dem) geo.dem.sources = scene.dem->pathsAsWritten;
+  if (scene.georeference.dem) geo.dem.sources = scene.georeference.dem->pathsAsWritten;
 
   std::optional<Classification> classes;
   if (geo.image)
     classes = cachedStage<Classification>(
         "classify", keys.classify, cache, result.stages,
-        [&] { return shown("classify", [&] { return *classifyImage(scene, geo); }); },
-        [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene); });
+        [&] { return shown("classify", [&] { return *classifyImage(scene.classify, geo); }); },
+        [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene.classify); });
 
   const classify::Coast coast = cachedStage<classify::Coast>(
       "coast", keys.coast, cache, result.stages,
-      [&] { return shown("coast", [&] { return reconstructCoastline(scene, geo, classes); }); },
+      [&] { return shown("coast", [&] { return reconstructCoastline(scene.sea, geo, classes); }); },
       cache::decodeCoast);
 
   std::optional<Texturing> textured;
@@ -95,20 +95,20 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     textured = cachedStage<Texturing>(
         "texture", keys.texture, cache, result.stages,
         [&] {
-          return shown("texture", [&] { return *textureTerrain(scene, geo, classes, coast); });
+          return shown("texture", [&] { return *textureTerrain(scene.texturing, geo, classes, coast); });
         },
         cache::decodeTexturing);
 
   std::optional<Scattering> scattered;
-  if (!scene.species.empty())
+  if (!scene.scatter.species.empty())
     scattered = cachedStage<Scattering>(
         "scatter", keys.scatter, cache, result.stages,
-        [&] { return shown("scatter", [&] { return *scatterCover(scene, geo, classes, coast); }); },
+        [&] { return shown("scatter", [&] { return *scatterCover(scene.scatter, geo, classes, coast); }); },
         cache::decodeScattering);
 
   const Meshing meshed = cachedStage<Meshing>(
       "mesh", keys.mesh, cache, result.stages,
-      [&] { return shown("mesh", [&] { return meshTerrain(scene, geo, coast); }); },
+      [&] { return shown("mesh", [&] { return meshTerrain(scene.mesh, geo, coast); }); },
       cache::decodeMeshing);
 
   nlohmann::ordered_json exported;

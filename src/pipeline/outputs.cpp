@@ -98,14 +98,14 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
                          const classify::Coast& coast, const Scattering& sc) {
   std::vector<scatter::SpeciesDef> defs;
   std::vector<std::string> names;
-  for (const auto& s : scene.species)
+  for (const auto& s : scene.scatter.species)
     defs.push_back(s.def), names.push_back(s.def.name);
   static const char* kKinds[] = {"grass", "shrub", "tree", "rock"};
 
   // species.json: what the renderer and the exports need to draw each species.
   {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
-    for (const auto& sp : scene.species) {
+    for (const auto& sp : scene.scatter.species) {
       const auto& d = sp.def;
       j.push_back({{"name", d.name},
                    {"kind", kKinds[int(d.kind)]},
@@ -180,7 +180,7 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
   // The paper's Fig. 4 on a window of the scene: centred on the region with the
   // most high cover (or the scene centre).
   scatter::PlotWindow w;
-  w.sizeM = scene.scatter.plotWindowM;
+  w.sizeM = scene.output.plotWindowM;
   {
     const auto& rg = sc.grass.regions;
     std::vector<std::size_t> count(std::size_t(rg.count()), 0);

@@ -38,7 +38,7 @@ nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo
               {"sources", geo.dem.sources}};
   if (geo.image) {
     const auto& s = geo.image->rgb.spec();
-    j["image"] = {{"source", scene.image->pathsAsWritten[0]},
+    j["image"] = {{"source", scene.georeference.image->pathsAsWritten[0]},
                   {"width", s.width},
                   {"height", s.height},
                   {"cell_m", s.cellM},
@@ -102,15 +102,15 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
 }
 
 nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s) {
-  std::vector<std::size_t> n(scene.species.size(), 0);
+  std::vector<std::size_t> n(scene.scatter.species.size(), 0);
   for (const auto& p : s.plants)
     ++n[p.species];
   for (const auto& r : s.grass.perRegion)
     for (const auto& g : r)
       ++n[g.species];
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (std::size_t i = 0; i < scene.species.size(); ++i)
-    j[scene.species[i].def.name] = n[i];
+  for (std::size_t i = 0; i < scene.scatter.species.size(); ++i)
+    j[scene.scatter.species[i].def.name] = n[i];
   return j;
 }
 

@@ -5,9 +5,10 @@
 
 namespace macchia {
 
-// One key per stage: a hash of everything the stage reads — its scene keys
-// (defaults included), the content of its input files, and the keys of the
-// stages before it. Equal keys mean equal results.
+// One key per stage: a hash of everything the stage reads — every field of its
+// options (scene/scene_fields.hpp, defaults included), the content of its input
+// files, the keys of the stages before it, and (through the georeference key)
+// the code hash. Equal keys mean equal results.
 struct StageKeys {
   std::uint64_t georeference = 0;
   std::uint64_t classify = 0;
@@ -18,5 +19,15 @@ struct StageKeys {
 };
 
 StageKeys stageKeys(const Scene& scene);
+
+// Each stage's key from its options and the keys it depends on.
+std::uint64_t georeferenceKey(const GeoreferenceOptions& o);
+std::uint64_t classifyKey(const ClassifyOptions& o, std::uint64_t georeference);
+std::uint64_t coastKey(const CoastOptions& o, std::uint64_t georeference, std::uint64_t classify);
+std::uint64_t textureKey(const TextureOptions& o, std::uint64_t georeference,
+                         std::uint64_t classify, std::uint64_t coast);
+std::uint64_t scatterKey(const ScatterOptions& o, std::uint64_t georeference,
+                         std::uint64_t classify, std::uint64_t coast);
+std::uint64_t meshKey(const MeshOptions& o, std::uint64_t georeference, std::uint64_t coast);
 
 } // namespace macchia

@@ -46,18 +46,42 @@ struct Limits {
   std::size_t maxImagePixels = 200'000'000; // co-registered image pixels
 };
 
-struct ClassifySettings {
-  classify::ClassSet classes; // empty: no classification (no image)
-  classify::HazeSettings haze;
-  int minAreaPx = 4;        // speckle below this many pixels is merged away
-  double smoothingM = 60.0; // class weights ramp across borders over this width
-};
-
 // A raster parameter (moisture, wind, ...), co-registered onto the DEM grid.
 struct CustomRaster {
   std::string name;
   RasterInput input;
 };
+
+// Each stage takes its own options and nothing else of the scene: what a stage
+// reads is visible in its signature, and its cache key is the hash of exactly
+// these fields (scene/scene_fields.hpp lists them once). A value the scene file
+// says once but two stages read (the seed, the sea level) is copied into both
+// by the reader.
+
+// [dem] / [synthetic], [image], [frame], [[rasters]], [limits].
+struct GeoreferenceOptions {
+  std::string fileLabel; // the scene file's name, for messages only
+  std::uint64_t seed = 1; // synthetic terrain
+  std::optional<RasterInput> dem;
+  std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic
+  std::optional<RasterInput> image;
+  FrameSettings frame;
+  std::vector<CustomRaster> rasters;
+  Limits limits;
+};
+
+// [[classes]], [classify].
+struct ClassifySettings {
+  classify::ClassSet classes; // empty: no classification (no image)
+  classify::HazeSettings haze;
+  int minAreaPx = 4;        // speckle below this many pixels is merged away
+  double smoothingM = 60.0; // class weights ramp across borders over this width
+  double landAboveM = 5.0;  // copy of sea.coast_height_m: the dark object is searched above it
+};
+using ClassifyOptions = ClassifySettings;
+
+// [sea].
+using CoastOptions = classify::SeaSettings;
 
 struct TextureDef {
   std::string name;
@@ -70,17 +94,19 @@ struct TextureDef {
   weights::WeightSpec weights;
 };
 
-// Splat maps hold four textures each; the renderer binds them as one array.
-inline constexpr int kMaxTextures = 32;
-
+// [texturing], [[textures]].
 struct TexturingSettings {
+  std::string fileLabel;       // the scene file's name, for messages only
+  std::uint64_t seed = 1;      // copy of scene.seed
   std::optional<double> cellM; // splat texel size; default a third of the DEM cell
   int textureSize = 512;       // procedural texture pixels (a power of two)
   int fallback = 0;            // texture index where no texture has weight
   double imageBlend =
       0.0; // colour map: share of the (haze-corrected) image colour where it has data
+  std::size_t maxImagePixels = Limits{}.maxImagePixels; // copy of limits.max_image_pixels
   std::vector<TextureDef> textures;
 };
+using TextureOptions = TexturingSettings;
 
 struct SpeciesSpec {
   scatter::SpeciesDef def;
@@ -89,27 +115,35 @@ struct SpeciesSpec {
   weights::WeightSpec weights;
 };
 
+// [scatter], [[species]].
 struct ScatterSettings {
-  double regionM = 128.0;    // render regions (and terrain tiles are whole multiples)
-  double grassCellM = 2.0;   // jittered grid cell
-  double grassDensity = 1.0; // scales grass weights (no-grass share below)
-  bool survival = true;      // high cover: survival simulation (else collision scatter)
+  std::uint64_t seed = 1;           // copy of scene.seed
+  std::optional<double> splatCellM; // copy of texturing.cell_m: the weight grid is the splat grid
+  double regionM = 128.0;           // render regions (and terrain tiles are whole multiples)
+  double grassCellM = 2.0;          // jittered grid cell
+  double grassDensity = 1.0;        // scales grass weights (no-grass share below)
+  bool survival = true;             // high cover: survival simulation (else collision scatter)
   double attemptsPerPlant = 4.0;
   int survivalIterations = 12;
   double survivalStart = 0.3; // the survival run starts from this share of the density
   std::size_t maxPlants = 5'000'000;
-  double plotWindowM = 300.0; // scatter_*.png window
+  std::vector<SpeciesSpec> species;
+};
+using ScatterOptions = ScatterSettings;
+
+// [mesh].
+struct MeshOptions {
+  double errorM = 1.0;       // LOD 0 vertical error bound
+  int lods = 4;              // bounds doubling
+  double tileM = 1024.0;     // mesh.tile_m, default 8 x scatter.region_m
+  bool keepShoreline = true; // shoreline points become vertices
+  double seaLevelM = 0.5;    // copy of sea.sea_level_m: shoreline vertices sit at it
 };
 
-struct MeshSettingsScene {
-  double errorM = 1.0;         // LOD 0 vertical error bound
-  int lods = 4;                // bounds doubling
-  std::optional<double> tileM; // default: 8 x scatter.region_m
-  bool keepShoreline = true;   // shoreline points become vertices
-};
-
+// [output].
 struct OutputSettings {
   bool hillshade = true;
+  double plotWindowM = 300.0; // scatter.plot_window_m: the scatter_*.png window
 };
 
 struct Scene {
@@ -117,18 +151,12 @@ struct Scene {
   std::filesystem::path dir;  // its folder: relative paths start here
   std::string name;
   std::uint64_t seed = 1;
-  std::optional<RasterInput> dem;
-  std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic
-  std::optional<RasterInput> image;
-  FrameSettings frame;
-  ClassifySettings classify;
-  classify::SeaSettings sea;
-  std::vector<CustomRaster> rasters;
-  TexturingSettings texturing;
-  std::vector<SpeciesSpec> species;
-  ScatterSettings scatter;
-  MeshSettingsScene mesh;
-  Limits limits;
+  GeoreferenceOptions georeference;
+  ClassifyOptions classify;
+  CoastOptions sea;
+  TextureOptions texturing;
+  ScatterOptions scatter;
+  MeshOptions mesh;
   OutputSettings output;
 };
 

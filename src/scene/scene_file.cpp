@@ -2,7 +2,7 @@
 #include "geo/noise.hpp"
 #include "models/plant_models.hpp"
 #include "scene/scene.hpp"
-#include "scene/toml_reader.hpp"
+#include "scene/scene_table.hpp"
 #include "scene/weights_reader.hpp"
 
 namespace macchia {
@@ -139,6 +139,7 @@ void readClasses(TomlTable& top, Scene& s) {
     c.colour = readColour(t, "colour", classify::defaultCoverColour(c.cover));
     const bool direct = t.has("hue") || t.has("sat") || t.has("val");
     if (direct) c.boxes.push_back(readBox(t));
+    c.ownBox = direct;
     for (TomlTable& r : t.tables("ranges")) {
       c.boxes.push_back(readBox(r));
       r.finish();
@@ -203,11 +204,11 @@ void readRasters(TomlTable& top, Scene& s) {
   for (TomlTable& t : top.tables("rasters")) {
     CustomRaster r;
     r.name = t.string("name");
-    for (const auto& o : s.rasters)
+    for (const auto& o : s.georeference.rasters)
       if (o.name == r.name) t.fail("name", "raster \"" + r.name + "\" is defined twice");
     r.input = readRaster(t, s, "rasters." + r.name, 1);
     t.finish();
-    s.rasters.push_back(std::move(r));
+    s.georeference.rasters.push_back(std::move(r));
   }
 }
 
@@ -306,8 +307,8 @@ void readScatter(TomlTable& top, Scene& s) {
       if (*m < 1) t->fail("max_plants", "expected a positive integer");
       sc.maxPlants = std::size_t(*m);
     }
-    sc.plotWindowM = t->number("plot_window_m", sc.plotWindowM);
-    t->requireRange("plot_window_m", sc.plotWindowM, 10.0, 100000.0);
+    s.output.plotWindowM = t->number("plot_window_m", s.output.plotWindowM);
+    t->requireRange("plot_window_m", s.output.plotWindowM, 10.0, 100000.0);
     t->finish();
   }
   double maxRadius = 0;
@@ -315,7 +316,7 @@ void readScatter(TomlTable& top, Scene& s) {
     SpeciesSpec sp;
     auto& d = sp.def;
     d.name = t.string("name");
-    for (const auto& o : s.species)
+    for (const auto& o : s.scatter.species)
       if (o.def.name == d.name) t.fail("name", "species \"" + d.name + "\" is defined twice");
     const std::string kind = t.choice("kind", {"grass", "shrub", "tree", "rock"}, "");
     if (kind.empty())
@@ -367,9 +368,9 @@ void readScatter(TomlTable& top, Scene& s) {
     }
     sp.weights = scene::readWeights(t, s, "species:" + d.name);
     t.finish();
-    s.species.push_back(std::move(sp));
+    sc.species.push_back(std::move(sp));
   }
-  if (s.species.size() > 250) top.fail("species", "at most 250 species");
+  if (sc.species.size() > 250) top.fail("species", "at most 250 species");
   // Regions of one scatter pass must not reach each other (collision_scatter.hpp).
   if (sc.regionM < 8.0 * maxRadius)
     top.fail("scatter", "scatter.region_m (" + std::to_string(sc.regionM) +
@@ -379,6 +380,7 @@ void readScatter(TomlTable& top, Scene& s) {
 
 void readMesh(TomlTable& top, Scene& s) {
   auto& m = s.mesh;
+  m.tileM = 8.0 * s.scatter.regionM;
   if (auto t = top.optTable("mesh")) {
     m.errorM = t->number("error_m", m.errorM);
     t->requireRange("error_m", m.errorM, 0.001, 1000.0);
@@ -395,6 +397,20 @@ void readMesh(TomlTable& top, Scene& s) {
     m.keepShoreline = t->boolean("keep_shoreline", m.keepShoreline);
     t->finish();
   }
+}
+
+// Values the scene file says once that more than one stage reads: each stage's
+// options hold their own copy, so a stage needs nothing else of the scene.
+void resolveCopies(Scene& s) {
+  s.georeference.fileLabel = s.file.filename().string();
+  s.georeference.seed = s.seed;
+  s.classify.landAboveM = s.sea.coastHeightM;
+  s.texturing.fileLabel = s.file.filename().string();
+  s.texturing.seed = s.seed;
+  s.texturing.maxImagePixels = s.georeference.limits.maxImagePixels;
+  s.scatter.seed = s.seed;
+  s.scatter.splatCellM = s.texturing.cellM;
+  s.mesh.seaLevelM = s.sea.seaLevelM;
 }
 
 } // namespace
@@ -428,34 +444,34 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   }
 
   if (auto t = top.optTable("dem")) {
-    s.dem = readRaster(*t, s, "dem", 1);
+    s.georeference.dem = readRaster(*t, s, "dem", 1);
     t->finish();
   }
   if (auto t = top.optTable("synthetic")) {
-    if (s.dem) t->fail("origin_lat", "give either [dem] or [synthetic], not both");
-    s.synthetic = readSynthetic(*t);
+    if (s.georeference.dem) t->fail("origin_lat", "give either [dem] or [synthetic], not both");
+    s.georeference.synthetic = readSynthetic(*t);
   }
-  if (!s.dem && !s.synthetic)
+  if (!s.georeference.dem && !s.georeference.synthetic)
     throw InputError(file.string() + ": the scene needs a [dem] table (a DEM raster) or a "
                                      "[synthetic] table (an fBm heightmap)");
   if (auto t = top.optTable("image")) {
-    s.image = readRaster(*t, s, "image", 3);
+    s.georeference.image = readRaster(*t, s, "image", 3);
     if (auto r = t->optNumbers("value_range", 2)) {
       if (!((*r)[1] > (*r)[0])) t->fail("value_range", "expected [low, high] with low < high");
-      s.image->valueRange = std::array<double, 2>{(*r)[0], (*r)[1]};
+      s.georeference.image->valueRange = std::array<double, 2>{(*r)[0], (*r)[1]};
     }
     t->finish();
   }
 
   if (auto t = top.optTable("frame")) {
     const std::string p = t->choice("projection", {"enu", "utm"}, "enu");
-    s.frame.projection = p == "utm" ? geo::Projection::Utm : geo::Projection::Enu;
+    s.georeference.frame.projection = p == "utm" ? geo::Projection::Utm : geo::Projection::Enu;
     if (auto c = t->optNumber("cell_m")) {
       t->requirePositive("cell_m", *c);
-      s.frame.cellM = *c;
+      s.georeference.frame.cellM = *c;
     }
-    if (t->has("extent_lonlat")) s.frame.extent = readLonLatBox(*t, "extent_lonlat");
-    if (s.synthetic && s.frame.extent)
+    if (t->has("extent_lonlat")) s.georeference.frame.extent = readLonLatBox(*t, "extent_lonlat");
+    if (s.georeference.synthetic && s.georeference.frame.extent)
       t->fail("extent_lonlat", "a synthetic terrain's extent is given by its size and origin");
     t->finish();
   }
@@ -470,7 +486,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
                        s.classify.classes.classes[i].name +
                        "): no hue/sat/val and no ranges, so it can never match; only the "
                        "classify.fallback class may have none");
-  if (s.image && s.classify.classes.classes.empty())
+  if (s.georeference.image && s.classify.classes.classes.empty())
     throw InputError(file.string() +
                      ": the scene has an [image] but no [[classes]]: give HSV class "
                      "rules (the Mediterranean set in "
@@ -485,11 +501,11 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   if (auto t = top.optTable("limits")) {
     if (auto m = t->optInteger("max_cells")) {
       if (*m < 1) t->fail("max_cells", "expected a positive integer");
-      s.limits.maxCells = std::size_t(*m);
+      s.georeference.limits.maxCells = std::size_t(*m);
     }
     if (auto m = t->optInteger("max_image_pixels")) {
       if (*m < 1) t->fail("max_image_pixels", "expected a positive integer");
-      s.limits.maxImagePixels = std::size_t(*m);
+      s.georeference.limits.maxImagePixels = std::size_t(*m);
     }
     t->finish();
   }
@@ -499,6 +515,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
     t->finish();
   }
   top.finish();
+  resolveCopies(s);
   return s;
 }
 

@@ -82,7 +82,7 @@ Factor readFactor(TomlTable& t, const Scene& s, const std::string& object, std::
     f.param.kind = ParamRef::Kind::Custom;
     f.param.custom = t.string("raster");
     bool known = false;
-    for (const auto& r : s.rasters)
+    for (const auto& r : s.georeference.rasters)
       known = known || r.name == f.param.custom;
     if (!known) t.fail("raster", "no [[rasters]] entry is named \"" + f.param.custom + "\"");
     range(0, 0, true);

@@ -1,7 +1,7 @@
 #pragma once
 // The `weights` of a texture or a species: one factor per parameter (Eq. 1).
 #include "scene/scene.hpp"
-#include "scene/toml_reader.hpp"
+#include "scene/scene_table.hpp"
 #include "weights/factor.hpp"
 
 #include <string>

@@ -21,7 +21,7 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
   return out;
 }
 
-std::optional<Classification> classifyImage(const Scene& scene, const Georeferenced& geo) {
+std::optional<Classification> classifyImage(const ClassifyOptions& options, const Georeferenced& geo) {
   if (!geo.image) return std::nullopt;
   const ImageLayer& img = *geo.image;
   // Land pixels: image data over DEM cells above the coastal height.
@@ -32,11 +32,11 @@ std::optional<Classification> classifyImage(const Scene& scene, const Georeferen
       if (!img.valid(c, r)) continue;
       const double z =
           geo::sampleBilinear(geo.elevationM, land.spec().centreX(c), land.spec().centreY(r));
-      if (z > scene.sea.coastHeightM) land(c, r) = 1, ++landCount;
+      if (z > options.landAboveM) land(c, r) = 1, ++landCount;
     }
   // Too little land to find a dark object on: use the whole image.
   const bool useLand = landCount >= 1000;
-  return classifyRgb(scene.classify, img.rgb, img.valid, useLand ? &land : nullptr);
+  return classifyRgb(options, img.rgb, img.valid, useLand ? &land : nullptr);
 }
 
 } // namespace macchia

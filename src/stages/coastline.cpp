@@ -2,7 +2,7 @@
 
 namespace macchia {
 
-classify::Coast reconstructCoastline(const Scene& scene, const Georeferenced& geo,
+classify::Coast reconstructCoastline(const CoastOptions& options, const Georeferenced& geo,
                                      const std::optional<Classification>& classes) {
   std::optional<classify::ImageWater> water;
   if (classes) {
@@ -12,7 +12,7 @@ classify::Coast reconstructCoastline(const Scene& scene, const Georeferenced& ge
       w.isWater.push_back(c.cover == classify::Cover::Water);
     water = w;
   }
-  return classify::reconstructCoast(geo.elevationM, water, scene.sea);
+  return classify::reconstructCoast(geo.elevationM, water, options);
 }
 
 } // namespace macchia

@@ -9,7 +9,7 @@
 
 namespace macchia {
 
-classify::Coast reconstructCoastline(const Scene& scene, const Georeferenced& geo,
+classify::Coast reconstructCoastline(const CoastOptions& options, const Georeferenced& geo,
                                      const std::optional<Classification>& classes);
 
 } // namespace macchia

@@ -68,10 +68,10 @@ struct Georeferencer::Sources {
 
 Georeferencer::~Georeferencer() = default;
 
-Georeferencer::Georeferencer(const Scene& scene)
+Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
     : scene_(scene)
     , sources_(std::make_unique<Sources>()) {
-  const std::string sceneName = scene.file.filename().string();
+  const std::string sceneName = scene.fileLabel;
   auto toStrings = [](const std::vector<std::filesystem::path>& ps) {
     std::vector<std::string> out;
     for (const auto& p : ps)
@@ -234,7 +234,7 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
                                   plan_.demGrid, scene_.dem->resampling, part(0, 0.6 - imageShare));
     out.elevationM = std::move(bands[0]);
     out.dem.nodataFilled =
-        geo::fillHoles(out.elevationM, (scene_.file.filename().string() + " dem").c_str());
+        geo::fillHoles(out.elevationM, (scene_.fileLabel + " dem").c_str());
     out.dem.sources = scene_.dem->pathsAsWritten;
   }
   out.dem.minM = std::numeric_limits<double>::max();
@@ -252,7 +252,7 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     const double hi = in.valueRange ? (*in.valueRange)[1] : 255.0;
     ImageLayer img = geo::toRgbImage(bands, lo, hi);
     if (img.validPixels == 0)
-      throw InputError(scene_.file.filename().string() + " image: " + in.pathsAsWritten[0] +
+      throw InputError(scene_.fileLabel + " image: " + in.pathsAsWritten[0] +
                        " has no valid pixel inside the scene extent");
     out.image = std::move(img);
   }
@@ -261,7 +261,7 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     const CustomRaster& r = scene_.rasters[i];
     auto bands = geo::warpToLocal(sources_->custom[i], {r.input.bands[0]}, plan_.frame,
                                   plan_.demGrid, r.input.resampling);
-    geo::fillHoles(bands[0], (scene_.file.filename().string() + " rasters." + r.name).c_str());
+    geo::fillHoles(bands[0], (scene_.fileLabel + " rasters." + r.name).c_str());
     out.custom.emplace(r.name, std::move(bands[0]));
   }
 

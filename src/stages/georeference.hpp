@@ -47,14 +47,14 @@ struct GeorefPlan {
 
 class Georeferencer {
 public:
-  explicit Georeferencer(const Scene& scene); // opens and validates the inputs
+  explicit Georeferencer(const GeoreferenceOptions& options); // opens and validates the inputs
   ~Georeferencer();
   const GeorefPlan& plan() const { return plan_; }
   Georeferenced run(const ProgressFn& progress = {}) const;
 
 private:
   struct Sources;
-  const Scene& scene_;
+  const GeoreferenceOptions& scene_;
   std::unique_ptr<Sources> sources_;
   GeorefPlan plan_;
 };

@@ -6,24 +6,24 @@
 
 namespace macchia {
 
-Meshing meshTerrain(const Scene& scene, const Georeferenced& geo, const classify::Coast& coast) {
+Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo, const classify::Coast& coast) {
   const auto t0 = std::chrono::steady_clock::now();
   mesh::MeshSettings s;
-  s.errorBoundM = scene.mesh.errorM;
-  s.lods = scene.mesh.lods;
-  s.tileM = scene.mesh.tileM.value_or(8.0 * scene.scatter.regionM);
+  s.errorBoundM = options.errorM;
+  s.lods = options.lods;
+  s.tileM = options.tileM;
   s.pixelIsArea = true;
   // The shoreline's vertices, at sea level: sea meets land where the coast is.
   std::vector<mesh::ForcedPoint> forced;
-  if (scene.mesh.keepShoreline) {
+  if (options.keepShoreline) {
     const geo::GridSpec& g = geo.elevationM.spec();
     for (const geo::RegionPolygon& p : coast.land) {
       for (const auto& part : classify::coastParts(p.outer, g))
         for (const geo::LocalXY& q : part)
-          forced.push_back({q.x, q.y, scene.sea.seaLevelM});
+          forced.push_back({q.x, q.y, options.seaLevelM});
       for (const geo::Ring& h : p.holes)
         for (const geo::LocalXY& q : h.points)
-          forced.push_back({q.x, q.y, scene.sea.seaLevelM});
+          forced.push_back({q.x, q.y, options.seaLevelM});
     }
     // A coast run can repeat its first point at the end.
     std::sort(forced.begin(), forced.end(),

@@ -12,6 +12,7 @@ struct Meshing {
   double seconds = 0;
 };
 
-Meshing meshTerrain(const Scene& scene, const Georeferenced& geo, const classify::Coast& coast);
+Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
+                    const classify::Coast& coast);
 
 } // namespace macchia

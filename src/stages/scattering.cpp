@@ -14,21 +14,21 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 } // namespace
 
-std::vector<geo::Grid<float>> speciesWeights(const Scene& scene, const Georeferenced& geo,
+std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options, const Georeferenced& geo,
                                              const std::optional<Classification>& classes,
                                              const classify::Coast& coast) {
   std::vector<weights::WeightSpec> specs;
-  for (const SpeciesSpec& s : scene.species)
+  for (const SpeciesSpec& s : options.species)
     specs.push_back(s.weights);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
-  return weights::GridWeighting(specs, params, splatGrid(scene, geo.elevationM.spec())).grids();
+  return weights::GridWeighting(specs, params, splatGrid(options.splatCellM, geo.elevationM.spec())).grids();
 }
 
-std::optional<Scattering> scatterCover(const Scene& scene, const Georeferenced& geo,
+std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,
                                        const std::optional<Classification>& classes,
                                        const classify::Coast& coast) {
-  if (scene.species.empty()) return std::nullopt;
-  const std::vector<geo::Grid<float>> w = speciesWeights(scene, geo, classes, coast);
+  if (options.species.empty()) return std::nullopt;
+  const std::vector<geo::Grid<float>> w = speciesWeights(options, geo, classes, coast);
   scatter::CoverField field;
   field.extent = geo.elevationM.spec();
   field.sea = &coast.sea;
@@ -37,13 +37,13 @@ std::optional<Scattering> scatterCover(const Scene& scene, const Georeferenced& 
     field.weights.push_back(&g);
   std::vector<scatter::SpeciesDef> defs;
   std::vector<int> grass, high;
-  for (std::size_t i = 0; i < scene.species.size(); ++i) {
-    defs.push_back(scene.species[i].def);
+  for (std::size_t i = 0; i < options.species.size(); ++i) {
+    defs.push_back(options.species[i].def);
     (defs.back().highCover() ? high : grass).push_back(int(i));
   }
-  const auto& sc = scene.scatter;
+  const auto& sc = options;
   const scatter::RegionGrid regions = scatter::RegionGrid::over(field.extent, sc.regionM);
-  const std::uint64_t seed = geo::mix64(scene.seed ^ 0x53434154544552ull); // "SCATTER"
+  const std::uint64_t seed = geo::mix64(options.seed ^ 0x53434154544552ull); // "SCATTER"
 
   Scattering out;
   auto t = std::chrono::steady_clock::now();

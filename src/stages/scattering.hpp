@@ -24,12 +24,12 @@ struct Scattering {
 };
 
 // Per-species weight rasters (Eq. 1) on the splat grid, one per scene species.
-std::vector<geo::Grid<float>> speciesWeights(const Scene& scene, const Georeferenced& geo,
+std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options, const Georeferenced& geo,
                                              const std::optional<Classification>& classes,
                                              const classify::Coast& coast);
 
 // nullopt when the scene declares no species.
-std::optional<Scattering> scatterCover(const Scene& scene, const Georeferenced& geo,
+std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,
                                        const std::optional<Classification>& classes,
                                        const classify::Coast& coast);
 

@@ -25,8 +25,8 @@ weights::ParameterInputs parameterInputs(const Georeferenced& geo,
   return in;
 }
 
-geo::GridSpec splatGrid(const Scene& scene, const geo::GridSpec& dem) {
-  const double cell = scene.texturing.cellM.value_or(dem.cellM / 3.0);
+geo::GridSpec splatGrid(std::optional<double> cellM, const geo::GridSpec& dem) {
+  const double cell = cellM.value_or(dem.cellM / 3.0);
   geo::GridSpec g = dem;
   g.cellM = cell;
   g.width = std::max(1, int(std::ceil(dem.widthM() / cell - 1e-6)));
@@ -34,14 +34,14 @@ geo::GridSpec splatGrid(const Scene& scene, const geo::GridSpec& dem) {
   return g;
 }
 
-std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced& geo,
+std::optional<Texturing> textureTerrain(const TextureOptions& options, const Georeferenced& geo,
                                         const std::optional<Classification>& classes,
                                         const classify::Coast& coast) {
-  const auto& defs = scene.texturing.textures;
+  const auto& defs = options.textures;
   if (defs.empty()) return std::nullopt;
-  const geo::GridSpec grid = splatGrid(scene, geo.elevationM.spec());
-  if (grid.cells() > scene.limits.maxImagePixels)
-    throw InputError(scene.file.filename().string() +
+  const geo::GridSpec grid = splatGrid(options.cellM, geo.elevationM.spec());
+  if (grid.cells() > options.maxImagePixels)
+    throw InputError(options.fileLabel +
                      " texturing.cell_m: the splat maps would be " + std::to_string(grid.width) +
                      " x " + std::to_string(grid.height) + " texels, over limits.max_image_pixels");
   Texturing out;
@@ -50,8 +50,8 @@ std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced&
     const TextureDef& d = defs[i];
     out.textures[i] =
         d.procedural
-            ? texturing::makeProcedural(d.kind, d.name, scene.texturing.textureSize,
-                                        objectSeed(scene.seed, "texture:" + d.name, 0x544558))
+            ? texturing::makeProcedural(d.kind, d.name, options.textureSize,
+                                        objectSeed(options.seed, "texture:" + d.name, 0x544558))
             : texturing::loadTexture(d.path.string(), d.name);
   });
   std::vector<weights::WeightSpec> specs;
@@ -62,11 +62,11 @@ std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced&
   }
   const weights::Parameters params(parameterInputs(geo, classes, coast));
   const weights::GridWeighting weighting(specs, params, grid);
-  out.splat = texturing::computeSplat(weighting, means, scene.texturing.fallback);
+  out.splat = texturing::computeSplat(weighting, means, options.fallback);
   // Beyond the paper: the colour map (distant terrain) can lean towards the real
   // image's colour, so the place reads as itself from the air. Mixed in linear
   // light, where the image has data and above the coastal band.
-  if (classes && scene.texturing.imageBlend > 0) {
+  if (classes && options.imageBlend > 0) {
     auto lin = [](double s) {
       s /= 255.0;
       return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
@@ -81,7 +81,7 @@ std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced&
     for (int r = 0; r < cm.height(); ++r)
       for (int c = 0; c < cm.width(); ++c) {
         const double x = cm.spec().centreX(c), y = cm.spec().centreY(r);
-        const double k = scene.texturing.imageBlend *
+        const double k = options.imageBlend *
                          geo::sampleBilinear(classes->weights.coverage, x, y) *
                          geo::sampleBilinear(coast.classInfluence, x, y);
         if (k <= 0) continue;

@@ -24,10 +24,10 @@ weights::ParameterInputs parameterInputs(const Georeferenced& geo,
                                          const classify::Coast& coast);
 
 // The splat grid: the DEM grid's extent at texturing.cell_m (default: a third of the DEM cell).
-geo::GridSpec splatGrid(const Scene& scene, const geo::GridSpec& dem);
+geo::GridSpec splatGrid(std::optional<double> cellM, const geo::GridSpec& dem);
 
 // nullopt when the scene declares no textures.
-std::optional<Texturing> textureTerrain(const Scene& scene, const Georeferenced& geo,
+std::optional<Texturing> textureTerrain(const TextureOptions& options, const Georeferenced& geo,
                                         const std::optional<Classification>& classes,
                                         const classify::Coast& coast);
 

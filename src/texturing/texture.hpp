@@ -43,3 +43,9 @@ Texture loadTexture(const std::string& path, const std::string& name);
 void computeMeanColour(Texture& t);
 
 } // namespace macchia::texturing
+
+namespace macchia {
+// At most this many ground textures: splat maps hold four each, and the
+// renderer binds them as one array.
+inline constexpr int kMaxTextures = 32;
+} // namespace macchia

@@ -16,9 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 struct Sample {
   Scene scene = loadScene(test::sampleScene());
-  Georeferenced geo = Georeferencer(scene).run();
-  std::optional<Classification> classes = classifyImage(scene, geo);
-  classify::Coast coast = reconstructCoastline(scene, geo, classes);
+  Georeferenced geo = Georeferencer(scene.georeference).run();
+  std::optional<Classification> classes = classifyImage(scene.classify, geo);
+  classify::Coast coast = reconstructCoastline(scene.sea, geo, classes);
 };
 const Sample& sample() {
   static const Sample s;
@@ -149,10 +149,10 @@ TEST(Classification, syntheticTerrainWithoutImageSkipsClassificationButHasACoast
   test::writeFile(dir / "s.toml", "[synthetic]\norigin_lat = 43.0\norigin_lon = 16.0\nwidth = 96\n"
                                   "height = 96\ncell_m = 20\nisland_falloff = 0.4\n");
   const Scene scene = loadScene(dir / "s.toml");
-  const Georeferenced g = Georeferencer(scene).run();
-  const auto c = classifyImage(scene, g);
+  const Georeferenced g = Georeferencer(scene.georeference).run();
+  const auto c = classifyImage(scene.classify, g);
   EXPECT_FALSE(c);
-  const classify::Coast coast = reconstructCoastline(scene, g, c);
+  const classify::Coast coast = reconstructCoastline(scene.sea, g, c);
   EXPECT_GT(coast.seaFraction, 0.1);
   EXPECT_LT(coast.seaFraction, 0.9);
   EXPECT_GE(coast.land.size(), 1u);

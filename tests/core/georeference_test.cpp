@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 namespace {
 const Georeferenced& sample() {
   static const Scene scene = loadScene(test::sampleScene());
-  static const Georeferenced g = Georeferencer(scene).run();
+  static const Georeferenced g = Georeferencer(scene.georeference).run();
   return g;
 }
 
@@ -107,7 +107,7 @@ TEST(Georeference, utmFrameGivesTheSameTerrain) {
                                 "\"]\n[image]\npath = \"" + samplePath("landsat8_rgb.tif") +
                                 "\"\n[frame]\nprojection = \"utm\"\ncell_m = 30\n");
   const Scene s = loadScene(p);
-  const Georeferenced g = Georeferencer(s).run();
+  const Georeferenced g = Georeferencer(s.georeference).run();
   EXPECT_EQ(g.frame.utmZone(), 36);
   // The same heights at the same places, though the two grids are rotated ~1.1°.
   const auto& z = sample().elevationM;
@@ -127,7 +127,7 @@ TEST(Georeference, syntheticTerrainNeedsNoFilesAndHasNoImage) {
   const fs::path p = writeScene(
       "geo_synthetic", "[scene]\nseed = 5\n[synthetic]\norigin_lat = 43.5\norigin_lon = 16.4\n"
                        "width = 128\nheight = 96\ncell_m = 20\nisland_falloff = 0.3\n");
-  const Georeferenced g = Georeferencer(loadScene(p)).run();
+  const Georeferenced g = Georeferencer(loadScene(p).georeference).run();
   EXPECT_FALSE(g.image);
   EXPECT_EQ(g.elevationM.width(), 128);
   EXPECT_NEAR(g.frame.originLat(), 43.5, 1e-12);
@@ -157,7 +157,7 @@ TEST(Georeference, asciiGridAndWorldFileImagesAreRead) {
                   "[image]\npath = \"img.png\"\ncrs = \"EPSG:32636\"\nnodata = 0\n"
                   "[frame]\ncell_m = 30\n" +
                       std::string(test::kMinimalClasses));
-  const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml")).run();
+  const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml").georeference).run();
   EXPECT_EQ(g.elevationM.spec(), sample().elevationM.spec());
   double maxDiff = 0;
   for (std::size_t i = 0; i < g.elevationM.values().size(); ++i)
@@ -178,7 +178,7 @@ TEST(Georeference, plainImageWithCornersFromTheScene) {
                   "[dem]\npath = \"" + samplePath("dem_srtm3_wgs84.tif") +
                       "\"\n[image]\npath = \"" + samplePath("preview_landsat8_rgb.png") +
                       "\"\nbounds_lonlat = [34.95, 32.79, 35.01, 32.84]\n" + test::kMinimalClasses);
-  const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml")).run();
+  const Georeferenced g = Georeferencer(loadScene(dir / "scene.toml").georeference).run();
   EXPECT_NEAR(g.extent.west, 34.95, 1e-9);
   EXPECT_NEAR(g.extent.north, 32.84, 1e-9);
   ASSERT_TRUE(g.image);

@@ -37,14 +37,14 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
   std::vector<std::string> names;
   const auto grass = scatter::readGrassFile((sampleBuild() / "grass.bin").string(), &names);
   const Scene scene = loadScene(test::sampleScene());
-  ASSERT_EQ(names.size(), scene.species.size());
+  ASSERT_EQ(names.size(), scene.scatter.species.size());
   std::map<std::string, std::size_t> counted;
   for (const auto& r : rows)
     ++counted[r.species];
   for (const auto& region : grass.perRegion)
     for (const auto& g : region)
       ++counted[names[g.species]];
-  for (const auto& s : scene.species)
+  for (const auto& s : scene.scatter.species)
     EXPECT_EQ(counted[s.def.name], j["plants"][s.def.name].get<std::size_t>()) << s.def.name;
   EXPECT_GT(rows.size(), 50000u);       // maquis on the Carmel
   EXPECT_GT(grass.total(), 1'000'000u); // millions of grass billboards
@@ -54,7 +54,7 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
     EXPECT_TRUE(fs::exists(sampleBuild() / f)) << f;
   // Mediterranean: mostly low shrubs, few tall trees.
   std::size_t shrubs = 0, trees = 0;
-  for (const auto& s : scene.species) {
+  for (const auto& s : scene.scatter.species) {
     const auto n = j["plants"][s.def.name].get<std::size_t>();
     if (s.def.kind == scatter::SpeciesKind::Shrub) shrubs += n;
     if (s.def.kind == scatter::SpeciesKind::Tree) trees += n;
@@ -70,12 +70,12 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
 
 TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
   const Scene scene = loadScene(test::sampleScene());
-  const Georeferenced geo = Georeferencer(scene).run();
-  const auto classes = classifyImage(scene, geo);
-  const auto coast = reconstructCoastline(scene, geo, classes);
-  const auto sc = scatterCover(scene, geo, classes, coast);
+  const Georeferenced geo = Georeferencer(scene.georeference).run();
+  const auto classes = classifyImage(scene.classify, geo);
+  const auto coast = reconstructCoastline(scene.sea, geo, classes);
+  const auto sc = scatterCover(scene.scatter, geo, classes, coast);
   ASSERT_TRUE(sc);
-  const auto w = speciesWeights(scene, geo, classes, coast);
+  const auto w = speciesWeights(scene.scatter, geo, classes, coast);
   const auto& sea = coast.sea;
   auto seaAt = [&](double x, double y) {
     const int c = int(std::floor(sea.spec().colOf(x) + 0.5)),
@@ -85,7 +85,7 @@ TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
   for (const auto& p : sc->plants) {
     ASSERT_FALSE(seaAt(p.x, p.y));
     ASSERT_GT(geo::sampleBilinear(w[p.species], p.x, p.y), 0.0)
-        << scene.species[p.species].def.name;
+        << scene.scatter.species[p.species].def.name;
   }
   std::size_t checked = 0;
   for (int r = 0; r < sc->grass.regions.count(); ++r)
@@ -98,7 +98,7 @@ TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
   // Rocks only on slopes of 12° and more (their slope factor), up to the weight grid's
   // interpolation.
   for (const auto& p : sc->plants) {
-    if (scene.species[p.species].def.kind == scatter::SpeciesKind::Rock) {
+    if (scene.scatter.species[p.species].def.kind == scatter::SpeciesKind::Rock) {
       EXPECT_GT(geo::sampleBilinear(geo.terrain.slopeDeg, p.x, p.y), 8.0);
     }
   }

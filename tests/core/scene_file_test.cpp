@@ -15,11 +15,11 @@ std::string errorOf(const std::string& toml) {
 
 TEST(SceneFile, sampleSceneParsesWithPathsRelativeToTheFile) {
   const Scene s = loadScene(test::sampleScene());
-  ASSERT_TRUE(s.dem);
-  ASSERT_TRUE(s.image);
-  EXPECT_EQ(s.dem->paths.size(), 2u);
-  EXPECT_TRUE(fs::exists(s.dem->paths[0]));
-  EXPECT_EQ(s.dem->pathsAsWritten[0], "srtm3_tiles/N32E034.hgt");
+  ASSERT_TRUE(s.georeference.dem);
+  ASSERT_TRUE(s.georeference.image);
+  EXPECT_EQ(s.georeference.dem->paths.size(), 2u);
+  EXPECT_TRUE(fs::exists(s.georeference.dem->paths[0]));
+  EXPECT_EQ(s.georeference.dem->pathsAsWritten[0], "srtm3_tiles/N32E034.hgt");
   EXPECT_EQ(s.seed, 20160527u);
 }
 

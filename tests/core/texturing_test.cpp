@@ -85,15 +85,15 @@ TEST(SampleTexturing, splatChannelsSumTo255OnEveryTexel) {
 
 TEST(SampleTexturing, aClassLimitedTextureHasNoWeightOffItsClassesAboveTheCoastalHeight) {
   const Scene scene = loadScene(test::sampleScene());
-  const Georeferenced geo = Georeferencer(scene).run();
-  const auto classes = classifyImage(scene, geo);
-  const auto coast = reconstructCoastline(scene, geo, classes);
+  const Georeferenced geo = Georeferencer(scene.georeference).run();
+  const auto classes = classifyImage(scene.classify, geo);
+  const auto coast = reconstructCoastline(scene.sea, geo, classes);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
   const TextureDef* litter = nullptr;
   for (const auto& t : scene.texturing.textures)
     if (t.name == "maquis_litter") litter = &t;
   ASSERT_TRUE(litter);
-  const geo::GridSpec grid = splatGrid(scene, geo.elevationM.spec());
+  const geo::GridSpec grid = splatGrid(scene.texturing.cellM, geo.elevationM.spec());
   const auto w = weights::GridWeighting({litter->weights}, params, grid).grids()[0];
   std::vector<int> shrubOrTrees;
   for (std::size_t k = 0; k < classes->classes.classes.size(); ++k) {

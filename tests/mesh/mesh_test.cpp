@@ -207,10 +207,10 @@ TEST(Mesher, sameInputGivesTheSameMesh) {
 
 TEST(SampleMesh, keepsTheShorelineAndTheBoundOnTheRealDem) {
   const Scene scene = loadScene(test::sampleScene());
-  const Georeferenced geo = Georeferencer(scene).run();
-  const auto classes = classifyImage(scene, geo);
-  const auto coast = reconstructCoastline(scene, geo, classes);
-  const Meshing m = meshTerrain(scene, geo, coast);
+  const Georeferenced geo = Georeferencer(scene.georeference).run();
+  const auto classes = classifyImage(scene.classify, geo);
+  const auto coast = reconstructCoastline(scene.sea, geo, classes);
+  const Meshing m = meshTerrain(scene.mesh, geo, coast);
   std::size_t uncovered = 0;
   EXPECT_LE(trueMaxError(geo.elevationM, m.mesh, 0, &uncovered), scene.mesh.errorM + 1e-4);
   EXPECT_EQ(uncovered, 0u);

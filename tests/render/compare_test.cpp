@@ -3,9 +3,9 @@
 // into the JPEG (no real geotagged photo of the sample exists). Label "gl".
 #include "geo/error.hpp"
 #include "io/exif.hpp"
-#include "render/photo_compare.hpp"
+#include "app/photo_compare.hpp"
 #include "render/renderer.hpp"
-#include "render/walkthrough.hpp"
+#include "app/walk_video.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -27,8 +27,8 @@ const fs::path& sampleDir() {
   }();
   return out;
 }
-const render::SceneBundle& sample() {
-  static const render::SceneBundle b = render::loadBundle(sampleDir());
+const bundle::SceneBundle& sample() {
+  static const bundle::SceneBundle b = bundle::loadBundle(sampleDir());
   return b;
 }
 
@@ -37,18 +37,18 @@ const render::SceneBundle& sample() {
 constexpr double kLat = 32.785, kLon = 34.955, kHeading = 60, kPitch = 2, kFocal35 = 28;
 constexpr int kW = 640, kH = 360;
 
-render::CameraPose truePose() {
-  render::CameraRequest r;
+bundle::CameraPose truePose() {
+  bundle::CameraRequest r;
   r.lat = kLat, r.lon = kLon, r.aglM = 2.0;
   r.headingDeg = kHeading, r.pitchDeg = kPitch;
-  r.fovDeg = render::horizontalFovFrom35mm(kFocal35, double(kW) / kH);
-  return render::resolveCamera(sample(), r);
+  r.fovDeg = bundle::horizontalFovFrom35mm(kFocal35, double(kW) / kH);
+  return bundle::resolveCamera(sample(), r);
 }
 
 // The "photo": the true view, with EXIF that says heading + headingError.
 fs::path makePhoto(const std::string& name, double headingError, bool gps = true,
                    double lat = kLat) {
-  const render::CameraPose pose = truePose();
+  const bundle::CameraPose pose = truePose();
   const auto img = render::renderOffscreen(sample(), pose, kW, kH);
   io::PhotoExif e;
   if (gps) {
@@ -86,10 +86,10 @@ TEST(Exif, knownTagsGiveTheExpectedCamera) {
   EXPECT_TRUE(back.headingMagnetic);
   EXPECT_EQ(*back.focal35mm, 28);
 
-  render::CompareOptions o;
+  bundle::CompareOptions o;
   o.declinationDeg = 4.5; // east: true = magnetic + 4.5
   std::vector<std::string> notes;
-  const render::CameraRequest r = render::cameraFromExif(sample(), back, o, p.string(), notes);
+  const bundle::CameraRequest r = bundle::cameraFromExif(sample(), back, o, p.string(), notes);
   EXPECT_NEAR(*r.lat, 32.80123, 1e-6);
   EXPECT_NEAR(*r.altM, 412.5, 0.01);
   EXPECT_NEAR(r.headingDeg, 305.75, 0.01);
@@ -107,13 +107,13 @@ TEST(Exif, knownTagsGiveTheExpectedCamera) {
   o.headingDeg = 10;
   o.aglM = 30;
   notes.clear();
-  const render::CameraRequest s = render::cameraFromExif(sample(), noLens, o, p.string(), notes);
+  const bundle::CameraRequest s = bundle::cameraFromExif(sample(), noLens, o, p.string(), notes);
   EXPECT_NEAR(s.fovDeg, 2 * std::atan(6.17 / (2 * 6.1)) * 180 / M_PI, 1e-4); // float rational
   EXPECT_EQ(s.headingDeg, 10);
   EXPECT_FALSE(s.altM);
   EXPECT_EQ(*s.aglM, 30);
   o.sensorWidthMm.reset();
-  EXPECT_THROW(render::cameraFromExif(sample(), noLens, o, p.string(), notes), InputError);
+  EXPECT_THROW(bundle::cameraFromExif(sample(), noLens, o, p.string(), notes), InputError);
 }
 
 TEST(Compare, skylineRefinementRecoversAPerturbedHeadingAndPitch) {
@@ -175,8 +175,8 @@ TEST(Walk, theCameraStaysAboveTheRequestedHeightAlongASmoothPath) {
     const fs::path file = writePath(fly ? "fly.toml" : "walk.toml",
                                     fly ? "[walk]\nmode = \"fly\"\nheight_m = 50\nfps = 4\n"
                                         : "[walk]\nheight_m = 3\nspeed_mps = 20\nfps = 2\n");
-    const render::WalkPath path = render::readWalkPath(file.string(), sample());
-    const auto poses = render::walkPoses(path, sample());
+    const bundle::WalkPath path = bundle::readWalkPath(file.string(), sample());
+    const auto poses = bundle::walkPoses(path, sample());
     ASSERT_GT(poses.size(), 20u);
     for (std::size_t f = 0; f < poses.size(); ++f) {
       const double above = poses[f].position.z - groundAt(poses[f].position);
@@ -201,8 +201,8 @@ TEST(Walk, theCameraStaysAboveTheRequestedHeightAlongASmoothPath) {
                                     fly ? "[walk]\nmode = \"fly\"\nheight_m = 50\nfps = 4\n"
                                         : "[walk]\nheight_m = 3\nspeed_mps = 20\nfps = 2\n",
                                     false);
-    const render::WalkPath path = render::readWalkPath(file.string(), sample());
-    const auto poses = render::walkPoses(path, sample());
+    const bundle::WalkPath path = bundle::readWalkPath(file.string(), sample());
+    const auto poses = bundle::walkPoses(path, sample());
     ASSERT_GT(poses.size(), 20u);
     double lowest = 1e9;
     for (std::size_t f = 0; f < poses.size(); ++f) {
@@ -301,7 +301,7 @@ TEST(Walk, aGpxTrackIsAPath) {
 <trkpt lat="32.790" lon="34.990"/><trkpt lat="32.793" lon="34.988"/><trkpt lat="32.796" lon="34.985"/>
 </trkseg></trk></gpx>
 )");
-  const render::WalkPath path = render::readWalkPath(gpx.string(), sample());
+  const bundle::WalkPath path = bundle::readWalkPath(gpx.string(), sample());
   ASSERT_EQ(path.waypoints.size(), 3u);
   const geo::LocalXY xy = sample().frame.toLocal(32.793, 34.988);
   EXPECT_NEAR(path.waypoints[1].x, xy.x, 0.01);
@@ -315,8 +315,8 @@ TEST(Walk, waypointTimesSetThePace) {
                         "[[waypoints]]\nx = 0\ny = 0\ntime_s = 0\n"
                         "[[waypoints]]\nx = 100\ny = 0\ntime_s = 10\n"
                         "[[waypoints]]\nx = 100\ny = 300\ntime_s = 15\n");
-  const render::WalkPath path = render::readWalkPath(file.string(), sample());
-  const auto poses = render::walkPoses(path, sample());
+  const bundle::WalkPath path = bundle::readWalkPath(file.string(), sample());
+  const auto poses = bundle::walkPoses(path, sample());
   ASSERT_EQ(poses.size(), 31u);                 // 15 s at 2 fps, both ends included
   EXPECT_NEAR(poses[20].position.x, 100, 1e-6); // at 10 s, the second waypoint
   EXPECT_NEAR(poses[20].position.y, 0, 1e-6);
@@ -327,7 +327,7 @@ TEST(Walk, waypointTimesSetThePace) {
   test::writeFile(
       file, "[[waypoints]]\nx = 0\ny = 0\ntime_s = 5\n[[waypoints]]\nx = 100\ny = 0\ntime_s = 5\n");
   try {
-    render::readWalkPath(file.string(), sample());
+    bundle::readWalkPath(file.string(), sample());
     ADD_FAILURE() << "equal times accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("time_s"), std::string::npos) << e.what();

@@ -11,6 +11,7 @@
 
 using namespace macchia;
 using namespace macchia::render;
+using namespace macchia::bundle;
 namespace fs = std::filesystem;
 
 TEST(CoverSelection, grassFadesMonotonicallyToNothingAtTheCullDistance) {

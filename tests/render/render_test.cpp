@@ -12,30 +12,30 @@ using namespace macchia;
 namespace fs = std::filesystem;
 
 namespace {
-const render::SceneBundle& sample() {
-  static const render::SceneBundle b = [] {
+const bundle::SceneBundle& sample() {
+  static const bundle::SceneBundle b = [] {
     const fs::path out = test::freshDir("render_bundle") / "haifa";
     const auto r =
         test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
     EXPECT_EQ(r.exitCode, 0) << r.err;
-    return render::loadBundle(out);
+    return bundle::loadBundle(out);
   }();
   return b;
 }
 
-render::CameraPose camera(double lat, double lon, double agl, double heading, double pitch,
+bundle::CameraPose camera(double lat, double lon, double agl, double heading, double pitch,
                           double fov = 70) {
-  render::CameraRequest r;
+  bundle::CameraRequest r;
   r.lat = lat;
   r.lon = lon;
   r.aglM = agl;
   r.headingDeg = heading;
   r.pitchDeg = pitch;
   r.fovDeg = fov;
-  return render::resolveCamera(sample(), r);
+  return bundle::resolveCamera(sample(), r);
 }
 
-io::Image8 shot(const render::CameraPose& pose, int w, int h, render::FrameStats* stats = nullptr) {
+io::Image8 shot(const bundle::CameraPose& pose, int w, int h, render::FrameStats* stats = nullptr) {
   auto img = render::renderOffscreen(sample(), pose, w, h);
   if (stats) *stats = img.stats;
   return io::Image8{img.width, img.height, 3, img.rgb};
@@ -73,11 +73,11 @@ TEST(Render, fromTheCarmelRidgeTheSeaIsBlueAndTheTopIsSky) {
 
 TEST(Render, terrainOccludesTheSkyBehindARidge) {
   // From the coastal plain south-west of the Carmel, looking north-east at the ridge.
-  const render::CameraPose pose = camera(32.785, 34.955, 2, 60, 2, 60);
+  const bundle::CameraPose pose = camera(32.785, 34.955, 2, 60, 2, 60);
   const auto img = shot(pose, 320, 180);
   // The ridge's top seen from here: march the DEM along the view direction.
   const auto& s = sample();
-  const glm::dvec3 f = render::forwardOf(s, pose);
+  const glm::dvec3 f = bundle::forwardOf(s, pose);
   const glm::dvec2 dir = glm::normalize(glm::dvec2(f.x, f.y));
   double ridge = -90;
   for (double d = 50; d < 6000; d += 10) {
@@ -90,7 +90,7 @@ TEST(Render, terrainOccludesTheSkyBehindARidge) {
   ASSERT_GT(ridge, 3.0); // the Carmel rises well above the eye here
   // Image rows of the centre column at elevation angles a, with pitch 2° and a vertical fov from
   // 60° across.
-  const double vfov = render::verticalFovRad(pose, 320.0 / 180.0) * 180 / M_PI;
+  const double vfov = bundle::verticalFovRad(pose, 320.0 / 180.0) * 180 / M_PI;
   auto rowOf = [&](double angle) {
     const double t = std::tan((angle - pose.pitchDeg) * M_PI / 180) / std::tan(vfov * M_PI / 360);
     return int(std::lround((1 - t) * 0.5 * 180));
@@ -107,7 +107,7 @@ TEST(Render, terrainOccludesTheSkyBehindARidge) {
 TEST(Render, tileLodFallsWithDistance) {
   render::OffscreenContext ctx;
   render::Renderer r(sample());
-  const render::CameraPose pose = camera(32.80, 34.99, 150, 290, -5);
+  const bundle::CameraPose pose = camera(32.80, 34.99, 150, 290, -5);
   const auto lods = r.chooseLods(pose, 1280, 720);
   std::vector<std::pair<double, int>> byDistance;
   for (std::size_t t = 0; t < lods.size(); ++t) {
@@ -131,7 +131,7 @@ TEST(Render, tileLodFallsWithDistance) {
 TEST(Render, goldenImagesOfTheSample) {
   struct Shot {
     const char* name;
-    render::CameraPose pose;
+    bundle::CameraPose pose;
   };
   const Shot shots[] = {{"ridge_wnw", camera(32.80, 34.99, 150, 290, -8)},
                         {"aerial_cape", camera(32.79, 34.995, 2200, 330, -38, 60)},

@@ -1,11 +1,11 @@
 // The viewer without its window: scripted input, a synthetic clock, EGL.
-#include "editor/scene_editor.hpp"
+#include "app/editor/scene_editor.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
-#include "render/camera_controller.hpp"
+#include "app/viewer/camera_controller.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
-#include "render/viewer_app.hpp"
+#include "app/viewer/viewer_app.hpp"
 #include "support/test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -14,6 +14,8 @@
 #include <thread>
 
 using namespace macchia;
+using namespace macchia::app;
+using namespace macchia::bundle;
 using namespace macchia::render;
 namespace fs = std::filesystem;
 

@@ -1,25 +1,17 @@
-#include "render/walkthrough.hpp"
+#include "bundle/walk_path.hpp"
 
 #include "geo/error.hpp"
 #include "geo/raster_source.hpp"
-#include "io/image_file.hpp"
-#include "io/output_bundle.hpp"
-#include "render/gl_context.hpp"
-#include "render/gl_util.hpp"
-#include "render/renderer.hpp"
-#include "scene/toml_reader.hpp"
+#include "io/toml_table.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <future>
 #include <gdal_priv.h>
-#include <nlohmann/json.hpp>
 #include <ogrsf_frmts.h>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 namespace fs = std::filesystem;
 
@@ -61,21 +53,14 @@ glm::dvec2 catmullRom(glm::dvec2 p0, glm::dvec2 p1, glm::dvec2 p2, glm::dvec2 p3
   return (t2 - u) / (t2 - t1) * b1 + (u - t1) / (t2 - t1) * b2;
 }
 
-// One shell word, whatever the path holds.
-std::string shellQuoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s)
-    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 } // namespace
 
 WalkPath readWalkPath(const std::string& file, const SceneBundle& scene) {
   if (!fs::exists(file)) throw InputError("walk: path file not found: " + file);
   const std::string ext = fs::path(file).extension().string();
   if (ext == ".gpx" || ext == ".GPX") return readGpx(file, scene);
-  const toml::table root = scene::parseTomlFile(file);
-  scene::TomlTable top(root, "", std::make_shared<const std::string>(file));
+  const toml::table root = io::parseTomlFile(file);
+  io::TomlTable top(root, "", std::make_shared<const std::string>(file));
   WalkPath p;
   if (auto t = top.optTable("walk")) {
     p.fly = t->choice("mode", {"walk", "fly"}, "walk") == "fly";
@@ -257,68 +242,4 @@ std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene
   return poses;
 }
 
-WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
-                      const std::function<void(std::size_t, std::size_t)>& progress) {
-  const std::vector<CameraPose> poses = walkPoses(path, scene);
-  io::OutputBundle bundle(outDir);
-  OffscreenContext ctx;
-  Renderer renderer(scene);
-  RenderTarget target(path.width, path.height, 4);
-  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
-  std::future<void> pendingWrite;
-  for (std::size_t f = 0; f < poses.size(); ++f) {
-    target.bind();
-    renderer.draw(poses[f], path.width, path.height);
-    std::vector<std::uint8_t> rgb = target.readRgb();
-    char name[64];
-    std::snprintf(name, sizeof name, "frames/frame_%05zu.png", f + 1);
-    // PNG encoding is single-threaded: overlap it with the next frame's render.
-    if (pendingWrite.valid()) pendingWrite.get();
-    pendingWrite = std::async(std::launch::async,
-                              [file = bundle.path(name), w = path.width, h = path.height,
-                               px = std::move(rgb)] { io::writeImage(file, w, h, 3, px.data()); });
-    const auto& p = poses[f];
-    const geo::LonLat ll = scene.frame.toLonLat(p.position.x, p.position.y);
-    const double ground = std::max(
-        geo::sampleBilinear(scene.elevationM, p.position.x, p.position.y), scene.seaLevelM);
-    frames.push_back({{"frame", f + 1},
-                      {"lat", ll.lat},
-                      {"lon", ll.lon},
-                      {"alt_m", p.position.z},
-                      {"above_ground_m", p.position.z - ground},
-                      {"heading_deg", p.headingDeg},
-                      {"pitch_deg", p.pitchDeg}});
-    if (progress) progress(f + 1, poses.size());
-  }
-  if (pendingWrite.valid()) pendingWrite.get();
-  WalkResult res;
-  res.frames = poses.size();
-  nlohmann::ordered_json j = {{"frames", res.frames},
-                              {"fps", path.fps},
-                              {"size", {path.width, path.height}},
-                              {"mode", path.fly ? "fly" : "walk"},
-                              {"poses", frames}};
-  io::writeFileAtomic(bundle.path("walk.json"), j.dump(2) + "\n");
-  // A video when Debian's ffmpeg is there.
-  const std::string staging =
-      fs::path(bundle.path("frames/frame_00001.png")).parent_path().string();
-  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
-    const std::string mp4 = bundle.path("walk.mp4");
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g", path.fps);
-    // yuv420p needs even sizes: odd frames are padded by one pixel.
-    const std::string cmd = "ffmpeg -nostdin -loglevel error -y -framerate " + std::string(rate) +
-                            " -i " + shellQuoted(staging + "/frame_%05d.png") +
-                            " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p"
-                            " -fflags +bitexact -flags +bitexact " +
-                            shellQuoted(mp4);
-    res.video = std::system(cmd.c_str()) == 0;
-    res.note = res.video ? "wrote walk.mp4 with ffmpeg" : "ffmpeg failed: the PNG frames are there";
-  } else {
-    res.note = "ffmpeg is not installed (Debian package ffmpeg): wrote the PNG frames only";
-  }
-  bundle.commit();
-  return res;
-}
-
-} // namespace macchia::render
+} // namespace macchia::bundle

@@ -1,4 +1,4 @@
-#include "render/camera.hpp"
+#include "bundle/camera.hpp"
 
 #include "geo/error.hpp"
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 namespace {
 std::string num(double v) {
@@ -87,4 +87,4 @@ glm::dmat4 projectionMatrix(const CameraPose& p, double aspect, double nearM) {
   return m;
 }
 
-} // namespace macchia::render
+} // namespace macchia::bundle

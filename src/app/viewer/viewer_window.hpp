@@ -1,7 +1,7 @@
 #pragma once
 #include <string>
 
-namespace macchia::render {
+namespace macchia::app {
 
 // `macchia view`: a GLFW window on the renderer, with the Dear ImGui panel.
 // maxFrames > 0 closes the window after that many frames (the CI smoke test).
@@ -9,4 +9,4 @@ namespace macchia::render {
 int runViewerWindow(const std::string& sceneOrDir, int width, int height, int maxFrames,
                     const std::string& capture = {});
 
-} // namespace macchia::render
+} // namespace macchia::app

@@ -1,9 +1,12 @@
 #pragma once
-#include "render/bundle.hpp"
-#include "render/camera.hpp"
-#include "render/viewer_input.hpp"
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
+#include "app/viewer/viewer_input.hpp"
 
-namespace macchia::render {
+namespace macchia::app {
+
+using bundle::CameraPose;
+using bundle::SceneBundle;
 
 // Fly and walk. Walking keeps the eye `eyeHeightM` above the ground, follows
 // the terrain, and refuses steps into the sea.
@@ -27,4 +30,4 @@ private:
   bool walk_ = false;
 };
 
-} // namespace macchia::render
+} // namespace macchia::app

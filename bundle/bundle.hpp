@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 struct TileLodData {
   double errorBoundM = 1.0;
@@ -60,4 +60,4 @@ struct SceneBundle {
 // broken file.
 SceneBundle loadBundle(const std::filesystem::path& dir);
 
-} // namespace macchia::render
+} // namespace macchia::bundle

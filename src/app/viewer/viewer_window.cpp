@@ -1,11 +1,11 @@
-#include "render/viewer_window.hpp"
+#include "app/viewer/viewer_window.hpp"
 
 #include <epoxy/gl.h>
 // epoxy first: GLFW must not pull in its own GL header.
 #define GLFW_INCLUDE_NONE
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
-#include "render/viewer_app.hpp"
+#include "app/viewer/viewer_app.hpp"
 
 #include <GLFW/glfw3.h>
 #include <algorithm>
@@ -17,7 +17,10 @@
 #include <stdexcept>
 #include <vector>
 
-namespace macchia::render {
+namespace macchia::app {
+
+using namespace bundle;
+using namespace render;
 
 namespace {
 
@@ -205,4 +208,4 @@ int runViewerWindow(const std::string& input, int width, int height, int maxFram
   return rc;
 }
 
-} // namespace macchia::render
+} // namespace macchia::app

@@ -1,4 +1,4 @@
-#include "render/bundle.hpp"
+#include "bundle/bundle.hpp"
 
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 namespace fs = std::filesystem;
 
@@ -159,4 +159,4 @@ SceneBundle loadBundle(const fs::path& dir) {
   return b;
 }
 
-} // namespace macchia::render
+} // namespace macchia::bundle

@@ -1,9 +1,11 @@
-#include "render/camera_controller.hpp"
+#include "app/viewer/camera_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace macchia::render {
+namespace macchia::app {
+
+using namespace bundle;
 
 CameraController::CameraController(const SceneBundle& scene, CameraPose start)
     : scene_(&scene)
@@ -61,4 +63,4 @@ void CameraController::update(const InputState& in, double dt) {
   pose_.position = next;
 }
 
-} // namespace macchia::render
+} // namespace macchia::app

@@ -1,4 +1,4 @@
-#include "scene/toml_reader.hpp"
+#include "io/toml_table.hpp"
 
 #include "geo/error.hpp"
 
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
-namespace macchia::scene {
+namespace macchia::io {
 
 namespace {
 std::string typeName(const toml::node& n) {
@@ -235,4 +235,4 @@ toml::table parseTomlFile(const std::string& path) {
   }
 }
 
-} // namespace macchia::scene
+} // namespace macchia::io

@@ -1,7 +1,7 @@
 #pragma once
 // The viewer's input and clock, apart from the window: GLFW feeds them in the
 // app, scripts feed them in tests (headless, with a synthetic clock).
-namespace macchia::render {
+namespace macchia::app {
 
 struct InputState {
   bool forward = false, back = false, left = false, right = false;
@@ -24,4 +24,4 @@ public:
   virtual double seconds() = 0;
 };
 
-} // namespace macchia::render
+} // namespace macchia::app

@@ -1,14 +1,14 @@
 #pragma once
-// `macchia walk`: a camera path rendered to a frame sequence (and a video).
-#include "render/bundle.hpp"
-#include "render/camera.hpp"
+// A walk or flight: the path file read into waypoints, and one camera pose per
+// frame along it, clamped above the terrain surface (no GL: app/walk_video draws it).
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
 
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 struct Waypoint {
   double x = 0, y = 0;              // local metres
@@ -39,14 +39,4 @@ WalkPath readWalkPath(const std::string& file, const SceneBundle& scene);
 // terrain, looking ahead along the path (or at the target / the given headings).
 std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene);
 
-struct WalkResult {
-  std::size_t frames = 0;
-  bool video = false;
-  std::string note;
-};
-// Writes frames/frame_00001.png ..., walk.json (the poses) and walk.mp4 when ffmpeg is installed.
-// progress(done, total) is called after each frame (a long walk renders for minutes).
-WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
-                      const std::function<void(std::size_t, std::size_t)>& progress = {});
-
-} // namespace macchia::render
+} // namespace macchia::bundle

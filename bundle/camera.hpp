@@ -1,10 +1,10 @@
 #pragma once
-#include "render/bundle.hpp"
+#include "bundle/bundle.hpp"
 
 #include <glm/glm.hpp>
 #include <optional>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 // Where a camera stands and looks, in the scene's local frame.
 struct CameraPose {
@@ -32,4 +32,4 @@ glm::dmat4 viewMatrix(const SceneBundle& scene, const CameraPose& pose);
 glm::dmat4 projectionMatrix(const CameraPose& pose, double aspect, double nearM);
 double verticalFovRad(const CameraPose& pose, double aspect);
 
-} // namespace macchia::render
+} // namespace macchia::bundle

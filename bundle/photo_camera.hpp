@@ -1,13 +1,14 @@
 #pragma once
-// `macchia compare`: the same view as a photo, from its EXIF, refined by skylines.
+// The camera of a geotagged photo, from its EXIF and the user's overrides (no GL:
+// app/photo_compare renders and refines it).
 #include "io/exif.hpp"
-#include "render/bundle.hpp"
-#include "render/camera.hpp"
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
 
 #include <optional>
 #include <string>
 
-namespace macchia::render {
+namespace macchia::bundle {
 
 struct CompareOptions {
   std::optional<double> lat, lon, altM, aglM, headingDeg, pitchDeg, fovDeg, sensorWidthMm;
@@ -16,14 +17,6 @@ struct CompareOptions {
   int iterations = 3;
   int refineWidth = 1280; // refine the skyline at most this wide (llvmpipe is slow)
   int maxWidth = 0;       // outputs at the photo's size, or at most this wide (0: no limit)
-};
-
-struct CompareResult {
-  CameraPose exifPose, refinedPose;
-  double skylineBeforePx = 0, skylineAfterPx = 0; // at the refine size
-  int skylineColumns = 0, iterationsUsed = 0;
-  int width = 0, height = 0;
-  std::vector<std::string> notes;
 };
 
 // The horizontal field of view of a 35 mm equivalent focal length: the
@@ -39,8 +32,4 @@ CameraRequest cameraFromExif(const SceneBundle& scene, const io::PhotoExif& exif
                              const CompareOptions& options, const std::string& photo,
                              std::vector<std::string>& notes);
 
-// Writes render.png, side_by_side.png, blend.png and compare.json into outDir.
-CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
-                           const CompareOptions& options, const std::string& outDir);
-
-} // namespace macchia::render
+} // namespace macchia::bundle

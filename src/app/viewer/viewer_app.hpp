@@ -1,8 +1,8 @@
 #pragma once
 // The viewer without its window: camera control, live rebuilds swapped in,
 // rendering into whatever framebuffer is bound, the panel's model.
-#include "editor/scene_editor.hpp"
-#include "render/camera_controller.hpp"
+#include "app/editor/scene_editor.hpp"
+#include "app/viewer/camera_controller.hpp"
 #include "render/renderer.hpp"
 
 #include <filesystem>
@@ -11,7 +11,11 @@
 #include <optional>
 #include <string>
 
-namespace macchia::render {
+namespace macchia::app {
+
+using bundle::CameraRequest;
+using render::FrameStats;
+using render::Renderer;
 
 class ViewerApp {
 public:
@@ -58,4 +62,4 @@ private:
   int shots_ = 0;
 };
 
-} // namespace macchia::render
+} // namespace macchia::app

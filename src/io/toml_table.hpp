@@ -9,7 +9,7 @@
 #include <toml++/toml.h>
 #include <vector>
 
-namespace macchia::scene {
+namespace macchia::io {
 
 class TomlTable {
 public:
@@ -64,17 +64,11 @@ private:
   std::set<std::string, std::less<>> used_;
 };
 
-} // namespace macchia::scene
+} // namespace macchia::io
 
-namespace macchia {
-struct Scene;
-// A scene from an already parsed (or edited) TOML table; `file` anchors relative paths.
-Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file);
-} // namespace macchia
-
-namespace macchia::scene {
+namespace macchia::io {
 
 // Parses a file into a root table; syntax errors become InputErrors with file:line.
 toml::table parseTomlFile(const std::string& path);
 
-} // namespace macchia::scene
+} // namespace macchia::io

@@ -1,4 +1,4 @@
-#include "render/viewer_app.hpp"
+#include "app/viewer/viewer_app.hpp"
 
 #include "cache/hasher.hpp"
 #include "geo/error.hpp"
@@ -10,7 +10,10 @@
 #include <cstdio>
 #include <filesystem>
 
-namespace macchia::render {
+namespace macchia::app {
+
+using namespace bundle;
+using namespace render;
 
 namespace fs = std::filesystem;
 
@@ -142,4 +145,4 @@ std::string ViewerApp::status() const {
   return buf;
 }
 
-} // namespace macchia::render
+} // namespace macchia::app

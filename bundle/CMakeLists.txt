@@ -1,0 +1,16 @@
+# bundle: a built scene read back — grids, terrain tiles, plants, the camera
+# resolved on it, walk paths, a photo's camera. No GL, no scene parser, no CGAL:
+# the renderer and the app both stand on it.
+find_package(TinyGLTF CONFIG REQUIRED)
+add_library(macchia_bundle STATIC
+  bundle.cpp
+  camera.cpp
+  walk_path.cpp
+  photo_camera.cpp
+)
+target_include_directories(macchia_bundle PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(macchia_bundle
+  PUBLIC macchia::core macchia::geo glm::glm
+  PRIVATE nlohmann_json::nlohmann_json GDAL::GDAL)
+macchia_target_settings(macchia_bundle)
+add_library(macchia::bundle ALIAS macchia_bundle)

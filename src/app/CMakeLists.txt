@@ -1,0 +1,35 @@
+# The app layer: the only place that runs the pipeline and the renderer
+# together — the CLI, the viewer window and its live editor, walkthrough
+# videos, photo comparison.
+add_library(macchia_app STATIC
+  editor/scene_editor.cpp
+  viewer/camera_controller.cpp
+  viewer/viewer_app.cpp
+  viewer/viewer_window.cpp
+  walk_video.cpp
+  photo_compare.cpp
+  scene_or_bundle.cpp
+  progress_line.cpp
+)
+target_include_directories(macchia_app PUBLIC ${PROJECT_SOURCE_DIR}/src PRIVATE /usr/include/imgui/backends)
+target_link_libraries(macchia_app
+  PUBLIC macchia::pipeline macchia::bundle macchia::render
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO glfw PkgConfig::imgui)
+macchia_target_settings(macchia_app)
+add_library(macchia::app ALIAS macchia_app)
+
+add_executable(macchia
+  main.cpp
+  cmd_info.cpp
+  cmd_build.cpp
+  cmd_classify.cpp
+  cmd_mesh.cpp
+  cmd_render.cpp
+  cmd_view.cpp
+  cmd_compare.cpp
+  cmd_walk.cpp
+)
+target_link_libraries(macchia PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)
+macchia_target_settings(macchia)
+# build/macchia, as the README promises.
+set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
