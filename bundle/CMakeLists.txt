@@ -7,6 +7,7 @@ add_library(macchia_bundle STATIC
   camera.cpp
   walk_path.cpp
   photo_camera.cpp
+  tiny_gltf_impl.cpp
 )
 target_include_directories(macchia_bundle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_bundle

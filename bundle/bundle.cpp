@@ -1,9 +1,5 @@
 #include "bundle/bundle.hpp"
 
-#define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
 #include "geo/error.hpp"
 #include "geo/geotiff.hpp"
 
@@ -63,6 +59,20 @@ std::size_t SceneBundle::triangles(int lod) const {
   for (const auto& tile : tiles)
     t += tile.lods[std::size_t(std::min<int>(lod, int(tile.lods.size()) - 1))].indices.size() / 3;
   return t;
+}
+
+const geo::TerrainSurface& SceneBundle::surface() const {
+  std::lock_guard lock(surface_.mutex);
+  if (!surface_.surface) {
+    auto s = std::make_unique<geo::MeshSurface>(elevationM, seaLevelM, &shoreDistanceM);
+    for (const TileData& t : tiles)
+      if (!t.lods.empty())
+        s->addTriangles(t.lods[0].vertices.data(), 8, t.lods[0].vertices.size() / 8,
+                        t.lods[0].indices.data(), t.lods[0].indices.size());
+    s->finish();
+    surface_.surface = std::move(s);
+  }
+  return *surface_.surface;
 }
 
 SceneBundle loadBundle(const fs::path& dir) {

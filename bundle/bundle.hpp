@@ -3,12 +3,15 @@
 // renderer draws what the pipeline produced and computes none of it.
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
+#include "geo/terrain_surface.hpp"
 #include "io/image_file.hpp"
 #include "scatter/cover_files.hpp"
 #include "scatter/plants.hpp"
 
 #include <array>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,23 @@ struct SceneBundle {
   scatter::GrassField grass;
   std::vector<scatter::PlantRow> plants;
   std::size_t triangles(int lod) const;
+  // The drawn terrain (LOD 0 of the tiles, over the DEM where no tile is), with
+  // the shore distance as its sea test: what cameras and walks stand on. Built
+  // on first use; a copy or a move builds its own.
+  const geo::TerrainSurface& surface() const;
+
+private:
+  struct SurfaceCache {
+    SurfaceCache() = default;
+    SurfaceCache(const SurfaceCache&) {}
+    SurfaceCache& operator=(const SurfaceCache&) {
+      surface.reset();
+      return *this;
+    }
+    std::mutex mutex;
+    std::unique_ptr<geo::MeshSurface> surface;
+  };
+  mutable SurfaceCache surface_;
 };
 
 // Reads DIR: report.json, terrain.glb, the splat and colour maps, textures/,

@@ -43,17 +43,17 @@ CameraPose resolveCamera(const SceneBundle& s, const CameraRequest& r) {
                      num(r.lon.value_or(0)) + " is outside the scene (about lat " + num(a.lat) +
                      ".." + num(b.lat) + ", lon " + num(a.lon) + ".." + num(b.lon) + ")");
   }
-  const double ground = geo::sampleBilinear(s.elevationM, p.position.x, p.position.y);
+  const double ground = s.surface().groundM(p.position.x, p.position.y);
   if (r.altM) {
     p.position.z = *r.altM;
-    if (*r.altM < std::max(ground, s.seaLevelM))
+    if (*r.altM < ground)
       throw InputError("render --alt: " + num(*r.altM) + " m is below the ground (" + num(ground) +
                        " m) there");
   } else {
     const double agl = r.aglM.value_or(2.0);
     if (!(agl > 0))
       throw InputError("render --agl: expected metres above the ground > 0, got " + num(agl));
-    p.position.z = std::max(ground, s.seaLevelM) + agl;
+    p.position.z = ground + agl;
   }
   p.headingDeg = r.headingDeg;
   p.pitchDeg = r.pitchDeg;

@@ -24,8 +24,7 @@ CameraRequest cameraFromExif(const SceneBundle& scene, const io::PhotoExif& exif
   if (!scene.grid.contains(xy.x, xy.y))
     throw InputError("compare: the photo's position (lat " + std::to_string(*req.lat) + ", lon " +
                      std::to_string(*req.lon) + ") is outside the scene");
-  const double ground =
-      std::max(geo::sampleBilinear(scene.elevationM, xy.x, xy.y), scene.seaLevelM);
+  const double ground = scene.surface().groundM(xy.x, xy.y);
   if (o.aglM)
     req.aglM = o.aglM;
   else if (o.altM)

@@ -78,7 +78,7 @@ WalkPath readWalkPath(const std::string& file, const SceneBundle& scene) {
     t->requireRange("pitch", p.pitchDeg, -89, 89);
     if (auto target = t->optNumbers("target_lonlat", 2)) {
       const geo::LocalXY xy = scene.frame.toLocal((*target)[1], (*target)[0]);
-      p.target = glm::dvec3(xy.x, xy.y, geo::sampleBilinear(scene.elevationM, xy.x, xy.y) + 2.0);
+      p.target = glm::dvec3(xy.x, xy.y, scene.surface().groundM(xy.x, xy.y) + 2.0);
     }
     if (auto size = t->optString("size")) {
       if (std::sscanf(size->c_str(), "%dx%d", &p.width, &p.height) != 2 || p.width < 8 ||
@@ -166,7 +166,7 @@ std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene
     return Sample{a.p + (b.p - a.p) * f, arc, a.seg + (b.seg - a.seg) * f};
   };
   auto ground = [&](glm::dvec2 q) {
-    return std::max(geo::sampleBilinear(scene.elevationM, q.x, q.y), scene.seaLevelM);
+    return scene.surface().groundM(q.x, q.y);
   };
   auto heightAt = [&](double seg) { // interpolated waypoint heights
     const std::size_t i = std::min<std::size_t>(std::size_t(seg), n - 1),

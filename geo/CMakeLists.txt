@@ -10,6 +10,7 @@ add_library(macchia_geo STATIC
   hillshade.cpp
   contour.cpp
   geojson.cpp
+  terrain_surface.cpp
   rgb_image.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})

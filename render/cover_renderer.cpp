@@ -36,8 +36,7 @@ struct CoverRenderer::Gpu {
   // High cover: per species, per mesh LOD.
   struct SpeciesGpu {
     int species = -1;
-    std::vector<GlObject> vao, vbo, ibo;
-    std::vector<GLsizei> count;
+    std::vector<MeshGpu> lods;
     glm::vec2 size{1, 1};
     double heightM = 1;
     int layer = 0;
@@ -104,16 +103,10 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
     glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 16, nullptr);
     glVertexAttribDivisor(1, 1);
     glBindVertexArray(0);
-    g.grassTextures = makeTexture();
-    glBindTexture(GL_TEXTURE_2D_ARRAY, g.grassTextures.id());
-    const int tw = textures[0].width, th = textures[0].height;
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1 + int(std::log2(std::max(tw, th))), GL_SRGB8_ALPHA8, tw,
-                   th, GLsizei(textures.size()));
-    for (std::size_t l = 0; l < textures.size(); ++l)
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), tw, th, 1, GL_RGBA, GL_UNSIGNED_BYTE,
-                      textures[l].pixels.data());
-    glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    std::vector<const std::uint8_t*> layers;
+    for (const auto& t : textures)
+      layers.push_back(t.pixels.data());
+    g.grassTextures = textureArray(textures[0].width, textures[0].height, layers, 4, true);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
@@ -140,21 +133,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
         v.insert(v.end(),
                  {p[0], p[1], p[2], n[0], n[1], n[2], c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
       }
-      s.vao.push_back(makeVertexArray());
-      s.vbo.push_back(makeBuffer());
-      s.ibo.push_back(makeBuffer());
-      glBindVertexArray(s.vao.back().id());
-      glBindBuffer(GL_ARRAY_BUFFER, s.vbo.back().id());
-      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * 4), v.data(), GL_STATIC_DRAW);
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, s.ibo.back().id());
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lod.indices.size() * 4), lod.indices.data(),
-                   GL_STATIC_DRAW);
-      for (int a = 0; a < 3; ++a)
-        glEnableVertexAttribArray(GLuint(a));
-      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 36, reinterpret_cast<void*>(0));
-      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 36, reinterpret_cast<void*>(12));
-      glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 36, reinterpret_cast<void*>(24));
-      s.count.push_back(GLsizei(lod.indices.size()));
+      s.lods.push_back(uploadMesh(v, lod.indices, {3, 3, 3})); // position, normal, colour
     }
     g.highOf[i] = int(g.high.size());
     g.high.push_back(std::move(s));
@@ -199,8 +178,8 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
       glDepthFunc(GL_LESS);
       glDisable(GL_CULL_FACE);
       glUniform2f(uniform(bake.id(), "uSize"), g.high[s].size.x, g.high[s].size.y);
-      glBindVertexArray(g.high[s].vao[0].id());
-      glDrawElements(GL_TRIANGLES, g.high[s].count[0], GL_UNSIGNED_INT, nullptr);
+      glBindVertexArray(g.high[s].lods[0].vao.id());
+      glDrawElements(GL_TRIANGLES, g.high[s].lods[0].count, GL_UNSIGNED_INT, nullptr);
     }
     glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
@@ -308,8 +287,8 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
       for (int l = 0; l < 3; ++l) {
         const auto [first, count] = ranges[s][std::size_t(l)];
         if (!count) continue;
-        instanceAttribs(g.high[s].vao[std::size_t(l)].id());
-        glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].count[std::size_t(l)],
+        instanceAttribs(g.high[s].lods[std::size_t(l)].vao.id());
+        glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].lods[std::size_t(l)].count,
                                             GL_UNSIGNED_INT, nullptr, count, first);
       }
     glDisable(GL_CULL_FACE);

@@ -1,6 +1,8 @@
 #include "render/gl_util.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -134,6 +136,110 @@ std::vector<std::uint8_t> RenderTarget::readRgb() const {
     for (int c = 0; c < 3; ++c)
       rgb[i * 3 + std::size_t(c)] = std::uint8_t(rgba[i * 4 + std::size_t(c)]);
   return rgb;
+}
+
+MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices,
+                   std::initializer_list<int> sizes) {
+  MeshGpu m;
+  m.vao = makeVertexArray();
+  m.vbo = makeBuffer();
+  m.ibo = makeBuffer();
+  glBindVertexArray(m.vao.id());
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(float)), vertices.data(),
+               GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo.id());
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
+               indices.data(), GL_STATIC_DRAW);
+  int stride = 0;
+  for (int s : sizes)
+    stride += s;
+  int offset = 0;
+  GLuint location = 0;
+  for (int s : sizes) {
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, s, GL_FLOAT, GL_FALSE, GLsizei(stride * sizeof(float)),
+                          reinterpret_cast<void*>(std::uintptr_t(offset) * sizeof(float)));
+    offset += s;
+    ++location;
+  }
+  m.count = GLsizei(indices.size());
+  return m;
+}
+
+float maxAnisotropy();
+
+GlObject textureArray(int w, int h, const std::vector<const std::uint8_t*>& layers, int channels,
+                      bool srgb) {
+  GlObject t = makeTexture();
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t.id());
+  const int levels = 1 + int(std::floor(std::log2(std::max(w, h))));
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, w, h,
+                 GLsizei(layers.size()));
+  std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4);
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
+      for (int c = 0; c < 4; ++c)
+        rgba[i * 4 + std::size_t(c)] =
+            c < channels ? layers[l][i * std::size_t(channels) + std::size_t(c)] : 255;
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), w, h, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                    rgba.data());
+  }
+  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameterf(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_ANISOTROPY, maxAnisotropy());
+  return t;
+}
+
+// Anisotropic filtering where the GPU has it. Mesa's software rasterisers
+// (llvmpipe) take seconds a frame with it, so they filter isotropically.
+float maxAnisotropy() {
+  static const float a = [] {
+    const std::string r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    if (r.find("llvmpipe") != std::string::npos || r.find("softpipe") != std::string::npos)
+      return 1.0f;
+    GLfloat m = 1.0f;
+    if (epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") ||
+        epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic"))
+      glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &m);
+    return std::min(m, 8.0f);
+  }();
+  return a;
+}
+
+GpuTimer::GpuTimer() {
+  for (auto& q : queries_) {
+    GLuint id = 0;
+    glGenQueries(1, &id);
+    q = GlObject(id, [](GLuint i) { glDeleteQueries(1, &i); });
+  }
+}
+
+void GpuTimer::begin() {
+  glBeginQuery(GL_TIME_ELAPSED, queries_[next_].id());
+}
+
+void GpuTimer::end() {
+  glEndQuery(GL_TIME_ELAPSED);
+  // The previous query, if finished, is read before this one takes its turn.
+  lastMs(false);
+  pending_ = next_;
+  next_ = 1 - next_;
+}
+
+double GpuTimer::lastMs(bool wait) {
+  if (pending_ < 0) return lastMs_;
+  const GLuint q = queries_[pending_].id();
+  GLint ready = 0;
+  if (!wait) glGetQueryObjectiv(q, GL_QUERY_RESULT_AVAILABLE, &ready);
+  if (wait || ready) {
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);
+    lastMs_ = double(ns) * 1e-6;
+    pending_ = -1;
+  }
+  return lastMs_;
 }
 
 } // namespace macchia::render

@@ -48,6 +48,40 @@ GlObject makeProgram(const char* name, const char* vertex, const char* fragment,
 
 GLint uniform(GLuint program, const char* name);
 
+// A mesh on the GPU: interleaved float vertices (attribute i at location i with
+// sizes[i] floats) and 32-bit indices, recorded in its vertex array.
+struct MeshGpu {
+  GlObject vao, vbo, ibo;
+  GLsizei count = 0; // indices
+};
+MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices,
+                   std::initializer_list<int> sizes);
+
+// An RGBA8 (or sRGB8_A8) 2D texture array with mipmaps from `channels`-channel
+// layers of w x h; missing channels read 255. Trilinear, anisotropic where the
+// GPU has it.
+GlObject textureArray(int w, int h, const std::vector<const std::uint8_t*>& layers, int channels,
+                      bool srgb);
+// The anisotropy used: 1 on Mesa's software rasterisers (seconds a frame with it).
+float maxAnisotropy();
+
+// GPU time of the commands between begin() and end(), read without stalling:
+// a later frame collects it (timer queries), so drawing never waits for the GPU.
+class GpuTimer {
+public:
+  GpuTimer();
+  void begin();
+  void end();
+  // The newest finished measurement in milliseconds (0 until one is ready); `wait`
+  // blocks for the last one (for one-shot renders that read pixels anyway).
+  double lastMs(bool wait = false);
+
+private:
+  GlObject queries_[2];
+  int next_ = 0, pending_ = -1;
+  double lastMs_ = 0;
+};
+
 // A colour + depth target, multisampled, resolved into a single-sample one for reading.
 class RenderTarget {
 public:

@@ -21,53 +21,11 @@ using bundle::TileLodData;
 namespace {
 
 struct TileGpu {
-  std::vector<GlObject> vao, vbo, ibo;
-  std::vector<GLsizei> count;
+  std::vector<MeshGpu> lods;
 };
 
 std::string withCommon(const char* body) {
   return std::string("#version 410 core\n") + shaders::kCommon + body;
-}
-
-float maxAnisotropy();
-
-GlObject textureArray(int w, int h, const std::vector<const std::uint8_t*>& layers, int channels,
-                      bool srgb) {
-  GlObject t = makeTexture();
-  glBindTexture(GL_TEXTURE_2D_ARRAY, t.id());
-  const int levels = 1 + int(std::floor(std::log2(std::max(w, h))));
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, w, h,
-                 GLsizei(layers.size()));
-  std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4);
-  for (std::size_t l = 0; l < layers.size(); ++l) {
-    for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
-      for (int c = 0; c < 4; ++c)
-        rgba[i * 4 + std::size_t(c)] =
-            c < channels ? layers[l][i * std::size_t(channels) + std::size_t(c)] : 255;
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), w, h, 1, GL_RGBA, GL_UNSIGNED_BYTE,
-                    rgba.data());
-  }
-  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameterf(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_ANISOTROPY, maxAnisotropy());
-  return t;
-}
-
-// Anisotropic filtering where the GPU has it. Mesa's software rasterisers
-// (llvmpipe) take seconds a frame with it, so they filter isotropically.
-float maxAnisotropy() {
-  static const float a = [] {
-    const std::string r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    if (r.find("llvmpipe") != std::string::npos || r.find("softpipe") != std::string::npos)
-      return 1.0f;
-    GLfloat m = 1.0f;
-    if (epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") ||
-        epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic"))
-      glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &m);
-    return std::min(m, 8.0f);
-  }();
-  return a;
 }
 
 GlObject texture2d(int w, int h, int channels, const void* data, GLenum internal, GLenum format,
@@ -111,6 +69,7 @@ struct Renderer::Gpu {
   std::vector<TileGpu> tiles;
   GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
   int textureCount = 0;
+  GpuTimer timer;
 };
 
 Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
@@ -128,24 +87,8 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
                           withCommon(shaders::kSeaFrag).c_str());
   for (const TileData& t : scene.tiles) {
     TileGpu g;
-    for (const TileLodData& l : t.lods) {
-      g.vao.push_back(makeVertexArray());
-      g.vbo.push_back(makeBuffer());
-      g.ibo.push_back(makeBuffer());
-      glBindVertexArray(g.vao.back().id());
-      glBindBuffer(GL_ARRAY_BUFFER, g.vbo.back().id());
-      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(l.vertices.size() * sizeof(float)),
-                   l.vertices.data(), GL_STATIC_DRAW);
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo.back().id());
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(l.indices.size() * 4), l.indices.data(),
-                   GL_STATIC_DRAW);
-      for (int a = 0; a < 3; ++a)
-        glEnableVertexAttribArray(GLuint(a));
-      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(0));
-      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(12));
-      glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(24));
-      g.count.push_back(GLsizei(l.indices.size()));
-    }
+    for (const TileLodData& l : t.lods)
+      g.lods.push_back(uploadMesh(l.vertices, l.indices, {3, 3, 2})); // position, normal, uv
     gpu_->tiles.push_back(std::move(g));
   }
   glBindVertexArray(0);
@@ -241,13 +184,17 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
     const glm::vec4 rect(float(gr.xMinM), float(gr.yMaxM), float(hw * res), float(hh * res));
     glUniform4fv(uniform(gpu_->heightProg.id(), "uRect"), 1, glm::value_ptr(rect));
     for (const TileGpu& t : gpu_->tiles) {
-      glBindVertexArray(t.vao[0].id());
-      glDrawElements(GL_TRIANGLES, t.count[0], GL_UNSIGNED_INT, nullptr);
+      glBindVertexArray(t.lods[0].vao.id());
+      glDrawElements(GL_TRIANGLES, t.lods[0].count, GL_UNSIGNED_INT, nullptr);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
     glViewport(vp[0], vp[1], vp[2], vp[3]);
     gpu_->cover = std::make_unique<CoverRenderer>(scene, gpu_->heightTex.id(), rect);
   }
+}
+
+double Renderer::gpuFrameMs(bool wait) {
+  return gpu_->timer.lastMs(wait);
 }
 
 CoverSettings* Renderer::coverSettings() {
@@ -284,6 +231,7 @@ std::vector<int> Renderer::chooseLods(const CameraPose& cam, int width, int heig
 
 FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
   const auto t0 = std::chrono::steady_clock::now();
+  gpu_->timer.begin();
   FrameStats st;
   st.tilesTotal = int(scene_.tiles.size());
   const double aspect = double(width) / height;
@@ -358,9 +306,10 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
   for (std::size_t t = 0; t < lods.size(); ++t) {
     if (lods[t] < 0) continue;
     const TileGpu& g = gpu_->tiles[t];
-    glBindVertexArray(g.vao[std::size_t(lods[t])].id());
-    glDrawElements(GL_TRIANGLES, g.count[std::size_t(lods[t])], GL_UNSIGNED_INT, nullptr);
-    st.triangles += std::size_t(g.count[std::size_t(lods[t])] / 3);
+    const MeshGpu& m = g.lods[std::size_t(lods[t])];
+    glBindVertexArray(m.vao.id());
+    glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
+    st.triangles += std::size_t(m.count / 3);
     ++st.tilesDrawn;
     ++st.tilesPerLod[std::size_t(lods[t])];
   }
@@ -386,8 +335,9 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
     st.billboards = cs.billboards;
     st.instancesPerLod = cs.instancesPerLod;
   }
-  glFinish();
-  st.frameMs =
+  gpu_->timer.end();
+  st.frameMs = gpu_->timer.lastMs(); // an earlier frame's: drawing never waits for the GPU
+  st.cpuMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return st;
 }
@@ -403,6 +353,7 @@ RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera
   img.width = width;
   img.height = height;
   img.rgb = target.readRgb();
+  img.stats.frameMs = renderer.gpuFrameMs(true); // this frame's, now that it is read
   return img;
 }
 

@@ -20,7 +20,8 @@ struct Lighting {
 };
 
 struct FrameStats {
-  double frameMs = 0;
+  double frameMs = 0; // GPU time of the newest finished frame (GL timer queries)
+  double cpuMs = 0;   // time spent issuing this frame's commands
   std::size_t triangles = 0; // terrain triangles drawn
   int tilesDrawn = 0, tilesTotal = 0;
   std::vector<int> tilesPerLod;             // tiles drawn at each LOD
@@ -43,6 +44,8 @@ public:
   std::vector<int> chooseLods(const CameraPose& camera, int width, int height) const;
   double pixelError = 1.5;
   CoverSettings* coverSettings(); // null without cover
+  // The GPU time of the last drawn frame; `wait` blocks until it is known.
+  double gpuFrameMs(bool wait = false);
   const SceneBundle& scene() const { return scene_; }
 
 private:

@@ -9,7 +9,7 @@ set(MACCHIA_TEST_HOME ${MACCHIA_TEST_ROOT}/home)
 # The sample built once per test run (the fixture below), read by every test
 # that only looks at it.
 set(MACCHIA_SAMPLE_BUNDLE ${MACCHIA_TEST_ROOT}/sample-bundle/haifa)
-file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP})
+file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP} ${MACCHIA_TEST_TMP}/system)
 # Tests run with HOME, caches and TMPDIR here (support/test_env.cpp); plain
 # ctest tests (not GoogleTest) get the same through this environment.
 set(MACCHIA_TEST_ENV
@@ -28,30 +28,47 @@ target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_EXE="$<TARGET_FILE:macchia>")
 target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::pipeline)
 add_dependencies(macchia_test_support macchia)
+macchia_target_settings(macchia_test_support)
+# One precompiled header for every test executable: GoogleTest and nlohmann/json
+# are in nearly every test file and take seconds each to parse.
+target_precompile_headers(macchia_test_support PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
+  <filesystem> <string> <vector> <map> <cmath>)
 
-# One fixture for the whole run: its setup empties HOME and builds the sample
-# bundle; its cleanup, after every test, checks that HOME is still empty (no
-# test, GL ones included, wrote to the home or the user's cache).
-add_test(NAME Fixture.emptyHomeAndSampleBundle
-  COMMAND ${CMAKE_COMMAND} -DHOME_DIR=${MACCHIA_TEST_HOME} -DEXE=$<TARGET_FILE:macchia>
+# Two fixtures. "home": its setup empties HOME, its cleanup (after every test
+# that requires it) checks that HOME is still empty. "sample": its setup builds
+# the sample bundle once (after "home" is set up), its cleanup checks HOME again
+# after every test that reads the bundle. Every test requires one of them, so
+# no test, GL ones included, can write to the home or the user's cache unseen.
+add_test(NAME Fixture.emptyHome
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${MACCHIA_TEST_HOME})
+add_test(NAME Fixture.sampleBundle
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:macchia>
           -DSCENE=${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml
           -DBUNDLE=${MACCHIA_SAMPLE_BUNDLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_setup.cmake)
-add_test(NAME Fixture.homeStayedEmpty
-  COMMAND ${CMAKE_COMMAND} -DHOME_DIR=${MACCHIA_TEST_HOME}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_cleanup.cmake)
-set_tests_properties(Fixture.emptyHomeAndSampleBundle PROPERTIES FIXTURES_SETUP macchia
+foreach(f home sample)
+  add_test(NAME Fixture.homeStayedEmptyAfter_${f}
+    COMMAND ${CMAKE_COMMAND} -DHOME_DIR=${MACCHIA_TEST_HOME}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_cleanup.cmake)
+  set_tests_properties(Fixture.homeStayedEmptyAfter_${f} PROPERTIES FIXTURES_CLEANUP ${f})
+endforeach()
+set_tests_properties(Fixture.emptyHome PROPERTIES FIXTURES_SETUP home)
+set_tests_properties(Fixture.sampleBundle PROPERTIES FIXTURES_SETUP sample FIXTURES_REQUIRED home
   ENVIRONMENT "${MACCHIA_TEST_ENV}")
-set_tests_properties(Fixture.homeStayedEmpty PROPERTIES FIXTURES_CLEANUP macchia)
 
 # macchia_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
+# FIXTURE: home (the default) or sample (the test reads the sample bundle).
 function(macchia_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "FIXTURE" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_FIXTURE)
+    set(T_FIXTURE home)
+  endif()
   add_executable(${name} ${T_SOURCES} support/test_env.cpp)
   target_link_libraries(${name} PRIVATE macchia_test_support GTest::gtest_main ${T_LIBS})
+  target_precompile_headers(${name} REUSE_FROM macchia_test_support)
   macchia_target_settings(${name})
   # gtest_discover_tests flattens PROPERTIES into one list: only single-valued
   # properties are safe there (a list value, or an empty LABELS, shifts the rest).
-  set(props FIXTURES_REQUIRED macchia)
+  set(props FIXTURES_REQUIRED ${T_FIXTURE})
   if(T_LABELS)
     list(APPEND props LABELS ${T_LABELS})
   endif()
@@ -76,16 +93,16 @@ macchia_add_test(scatter_tests
   LIBS macchia::pipeline TBB::tbb)
 
 find_package(TinyGLTF CONFIG REQUIRED)
-macchia_add_test(mesh_tests
+macchia_add_test(mesh_tests FIXTURE sample
   SOURCES mesh/mesh_test.cpp
-  LIBS macchia::pipeline OpenImageIO::OpenImageIO)
+  LIBS macchia::pipeline macchia::bundle OpenImageIO::OpenImageIO)
 
-macchia_add_test(render_tests
+macchia_add_test(render_tests FIXTURE sample
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
   LIBS macchia::app
   LABELS gl)
 
-macchia_add_test(viewer_tests
+macchia_add_test(viewer_tests FIXTURE sample
   SOURCES viewer/viewer_test.cpp
   LIBS macchia::app
   LABELS gl)
@@ -95,11 +112,20 @@ add_test(NAME ViewerWindowSmokeUnderXvfb
   COMMAND xvfb-run -a -s "-screen 0 1280x720x24" $<TARGET_FILE:macchia> view
           ${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml --frames 5 --size 640x360)
 set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
-  FIXTURES_REQUIRED macchia ENVIRONMENT "${MACCHIA_TEST_ENV}")
+  FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
-macchia_add_test(core_tests
+macchia_add_test(core_tests FIXTURE sample
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp
           core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
   LIBS macchia::pipeline GDAL::GDAL)
 # The stage cache test runs cmake/CodeHash.cmake itself.
 target_compile_definitions(core_tests PRIVATE MACCHIA_CMAKE="${CMAKE_COMMAND}")
+
+# The layers (docs/development.md): no include goes up, and the check itself
+# fails on a tree that has one.
+add_test(NAME Layers.noLowerLayerIncludesAHigherOne
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+add_test(NAME Layers.theCheckFailsOnAnUpwardInclude
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/support/layer_violation
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+set_tests_properties(Layers.theCheckFailsOnAnUpwardInclude PROPERTIES WILL_FAIL TRUE)

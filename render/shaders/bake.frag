@@ -4,5 +4,5 @@ out vec4 oColour;
 void main() {
   vec3 n = normalize(vNormal);
   float shade = 0.55 + 0.45 * clamp(0.4 * n.z - 0.6 * n.y + 0.5, 0.0, 1.0); // lit from above and the front
-  oColour = vec4(pow(vColour, vec3(2.2)) * shade, 1.0);
+  oColour = vec4(srgbToLinear(vColour) * shade, 1.0);
 }

@@ -4,6 +4,11 @@ uniform vec3 uSunColour;   // linear radiance of direct sun
 uniform vec3 uCamera;      // local metres
 uniform float uHazeDensity; // per metre
 
+// sRGB-encoded colour to linear light (IEC 61966-2-1; geo/colour_space.hpp on the CPU).
+vec3 srgbToLinear(vec3 s) {
+  return mix(s / 12.92, pow((s + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), s));
+}
+
 vec3 skyColour(vec3 dir) {
   float e = clamp(dir.z, -0.2, 1.0);
   vec3 horizon = vec3(0.70, 0.78, 0.86);

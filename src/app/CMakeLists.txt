@@ -20,6 +20,7 @@ add_library(macchia::app ALIAS macchia_app)
 
 add_executable(macchia
   main.cpp
+  cli_options.cpp
   cmd_info.cpp
   cmd_build.cpp
   cmd_classify.cpp
@@ -30,6 +31,8 @@ add_executable(macchia
   cmd_walk.cpp
 )
 target_link_libraries(macchia PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)
+# CLI11 is header-only and in every subcommand's file: parse it once.
+target_precompile_headers(macchia PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string>)
 macchia_target_settings(macchia)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,4 +1,5 @@
 // `macchia compare SCENE_OR_DIR PHOTO -o DIR`: the scene from where a photo was taken.
+#include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "app/scene_or_bundle.hpp"
 #include "app/photo_compare.hpp"
@@ -16,24 +17,16 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
   auto photo = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto o = std::make_shared<bundle::CompareOptions>();
-  auto lat = std::make_shared<double>(), lon = std::make_shared<double>();
-  auto alt = std::make_shared<double>(), agl = std::make_shared<double>();
-  auto heading = std::make_shared<double>(), pitch = std::make_shared<double>();
-  auto fov = std::make_shared<double>(), sensor = std::make_shared<double>();
+  auto sensor = std::make_shared<double>();
   auto noRefine = std::make_shared<bool>(false);
   cmd->add_option("SCENE_OR_DIR", *input, "A scene file (.toml) or a bundle built by macchia build")
       ->required();
   cmd->add_option("PHOTO", *photo, "The photo (JPEG or any image OpenImageIO reads)")->required();
   cmd->add_option("-o,--output", *out, "Output folder")->required();
-  auto* oLat = cmd->add_option("--lat", *lat, "Camera latitude, degrees (overrides the EXIF GPS)");
-  auto* oLon = cmd->add_option("--lon", *lon, "Camera longitude, degrees");
-  auto* oAlt = cmd->add_option("--alt", *alt, "Camera height above sea level, metres");
-  auto* oAgl = cmd->add_option("--agl", *agl, "Camera height above the ground, metres");
-  auto* oHeading = cmd->add_option("--heading", *heading,
-                                   "Degrees clockwise from true north (overrides "
-                                   "GPSImgDirection)");
-  auto* oPitch = cmd->add_option("--pitch", *pitch, "Degrees, negative looks down (default 0)");
-  auto* oFov = cmd->add_option("--fov", *fov, "Horizontal field of view, degrees");
+  bundle::CameraRequest defaults;
+  defaults.pitchDeg = 0;
+  auto camera = std::make_shared<CameraOptions>(cmd, "compare", defaults,
+                                                "(default: the EXIF GPS position)");
   auto* oSensor = cmd->add_option("--sensor-width", *sensor,
                                   "Sensor width, mm: with the EXIF focal length gives the field "
                                   "of view when there is no 35 mm equivalent");
@@ -47,13 +40,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--no-refine", *noRefine, "Keep the EXIF camera as it is");
   cmd->callback([=, &exitCode] {
     bundle::CompareOptions opt = *o;
-    if (*oLat) opt.lat = *lat;
-    if (*oLon) opt.lon = *lon;
-    if (*oAlt) opt.altM = *alt;
-    if (*oAgl) opt.aglM = *agl;
-    if (*oHeading) opt.headingDeg = *heading;
-    if (*oPitch) opt.pitchDeg = *pitch;
-    if (*oFov) opt.fovDeg = *fov;
+    camera->applyTo(opt);
     if (*oSensor) opt.sensorWidthMm = *sensor;
     if (*noRefine) opt.iterations = 0;
     const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));

@@ -1,4 +1,5 @@
 // `macchia view SCENE_OR_DIR`: the real-time viewer.
+#include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "geo/error.hpp"
 #include "app/viewer/viewer_window.hpp"
@@ -18,14 +19,20 @@ void addViewCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("SCENE_OR_DIR", *input, "A scene file (live editing) or a built bundle")
       ->required();
   cmd->add_option("--size", *size, "Window size WxH");
+  bundle::CameraRequest defaults;
+  defaults.aglM = 40;
+  defaults.pitchDeg = -12;
+  auto camera = std::make_shared<CameraOptions>(cmd, "view", defaults,
+                                                "(default: the scene centre, 40 m up)");
   cmd->add_option("--frames", *frames, "Close after this many frames (0: run until closed)");
   cmd->add_option("--capture", *capture,
                   "With --frames: write the last frame, panel included, to this PNG");
   cmd->callback([=, &exitCode] {
-    int w = 0, h = 0;
-    if (std::sscanf(size->c_str(), "%dx%d", &w, &h) != 2 || w < 64 || h < 64)
-      throw InputError("view --size: expected WxH, got \"" + *size + "\"");
-    exitCode = app::runViewerWindow(*input, w, h, *frames, *capture);
+    const ImageSize sz = parseSize(*size, "view --size");
+    if (*frames < 0) throw InputError("view --frames: expected a count >= 0");
+    exitCode = app::runViewerWindow(*input, sz.width, sz.height, *frames, *capture,
+                                    camera->given() ? std::optional(camera->request())
+                                                    : std::nullopt);
   });
 }
 

@@ -1,4 +1,5 @@
 // `macchia walk SCENE_OR_DIR PATH -o DIR`: a camera path to frames (and a video).
+#include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "app/scene_or_bundle.hpp"
 #include "geo/error.hpp"
@@ -29,6 +30,11 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
   auto* oHeight = cmd->add_option("--height", *height, "Height above the ground, metres");
   auto* oSize = cmd->add_option("--size", *size, "Frame size WxH");
   cmd->add_flag("--fly", *fly, "Flying defaults (20 m/s, 60 m up) for a GPX track");
+  bundle::CameraRequest defaults;
+  defaults.pitchDeg = bundle::WalkPath{}.pitchDeg;
+  defaults.fovDeg = bundle::WalkPath{}.fovDeg;
+  auto camera = std::make_shared<CameraOptions>(cmd, "walk", defaults, "",
+                                                CameraOptions::Set::ViewOnly);
   cmd->callback([=, &exitCode] {
     const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
     bundle::WalkPath path = bundle::readWalkPath(*pathFile, bundle);
@@ -38,20 +44,25 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
       if (!path.heightGiven) path.heightM = 60;
     }
     if (*oFps) {
-      if (*fps < 0.1 || *fps > 120) throw InputError("walk --fps: expected 0.1..120");
+      if (!(*fps >= 0.1 && *fps <= 120)) throw InputError("walk --fps: expected 0.1..120");
       path.fps = *fps;
     }
     if (*oSpeed) {
-      if (!(*speed > 0)) throw InputError("walk --speed: expected a positive speed in m/s");
+      if (!(*speed >= 0.01 && *speed <= 10000))
+        throw InputError("walk --speed: expected a speed in 0.01..10000 m/s");
       path.speedMps = *speed;
     }
     if (*oHeight) {
-      if (!(*height > 0)) throw InputError("walk --height: expected a positive height in metres");
+      if (!(*height > 0 && *height <= 100000))
+        throw InputError("walk --height: expected a height in (0, 100000] metres");
       path.heightM = *height;
     }
-    if (*oSize && (std::sscanf(size->c_str(), "%dx%d", &path.width, &path.height) != 2 ||
-                   path.width < 8 || path.height < 8 || path.width > 8192 || path.height > 8192))
-      throw InputError("walk --size: expected WxH with 8..8192 pixels each, got \"" + *size + "\"");
+    if (*oSize) {
+      const ImageSize sz = parseSize(*size, "walk --size");
+      path.width = sz.width, path.height = sz.height;
+    }
+    if (auto f = camera->fovDeg()) path.fovDeg = *f;
+    if (auto p = camera->pitchDeg()) path.pitchDeg = *p;
     // Progress on stderr, about every 5 %, so stdout keeps only the summary.
     const auto progress = [](std::size_t done, std::size_t total) {
       const std::size_t step = std::max<std::size_t>(1, total / 20);

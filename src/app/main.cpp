@@ -2,13 +2,33 @@
 #include "app/commands.hpp"
 #include "geo/error.hpp"
 
+#include "app/cli_options.hpp"
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+constexpr const char* kVersion = "macchia 0.1.0";
+}
 
 int main(int argc, char** argv) {
+  // --version answers after any subcommand too, before anything is parsed or loaded.
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--") == 0) break;
+    if (std::strcmp(argv[i], "--version") == 0) {
+      std::printf("%s\n", kVersion);
+      return 0;
+    }
+  }
   CLI::App app{"Macchia: real Mediterranean landscapes from public geodata"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "macchia 0.1.0");
+  app.set_version_flag("--version", kVersion);
+  // --help shows each option's default.
+  app.option_defaults()->always_capture_default();
   int exitCode = 0;
   macchia::app::addInfoCommand(app, exitCode);
   macchia::app::addBuildCommand(app, exitCode);
@@ -18,6 +38,22 @@ int main(int argc, char** argv) {
   macchia::app::addViewCommand(app, exitCode);
   macchia::app::addCompareCommand(app, exitCode);
   macchia::app::addWalkCommand(app, exitCode);
+  // An unknown subcommand is named, with the closest one.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({}))
+      names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const auto near = macchia::app::closestName(argv[1], names);
+      std::string list;
+      for (const auto& n : names)
+        list += (list.empty() ? "" : ", ") + n;
+      std::fprintf(stderr, "macchia: unknown command '%s'%s (commands: %s; see macchia --help)\n",
+                   argv[1], near ? (" (did you mean '" + *near + "'?)").c_str() : "",
+                   list.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -56,8 +56,7 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
                                px = std::move(rgb)] { io::writeImage(file, w, h, 3, px.data()); });
     const auto& p = poses[f];
     const geo::LonLat ll = scene.frame.toLonLat(p.position.x, p.position.y);
-    const double ground = std::max(
-        geo::sampleBilinear(scene.elevationM, p.position.x, p.position.y), scene.seaLevelM);
+    const double ground = scene.surface().groundM(p.position.x, p.position.y);
     frames.push_back({{"frame", f + 1},
                       {"lat", ll.lat},
                       {"lon", ll.lon},

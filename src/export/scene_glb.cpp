@@ -1,5 +1,6 @@
 #include "export/scene_glb.hpp"
 
+#include "geo/colour_space.hpp"
 #include "io/image_file.hpp"
 #include "mesh/glb_builder.hpp"
 #include "models/plant_models.hpp"
@@ -60,7 +61,8 @@ json instancing(GlbBuilder& b, const std::vector<std::array<float, 3>>& t,
 
 SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
                             const Meshing& m, const Scattering& cover,
-                            const std::optional<Texturing>& texturing, std::size_t maxGrass) {
+                            const std::optional<Texturing>& texturing,
+                            const geo::TerrainSurface& surface, std::size_t maxGrass) {
   SceneGlbStats st;
   GlbBuilder b;
   json meshes = json::array(), nodes = json::array(), scene0 = json::array(),
@@ -117,9 +119,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
   scene0.push_back(int(nodes.size() - 1));
 
   // High cover: one node per species, its LOD 0 model instanced at every plant.
-  const auto ground = [&](double x, double y) {
-    return float(geo::sampleBilinear(geo.elevationM, x, y));
-  };
+  const auto ground = [&](double x, double y) { return float(surface.terrainM(x, y)); };
   json coverChildren = json::array();
   for (std::size_t s = 0; s < scene.scatter.species.size(); ++s) {
     const auto& sp = scene.scatter.species[s];
@@ -142,7 +142,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
       pos.push_back(gl(lod.positions[i][0], lod.positions[i][1], lod.positions[i][2]));
       nrm.push_back(gl(lod.normals[i][0], lod.normals[i][1], lod.normals[i][2]));
       for (int k = 0; k < 3; ++k)
-        col.push_back(std::pow(lod.colours[i][std::size_t(k)] / 255.0f, 2.2f)); // linear
+        col.push_back(float(geo::srgb8ToLinear(lod.colours[i][std::size_t(k)]))); // linear
     }
     materials.push_back(
         {{"name", sp.def.name},

@@ -1,7 +1,8 @@
 #pragma once
 // DIR/scene.glb: the whole scene in one glTF — terrain tiles (LOD 0), every
 // high-cover plant as an instance of its species' model (EXT_mesh_gpu_instancing,
-// used but not required), and a documented subset of the grass.
+// used but not required), and a documented subset of the grass, all standing on
+// `ground` (the drawn surface, as the renderer places them).
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
@@ -23,6 +24,6 @@ struct SceneGlbStats {
 SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
                             const Meshing& mesh, const Scattering& cover,
                             const std::optional<Texturing>& texturing,
-                            std::size_t maxGrass = 100000);
+                            const geo::TerrainSurface& ground, std::size_t maxGrass = 100000);
 
 } // namespace macchia::exporting

@@ -121,13 +121,15 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     showProgress("write", 0.2);
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
     showProgress("write", 0.4);
-    if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered);
+    const std::unique_ptr<geo::MeshSurface> drawn =
+        drawnSurface(geo, meshed, coast, scene.sea.seaLevelM);
+    if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered, *drawn);
     showProgress("write", 0.6);
     writeMeshOutputs(bundle, geo, meshed, textured);
     showProgress("write", 0.7);
     if (scattered) {
       const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, meshed,
-                                               *scattered, textured);
+                                               *scattered, textured, *drawn);
       exported = {{"plant_instances", st.plantInstances},
                   {"grass_instances", st.grassInstances},
                   {"grass_total", st.grassTotal}};

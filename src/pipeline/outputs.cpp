@@ -95,7 +95,8 @@ void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, c
 }
 
 void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                         const classify::Coast& coast, const Scattering& sc) {
+                         const classify::Coast& coast, const Scattering& sc,
+                         const geo::TerrainSurface& ground) {
   std::vector<scatter::SpeciesDef> defs;
   std::vector<std::string> names;
   for (const auto& s : scene.scatter.species)
@@ -124,12 +125,13 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
     char buf[512];
     for (const scatter::Plant& p : sc.plants) {
       const auto& d = defs[p.species];
-      const double z = geo::sampleBilinear(geo.elevationM, p.x, p.y);
+      const double z = ground.terrainM(p.x, p.y);
+      const double elevation = geo::sampleBilinear(geo.elevationM, p.x, p.y);
       const geo::LonLat ll = geo.frame.toLonLat(p.x, p.y);
       const double scale = p.radiusM / d.radiusM;
       std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.3f,%.3f,%.8f,%.8f,%.3f,%.2f,%.4f,%d,%.3f,%.3f\n",
                     d.name.c_str(), kKinds[int(d.kind)], double(p.x), double(p.y), z, ll.lon,
-                    ll.lat, z, p.rotation * 360.0 / 256.0, scale, int(p.age), double(p.radiusM),
+                    ll.lat, elevation, p.rotation * 360.0 / 256.0, scale, int(p.age), double(p.radiusM),
                     p.heightM * scale);
       f << buf;
     }

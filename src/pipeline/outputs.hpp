@@ -21,8 +21,10 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
 
 void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Texturing& t);
 
+// plants.csv's z_m is on `ground` (the drawn surface); elevation_m is the DEM's.
 void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                         const classify::Coast& coast, const Scattering& sc);
+                         const classify::Coast& coast, const Scattering& sc,
+                         const geo::TerrainSurface& ground);
 
 // terrain.glb, textured with the colour map when there is one.
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,

@@ -1,5 +1,6 @@
 #pragma once
 #include "geo/grid.hpp"
+#include "geo/terrain_surface.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -11,7 +12,7 @@ namespace macchia::scatter {
 struct CoverField {
   geo::GridSpec extent;                         // the DEM grid: nothing outside it
   const geo::Grid<std::uint8_t>* sea = nullptr; // DEM grid, 1 = sea
-  const geo::Grid<float>* shoreDistanceM = nullptr;
+  const geo::DemSurface* surface = nullptr; // its sea test: the shore distance
   std::vector<const geo::Grid<float>*> weights; // per species of the scene
 
   bool inside(double x, double y) const { return extent.contains(x, y); }
@@ -21,7 +22,7 @@ struct CoverField {
     const int c = std::clamp(int(std::floor(s.colOf(x) + 0.5)), 0, s.width - 1);
     const int r = std::clamp(int(std::floor(s.rowOf(y) + 0.5)), 0, s.height - 1);
     if ((*sea)(c, r)) return false;
-    return !shoreDistanceM || geo::sampleBilinear(*shoreDistanceM, x, y) >= 0.0;
+    return !surface || !surface->inSea(x, y);
   }
   double weight(int species, double x, double y) const {
     return geo::sampleBilinear(*weights[std::size_t(species)], x, y);

@@ -119,6 +119,7 @@ struct SpeciesSpec {
 struct ScatterSettings {
   std::uint64_t seed = 1;           // copy of scene.seed
   std::optional<double> splatCellM; // copy of texturing.cell_m: the weight grid is the splat grid
+  double seaLevelM = 0.5;           // copy of sea.sea_level_m: the surface cover grows on
   double regionM = 128.0;           // render regions (and terrain tiles are whole multiples)
   double grassCellM = 2.0;          // jittered grid cell
   double grassDensity = 1.0;        // scales grass weights (no-grass share below)

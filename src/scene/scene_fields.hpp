@@ -326,6 +326,7 @@ template <class V> void fields(V& v, SpeciesSpec& s) {
 template <class V> void fields(V& v, ScatterOptions& s) {
   v.copy("scene.seed", s.seed);
   v.copy("texturing.cell_m", s.splatCellM);
+  v.copy("sea.sea_level_m", s.seaLevelM);
   v.leaf("scatter.region_m", s.regionM);
   v.leaf("scatter.grass_cell_m", s.grassCellM);
   v.leaf("scatter.grass_density", s.grassDensity, Offer{"grass density", 0, 4});

@@ -410,6 +410,7 @@ void resolveCopies(Scene& s) {
   s.texturing.maxImagePixels = s.georeference.limits.maxImagePixels;
   s.scatter.seed = s.seed;
   s.scatter.splatCellM = s.texturing.cellM;
+  s.scatter.seaLevelM = s.sea.seaLevelM;
   s.mesh.seaLevelM = s.sea.seaLevelM;
 }
 

@@ -40,4 +40,15 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo, const 
   return out;
 }
 
+std::unique_ptr<geo::MeshSurface> drawnSurface(const Georeferenced& geo, const Meshing& m,
+                                               const classify::Coast& coast, double seaLevelM) {
+  auto s = std::make_unique<geo::MeshSurface>(geo.elevationM, seaLevelM, &coast.distanceToShoreM);
+  for (const mesh::Tile& t : m.mesh.tiles)
+    if (!t.lods.empty())
+      s->addTriangles(t.lods[0].positions.front().data(), 3, t.lods[0].positions.size(),
+                      t.lods[0].indices.data(), t.lods[0].indices.size());
+  s->finish();
+  return s;
+}
+
 } // namespace macchia

@@ -3,7 +3,10 @@
 #include "classify/coast.hpp"
 #include "mesh/terrain_mesh.hpp"
 #include "scene/scene.hpp"
+#include "geo/terrain_surface.hpp"
 #include "stages/georeference.hpp"
+
+#include <memory>
 
 namespace macchia {
 
@@ -11,6 +14,11 @@ struct Meshing {
   mesh::TerrainMesh mesh;
   double seconds = 0;
 };
+
+// The surface the renderer draws (LOD 0 of the tiles), with the shore distance
+// as its sea test: exports place cover on it.
+std::unique_ptr<geo::MeshSurface> drawnSurface(const Georeferenced& geo, const Meshing& m,
+                                               const classify::Coast& coast, double seaLevelM);
 
 Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
                     const classify::Coast& coast);

@@ -32,7 +32,8 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   scatter::CoverField field;
   field.extent = geo.elevationM.spec();
   field.sea = &coast.sea;
-  field.shoreDistanceM = &coast.distanceToShoreM;
+  const geo::DemSurface surface(geo.elevationM, options.seaLevelM, &coast.distanceToShoreM);
+  field.surface = &surface;
   for (const auto& g : w)
     field.weights.push_back(&g);
   std::vector<scatter::SpeciesDef> defs;

@@ -1,5 +1,7 @@
 #include "stages/texturing.hpp"
 
+#include "geo/colour_space.hpp"
+
 #include "geo/error.hpp"
 #include "weights/weighting.hpp"
 
@@ -67,15 +69,8 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   // image's colour, so the place reads as itself from the air. Mixed in linear
   // light, where the image has data and above the coastal band.
   if (classes && options.imageBlend > 0) {
-    auto lin = [](double s) {
-      s /= 255.0;
-      return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-    };
-    auto srgb = [](double l) {
-      l = std::clamp(l, 0.0, 1.0);
-      return std::uint8_t(
-          std::lround(255.0 * (l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055)));
-    };
+    const auto lin = geo::srgb8ToLinear;
+    const auto srgb = geo::linearToSrgb8;
     const auto& img = classes->corrected;
     geo::Grid<geo::Rgb8>& cm = out.splat.colourMap;
     for (int r = 0; r < cm.height(); ++r)

@@ -1,34 +1,13 @@
 #include "texturing/splat.hpp"
 
+#include "geo/colour_space.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 namespace macchia::texturing {
-
-namespace {
-double toLinear(double s255) {
-  const double s = s255 / 255.0;
-  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-}
-// Linear light to sRGB bytes through a table (16 K steps: within 0.2 levels).
-struct SrgbEncoder {
-  static constexpr int kSteps = 16384;
-  std::vector<std::uint8_t> table;
-  SrgbEncoder()
-      : table(kSteps + 1) {
-    for (int i = 0; i <= kSteps; ++i) {
-      const double l = double(i) / kSteps;
-      const double s = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
-      table[std::size_t(i)] = std::uint8_t(std::lround(s * 255.0));
-    }
-  }
-  std::uint8_t operator()(double l) const {
-    return table[std::size_t(std::lround(std::clamp(l, 0.0, 1.0) * kSteps))];
-  }
-};
-} // namespace
 
 SplatMaps computeSplat(const weights::GridWeighting& weighting,
                        const std::vector<std::array<double, 3>>& meanSrgb, int fallback) {
@@ -41,11 +20,11 @@ SplatMaps computeSplat(const weights::GridWeighting& weighting,
   const int mapCount = (n + 3) / 4;
   out.maps.assign(std::size_t(mapCount), std::vector<std::uint8_t>(g.cells() * 4, 0));
   out.colourMap = geo::Grid<geo::Rgb8>(g);
-  const SrgbEncoder toSrgb8;
+  const geo::Srgb8Encoder toSrgb8;
   std::vector<std::array<double, 3>> lin(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
     for (int c = 0; c < 3; ++c)
-      lin[k][c] = toLinear(meanSrgb[k][c]);
+      lin[k][c] = geo::srgb8ToLinear(meanSrgb[k][c]);
 
   // Per-row partial sums, joined in row order: the thread count never changes a result.
   std::vector<std::vector<double>> rowCoverage(static_cast<std::size_t>(g.height),

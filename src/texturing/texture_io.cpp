@@ -1,3 +1,4 @@
+#include "geo/colour_space.hpp"
 #include "geo/error.hpp"
 #include "texturing/texture.hpp"
 
@@ -22,9 +23,7 @@ void computeMeanColour(Texture& t) {
   float lin[3];
   level.getpixel(0, 0, lin, 3);
   for (int c = 0; c < 3; ++c) {
-    const double l = std::clamp(double(lin[c]), 0.0, 1.0);
-    const double s = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
-    t.meanSrgb[c] = 255.0 * s;
+    t.meanSrgb[c] = 255.0 * geo::linearToSrgb(std::clamp(double(lin[c]), 0.0, 1.0));
   }
   t.mipLevels = levels;
 }

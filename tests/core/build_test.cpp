@@ -10,22 +10,8 @@ using namespace macchia;
 namespace fs = std::filesystem;
 
 namespace {
-std::string firstBuildStderr;
-
-// Builds the sample once per test binary into `name`.
-fs::path buildSample(const std::string& name) {
-  const fs::path out = test::freshDir(name) / "haifa";
-  // No cache: both builds compute every stage, so this checks determinism.
-  const auto r =
-      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "--no-cache"});
-  EXPECT_EQ(r.exitCode, 0) << r.err;
-  if (firstBuildStderr.empty()) firstBuildStderr = r.err;
-  return out;
-}
-
 const fs::path& sampleBuild() {
-  static const fs::path p = buildSample("build_a");
-  return p;
+  return test::sampleBundle();
 }
 
 // Timings are the only thing allowed to differ: every "seconds" key, and the
@@ -81,8 +67,22 @@ TEST(Build, reportCarriesTheContractKeys) {
   EXPECT_EQ(j["frame"]["extent_lonlat"].size(), 4u);
 }
 
-TEST(Build, sameSceneGivesByteIdenticalOutputs) {
-  const fs::path again = buildSample("build_b");
+// A build without the cache computes every stage: it must match the fixture's
+// bundle (built through the stage cache) byte for byte, and show progress for
+// every stage (stderr is not a terminal here: one line per stage as it
+// starts), in pipeline order.
+TEST(Build, sameSceneGivesByteIdenticalOutputsAndShowsEveryStage) {
+  const fs::path again = test::freshDir("build_b") / "haifa";
+  const auto r = test::runMacchia(
+      {"build", test::sampleScene().string(), "-o", again.string(), "--no-cache"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  std::size_t at = 0;
+  for (const char* stage :
+       {"georeference", "classify", "coast", "texture", "scatter", "mesh", "write"}) {
+    const std::size_t p = r.err.find("  " + std::string(stage) + " ...\n", at);
+    ASSERT_NE(p, std::string::npos) << stage << " in:\n" << r.err;
+    at = p + 1;
+  }
   std::size_t compared = 0;
   for (const auto& e : fs::recursive_directory_iterator(sampleBuild())) {
     if (e.is_directory()) continue;
@@ -98,19 +98,6 @@ TEST(Build, sameSceneGivesByteIdenticalOutputs) {
     ++compared;
   }
   EXPECT_GE(compared, 25u);
-}
-
-// Every stage that runs shows progress (stderr is not a terminal here: one line
-// per stage as it starts), in pipeline order.
-TEST(Build, showsProgressForEveryStageInOrder) {
-  sampleBuild();
-  std::size_t at = 0;
-  for (const char* stage :
-       {"georeference", "classify", "coast", "texture", "scatter", "mesh", "write"}) {
-    const std::size_t p = firstBuildStderr.find("  " + std::string(stage) + " ...\n", at);
-    ASSERT_NE(p, std::string::npos) << stage << " in:\n" << firstBuildStderr;
-    at = p + 1;
-  }
 }
 
 TEST(Build, leavesNoStagingFolderBehind) {

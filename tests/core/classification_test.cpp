@@ -118,10 +118,7 @@ TEST(SampleCoast, everyRingIsClosedAndFreeOfSelfIntersections) {
 }
 
 TEST(SampleCoast, geoJsonOpensInGdalWithItsCrs) {
-  const fs::path out = test::freshDir("coast_json") / "b";
-  const auto r =
-      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const fs::path out = test::sampleBundle();
   geo::initGdal();
   GDALDataset* ds = GDALDataset::Open((out / "coast.geojson").c_str(), GDAL_OF_VECTOR);
   ASSERT_TRUE(ds);

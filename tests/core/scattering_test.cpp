@@ -16,14 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path& sampleBuild() {
-  static const fs::path out = [] {
-    const fs::path o = test::freshDir("scatter_sample") / "b";
-    const auto r =
-        test::runMacchia({"build", test::sampleScene().string(), "-o", o.string(), "-q"});
-    EXPECT_EQ(r.exitCode, 0) << r.err;
-    return o;
-  }();
-  return out;
+  return test::sampleBundle();
 }
 
 std::string sceneError(const std::string& species) {

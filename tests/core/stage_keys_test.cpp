@@ -94,7 +94,7 @@ void expectEveryFieldChangesTheKey(const Options& options, Key key, const char* 
   ASSERT_GT(counter.count, 4u) << stage;
   for (std::size_t k = 0; k < counter.count; ++k) {
     Options changed = options;
-    Perturb p(k, test::sampleScene());
+    Perturb p(k, test::sampleDir() / "walk_ridge.toml");
     fields(p, changed);
     EXPECT_NE(key(changed), base) << stage << ": changing " << p.where << " kept the key";
   }

@@ -1,10 +1,6 @@
 #include <gtest/gtest.h>
 
-// tinygltf as a strict reader; images are checked to be there, not decoded.
-#define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
+// tinygltf as a strict reader (its implementation is in macchia_bundle).
 #include "geo/synthetic_terrain.hpp"
 #include "io/image_file.hpp"
 #include "mesh/gltf_writer.hpp"
@@ -243,10 +239,7 @@ TEST(SampleMesh, keepsTheShorelineAndTheBoundOnTheRealDem) {
 }
 
 TEST(Gltf, terrainGlbPassesTheKhronosValidatorAndParsesBack) {
-  const fs::path out = test::freshDir("gltf") / "b";
-  const auto r =
-      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const fs::path out = test::sampleBundle();
   const auto report = test::validateGltf(out / "terrain.glb");
   EXPECT_EQ(report["errors"], 0) << report.dump();
   EXPECT_EQ(report["warnings"], 0) << report.dump();
@@ -333,10 +326,7 @@ TEST(MeshCommand, printsTheFiguresAndWritesValidGltf) {
 }
 
 TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
-  const fs::path out = test::freshDir("scene_glb") / "b";
-  const auto r =
-      test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const fs::path out = test::sampleBundle();
   const auto report = test::validateGltf(out / "scene.glb");
   EXPECT_EQ(report["errors"], 0) << report.dump();
   EXPECT_EQ(report["warnings"], 0) << report.dump();

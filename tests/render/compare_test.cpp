@@ -18,14 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path& sampleDir() {
-  static const fs::path out = [] {
-    const fs::path o = test::freshDir("compare_bundle") / "haifa";
-    const auto r =
-        test::runMacchia({"build", test::sampleScene().string(), "-o", o.string(), "-q"});
-    EXPECT_EQ(r.exitCode, 0) << r.err;
-    return o;
-  }();
-  return out;
+  return test::sampleBundle();
 }
 const bundle::SceneBundle& sample() {
   static const bundle::SceneBundle b = bundle::loadBundle(sampleDir());
@@ -165,8 +158,9 @@ fs::path writePath(const std::string& name, const std::string& walk, bool middle
                          "\n[[waypoints]]\nlat = 32.800\nlon = 34.986\n");
   return p;
 }
+// The ground the walk stands on: the drawn surface (what the camera sees).
 double groundAt(const glm::dvec3& p) {
-  return std::max(geo::sampleBilinear(sample().elevationM, p.x, p.y), sample().seaLevelM);
+  return sample().surface().groundM(p.x, p.y);
 }
 } // namespace
 

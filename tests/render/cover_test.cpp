@@ -83,13 +83,7 @@ TEST(CoverSelection, lodFallsWithDistanceAndBothLodsDrawInTheCrossFadeBand) {
 
 namespace {
 const SceneBundle& sample() {
-  static const SceneBundle b = [] {
-    const fs::path out = test::freshDir("cover_bundle") / "haifa";
-    const auto r =
-        test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
-    EXPECT_EQ(r.exitCode, 0) << r.err;
-    return loadBundle(out);
-  }();
+  static const SceneBundle b = loadBundle(test::sampleBundle());
   return b;
 }
 CameraPose pose(double lat, double lon, double agl, double heading, double pitch, double fov) {

@@ -13,13 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const bundle::SceneBundle& sample() {
-  static const bundle::SceneBundle b = [] {
-    const fs::path out = test::freshDir("render_bundle") / "haifa";
-    const auto r =
-        test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
-    EXPECT_EQ(r.exitCode, 0) << r.err;
-    return bundle::loadBundle(out);
-  }();
+  static const bundle::SceneBundle b = bundle::loadBundle(test::sampleBundle());
   return b;
 }
 

@@ -16,6 +16,8 @@ struct Field {
   geo::GridSpec dem{40, 30, 0, 300, 10};
   geo::Grid<std::uint8_t> sea{dem, 0};
   geo::Grid<float> shore{dem, 100.0f};
+  geo::Grid<float> elevation{dem, 10.0f};
+  geo::DemSurface surface{elevation, 0.5, &shore};
   std::vector<geo::Grid<float>> w;
   CoverField field;
   explicit Field(std::vector<float> weights, bool withSea = true) {
@@ -27,7 +29,7 @@ struct Field {
       w.emplace_back(geo::GridSpec{80, 60, 0, 300, 5}, v);
     field.extent = dem;
     field.sea = &sea;
-    field.shoreDistanceM = &shore;
+    field.surface = &surface;
     for (auto& g : w)
       field.weights.push_back(&g);
   }

@@ -22,6 +22,18 @@ fs::path sampleScene() {
 fs::path macchiaExe() {
   return fs::path(MACCHIA_EXE);
 }
+const fs::path& sampleBundle() {
+  static const fs::path p = [] {
+    const fs::path b(MACCHIA_SAMPLE_BUNDLE);
+    // Run outside ctest (no fixture), the test builds it itself.
+    if (!fs::exists(b / "report.json")) {
+      const auto r = runMacchia({"build", sampleScene().string(), "-o", b.string(), "-q"});
+      EXPECT_EQ(r.exitCode, 0) << r.err;
+    }
+    return b;
+  }();
+  return p;
+}
 
 fs::path freshDir(const std::string& name) {
   // ctest runs tests in parallel processes: the test's own name keeps folders apart.
@@ -79,6 +91,30 @@ void writeFile(const fs::path& p, const std::string& contents) {
 
 bool dirIsEmptyOrMissing(const fs::path& p) {
   return !fs::exists(p) || fs::is_empty(p);
+}
+
+std::string sampleSceneText(bool crop) {
+  std::string s = readFile(sampleScene());
+  for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif"}) {
+    const std::string q = std::string(1, '"').append(f).append(1, '"'); // (GCC 12 PR105651)
+    const auto pos = s.find(q);
+    EXPECT_NE(pos, std::string::npos) << q;
+    if (pos != std::string::npos)
+      s.replace(pos, q.size(), (sampleDir() / f).string().insert(0, 1, '"').append(1, '"'));
+  }
+  if (crop) {
+    const std::string frame = "[frame]\n";
+    const auto pos = s.find(frame);
+    EXPECT_NE(pos, std::string::npos);
+    if (pos != std::string::npos)
+      s.insert(pos + frame.size(), "extent_lonlat = [34.955, 32.795, 34.985, 32.82]\n");
+  }
+  return s;
+}
+
+fs::path writeSampleScene(const fs::path& dir, bool crop) {
+  writeFile(dir / "scene.toml", sampleSceneText(crop));
+  return dir / "scene.toml";
 }
 
 std::string sceneErrorOf(const std::string& toml, const std::string& dirName) {

@@ -10,6 +10,9 @@ namespace macchia::test {
 std::filesystem::path sampleDir();   // data_samples/haifa_carmel
 std::filesystem::path sampleScene(); // .../scene.toml
 std::filesystem::path macchiaExe();
+// The sample built once per test run by the ctest fixture (tests/CMakeLists.txt):
+// read it, never write into it (copy it first).
+const std::filesystem::path& sampleBundle();
 
 // A fresh empty folder under the build tree, removed at process exit? No: kept
 // for inspection after a failure; recreated on each call with the same name.
@@ -30,6 +33,14 @@ RunResult runMacchia(const std::vector<std::string>& args);
 std::string readFile(const std::filesystem::path& p);
 void writeFile(const std::filesystem::path& p, const std::string& contents);
 bool dirIsEmptyOrMissing(const std::filesystem::path& p);
+
+// The sample scene as text with its input paths made absolute, so a copy can
+// live anywhere; with `crop`, its frame cut to a 2.8 x 2.8 km block of the
+// Haifa coast (sea, port, city, Carmel slopes: every class and stage) that
+// builds in a fraction of the time, for tests that build more than once.
+std::string sampleSceneText(bool crop);
+// Writes it as `dir`/scene.toml and returns that path.
+std::filesystem::path writeSampleScene(const std::filesystem::path& dir, bool crop);
 
 // Writes `toml` as s.toml in a fresh folder `dirName` and loads it: the
 // InputError's message, or "" when the scene is valid.

@@ -36,13 +36,7 @@ public:
 };
 
 const SceneBundle& sample() {
-  static const SceneBundle b = [] {
-    const fs::path out = test::freshDir("viewer_bundle") / "haifa";
-    const auto r =
-        test::runMacchia({"build", test::sampleScene().string(), "-o", out.string(), "-q"});
-    EXPECT_EQ(r.exitCode, 0) << r.err;
-    return loadBundle(out);
-  }();
+  static const SceneBundle b = loadBundle(test::sampleBundle());
   return b;
 }
 
@@ -84,10 +78,7 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
   target.bind();
   Script in;
   FakeClock clock;
-  const fs::path dir = test::freshDir("viewer_walk_bundle") / "haifa";
-  ASSERT_EQ(
-      test::runMacchia({"build", test::sampleScene().string(), "-o", dir.string(), "-q"}).exitCode,
-      0);
+  const fs::path dir = test::sampleBundle();
   ViewerApp app(dir.string(), in, clock);
   CameraRequest r;
   r.lat = 32.8070, r.lon = 34.9832, r.aglM = 1.7, r.headingDeg = 60;

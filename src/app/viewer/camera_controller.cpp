@@ -12,11 +12,11 @@ CameraController::CameraController(const SceneBundle& scene, CameraPose start)
     , pose_(start) {}
 
 double CameraController::groundAt(double x, double y) const {
-  return std::max(geo::sampleBilinear(scene_->elevationM, x, y), scene_->seaLevelM);
+  return scene_->surface().groundM(x, y);
 }
 
 bool CameraController::inSea(double x, double y) const {
-  return geo::sampleBilinear(scene_->shoreDistanceM, x, y) < 0.0;
+  return scene_->surface().inSea(x, y);
 }
 
 void CameraController::setWalking(bool w) {

@@ -17,7 +17,8 @@ using namespace render;
 
 namespace fs = std::filesystem;
 
-ViewerApp::ViewerApp(const std::string& input, InputSource& in, Clock& clock)
+ViewerApp::ViewerApp(const std::string& input, InputSource& in, Clock& clock,
+                     const std::optional<CameraRequest>& first)
     : in_(in)
     , clock_(clock) {
   cache_ = cache::StageCache::defaultLocation();
@@ -38,6 +39,7 @@ ViewerApp::ViewerApp(const std::string& input, InputSource& in, Clock& clock)
   CameraRequest start;
   start.aglM = 40;
   start.pitchDeg = -12;
+  if (first) start = *first;
   controller_ = std::make_unique<CameraController>(*bundle_, resolveCamera(*bundle_, start));
 }
 

@@ -20,7 +20,9 @@ using render::Renderer;
 class ViewerApp {
 public:
   // `input`: a scene file (live editing on) or a bundle folder (view only).
-  ViewerApp(const std::string& input, InputSource& in, Clock& clock);
+  // `start`: the first camera (default: the scene centre, 40 m up, looking down 12°).
+  ViewerApp(const std::string& input, InputSource& in, Clock& clock,
+            const std::optional<CameraRequest>& start = {});
   ~ViewerApp();
   // One frame: input, camera, a finished rebuild swapped in, drawing. Returns false to quit.
   bool frame(int width, int height);

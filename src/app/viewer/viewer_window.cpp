@@ -143,7 +143,7 @@ void panel(ViewerApp& app, std::string& saveAs) {
 } // namespace
 
 int runViewerWindow(const std::string& input, int width, int height, int maxFrames,
-                    const std::string& capture) {
+                    const std::string& capture, const std::optional<CameraRequest>& start) {
   if (!glfwInit())
     throw InputError("view: GLFW cannot start (is there a display? set DISPLAY or use xvfb-run)");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
@@ -168,7 +168,7 @@ int runViewerWindow(const std::string& input, int width, int height, int maxFram
   {
     GlfwInput in(w);
     GlfwClock clock;
-    ViewerApp app(input, in, clock);
+    ViewerApp app(input, in, clock, start);
     std::string saveAs = std::filesystem::is_directory(input) ? "" : input + ".edited.toml";
     for (int n = 0; maxFrames <= 0 || n < maxFrames; ++n) {
       glfwPollEvents();
