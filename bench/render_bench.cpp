@@ -34,8 +34,13 @@ void frame(benchmark::State& state, double lat, double lon, double agl, double h
   render::RenderTarget target(1280, 720, 4);
   target.bind();
   render::FrameStats st = renderer.draw(pose, 1280, 720); // warm-up
-  for (auto _ : state)
+  double gpuMs = 0;
+  for (auto _ : state) {
     st = renderer.draw(pose, 1280, 720);
+    // draw() never waits for the GPU; a benchmark frame ends when the GPU is done.
+    gpuMs += renderer.gpuFrameMs(true);
+  }
+  state.counters["gpu_ms"] = gpuMs / double(std::max<benchmark::IterationCount>(1, state.iterations()));
   state.counters["triangles"] = double(st.triangles);
   state.counters["tiles"] = st.tilesDrawn;
   state.counters["billboards"] = double(st.billboards);

@@ -3,8 +3,11 @@
 #include "geo/error.hpp"
 #include "geo/geotiff.hpp"
 
+#include <cstdint>
+#include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
-#include <tiny_gltf.h>
+#include "bundle/tiny_gltf.hpp"
 
 namespace macchia::bundle {
 
@@ -75,9 +78,18 @@ const geo::TerrainSurface& SceneBundle::surface() const {
   return *surface_.surface;
 }
 
-SceneBundle loadBundle(const fs::path& dir) {
+struct BundleReader::Files {
+  // Parsed once on first use: a region's parts are cut from them.
+  std::once_flag tilesOnce, grassOnce, plantsOnce;
+  std::vector<TileData> tiles;
+  scatter::GrassField grass;
+  std::vector<std::vector<scatter::PlantRow>> plantsPerRegion;
+};
+
+BundleReader::BundleReader(const fs::path& dir)
+    : files_(std::make_shared<Files>()) {
+  SceneBundle& b = header_;
   if (!fs::is_directory(dir)) throw InputError("render: no scene bundle at " + dir.string());
-  SceneBundle b;
   b.dir = dir;
   nlohmann::json report;
   try {
@@ -93,38 +105,9 @@ SceneBundle loadBundle(const fs::path& dir) {
                      " lacks a key the renderer needs (" + e.what() + ")");
   }
 
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                           const unsigned char*, int, void*) { return true; },
-                        nullptr);
-  std::string err, warn;
-  if (!loader.LoadBinaryFromFile(&model, &err, &warn, need(dir, "terrain.glb").string()))
-    throw InputError("render: cannot read " + (dir / "terrain.glb").string() + " (" + err + ")");
-  for (int n : model.scenes.at(0).nodes) {
-    const tinygltf::Node& node = model.nodes.at(std::size_t(n));
-    TileData t;
-    if (node.extras.Has("tile")) {
-      t.col = node.extras.Get("tile").Get(0).GetNumberAsInt();
-      t.row = node.extras.Get("tile").Get(1).GetNumberAsInt();
-    }
-    t.lods.push_back(lodFromNode(model, node));
-    auto lod = node.extensions.find("MSFT_lod");
-    if (lod != node.extensions.end())
-      for (std::size_t i = 0; i < lod->second.Get("ids").ArrayLen(); ++i)
-        t.lods.push_back(lodFromNode(
-            model,
-            model.nodes.at(std::size_t(lod->second.Get("ids").Get(int(i)).GetNumberAsInt()))));
-    t.boxMin = {1e30f, 1e30f, 1e30f};
-    t.boxMax = {-1e30f, -1e30f, -1e30f};
-    const auto& v = t.lods[0].vertices;
-    for (std::size_t i = 0; i < v.size(); i += 8)
-      for (int k = 0; k < 3; ++k)
-        t.boxMin[k] = std::min(t.boxMin[k], v[i + k]),
-        t.boxMax[k] = std::max(t.boxMax[k], v[i + k]);
-    b.tiles.push_back(std::move(t));
-  }
-
+  if (report.contains("scatter") && report["scatter"].contains("region_m"))
+    regionM_ = report["scatter"]["region_m"].get<double>();
+  regions_ = scatter::RegionGrid::over(b.grid, regionM_);
   if (report.contains("splat")) {
     const auto& s = report["splat"];
     for (const auto& t : s.at("textures")) {
@@ -161,11 +144,95 @@ SceneBundle loadBundle(const fs::path& dir) {
       throw InputError("render: " + (dir / "species.json").string() + " is broken (" + e.what() +
                        ")");
     }
-    b.grass = scatter::readGrassFile(need(dir, "grass.bin").string());
-    b.plants = scatter::readPlantsCsv(need(dir, "plants.csv").string());
   }
   b.elevationM = geo::readLocalGeoTiff(need(dir, "dem_local.tif").string(), b.frame);
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
+}
+
+const std::vector<TileData>& BundleReader::terrainTiles() const {
+  std::call_once(files_->tilesOnce, [&] {
+    const fs::path& dir = header_.dir;
+    tinygltf::Model model;
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                             const unsigned char*, int, void*) { return true; },
+                          nullptr);
+    std::string err, warn;
+    if (!loader.LoadBinaryFromFile(&model, &err, &warn, need(dir, "terrain.glb").string()))
+      throw InputError("render: cannot read " + (dir / "terrain.glb").string() + " (" + err + ")");
+    for (int n : model.scenes.at(0).nodes) {
+      const tinygltf::Node& node = model.nodes.at(std::size_t(n));
+      TileData t;
+      if (node.extras.Has("tile")) {
+        t.col = node.extras.Get("tile").Get(0).GetNumberAsInt();
+        t.row = node.extras.Get("tile").Get(1).GetNumberAsInt();
+      }
+      t.lods.push_back(lodFromNode(model, node));
+      auto lod = node.extensions.find("MSFT_lod");
+      if (lod != node.extensions.end())
+        for (std::size_t i = 0; i < lod->second.Get("ids").ArrayLen(); ++i)
+          t.lods.push_back(lodFromNode(
+              model,
+              model.nodes.at(std::size_t(lod->second.Get("ids").Get(int(i)).GetNumberAsInt()))));
+      t.boxMin = {1e30f, 1e30f, 1e30f};
+      t.boxMax = {-1e30f, -1e30f, -1e30f};
+      const auto& v = t.lods[0].vertices;
+      for (std::size_t i = 0; i < v.size(); i += 8)
+        for (int k = 0; k < 3; ++k)
+          t.boxMin[k] = std::min(t.boxMin[k], v[i + k]),
+          t.boxMax[k] = std::max(t.boxMax[k], v[i + k]);
+      files_->tiles.push_back(std::move(t));
+    }
+  });
+  return files_->tiles;
+}
+
+std::optional<TileData> BundleReader::terrainTile(int col, int row) const {
+  for (const TileData& t : terrainTiles())
+    if (t.col == col && t.row == row) return t;
+  return std::nullopt;
+}
+
+bool BundleReader::hasCover() const {
+  return !header_.species.empty();
+}
+
+const scatter::GrassField& BundleReader::grassField() const {
+  std::call_once(files_->grassOnce, [&] {
+    if (hasCover()) files_->grass = scatter::readGrassFile(need(header_.dir, "grass.bin").string());
+  });
+  return files_->grass;
+}
+
+std::vector<scatter::GrassInstance> BundleReader::grass(int region) const {
+  const scatter::GrassField& g = grassField();
+  if (region < 0 || std::size_t(region) >= g.perRegion.size()) return {};
+  return g.perRegion[std::size_t(region)];
+}
+
+std::vector<scatter::PlantRow> BundleReader::plants(int region) const {
+  std::call_once(files_->plantsOnce, [&] {
+    files_->plantsPerRegion.assign(std::size_t(regions_.count()), {});
+    if (!hasCover()) return;
+    for (scatter::PlantRow& p : scatter::readPlantsCsv(need(header_.dir, "plants.csv").string())) {
+      const int r = regions_.indexOf(p.x, p.y);
+      if (r >= 0) files_->plantsPerRegion[std::size_t(r)].push_back(std::move(p));
+    }
+  });
+  if (region < 0 || std::size_t(region) >= files_->plantsPerRegion.size()) return {};
+  return files_->plantsPerRegion[std::size_t(region)];
+}
+
+SceneBundle loadBundle(const fs::path& dir) {
+  const BundleReader reader(dir);
+  SceneBundle b = reader.header();
+  b.tiles = reader.terrainTiles();
+  if (reader.hasCover()) {
+    b.grass = reader.grassField();
+    for (int r = 0; r < reader.regions().count(); ++r)
+      for (scatter::PlantRow& p : reader.plants(r))
+        b.plants.push_back(std::move(p));
+  }
   return b;
 }
 

@@ -11,6 +11,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -75,8 +76,35 @@ private:
   mutable SurfaceCache surface_;
 };
 
-// Reads DIR: report.json, terrain.glb, the splat and colour maps, textures/,
-// dem_local.tif and shore_distance.tif. Throws InputError naming a missing or
+// A bundle read region by region — a region is a scatter.region_m square of
+// the DEM grid, and a terrain tile covers whole regions — so that a viewer can
+// page in what is near and drop what is far. The constructor reads the index
+// (report.json, species.json), the grids and the textures; tiles, grass and
+// plants are read on first request. Copies share what was read; thread-safe.
+class BundleReader {
+public:
+  explicit BundleReader(const std::filesystem::path& dir);
+  // Everything but tiles, grass and plants.
+  const SceneBundle& header() const { return header_; }
+  const scatter::RegionGrid& regions() const { return regions_; }
+  bool hasCover() const;
+  const std::vector<TileData>& terrainTiles() const;
+  std::optional<TileData> terrainTile(int col, int row) const;
+  std::vector<scatter::GrassInstance> grass(int region) const;
+  const scatter::GrassField& grassField() const;
+  std::vector<scatter::PlantRow> plants(int region) const;
+
+private:
+  struct Files;
+  SceneBundle header_;
+  double regionM_ = 128.0;
+  scatter::RegionGrid regions_;
+  std::shared_ptr<Files> files_;
+};
+
+// The whole bundle at once (what the renderer draws today): DIR's report.json,
+// terrain.glb, the splat and colour maps, textures/, dem_local.tif,
+// shore_distance.tif and the cover. Throws InputError naming a missing or
 // broken file.
 SceneBundle loadBundle(const std::filesystem::path& dir);
 

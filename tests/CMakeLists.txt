@@ -77,7 +77,7 @@ endfunction()
 
 macchia_add_test(geo_tests
   SOURCES geo/local_frame_test.cpp geo/raster_source_test.cpp geo/terrain_params_test.cpp
-          geo/synthetic_terrain_test.cpp
+          geo/synthetic_terrain_test.cpp geo/terrain_surface_test.cpp
   LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
 
 macchia_add_test(classify_tests
@@ -115,9 +115,9 @@ set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
   FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
 macchia_add_test(core_tests FIXTURE sample
-  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp
+  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp
           core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
-  LIBS macchia::pipeline GDAL::GDAL)
+  LIBS macchia::pipeline macchia::bundle GDAL::GDAL)
 # The stage cache test runs cmake/CodeHash.cmake itself.
 target_compile_definitions(core_tests PRIVATE MACCHIA_CMAKE="${CMAKE_COMMAND}")
 

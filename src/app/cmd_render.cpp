@@ -54,6 +54,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     std::fprintf(*stats ? stderr : stdout, "wrote %s (%dx%d)\n", out->c_str(), w, h);
     if (*stats) {
       nlohmann::ordered_json j = {{"frame_ms", img.stats.frameMs},
+                                  {"cpu_ms", img.stats.cpuMs},
                                   {"triangles", img.stats.triangles},
                                   {"tiles_drawn", img.stats.tilesDrawn},
                                   {"tiles_total", img.stats.tilesTotal},

@@ -32,31 +32,22 @@ std::string sceneError(const std::string& textures) {
   return test::sceneErrorOnSampleDem(textures, "tex_scene");
 }
 
-// The sample scene with one texture parameter changed.
+// The light sample (test_support.hpp) with one texture parameter changed.
 fs::path editedSample(const fs::path& dir) {
-  std::string s = test::readFile(test::sampleScene());
+  std::string s = test::sampleSceneText(true);
   const std::string from =
       "{ param = \"slope\", min = 20, max = 90, curve = \"trapezoid\", ramp = [0.2, 0.0] }";
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos);
   s.replace(at, from.size(),
             "{ param = \"slope\", min = 12, max = 90, curve = \"trapezoid\", ramp = [0.3, 0.0] }");
-  // Paths stay valid: the copy sits beside the sample and names its files absolutely.
-  for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif"}) {
-    const std::string q = std::string(1, '"').append(f).append(1, '"'); // (GCC 12 PR105651)
-    const auto pos = s.find(q);
-    EXPECT_NE(pos, std::string::npos) << q;
-    if (pos != std::string::npos)
-      s.replace(pos, q.size(), (test::sampleDir() / f).string().insert(0, 1, '"').append(1, '"'));
-  }
   test::writeFile(dir / "edited.toml", s);
   return dir / "edited.toml";
 }
 } // namespace
 
 TEST(SampleTexturing, splatChannelsSumTo255OnEveryTexel) {
-  const fs::path out =
-      buildInto(test::sampleScene(), test::freshDir("tex_sum") / "b", {"--no-cache"});
+  const fs::path out = test::sampleBundle();
   const auto j = report(out);
   const int maps = j["splat"]["maps"];
   ASSERT_EQ(maps, 2); // 8 textures
@@ -126,10 +117,11 @@ TEST(SampleTexturing, aClassLimitedTextureHasNoWeightOffItsClassesAboveTheCoasta
 TEST(StageCache, isReusedWhenNothingChangedAndOnlyDownstreamStagesRerun) {
   const fs::path dir = test::freshDir("cache_reuse");
   const std::string cache = (dir / "cache").string();
-  const auto first = report(buildInto(test::sampleScene(), dir / "a", {"--cache-dir", cache}));
+  const fs::path scene = test::writeSampleScene(dir / "scene", true);
+  const auto first = report(buildInto(scene, dir / "a", {"--cache-dir", cache}));
   for (const char* s : {"georeference", "classify", "coast", "texture"})
     EXPECT_FALSE(first["stages"][s]["reused"]) << s;
-  const auto second = report(buildInto(test::sampleScene(), dir / "b", {"--cache-dir", cache}));
+  const auto second = report(buildInto(scene, dir / "b", {"--cache-dir", cache}));
   for (const char* s : {"georeference", "classify", "coast", "texture"})
     EXPECT_TRUE(second["stages"][s]["reused"]) << s;
   for (const char* f :
@@ -153,13 +145,14 @@ TEST(StageCache, isReusedWhenNothingChangedAndOnlyDownstreamStagesRerun) {
 TEST(StageCache, aDamagedEntryIsAMissNotAnError) {
   const fs::path dir = test::freshDir("cache_damaged");
   const std::string cache = (dir / "cache").string();
-  buildInto(test::sampleScene(), dir / "a", {"--cache-dir", cache});
+  const fs::path scene = test::writeSampleScene(dir / "scene", true);
+  buildInto(scene, dir / "a", {"--cache-dir", cache});
   for (const auto& e : fs::directory_iterator(cache)) {
     std::string bytes = test::readFile(e.path());
     bytes[bytes.size() / 2] ^= 0x5A;
     test::writeFile(e.path(), bytes);
   }
-  const auto j = report(buildInto(test::sampleScene(), dir / "b", {"--cache-dir", cache}));
+  const auto j = report(buildInto(scene, dir / "b", {"--cache-dir", cache}));
   EXPECT_FALSE(j["stages"]["georeference"]["reused"]);
   EXPECT_EQ(test::readFile(dir / "a" / "splat_0.png"), test::readFile(dir / "b" / "splat_0.png"));
 }

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <tiny_gltf.h>
+#include "bundle/tiny_gltf.hpp"
 
 using namespace macchia;
 namespace fs = std::filesystem;

@@ -59,9 +59,10 @@ RunResult runMacchia(const std::vector<std::string>& args) {
   const fs::path errFile = fs::path(MACCHIA_TEST_TMP) / ("stderr-" + std::to_string(::getpid()) +
                                                          "-" + std::to_string(counter++) + ".txt");
   std::string cmd = quote(macchiaExe().string());
+  // Appended piece by piece: GCC 12 warns (-Wstringop-overflow, falsely) on " " + string.
   for (const auto& a : args)
-    cmd += " " + quote(a);
-  cmd += " 2>" + quote(errFile.string());
+    cmd.append(" ").append(quote(a));
+  cmd.append(" 2>").append(quote(errFile.string()));
   RunResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -93,7 +94,7 @@ bool dirIsEmptyOrMissing(const fs::path& p) {
   return !fs::exists(p) || fs::is_empty(p);
 }
 
-std::string sampleSceneText(bool crop) {
+std::string sampleSceneText(bool light) {
   std::string s = readFile(sampleScene());
   for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif"}) {
     const std::string q = std::string(1, '"').append(f).append(1, '"'); // (GCC 12 PR105651)
@@ -102,18 +103,20 @@ std::string sampleSceneText(bool crop) {
     if (pos != std::string::npos)
       s.replace(pos, q.size(), (sampleDir() / f).string().insert(0, 1, '"').append(1, '"'));
   }
-  if (crop) {
-    const std::string frame = "[frame]\n";
-    const auto pos = s.find(frame);
-    EXPECT_NE(pos, std::string::npos);
-    if (pos != std::string::npos)
-      s.insert(pos + frame.size(), "extent_lonlat = [34.955, 32.795, 34.985, 32.82]\n");
+  if (light) {
+    auto replace = [&](const std::string& from, const std::string& to) {
+      const auto pos = s.find(from);
+      EXPECT_NE(pos, std::string::npos) << from;
+      if (pos != std::string::npos) s.replace(pos, from.size(), to);
+    };
+    replace("[frame]\n", "[frame]\nextent_lonlat = [34.94, 32.80, 34.975, 32.83]\n");
+    replace("texture_size = 512", "texture_size = 128");
   }
   return s;
 }
 
-fs::path writeSampleScene(const fs::path& dir, bool crop) {
-  writeFile(dir / "scene.toml", sampleSceneText(crop));
+fs::path writeSampleScene(const fs::path& dir, bool light) {
+  writeFile(dir / "scene.toml", sampleSceneText(light));
   return dir / "scene.toml";
 }
 

@@ -35,12 +35,13 @@ void writeFile(const std::filesystem::path& p, const std::string& contents);
 bool dirIsEmptyOrMissing(const std::filesystem::path& p);
 
 // The sample scene as text with its input paths made absolute, so a copy can
-// live anywhere; with `crop`, its frame cut to a 2.8 x 2.8 km block of the
-// Haifa coast (sea, port, city, Carmel slopes: every class and stage) that
-// builds in a fraction of the time, for tests that build more than once.
-std::string sampleSceneText(bool crop);
+// live anywhere. `light`: the same real data and rules cut to a 3.3 x 3.3 km
+// block of the coast (43 % sea, the shore, the city, the Carmel's foot: every
+// class, species and stage) with 128-pixel procedural textures; it builds in a
+// quarter of the time, for tests that build a scene several times.
+std::string sampleSceneText(bool light);
 // Writes it as `dir`/scene.toml and returns that path.
-std::filesystem::path writeSampleScene(const std::filesystem::path& dir, bool crop);
+std::filesystem::path writeSampleScene(const std::filesystem::path& dir, bool light);
 
 // Writes `toml` as s.toml in a fresh folder `dirName` and loads it: the
 // InputError's message, or "" when the scene is valid.

@@ -40,11 +40,10 @@ const SceneBundle& sample() {
   return b;
 }
 
-// A copy of the sample's folder, so edits and saves stay in the scratch area.
+// A copy of the light sample (test_support.hpp), so edits and saves stay in
+// the scratch area and each rebuild takes seconds.
 fs::path sampleCopy(const std::string& name) {
-  const fs::path dir = test::freshDir(name) / "haifa";
-  fs::copy(test::sampleDir(), dir, fs::copy_options::recursive);
-  return dir / "scene.toml";
+  return test::writeSampleScene(test::freshDir(name) / "haifa", true);
 }
 } // namespace
 
@@ -78,6 +77,7 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
   target.bind();
   Script in;
   FakeClock clock;
+  clock.step = 1.0 / 10.0; // 10 frames a second: every frame on llvmpipe costs
   const fs::path dir = test::sampleBundle();
   ViewerApp app(dir.string(), in, clock);
   CameraRequest r;
@@ -100,8 +100,8 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
     ASSERT_FALSE(app.camera().inSea(p.x, p.y));
   }
   EXPECT_GE(walked, 100.0);
-  // 7 m/s at 30 frames a second: about 430 frames for 100 m.
-  EXPECT_NEAR(frames, 100.0 / 7.0 * 30.0, 10.0);
+  // 7 m/s at 10 frames a second: about 143 frames for 100 m.
+  EXPECT_NEAR(frames, 100.0 / 7.0 * 10.0, 4.0);
   EXPECT_NEAR(glm::length(glm::dvec2(app.camera().pose().position - start)), walked, 0.5);
   in.next.quit = true;
   EXPECT_FALSE(app.frame(32, 18));

@@ -1,0 +1,53 @@
+// The bundle read back region by region, and the one terrain surface it stands on.
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
+#include "support/test_support.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace macchia;
+
+TEST(BundleReader, regionsTogetherHoldTheWholeBundle) {
+  const bundle::BundleReader reader(test::sampleBundle());
+  const bundle::SceneBundle all = bundle::loadBundle(test::sampleBundle());
+  ASSERT_TRUE(reader.hasCover());
+  ASSERT_GT(reader.regions().count(), 100);
+  std::size_t plants = 0, grass = 0;
+  for (int r = 0; r < reader.regions().count(); ++r) {
+    const auto p = reader.plants(r);
+    for (const auto& row : p)
+      ASSERT_EQ(reader.regions().indexOf(row.x, row.y), r);
+    plants += p.size();
+    grass += reader.grass(r).size();
+  }
+  EXPECT_EQ(plants, all.plants.size());
+  EXPECT_EQ(grass, all.grass.total());
+  // Every terrain tile on its own, as loadBundle has it.
+  ASSERT_FALSE(all.tiles.empty());
+  for (const auto& t : all.tiles) {
+    const auto one = reader.terrainTile(t.col, t.row);
+    ASSERT_TRUE(one) << t.col << "," << t.row;
+    EXPECT_EQ(one->lods.size(), t.lods.size());
+    EXPECT_EQ(one->lods[0].indices, t.lods[0].indices);
+  }
+  EXPECT_FALSE(reader.terrainTile(-1, -1));
+}
+
+// plants.csv's z_m is where the renderer draws the plant: on LOD 0 of the
+// terrain tiles, not on the DEM they simplify; cameras stand on the same surface.
+TEST(TerrainSurface, plantsAndCamerasStandOnTheDrawnTerrain) {
+  const bundle::SceneBundle b = bundle::loadBundle(test::sampleBundle());
+  const geo::TerrainSurface& ground = b.surface();
+  ASSERT_FALSE(b.plants.empty());
+  double offDem = 0;
+  for (std::size_t i = 0; i < b.plants.size(); i += 97) {
+    const auto& p = b.plants[i];
+    ASSERT_NEAR(p.z, ground.terrainM(p.x, p.y), 2e-3) << p.species << " at " << p.x << "," << p.y;
+    offDem = std::max(offDem, std::abs(p.z - geo::sampleBilinear(b.elevationM, p.x, p.y)));
+  }
+  EXPECT_GT(offDem, 0.01); // the mesh is not the DEM: the difference is real
+  bundle::CameraRequest r;
+  r.lat = 32.8070, r.lon = 34.9832, r.aglM = 1.7;
+  const bundle::CameraPose pose = bundle::resolveCamera(b, r);
+  EXPECT_NEAR(pose.position.z - ground.groundM(pose.position.x, pose.position.y), 1.7, 1e-9);
+}

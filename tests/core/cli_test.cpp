@@ -1,0 +1,82 @@
+// The command line a user meets: names, versions, help, sizes and cameras.
+#include "support/test_support.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+TEST(Cli, anUnknownCommandIsNamedWithTheClosestOne) {
+  const auto r = test::runMacchia({"rendr", "x"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("unknown command 'rendr'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean 'render'?"), std::string::npos) << r.err;
+  const auto far = test::runMacchia({"flurble"});
+  EXPECT_EQ(far.exitCode, 2);
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+  EXPECT_NE(far.err.find("commands: "), std::string::npos) << far.err;
+}
+
+TEST(Cli, versionAnswersAfterAnySubcommand) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--version"}, {"render", "--version"}, {"build", "--version"},
+        {"walk", "a", "b", "--version"}}) {
+    const auto r = test::runMacchia(args);
+    EXPECT_EQ(r.exitCode, 0) << args.front() << ": " << r.err;
+    EXPECT_EQ(r.out.rfind("macchia ", 0), 0u) << r.out;
+  }
+}
+
+TEST(Cli, helpShowsTheDefaults) {
+  const auto r = test::runMacchia({"render", "--help"});
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.out.find("1280x720"), std::string::npos) << r.out;  // --size
+  EXPECT_NE(r.out.find("shot.png"), std::string::npos) << r.out;  // -o
+  EXPECT_NE(r.out.find("(default 60)"), std::string::npos) << r.out; // --fov
+  const auto b = test::runMacchia({"mesh", "--help"});
+  EXPECT_NE(b.out.find("--error"), std::string::npos);
+}
+
+TEST(Cli, everySizeOptionTakesTheSameWxH) {
+  const std::string bundle = test::sampleBundle().string();
+  for (const char* cmd : {"render", "view"}) {
+    for (const char* bad : {"12x", "x12", "1280x720x3", "1e3x10", "-5x10", "7x7", "20000x100",
+                            "1280 x 720", "99999999999x1"}) {
+      const auto r = test::runMacchia({cmd, bundle, "--size", bad});
+      EXPECT_EQ(r.exitCode, 2) << cmd << " " << bad;
+      EXPECT_NE(r.err.find(std::string(cmd) + " --size: expected WxH with 8..16384"),
+                std::string::npos)
+          << cmd << " " << bad << ": " << r.err;
+    }
+  }
+}
+
+TEST(Cli, renderWithoutOutputSaysWhereItWrote) {
+  const fs::path dir = test::freshDir("cli_render");
+  const std::string cmd = "cd '" + dir.string() + "' && '" + test::macchiaExe().string() +
+                          "' render '" + test::sampleBundle().string() +
+                          "' --size 64x36 --agl 300 --pitch -30 > out.txt 2> err.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::readFile(dir / "err.txt");
+  EXPECT_TRUE(fs::exists(dir / "shot.png"));
+  EXPECT_NE(test::readFile(dir / "out.txt").find("wrote shot.png (64x36)"), std::string::npos);
+}
+
+TEST(Cli, cameraNumbersAreCheckedWithTheCommandsName) {
+  const std::string bundle = test::sampleBundle().string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"render", bundle, "--heading", "inf"}, "render --heading: expected degrees"},
+           {{"render", bundle, "--lat", "nan", "--lon", "35"}, "render --lat: expected"},
+           {{"render", bundle, "--fov", "nan"}, "render --fov: expected"},
+           {{"render", bundle, "--sun-elevation", "nan"}, "render --sun-elevation: expected"},
+           {{"render", bundle, "--alt", "300", "--agl", "3"}, "give --alt or --agl, not both"},
+           {{"view", bundle, "--pitch", "100"}, "view --pitch: expected degrees in -90..90"},
+           {{"render", bundle, "-o", test::freshDir("cli_dir").string()}, "is a folder"}}) {
+    const auto r = test::runMacchia(c.args);
+    EXPECT_EQ(r.exitCode, 2) << c.expected << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  }
+}
