@@ -29,6 +29,9 @@ target_compile_definitions(macchia_test_support PUBLIC
 target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::pipeline)
 add_dependencies(macchia_test_support macchia)
 macchia_target_settings(macchia_test_support)
+# Test code is glue around the libraries (built -O3): -O1 halves its code
+# generation time and runs as fast where it matters.
+target_compile_options(macchia_test_support PRIVATE -O1)
 # One precompiled header for every test executable: GoogleTest and nlohmann/json
 # are in nearly every test file and take seconds each to parse.
 target_precompile_headers(macchia_test_support PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
@@ -64,6 +67,7 @@ function(macchia_add_test name)
   endif()
   add_executable(${name} ${T_SOURCES} support/test_env.cpp)
   target_link_libraries(${name} PRIVATE macchia_test_support GTest::gtest_main ${T_LIBS})
+  target_compile_options(${name} PRIVATE -O1)
   target_precompile_headers(${name} REUSE_FROM macchia_test_support)
   macchia_target_settings(${name})
   # gtest_discover_tests flattens PROPERTIES into one list: only single-valued

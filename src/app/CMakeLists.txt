@@ -31,7 +31,9 @@ add_executable(macchia
   cmd_walk.cpp
 )
 target_link_libraries(macchia PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)
-# CLI11 is header-only and in every subcommand's file: parse it once.
+# CLI11 is header-only and generates its inline code in every file that uses
+# it: the subcommands compile as one unit (and its headers are parsed once).
+set_target_properties(macchia PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
 target_precompile_headers(macchia PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string>)
 macchia_target_settings(macchia)
 # build/macchia, as the README promises.

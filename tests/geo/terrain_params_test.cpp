@@ -54,7 +54,9 @@ TEST(TerrainParams, aspectFacesDownhill) {
 // Our slope equals gdaldem's (Horn) on a real DEM in the interior.
 TEST(TerrainParams, slopeMatchesGdaldemOnTheSampleDem) {
   initGdal();
-  const std::string path = std::string(MACCHIA_SAMPLES) + "/haifa_carmel/dem_srtm3_utm36n_30m.tif";
+  // Appended, not "+": GCC 12 warns (-Warray-bounds, falsely) on literal + string at -O1.
+  std::string path = MACCHIA_SAMPLES;
+  path.append("/haifa_carmel/dem_srtm3_utm36n_30m.tif");
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   ASSERT_TRUE(ds);
   const int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
