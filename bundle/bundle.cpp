@@ -83,7 +83,8 @@ struct BundleReader::Files {
   std::once_flag tilesOnce, grassOnce, plantsOnce;
   std::vector<TileData> tiles;
   scatter::GrassField grass;
-  std::vector<std::vector<scatter::PlantRow>> plantsPerRegion;
+  std::vector<scatter::PlantRow> plants;                 // in plants.csv order
+  std::vector<std::vector<std::uint32_t>> plantsOfRegion; // indices into plants
 };
 
 BundleReader::BundleReader(const fs::path& dir)
@@ -210,29 +211,37 @@ std::vector<scatter::GrassInstance> BundleReader::grass(int region) const {
   return g.perRegion[std::size_t(region)];
 }
 
-std::vector<scatter::PlantRow> BundleReader::plants(int region) const {
+void BundleReader::readPlants() const {
   std::call_once(files_->plantsOnce, [&] {
-    files_->plantsPerRegion.assign(std::size_t(regions_.count()), {});
+    files_->plantsOfRegion.assign(std::size_t(regions_.count()), {});
     if (!hasCover()) return;
-    for (scatter::PlantRow& p : scatter::readPlantsCsv(need(header_.dir, "plants.csv").string())) {
-      const int r = regions_.indexOf(p.x, p.y);
-      if (r >= 0) files_->plantsPerRegion[std::size_t(r)].push_back(std::move(p));
+    files_->plants = scatter::readPlantsCsv(need(header_.dir, "plants.csv").string());
+    for (std::size_t i = 0; i < files_->plants.size(); ++i) {
+      const int r = regions_.indexOf(files_->plants[i].x, files_->plants[i].y);
+      if (r >= 0) files_->plantsOfRegion[std::size_t(r)].push_back(std::uint32_t(i));
     }
   });
-  if (region < 0 || std::size_t(region) >= files_->plantsPerRegion.size()) return {};
-  return files_->plantsPerRegion[std::size_t(region)];
+}
+
+std::vector<scatter::PlantRow> BundleReader::plants(int region) const {
+  readPlants();
+  std::vector<scatter::PlantRow> out;
+  if (region < 0 || std::size_t(region) >= files_->plantsOfRegion.size()) return out;
+  for (std::uint32_t i : files_->plantsOfRegion[std::size_t(region)])
+    out.push_back(files_->plants[i]);
+  return out;
 }
 
 SceneBundle loadBundle(const fs::path& dir) {
-  const BundleReader reader(dir);
-  SceneBundle b = reader.header();
-  b.tiles = reader.terrainTiles();
-  if (reader.hasCover()) {
-    b.grass = reader.grassField();
-    for (int r = 0; r < reader.regions().count(); ++r)
-      for (scatter::PlantRow& p : reader.plants(r))
-        b.plants.push_back(std::move(p));
-  }
+  BundleReader reader(dir);
+  // The reader is ours alone: its parts move into the bundle, nothing is copied.
+  reader.terrainTiles();
+  reader.grassField();
+  reader.readPlants();
+  SceneBundle b = std::move(reader.header_);
+  b.tiles = std::move(reader.files_->tiles);
+  b.grass = std::move(reader.files_->grass);
+  b.plants = std::move(reader.files_->plants);
   return b;
 }
 

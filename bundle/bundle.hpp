@@ -95,6 +95,8 @@ public:
   std::vector<scatter::PlantRow> plants(int region) const;
 
 private:
+  friend SceneBundle loadBundle(const std::filesystem::path& dir);
+  void readPlants() const;
   struct Files;
   SceneBundle header_;
   double regionM_ = 128.0;

@@ -4,6 +4,11 @@
 
 #include <cstring>
 #include <fstream>
+#include <iterator>
+#include <string_view>
+#include <cmath>
+#include <array>
+#include <charconv>
 #include <sstream>
 
 namespace macchia::scatter {
@@ -85,23 +90,47 @@ GrassField readGrassFile(const std::string& path, std::vector<std::string>* name
 }
 
 std::vector<PlantRow> readPlantsCsv(const std::string& path) {
-  std::ifstream f(path);
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("plants: cannot open " + path);
-  std::string line;
-  std::getline(f, line); // header
+  // The whole file at once, split in place: a bundle holds millions of rows.
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::vector<PlantRow> rows;
-  while (std::getline(f, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> c;
-    while (std::getline(ss, cell, ','))
-      c.push_back(cell);
-    if (c.size() < 13) throw InputError(path + ": short row: " + line);
+  std::size_t at = text.find('\n'); // after the header
+  std::size_t lineNo = 1;
+  std::array<std::string_view, 13> c;
+  while (at != std::string::npos && at + 1 < text.size()) {
+    const std::size_t start = at + 1;
+    at = text.find('\n', start);
+    const std::string_view line(text.data() + start,
+                                (at == std::string::npos ? text.size() : at) - start);
+    ++lineNo;
+    if (line.empty()) continue;
+    std::size_t n = 0, from = 0;
+    while (n < c.size()) {
+      const std::size_t comma = line.find(',', from);
+      c[n++] = line.substr(from, comma == std::string_view::npos ? comma : comma - from);
+      if (comma == std::string_view::npos) break;
+      from = comma + 1;
+    }
+    if (n < c.size())
+      throw InputError(path + ":" + std::to_string(lineNo) + ": expected 13 columns, got " +
+                       std::to_string(n));
+    auto number = [&](int k) {
+      double v = 0;
+      const auto* b = c[std::size_t(k)].data();
+      const auto* e = b + c[std::size_t(k)].size();
+      const auto r = std::from_chars(b, e, v);
+      if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
+        throw InputError(path + ":" + std::to_string(lineNo) + ": column " +
+                         std::to_string(k + 1) + ": expected a number, got \"" +
+                         std::string(c[std::size_t(k)]) + "\"");
+      return v;
+    };
     PlantRow r;
-    r.species = c[0];
-    r.x = std::stod(c[2]), r.y = std::stod(c[3]), r.z = std::stod(c[4]);
-    r.rotationDeg = std::stod(c[8]), r.scale = std::stod(c[9]), r.age = std::stoi(c[10]);
-    r.radiusM = std::stod(c[11]), r.heightM = std::stod(c[12]);
+    r.species = std::string(c[0]);
+    r.x = number(2), r.y = number(3), r.z = number(4);
+    r.rotationDeg = number(8), r.scale = number(9), r.age = int(number(10));
+    r.radiusM = number(11), r.heightM = number(12);
     rows.push_back(std::move(r));
   }
   return rows;
