@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -10,5 +11,12 @@ class InputError : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;
 };
+
+// A number as messages show it ("%g": 12, 0.5, 1e+30, nan, inf).
+inline std::string shownNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 
 } // namespace macchia

@@ -37,6 +37,12 @@ target_compile_options(macchia_test_support PRIVATE -O1)
 target_precompile_headers(macchia_test_support PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
   <filesystem> <string> <vector> <map> <cmath>)
 
+# HOME and the caches under the build tree, before main: compiled once, linked
+# into every test executable.
+add_library(macchia_test_env OBJECT support/test_env.cpp)
+target_compile_definitions(macchia_test_env PRIVATE MACCHIA_TEST_ROOT="${MACCHIA_TEST_ROOT}")
+macchia_target_settings(macchia_test_env)
+
 # Two fixtures. "home": its setup empties HOME, its cleanup (after every test
 # that requires it) checks that HOME is still empty. "sample": its setup builds
 # the sample bundle once (after "home" is set up), its cleanup checks HOME again
@@ -65,7 +71,7 @@ function(macchia_add_test name)
   if(NOT T_FIXTURE)
     set(T_FIXTURE home)
   endif()
-  add_executable(${name} ${T_SOURCES} support/test_env.cpp)
+  add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:macchia_test_env>)
   target_link_libraries(${name} PRIVATE macchia_test_support GTest::gtest_main ${T_LIBS})
   target_compile_options(${name} PRIVATE -O1)
   target_precompile_headers(${name} REUSE_FROM macchia_test_support)
@@ -111,10 +117,20 @@ macchia_add_test(viewer_tests FIXTURE sample
   LIBS macchia::app
   LABELS gl)
 
-# The window itself starts and draws frames under Xvfb.
+# The window itself starts and draws frames under Xvfb, with the editor's panel:
+# on the light sample (test_support.hpp), written here at configure time.
+file(READ ${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml LIGHT_SCENE)
+foreach(f srtm3_tiles/N32E034.hgt srtm3_tiles/N32E035.hgt landsat8_rgb.tif)
+  string(REPLACE "\"${f}\"" "\"${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/${f}\"" LIGHT_SCENE
+                 "${LIGHT_SCENE}")
+endforeach()
+string(REPLACE "[frame]\n" "[frame]\nextent_lonlat = [34.94, 32.80, 34.975, 32.83]\n" LIGHT_SCENE
+               "${LIGHT_SCENE}")
+string(REPLACE "texture_size = 512" "texture_size = 128" LIGHT_SCENE "${LIGHT_SCENE}")
+file(CONFIGURE OUTPUT ${MACCHIA_TEST_ROOT}/light-sample/scene.toml CONTENT "${LIGHT_SCENE}" @ONLY)
 add_test(NAME ViewerWindowSmokeUnderXvfb
   COMMAND xvfb-run -a -s "-screen 0 1280x720x24" $<TARGET_FILE:macchia> view
-          ${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml --frames 5 --size 640x360)
+          ${MACCHIA_TEST_ROOT}/light-sample/scene.toml --frames 5 --size 640x360)
 set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
   FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 

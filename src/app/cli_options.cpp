@@ -10,9 +10,7 @@ namespace macchia::app {
 
 namespace {
 std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
+  return shownNumber(v);
 }
 } // namespace
 

@@ -3,6 +3,8 @@
 #include "geo/error.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -29,9 +31,7 @@ std::string typeName(const toml::node& n) {
   }
 }
 std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
+  return shownNumber(v);
 }
 std::string shown(const toml::node& n) {
   std::ostringstream s;
@@ -79,7 +79,11 @@ const toml::node* TomlTable::get(std::string_view key) {
 std::optional<double> TomlTable::optNumber(std::string_view key) {
   const toml::node* n = get(key);
   if (!n) return std::nullopt;
-  if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
+  if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) {
+    // TOML has inf and nan literals; no scene number means either.
+    if (!std::isfinite(*v)) fail(key, "expected a finite number, got " + num(*v));
+    return *v;
+  }
   fail(key, "expected a number, got " + shown(*n));
 }
 
@@ -138,6 +142,7 @@ std::optional<std::vector<double>> TomlTable::optNumbers(std::string_view key, s
     auto v = e.value<double>();
     if (!v || !(e.is_integer() || e.is_floating_point()))
       fail(key, "expected " + want + ", got an element that is " + shown(e));
+    if (!std::isfinite(*v)) fail(key, "expected finite numbers, got " + num(*v));
     out.push_back(*v);
   }
   if (count && out.size() != count)
@@ -225,10 +230,69 @@ void TomlTable::requireRange(std::string_view key, double v, double lo, double h
     fail(key, "expected a number in " + num(lo) + ".." + num(hi) + ", got " + num(v));
 }
 
+std::string readRegularFile(const std::string& path, std::uintmax_t maxBytes, const char* what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec); // follows links; a loop is an error here
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw InputError(std::string(what) + ": cannot read " + path + " (" + ec.message() + ")");
+  if (!fs::exists(st)) throw InputError(std::string(what) + ": file not found: " + path);
+  // A FIFO, a device or a folder would hang or mislead a reader: only plain files.
+  if (!fs::is_regular_file(st))
+    throw InputError(std::string(what) + ": " + path + " is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > maxBytes)
+    throw InputError(std::string(what) + ": " + path + " is larger than " +
+                     std::to_string(maxBytes >> 20) + " MiB");
+  std::ifstream f(path, std::ios::binary);
+  std::string text(std::size_t(size), '\0');
+  if (!f.read(text.data(), std::streamsize(size)))
+    throw InputError(std::string(what) + ": cannot read " + path);
+  return text;
+}
+
+namespace {
+// toml++ parses nested arrays and inline tables recursively: a stranger's file
+// nested thousands deep would exhaust the stack. Brackets and braces outside
+// strings and comments are counted first (a scene nests three or four deep).
+void checkNesting(const std::string& text, const std::string& path) {
+  constexpr int kMaxDepth = 64;
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') { // a comment, to the end of the line
+      while (i + 1 < text.size() && text[i + 1] != '\n')
+        ++i;
+    } else if (c == '"' || c == '\'') { // a string, multi-line ones (three quotes) too
+      const std::string triple(3, c);
+      const bool multi = text.compare(i, 3, triple) == 0;
+      std::size_t j = multi ? text.find(triple, i + 3) : i + 1;
+      if (!multi)
+        while (j < text.size() && text[j] != c && text[j] != '\n')
+          j += (c == '"' && text[j] == '\\') ? 2 : 1;
+      if (j == std::string::npos || j >= text.size()) return; // the parser reports it
+      line += int(std::count(text.begin() + std::ptrdiff_t(i), text.begin() + std::ptrdiff_t(j),
+                             '\n'));
+      i = j + (multi ? 2 : 0);
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth)
+        throw InputError(path + ":" + std::to_string(line) +
+                         ": arrays or inline tables nested deeper than " +
+                         std::to_string(kMaxDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+} // namespace
+
 toml::table parseTomlFile(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError("scene: file not found: " + path);
+  const std::string text = readRegularFile(path, 16u << 20, "scene");
+  checkNesting(text, path);
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) +
                      ": TOML syntax error: " + std::string(e.description()));

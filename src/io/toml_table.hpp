@@ -1,6 +1,7 @@
 #pragma once
 // Strict typed access to a TOML table: every error names `file:line key.path`,
 // and keys nobody asked for are errors too (typos must not be ignored silently).
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -69,6 +70,11 @@ private:
 namespace macchia::io {
 
 // Parses a file into a root table; syntax errors become InputErrors with file:line.
+// Only a regular file of at most 16 MiB is read, nested at most 64 deep.
 toml::table parseTomlFile(const std::string& path);
+
+// The bytes of a regular file of at most maxBytes (no FIFO, device or folder;
+// a link loop or a missing file is an InputError starting with `what`).
+std::string readRegularFile(const std::string& path, std::uintmax_t maxBytes, const char* what);
 
 } // namespace macchia::io

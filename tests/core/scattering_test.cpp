@@ -61,8 +61,9 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
   GDALClose(ds);
 }
 
+// On the light sample: 43 % of it is sea, so the sea test is tested hard.
 TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
-  const Scene scene = loadScene(test::sampleScene());
+  const Scene scene = loadScene(test::writeSampleScene(test::freshDir("scatter_light"), true));
   const Georeferenced geo = Georeferencer(scene.georeference).run();
   const auto classes = classifyImage(scene.classify, geo);
   const auto coast = reconstructCoastline(scene.sea, geo, classes);
