@@ -40,7 +40,8 @@ void frame(benchmark::State& state, double lat, double lon, double agl, double h
     // draw() never waits for the GPU; a benchmark frame ends when the GPU is done.
     gpuMs += renderer.gpuFrameMs(true);
   }
-  state.counters["gpu_ms"] = gpuMs / double(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["gpu_ms"] =
+      gpuMs / double(std::max<benchmark::IterationCount>(1, state.iterations()));
   state.counters["triangles"] = double(st.triangles);
   state.counters["tiles"] = st.tilesDrawn;
   state.counters["billboards"] = double(st.billboards);

@@ -15,3 +15,7 @@ target_link_libraries(macchia_bundle
   PRIVATE nlohmann_json::nlohmann_json GDAL::GDAL)
 macchia_target_settings(macchia_bundle)
 add_library(macchia::bundle ALIAS macchia_bundle)
+# tinygltf's parser reads a bundle's small JSON chunk; its binary chunks are
+# copied as they are: -O1 makes no measurable difference to loading and
+# halves its compile time.
+set_source_files_properties(tiny_gltf_impl.cpp PROPERTIES COMPILE_OPTIONS -O1)

@@ -1,5 +1,6 @@
 #include "bundle/bundle.hpp"
 
+#include "bundle/tiny_gltf.hpp"
 #include "geo/error.hpp"
 #include "geo/geotiff.hpp"
 
@@ -7,7 +8,6 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include "bundle/tiny_gltf.hpp"
 
 namespace macchia::bundle {
 
@@ -83,7 +83,7 @@ struct BundleReader::Files {
   std::once_flag tilesOnce, grassOnce, plantsOnce;
   std::vector<TileData> tiles;
   scatter::GrassField grass;
-  std::vector<scatter::PlantRow> plants;                 // in plants.csv order
+  std::vector<scatter::PlantRow> plants;                  // in plants.csv order
   std::vector<std::vector<std::uint32_t>> plantsOfRegion; // indices into plants
 };
 

@@ -1,9 +1,9 @@
 #pragma once
 // The camera of a geotagged photo, from its EXIF and the user's overrides (no GL:
 // app/photo_compare renders and refines it).
-#include "io/exif.hpp"
 #include "bundle/bundle.hpp"
 #include "bundle/camera.hpp"
+#include "io/exif.hpp"
 
 #include <optional>
 #include <string>

@@ -165,9 +165,7 @@ std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene
     const double f = (arc - a.s) / std::max(b.s - a.s, 1e-9);
     return Sample{a.p + (b.p - a.p) * f, arc, a.seg + (b.seg - a.seg) * f};
   };
-  auto ground = [&](glm::dvec2 q) {
-    return scene.surface().groundM(q.x, q.y);
-  };
+  auto ground = [&](glm::dvec2 q) { return scene.surface().groundM(q.x, q.y); };
   auto heightAt = [&](double seg) { // interpolated waypoint heights
     const std::size_t i = std::min<std::size_t>(std::size_t(seg), n - 1),
                       j = std::min(i + 1, n - 1);

@@ -11,6 +11,7 @@ add_library(macchia_geo STATIC
   contour.cpp
   geojson.cpp
   terrain_surface.cpp
+  files.cpp
   rgb_image.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})

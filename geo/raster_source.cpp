@@ -1,6 +1,7 @@
 #include "geo/raster_source.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 #include "geo/gdal_util.hpp"
 
 #include <GeographicLib/Geodesic.hpp>
@@ -95,7 +96,7 @@ struct Opened {
 
 Opened openChecked(const std::string& path, const SourceOptions& o) {
   initGdal();
-  if (!std::filesystem::exists(path)) throw InputError(o.what + ": file not found: " + path);
+  requireRegularFile(path, o.what.c_str()); // a FIFO would hang GDAL's open
   CPLErrorReset();
   DatasetPtr ds(
       GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));

@@ -20,8 +20,8 @@ struct Lighting {
 };
 
 struct FrameStats {
-  double frameMs = 0; // GPU time of the newest finished frame (GL timer queries)
-  double cpuMs = 0;   // time spent issuing this frame's commands
+  double frameMs = 0;        // GPU time of the newest finished frame (GL timer queries)
+  double cpuMs = 0;          // time spent issuing this frame's commands
   std::size_t triangles = 0; // terrain triangles drawn
   int tilesDrawn = 0, tilesTotal = 0;
   std::vector<int> tilesPerLod;             // tiles drawn at each LOD

@@ -1,7 +1,6 @@
 # The test suite (GoogleTest via ctest). Tests mirror the modules; tests that
 # need an OpenGL context carry the "gl" label so a machine without GL can skip
 # them (ctest -LE gl); CI runs them all.
-include(GoogleTest)
 
 set(MACCHIA_TEST_ROOT ${CMAKE_CURRENT_BINARY_DIR})
 set(MACCHIA_TEST_TMP ${MACCHIA_TEST_ROOT}/tmp)
@@ -11,7 +10,7 @@ set(MACCHIA_TEST_HOME ${MACCHIA_TEST_ROOT}/home)
 set(MACCHIA_SAMPLE_BUNDLE ${MACCHIA_TEST_ROOT}/sample-bundle/haifa)
 file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP} ${MACCHIA_TEST_TMP}/system)
 # Tests run with HOME, caches and TMPDIR here (support/test_env.cpp); plain
-# ctest tests (not GoogleTest) get the same through this environment.
+# ctest tests (not GoogleTest binaries) get the same through this environment.
 set(MACCHIA_TEST_ENV
   HOME=${MACCHIA_TEST_HOME} XDG_CACHE_HOME=${MACCHIA_TEST_HOME}/.cache
   MESA_SHADER_CACHE_DIR=${MACCHIA_TEST_ROOT}/mesa-shader-cache TMPDIR=${MACCHIA_TEST_TMP}/system
@@ -76,13 +75,45 @@ function(macchia_add_test name)
   target_compile_options(${name} PRIVATE -O1)
   target_precompile_headers(${name} REUSE_FROM macchia_test_support)
   macchia_target_settings(${name})
-  # gtest_discover_tests flattens PROPERTIES into one list: only single-valued
-  # properties are safe there (a list value, or an empty LABELS, shifts the rest).
-  set(props FIXTURES_REQUIRED ${T_FIXTURE})
+  # One ctest test per GoogleTest suite, each in its own process: a process
+  # costs ~0.4 s before main (GDAL's 260 shared libraries) and a GL test's
+  # sample bundle ~2 s to load, so a suite's tests share them. The suites are
+  # read from the sources; a last test runs whatever no suite test named (none,
+  # normally), so no test can be missed.
+  set(suites "")
+  foreach(src ${T_SOURCES})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${src} lines REGEX "^TEST(_F)?\\([A-Za-z0-9_]+,")
+    foreach(line ${lines})
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+),.*" "\\2" suite "${line}")
+      list(APPEND suites ${suite})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES suites)
+  set(rest "")
+  foreach(suite ${suites})
+    add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*)
+    list(APPEND rest "${suite}.*")
+    list(APPEND added ${name}.${suite})
+  endforeach()
+  list(JOIN rest ":" rest)
+  add_test(NAME ${name}.unlisted COMMAND ${name} --gtest_filter=-${rest})
+  list(APPEND added ${name}.unlisted)
+  set_tests_properties(${added} PROPERTIES FIXTURES_REQUIRED ${T_FIXTURE} TIMEOUT 900)
+  # A fresh build folder has no timings yet: the slow suites (seconds measured on
+  # the 2-core machine) start first, so none is left running alone at the end.
+  foreach(slow StageCache:28 Build:20 Cli:18 Compare:20 HostileInput:15 Walk:17 Editor:15
+          RenderCommand:14 Render:13 Output:12 CoverRender:10 Viewer:9)
+    string(REPLACE ":" ";" slow "${slow}")
+    list(GET slow 0 suite)
+    list(GET slow 1 cost)
+    if(TEST ${name}.${suite})
+      set_tests_properties(${name}.${suite} PROPERTIES COST ${cost})
+    endif()
+  endforeach()
   if(T_LABELS)
-    list(APPEND props LABELS ${T_LABELS})
+    set_tests_properties(${added} PROPERTIES LABELS "${T_LABELS}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 macchia_add_test(geo_tests
@@ -135,7 +166,7 @@ set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
   FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
 macchia_add_test(core_tests FIXTURE sample
-  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp
+  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp core/output_test.cpp core/hostile_input_test.cpp
           core/bad_input_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
   LIBS macchia::pipeline macchia::bundle GDAL::GDAL)
 # The stage cache test runs cmake/CodeHash.cmake itself.

@@ -54,12 +54,10 @@ CameraOptions::CameraOptions(CLI::App* cmd, const std::string& command,
                                 "Degrees clockwise from true north (default " +
                                     num(defaults.headingDeg) + ")");
   }
-  oPitch_ = cmd->add_option("--pitch", pitch_,
-                            "Degrees, negative looks down (default " + num(defaults.pitchDeg) +
-                                ")");
-  oFov_ = cmd->add_option("--fov", fov_,
-                          "Horizontal field of view, degrees (default " + num(defaults.fovDeg) +
-                              ")");
+  oPitch_ = cmd->add_option(
+      "--pitch", pitch_, "Degrees, negative looks down (default " + num(defaults.pitchDeg) + ")");
+  oFov_ = cmd->add_option(
+      "--fov", fov_, "Horizontal field of view, degrees (default " + num(defaults.fovDeg) + ")");
 }
 
 std::optional<double> CameraOptions::given(const CLI::Option* o, double v, const char* name,
@@ -67,11 +65,11 @@ std::optional<double> CameraOptions::given(const CLI::Option* o, double v, const
   if (!o || !*o) return std::nullopt;
   if (!(v >= lo && v <= hi)) {
     const std::string n = name;
-    const std::string expected =
-        n == "--pitch" ? "degrees in -90..90 (negative looks down)"
-        : n == "--fov" ? "a horizontal field of view in (0, 180) degrees"
-        : n == "--heading" ? "degrees clockwise from true north in -360..720"
-                           : "a number in " + num(lo) + ".." + num(hi);
+    const std::string expected = n == "--pitch" ? "degrees in -90..90 (negative looks down)"
+                                 : n == "--fov" ? "a horizontal field of view in (0, 180) degrees"
+                                 : n == "--heading"
+                                     ? "degrees clockwise from true north in -360..720"
+                                     : "a number in " + num(lo) + ".." + num(hi);
     throw InputError(command_ + " " + n + ": expected " + expected + ", got " + num(v));
   }
   return v;
@@ -89,7 +87,8 @@ bundle::CameraRequest CameraOptions::request() const {
   if (auto v = given(oLon_, lon_, "--lon", -180, 180)) r.lon = v;
   if (auto v = given(oAlt_, alt_, "--alt", -500, 100000)) r.altM = v, r.aglM.reset();
   if (auto v = given(oAgl_, agl_, "--agl", 0, 100000)) r.aglM = v;
-  if (oAlt_ && oAgl_ && *oAlt_ && *oAgl_) throw InputError(command_ + ": give --alt or --agl, not both");
+  if (oAlt_ && oAgl_ && *oAlt_ && *oAgl_)
+    throw InputError(command_ + ": give --alt or --agl, not both");
   if (auto v = given(oHeading_, heading_, "--heading", -360, 720)) r.headingDeg = *v;
   if (auto v = given(oPitch_, pitch_, "--pitch", -90, 90)) r.pitchDeg = *v;
   if (auto v = given(oFov_, fov_, "--fov", 0.01, 179.9)) r.fovDeg = *v;

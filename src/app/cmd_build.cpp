@@ -20,6 +20,9 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("-o,--output", *outDir, "Output folder (the scene bundle)")->required();
   cmd->add_flag("-q,--quiet", *quiet, "No progress or summary");
   cmd->add_flag("--no-cache", *noCache, "Recompute every stage and store nothing");
+  auto force = std::make_shared<bool>(false);
+  cmd->add_flag("--force", *force,
+                "Replace DIR even when it is not a Macchia bundle (its files are lost)");
   cmd->add_option("--cache-dir", *cacheDir,
                   "Stage cache folder (default $MACCHIA_CACHE_DIR, $XDG_CACHE_HOME/macchia or "
                   "~/.cache/macchia)");
@@ -27,6 +30,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     const Scene scene = loadScene(*scenePath);
     ProgressLine line;
     BuildOptions options;
+    options.force = *force;
     if (!*noCache)
       options.cache =
           cacheDir->empty() ? cache::StageCache::defaultLocation() : cache::StageCache(*cacheDir);

@@ -40,16 +40,19 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
     // Plain pictures are fine here: georeferencing is not needed.
     o.boundsLonLat = geo::LonLatBox{0, 0, 1, 1};
     const geo::RasterSource src = geo::RasterSource::open(*image, o);
-    const std::vector<int> bands = scene.georeference.image ? scene.georeference.image->bands : std::vector<int>{1, 2, 3};
+    const std::vector<int> bands =
+        scene.georeference.image ? scene.georeference.image->bands : std::vector<int>{1, 2, 3};
     for (int b : bands)
       if (b > src.bandCount())
         throw InputError("classify: expected an RGB image with at least 3 bands, but " + *image +
                          " has " + std::to_string(src.bandCount()));
-    if (!src.isByte(bands[0]) && !(scene.georeference.image && scene.georeference.image->valueRange))
+    if (!src.isByte(bands[0]) &&
+        !(scene.georeference.image && scene.georeference.image->valueRange))
       throw InputError("classify: " + *image + " is " + src.dataType(bands[0]) +
                        "; give image.value_range in the scene");
-    const auto range = scene.georeference.image && scene.georeference.image->valueRange ? *scene.georeference.image->valueRange
-                                                              : std::array<double, 2>{0.0, 255.0};
+    const auto range = scene.georeference.image && scene.georeference.image->valueRange
+                           ? *scene.georeference.image->valueRange
+                           : std::array<double, 2>{0.0, 255.0};
     const geo::RgbImage img = geo::toRgbImage(geo::readNativeBands(src, bands), range[0], range[1]);
     const Classification c = classifyRgb(settings, img.rgb, img.valid, nullptr);
     writeClassPreview(*out, c);

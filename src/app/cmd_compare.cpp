@@ -1,8 +1,9 @@
 // `macchia compare SCENE_OR_DIR PHOTO -o DIR`: the scene from where a photo was taken.
 #include "app/cli_options.hpp"
 #include "app/commands.hpp"
-#include "app/scene_or_bundle.hpp"
 #include "app/photo_compare.hpp"
+#include "app/scene_or_bundle.hpp"
+#include "geo/files.hpp"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -25,8 +26,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("-o,--output", *out, "Output folder")->required();
   bundle::CameraRequest defaults;
   defaults.pitchDeg = 0;
-  auto camera = std::make_shared<CameraOptions>(cmd, "compare", defaults,
-                                                "(default: the EXIF GPS position)");
+  auto camera =
+      std::make_shared<CameraOptions>(cmd, "compare", defaults, "(default: the EXIF GPS position)");
   auto* oSensor = cmd->add_option("--sensor-width", *sensor,
                                   "Sensor width, mm: with the EXIF focal length gives the field "
                                   "of view when there is no 35 mm equivalent");
@@ -43,6 +44,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     camera->applyTo(opt);
     if (*oSensor) opt.sensorWidthMm = *sensor;
     if (*noRefine) opt.iterations = 0;
+    // The photo is checked before the (slow) bundle is loaded.
+    geo::requireRegularFile(*photo, "compare: photo");
     const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
     const app::CompareResult r = app::comparePhoto(bundle, *photo, opt, *out);
     std::printf("camera: heading %.2f -> %.2f deg, pitch %.2f -> %.2f deg; skyline error %.2f -> "

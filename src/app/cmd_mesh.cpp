@@ -17,11 +17,25 @@
 namespace macchia::app {
 
 namespace {
+// At most 2^28 samples (1 GiB of floats): a header claiming more is refused
+// before anything is allocated.
+constexpr double kMaxSamples = double(1u << 28);
+// Heights beyond the deepest trench and the highest peak are not terrain.
+constexpr double kMaxAbsHeightM = 12000.0;
+
+void checkSize(const std::string& path, double width, double height) {
+  if (width * height > kMaxSamples)
+    throw InputError("mesh: " + path + " is " + shownNumber(width) + " x " + shownNumber(height) +
+                     " samples, over the limit of 2^28");
+}
+
 // A 16-bit PNG (value x zmax / 65535 is metres) or any GDAL raster in metres,
 // as a grid whose cell centres are the samples (pixel is point).
 geo::Grid<float> loadHeightmap(const std::string& path, double cellM, double zmax) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".png" || ext == ".PNG") {
+    const io::ImageSize size = io::imageSize(path);
+    checkSize(path, size.width, size.height);
     const io::Image16 img = io::readImage16(path);
     geo::Grid<float> g(
         geo::GridSpec{img.width, img.height, -0.5 * cellM, (img.height - 0.5) * cellM, cellM});
@@ -33,13 +47,20 @@ geo::Grid<float> loadHeightmap(const std::string& path, double cellM, double zma
   o.what = "mesh";
   o.boundsLonLat = geo::LonLatBox{0, 0, 1, 1}; // georeferencing is not needed
   const geo::RasterSource src = geo::RasterSource::open(path, o);
+  checkSize(path, src.width(), src.height());
   auto bands = geo::readNativeBands(src, {1});
   const geo::GridSpec s{src.width(), src.height(), -0.5 * cellM, (src.height() - 0.5) * cellM,
                         cellM};
   geo::Grid<float> g(s);
   std::copy(bands[0].values().begin(), bands[0].values().end(), g.values().begin());
-  for (float v : g.values())
+  std::size_t implausible = 0;
+  for (float v : g.values()) {
     if (std::isnan(v)) throw InputError("mesh: " + path + " has nodata samples; fill them first");
+    implausible += !(std::abs(v) <= kMaxAbsHeightM);
+  }
+  if (implausible)
+    throw InputError("mesh: " + path + " has " + std::to_string(implausible) +
+                     " samples beyond +-12000 m (a nodata value read as a height?)");
   return g;
 }
 } // namespace
@@ -66,6 +87,18 @@ void addMeshCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--lods", *lods, "Levels of detail (bounds doubling)")->check(CLI::Range(1, 8));
   cmd->add_option("-o,--output", *out, "Output .glb")->required();
   cmd->callback([=, &exitCode] {
+    // CLI11's PositiveNumber lets nan through: every number is checked here.
+    auto within = [](const char* name, double v, double lo, double hi) {
+      if (!(v >= lo && v <= hi))
+        throw InputError(std::string("mesh ") + name + ": expected a number in " + shownNumber(lo) +
+                         ".." + shownNumber(hi) + ", got " + shownNumber(v));
+    };
+    within("--cell", *cell, 0.001, 100000);
+    within("--zmax", *zmax, 0.001, 100000);
+    within("--error", *error, 0.0001, 10000);
+    if (*tile != 0) within("--tile", *tile, 8, 4096);
+    if (std::filesystem::is_directory(*out))
+      throw InputError("mesh -o: " + *out + " is a folder; give the .glb's file name");
     const geo::Grid<float> h = loadHeightmap(*in, *cell, *zmax);
     mesh::MeshSettings s;
     s.errorBoundM = *error;

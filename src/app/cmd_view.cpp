@@ -1,8 +1,8 @@
 // `macchia view SCENE_OR_DIR`: the real-time viewer.
 #include "app/cli_options.hpp"
 #include "app/commands.hpp"
-#include "geo/error.hpp"
 #include "app/viewer/viewer_window.hpp"
+#include "geo/error.hpp"
 
 #include <cstdio>
 
@@ -30,9 +30,9 @@ void addViewCommand(CLI::App& app, int& exitCode) {
   cmd->callback([=, &exitCode] {
     const ImageSize sz = parseSize(*size, "view --size");
     if (*frames < 0) throw InputError("view --frames: expected a count >= 0");
-    exitCode = app::runViewerWindow(*input, sz.width, sz.height, *frames, *capture,
-                                    camera->given() ? std::optional(camera->request())
-                                                    : std::nullopt);
+    exitCode =
+        app::runViewerWindow(*input, sz.width, sz.height, *frames, *capture,
+                             camera->given() ? std::optional(camera->request()) : std::nullopt);
   });
 }
 

@@ -2,8 +2,9 @@
 #include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "app/scene_or_bundle.hpp"
-#include "geo/error.hpp"
 #include "app/walk_video.hpp"
+#include "geo/error.hpp"
+#include "geo/files.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -33,9 +34,11 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
   bundle::CameraRequest defaults;
   defaults.pitchDeg = bundle::WalkPath{}.pitchDeg;
   defaults.fovDeg = bundle::WalkPath{}.fovDeg;
-  auto camera = std::make_shared<CameraOptions>(cmd, "walk", defaults, "",
-                                                CameraOptions::Set::ViewOnly);
+  auto camera =
+      std::make_shared<CameraOptions>(cmd, "walk", defaults, "", CameraOptions::Set::ViewOnly);
   cmd->callback([=, &exitCode] {
+    // The path file is checked before the (slow) bundle is loaded.
+    geo::requireRegularFile(*pathFile, "walk: path");
     const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
     bundle::WalkPath path = bundle::readWalkPath(*pathFile, bundle);
     if (*fly) { // flying defaults, where the path file does not say

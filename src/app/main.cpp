@@ -1,8 +1,7 @@
 // The `macchia` command line. Bad input or data: one clear line, exit 2.
+#include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "geo/error.hpp"
-
-#include "app/cli_options.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -49,8 +48,7 @@ int main(int argc, char** argv) {
       for (const auto& n : names)
         list += (list.empty() ? "" : ", ") + n;
       std::fprintf(stderr, "macchia: unknown command '%s'%s (commands: %s; see macchia --help)\n",
-                   argv[1], near ? (" (did you mean '" + *near + "'?)").c_str() : "",
-                   list.c_str());
+                   argv[1], near ? (" (did you mean '" + *near + "'?)").c_str() : "", list.c_str());
       return 2;
     }
   }
@@ -61,6 +59,9 @@ int main(int argc, char** argv) {
   } catch (const macchia::InputError& e) {
     std::fprintf(stderr, "macchia: %s\n", e.what());
     return 2;
+  } catch (const macchia::OutputError& e) {
+    std::fprintf(stderr, "macchia: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "macchia: internal error: %s\n", e.what());
     return 1;

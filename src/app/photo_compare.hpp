@@ -11,7 +11,6 @@ using bundle::CameraPose;
 using bundle::CompareOptions;
 using bundle::SceneBundle;
 
-
 struct CompareResult {
   CameraPose exifPose, refinedPose;
   double skylineBeforePx = 0, skylineAfterPx = 0; // at the refine size

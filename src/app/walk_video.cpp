@@ -37,7 +37,7 @@ std::string shellQuoted(const std::string& s) {
 WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
                       const std::function<void(std::size_t, std::size_t)>& progress) {
   const std::vector<CameraPose> poses = walkPoses(path, scene);
-  io::OutputBundle bundle(outDir);
+  io::OutputBundle bundle(outDir, "walk");
   OffscreenContext ctx;
   Renderer renderer(scene);
   RenderTarget target(path.width, path.height, 4);

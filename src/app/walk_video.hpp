@@ -12,7 +12,6 @@ namespace macchia::app {
 using bundle::SceneBundle;
 using bundle::WalkPath;
 
-
 struct WalkResult {
   std::size_t frames = 0;
   bool video = false;

@@ -56,7 +56,7 @@ public:
   }
   template <class T> std::vector<T> vec() {
     const auto n = pod<std::uint64_t>();
-    need(n * sizeof(T));
+    needItems(n, sizeof(T)); // before allocating: a damaged count must not ask for terabytes
     std::vector<T> v(n);
     std::memcpy(v.data(), buf_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
@@ -72,9 +72,10 @@ public:
   template <class T> geo::Grid<T> grid() {
     const auto spec = pod<geo::GridSpec>();
     const auto n = pod<std::uint64_t>();
-    if (n != spec.cells()) throw std::runtime_error("cache: grid size mismatch");
+    if (spec.width < 0 || spec.height < 0 || n != spec.cells())
+      throw std::runtime_error("cache: grid size mismatch");
+    needItems(n, sizeof(T));
     geo::Grid<T> g(spec);
-    need(n * sizeof(T));
     std::memcpy(g.values().data(), buf_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return g;
@@ -82,8 +83,11 @@ public:
   bool atEnd() const { return pos_ == buf_.size(); }
 
 private:
+  void needItems(std::uint64_t n, std::size_t size) const {
+    if (n > (buf_.size() - pos_) / size) throw std::runtime_error("cache: truncated entry");
+  }
   void need(std::size_t n) const {
-    if (pos_ + n > buf_.size()) throw std::runtime_error("cache: truncated entry");
+    if (n > buf_.size() - pos_) throw std::runtime_error("cache: truncated entry");
   }
   const std::vector<char>& buf_;
   std::size_t pos_ = 0;

@@ -64,8 +64,11 @@ std::optional<std::vector<char>> StageCache::get(const std::string& stage,
   f.read(magic, 8);
   f.read(reinterpret_cast<char*>(&storedKey), 8);
   f.read(reinterpret_cast<char*>(&size), 8);
-  if (!f || std::memcmp(magic, kMagic, 8) != 0 || storedKey != key ||
-      size > (std::uint64_t(1) << 40))
+  // The size field must match the file: a damaged one is a miss, not a huge allocation.
+  std::error_code sizeEc;
+  const std::uintmax_t fileSize = fs::file_size(file(stage, key), sizeEc);
+  if (!f || std::memcmp(magic, kMagic, 8) != 0 || storedKey != key || sizeEc || fileSize < 32 ||
+      size != fileSize - 32)
     return std::nullopt;
   std::vector<char> payload(size);
   f.read(payload.data(), std::streamsize(size));

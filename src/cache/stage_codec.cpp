@@ -100,7 +100,8 @@ std::vector<char> encode(const Classification& c) {
   return std::move(w.buffer());
 }
 
-Classification decodeClassification(const std::vector<char>& bytes, const ClassifyOptions& options) {
+Classification decodeClassification(const std::vector<char>& bytes,
+                                    const ClassifyOptions& options) {
   Reader r(bytes);
   Classification c;
   c.classes = options.classes;

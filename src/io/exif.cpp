@@ -1,6 +1,7 @@
 #include "io/exif.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <cmath>
@@ -36,7 +37,7 @@ void dms(OIIO::ImageSpec& s, const char* name, double value) {
 } // namespace
 
 PhotoExif readExif(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError("compare: photo not found: " + path);
+  geo::requireRegularFile(path, "compare: photo"); // /dev/zero or a FIFO would hang the reader
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError("compare: cannot read " + path + " (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& s = in->spec();

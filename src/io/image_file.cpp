@@ -1,6 +1,7 @@
 #include "io/image_file.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -39,7 +40,7 @@ std::vector<std::uint8_t> encodePng(const Image8& image) {
 
 namespace {
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError("image: file not found: " + path);
+  geo::requireRegularFile(path, "image");
   // Keep 4-channel pixels as stored (no premultiplication by alpha).
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
@@ -49,9 +50,25 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
 }
 } // namespace
 
+namespace {
+// Pixels at most: a header claiming more is refused before any allocation.
+constexpr double kMaxPixels = double(1u << 30);
+void checkPixels(const OIIO::ImageSpec& spec, const std::string& path) {
+  if (double(spec.width) * spec.height * std::max(1, spec.nchannels) > kMaxPixels)
+    throw InputError("image: " + path + " claims " + std::to_string(spec.width) + " x " +
+                     std::to_string(spec.height) + " pixels, over the limit of 2^30 values");
+}
+} // namespace
+
+ImageSize imageSize(const std::string& path) {
+  auto in = openInput(path);
+  return {in->spec().width, in->spec().height};
+}
+
 Image8 readImage8(const std::string& path) {
   auto in = openInput(path);
   const OIIO::ImageSpec& spec = in->spec();
+  checkPixels(spec, path);
   Image8 img{spec.width, spec.height, spec.nchannels, {}};
   img.pixels.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, img.pixels.data()))
@@ -65,6 +82,7 @@ Image16 readImage16(const std::string& path) {
   if (spec.format != OIIO::TypeDesc::UINT16 && spec.format != OIIO::TypeDesc::UINT8)
     throw InputError("image: " + path + " is " + std::string(spec.format.c_str()) +
                      ", expected 8- or 16-bit integer pixels");
+  checkPixels(spec, path);
   Image16 img{spec.width, spec.height, spec.nchannels, {}};
   img.pixels.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, img.pixels.data()))

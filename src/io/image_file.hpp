@@ -27,9 +27,15 @@ void writeImage(const std::string& path, int width, int height, int channels,
                 const std::uint8_t* pixels);
 // Encodes 8-bit pixels as a PNG in memory (for embedding, e.g. in glTF).
 std::vector<std::uint8_t> encodePng(const Image8& image);
+struct ImageSize {
+  int width = 0, height = 0;
+};
+// The size from the header alone.
+ImageSize imageSize(const std::string& path);
 // Reads any image as 8-bit (integer data scaled by OIIO) with its channel count.
 Image8 readImage8(const std::string& path);
 // Reads an image keeping 16-bit integer values as they are (heightmaps).
+// Both read only regular files, of at most 2^30 values.
 Image16 readImage16(const std::string& path);
 
 } // namespace macchia::io

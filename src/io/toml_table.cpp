@@ -1,12 +1,13 @@
 #include "io/toml_table.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace macchia::io {
@@ -230,27 +231,6 @@ void TomlTable::requireRange(std::string_view key, double v, double lo, double h
     fail(key, "expected a number in " + num(lo) + ".." + num(hi) + ", got " + num(v));
 }
 
-std::string readRegularFile(const std::string& path, std::uintmax_t maxBytes, const char* what) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec); // follows links; a loop is an error here
-  if (ec && ec != std::errc::no_such_file_or_directory)
-    throw InputError(std::string(what) + ": cannot read " + path + " (" + ec.message() + ")");
-  if (!fs::exists(st)) throw InputError(std::string(what) + ": file not found: " + path);
-  // A FIFO, a device or a folder would hang or mislead a reader: only plain files.
-  if (!fs::is_regular_file(st))
-    throw InputError(std::string(what) + ": " + path + " is not a regular file");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec || size > maxBytes)
-    throw InputError(std::string(what) + ": " + path + " is larger than " +
-                     std::to_string(maxBytes >> 20) + " MiB");
-  std::ifstream f(path, std::ios::binary);
-  std::string text(std::size_t(size), '\0');
-  if (!f.read(text.data(), std::streamsize(size)))
-    throw InputError(std::string(what) + ": cannot read " + path);
-  return text;
-}
-
 namespace {
 // toml++ parses nested arrays and inline tables recursively: a stranger's file
 // nested thousands deep would exhaust the stack. Brackets and braces outside
@@ -273,8 +253,8 @@ void checkNesting(const std::string& text, const std::string& path) {
         while (j < text.size() && text[j] != c && text[j] != '\n')
           j += (c == '"' && text[j] == '\\') ? 2 : 1;
       if (j == std::string::npos || j >= text.size()) return; // the parser reports it
-      line += int(std::count(text.begin() + std::ptrdiff_t(i), text.begin() + std::ptrdiff_t(j),
-                             '\n'));
+      line +=
+          int(std::count(text.begin() + std::ptrdiff_t(i), text.begin() + std::ptrdiff_t(j), '\n'));
       i = j + (multi ? 2 : 0);
     } else if (c == '[' || c == '{') {
       if (++depth > kMaxDepth)
@@ -289,7 +269,7 @@ void checkNesting(const std::string& text, const std::string& path) {
 } // namespace
 
 toml::table parseTomlFile(const std::string& path) {
-  const std::string text = readRegularFile(path, 16u << 20, "scene");
+  const std::string text = geo::readRegularFile(path, 16u << 20, "scene");
   checkNesting(text, path);
   try {
     return toml::parse(text, path);

@@ -73,8 +73,4 @@ namespace macchia::io {
 // Only a regular file of at most 16 MiB is read, nested at most 64 deep.
 toml::table parseTomlFile(const std::string& path);
 
-// The bytes of a regular file of at most maxBytes (no FIFO, device or folder;
-// a link loop or a missing file is an InputError starting with `what`).
-std::string readRegularFile(const std::string& path, std::uintmax_t maxBytes, const char* what);
-
 } // namespace macchia::io

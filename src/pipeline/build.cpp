@@ -2,6 +2,7 @@
 
 #include "cache/stage_codec.hpp"
 #include "export/scene_glb.hpp"
+#include "geo/error.hpp"
 #include "io/output_bundle.hpp"
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
@@ -44,6 +45,29 @@ T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCach
   return value;
 }
 
+// The bundle replaces `dir` whole: a scene whose inputs live inside it would
+// lose them (or read its own outputs as inputs next time).
+void refuseOutputHoldingInputs(const Scene& scene, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(fs::absolute(dir), ec);
+  std::vector<fs::path> inputs{scene.file};
+  const auto& g = scene.georeference;
+  for (const auto* r : {g.dem ? &*g.dem : nullptr, g.image ? &*g.image : nullptr})
+    if (r) inputs.insert(inputs.end(), r->paths.begin(), r->paths.end());
+  for (const auto& r : g.rasters)
+    inputs.insert(inputs.end(), r.input.paths.begin(), r.input.paths.end());
+  for (const auto& t : scene.texturing.textures)
+    if (!t.procedural) inputs.push_back(t.path);
+  for (const fs::path& in : inputs) {
+    const fs::path p = fs::weakly_canonical(fs::absolute(in), ec);
+    const auto [a, b] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
+    if (a == out.end())
+      throw InputError("output: " + dir.string() + " holds the scene's input " + in.string() +
+                       ", which a build would replace: give another output folder");
+  }
+}
+
 } // namespace
 
 BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
@@ -67,7 +91,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
 
   // Validation before any work: inputs open, overlap, limits.
   Georeferencer georeferencer(scene.georeference);
-  io::OutputBundle bundle(dir);
+  refuseOutputHoldingInputs(scene, dir);
+  io::OutputBundle bundle(dir, "bundle", options.force);
 
   const StageKeys keys = stageKeys(scene);
   const cache::StageCache& cache = options.cache;
@@ -95,7 +120,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     textured = cachedStage<Texturing>(
         "texture", keys.texture, cache, result.stages,
         [&] {
-          return shown("texture", [&] { return *textureTerrain(scene.texturing, geo, classes, coast); });
+          return shown("texture",
+                       [&] { return *textureTerrain(scene.texturing, geo, classes, coast); });
         },
         cache::decodeTexturing);
 
@@ -103,7 +129,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (!scene.scatter.species.empty())
     scattered = cachedStage<Scattering>(
         "scatter", keys.scatter, cache, result.stages,
-        [&] { return shown("scatter", [&] { return *scatterCover(scene.scatter, geo, classes, coast); }); },
+        [&] {
+          return shown("scatter",
+                       [&] { return *scatterCover(scene.scatter, geo, classes, coast); });
+        },
         cache::decodeScattering);
 
   const Meshing meshed = cachedStage<Meshing>(

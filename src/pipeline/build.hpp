@@ -21,6 +21,8 @@ struct BuildOptions {
   std::function<void(const std::string& stage, double fraction)> progress;
   // Where stage results are reused from and stored (disabled by default).
   cache::StageCache cache;
+  // Replace DIR even when it is not a Macchia bundle (--force).
+  bool force = false;
 };
 
 struct BuildResult {
@@ -29,8 +31,9 @@ struct BuildResult {
   std::vector<StageRun> stages;
 };
 
-// Validates everything first (InputError before any output exists), runs the
-// stages, then moves all outputs into `dir` at once.
+// Validates everything first (InputError before any output exists: `dir` must
+// not hold any of the scene's inputs, and must be new, empty or a Macchia
+// bundle), runs the stages, then swaps the new bundle in for `dir` at once.
 BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
                        const BuildOptions& options = {});
 

@@ -131,8 +131,8 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
       const double scale = p.radiusM / d.radiusM;
       std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.3f,%.3f,%.8f,%.8f,%.3f,%.2f,%.4f,%d,%.3f,%.3f\n",
                     d.name.c_str(), kKinds[int(d.kind)], double(p.x), double(p.y), z, ll.lon,
-                    ll.lat, elevation, p.rotation * 360.0 / 256.0, scale, int(p.age), double(p.radiusM),
-                    p.heightM * scale);
+                    ll.lat, elevation, p.rotation * 360.0 / 256.0, scale, int(p.age),
+                    double(p.radiusM), p.heightM * scale);
       f << buf;
     }
   }

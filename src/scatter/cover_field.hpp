@@ -12,7 +12,7 @@ namespace macchia::scatter {
 struct CoverField {
   geo::GridSpec extent;                         // the DEM grid: nothing outside it
   const geo::Grid<std::uint8_t>* sea = nullptr; // DEM grid, 1 = sea
-  const geo::DemSurface* surface = nullptr; // its sea test: the shore distance
+  const geo::DemSurface* surface = nullptr;     // its sea test: the shore distance
   std::vector<const geo::Grid<float>*> weights; // per species of the scene
 
   bool inside(double x, double y) const { return extent.contains(x, y); }

@@ -2,14 +2,14 @@
 
 #include "geo/error.hpp"
 
+#include <array>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <string_view>
-#include <cmath>
-#include <array>
-#include <charconv>
 #include <sstream>
+#include <string_view>
 
 namespace macchia::scatter {
 
@@ -121,9 +121,8 @@ std::vector<PlantRow> readPlantsCsv(const std::string& path) {
       const auto* e = b + c[std::size_t(k)].size();
       const auto r = std::from_chars(b, e, v);
       if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
-        throw InputError(path + ":" + std::to_string(lineNo) + ": column " +
-                         std::to_string(k + 1) + ": expected a number, got \"" +
-                         std::string(c[std::size_t(k)]) + "\"");
+        throw InputError(path + ":" + std::to_string(lineNo) + ": column " + std::to_string(k + 1) +
+                         ": expected a number, got \"" + std::string(c[std::size_t(k)]) + "\"");
       return v;
     };
     PlantRow r;

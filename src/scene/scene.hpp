@@ -60,7 +60,7 @@ struct CustomRaster {
 
 // [dem] / [synthetic], [image], [frame], [[rasters]], [limits].
 struct GeoreferenceOptions {
-  std::string fileLabel; // the scene file's name, for messages only
+  std::string fileLabel;  // the scene file's name, for messages only
   std::uint64_t seed = 1; // synthetic terrain
   std::optional<RasterInput> dem;
   std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic

@@ -184,8 +184,8 @@ template <class V> void fields(V& v, classify::HsvBox& b) {
     classify::Range* range;
     double hi;
   };
-  for (const Channel& c : {Channel{"hue", &b.hue, 360.0}, Channel{"sat", &b.sat, 1.0},
-                           Channel{"val", &b.val, 1.0}}) {
+  for (const Channel& c :
+       {Channel{"hue", &b.hue, 360.0}, Channel{"sat", &b.sat, 1.0}, Channel{"val", &b.val, 1.0}}) {
     const std::string k = c.key;
     v.leaf(k + ".0", c.range->lo, Offer{k + " min", 0, c.hi});
     v.leaf(k + ".1", c.range->hi, Offer{k + " max", 0, c.hi});
@@ -240,11 +240,16 @@ template <class V> void fields(V& v, CoastOptions& z) {
 inline Offer factorOffer(const weights::Factor& f, const std::string& label) {
   using K = weights::ParamRef::Kind;
   switch (f.param.kind) {
-  case K::Slope: return {label, 0, 90};
-  case K::Aspect: return {label, 0, 360};
-  case K::Class: return {};
-  case K::Spread: return {label, 0, 1};
-  default: return {label, -100, 3000};
+  case K::Slope:
+    return {label, 0, 90};
+  case K::Aspect:
+    return {label, 0, 360};
+  case K::Class:
+    return {};
+  case K::Spread:
+    return {label, 0, 1};
+  default:
+    return {label, -100, 3000};
   }
 }
 

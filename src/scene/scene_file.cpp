@@ -66,10 +66,12 @@ SyntheticInput readSynthetic(TomlTable& t) {
   t.requireRange("origin_lon", s.originLon, -180, 180);
   const auto w = t.integer("width", 512), h = t.integer("height", 512);
   if (w < 8 || h < 8) t.fail(w < 8 ? "width" : "height", "expected at least 8 cells");
+  if (w > 1'000'000 || h > 1'000'000)
+    t.fail(w > 1'000'000 ? "width" : "height", "expected at most 1000000 cells");
   s.width = int(w);
   s.height = int(h);
   s.cellM = t.number("cell_m", 10.0);
-  t.requirePositive("cell_m", s.cellM);
+  t.requireRange("cell_m", s.cellM, 0.01, 100000.0);
   auto& p = s.params;
   p.fbm.scaleM = t.number("scale_m", 0.4 * std::max(w, h) * s.cellM);
   t.requirePositive("scale_m", p.fbm.scaleM);
@@ -80,7 +82,9 @@ SyntheticInput readSynthetic(TomlTable& t) {
   p.fbm.lacunarity = t.number("lacunarity", 2.0);
   t.requireRange("lacunarity", p.fbm.lacunarity, 1.0, 4.0);
   p.minM = t.number("min_m", -30.0);
+  t.requireRange("min_m", p.minM, -12000.0, 12000.0);
   p.maxM = t.number("max_m", 400.0);
+  t.requireRange("max_m", p.maxM, -12000.0, 12000.0);
   if (!(p.maxM > p.minM)) t.fail("max_m", "expected max_m > min_m");
   p.islandFalloff = t.number("island_falloff", 0.0);
   t.requireRange("island_falloff", p.islandFalloff, 0.0, 1.0);
@@ -186,7 +190,9 @@ void readClassifySettings(TomlTable& t, Scene& s) {
 void readSea(TomlTable& t, Scene& s) {
   auto& z = s.sea;
   z.seaLevelM = t.number("sea_level_m", z.seaLevelM);
+  t.requireRange("sea_level_m", z.seaLevelM, -500.0, 9000.0);
   z.coastHeightM = t.number("coast_height_m", z.coastHeightM);
+  t.requireRange("coast_height_m", z.coastHeightM, -500.0, 9000.0);
   if (z.coastHeightM < z.seaLevelM)
     t.fail("coast_height_m", "expected coast_height_m >= sea_level_m");
   z.coastBlendM = t.number("coast_blend_m", z.coastBlendM);
@@ -218,7 +224,7 @@ void readTexturing(TomlTable& top, Scene& s) {
   std::string fallbackWhere;
   if (auto t = top.optTable("texturing")) {
     if (auto c = t->optNumber("cell_m")) {
-      t->requirePositive("cell_m", *c);
+      t->requireRange("cell_m", *c, 0.01, 100000.0);
       tx.cellM = *c;
     }
     tx.textureSize = int(t->integer("texture_size", tx.textureSize));
@@ -328,8 +334,8 @@ void readScatter(TomlTable& top, Scene& s) {
     if (auto h = t.optNumbers("height_m", 2)) {
       d.heightMinM = (*h)[0];
       d.heightMaxM = (*h)[1];
-      if (!(d.heightMinM > 0 && d.heightMaxM >= d.heightMinM))
-        t.fail("height_m", "expected [min, max] heights with 0 < min <= max");
+      if (!(d.heightMinM > 0 && d.heightMaxM >= d.heightMinM && d.heightMaxM <= 200))
+        t.fail("height_m", "expected [min, max] heights with 0 < min <= max <= 200 m");
     }
     d.colour = readColour(t, "colour", {120, 140, 60});
     if (auto m = t.optString("model")) {
@@ -342,11 +348,12 @@ void readScatter(TomlTable& top, Scene& s) {
     }
     if (d.highCover()) {
       d.radiusM = t.number("radius_m");
-      if (!(d.radiusM > 0))
-        t.fail("radius_m", "expected a collision radius > 0 m, got " + std::to_string(d.radiusM));
+      if (!(d.radiusM > 0 && d.radiusM <= 1000))
+        t.fail("radius_m",
+               "expected a collision radius in (0, 1000] m, got " + std::to_string(d.radiusM));
       d.densityPerHa = t.number("density_per_ha");
-      if (!(d.densityPerHa > 0))
-        t.fail("density_per_ha", "expected a density > 0 plants per hectare");
+      if (!(d.densityPerHa > 0 && d.densityPerHa <= 1e6))
+        t.fail("density_per_ha", "expected a density in (0, 1000000] plants per hectare");
       d.seedRadiusM = t.number("seed_radius_m", 4.0 * d.radiusM);
       t.requirePositive("seed_radius_m", d.seedRadiusM);
       d.seedsPerIteration = int(t.integer("seeds_per_iteration", d.seedsPerIteration));
@@ -468,7 +475,8 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
     const std::string p = t->choice("projection", {"enu", "utm"}, "enu");
     s.georeference.frame.projection = p == "utm" ? geo::Projection::Utm : geo::Projection::Enu;
     if (auto c = t->optNumber("cell_m")) {
-      t->requirePositive("cell_m", *c);
+      // Below a centimetre a grid is a mistake (and its cell count overflows).
+      t->requireRange("cell_m", *c, 0.01, 100000.0);
       s.georeference.frame.cellM = *c;
     }
     if (t->has("extent_lonlat")) s.georeference.frame.extent = readLonLatBox(*t, "extent_lonlat");

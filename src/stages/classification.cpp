@@ -21,7 +21,8 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
   return out;
 }
 
-std::optional<Classification> classifyImage(const ClassifyOptions& options, const Georeferenced& geo) {
+std::optional<Classification> classifyImage(const ClassifyOptions& options,
+                                            const Georeferenced& geo) {
   if (!geo.image) return std::nullopt;
   const ImageLayer& img = *geo.image;
   // Land pixels: image data over DEM cells above the coastal height.

@@ -24,7 +24,8 @@ struct Classification {
 // Classifies the georeferenced image; nullopt when the scene has none. The dark
 // object for haze correction is searched on land (DEM above options.landAboveM),
 // where shadowed and densely vegetated ground are the darkest objects.
-std::optional<Classification> classifyImage(const ClassifyOptions& options, const Georeferenced& geo);
+std::optional<Classification> classifyImage(const ClassifyOptions& options,
+                                            const Georeferenced& geo);
 
 // The same on any image (`macchia classify`): `landMask` may be null.
 Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo::Rgb8>& rgb,

@@ -233,8 +233,7 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     auto bands = geo::warpToLocal(*sources_->dem, {scene_.dem->bands[0]}, plan_.frame,
                                   plan_.demGrid, scene_.dem->resampling, part(0, 0.6 - imageShare));
     out.elevationM = std::move(bands[0]);
-    out.dem.nodataFilled =
-        geo::fillHoles(out.elevationM, (scene_.fileLabel + " dem").c_str());
+    out.dem.nodataFilled = geo::fillHoles(out.elevationM, (scene_.fileLabel + " dem").c_str());
     out.dem.sources = scene_.dem->pathsAsWritten;
   }
   out.dem.minM = std::numeric_limits<double>::max();

@@ -6,7 +6,8 @@
 
 namespace macchia {
 
-Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo, const classify::Coast& coast) {
+Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
+                    const classify::Coast& coast) {
   const auto t0 = std::chrono::steady_clock::now();
   mesh::MeshSettings s;
   s.errorBoundM = options.errorM;

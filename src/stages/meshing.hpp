@@ -1,9 +1,9 @@
 #pragma once
 // Stage 6: the terrain mesh (PIPELINE.md §7).
 #include "classify/coast.hpp"
+#include "geo/terrain_surface.hpp"
 #include "mesh/terrain_mesh.hpp"
 #include "scene/scene.hpp"
-#include "geo/terrain_surface.hpp"
 #include "stages/georeference.hpp"
 
 #include <memory>

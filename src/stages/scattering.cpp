@@ -14,14 +14,16 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 } // namespace
 
-std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options, const Georeferenced& geo,
+std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options,
+                                             const Georeferenced& geo,
                                              const std::optional<Classification>& classes,
                                              const classify::Coast& coast) {
   std::vector<weights::WeightSpec> specs;
   for (const SpeciesSpec& s : options.species)
     specs.push_back(s.weights);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
-  return weights::GridWeighting(specs, params, splatGrid(options.splatCellM, geo.elevationM.spec())).grids();
+  return weights::GridWeighting(specs, params, splatGrid(options.splatCellM, geo.elevationM.spec()))
+      .grids();
 }
 
 std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,

@@ -24,7 +24,8 @@ struct Scattering {
 };
 
 // Per-species weight rasters (Eq. 1) on the splat grid, one per scene species.
-std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options, const Georeferenced& geo,
+std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options,
+                                             const Georeferenced& geo,
                                              const std::optional<Classification>& classes,
                                              const classify::Coast& coast);
 

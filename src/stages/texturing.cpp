@@ -1,7 +1,6 @@
 #include "stages/texturing.hpp"
 
 #include "geo/colour_space.hpp"
-
 #include "geo/error.hpp"
 #include "weights/weighting.hpp"
 
@@ -43,9 +42,9 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   if (defs.empty()) return std::nullopt;
   const geo::GridSpec grid = splatGrid(options.cellM, geo.elevationM.spec());
   if (grid.cells() > options.maxImagePixels)
-    throw InputError(options.fileLabel +
-                     " texturing.cell_m: the splat maps would be " + std::to_string(grid.width) +
-                     " x " + std::to_string(grid.height) + " texels, over limits.max_image_pixels");
+    throw InputError(options.fileLabel + " texturing.cell_m: the splat maps would be " +
+                     std::to_string(grid.width) + " x " + std::to_string(grid.height) +
+                     " texels, over limits.max_image_pixels");
   Texturing out;
   out.textures.resize(defs.size());
   tbb::parallel_for(std::size_t(0), defs.size(), [&](std::size_t i) {
@@ -76,8 +75,7 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
     for (int r = 0; r < cm.height(); ++r)
       for (int c = 0; c < cm.width(); ++c) {
         const double x = cm.spec().centreX(c), y = cm.spec().centreY(r);
-        const double k = options.imageBlend *
-                         geo::sampleBilinear(classes->weights.coverage, x, y) *
+        const double k = options.imageBlend * geo::sampleBilinear(classes->weights.coverage, x, y) *
                          geo::sampleBilinear(coast.classInfluence, x, y);
         if (k <= 0) continue;
         // The image colour at this texel (bilinear over the image grid).

@@ -101,11 +101,11 @@ TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
 TEST(SpeciesRules, badSpeciesAreClearErrorsNamingTheKey) {
   EXPECT_NE(sceneError(
                 "[[species]]\nname = \"a\"\nkind = \"shrub\"\nradius_m = -1\ndensity_per_ha = 10\n")
-                .find("s.toml:6 species[0].radius_m: expected a collision radius > 0 m"),
+                .find("s.toml:6 species[0].radius_m: expected a collision radius in (0, 1000] m"),
             std::string::npos);
   EXPECT_NE(
       sceneError("[[species]]\nname = \"a\"\nkind = \"tree\"\nradius_m = 2\ndensity_per_ha = 0\n")
-          .find("species[0].density_per_ha: expected a density > 0"),
+          .find("species[0].density_per_ha: expected a density in (0, 1000000]"),
       std::string::npos);
   EXPECT_NE(
       sceneError("[[species]]\nname = \"a\"\nkind = \"shrub\"\nradius_m = 1\ndensity_per_ha = 10\n"

@@ -46,7 +46,7 @@ TEST(SceneFile, sceneWithoutTerrainIsAnError) {
 
 TEST(SceneFile, invalidValuesNameTheirKey) {
   EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[frame]\ncell_m = -3\n")
-                .find("frame.cell_m: expected a number > 0"),
+                .find("frame.cell_m: expected a number in 0.01..100000, got -3"),
             std::string::npos);
   EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[frame]\nprojection = \"mercator\"\n")
                 .find("frame.projection: expected one of \"enu\", \"utm\""),

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 // tinygltf as a strict reader (its implementation is in macchia_bundle).
+#include "bundle/tiny_gltf.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "io/image_file.hpp"
 #include "mesh/gltf_writer.hpp"
@@ -17,7 +18,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include "bundle/tiny_gltf.hpp"
 
 using namespace macchia;
 namespace fs = std::filesystem;

@@ -1,11 +1,11 @@
 // `macchia compare` and `macchia walk`: EXIF cameras, skyline refinement,
 // camera paths. The "photo" is a render from a known pose with EXIF written
 // into the JPEG (no real geotagged photo of the sample exists). Label "gl".
+#include "app/photo_compare.hpp"
+#include "app/walk_video.hpp"
 #include "geo/error.hpp"
 #include "io/exif.hpp"
-#include "app/photo_compare.hpp"
 #include "render/renderer.hpp"
-#include "app/walk_video.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>

@@ -1,11 +1,11 @@
 // The viewer without its window: scripted input, a synthetic clock, EGL.
 #include "app/editor/scene_editor.hpp"
+#include "app/viewer/camera_controller.hpp"
+#include "app/viewer/viewer_app.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
-#include "app/viewer/camera_controller.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
-#include "app/viewer/viewer_app.hpp"
 #include "support/test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -133,8 +133,13 @@ TEST(Walk, aWalkTowardsTheSeaStopsAtTheShore) {
 
 TEST(Editor, aTextureWeightChangeRerunsTexturingOnlyAndTheNewSplatShowsInTheNextFrame) {
   const fs::path scene = sampleCopy("viewer_edit");
-  // A cache of its own: what reruns must not depend on what other tests cached.
-  ::setenv("MACCHIA_CACHE_DIR", (scene.parent_path() / "cache").c_str(), 1);
+  // A cache of its own: what reruns must not depend on what other tests cached
+  // (restored after, for the suite's other tests in this process).
+  struct CacheDir {
+    std::string old = std::getenv("MACCHIA_CACHE_DIR") ? std::getenv("MACCHIA_CACHE_DIR") : "";
+    explicit CacheDir(const fs::path& p) { ::setenv("MACCHIA_CACHE_DIR", p.c_str(), 1); }
+    ~CacheDir() { ::setenv("MACCHIA_CACHE_DIR", old.c_str(), 1); }
+  } cacheDir(scene.parent_path() / "cache");
   OffscreenContext ctx;
   RenderTarget target(96, 54, 4);
   target.bind();

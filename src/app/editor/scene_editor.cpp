@@ -33,7 +33,6 @@ toml::node* find(toml::table& root, const std::vector<std::string>& path) {
   return n;
 }
 
-
 } // namespace
 
 SceneEditor::SceneEditor(const std::filesystem::path& file)
@@ -63,8 +62,12 @@ public:
       if (path().size() != 2 && !find(root_, path())) return;
       const std::string name = elementName();
       std::string g = group();
-      g = g == "sea" ? "Sea" : g == "classes" ? "Classes" : g == "textures" ? "Textures"
-          : g == "species" ? "Species" : g == "scatter" ? "Scatter" : g;
+      g = g == "sea"        ? "Sea"
+          : g == "classes"  ? "Classes"
+          : g == "textures" ? "Textures"
+          : g == "species"  ? "Species"
+          : g == "scatter"  ? "Scatter"
+                            : g;
       out_.push_back({g, name.empty() ? offer.label : name + ": " + offer.label, path(),
                       double(value), offer.lo, offer.hi});
     }

@@ -1,7 +1,7 @@
 #pragma once
+#include "app/viewer/viewer_input.hpp"
 #include "bundle/bundle.hpp"
 #include "bundle/camera.hpp"
-#include "app/viewer/viewer_input.hpp"
 
 namespace macchia::app {
 

@@ -3,9 +3,9 @@
 #include <epoxy/gl.h>
 // epoxy first: GLFW must not pull in its own GL header.
 #define GLFW_INCLUDE_NONE
+#include "app/viewer/viewer_app.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
-#include "app/viewer/viewer_app.hpp"
 
 #include <GLFW/glfw3.h>
 #include <algorithm>
