@@ -16,3 +16,5 @@ target_link_libraries(macchia_classify
   PRIVATE opencv_core opencv_imgproc TBB::tbb)
 macchia_target_settings(macchia_classify)
 add_library(macchia::classify ALIAS macchia_classify)
+# Previews and the skyline are not kernels: -O2 (no result changes).
+set_source_files_properties(preview.cpp sky.cpp PROPERTIES COMPILE_OPTIONS -O2)

@@ -20,3 +20,7 @@ target_link_libraries(macchia_geo
   PRIVATE GDAL::GDAL GeographicLib::GeographicLib)
 macchia_target_settings(macchia_geo)
 add_library(macchia::geo ALIAS macchia_geo)
+# File formats and frame plumbing, not kernels: -O2 compiles them faster and
+# changes no result (IEEE rules hold at every level; no -ffast-math).
+set_source_files_properties(geotiff.cpp geojson.cpp raster_source.cpp local_frame.cpp files.cpp
+  rgb_image.cpp PROPERTIES COMPILE_OPTIONS -O2)

@@ -114,3 +114,8 @@ add_library(macchia::pipeline ALIAS macchia_pipeline)
 # is not -ffast-math (no reassociation, NaN and rounding rules kept).
 set_source_files_properties(weights/weighting.cpp texturing/splat.cpp
   PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# File formats (images, TOML, EXIF, CSV, glTF) and plots, not kernels: -O2
+# compiles them faster and changes no result.
+set_source_files_properties(io/toml_table.cpp io/image_file.cpp io/exif.cpp io/output_bundle.cpp
+  scatter/plot.cpp scatter/cover_files.cpp models/plant_models.cpp mesh/gltf_writer.cpp
+  mesh/glb_builder.cpp PROPERTIES COMPILE_OPTIONS -O2)

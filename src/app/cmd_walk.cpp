@@ -39,6 +39,16 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
   cmd->callback([=, &exitCode] {
     // The path file is checked before the (slow) bundle is loaded.
     geo::requireRegularFile(*pathFile, "walk: path");
+    // Every option is checked before the (slow) bundle is loaded.
+    if (*oFps && !(*fps >= 0.1 && *fps <= 120)) throw InputError("walk --fps: expected 0.1..120");
+    if (*oSpeed && !(*speed >= 0.01 && *speed <= 10000))
+      throw InputError("walk --speed: expected a speed in 0.01..10000 m/s");
+    if (*oHeight && !(*height > 0 && *height <= 100000))
+      throw InputError("walk --height: expected a height in (0, 100000] metres");
+    std::optional<ImageSize> sz;
+    if (*oSize) sz = parseSize(*size, "walk --size");
+    const auto fov = camera->fovDeg();
+    const auto pitch = camera->pitchDeg();
     const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
     bundle::WalkPath path = bundle::readWalkPath(*pathFile, bundle);
     if (*fly) { // flying defaults, where the path file does not say
@@ -46,26 +56,12 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
       if (!path.speedGiven) path.speedMps = 20;
       if (!path.heightGiven) path.heightM = 60;
     }
-    if (*oFps) {
-      if (!(*fps >= 0.1 && *fps <= 120)) throw InputError("walk --fps: expected 0.1..120");
-      path.fps = *fps;
-    }
-    if (*oSpeed) {
-      if (!(*speed >= 0.01 && *speed <= 10000))
-        throw InputError("walk --speed: expected a speed in 0.01..10000 m/s");
-      path.speedMps = *speed;
-    }
-    if (*oHeight) {
-      if (!(*height > 0 && *height <= 100000))
-        throw InputError("walk --height: expected a height in (0, 100000] metres");
-      path.heightM = *height;
-    }
-    if (*oSize) {
-      const ImageSize sz = parseSize(*size, "walk --size");
-      path.width = sz.width, path.height = sz.height;
-    }
-    if (auto f = camera->fovDeg()) path.fovDeg = *f;
-    if (auto p = camera->pitchDeg()) path.pitchDeg = *p;
+    if (*oFps) path.fps = *fps;
+    if (*oSpeed) path.speedMps = *speed;
+    if (*oHeight) path.heightM = *height;
+    if (sz) path.width = sz->width, path.height = sz->height;
+    if (fov) path.fovDeg = *fov;
+    if (pitch) path.pitchDeg = *pitch;
     // Progress on stderr, about every 5 %, so stdout keeps only the summary.
     const auto progress = [](std::size_t done, std::size_t total) {
       const std::size_t step = std::max<std::size_t>(1, total / 20);
