@@ -84,7 +84,6 @@ add_library(macchia::mesh ALIAS macchia_mesh)
 
 add_library(macchia_pipeline STATIC
   scene/scene_file.cpp
-  scene/scene_fields.cpp
   scene/weights_reader.cpp
   stages/georeference.cpp
   stages/classification.cpp

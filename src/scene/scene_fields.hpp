@@ -253,10 +253,8 @@ inline Offer factorOffer(const weights::Factor& f, const std::string& label) {
   }
 }
 
-std::string factorLabel(const weights::Factor& f); // "slope", "class", ...
-
 template <class V> void fields(V& v, weights::Factor& f) {
-  const std::string p = factorLabel(f);
+  const std::string p = f.param.name();
   v.leaf("param", f.param.kind);
   v.leaf("raster", f.param.custom);
   v.leaf("classes", f.param.classes);

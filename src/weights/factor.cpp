@@ -5,8 +5,7 @@
 
 namespace macchia::weights {
 
-std::string ParamRef::key() const {
-  char buf[200];
+const char* ParamRef::name() const {
   switch (kind) {
   case Kind::Elevation:
     return "elevation";
@@ -16,6 +15,24 @@ std::string ParamRef::key() const {
     return "aspect";
   case Kind::ShoreDistance:
     return "shore_distance";
+  case Kind::Class:
+    return "class";
+  case Kind::Custom:
+    return "custom";
+  case Kind::Spread:
+    return "spread";
+  }
+  return "?";
+}
+
+std::string ParamRef::key() const {
+  char buf[200];
+  switch (kind) {
+  case Kind::Elevation:
+  case Kind::Slope:
+  case Kind::Aspect:
+  case Kind::ShoreDistance:
+    return name();
   case Kind::Custom:
     return "custom:" + custom;
   case Kind::Class: {

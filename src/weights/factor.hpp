@@ -28,6 +28,8 @@ struct ParamRef {
   geo::FbmParams spread;        // Spread: the noise
   std::uint64_t spreadSeed = 0; // Spread: the object's own stream
 
+  // The scene file's `param` value ("slope", "class", ...).
+  const char* name() const;
   // A canonical text naming the parameter (rasters are shared by key).
   std::string key() const;
   // The value itself is the factor (class membership): no range, no curve.
