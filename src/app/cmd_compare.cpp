@@ -39,6 +39,9 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                   "Skyline refinement: pitch search per step, +- degrees");
   cmd->add_option("--max-width", o->maxWidth, "Outputs at most this wide (0: the photo's width)");
   cmd->add_flag("--no-refine", *noRefine, "Keep the EXIF camera as it is");
+  auto force = std::make_shared<bool>(false);
+  cmd->add_flag("--force", *force,
+                "Replace the output folder even when it is not a Macchia comparison");
   cmd->callback([=, &exitCode] {
     bundle::CompareOptions opt = *o;
     camera->applyTo(opt);
@@ -47,7 +50,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     // The photo is checked before the (slow) bundle is loaded.
     geo::requireRegularFile(*photo, "compare: photo");
     const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
-    const app::CompareResult r = app::comparePhoto(bundle, *photo, opt, *out);
+    const app::CompareResult r = app::comparePhoto(bundle, *photo, opt, *out, *force);
     std::printf("camera: heading %.2f -> %.2f deg, pitch %.2f -> %.2f deg; skyline error %.2f -> "
                 "%.2f px (%dx%d)\n",
                 r.exifPose.headingDeg, r.refinedPose.headingDeg, r.exifPose.pitchDeg,

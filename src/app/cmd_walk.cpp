@@ -31,6 +31,8 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
   auto* oHeight = cmd->add_option("--height", *height, "Height above the ground, metres");
   auto* oSize = cmd->add_option("--size", *size, "Frame size WxH");
   cmd->add_flag("--fly", *fly, "Flying defaults (20 m/s, 60 m up) for a GPX track");
+  auto force = std::make_shared<bool>(false);
+  cmd->add_flag("--force", *force, "Replace the output folder even when it is not a Macchia walk");
   bundle::CameraRequest defaults;
   defaults.pitchDeg = bundle::WalkPath{}.pitchDeg;
   defaults.fovDeg = bundle::WalkPath{}.fovDeg;
@@ -68,7 +70,7 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
       if (done % step == 0 || done == total)
         std::fprintf(stderr, "walk: frame %zu of %zu\n", done, total);
     };
-    const app::WalkResult r = app::renderWalk(bundle, path, *out, progress);
+    const app::WalkResult r = app::renderWalk(bundle, path, *out, progress, *force);
     std::printf("wrote %zu frames to %s/frames/ and walk.json\n%s\n", r.frames, out->c_str(),
                 r.note.c_str());
     exitCode = 0;

@@ -42,7 +42,7 @@ io::Image8 loadPhoto(const std::string& path, int w, int h) {
 } // namespace
 
 CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
-                           const CompareOptions& o, const std::string& outDir) {
+                           const CompareOptions& o, const std::string& outDir, bool force) {
   const io::PhotoExif exif = io::readExif(photo);
   CompareResult res;
   const CameraRequest req = cameraFromExif(scene, exif, o, photo, res.notes);
@@ -103,7 +103,7 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
   const io::Image8 photoImg = loadPhoto(photo, outW, outH);
   const int W = outW, H = outH;
 
-  io::OutputBundle bundle(outDir, "compare");
+  io::OutputBundle bundle(outDir, "compare", force);
   io::writeImage(bundle.path("render.png"), W, H, 3, rgb.data());
   io::Image8 side{2 * W, H, 3, std::vector<std::uint8_t>(std::size_t(2 * W) * H * 3)},
       blend{W, H, 3, rgb};

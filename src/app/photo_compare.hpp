@@ -20,7 +20,9 @@ struct CompareResult {
 };
 
 // Writes render.png, side_by_side.png, blend.png and compare.json into outDir.
+// outDir is replaced whole (io::OutputBundle): a folder of other files only with `force`.
 CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
-                           const CompareOptions& options, const std::string& outDir);
+                           const CompareOptions& options, const std::string& outDir,
+                           bool force = false);
 
 } // namespace macchia::app

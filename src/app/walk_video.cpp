@@ -35,9 +35,9 @@ std::string shellQuoted(const std::string& s) {
 } // namespace
 
 WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
-                      const std::function<void(std::size_t, std::size_t)>& progress) {
+                      const std::function<void(std::size_t, std::size_t)>& progress, bool force) {
   const std::vector<CameraPose> poses = walkPoses(path, scene);
-  io::OutputBundle bundle(outDir, "walk");
+  io::OutputBundle bundle(outDir, "walk", force);
   OffscreenContext ctx;
   Renderer renderer(scene);
   RenderTarget target(path.width, path.height, 4);

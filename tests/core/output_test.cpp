@@ -107,3 +107,24 @@ TEST(StageCache, aDamagedSizeFieldIsAMissNotAHugeAllocation) {
   const std::string report = test::readFile(dir / "b" / "report.json");
   EXPECT_EQ(report.find("\"reused\": true"), std::string::npos) << "every stage recomputed";
 }
+
+TEST(Output, aWalkReplacesOnlyAWalksFolderUnlessForced) {
+  const fs::path dir = test::freshDir("out_walk");
+  test::writeFile(dir / "p.toml", "[walk]\nspeed_mps = 20\nfps = 1\nsize = \"32x18\"\n"
+                                  "[[waypoints]]\nlat = 32.790\nlon = 34.990\n"
+                                  "[[waypoints]]\nlat = 32.7905\nlon = 34.9902\n");
+  test::writeFile(dir / "mine" / "notes.txt", "keep me");
+  const std::vector<std::string> args{"walk", test::sampleBundle().string(),
+                                      (dir / "p.toml").string(), "-o", (dir / "mine").string()};
+  auto r = test::runMacchia(args);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("not a Macchia walk"), std::string::npos) << r.err;
+  EXPECT_EQ(test::readFile(dir / "mine" / "notes.txt"), "keep me");
+  std::vector<std::string> forced = args;
+  forced.push_back("--force");
+  r = test::runMacchia(forced);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "mine" / "notes.txt"));
+  EXPECT_EQ(test::readFile(dir / "mine" / io::OutputBundle::kMarker), "macchia walk\n");
+  EXPECT_EQ(test::runMacchia(args).exitCode, 0); // its own folder: replaced without asking
+}
