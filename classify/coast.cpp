@@ -29,7 +29,7 @@ void dropSmallAreas(cv::Mat& mask, std::uint8_t value, int minCells) {
 } // namespace
 
 Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
-                       const SeaSettings& s) {
+                       const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
   const geo::GridSpec& g = z.spec();
   const int w = g.width, h = g.height;
   Coast out;
@@ -70,6 +70,10 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
     else
       isSea[i] = edge;
   }
+  if (knownSea && knownSea->spec() == g)
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c)
+        if ((*knownSea)(c, r)) isSea[labels.at<int>(r, c)] = 1;
   cv::Mat sea(h, w, CV_8U);
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)

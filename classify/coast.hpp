@@ -31,8 +31,10 @@ struct ImageWater {
 // 8-connected areas. An area the image covers (at least minImageShare of it
 // has image data) is sea when at least waterShare of its imaged cells are water
 // classes; an area the image does not cover is sea when it touches the scene
-// edge (open sea runs off the map). The image never turns DEM land into sea:
-// the water surface sits at sea_level_m and must meet the terrain there.
+// edge (open sea runs off the map). An area holding `knownSea` cells (DEM
+// nodata resolved as sea) is sea whatever the image says. The image never turns
+// DEM land into sea: the water surface sits at sea_level_m and must meet the
+// terrain there.
 struct Coast {
   geo::Grid<std::uint8_t> sea;          // DEM grid: 1 sea, 0 land
   geo::Grid<float> distanceToShoreM;    // > 0 on land, < 0 at sea
@@ -45,7 +47,8 @@ struct Coast {
 };
 
 Coast reconstructCoast(const geo::Grid<float>& elevationM, const std::optional<ImageWater>& image,
-                       const SeaSettings& settings);
+                       const SeaSettings& settings,
+                       const geo::Grid<std::uint8_t>* knownSea = nullptr);
 
 // The coast parts of a ring: runs of segments that are not on the scene edge.
 std::vector<std::vector<geo::LocalXY>> coastParts(const geo::Ring& ring, const geo::GridSpec& grid);

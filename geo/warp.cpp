@@ -8,6 +8,7 @@
 #include <gdal_priv.h>
 #include <gdalwarper.h>
 #include <limits>
+#include <memory>
 
 namespace macchia::geo {
 
@@ -71,7 +72,63 @@ GDALResampleAlg toGdal(Resampling r) {
   return GRA_Bilinear;
 }
 
+// The target-grid <-> source-pixel mapping of one warp, and what it owns.
+class SourceMapping {
+public:
+  SourceMapping(const RasterSource& source, const LocalFrame& frame, const GridSpec& target) {
+    ctx_.frame = &frame;
+    ctx_.target = target;
+    const auto gt = source.geoTransform();
+    std::copy(gt.begin(), gt.end(), ctx_.srcGt);
+    if (!GDALInvGeoTransform(ctx_.srcGt, ctx_.srcInvGt))
+      throw InputError("warp: " + source.paths()[0] + " has a degenerate geotransform");
+    auto* src = static_cast<GDALDatasetH>(source.gdalHandle());
+    const OGRSpatialReference* srcSrs = GDALDataset::FromHandle(src)->GetSpatialRef();
+    OGRSpatialReference ll = detail::wgs84LonLat();
+    OGRSpatialReference s = *srcSrs;
+    s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    if (!s.IsSame(&ll)) {
+      fromLL_.reset(OGRCreateCoordinateTransformation(&ll, &s));
+      toLL_.reset(OGRCreateCoordinateTransformation(&s, &ll));
+      ctx_.fromLonLat = fromLL_.get();
+      ctx_.toLonLat = toLL_.get();
+    }
+    // GDAL's approximator interpolates the exact mapping along scanlines where it
+    // is linear to within 1/1000 of a source pixel (under 10 cm for SRTM): the
+    // geodesy is evaluated at a few points per row instead of every cell.
+    approx_ = GDALCreateApproxTransformer(localFrameTransform, &ctx_, 0.001);
+  }
+  ~SourceMapping() { GDALDestroyApproxTransformer(approx_); }
+  SourceMapping(const SourceMapping&) = delete;
+  SourceMapping& operator=(const SourceMapping&) = delete;
+  void* transformer() const { return approx_; }
+
+private:
+  TransformContext ctx_;
+  std::unique_ptr<OGRCoordinateTransformation> fromLL_, toLL_;
+  void* approx_ = nullptr;
+};
+
 } // namespace
+
+Grid<std::uint8_t> sourceFootprint(const RasterSource& source, const LocalFrame& frame,
+                                   const GridSpec& target) {
+  initGdal();
+  const SourceMapping map(source, frame, target);
+  Grid<std::uint8_t> inside(target, 0);
+  const int w = target.width, sw = source.width(), sh = source.height();
+  const auto n = static_cast<std::size_t>(w);
+  std::vector<double> x(n), y(n), z(n);
+  std::vector<int> ok(n);
+  for (int r = 0; r < target.height; ++r) {
+    for (int c = 0; c < w; ++c)
+      x[c] = c + 0.5, y[c] = r + 0.5, z[c] = 0.0;
+    GDALApproxTransform(map.transformer(), TRUE, w, x.data(), y.data(), z.data(), ok.data());
+    for (int c = 0; c < w; ++c)
+      inside(c, r) = ok[c] && x[c] >= 0 && x[c] < sw && y[c] >= 0 && y[c] < sh;
+  }
+  return inside;
+}
 
 std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vector<int>& bands,
                                      const LocalFrame& frame, const GridSpec& target,
@@ -87,25 +144,7 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int b = 1; b <= n; ++b)
     GDALSetRasterNoDataValue(GDALGetRasterBand(dst.get(), b), nan);
-
-  TransformContext ctx;
-  ctx.frame = &frame;
-  ctx.target = target;
-  const auto gt = source.geoTransform();
-  std::copy(gt.begin(), gt.end(), ctx.srcGt);
-  if (!GDALInvGeoTransform(ctx.srcGt, ctx.srcInvGt))
-    throw InputError("warp: " + source.paths()[0] + " has a degenerate geotransform");
-  const OGRSpatialReference* srcSrs = GDALDataset::FromHandle(src)->GetSpatialRef();
-  OGRSpatialReference ll = detail::wgs84LonLat();
-  OGRSpatialReference s = *srcSrs;
-  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  std::unique_ptr<OGRCoordinateTransformation> fromLL, toLL;
-  if (!s.IsSame(&ll)) {
-    fromLL.reset(OGRCreateCoordinateTransformation(&ll, &s));
-    toLL.reset(OGRCreateCoordinateTransformation(&s, &ll));
-    ctx.fromLonLat = fromLL.get();
-    ctx.toLonLat = toLL.get();
-  }
+  const SourceMapping map(source, frame, target);
 
   GDALWarpOptions* wo = GDALCreateWarpOptions();
   wo->hSrcDS = src;
@@ -131,12 +170,8 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   }
   wo->eResampleAlg = toGdal(resampling);
   wo->eWorkingDataType = GDT_Float32;
-  // GDAL's approximator interpolates the exact mapping along scanlines where it
-  // is linear to within 1/1000 of a source pixel (under 10 cm for SRTM): the
-  // geodesy is evaluated at a few points per row instead of every cell.
-  void* approx = GDALCreateApproxTransformer(localFrameTransform, &ctx, 0.001);
   wo->pfnTransformer = GDALApproxTransform;
-  wo->pTransformerArg = approx;
+  wo->pTransformerArg = map.transformer();
   wo->pfnProgress = gdalProgress;
   wo->pProgressArg = const_cast<ProgressFn*>(&progress);
   wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", "NO_DATA");
@@ -148,7 +183,6 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   CPLErr err = op.Initialize(wo);
   if (err == CE_None) err = op.ChunkAndWarpImage(0, 0, target.width, target.height);
   GDALDestroyWarpOptions(wo);
-  GDALDestroyApproxTransformer(approx);
   if (err != CE_None)
     throw InputError("warp: GDAL failed to resample " + source.paths()[0] + " (" +
                      detail::lastGdalError() + ")");

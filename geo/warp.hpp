@@ -5,6 +5,7 @@
 #include "geo/raster_source.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace macchia::geo {
@@ -18,6 +19,11 @@ enum class Resampling { Nearest, Bilinear, Cubic };
 std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vector<int>& bands,
                                      const LocalFrame& frame, const GridSpec& target,
                                      Resampling resampling, const ProgressFn& progress = {});
+
+// 1 where a target cell's centre falls inside the source raster's own
+// rectangle, 0 where the grid reaches past it (no data there to be nodata).
+Grid<std::uint8_t> sourceFootprint(const RasterSource& source, const LocalFrame& frame,
+                                   const GridSpec& target);
 
 // Fills NaN holes of a grid with GDAL's inverse-distance FillNodata; returns the
 // number of cells filled. Throws when the grid has no valid cell at all.

@@ -87,6 +87,7 @@ add_library(macchia_pipeline STATIC
   scene/weights_reader.cpp
   stages/georeference.cpp
   stages/classification.cpp
+  stages/dem_nodata.cpp
   stages/coastline.cpp
   stages/texturing.cpp
   stages/scattering.cpp

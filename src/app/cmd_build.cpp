@@ -37,6 +37,8 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     if (!*quiet) options.progress = [&line](const std::string& s, double f) { line.update(s, f); };
     const BuildResult r = buildScene(scene, *outDir, options);
     line.done();
+    for (const auto& w : r.warnings)
+      std::fprintf(stderr, "macchia: warning: %s\n", w.c_str());
     if (!*quiet) {
       std::printf("built %s into %s/\n", scene.name.c_str(), r.dir.string().c_str());
       for (const auto& f : r.files)

@@ -34,8 +34,7 @@ std::vector<char> encode(const Georeferenced& g) {
   w.pod(g.frame.originLon());
   w.pod(g.extent);
   w.grid(g.elevationM);
-  w.grid(g.terrain.slopeDeg);
-  w.grid(g.terrain.aspectDeg);
+  w.grid(g.demCells);
   w.pod(std::uint8_t(g.image ? 1 : 0));
   if (g.image) {
     w.grid(g.image->rgb);
@@ -44,7 +43,9 @@ std::vector<char> encode(const Georeferenced& g) {
   }
   w.pod(g.dem.minM);
   w.pod(g.dem.maxM);
-  w.pod(std::uint64_t(g.dem.nodataFilled));
+  w.pod(std::uint64_t(g.dem.nodataCells));
+  w.pod(std::uint64_t(g.dem.outsideCells));
+  w.pod(std::uint64_t(g.dem.implausibleCells));
   w.pod(std::uint64_t(g.dem.sources.size()));
   for (const auto& s : g.dem.sources)
     w.str(s);
@@ -65,8 +66,7 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
       p == geo::Projection::Utm ? geo::LocalFrame::utm(lat, lon) : geo::LocalFrame::enu(lat, lon);
   g.extent = r.pod<geo::LonLatBox>();
   g.elevationM = r.grid<float>();
-  g.terrain.slopeDeg = r.grid<float>();
-  g.terrain.aspectDeg = r.grid<float>();
+  g.demCells = r.grid<std::uint8_t>();
   if (r.pod<std::uint8_t>()) {
     ImageLayer img;
     img.rgb = r.grid<geo::Rgb8>();
@@ -76,7 +76,9 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
   }
   g.dem.minM = r.pod<double>();
   g.dem.maxM = r.pod<double>();
-  g.dem.nodataFilled = r.pod<std::uint64_t>();
+  g.dem.nodataCells = r.pod<std::uint64_t>();
+  g.dem.outsideCells = r.pod<std::uint64_t>();
+  g.dem.implausibleCells = r.pod<std::uint64_t>();
   g.dem.sources.resize(r.pod<std::uint64_t>());
   for (auto& s : g.dem.sources)
     s = r.str();

@@ -9,6 +9,7 @@
 #include "pipeline/stage_keys.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
@@ -110,6 +111,16 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         [&] { return shown("classify", [&] { return *classifyImage(scene.classify, geo); }); },
         [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene.classify); });
 
+  {
+    // Cheap next to the stages around it, so not cached: holes, fill, slope.
+    const auto start = std::chrono::steady_clock::now();
+    for (std::string& w : resolveDem(scene.dem, geo, classes))
+      result.warnings.push_back(std::move(w));
+    result.stages.push_back(
+        {"dem", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+         false});
+  }
+
   const classify::Coast coast = cachedStage<classify::Coast>(
       "coast", keys.coast, cache, result.stages,
       [&] { return shown("coast", [&] { return reconstructCoastline(scene.sea, geo, classes); }); },
@@ -183,6 +194,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["scatter"] = scatterReport(scene, *scattered);
   }
   report["stages"] = stagesReport(result.stages);
+  // One list every stage appends to; empty when all went as expected.
+  report["warnings"] = result.warnings;
   io::writeFileAtomic(bundle.path("report.json"), report.dump(2) + "\n");
   bundle.commit();
   result.files = bundle.files();

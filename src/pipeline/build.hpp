@@ -29,6 +29,7 @@ struct BuildResult {
   std::filesystem::path dir;
   std::vector<std::string> files; // relative to dir, in write order
   std::vector<StageRun> stages;
+  std::vector<std::string> warnings; // also in report.json "warnings"
 };
 
 // Validates everything first (InputError before any output exists: `dir` must

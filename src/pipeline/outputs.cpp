@@ -57,12 +57,11 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
     io::writeImage(bundle.path("image_local.png"), rgbImage(geo.image->rgb, &geo.image->valid));
   }
   if (scene.output.hillshade) {
-    // Sea in blue exactly where the one sea mask says so.
-    geo::Grid<float> z = geo.elevationM;
-    for (std::size_t i = 0; i < z.values().size(); ++i)
-      if (coast.sea.values()[i]) z.values()[i] = -1e9f;
+    // Sea in blue exactly where the one sea mask says so; land tinted by its
+    // height above the sea.
     io::writeImage(bundle.path("hillshade.png"),
-                   reliefPreview(z, geo::hillshade(geo.elevationM), -1e8));
+                   reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM),
+                                 scene.sea.seaLevelM, &coast.sea));
   }
 }
 
@@ -255,7 +254,7 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
     base = classes ? classes->corrected : geo.image->rgb;
     baseSpec = base.spec();
   } else {
-    const io::Image8 relief = reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0);
+    const io::Image8 relief = reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0, &coast.sea);
     base = geo::Grid<geo::Rgb8>(baseSpec);
     for (std::size_t i = 0; i < base.values().size(); ++i)
       base.values()[i] = {relief.pixels[3 * i], relief.pixels[3 * i + 1], relief.pixels[3 * i + 2]};

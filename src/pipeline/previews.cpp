@@ -31,18 +31,18 @@ std::array<double, 3> tint(double h) {
 } // namespace
 
 io::Image8 reliefPreview(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& shade,
-                         double seaLevelM) {
+                         double seaLevelM, const geo::Grid<std::uint8_t>* sea) {
   io::Image8 img{z.width(), z.height(), 3, {}};
   img.pixels.resize(std::size_t(z.width()) * z.height() * 3);
   for (int r = 0; r < z.height(); ++r)
     for (int c = 0; c < z.width(); ++c) {
       const double h = z(c, r);
       std::uint8_t* p = img.at(c, r);
-      if (h <= seaLevelM) {
+      if (sea ? (*sea)(c, r) != 0 : h <= seaLevelM) {
         p[0] = 38, p[1] = 92, p[2] = 148;
         continue;
       }
-      const auto col = tint(h - seaLevelM);
+      const auto col = tint(std::max(0.0, h - seaLevelM));
       const double s = 0.35 + 0.65 * shade(c, r) / 255.0;
       for (int k = 0; k < 3; ++k)
         p[k] = std::uint8_t(std::clamp(col[k] * s, 0.0, 255.0));

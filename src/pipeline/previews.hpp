@@ -4,10 +4,11 @@
 
 namespace macchia {
 
-// Shaded relief for a quick look: hypsometric tint (sea blue at or below
-// `seaLevelM`) multiplied by a hillshade.
+// Shaded relief for a quick look: hypsometric tint by height above
+// `seaLevelM`, multiplied by a hillshade. Sea is blue where `sea` says so
+// (given), else at or below sea level.
 io::Image8 reliefPreview(const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& shade,
-                         double seaLevelM);
+                         double seaLevelM, const geo::Grid<std::uint8_t>* sea = nullptr);
 
 io::Image8 rgbImage(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<std::uint8_t>* valid);
 

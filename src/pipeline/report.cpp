@@ -34,7 +34,10 @@ nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo
   };
   j["dem"] = {{"min_m", r3(geo.dem.minM)},
               {"max_m", r3(geo.dem.maxM)},
+              {"nodata_sea_cells", geo.dem.nodataSeaCells},
               {"nodata_filled", geo.dem.nodataFilled},
+              {"outside_cells", geo.dem.outsideCells},
+              {"implausible_cells", geo.dem.implausibleCells},
               {"sources", geo.dem.sources}};
   if (geo.image) {
     const auto& s = geo.image->rgb.spec();

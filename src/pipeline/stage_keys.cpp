@@ -17,7 +17,7 @@ using cache::Hasher;
 
 // Bump when the cached format changes. Algorithm changes need no bump: every
 // key chains from the georeference key, which holds codeHash().
-constexpr std::uint64_t kFormat = 5;
+constexpr std::uint64_t kFormat = 6;
 
 template <class T> struct IsOptional : std::false_type {};
 template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
@@ -83,6 +83,9 @@ std::uint64_t georeferenceKey(const GeoreferenceOptions& o) {
 std::uint64_t classifyKey(const ClassifyOptions& o, std::uint64_t georeference) {
   return keyOf("classify", o, {georeference});
 }
+std::uint64_t demKey(const DemOptions& o, std::uint64_t georeference, std::uint64_t classify) {
+  return keyOf("dem", o, {georeference, classify});
+}
 std::uint64_t coastKey(const CoastOptions& o, std::uint64_t georeference, std::uint64_t classify) {
   return keyOf("coast", o, {georeference, classify});
 }
@@ -102,10 +105,13 @@ StageKeys stageKeys(const Scene& s) {
   StageKeys k;
   k.georeference = georeferenceKey(s.georeference);
   k.classify = classifyKey(s.classify, k.georeference);
-  k.coast = coastKey(s.sea, k.georeference, k.classify);
-  k.texture = textureKey(s.texturing, k.georeference, k.classify, k.coast);
-  k.scatter = scatterKey(s.scatter, k.georeference, k.classify, k.coast);
-  k.mesh = meshKey(s.mesh, k.georeference, k.coast);
+  // Every stage after the DEM's holes are resolved reads the resolved DEM: it
+  // chains from the dem key (which holds the georeference and classify keys).
+  k.dem = demKey(s.dem, k.georeference, k.classify);
+  k.coast = coastKey(s.sea, k.dem, k.classify);
+  k.texture = textureKey(s.texturing, k.dem, k.classify, k.coast);
+  k.scatter = scatterKey(s.scatter, k.dem, k.classify, k.coast);
+  k.mesh = meshKey(s.mesh, k.dem, k.coast);
   return k;
 }
 

@@ -58,6 +58,11 @@ struct CustomRaster {
 // says once but two stages read (the seed, the sea level) is copied into both
 // by the reader.
 
+// [dem] implausible: heights beyond +-12000 m (a nodata value the file does
+// not declare, read as a height) are an error, or nodata.
+enum class Implausible { Error, Nodata };
+constexpr double kPlausibleHeightM = 12000.0;
+
 // [dem] / [synthetic], [image], [frame], [[rasters]], [limits].
 struct GeoreferenceOptions {
   std::string fileLabel;  // the scene file's name, for messages only
@@ -68,6 +73,22 @@ struct GeoreferenceOptions {
   FrameSettings frame;
   std::vector<CustomRaster> rasters;
   Limits limits;
+  Implausible implausible = Implausible::Error; // [dem] implausible
+};
+
+// [dem] nodata_is: what the DEM's nodata (and the grid beyond the DEM's own
+// rectangle) becomes: decided per hole (auto), all sea, or all filled land.
+enum class NodataIs { Auto, Sea, Fill };
+
+// The DEM after classification: nodata resolved into sea or filled land, and
+// the terrain parameters of the result (stages/dem_nodata.hpp).
+struct DemOptions {
+  std::string fileLabel; // the scene file's name, for messages only
+  NodataIs nodataIs = NodataIs::Auto;
+  double seaLevelM = 0.5;     // copy of sea.sea_level_m: nodata sea lies 1 m below it
+  double coastHeightM = 5.0;  // copy of sea.coast_height_m: an edge hole's rim must be below
+  double minImageShare = 0.2; // copy of sea.min_image_share
+  double waterShare = 0.5;    // copy of sea.water_share
 };
 
 // [[classes]], [classify].
@@ -154,6 +175,7 @@ struct Scene {
   std::uint64_t seed = 1;
   GeoreferenceOptions georeference;
   ClassifyOptions classify;
+  DemOptions dem;
   CoastOptions sea;
   TextureOptions texturing;
   ScatterOptions scatter;

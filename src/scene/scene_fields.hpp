@@ -173,6 +173,15 @@ template <class V> void fields(V& v, GeoreferenceOptions& g) {
   v.list("rasters", g.rasters, [](const CustomRaster& r) { return r.name; });
   v.leaf("limits.max_cells", g.limits.maxCells);
   v.leaf("limits.max_image_pixels", g.limits.maxImagePixels);
+  v.leaf("dem.implausible", g.implausible);
+}
+
+template <class V> void fields(V& v, DemOptions& d) {
+  v.leaf("dem.nodata_is", d.nodataIs);
+  v.copy("sea.sea_level_m", d.seaLevelM);
+  v.copy("sea.coast_height_m", d.coastHeightM);
+  v.copy("sea.min_image_share", d.minImageShare);
+  v.copy("sea.water_share", d.waterShare);
 }
 
 // ---- Classes ------------------------------------------------------------------

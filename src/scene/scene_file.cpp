@@ -412,6 +412,11 @@ void resolveCopies(Scene& s) {
   s.georeference.fileLabel = s.file.filename().string();
   s.georeference.seed = s.seed;
   s.classify.landAboveM = s.sea.coastHeightM;
+  s.dem.fileLabel = s.file.filename().string();
+  s.dem.seaLevelM = s.sea.seaLevelM;
+  s.dem.coastHeightM = s.sea.coastHeightM;
+  s.dem.minImageShare = s.sea.minImageShare;
+  s.dem.waterShare = s.sea.waterShare;
   s.texturing.fileLabel = s.file.filename().string();
   s.texturing.seed = s.seed;
   s.texturing.maxImagePixels = s.georeference.limits.maxImagePixels;
@@ -453,6 +458,11 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
 
   if (auto t = top.optTable("dem")) {
     s.georeference.dem = readRaster(*t, s, "dem", 1);
+    const std::string is = t->choice("nodata_is", {"auto", "sea", "fill"}, "auto");
+    s.dem.nodataIs = is == "sea" ? NodataIs::Sea : is == "fill" ? NodataIs::Fill : NodataIs::Auto;
+    s.georeference.implausible = t->choice("implausible", {"error", "nodata"}, "error") == "nodata"
+                                     ? Implausible::Nodata
+                                     : Implausible::Error;
     t->finish();
   }
   if (auto t = top.optTable("synthetic")) {

@@ -12,7 +12,8 @@ classify::Coast reconstructCoastline(const CoastOptions& options, const Georefer
       w.isWater.push_back(c.cover == classify::Cover::Water);
     water = w;
   }
-  return classify::reconstructCoast(geo.elevationM, water, options);
+  return classify::reconstructCoast(geo.elevationM, water, options,
+                                    geo.demSea.empty() ? nullptr : &geo.demSea);
 }
 
 } // namespace macchia

@@ -214,6 +214,43 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
   }
 }
 
+// Marks each cell data, nodata or outside the DEM's rectangle. Heights beyond
+// +-12000 m are a nodata value the file does not declare: an error naming the
+// file, or (implausible = "nodata") holes like the others.
+void Georeferencer::markDemCells(Georeferenced& out) const {
+  geo::Grid<float>& z = out.elevationM;
+  std::size_t implausible = 0;
+  float example = 0.0f;
+  for (float& v : z.values())
+    if (!std::isnan(v) && !(std::abs(v) <= kPlausibleHeightM)) {
+      if (implausible++ == 0) example = v;
+      if (scene_.implausible == Implausible::Nodata) v = std::numeric_limits<float>::quiet_NaN();
+    }
+  if (implausible && scene_.implausible == Implausible::Error) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", double(example));
+    throw InputError(scene_.fileLabel + " dem: " + scene_.dem->pathsAsWritten[0] +
+                     (scene_.dem->paths.size() > 1 ? " (and the other tiles)" : "") + ": " +
+                     std::to_string(implausible) + " of " + std::to_string(z.values().size()) +
+                     " grid cells hold heights beyond +-12000 m (e.g. " + buf +
+                     "): a nodata value the file does not declare? Give it as dem.nodata, or "
+                     "set dem.implausible = \"nodata\"");
+  }
+  out.dem.implausibleCells = implausible;
+  out.demCells = geo::Grid<std::uint8_t>(z.spec(), kDemData);
+  std::size_t holes = 0;
+  for (float v : z.values())
+    holes += std::isnan(v);
+  if (holes == 0) return;
+  const geo::Grid<std::uint8_t> inside = geo::sourceFootprint(*sources_->dem, plan_.frame, z.spec());
+  for (std::size_t i = 0; i < z.values().size(); ++i) {
+    if (!std::isnan(z.values()[i])) continue;
+    const bool in = inside.values()[i];
+    out.demCells.values()[i] = in ? kDemNodata : kDemOutside;
+    (in ? out.dem.nodataCells : out.dem.outsideCells)++;
+  }
+}
+
 Georeferenced Georeferencer::run(const ProgressFn& progress) const {
   Georeferenced out;
   out.frame = plan_.frame;
@@ -229,19 +266,22 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     p.seed = geo::mix64(scene_.seed ^ 0x7465727261696Eull); // stream "terrain"
     out.elevationM = geo::makeSyntheticTerrain(plan_.demGrid, p);
     out.dem.sources = {"synthetic fBm"};
+    out.demCells = geo::Grid<std::uint8_t>(plan_.demGrid, kDemData);
   } else {
     auto bands = geo::warpToLocal(*sources_->dem, {scene_.dem->bands[0]}, plan_.frame,
                                   plan_.demGrid, scene_.dem->resampling, part(0, 0.6 - imageShare));
     out.elevationM = std::move(bands[0]);
-    out.dem.nodataFilled = geo::fillHoles(out.elevationM, (scene_.fileLabel + " dem").c_str());
     out.dem.sources = scene_.dem->pathsAsWritten;
+    markDemCells(out);
   }
   out.dem.minM = std::numeric_limits<double>::max();
   out.dem.maxM = std::numeric_limits<double>::lowest();
-  for (float v : out.elevationM.values()) {
-    out.dem.minM = std::min(out.dem.minM, double(v));
-    out.dem.maxM = std::max(out.dem.maxM, double(v));
-  }
+  for (float v : out.elevationM.values())
+    if (!std::isnan(v)) {
+      out.dem.minM = std::min(out.dem.minM, double(v));
+      out.dem.maxM = std::max(out.dem.maxM, double(v));
+    }
+  if (out.dem.minM > out.dem.maxM) out.dem.minM = out.dem.maxM = 0.0; // all holes: checked later
 
   if (sources_->image) {
     const RasterInput& in = *scene_.image;
@@ -260,12 +300,13 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     const CustomRaster& r = scene_.rasters[i];
     auto bands = geo::warpToLocal(sources_->custom[i], {r.input.bands[0]}, plan_.frame,
                                   plan_.demGrid, r.input.resampling);
+    // Infinities and 1e38-style fill values are holes too: weights need finite inputs.
+    for (float& v : bands[0].values())
+      if (!std::isfinite(v) || std::abs(v) > 1e15f) v = std::numeric_limits<float>::quiet_NaN();
     geo::fillHoles(bands[0], (scene_.fileLabel + " rasters." + r.name).c_str());
     out.custom.emplace(r.name, std::move(bands[0]));
   }
 
-  out.terrain = geo::computeTerrainParams(out.elevationM);
-  geo::aspectToTrueNorth(out.terrain.aspectDeg, plan_.frame); // headings are from true north
   if (progress) progress(1.0);
   return out;
 }

@@ -19,17 +19,33 @@ namespace macchia {
 // extent, and where it has data. Nodata is a mask, never filled.
 using ImageLayer = geo::RgbImage;
 
+// What each DEM grid cell held after the warp (before stages/dem_nodata.hpp
+// resolves the holes).
+enum DemCell : std::uint8_t {
+  kDemData = 0,    // a height from the DEM
+  kDemNodata = 1,  // inside the DEM's rectangle, but nodata (or an implausible height)
+  kDemOutside = 2, // beyond the DEM's own rectangle
+};
+
 struct DemSummary {
   double minM = 0.0, maxM = 0.0;
-  std::size_t nodataFilled = 0;
+  std::size_t nodataCells = 0;      // kDemNodata cells
+  std::size_t outsideCells = 0;     // kDemOutside cells
+  std::size_t implausibleCells = 0; // heights beyond +-12000 m taken as nodata
+  // Set by resolveDem: kDemNodata cells made sea / filled as land (cells
+  // outside the DEM are always filled from their neighbours, sea or land).
+  std::size_t nodataSeaCells = 0, nodataFilled = 0;
   std::vector<std::string> sources; // as written in the scene, or "synthetic fBm"
 };
 
 struct Georeferenced {
   geo::LocalFrame frame = geo::LocalFrame::enu(0, 0);
   geo::LonLatBox extent;
+  // NaN at holes until resolveDem fills them or makes them sea.
   geo::Grid<float> elevationM;
-  geo::TerrainParams terrain;
+  geo::Grid<std::uint8_t> demCells; // DemCell per DEM grid cell
+  geo::Grid<std::uint8_t> demSea;   // after resolveDem: 1 where a hole became sea
+  geo::TerrainParams terrain;       // after resolveDem
   std::optional<ImageLayer> image;
   DemSummary dem;
   // The scene's [[rasters]] on the DEM grid, holes filled (name -> grid).
@@ -50,10 +66,13 @@ public:
   explicit Georeferencer(const GeoreferenceOptions& options); // opens and validates the inputs
   ~Georeferencer();
   const GeorefPlan& plan() const { return plan_; }
+  // The DEM and image on the local grid. The DEM's holes stay NaN (marked in
+  // demCells) until resolveDem, which needs the classified image.
   Georeferenced run(const ProgressFn& progress = {}) const;
 
 private:
   struct Sources;
+  void markDemCells(Georeferenced& out) const;
   const GeoreferenceOptions& scene_;
   std::unique_ptr<Sources> sources_;
   GeorefPlan plan_;

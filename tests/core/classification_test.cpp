@@ -2,6 +2,7 @@
 #include "geo/error.hpp"
 #include "geo/raster_source.hpp"
 #include "scene/scene.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
 #include "support/test_support.hpp"
@@ -18,6 +19,7 @@ struct Sample {
   Scene scene = loadScene(test::sampleScene());
   Georeferenced geo = Georeferencer(scene.georeference).run();
   std::optional<Classification> classes = classifyImage(scene.classify, geo);
+  std::vector<std::string> demWarnings = resolveDem(scene.dem, geo, classes);
   classify::Coast coast = reconstructCoastline(scene.sea, geo, classes);
 };
 const Sample& sample() {
@@ -146,9 +148,10 @@ TEST(Classification, syntheticTerrainWithoutImageSkipsClassificationButHasACoast
   test::writeFile(dir / "s.toml", "[synthetic]\norigin_lat = 43.0\norigin_lon = 16.0\nwidth = 96\n"
                                   "height = 96\ncell_m = 20\nisland_falloff = 0.4\n");
   const Scene scene = loadScene(dir / "s.toml");
-  const Georeferenced g = Georeferencer(scene.georeference).run();
+  Georeferenced g = Georeferencer(scene.georeference).run();
   const auto c = classifyImage(scene.classify, g);
   EXPECT_FALSE(c);
+  resolveDem(scene.dem, g, c);
   const classify::Coast coast = reconstructCoastline(scene.sea, g, c);
   EXPECT_GT(coast.seaFraction, 0.1);
   EXPECT_LT(coast.seaFraction, 0.9);

@@ -2,6 +2,7 @@
 #include "geo/raster_source.hpp"
 #include "scatter/cover_files.hpp"
 #include "scene/scene.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/coastline.hpp"
 #include "stages/scattering.hpp"
 #include "support/test_support.hpp"
@@ -64,8 +65,9 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
 // On the light sample: 43 % of it is sea, so the sea test is tested hard.
 TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
   const Scene scene = loadScene(test::writeSampleScene(test::freshDir("scatter_light"), true));
-  const Georeferenced geo = Georeferencer(scene.georeference).run();
+  Georeferenced geo = Georeferencer(scene.georeference).run();
   const auto classes = classifyImage(scene.classify, geo);
+  resolveDem(scene.dem, geo, classes);
   const auto coast = reconstructCoastline(scene.sea, geo, classes);
   const auto sc = scatterCover(scene.scatter, geo, classes, coast);
   ASSERT_TRUE(sc);

@@ -137,6 +137,12 @@ TEST(StageKeys, changingAnyClassifyFieldChangesItsKey) {
       s.classify, [](const ClassifyOptions& o) { return classifyKey(o, 1); }, "classify");
 }
 
+TEST(StageKeys, changingAnyDemFieldChangesItsKey) {
+  const Scene s = everyPartPresent();
+  expectEveryFieldChangesTheKey(
+      s.dem, [](const DemOptions& o) { return demKey(o, 1, 2); }, "dem");
+}
+
 TEST(StageKeys, changingAnyCoastFieldChangesItsKey) {
   const Scene s = everyPartPresent();
   expectEveryFieldChangesTheKey(
@@ -164,6 +170,7 @@ TEST(StageKeys, changingAnyMeshFieldChangesItsKey) {
 TEST(StageKeys, aStageKeyFollowsItsUpstreamKeysAndNothingElse) {
   const Scene s = loadScene(test::sampleScene());
   EXPECT_NE(coastKey(s.sea, 1, 2), coastKey(s.sea, 1, 3));
+  EXPECT_NE(demKey(s.dem, 1, 2), demKey(s.dem, 1, 3)); // holes read the image's classes
   EXPECT_NE(meshKey(s.mesh, 1, 2), meshKey(s.mesh, 4, 2));
   // Messages only: the scene file's name is not an input of any result.
   GeoreferenceOptions renamed = s.georeference;
@@ -180,6 +187,9 @@ TEST(StageKeys, aValueTwoStagesReadIsCopiedIntoBoth) {
   const Scene s = loadScene(test::sampleScene());
   EXPECT_EQ(s.mesh.seaLevelM, s.sea.seaLevelM);
   EXPECT_EQ(s.classify.landAboveM, s.sea.coastHeightM);
+  EXPECT_EQ(s.dem.seaLevelM, s.sea.seaLevelM);
+  EXPECT_EQ(s.dem.coastHeightM, s.sea.coastHeightM);
+  EXPECT_EQ(s.dem.waterShare, s.sea.waterShare);
   EXPECT_EQ(s.texturing.seed, s.seed);
   EXPECT_EQ(s.scatter.seed, s.seed);
   EXPECT_EQ(s.georeference.seed, s.seed);

@@ -2,6 +2,7 @@
 #include "io/image_file.hpp"
 #include "pipeline/code_hash.hpp"
 #include "scene/scene.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/coastline.hpp"
 #include "stages/texturing.hpp"
 #include "support/test_support.hpp"
@@ -76,8 +77,9 @@ TEST(SampleTexturing, splatChannelsSumTo255OnEveryTexel) {
 
 TEST(SampleTexturing, aClassLimitedTextureHasNoWeightOffItsClassesAboveTheCoastalHeight) {
   const Scene scene = loadScene(test::sampleScene());
-  const Georeferenced geo = Georeferencer(scene.georeference).run();
+  Georeferenced geo = Georeferencer(scene.georeference).run();
   const auto classes = classifyImage(scene.classify, geo);
+  resolveDem(scene.dem, geo, classes);
   const auto coast = reconstructCoastline(scene.sea, geo, classes);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
   const TextureDef* litter = nullptr;

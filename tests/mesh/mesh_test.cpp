@@ -7,6 +7,7 @@
 #include "mesh/gltf_writer.hpp"
 #include "mesh/mesher.hpp"
 #include "scene/scene.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/coastline.hpp"
 #include "stages/meshing.hpp"
 #include "support/gltf_check.hpp"
@@ -203,8 +204,9 @@ TEST(Mesher, sameInputGivesTheSameMesh) {
 
 TEST(SampleMesh, keepsTheShorelineAndTheBoundOnTheRealDem) {
   const Scene scene = loadScene(test::sampleScene());
-  const Georeferenced geo = Georeferencer(scene.georeference).run();
+  Georeferenced geo = Georeferencer(scene.georeference).run();
   const auto classes = classifyImage(scene.classify, geo);
+  resolveDem(scene.dem, geo, classes);
   const auto coast = reconstructCoastline(scene.sea, geo, classes);
   const Meshing m = meshTerrain(scene.mesh, geo, coast);
   std::size_t uncovered = 0;
