@@ -1,4 +1,7 @@
 #include "geo/raster_source.hpp"
+#include "io/image_file.hpp"
+
+#include <algorithm>
 #include "support/test_support.hpp"
 
 #include <functional>
@@ -60,8 +63,11 @@ TEST(Build, reportCarriesTheContractKeys) {
   for (const char* k :
        {"origin_lat", "origin_lon", "cell_m", "width", "height", "crs", "extent_lonlat"})
     EXPECT_TRUE(j["frame"].contains(k)) << k;
-  for (const char* k : {"min_m", "max_m", "nodata_filled", "sources"})
+  for (const char* k :
+       {"min_m", "max_m", "nodata_sea_cells", "nodata_filled", "outside_cells", "sources"})
     EXPECT_TRUE(j["dem"].contains(k)) << k;
+  ASSERT_TRUE(j["warnings"].is_array());
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"]; // the sample has no hole
   EXPECT_EQ(j["dem"]["sources"].size(), 2u);
   EXPECT_TRUE(j["stages"]["georeference"].contains("seconds"));
   EXPECT_EQ(j["frame"]["extent_lonlat"].size(), 4u);
@@ -98,6 +104,22 @@ TEST(Build, sameSceneGivesByteIdenticalOutputsAndShowsEveryStage) {
     ++compared;
   }
   EXPECT_GE(compared, 25u);
+}
+
+// The preview's land is tinted by height (green plain, olive hills, brown tops),
+// not grey: the tint follows the height above the sea.
+TEST(Build, hillshadeTintsTheLandByHeight) {
+  const io::Image8 img = io::readImage8((sampleBuild() / "hillshade.png").string());
+  double chroma = 0;
+  std::size_t land = 0;
+  for (std::size_t i = 0; i + 2 < img.pixels.size(); i += 3) {
+    const int r = img.pixels[i], g = img.pixels[i + 1], b = img.pixels[i + 2];
+    if (r == 38 && g == 92 && b == 148) continue; // sea blue
+    chroma += std::max({r, g, b}) - std::min({r, g, b});
+    ++land;
+  }
+  ASSERT_GT(land, img.pixels.size() / 3 / 3);
+  EXPECT_GT(chroma / double(land), 25.0) << "the land is grey";
 }
 
 TEST(Build, leavesNoStagingFolderBehind) {
