@@ -7,11 +7,12 @@ function(macchia_add_bench name)
   target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS})
   target_compile_definitions(${name} PRIVATE
     MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"
-    MACCHIA_SHARED_BENCH="${PROJECT_SOURCE_DIR}/../shared/bench")
+    MACCHIA_SHARED_BENCH="${PROJECT_SOURCE_DIR}/../shared/bench"
+    MACCHIA_BENCH_OUT="${PROJECT_BINARY_DIR}/bench-out")
   macchia_target_settings(${name})
 endfunction()
 
-macchia_add_bench(georef_bench SOURCES georef_bench.cpp LIBS macchia::pipeline)
+macchia_add_bench(georef_bench SOURCES georef_bench.cpp LIBS macchia::pipeline GDAL::GDAL)
 macchia_add_bench(classify_bench SOURCES classify_bench.cpp LIBS macchia::pipeline opencv_core opencv_imgproc)
 macchia_add_bench(texturing_bench SOURCES texturing_bench.cpp LIBS macchia::pipeline)
 macchia_add_bench(scatter_bench SOURCES scatter_bench.cpp LIBS macchia::pipeline)

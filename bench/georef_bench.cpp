@@ -1,10 +1,14 @@
 // Georeferencing: load + mosaic + resample the full two-tile SRTM DEM
 // (2401 x 1201 source cells, ~190 x 110 km) onto the local frame, then slope/aspect.
+#include "geo/raster_source.hpp"
 #include "geo/terrain_params.hpp"
 #include "scene/scene.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/georeference.hpp"
 
 #include <benchmark/benchmark.h>
+#include <filesystem>
+#include <gdal_utils.h>
 
 namespace {
 
@@ -31,6 +35,7 @@ void georeferenceFullDem(benchmark::State& state) {
   for (auto _ : state) {
     macchia::Georeferencer g(scene.georeference); // open + mosaic + validate
     macchia::Georeferenced out = g.run();
+    macchia::resolveDem(scene.dem, out, std::nullopt);
     cells = out.elevationM.values().size();
     benchmark::DoNotOptimize(out.terrain.slopeDeg.values().data());
   }
@@ -40,6 +45,52 @@ void georeferenceFullDem(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "utm" : "enu");
 }
 BENCHMARK(georeferenceFullDem)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// A DEM of 150,000 x 150,000 pixels over the sample's extent (~5 cm cells: the
+// sample's SRTM resampled by a VRT, real heights in every block) onto the
+// sample's 30 m grid: the cost must follow the grid, not the file.
+void georeferenceHugeVrt(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  macchia::geo::initGdal();
+  const fs::path dir = fs::path(MACCHIA_BENCH_OUT) / "huge_vrt";
+  fs::create_directories(dir);
+  std::vector<std::string> tiles;
+  std::vector<const char*> names;
+  for (const char* t : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt"})
+    tiles.push_back(std::string(MACCHIA_SAMPLES) + "/haifa_carmel/" + t);
+  for (const auto& t : tiles)
+    names.push_back(t.c_str());
+  GDALDatasetH mosaic = GDALBuildVRT((dir / "tiles.vrt").c_str(), int(names.size()), nullptr,
+                                     names.data(), nullptr, nullptr);
+  const char* args[] = {"-of",    "VRT",     "-r",      "bilinear", "-projwin",
+                        "34.939", "32.8453", "35.0233", "32.7788",  "-outsize",
+                        "150000", "150000",  nullptr};
+  GDALTranslateOptions* to = GDALTranslateOptionsNew(const_cast<char**>(args), nullptr);
+  GDALClose(GDALTranslate((dir / "fine.vrt").c_str(), mosaic, to, nullptr));
+  GDALTranslateOptionsFree(to);
+  GDALClose(mosaic);
+  macchia::Scene s;
+  s.file = dir / "bench.toml";
+  s.dir = dir;
+  macchia::RasterInput dem;
+  dem.paths = {dir / "fine.vrt"};
+  dem.pathsAsWritten = {"fine.vrt"};
+  dem.bands = {1};
+  dem.options.what = "bench dem";
+  s.georeference.dem = dem;
+  s.georeference.frame.cellM = 30.0;
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    macchia::Georeferencer g(s.georeference);
+    macchia::Georeferenced out = g.run();
+    macchia::resolveDem(s.dem, out, std::nullopt);
+    cells = out.elevationM.values().size();
+    benchmark::DoNotOptimize(out.terrain.slopeDeg.values().data());
+  }
+  state.counters["cells"] = double(cells);
+  state.counters["source_pixels"] = 150000.0 * 150000.0;
+}
+BENCHMARK(georeferenceHugeVrt)->Unit(benchmark::kMillisecond);
 
 void slopeAspectOnly(benchmark::State& state) {
   macchia::geo::Grid<float> z(macchia::geo::GridSpec{2401, 1201, 0, 1201 * 80.0, 80.0});

@@ -372,6 +372,46 @@ bool RasterSource::hasDataIn(const LonLatBox& box, int band) const {
   return false;
 }
 
+RasterSource RasterSource::decimatedWindow(int x0, int y0, int w, int h, int outW, int outH,
+                                           const std::vector<int>& bands, bool nearest) const {
+  const int n = int(bands.size());
+  const bool byte = isByte(bands[0]);
+  const GDALDataType type = byte ? GDT_Byte : GDT_Float32;
+  const std::size_t bytes = std::size_t(outW) * std::size_t(outH) * std::size_t(n) * (byte ? 1 : 4);
+  if (outW < 1 || outH < 1 || bytes > (std::size_t(1) << 34))
+    throw InputError(impl_->what + ": a decimated copy of " + impl_->paths[0] + " would be " +
+                     std::to_string(outW) + " x " + std::to_string(outH) + " pixels");
+  DatasetPtr mem(GDALCreate(GDALGetDriverByName("MEM"), "", outW, outH, n, type, nullptr));
+  if (!mem)
+    throw InputError(impl_->what + ": cannot allocate a decimated copy of " + impl_->paths[0]);
+  GDALRasterIOExtraArg extra;
+  INIT_RASTERIO_EXTRA_ARG(extra);
+  extra.eResampleAlg = nearest ? GRIORA_NearestNeighbour : GRIORA_Average;
+  std::vector<std::uint8_t> buf(std::size_t(outW) * outH * (byte ? 1 : 4));
+  for (int i = 0; i < n; ++i) {
+    GDALRasterBand* src = GDALDataset::FromHandle(impl_->h())->GetRasterBand(bands[i]);
+    CPLErrorReset();
+    detail::check(src->RasterIO(GF_Read, x0, y0, w, h, buf.data(), outW, outH, type, 0, 0, &extra),
+                  impl_->what + ": read error in " + impl_->paths[0]);
+    GDALRasterBandH dst = GDALGetRasterBand(mem.get(), i + 1);
+    detail::check(GDALRasterIO(dst, GF_Write, 0, 0, outW, outH, buf.data(), outW, outH, type, 0, 0),
+                  impl_->what + ": cannot stage a decimated copy");
+    if (const auto nd = nodata(bands[i])) GDALSetRasterNoDataValue(dst, *nd);
+  }
+  const auto& g = impl_->gt;
+  const double sx = double(w) / outW, sy = double(h) / outH;
+  double gt[6] = {g[0] + x0 * g[1] + y0 * g[2], g[1] * sx, g[2] * sy,
+                  g[3] + x0 * g[4] + y0 * g[5], g[4] * sx, g[5] * sy};
+  GDALSetGeoTransform(mem.get(), gt);
+  GDALDataset::FromHandle(mem.get())->SetSpatialRef(&impl_->srs);
+  auto impl = std::make_unique<Impl>();
+  impl->paths = impl_->paths;
+  impl->what = impl_->what;
+  impl->ds = std::move(mem);
+  impl->finish();
+  return RasterSource(std::move(impl));
+}
+
 std::optional<double> RasterSource::valueAt(double lon, double lat, int band) const {
   const auto xy = fromLonLat(lon, lat);
   double col = 0, row = 0;

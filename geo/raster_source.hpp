@@ -71,6 +71,14 @@ public:
   std::array<double, 2> fromLonLat(double lon, double lat) const;
   std::array<double, 2> toLonLat(double x, double y) const;
 
+  // An in-memory copy of source pixels [x0, x0 + w) x [y0, y0 + h) of `bands`
+  // (numbered 1.. in the copy) at outW x outH pixels, read by GDAL at that
+  // resolution: through the file's overviews where it has them, averaging
+  // (nearest: picking) otherwise, nodata honoured. The cost follows the output
+  // size, not the file's. Byte bands stay Byte, others become Float32.
+  RasterSource decimatedWindow(int x0, int y0, int w, int h, int outW, int outH,
+                               const std::vector<int>& bands, bool nearest) const;
+
   // For the warper: the GDALDatasetH behind this source.
   void* gdalHandle() const;
 

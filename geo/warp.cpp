@@ -3,6 +3,7 @@
 #include "geo/error.hpp"
 #include "geo/gdal_util.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gdal_alg.h>
 #include <gdal_priv.h>
@@ -130,10 +131,60 @@ Grid<std::uint8_t> sourceFootprint(const RasterSource& source, const LocalFrame&
   return inside;
 }
 
+// The source pixel window under the target grid (its border mapped through
+// the warp's own transform), padded by `pad` pixels and clamped to the raster.
+bool windowUnder(const RasterSource& source, const SourceMapping& map, const GridSpec& target,
+                 int pad, int win[4]) {
+  std::vector<double> x, y;
+  const int k = 64;
+  for (int i = 0; i <= k; ++i) {
+    const double u = double(i) / k;
+    for (const auto& [px, py] :
+         {std::pair{u * target.width, 0.0}, std::pair{u * target.width, double(target.height)},
+          std::pair{0.0, u * target.height}, std::pair{double(target.width), u * target.height}})
+      x.push_back(px), y.push_back(py);
+  }
+  std::vector<double> z(x.size(), 0.0);
+  std::vector<int> ok(x.size(), 0);
+  GDALApproxTransform(map.transformer(), TRUE, int(x.size()), x.data(), y.data(), z.data(),
+                      ok.data());
+  double c0 = 1e300, r0 = 1e300, c1 = -1e300, r1 = -1e300;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!ok[i] || !std::isfinite(x[i]) || !std::isfinite(y[i])) return false; // cannot tell
+    c0 = std::min(c0, x[i]), c1 = std::max(c1, x[i]), r0 = std::min(r0, y[i]),
+    r1 = std::max(r1, y[i]);
+  }
+  win[0] = int(std::clamp(std::floor(c0) - pad, 0.0, double(source.width())));
+  win[1] = int(std::clamp(std::floor(r0) - pad, 0.0, double(source.height())));
+  win[2] = int(std::clamp(std::ceil(c1) + pad, 0.0, double(source.width()))) - win[0];
+  win[3] = int(std::clamp(std::ceil(r1) + pad, 0.0, double(source.height()))) - win[1];
+  return win[2] > 0 && win[3] > 0;
+}
+
 std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vector<int>& bands,
                                      const LocalFrame& frame, const GridSpec& target,
                                      Resampling resampling, const ProgressFn& progress) {
   initGdal();
+  // A raster much finer than the grid is first read at twice the grid's
+  // resolution (GDAL's overviews or a decimated read): the warp then costs
+  // what the scene grid costs, not what the file does.
+  const auto px = source.pixelSizeMeters();
+  const double factor = std::floor(target.cellM / std::min(px[0], px[1]) / 2.0);
+  if (factor >= 2 && std::isfinite(factor)) {
+    int win[4];
+    const SourceMapping map(source, frame, target);
+    const int pad = int(std::min(4.0 * factor, 1e6));
+    if (windowUnder(source, map, target, pad, win)) {
+      const int outW = std::max(1, int(std::ceil(win[2] / factor)));
+      const int outH = std::max(1, int(std::ceil(win[3] / factor)));
+      const RasterSource coarse = source.decimatedWindow(win[0], win[1], win[2], win[3], outW, outH,
+                                                         bands, resampling == Resampling::Nearest);
+      std::vector<int> renumbered(bands.size());
+      for (std::size_t i = 0; i < bands.size(); ++i)
+        renumbered[i] = int(i) + 1;
+      return warpToLocal(coarse, renumbered, frame, target, resampling, progress);
+    }
+  }
   auto* src = static_cast<GDALDatasetH>(source.gdalHandle());
   const int n = int(bands.size());
   detail::DatasetPtr dst(GDALCreate(GDALGetDriverByName("MEM"), "", target.width, target.height, n,

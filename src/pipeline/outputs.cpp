@@ -254,7 +254,8 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
     base = classes ? classes->corrected : geo.image->rgb;
     baseSpec = base.spec();
   } else {
-    const io::Image8 relief = reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0, &coast.sea);
+    const io::Image8 relief =
+        reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0, &coast.sea);
     base = geo::Grid<geo::Rgb8>(baseSpec);
     for (std::size_t i = 0; i < base.values().size(); ++i)
       base.values()[i] = {relief.pixels[3 * i], relief.pixels[3 * i + 1], relief.pixels[3 * i + 2]};

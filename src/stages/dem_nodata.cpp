@@ -14,9 +14,9 @@ namespace {
 
 // Per hole (8-connected component of non-data cells).
 struct Hole {
-  bool edge = false;             // touches the scene edge
+  bool edge = false;               // touches the scene edge
   std::size_t rim = 0, lowRim = 0; // valid neighbours, and those at or below h_c
-  std::size_t seaRim = 0;        // valid neighbours in the open sea
+  std::size_t seaRim = 0;          // valid neighbours in the open sea
   std::size_t cells = 0, imaged = 0, water = 0;
   bool sea = false;
 };
@@ -55,8 +55,8 @@ cv::Mat openSea(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demCel
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
       const int lab = labels.at<int>(r, c);
-      const bool isLow = lab ? holes[lab].sea
-                             : demCells(c, r) == kDemOutside || z(c, r) <= seaLevelM;
+      const bool isLow =
+          lab ? holes[lab].sea : demCells(c, r) == kDemOutside || z(c, r) <= seaLevelM;
       low.at<std::uint8_t>(r, c) = isLow ? 255 : 0;
     }
   cv::Mat areas, stats, centroids;
@@ -189,8 +189,7 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
   const double filledShare = double(filled) / double(g.cells());
   if (filledShare > kFillWarnShare)
     warnings.push_back(
-        "dem: " + percent(filledShare) + " of the grid (" +
-        std::to_string(filled) +
+        "dem: " + percent(filledShare) + " of the grid (" + std::to_string(filled) +
         " cells) had no DEM height and was filled as land by interpolation; if that is sea, set "
         "[dem] nodata_is = \"sea\" (or check [dem] nodata and the extent)");
 

@@ -242,7 +242,8 @@ void Georeferencer::markDemCells(Georeferenced& out) const {
   for (float v : z.values())
     holes += std::isnan(v);
   if (holes == 0) return;
-  const geo::Grid<std::uint8_t> inside = geo::sourceFootprint(*sources_->dem, plan_.frame, z.spec());
+  const geo::Grid<std::uint8_t> inside =
+      geo::sourceFootprint(*sources_->dem, plan_.frame, z.spec());
   for (std::size_t i = 0; i < z.values().size(); ++i) {
     if (!std::isnan(z.values()[i])) continue;
     const bool in = inside.values()[i];

@@ -1,9 +1,8 @@
 #include "geo/raster_source.hpp"
 #include "io/image_file.hpp"
-
-#include <algorithm>
 #include "support/test_support.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <gdal_priv.h>
 #include <gtest/gtest.h>

@@ -214,8 +214,10 @@ TEST(DemNodata, anInteriorHoleTheImageCallsWaterBesideTheSeaIsSea) {
       for (int rr = r - 1; rr <= r + n; ++rr)
         for (int cc = c - 1; cc <= c + n; ++cc) {
           const bool ring = rr == r - 1 || rr == r + n || cc == c - 1 || cc == c + n;
-          if (!ring) allSea = allSea && d.at(cc, rr) <= 0.0f;
-          else land += d.at(cc, rr) > 3.0f;
+          if (!ring)
+            allSea = allSea && d.at(cc, rr) <= 0.0f;
+          else
+            land += d.at(cc, rr) > 3.0f;
         }
       if (allSea && land >= 3) hc = c, hr = r;
     }
@@ -259,8 +261,8 @@ TEST(DemNodata, implausibleHeightsAreAnErrorOrNodataNeverACrash) {
   EXPECT_LT(b.geo.dem.maxM, 1000.0);
   EXPECT_GT(b.geo.dem.minM, -100.0);
   // And the whole command: exit 2 naming the key, then a bundle with nodata.
-  const auto r = test::runMacchia({"build", (dir / "scene.toml").string(), "-o",
-                                   (dir / "out").string(), "--no-cache", "-q"});
+  const auto r = test::runMacchia(
+      {"build", (dir / "scene.toml").string(), "-o", (dir / "out").string(), "--no-cache", "-q"});
   EXPECT_EQ(r.exitCode, 2) << r.err;
   EXPECT_NE(r.err.find("implausible"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out"));

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <gdal_priv.h>
+#include <gdal_utils.h>
 #include <gtest/gtest.h>
 
 using namespace macchia;
@@ -182,4 +183,44 @@ TEST(Georeference, plainImageWithCornersFromTheScene) {
   EXPECT_NEAR(g.extent.west, 34.95, 1e-9);
   EXPECT_NEAR(g.extent.north, 32.84, 1e-9);
   ASSERT_TRUE(g.image);
+}
+
+// A 150,000² raster of real heights (the sample's SRTM at ~5 cm pixels, a VRT)
+// is read at the scene grid's resolution: the warp reads a decimated window,
+// never the 2.25e10 pixels, and gives the heights of the coarse source.
+TEST(Georeference, aHugeFineRasterIsReadAtTheGridsResolution) {
+  geo::initGdal();
+  const fs::path dir = test::freshDir("geo_huge");
+  std::vector<std::string> tiles = {samplePath("srtm3_tiles/N32E034.hgt"),
+                                    samplePath("srtm3_tiles/N32E035.hgt")};
+  std::vector<const char*> names;
+  for (const auto& t : tiles)
+    names.push_back(t.c_str());
+  GDALDatasetH mosaic = GDALBuildVRT((dir / "tiles.vrt").c_str(), int(names.size()), nullptr,
+                                     names.data(), nullptr, nullptr);
+  ASSERT_TRUE(mosaic);
+  const char* args[] = {"-of",    "VRT",     "-r",      "bilinear", "-projwin",
+                        "34.939", "32.8453", "35.0233", "32.7788",  "-outsize",
+                        "150000", "150000",  nullptr};
+  GDALTranslateOptions* to = GDALTranslateOptionsNew(const_cast<char**>(args), nullptr);
+  GDALDatasetH fine = GDALTranslate((dir / "fine.vrt").c_str(), mosaic, to, nullptr);
+  GDALTranslateOptionsFree(to);
+  ASSERT_TRUE(fine);
+  EXPECT_EQ(GDALGetRasterXSize(fine), 150000);
+  GDALClose(fine);
+  GDALClose(mosaic);
+  const std::string frame = "[frame]\ncell_m = 30\nextent_lonlat = [34.95, 32.79, 35.01, 32.835]\n";
+  const Scene coarse = loadScene(writeScene(
+      "geo_huge_ref", "[dem]\npath = \"" + (dir / "tiles.vrt").string() + "\"\n" + frame));
+  const Scene huge = loadScene(writeScene(
+      "geo_huge_vrt", "[dem]\npath = \"" + (dir / "fine.vrt").string() + "\"\n" + frame));
+  const Georeferenced a = Georeferencer(coarse.georeference).run();
+  const Georeferenced b = Georeferencer(huge.georeference).run();
+  ASSERT_EQ(a.elevationM.spec(), b.elevationM.spec());
+  double sumAbs = 0;
+  for (std::size_t i = 0; i < a.elevationM.values().size(); ++i)
+    sumAbs += std::abs(a.elevationM.values()[i] - b.elevationM.values()[i]);
+  // Both are the same 90 m heights; the fine one is averaged over 30 m first.
+  EXPECT_LT(sumAbs / double(a.elevationM.values().size()), 1.0);
+  EXPECT_GT(b.dem.maxM, 300.0);
 }
