@@ -22,6 +22,10 @@ struct TransformContext {
   double srcInvGt[6];
   OGRCoordinateTransformation* fromLonLat = nullptr; // null: source is WGS 84 lon/lat
   OGRCoordinateTransformation* toLonLat = nullptr;
+  // Geographic sources: longitudes are taken within 180° of the source's
+  // centre, so a raster across the antimeridian (179.9°..180.1°) is read whole.
+  bool unwrapLon = false;
+  double centreLon = 0.0;
 };
 
 // GDALTransformerFunc: pixel/line of the target <-> pixel/line of the source.
@@ -34,6 +38,7 @@ int localFrameTransform(void* arg, int dstToSrc, int count, double* x, double* y
     if (dstToSrc) {
       const LonLat ll = ctx->frame->toLonLat(t.xMinM + x[i] * t.cellM, t.yMaxM - y[i] * t.cellM);
       double sx = ll.lon, sy = ll.lat;
+      if (ctx->unwrapLon) sx += 360.0 * std::round((ctx->centreLon - sx) / 360.0);
       if (ctx->fromLonLat && !ctx->fromLonLat->Transform(1, &sx, &sy)) {
         success[i] = FALSE;
         continue;
@@ -85,6 +90,10 @@ public:
       throw InputError("warp: " + source.paths()[0] + " has a degenerate geotransform");
     auto* src = static_cast<GDALDatasetH>(source.gdalHandle());
     const OGRSpatialReference* srcSrs = GDALDataset::FromHandle(src)->GetSpatialRef();
+    if (srcSrs->IsGeographic()) {
+      ctx_.unwrapLon = true;
+      ctx_.centreLon = gt[0] + 0.5 * source.width() * gt[1] + 0.5 * source.height() * gt[2];
+    }
     OGRSpatialReference ll = detail::wgs84LonLat();
     OGRSpatialReference s = *srcSrs;
     s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);

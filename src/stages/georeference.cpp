@@ -24,7 +24,8 @@ std::string boxText(const geo::LonLatBox& b) {
 
 // The local rectangle that holds a lon/lat box: its edges are projected at many
 // points because meridians and parallels are curves in the local frame.
-geo::GridSpec gridOver(const geo::LocalFrame& f, const geo::LonLatBox& b, double cellM) {
+geo::GridSpec gridOver(const geo::LocalFrame& f, const geo::LonLatBox& b, double cellM,
+                       const std::string& label) {
   double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   const int n = 64;
   for (int i = 0; i <= n; ++i) {
@@ -38,17 +39,26 @@ geo::GridSpec gridOver(const geo::LocalFrame& f, const geo::LonLatBox& b, double
   }
   geo::GridSpec g;
   g.cellM = cellM;
-  g.width = std::max(1, int(std::ceil((x1 - x0) / cellM - 1e-6)));
-  g.height = std::max(1, int(std::ceil((y1 - y0) / cellM - 1e-6)));
+  // Sides beyond 2^30 cells would overflow int; far past any max_cells anyway.
+  const double w = std::ceil((x1 - x0) / cellM - 1e-6), h = std::ceil((y1 - y0) / cellM - 1e-6);
+  if (!(w < 1073741824.0 && h < 1073741824.0))
+    throw InputError(label + " limits.max_cells: the scene grid would be " + shownNumber(w) +
+                     " x " + shownNumber(h) + " cells at " + shownNumber(cellM) +
+                     " m; raise frame.cell_m or narrow frame.extent_lonlat");
+  g.width = std::max(1, int(w));
+  g.height = std::max(1, int(h));
   // Centre the whole-cell grid on the box so both sides overhang alike.
   g.xMinM = 0.5 * (x0 + x1) - 0.5 * g.width * cellM;
   g.yMaxM = 0.5 * (y0 + y1) + 0.5 * g.height * cellM;
   return g;
 }
 
+// The default cell: the finer pixel spacing, but never under a quarter of the
+// coarser one: near a pole a lon/lat raster's east-west spacing shrinks to
+// centimetres, and a grid that fine would only invent detail (and take hours).
 double finerSpacing(const geo::RasterSource& s) {
   const auto px = s.pixelSizeMeters();
-  return std::min(px[0], px[1]);
+  return std::max(std::min(px[0], px[1]), 0.25 * std::max(px[0], px[1]));
 }
 
 // A "nice" cell size: round spacings to 3 significant digits so that 30.0001 m
@@ -168,7 +178,7 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
       if (sources_->image) cell = std::min(cell, finerSpacing(*sources_->image));
       cell = roundCell(cell);
     }
-    plan_.demGrid = gridOver(plan_.frame, extent, cell);
+    plan_.demGrid = gridOver(plan_.frame, extent, cell, sceneName);
   }
 
   for (std::size_t i = 0; i < scene.rasters.size(); ++i)

@@ -1,3 +1,4 @@
+#include "geo/error.hpp"
 #include "geo/raster_source.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
@@ -223,4 +224,74 @@ TEST(Georeference, aHugeFineRasterIsReadAtTheGridsResolution) {
   // Both are the same 90 m heights; the fine one is averaged over 30 m first.
   EXPECT_LT(sumAbs / double(a.elevationM.values().size()), 1.0);
   EXPECT_GT(b.dem.maxM, 300.0);
+}
+
+namespace {
+// The sample's DEM given other corners (gdal_translate -a_ullr).
+fs::path movedDem(const fs::path& dir, const std::string& name, const char* ullr[4]) {
+  geo::initGdal();
+  GDALDatasetH src = GDALOpen(samplePath("dem_srtm3_wgs84.tif").c_str(), GA_ReadOnly);
+  const char* args[] = {"-a_ullr", ullr[0], ullr[1], ullr[2], ullr[3], nullptr};
+  GDALTranslateOptions* to = GDALTranslateOptionsNew(const_cast<char**>(args), nullptr);
+  const fs::path out = dir / name;
+  GDALClose(GDALTranslate(out.c_str(), src, to, nullptr));
+  GDALTranslateOptionsFree(to);
+  GDALClose(src);
+  return out;
+}
+} // namespace
+
+// A lon/lat DEM across the antimeridian (179.9°..180.1°) is read whole: its
+// east half is not lost beyond 180° (and filled as a flat plateau).
+TEST(Georeference, aDemAcrossTheAntimeridianIsReadWhole) {
+  const fs::path dir = test::freshDir("geo_antimeridian");
+  const char* ullr[4] = {"179.9", "32.9", "180.1", "32.7"};
+  const fs::path dem = movedDem(dir, "across.tif", ullr);
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" + dem.string() + "\"\n");
+  Georeferenced g = Georeferencer(loadScene(dir / "s.toml").georeference).run();
+  EXPECT_EQ(g.dem.nodataCells + g.dem.outsideCells, 0u);
+  const geo::RasterSource src = geo::RasterSource::open(dem.string());
+  const auto& z = g.elevationM;
+  double sumAbs = 0;
+  int n = 0, east = 0;
+  for (int r = 3; r < z.height() - 3; r += 4)
+    for (int c = 3; c < z.width() - 3; c += 4) {
+      geo::LonLat ll = g.frame.toLonLat(z.spec().centreX(c), z.spec().centreY(r));
+      if (ll.lon < 0) ll.lon += 360.0, ++east; // GDAL's raster runs on past 180°
+      const auto v = src.valueAt(ll.lon, ll.lat);
+      ASSERT_TRUE(v) << ll.lon << " " << ll.lat;
+      sumAbs += std::abs(*v - z(c, r));
+      ++n;
+    }
+  EXPECT_GT(east, n / 3);
+  EXPECT_LT(sumAbs / n, 15.0); // nearest pixel against bilinear on 130 m cells
+}
+
+// Near a pole a lon/lat DEM's east-west spacing shrinks to centimetres: the
+// default cell follows the coarser spacing there instead of building a grid of
+// tens of millions of cells (which ran for hours).
+TEST(Georeference, aDemNearAPoleGetsASensibleDefaultCell) {
+  const fs::path dir = test::freshDir("geo_pole");
+  const char* ullr[4] = {"34.9", "89.99", "35.1", "89.79"};
+  const fs::path dem = movedDem(dir, "polar.tif", ullr);
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" + dem.string() + "\"\n");
+  const Georeferencer g(loadScene(dir / "s.toml").georeference);
+  EXPECT_GT(g.plan().demGrid.cellM, 20.0);
+  EXPECT_LT(g.plan().demGrid.cells(), 100000u);
+}
+
+// A grid whose side would overflow an int is refused with the limit's key,
+// before any size is computed in int.
+TEST(Georeference, aGridTooLargeToCountIsRefusedNamingTheLimit) {
+  const fs::path dir = test::freshDir("geo_world");
+  const char* ullr[4] = {"-180", "85", "180", "-85"};
+  const fs::path dem = movedDem(dir, "world.tif", ullr);
+  test::writeFile(dir / "s.toml",
+                  "[dem]\npath = \"" + dem.string() + "\"\n[frame]\ncell_m = 0.01\n");
+  try {
+    Georeferencer g(loadScene(dir / "s.toml").georeference);
+    ADD_FAILURE() << "accepted a grid of " << g.plan().demGrid.cells() << " cells";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml limits.max_cells"), std::string::npos) << e.what();
+  }
 }
