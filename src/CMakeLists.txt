@@ -99,6 +99,7 @@ add_library(macchia_pipeline STATIC
   pipeline/previews.cpp
   pipeline/outputs.cpp
   pipeline/report.cpp
+  pipeline/size_checks.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}
 )

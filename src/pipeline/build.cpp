@@ -6,6 +6,7 @@
 #include "io/output_bundle.hpp"
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
+#include "pipeline/size_checks.hpp"
 #include "pipeline/stage_keys.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
@@ -92,6 +93,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
 
   // Validation before any work: inputs open, overlap, limits.
   Georeferencer georeferencer(scene.georeference);
+  checkSizes(scene, georeferencer.plan());
   refuseOutputHoldingInputs(scene, dir);
   io::OutputBundle bundle(dir, "bundle", options.force);
 

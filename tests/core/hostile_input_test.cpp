@@ -130,3 +130,26 @@ TEST(HostileInput, walkNumbersAreChecked) {
       {"height inf", {"walk", b, p, "-o", (d / "w").string(), "--height", "inf"}, "walk --height"},
   });
 }
+
+// Requests beyond the machine's memory are refused before any work, naming
+// the key that asked (they ended in std::bad_alloc, "internal error", exit 1).
+TEST(HostileInput, requestsBeyondTheMachinesMemoryNameTheirKey) {
+  const fs::path d = test::freshDir("hostile_memory");
+  const std::string out = (d / "out").string();
+  expectClearErrors({
+      {"a 1.5e12-cell grid",
+       {"build",
+        sceneWith(d, "a", "[frame]\ncell_m = 0.01\n[limits]\nmax_cells = 4000000000000\n").string(),
+        "-o", out},
+       "a.toml frame.cell_m: the build would need about"},
+      {"a grass grid of 1e11 candidates",
+       {"build",
+        sceneWith(d, "b",
+                  "[scatter]\ngrass_cell_m = 0.05\n[[species]]\nname = \"g\"\nkind = \"grass\"\n"
+                  "height_m = [0.4, 1.2]\n")
+            .string(),
+        "-o", out},
+       "b.toml scatter.grass_cell_m: the build would need about"},
+  });
+  EXPECT_FALSE(fs::exists(out));
+}

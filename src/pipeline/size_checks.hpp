@@ -1,0 +1,19 @@
+#pragma once
+// Sizes checked before any work: a request that would need more memory than
+// the machine has is an InputError naming the key that asked for it (exit 2),
+// never a std::bad_alloc part-way through a build.
+#include "scene/scene.hpp"
+#include "stages/georeference.hpp"
+
+#include <cstddef>
+
+namespace macchia {
+
+// Physical memory of this machine in bytes (sysconf), or 0 when unknown.
+std::size_t physicalMemoryBytes();
+
+// Throws InputError when the scene's grids, splat maps or grass grid would
+// need more than `budgetBytes` (default: the machine's physical memory).
+void checkSizes(const Scene& scene, const GeorefPlan& plan, std::size_t budgetBytes = 0);
+
+} // namespace macchia
