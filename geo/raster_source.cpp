@@ -327,9 +327,23 @@ BandStats RasterSource::stats(int band) const {
   s.min = std::numeric_limits<double>::infinity();
   s.max = -std::numeric_limits<double>::infinity();
   const int w = width(), hgt = height();
-  std::vector<double> row(static_cast<std::size_t>(w));
-  for (int r = 0; r < hgt; ++r) {
-    if (GDALRasterIO(b, GF_Read, 0, r, w, 1, row.data(), w, 1, GDT_Float64, 0, 0) != CE_None)
+  const double pixels = double(w) * double(hgt);
+  s.approximate = pixels > double(1 << 26);
+  // A sample reads rows of at most 4096 pixels picked evenly (nearest: real values).
+  const int sw = s.approximate ? std::min(w, 4096) : w;
+  const int sh = s.approximate ? std::min(hgt, 4096) : hgt;
+  GDALRasterIOExtraArg extra;
+  INIT_RASTERIO_EXTRA_ARG(extra);
+  extra.eResampleAlg = GRIORA_NearestNeighbour;
+  std::vector<double> row(static_cast<std::size_t>(sw));
+  for (int r = 0; r < sh; ++r) {
+    const int r0 = int(std::floor(double(r) * hgt / sh));
+    const int r1 = std::max(r0 + 1, int(std::floor(double(r + 1) * hgt / sh)));
+    const CPLErr err =
+        s.approximate ? GDALRasterIOEx(b, GF_Read, 0, r0, w, r1 - r0, row.data(), sw, 1,
+                                       GDT_Float64, 0, 0, &extra)
+                      : GDALRasterIO(b, GF_Read, 0, r, w, 1, row.data(), w, 1, GDT_Float64, 0, 0);
+    if (err != CE_None)
       throw InputError(impl_->what + ": read error in " + impl_->paths[0] + " (" +
                        detail::lastGdalError() + ")");
     for (double v : row) {
@@ -341,6 +355,11 @@ BandStats RasterSource::stats(int band) const {
       s.min = std::min(s.min, v);
       s.max = std::max(s.max, v);
     }
+  }
+  if (s.approximate) {
+    const double scale = pixels / (double(sw) * double(sh));
+    s.valid = std::size_t(std::llround(double(s.valid) * scale));
+    s.nodata = std::size_t(std::llround(double(s.nodata) * scale));
   }
   if (s.valid == 0) s.min = s.max = std::numeric_limits<double>::quiet_NaN();
   return s;

@@ -23,6 +23,9 @@ struct BandStats {
   double min = 0.0, max = 0.0;
   std::size_t valid = 0, nodata = 0;
   std::optional<double> nodataValue;
+  // Over 2^26 pixels the statistics come from an evenly spread sample of at
+  // most 4096 x 4096 pixels (counts scaled to the whole band).
+  bool approximate = false;
 };
 
 // An opened georeferenced raster (one file, or a seamless mosaic of several
@@ -59,7 +62,8 @@ public:
   // Pixel size in metres (x, y) near the raster centre.
   std::array<double, 2> pixelSizeMeters() const;
   std::optional<double> nodata(int band = 1) const;
-  // Exact statistics over every pixel of a band (nodata and NaN excluded).
+  // Statistics over every pixel of a band (nodata and NaN excluded); of a
+  // sample for rasters over 2^26 pixels (a VRT can claim 10^12).
   BandStats stats(int band = 1) const;
   // The value of the pixel that contains lon/lat (nearest, no interpolation),
   // or nullopt when outside. For tests and `info`.

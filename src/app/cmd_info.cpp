@@ -39,6 +39,7 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
       if (s.nodataValue) band["nodata_value"] = *s.nodataValue;
       if (s.valid) band["min"] = s.min, band["max"] = s.max;
       band["nodata_count"] = s.nodata;
+      if (s.approximate) band["approximate"] = true;
       j["bands"].push_back(band);
     }
     if (*json) {
@@ -59,9 +60,12 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
         if (band.contains("min"))
           std::printf(", values %.6g .. %.6g", band["min"].get<double>(),
                       band["max"].get<double>());
-        std::printf(", %zu nodata pixel(s)", band["nodata_count"].get<std::size_t>());
+        const bool approx = band.contains("approximate");
+        std::printf(", %s%zu nodata pixel(s)", approx ? "about " : "",
+                    band["nodata_count"].get<std::size_t>());
         if (band.contains("nodata_value"))
           std::printf(" (nodata = %g)", band["nodata_value"].get<double>());
+        if (approx) std::printf(" (from a 4096 x 4096 sample)");
         std::printf("\n");
       }
     }

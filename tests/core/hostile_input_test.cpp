@@ -2,7 +2,10 @@
 // file, key or option), never a crash, a hang or an "internal error".
 #include "support/test_support.hpp"
 
+#include <gdal_priv.h>
+#include <gdal_utils.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/stat.h>
 
 using namespace macchia;
@@ -152,4 +155,24 @@ TEST(HostileInput, requestsBeyondTheMachinesMemoryNameTheirKey) {
        "b.toml scatter.grass_cell_m: the build would need about"},
   });
   EXPECT_FALSE(fs::exists(out));
+}
+
+// `info` on a VRT claiming 10^6 x 10^6 pixels answers from a sample (it read
+// all 10^12 pixels and never finished).
+TEST(HostileInput, infoOnAHugeVrtAnswersFromASample) {
+  const fs::path d = test::freshDir("hostile_info");
+  GDALAllRegister();
+  GDALDatasetH src = GDALOpen((test::sampleDir() / "dem_srtm3_wgs84.tif").c_str(), GA_ReadOnly);
+  ASSERT_TRUE(src);
+  const char* args[] = {"-of", "VRT", "-outsize", "1000000", "1000000", nullptr};
+  GDALTranslateOptions* to = GDALTranslateOptionsNew(const_cast<char**>(args), nullptr);
+  GDALClose(GDALTranslate((d / "huge.vrt").c_str(), src, to, nullptr));
+  GDALTranslateOptionsFree(to);
+  GDALClose(src);
+  const auto r = test::runMacchia({"info", (d / "huge.vrt").string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 1000000);
+  EXPECT_EQ(j["bands"][0]["approximate"], true);
+  EXPECT_GT(j["bands"][0]["max"].get<double>(), 300.0);
 }
