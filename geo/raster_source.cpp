@@ -160,6 +160,24 @@ Opened openChecked(const std::string& path, const SourceOptions& o) {
 
 } // namespace
 
+std::vector<std::string> rasterSideFiles(const std::string& path) {
+  initGdal();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return {};
+  CPLErrorReset();
+  DatasetPtr ds(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+  if (!ds) return {};
+  std::vector<std::string> out;
+  char** list = GDALGetFileList(ds.get());
+  const auto self = std::filesystem::weakly_canonical(path, ec);
+  for (char** f = list; f && *f; ++f)
+    if (std::filesystem::weakly_canonical(*f, ec) != self) out.emplace_back(*f);
+  CSLDestroy(list);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 RasterSource::RasterSource(std::unique_ptr<Impl> impl)
     : impl_(std::move(impl)) {}
 RasterSource::RasterSource(RasterSource&&) noexcept = default;

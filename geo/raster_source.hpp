@@ -92,6 +92,11 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
+// The other files GDAL reads for the raster at `path` (a VRT's sources, a
+// world file, a .prj), sorted; empty when GDAL cannot open it. Stage keys hash
+// them, so editing a VRT's tile or a world file changes the key.
+std::vector<std::string> rasterSideFiles(const std::string& path);
+
 // GDAL is registered once per process, quietly (its errors become our InputErrors).
 void initGdal();
 

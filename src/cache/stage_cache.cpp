@@ -24,6 +24,8 @@ std::string hex(std::uint64_t v) {
 }
 
 Hasher& Hasher::file(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return u64(~std::uint64_t(0)); // never read a FIFO
   std::ifstream f(p, std::ios::binary);
   std::vector<char> buf(1 << 20);
   std::uint64_t total = 0;

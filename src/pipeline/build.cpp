@@ -17,6 +17,7 @@
 #include "stages/texturing.hpp"
 
 #include <chrono>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 namespace macchia {
@@ -24,7 +25,8 @@ namespace macchia {
 namespace {
 
 // Runs a stage through the cache: decode the stored result when its key is
-// known, otherwise compute, time and store it.
+// known, otherwise compute, time and store it. An entry starts with the
+// seconds its computation took (the report's computed_seconds when reused).
 template <class T, class Compute, class Decode>
 T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCache& cache,
               std::vector<StageRun>& runs, Compute compute, Decode decode) {
@@ -32,18 +34,27 @@ T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCach
   auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  if (auto bytes = cache.get(name, key)) {
+  if (auto bytes = cache.get(name, key); bytes && bytes->size() >= sizeof(double)) {
     try {
-      T value = decode(*bytes);
-      runs.push_back({name, seconds(), true});
+      double computed = 0;
+      std::memcpy(&computed, bytes->data(), sizeof computed);
+      T value = decode(std::vector<char>(bytes->begin() + sizeof computed, bytes->end()));
+      runs.push_back({name, seconds(), true, computed});
       return value;
     } catch (const std::exception&) {
       // A damaged entry is a miss.
     }
   }
   T value = compute();
-  runs.push_back({name, seconds(), false});
-  if (cache.enabled()) cache.put(name, key, cache::encode(value));
+  const double took = seconds();
+  runs.push_back({name, took, false, took});
+  if (cache.enabled()) {
+    std::vector<char> entry(sizeof took);
+    std::memcpy(entry.data(), &took, sizeof took);
+    const std::vector<char> body = cache::encode(value);
+    entry.insert(entry.end(), body.begin(), body.end());
+    cache.put(name, key, entry);
+  }
   return value;
 }
 
@@ -118,9 +129,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     const auto start = std::chrono::steady_clock::now();
     for (std::string& w : resolveDem(scene.dem, geo, classes))
       result.warnings.push_back(std::move(w));
-    result.stages.push_back(
-        {"dem", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-         false});
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.stages.push_back({"dem", took, false, took});
   }
 
   const classify::Coast coast = cachedStage<classify::Coast>(
@@ -177,9 +188,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
                   {"grass_total", st.grassTotal}};
     }
     showProgress("write", 1.0);
-    result.stages.push_back(
-        {"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-         false});
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.stages.push_back({"write", took, false, took});
   }
 
   nlohmann::ordered_json report = georefReport(scene, geo);

@@ -12,8 +12,9 @@ namespace macchia {
 
 struct StageRun {
   std::string name;
-  double seconds = 0.0;
+  double seconds = 0.0; // spent in this run
   bool reused = false;
+  double computedSeconds = 0.0; // what computing it took (in an earlier run when reused)
 };
 
 struct BuildOptions {

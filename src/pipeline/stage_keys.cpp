@@ -1,6 +1,7 @@
 #include "pipeline/stage_keys.hpp"
 
 #include "cache/hasher.hpp"
+#include "geo/raster_source.hpp"
 #include "pipeline/code_hash.hpp"
 #include "scene/scene_fields.hpp"
 
@@ -17,7 +18,7 @@ using cache::Hasher;
 
 // Bump when the cached format changes. Algorithm changes need no bump: every
 // key chains from the georeference key, which holds codeHash().
-constexpr std::uint64_t kFormat = 6;
+constexpr std::uint64_t kFormat = 7;
 
 template <class T> struct IsOptional : std::false_type {};
 template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
@@ -52,7 +53,12 @@ public:
     h_.str(dotted());
     hashValue(h_, value);
   }
-  void onFile(std::filesystem::path& p) { h_.str(dotted()).file(p); }
+  void onFile(std::filesystem::path& p) {
+    h_.str(dotted()).file(p);
+    // What GDAL reads besides: a VRT's tiles, a world file, a .prj.
+    for (const std::string& side : geo::rasterSideFiles(p.string()))
+      h_.str(std::filesystem::path(side).filename().string()).file(side);
+  }
   template <class T> void onOptional(std::optional<T>& x) {
     h_.str(dotted()).boolean(x.has_value());
   }

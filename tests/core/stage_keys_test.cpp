@@ -1,10 +1,12 @@
 // The stage cache keys hash every field of a stage's options: changing any one
 // of them (any field scene/scene_fields.hpp lists, in a scene where every
 // optional part is present) changes that stage's key.
+#include "geo/raster_source.hpp"
 #include "pipeline/stage_keys.hpp"
 #include "scene/scene_fields.hpp"
 #include "support/test_support.hpp"
 
+#include <gdal_utils.h>
 #include <gtest/gtest.h>
 #include <limits>
 #include <optional>
@@ -196,4 +198,36 @@ TEST(StageKeys, aValueTwoStagesReadIsCopiedIntoBoth) {
   EXPECT_EQ(s.scatter.splatCellM, s.texturing.cellM);
   EXPECT_EQ(s.texturing.maxImagePixels, s.georeference.limits.maxImagePixels);
   EXPECT_DOUBLE_EQ(s.mesh.tileM, 8.0 * s.scatter.regionM);
+}
+
+// The key holds what GDAL reads, not only the files the scene names: a VRT's
+// tiles and the side files beside a raster (.prj, world files).
+TEST(StageKeys, aVrtsTilesAndARastersSideFilesArePartOfTheKey) {
+  const fs::path dir = test::freshDir("keys_vrt");
+  for (const char* t : {"N32E034.hgt", "N32E035.hgt"})
+    fs::copy_file(test::sampleDir() / "srtm3_tiles" / t, dir / t);
+  // A VRT mosaic written by GDAL itself (gdalbuildvrt's library call).
+  geo::initGdal();
+  const std::string t0 = (dir / "N32E034.hgt").string(), t1 = (dir / "N32E035.hgt").string();
+  const char* names[] = {t0.c_str(), t1.c_str()};
+  GDALClose(GDALBuildVRT((dir / "tiles.vrt").c_str(), 2, nullptr, names, nullptr, nullptr));
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"tiles.vrt\"\n");
+  const std::uint64_t before = georeferenceKey(loadScene(dir / "s.toml").georeference);
+  // Edit one tile (a byte in the middle); the VRT file itself is unchanged.
+  std::string bytes = test::readFile(dir / "N32E035.hgt");
+  bytes[bytes.size() / 2] ^= 0x01;
+  test::writeFile(dir / "N32E035.hgt", bytes);
+  EXPECT_NE(georeferenceKey(loadScene(dir / "s.toml").georeference), before);
+
+  // A side file: an ASCII grid's .prj gives its CRS.
+  const auto side = geo::rasterSideFiles((test::sampleDir() / "srtm3_tiles/N32E034.hgt").string());
+  EXPECT_TRUE(side.empty());
+  test::writeFile(dir / "plain.asc", "ncols 4\nnrows 4\nxllcorner 0\nyllcorner 0\ncellsize 30\n"
+                                     "1 2 3 4\n1 2 3 4\n1 2 3 4\n1 2 3 4\n");
+  test::writeFile(dir / "plain.prj", "EPSG:32636\n");
+  ASSERT_EQ(geo::rasterSideFiles((dir / "plain.asc").string()).size(), 1u);
+  test::writeFile(dir / "a.toml", "[dem]\npath = \"plain.asc\"\n");
+  const std::uint64_t k1 = georeferenceKey(loadScene(dir / "a.toml").georeference);
+  test::writeFile(dir / "plain.prj", "EPSG:32635\n");
+  EXPECT_NE(georeferenceKey(loadScene(dir / "a.toml").georeference), k1);
 }

@@ -2,8 +2,8 @@
 #include "io/image_file.hpp"
 #include "pipeline/code_hash.hpp"
 #include "scene/scene.hpp"
-#include "stages/dem_nodata.hpp"
 #include "stages/coastline.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/texturing.hpp"
 #include "support/test_support.hpp"
 #include "weights/weighting.hpp"
@@ -124,8 +124,14 @@ TEST(StageCache, isReusedWhenNothingChangedAndOnlyDownstreamStagesRerun) {
   for (const char* s : {"georeference", "classify", "coast", "texture"})
     EXPECT_FALSE(first["stages"][s]["reused"]) << s;
   const auto second = report(buildInto(scene, dir / "b", {"--cache-dir", cache}));
-  for (const char* s : {"georeference", "classify", "coast", "texture"})
+  for (const char* s : {"georeference", "classify", "coast", "texture"}) {
     EXPECT_TRUE(second["stages"][s]["reused"]) << s;
+    // The time spent now, and apart the time it took when computed.
+    EXPECT_EQ(second["stages"][s]["computed_seconds"], first["stages"][s]["seconds"]) << s;
+    EXPECT_FALSE(first["stages"][s].contains("computed_seconds")) << s;
+  }
+  EXPECT_LT(second["stages"]["texture"]["seconds"].get<double>(),
+            second["stages"]["texture"]["computed_seconds"].get<double>());
   for (const char* f :
        {"splat_0.png", "colormap.tif", "classes.tif", "dem_local.tif", "coast.geojson"})
     EXPECT_EQ(test::readFile(dir / "a" / f), test::readFile(dir / "b" / f)) << f;
