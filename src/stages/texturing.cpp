@@ -54,6 +54,7 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
             ? texturing::makeProcedural(d.kind, d.name, options.textureSize,
                                         objectSeed(options.seed, "texture:" + d.name, 0x544558))
             : texturing::loadTexture(d.path.string(), d.name);
+    texturing::applyTint(out.textures[i], d.tint);
   });
   std::vector<weights::WeightSpec> specs;
   std::vector<std::array<double, 3>> means;

@@ -42,6 +42,10 @@ Texture loadTexture(const std::string& path, const std::string& name);
 // light); fills meanSrgb and mipLevels.
 void computeMeanColour(Texture& t);
 
+// Multiplies the texture's colours by `tint` per channel, in linear light
+// (one procedural texture, several looks), and updates its mean colour.
+void applyTint(Texture& t, const std::array<double, 3>& tint);
+
 } // namespace macchia::texturing
 
 namespace macchia {

@@ -28,6 +28,17 @@ void computeMeanColour(Texture& t) {
   t.mipLevels = levels;
 }
 
+void applyTint(Texture& t, const std::array<double, 3>& tint) {
+  if (tint == std::array<double, 3>{1.0, 1.0, 1.0}) return;
+  std::array<std::array<std::uint8_t, 256>, 3> lut{};
+  for (int c = 0; c < 3; ++c)
+    for (int v = 0; v < 256; ++v)
+      lut[c][v] = geo::linearToSrgb8(geo::srgb8ToLinear(v) * tint[c]);
+  for (geo::Rgb8& p : t.pixels)
+    p = {lut[0][p.r], lut[1][p.g], lut[2][p.b]};
+  computeMeanColour(t);
+}
+
 Texture loadTexture(const std::string& path, const std::string& name) {
   if (!std::filesystem::exists(path))
     throw InputError("texture " + name + ": file not found: " + path);

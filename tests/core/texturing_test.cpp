@@ -1,3 +1,4 @@
+#include "geo/colour_space.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
 #include "pipeline/code_hash.hpp"
@@ -252,4 +253,29 @@ TEST(Texturing, customRastersAndUserTexturesWork) {
   EXPECT_GT(j["splat"]["coverage"]["sand"].get<double>(), 0.05);
   EXPECT_EQ(j["splat"]["textures"][0]["source"], "moss.png");
   EXPECT_NEAR(j["splat"]["textures"][0]["mean_colour"][0].get<double>(), 90.0, 0.5);
+}
+
+// [[textures]] tint multiplies the texture's colours in linear light (it was
+// parsed, documented and hashed, but nothing read it).
+TEST(SampleTexturing, tintMultipliesTheTexturesColoursInLinearLight) {
+  Scene scene = loadScene(test::writeSampleScene(test::freshDir("tint"), true));
+  Georeferenced geo = Georeferencer(scene.georeference).run();
+  const auto classes = classifyImage(scene.classify, geo);
+  resolveDem(scene.dem, geo, classes);
+  const auto coast = reconstructCoastline(scene.sea, geo, classes);
+  scene.texturing.textures.resize(2);
+  for (auto& t : scene.texturing.textures)
+    t.tint = {1.0, 1.0, 1.0};
+  const auto plain = textureTerrain(scene.texturing, geo, classes, coast);
+  scene.texturing.textures[0].tint = {0.5, 1.0, 0.25};
+  const auto tinted = textureTerrain(scene.texturing, geo, classes, coast);
+  ASSERT_TRUE(plain && tinted);
+  const auto& a = plain->textures[0];
+  const auto& b = tinted->textures[0];
+  const double factors[3] = {0.5, 1.0, 0.25};
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(geo::srgb8ToLinear(b.meanSrgb[c]) / geo::srgb8ToLinear(a.meanSrgb[c]), factors[c],
+                0.05 * factors[c]) // 8-bit rounding of dark values
+        << "channel " << c;
+  EXPECT_EQ(plain->textures[1].pixels, tinted->textures[1].pixels); // only its own texture
 }
