@@ -17,6 +17,19 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
                 const char* predictor) {
   initGdal();
   if (bands.empty()) throw std::logic_error("writeGeoTiff: no bands");
+  // GeoTIFF has no tag for category names: GDAL keeps them in a PAM side file
+  // (PATH.aux.xml), which gdalinfo and QGIS read. PAM is off for everything
+  // else (no stray side files), so it is switched on for this file only.
+  struct PamForThisFile {
+    bool on;
+    explicit PamForThisFile(bool o)
+        : on(o) {
+      if (on) CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "YES");
+    }
+    ~PamForThisFile() {
+      if (on) CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
+    }
+  } pam(!o.categoryNames.empty());
   const GridSpec& s = bands[0]->spec();
   char** opts = nullptr;
   opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");

@@ -235,6 +235,7 @@ void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
     o.categoryNames.push_back(c.classes.classes[k].name);
   }
   geo::writeGeoTiff(bundle.path("classes.tif"), {&c.classMap}, geo.frame, o);
+  bundle.path("classes.tif.aux.xml"); // GDAL wrote the class names there (PAM)
   writeClassPreview(bundle.path("classes.png"), c);
   char before[96], after[160];
   std::snprintf(before, sizeof before, "before: image as read");

@@ -105,6 +105,30 @@ TEST(Build, sameSceneGivesByteIdenticalOutputsAndShowsEveryStage) {
   EXPECT_GE(compared, 25u);
 }
 
+// classes.tif's class names reach GDAL (and so QGIS): its PAM side file
+// carries them, read by GDAL with PAM on, as gdalinfo runs.
+TEST(Build, classesTifNamesItsClassesToGdal) {
+  ASSERT_TRUE(fs::exists(sampleBuild() / "classes.tif.aux.xml"));
+  geo::initGdal();
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "YES");
+  GDALDataset* ds = GDALDataset::Open((sampleBuild() / "classes.tif").c_str(), GDAL_OF_RASTER);
+  ASSERT_TRUE(ds);
+  ds->GetRasterBand(1)->GetMetadata(); // GTiff loads PAM on first metadata access, as gdalinfo
+  char** names = ds->GetRasterBand(1)->GetCategoryNames();
+  std::vector<std::string> got;
+  for (char** n = names; n && *n; ++n)
+    got.emplace_back(*n);
+  GDALClose(ds);
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
+  const auto j = nlohmann::json::parse(test::readFile(sampleBuild() / "report.json"));
+  EXPECT_EQ(got.front(), "deep_sea"); // index 0, the scene's first class
+  std::vector<std::string> want;
+  for (const auto& [name, share] : j["classes"].items())
+    want.push_back(name);
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, want); // json sorts its keys
+}
+
 // The preview's land is tinted by height (green plain, olive hills, brown tops),
 // not grey: the tint follows the height above the sea.
 TEST(Build, hillshadeTintsTheLandByHeight) {
