@@ -36,19 +36,34 @@ std::vector<int> skyline(const geo::Grid<geo::Rgb8>& pic) {
   return line;
 }
 
+std::vector<int> skylineFromDepth(const std::vector<float>& depth, int w, int h, float skyDepth) {
+  std::vector<int> line(std::size_t(w), -1);
+  for (int c = 0; c < w; ++c) {
+    int r = 0;
+    while (r < h && depth[std::size_t(r) * w + c] == skyDepth)
+      ++r;
+    line[std::size_t(c)] = r == 0 ? -1 : r;
+  }
+  return line;
+}
+
 SkylineFit fitSkyline(const std::vector<int>& photo, const std::vector<int>& render, int height,
                       int maxDx, int maxDy) {
   const int w = int(photo.size());
-  auto error = [&](int dx, int dy, int* used) {
+  auto inside = [&](int v) { return v > 0 && v < height; };
+  auto error = [&](double dx, double dy, int* used) {
     double sum = 0;
     int n = 0;
     for (int x = 0; x < w; ++x) {
-      const int xr = x - dx;
-      if (xr < 0 || xr >= w) continue;
-      const int p = photo[std::size_t(x)], q = render[std::size_t(xr)];
+      const double xr = x - dx;
+      const int x0 = int(std::floor(xr));
+      if (x0 < 0 || x0 >= w) continue;
+      const double t = xr - x0;
+      const int p = photo[std::size_t(x)], q0 = render[std::size_t(x0)];
+      const int q1 = x0 + 1 < w ? render[std::size_t(x0 + 1)] : q0;
       // Only where both see a skyline inside the frame.
-      if (p <= 0 || q <= 0 || p >= height || q >= height) continue;
-      sum += std::abs(double(p) - double(q + dy));
+      if (!inside(p) || !inside(q0) || (t > 0 && !inside(q1))) continue;
+      sum += std::abs(double(p) - ((1 - t) * q0 + t * q1 + dy));
       ++n;
     }
     if (used) *used = n;
@@ -56,18 +71,30 @@ SkylineFit fitSkyline(const std::vector<int>& photo, const std::vector<int>& ren
   };
   SkylineFit f;
   f.unshiftedPx = error(0, 0, &f.columns);
-  f.errorPx = std::numeric_limits<double>::infinity();
-  for (int dy = -maxDy; dy <= maxDy; ++dy)
-    for (int dx = -maxDx; dx <= maxDx; ++dx) {
-      const double e = error(dx, dy, nullptr);
-      // Ties go to the smaller shift: no drift on flat skylines.
-      if (e < f.errorPx - 1e-9 || (std::abs(e - f.errorPx) < 1e-9 &&
-                                   std::abs(dx) + std::abs(dy) < std::abs(f.dx) + std::abs(f.dy))) {
-        f.errorPx = e;
-        f.dx = dx;
-        f.dy = dy;
-      }
+  f.errorPx = f.unshiftedPx;
+  auto consider = [&](double dx, double dy) {
+    if (std::abs(dx) > maxDx + 1e-9 || std::abs(dy) > maxDy + 1e-9) return;
+    const double e = error(dx, dy, nullptr);
+    // Ties go to the smaller shift: no drift on flat skylines.
+    if (e < f.errorPx - 1e-9 || (std::abs(e - f.errorPx) < 1e-9 &&
+                                 std::abs(dx) + std::abs(dy) < std::abs(f.dx) + std::abs(f.dy))) {
+      f.errorPx = e;
+      f.dx = dx;
+      f.dy = dy;
     }
+  };
+  if (maxDx == 0 && maxDy == 0) return f;
+  double step = std::max(1.0, std::ceil(std::max(maxDx, maxDy) / 8.0));
+  for (double dy = -std::floor(maxDy / step) * step; dy <= maxDy + 1e-9; dy += step)
+    for (double dx = -std::floor(maxDx / step) * step; dx <= maxDx + 1e-9; dx += step)
+      consider(dx, dy);
+  while (step > 0.125 + 1e-9) {
+    step /= 2;
+    const double cx = f.dx, cy = f.dy;
+    for (int j = -1; j <= 1; ++j)
+      for (int i = -1; i <= 1; ++i)
+        consider(cx + i * step, cy + j * step);
+  }
   return f;
 }
 

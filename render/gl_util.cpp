@@ -103,6 +103,10 @@ RenderTarget::RenderTarget(int width, int height, int samples)
   glRenderbufferStorage(GL_RENDERBUFFER, GL_SRGB8_ALPHA8, width, height);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_.id());
+  depth_ = makeRenderbuffer();
+  glBindRenderbuffer(GL_RENDERBUFFER, depth_.id());
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("render: the resolve framebuffer is incomplete");
 }
@@ -126,6 +130,20 @@ std::string RenderTarget::readPixels() const {
   for (int y = 0; y < h_; ++y)
     std::copy_n(rgba.data() + std::size_t(h_ - 1 - y) * row, row,
                 flipped.data() + std::size_t(y) * row);
+  return flipped;
+}
+
+std::vector<float> RenderTarget::readDepth() const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, msFbo_.id());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
+  glBlitFramebuffer(0, 0, w_, h_, 0, 0, w_, h_, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
+  std::vector<float> d(std::size_t(w_) * h_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w_, h_, GL_DEPTH_COMPONENT, GL_FLOAT, d.data());
+  std::vector<float> flipped(d.size()); // GL's rows run bottom up
+  for (int y = 0; y < h_; ++y)
+    std::copy_n(d.data() + std::size_t(h_ - 1 - y) * w_, w_, flipped.data() + std::size_t(y) * w_);
   return flipped;
 }
 

@@ -91,12 +91,14 @@ public:
   std::string readPixels() const;
   // The same, as tightly packed RGB bytes (what PNGs and comparisons take).
   std::vector<std::uint8_t> readRgb() const;
+  // The depth buffer (one sample per pixel), rows top to bottom.
+  std::vector<float> readDepth() const;
   int width() const { return w_; }
   int height() const { return h_; }
 
 private:
   int w_, h_, samples_;
-  GlObject msFbo_, msColour_, msDepth_, fbo_, colour_;
+  GlObject msFbo_, msColour_, msDepth_, fbo_, colour_, depth_;
 };
 
 } // namespace macchia::render

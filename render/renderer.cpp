@@ -250,7 +250,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_FRAMEBUFFER_SRGB);
   glViewport(0, 0, width, height);
-  glClearDepth(0.0);
+  glClearDepth(kSkyDepth);
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   auto common = [&](GLuint p) {

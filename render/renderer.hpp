@@ -30,6 +30,10 @@ struct FrameStats {
   std::vector<std::size_t> instancesPerLod; // high cover: meshes LOD 0..2, then the billboard
 };
 
+// Reversed depth (0 at the far plane, more precision far away): the depth
+// buffer holds this where nothing was drawn, i.e. the sky.
+inline constexpr float kSkyDepth = 0.0f;
+
 // Draws a scene bundle with OpenGL (a current 4.1+ core context is required):
 // sky, terrain with splat textures fading to the colour map, the sea. Terrain
 // tiles take the coarsest LOD whose error projects to at most

@@ -122,7 +122,7 @@ macchia_add_test(geo_tests
   LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
 
 macchia_add_test(classify_tests
-  SOURCES classify/classifier_test.cpp classify/haze_test.cpp classify/coast_test.cpp
+  SOURCES classify/classifier_test.cpp classify/haze_test.cpp classify/coast_test.cpp classify/sky_test.cpp
   LIBS macchia::classify opencv_core opencv_imgproc)
 
 macchia_add_test(weights_tests

@@ -64,14 +64,18 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
     renderer.draw(p, rw, rh);
     return target.readRgb();
   };
-  auto skylineOf = [&](const std::vector<std::uint8_t>& rgb) {
-    return classify::skyline(toGrid(w, h, rgb.data()));
+  // The render's skyline is exact: where its depth buffer holds geometry.
+  auto skylineAt = [&](const CameraPose& p) {
+    RenderTarget target(w, h, 4);
+    target.bind();
+    renderer.draw(p, w, h);
+    return classify::skylineFromDepth(target.readDepth(), w, h, kSkyDepth);
   };
   CameraPose pose = res.exifPose;
   const double vfov = verticalFovRad(pose, double(w) / h) * 180 / M_PI;
   const int maxDx = int(std::ceil(o.searchHeadingDeg / pose.fovDeg * w)),
             maxDy = int(std::ceil(o.searchPitchDeg / vfov * h));
-  std::vector<int> renderSky = skylineOf(renderAt(pose, w, h));
+  std::vector<int> renderSky = skylineAt(pose);
   const auto first = classify::fitSkyline(photoSky, renderSky, h, 0, 0);
   res.skylineBeforePx = res.skylineAfterPx = first.unshiftedPx;
   res.skylineColumns = first.columns;
@@ -82,13 +86,13 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
           "too little skyline in common (under a quarter of the columns) to refine the camera");
       break;
     }
-    if (fit.dx == 0 && fit.dy == 0) break;
+    if (std::abs(fit.dx) < 1e-9 && std::abs(fit.dy) < 1e-9) break;
     // Photo content right of the render's: the photo looked further left; lower: it looked further
     // up.
     CameraPose next = pose;
     next.headingDeg -= fit.dx * pose.fovDeg / w;
     next.pitchDeg += fit.dy * vfov / h;
-    std::vector<int> nextSky = skylineOf(renderAt(next, w, h));
+    std::vector<int> nextSky = skylineAt(next);
     const auto check = classify::fitSkyline(photoSky, nextSky, h, 0, 0);
     if (!(check.unshiftedPx < res.skylineAfterPx)) break; // no better: keep what we have
     pose = next;

@@ -118,8 +118,9 @@ TEST(Compare, skylineRefinementRecoversAPerturbedHeadingAndPitch) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(test::readFile(out / "compare.json"));
   EXPECT_NEAR(j["camera_exif"]["heading_deg"].get<double>(), kHeading + 3, 1e-3);
-  EXPECT_NEAR(j["camera_refined"]["heading_deg"].get<double>(), kHeading, 1.0) << j.dump(2);
-  EXPECT_NEAR(j["camera_refined"]["pitch_deg"].get<double>(), kPitch, 1.0) << j.dump(2);
+  // Sub-pixel shifts on the exact (depth-buffer) skyline: within a tenth of a pixel column.
+  EXPECT_NEAR(j["camera_refined"]["heading_deg"].get<double>(), kHeading, 0.2) << j.dump(2);
+  EXPECT_NEAR(j["camera_refined"]["pitch_deg"].get<double>(), kPitch, 0.3) << j.dump(2);
   const double before = j["skyline_error_px"]["before"], after = j["skyline_error_px"]["after"];
   EXPECT_GT(before, 5.0); // 3 degrees of heading on a ridge is visible
   EXPECT_LT(after, 0.5 * before);
