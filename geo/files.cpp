@@ -2,11 +2,65 @@
 
 #include "geo/error.hpp"
 
+#include <atomic>
+#include <cerrno>
+#include <cpl_vsi.h>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
 #include <system_error>
+#include <unistd.h>
 
 namespace macchia::geo {
+
+void writeWholeFile(const std::string& path, const void* data, std::size_t size) {
+  // The partial file is removed, but only a regular file (never a device).
+  auto fail = [&](int fd, int err) {
+    struct stat st {};
+    const bool regular = ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+    if (fd >= 0) ::close(fd);
+    if (regular) ::unlink(path.c_str());
+    throw OutputError("output: cannot write " + path + " (" + std::strerror(err) + ")");
+  };
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(-1, errno);
+  const char* p = static_cast<const char*>(data);
+  std::size_t left = size;
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail(fd, n < 0 ? errno : ENOSPC);
+    p += n;
+    left -= std::size_t(n);
+  }
+  if (::close(fd) != 0) fail(-1, errno);
+}
+
+void writeGdalMemFile(const std::string& vsimemPath, const std::string& path) {
+  for (const std::string& suffix : {std::string(), std::string(".aux.xml")}) {
+    const std::string mem = vsimemPath + suffix;
+    VSIStatBufL st;
+    if (VSIStatL(mem.c_str(), &st) != 0) continue;
+    vsi_l_offset length = 0;
+    GByte* bytes = VSIGetMemFileBuffer(mem.c_str(), &length, FALSE);
+    try {
+      writeWholeFile(path + suffix, bytes, std::size_t(length));
+    } catch (...) {
+      VSIUnlink(vsimemPath.c_str());
+      VSIUnlink((vsimemPath + ".aux.xml").c_str());
+      throw;
+    }
+    VSIUnlink(mem.c_str());
+  }
+}
+
+std::string vsimemName(const std::string& suffix) {
+  static std::atomic<unsigned long> next{0};
+  return "/vsimem/macchia-out-" + std::to_string(::getpid()) + "-" + std::to_string(next++) +
+         suffix;
+}
 
 void requireRegularFile(const std::string& path, const char* what) {
   namespace fs = std::filesystem;

@@ -1,6 +1,7 @@
 #include "geo/geojson.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 #include "geo/gdal_util.hpp"
 #include "geo/raster_source.hpp"
 
@@ -25,9 +26,14 @@ OGRLineString* line(const std::vector<LocalXY>& pts, const LocalFrame& f, bool c
 void writeGeoJson(const std::string& path, const std::vector<Feature>& features,
                   const LocalFrame& frame, const std::string& layerName) {
   initGdal();
-  std::filesystem::remove(path);
+  // GDAL writes into memory; writeWholeFile checks every write to the disk.
+  const std::string mem = vsimemName(".geojson");
+  struct Unlink {
+    std::string p;
+    ~Unlink() { VSIUnlink(p.c_str()); }
+  } cleanup{mem};
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GeoJSON");
-  std::unique_ptr<GDALDataset> ds(drv->Create(path.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+  std::unique_ptr<GDALDataset> ds(drv->Create(mem.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
   if (!ds) throw InputError("output: cannot create " + path + " (" + detail::lastGdalError() + ")");
   OGRSpatialReference ll = detail::wgs84LonLat();
   char** lopts = nullptr;
@@ -87,10 +93,14 @@ void writeGeoJson(const std::string& path, const std::vector<Feature>& features,
     }
     }
     if (layer->CreateFeature(&feat) != OGRERR_NONE)
-      throw InputError("output: cannot write a feature to " + path + " (" +
-                       detail::lastGdalError() + ")");
+      throw OutputError("output: cannot write a feature to " + path + " (" +
+                        detail::lastGdalError() + ")");
   }
+  CPLErrorReset();
   ds.reset();
+  if (CPLGetLastErrorType() >= CE_Failure)
+    throw OutputError("output: cannot finish " + path + " (" + detail::lastGdalError() + ")");
+  writeGdalMemFile(mem, path);
 }
 
 } // namespace macchia::geo

@@ -1,6 +1,7 @@
 #include "geo/geotiff.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 #include "geo/gdal_util.hpp"
 #include "geo/raster_source.hpp"
 
@@ -38,7 +39,10 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
     opts = CSLSetNameValue(opts, "PHOTOMETRIC", "RGB");
   if (o.alpha && bands.size() == 4) opts = CSLSetNameValue(opts, "ALPHA", "YES");
   CPLErrorReset();
-  detail::DatasetPtr ds(GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), s.width, s.height,
+  // GDAL writes into memory; the file is written by writeWholeFile, whose every
+  // write is checked (GDAL's own file writes do not all report a full disk).
+  const std::string mem = vsimemName(".tif");
+  detail::DatasetPtr ds(GDALCreate(GDALGetDriverByName("GTiff"), mem.c_str(), s.width, s.height,
                                    int(bands.size()), type, opts));
   CSLDestroy(opts);
   if (!ds) throw InputError("output: cannot create " + path + " (" + detail::lastGdalError() + ")");
@@ -75,8 +79,12 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
       throw InputError("output: write error in " + path + " (" + detail::lastGdalError() + ")");
   }
   ds.reset(); // flush and close; errors surface here
-  if (CPLGetLastErrorType() >= CE_Failure)
-    throw InputError("output: cannot finish " + path + " (" + detail::lastGdalError() + ")");
+  if (CPLGetLastErrorType() >= CE_Failure) {
+    VSIUnlink(mem.c_str());
+    VSIUnlink((mem + ".aux.xml").c_str());
+    throw OutputError("output: cannot finish " + path + " (" + detail::lastGdalError() + ")");
+  }
+  writeGdalMemFile(mem, path);
 }
 
 } // namespace

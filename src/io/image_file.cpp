@@ -11,6 +11,15 @@ namespace macchia::io {
 
 void writeImage(const std::string& path, int width, int height, int channels,
                 const std::uint8_t* pixels) {
+  // PNGs are encoded in memory and written with every write() checked (a full
+  // disk must not leave a truncated PNG behind a successful build).
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".png") == 0) {
+    Image8 img{width, height, channels,
+               std::vector<std::uint8_t>(pixels, pixels + std::size_t(width) * height * channels)};
+    const std::vector<std::uint8_t> bytes = encodePng(img);
+    geo::writeWholeFile(path, bytes.data(), bytes.size());
+    return;
+  }
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw InputError("output: no image writer for " + path + " (" + OIIO::geterror() + ")");
   OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
@@ -19,7 +28,7 @@ void writeImage(const std::string& path, int width, int height, int channels,
   spec.attribute("oiio:UnassociatedAlpha", 1);
   // No timestamps or software tags: identical pixels give identical files.
   if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels) || !out->close())
-    throw InputError("output: cannot write " + path + " (" + out->geterror() + ")");
+    throw OutputError("output: cannot write " + path + " (" + out->geterror() + ")");
 }
 
 void writeImage(const std::string& path, const Image8& image) {

@@ -1,6 +1,7 @@
 #include "io/output_bundle.hpp"
 
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -149,16 +150,13 @@ void OutputBundle::commit() {
 
 void writeFileAtomic(const fs::path& path, const std::string& contents) {
   const fs::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << contents;
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw OutputError("output: cannot write " + path.string() + " (" + std::strerror(errno) +
-                        ")");
-    }
+  try {
+    geo::writeWholeFile(tmp.string(), contents.data(), contents.size());
+  } catch (const OutputError& e) {
+    std::string m = e.what(); // name the file the user knows, not its temporary
+    if (const auto at = m.find(tmp.string()); at != std::string::npos)
+      m.replace(at, tmp.string().size(), path.string());
+    throw OutputError(m);
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);

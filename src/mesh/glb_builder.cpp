@@ -2,6 +2,8 @@
 
 #include "geo/error.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 namespace macchia::mesh {
@@ -27,7 +29,8 @@ void GlbBuilder::write(const std::string& path, json& root) {
   u32(std::uint32_t(bin_.size()));
   u32(0x004E4942); // "BIN\0"
   f.write(bin_.data(), std::streamsize(bin_.size()));
-  if (!f) throw InputError("output: cannot write " + path);
+  f.close(); // a full disk often shows only when the last buffer is flushed
+  if (!f) throw OutputError("output: cannot write " + path + " (" + std::strerror(errno) + ")");
 }
 
 } // namespace macchia::mesh

@@ -119,8 +119,10 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
   }
   // plants.csv: one row per high-cover plant.
   {
-    std::ofstream f(bundle.path("plants.csv"));
-    f << "species,kind,x_m,y_m,z_m,lon,lat,elevation_m,rotation_deg,scale,age,radius_m,height_m\n";
+    // Built in memory and written checked: a full disk is an error, not a short file.
+    std::string f;
+    f.reserve(sc.plants.size() * 110 + 128);
+    f += "species,kind,x_m,y_m,z_m,lon,lat,elevation_m,rotation_deg,scale,age,radius_m,height_m\n";
     char buf[512];
     for (const scatter::Plant& p : sc.plants) {
       const auto& d = defs[p.species];
@@ -132,8 +134,9 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
                     d.name.c_str(), kKinds[int(d.kind)], double(p.x), double(p.y), z, ll.lon,
                     ll.lat, elevation, p.rotation * 360.0 / 256.0, scale, int(p.age),
                     double(p.radiusM), p.heightM * scale);
-      f << buf;
+      f += buf;
     }
+    io::writeFileAtomic(bundle.path("plants.csv"), f);
   }
   // plants.geojson: the same in lon/lat for QGIS.
   {
@@ -157,12 +160,11 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
   // Grass: every instance in grass.bin; a per-region summary in grass_regions.csv.
   scatter::writeGrassFile(bundle.path("grass.bin"), sc.grass, names);
   {
-    std::ofstream f(bundle.path("grass_regions.csv"));
-    f << "region,col,row,x_min_m,y_max_m,count";
+    std::string f = "region,col,row,x_min_m,y_max_m,count";
     std::vector<int> grassSpecies;
     for (std::size_t i = 0; i < defs.size(); ++i)
-      if (!defs[i].highCover()) grassSpecies.push_back(int(i)), f << "," << defs[i].name;
-    f << "\n";
+      if (!defs[i].highCover()) grassSpecies.push_back(int(i)), f.append(",").append(defs[i].name);
+    f += "\n";
     const auto& rg = sc.grass.regions;
     for (int r = 0; r < rg.count(); ++r) {
       std::vector<std::size_t> per(defs.size(), 0);
@@ -172,11 +174,12 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
       std::snprintf(buf, sizeof buf, "%d,%d,%d,%.3f,%.3f,%zu", r, r % rg.cols, r / rg.cols,
                     rg.x0(r % rg.cols), rg.y1(r / rg.cols),
                     sc.grass.perRegion[std::size_t(r)].size());
-      f << buf;
+      f += buf;
       for (int s : grassSpecies)
-        f << "," << per[std::size_t(s)];
-      f << "\n";
+        f.append(",").append(std::to_string(per[std::size_t(s)]));
+      f += "\n";
     }
+    io::writeFileAtomic(bundle.path("grass_regions.csv"), f);
   }
   // The paper's Fig. 4 on a window of the scene: centred on the region with the
   // most high cover (or the scene centre).

@@ -50,7 +50,8 @@ void writeGrassFile(const std::string& path, const GrassField& g,
   for (const auto& r : g.perRegion)
     f.write(reinterpret_cast<const char*>(r.data()),
             std::streamsize(r.size() * sizeof(GrassInstance)));
-  if (!f) throw InputError("output: cannot write " + path);
+  f.close(); // a full disk often shows only when the last buffer is flushed
+  if (!f) throw OutputError("output: cannot write " + path + " (" + std::strerror(errno) + ")");
 }
 
 GrassField readGrassFile(const std::string& path, std::vector<std::string>* names) {

@@ -1,9 +1,14 @@
 // Outputs are never stale, never mixed, never a user's files lost (docs/report.md).
+#include "geo/error.hpp"
+#include "geo/files.hpp"
+#include "io/image_file.hpp"
 #include "io/output_bundle.hpp"
+#include "scatter/cover_files.hpp"
 #include "support/test_support.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <set>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -127,4 +132,46 @@ TEST(Output, aWalkReplacesOnlyAWalksFolderUnlessForced) {
   EXPECT_FALSE(fs::exists(dir / "mine" / "notes.txt"));
   EXPECT_EQ(test::readFile(dir / "mine" / io::OutputBundle::kMarker), "macchia walk\n");
   EXPECT_EQ(test::runMacchia(args).exitCode, 0); // its own folder: replaced without asking
+}
+
+// A write that fails part-way (the file-size limit stands in for a full disk:
+// every write past it fails with EFBIG, as ENOSPC would) is exit 3 naming the
+// file and the OS error; the output folder is left as it was, no staging
+// folder stays. Before, a failed PNG or GeoJSON write still ended "built".
+TEST(Output, aWriteFailingPartWayIsExit3AndLeavesNoOutput) {
+  const fs::path dir = test::freshDir("output_write_fails");
+  const fs::path scene = test::writeSampleScene(dir / "scene", true);
+  std::set<std::string> failed;
+  // Limits that stop, first, a GeoTIFF, a PNG, the CSV and the GeoJSON.
+  for (const char* limit : {"3000", "50000", "200000", "12000000"}) {
+    const fs::path out = dir / (std::string("out-") + limit);
+    const auto r = test::runMacchiaUnder(
+        std::string("trap '' XFSZ; exec prlimit --fsize=").append(limit).append(" "),
+        {"build", scene.string(), "-o", out.string(), "--no-cache", "-q"});
+    EXPECT_EQ(r.exitCode, 3) << limit << ": " << r.err;
+    EXPECT_NE(r.err.find("(File too large)"), std::string::npos) << r.err;
+    const auto at = r.err.find("cannot write ");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    failed.insert(
+        fs::path(r.err.substr(at + 13, r.err.find(' ', at + 13) - at - 13)).extension().string());
+    EXPECT_FALSE(fs::exists(out)) << limit;
+  }
+  EXPECT_EQ(failed, (std::set<std::string>{".tif", ".png", ".csv", ".geojson"}));
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+}
+
+// The writers GDAL and the plain formats share check every write: /dev/full
+// answers each with ENOSPC.
+TEST(Output, everyWriterReportsAFullDisk) {
+  try {
+    geo::writeWholeFile("/dev/full", "x", 1);
+    ADD_FAILURE() << "a write to /dev/full succeeded";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(scatter::writeGrassFile("/dev/full", scatter::GrassField{}, {}), OutputError);
+  io::Image8 px{2, 2, 3, std::vector<std::uint8_t>(12, 7)};
+  const std::vector<std::uint8_t> png = io::encodePng(px);
+  EXPECT_THROW(geo::writeWholeFile("/dev/full", png.data(), png.size()), OutputError);
 }

@@ -55,10 +55,15 @@ std::string quote(const std::string& s) {
 } // namespace
 
 RunResult runMacchia(const std::vector<std::string>& args) {
+  return runMacchiaUnder("", args);
+}
+
+RunResult runMacchiaUnder(const std::string& shellPrefix, const std::vector<std::string>& args) {
   static int counter = 0;
   const fs::path errFile = fs::path(MACCHIA_TEST_TMP) / ("stderr-" + std::to_string(::getpid()) +
                                                          "-" + std::to_string(counter++) + ".txt");
-  std::string cmd = quote(macchiaExe().string());
+  std::string cmd = shellPrefix;
+  cmd.append(quote(macchiaExe().string()));
   // Appended piece by piece: GCC 12 warns (-Wstringop-overflow, falsely) on " " + string.
   for (const auto& a : args)
     cmd.append(" ").append(quote(a));

@@ -29,6 +29,8 @@ struct RunResult {
 };
 // Runs `macchia ARGS...` (arguments are shell-quoted).
 RunResult runMacchia(const std::vector<std::string>& args);
+// The same after `shellPrefix` (sh syntax, e.g. "trap '' XFSZ; exec prlimit --fsize=N ").
+RunResult runMacchiaUnder(const std::string& shellPrefix, const std::vector<std::string>& args);
 
 std::string readFile(const std::filesystem::path& p);
 void writeFile(const std::filesystem::path& p, const std::string& contents);
