@@ -44,14 +44,32 @@ PhotoExif readExif(const std::string& path) {
   PhotoExif e;
   e.width = s.width;
   e.height = s.height;
-  e.lat = degrees(s, "GPS:Latitude", "GPS:LatitudeRef", 'S');
-  e.lon = degrees(s, "GPS:Longitude", "GPS:LongitudeRef", 'W');
+  if (e.width < 8 || e.height < 8 || e.width > 100000 || e.height > 100000)
+    throw InputError("compare: " + path + " is " + std::to_string(e.width) + " x " +
+                     std::to_string(e.height) + " pixels; expected 8..100000 on each side");
+  // EXIF comes from strangers: a tag out of its range (a rational x/0, a
+  // latitude of 1000) is a clear error naming it, never a camera at infinity.
+  auto check = [&](const char* tag, std::optional<double> v, double lo, double hi,
+                   const char* unit) {
+    if (v && !(std::isfinite(*v) && *v >= lo && *v <= hi))
+      throw InputError("compare: " + path + " EXIF " + tag + ": expected " + shownNumber(lo) +
+                       ".." + shownNumber(hi) + " " + unit + ", got " + shownNumber(*v) +
+                       " (give the value as a flag instead)");
+    return v;
+  };
+  e.lat =
+      check("GPSLatitude", degrees(s, "GPS:Latitude", "GPS:LatitudeRef", 'S'), -90, 90, "degrees");
+  e.lon = check("GPSLongitude", degrees(s, "GPS:Longitude", "GPS:LongitudeRef", 'W'), -180, 180,
+                "degrees");
   if (auto a = number(s, "GPS:Altitude"))
-    e.altM = s.get_int_attribute("GPS:AltitudeRef", 0) == 1 ? -*a : *a;
-  e.headingDeg = number(s, "GPS:ImgDirection");
+    e.altM = check("GPSAltitude", s.get_int_attribute("GPS:AltitudeRef", 0) == 1 ? -*a : *a, -500,
+                   9000, "m");
+  e.headingDeg = check("GPSImgDirection", number(s, "GPS:ImgDirection"), 0, 360, "degrees");
   e.headingMagnetic = s.get_string_attribute("GPS:ImgDirectionRef") == "M";
-  if (auto f = number(s, "Exif:FocalLengthIn35mmFilm"); f && *f > 0) e.focal35mm = f;
-  if (auto f = number(s, "Exif:FocalLength"); f && *f > 0) e.focalMm = f;
+  if (auto f = number(s, "Exif:FocalLengthIn35mmFilm"); f && *f != 0)
+    e.focal35mm = check("FocalLengthIn35mmFilm", f, 1, 5000, "mm");
+  if (auto f = number(s, "Exif:FocalLength"); f && *f != 0)
+    e.focalMm = check("FocalLength", f, 0.1, 5000, "mm");
   return e;
 }
 

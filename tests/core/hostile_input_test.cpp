@@ -1,5 +1,6 @@
 // Input from strangers: every case is a clear error (exit 2, one line naming the
 // file, key or option), never a crash, a hang or an "internal error".
+#include "io/exif.hpp"
 #include "support/test_support.hpp"
 
 #include <gdal_priv.h>
@@ -175,4 +176,35 @@ TEST(HostileInput, infoOnAHugeVrtAnswersFromASample) {
   EXPECT_EQ(j["width"], 1000000);
   EXPECT_EQ(j["bands"][0]["approximate"], true);
   EXPECT_GT(j["bands"][0]["max"].get<double>(), 300.0);
+}
+
+// A photo's EXIF from a stranger: tags out of range are named, never a camera
+// 20 km up or a field of view from an absurd focal length.
+TEST(HostileInput, exifNumbersOutOfRangeAreNamed) {
+  const fs::path d = test::freshDir("hostile_exif");
+  const std::vector<unsigned char> rgb(64 * 48 * 3, 128);
+  auto photo = [&](const char* name, auto edit) {
+    io::PhotoExif e;
+    e.lat = 32.785, e.lon = 34.955, e.headingDeg = 60.0, e.focal35mm = 28.0;
+    edit(e);
+    const fs::path p = d / name;
+    io::writeJpegWithExif(p.string(), 64, 48, rgb.data(), e);
+    return p.string();
+  };
+  const std::string b = test::sampleBundle().string();
+  expectClearErrors({
+      {"altitude 20 km",
+       {"compare", b, photo("alt.jpg", [](io::PhotoExif& e) { e.altM = 20000.0; }), "-o",
+        (d / "c").string()},
+       "EXIF GPSAltitude: expected -500..9000 m"},
+      {"heading 400",
+       {"compare", b, photo("heading.jpg", [](io::PhotoExif& e) { e.headingDeg = 400.0; }), "-o",
+        (d / "c").string()},
+       "EXIF GPSImgDirection"},
+      {"focal 20000",
+       {"compare", b, photo("focal.jpg", [](io::PhotoExif& e) { e.focal35mm = 20000.0; }), "-o",
+        (d / "c").string()},
+       "EXIF FocalLengthIn35mmFilm"},
+  });
+  EXPECT_FALSE(fs::exists(d / "c"));
 }
