@@ -81,7 +81,8 @@ GDALResampleAlg toGdal(Resampling r) {
 // The target-grid <-> source-pixel mapping of one warp, and what it owns.
 class SourceMapping {
 public:
-  SourceMapping(const RasterSource& source, const LocalFrame& frame, const GridSpec& target) {
+  SourceMapping(const RasterSource& source, const LocalFrame& frame, const GridSpec& target,
+                double maxErrorPx = 0.001) {
     ctx_.frame = &frame;
     ctx_.target = target;
     const auto gt = source.geoTransform();
@@ -106,7 +107,7 @@ public:
     // GDAL's approximator interpolates the exact mapping along scanlines where it
     // is linear to within 1/1000 of a source pixel (under 10 cm for SRTM): the
     // geodesy is evaluated at a few points per row instead of every cell.
-    approx_ = GDALCreateApproxTransformer(localFrameTransform, &ctx_, 0.001);
+    approx_ = GDALCreateApproxTransformer(localFrameTransform, &ctx_, maxErrorPx);
   }
   ~SourceMapping() { GDALDestroyApproxTransformer(approx_); }
   SourceMapping(const SourceMapping&) = delete;
@@ -124,7 +125,9 @@ private:
 Grid<std::uint8_t> sourceFootprint(const RasterSource& source, const LocalFrame& frame,
                                    const GridSpec& target) {
   initGdal();
-  const SourceMapping map(source, frame, target);
+  // Inside or out needs no 1/1000 pixel: a tenth keeps the geodesy to a few
+  // points per row.
+  const SourceMapping map(source, frame, target, 0.1);
   Grid<std::uint8_t> inside(target, 0);
   const int w = target.width, sw = source.width(), sh = source.height();
   const auto n = static_cast<std::size_t>(w);
