@@ -19,7 +19,8 @@ namespace {
 
 WalkPath readGpx(const std::string& file, const SceneBundle& scene) {
   geo::initGdal();
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR));
+  static const char* const kGpxOnly[] = {"GPX", nullptr}; // no other vector driver for a path
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR, kGpxOnly));
   if (!ds) throw InputError("walk: GDAL cannot read " + file + " as GPX");
   WalkPath p;
   for (const char* layerName : {"track_points", "route_points", "waypoints"}) {

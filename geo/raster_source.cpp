@@ -85,6 +85,18 @@ struct RasterSource::Impl {
 
 namespace {
 
+// The raster drivers a stranger's file may reach (docs/scene.md): GDAL has
+// ~200, most of which we never mean to read and whose parsers we need not
+// expose. GDAL tries only these.
+const char* const kRasterDrivers[] = {"GTiff", "COG",         "VRT",    "SRTMHGT", "AAIGrid",
+                                      "PNG",   "JPEG",        "HFA",    "EHdr",    "ENVI",
+                                      "XYZ",   "JP2OpenJPEG", "netCDF", "GPKG",    nullptr};
+
+DatasetPtr openAllowed(const std::string& path) {
+  return DatasetPtr(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kRasterDrivers,
+                               nullptr, nullptr));
+}
+
 // An opened file and, where the scene supplies georeferencing or nodata, a
 // virtual view of it that carries them. The view reads through the file's
 // dataset, so both live together.
@@ -98,10 +110,12 @@ Opened openChecked(const std::string& path, const SourceOptions& o) {
   initGdal();
   requireRegularFile(path, o.what.c_str()); // a FIFO would hang GDAL's open
   CPLErrorReset();
-  DatasetPtr ds(
-      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+  DatasetPtr ds = openAllowed(path);
   if (!ds)
-    throw InputError(o.what + ": GDAL cannot open " + path + " as a raster (" +
+    throw InputError(o.what + ": GDAL cannot open " + path +
+                     " as a raster of a format Macchia "
+                     "reads (GeoTIFF, VRT, SRTM .hgt, ASCII grid, PNG/JPEG + world file, Erdas "
+                     "IMG, EHdr/ENVI, XYZ, JPEG 2000, netCDF, GeoPackage) (" +
                      detail::lastGdalError() + ")");
   if (GDALGetRasterCount(ds.get()) < 1)
     throw InputError(o.what + ": " + path + " has no raster bands");
@@ -165,8 +179,7 @@ std::vector<std::string> rasterSideFiles(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return {};
   CPLErrorReset();
-  DatasetPtr ds(
-      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+  DatasetPtr ds = openAllowed(path);
   if (!ds) return {};
   std::vector<std::string> out;
   char** list = GDALGetFileList(ds.get());

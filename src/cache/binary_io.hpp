@@ -80,6 +80,13 @@ public:
     pos_ += n * sizeof(T);
     return g;
   }
+  // A count of items that follow, each taking at least `minBytesEach` bytes of
+  // the entry: a damaged count is a truncated entry, never a huge allocation.
+  std::size_t count(std::size_t minBytesEach) {
+    const auto n = pod<std::uint64_t>();
+    needItems(n, minBytesEach);
+    return std::size_t(n);
+  }
   bool atEnd() const { return pos_ == buf_.size(); }
 
 private:

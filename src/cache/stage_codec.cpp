@@ -19,7 +19,7 @@ template <class T> void putGrids(Writer& w, const std::vector<geo::Grid<T>>& gs)
     w.grid(g);
 }
 template <class T> std::vector<geo::Grid<T>> getGrids(Reader& r) {
-  std::vector<geo::Grid<T>> gs(r.pod<std::uint64_t>());
+  std::vector<geo::Grid<T>> gs(r.count(8));
   for (auto& g : gs)
     g = r.grid<T>();
   return gs;
@@ -79,11 +79,11 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
   g.dem.nodataCells = r.pod<std::uint64_t>();
   g.dem.outsideCells = r.pod<std::uint64_t>();
   g.dem.implausibleCells = r.pod<std::uint64_t>();
-  g.dem.sources.resize(r.pod<std::uint64_t>());
+  g.dem.sources.resize(r.count(8));
   for (auto& s : g.dem.sources)
     s = r.str();
-  const auto n = r.pod<std::uint64_t>();
-  for (std::uint64_t i = 0; i < n; ++i) {
+  const auto n = r.count(8);
+  for (std::size_t i = 0; i < n; ++i) {
     std::string name = r.str();
     g.custom.emplace(std::move(name), r.grid<float>());
   }
@@ -142,10 +142,10 @@ classify::Coast decodeCoast(const std::vector<char>& bytes) {
   c.sea = r.grid<std::uint8_t>();
   c.distanceToShoreM = r.grid<float>();
   c.classInfluence = r.grid<float>();
-  c.land.resize(r.pod<std::uint64_t>());
+  c.land.resize(r.count(8));
   for (auto& p : c.land) {
     p.outer = getRing(r);
-    p.holes.resize(r.pod<std::uint64_t>());
+    p.holes.resize(r.count(8));
     for (auto& h : p.holes)
       h = getRing(r);
   }
@@ -178,7 +178,7 @@ Scattering decodeScattering(const std::vector<char>& bytes) {
   Scattering s;
   s.grass.regions = r.pod<scatter::RegionGrid>();
   s.grass.candidates = r.pod<std::uint64_t>();
-  s.grass.perRegion.resize(r.pod<std::uint64_t>());
+  s.grass.perRegion.resize(r.count(8));
   for (auto& g : s.grass.perRegion)
     g = r.vec<scatter::GrassInstance>();
   s.plants = r.vec<scatter::Plant>();
@@ -229,13 +229,13 @@ Meshing decodeMeshing(const std::vector<char>& bytes) {
   t.maxErrorM = r.pod<double>();
   t.rmsErrorM = r.pod<double>();
   m.seconds = r.pod<double>();
-  t.tiles.resize(r.pod<std::uint64_t>());
+  t.tiles.resize(r.count(8));
   for (auto& tile : t.tiles) {
     tile.col = r.pod<int>();
     tile.row = r.pod<int>();
     tile.x0 = r.pod<double>(), tile.y0 = r.pod<double>(), tile.x1 = r.pod<double>(),
     tile.y1 = r.pod<double>();
-    tile.lods.resize(r.pod<std::uint64_t>());
+    tile.lods.resize(r.count(8));
     for (auto& l : tile.lods) {
       l.errorBoundM = r.pod<double>();
       l.positions = r.vec<std::array<float, 3>>();
@@ -275,7 +275,7 @@ std::vector<char> encode(const Texturing& t) {
 Texturing decodeTexturing(const std::vector<char>& bytes) {
   Reader r(bytes);
   Texturing t;
-  t.textures.resize(r.pod<std::uint64_t>());
+  t.textures.resize(r.count(8));
   for (auto& x : t.textures) {
     x.name = r.str();
     x.width = r.pod<int>();
@@ -287,7 +287,7 @@ Texturing decodeTexturing(const std::vector<char>& bytes) {
   auto& s = t.splat;
   s.grid = r.pod<geo::GridSpec>();
   s.textureCount = r.pod<int>();
-  s.maps.resize(r.pod<std::uint64_t>());
+  s.maps.resize(r.count(8));
   for (auto& m : s.maps)
     m = r.vec<std::uint8_t>();
   s.colourMap = r.grid<geo::Rgb8>();
