@@ -29,7 +29,15 @@ WalkPath readGpx(const std::string& file, const SceneBundle& scene) {
     for (auto& f : *layer) {
       const OGRPoint* pt = f->GetGeometryRef() ? f->GetGeometryRef()->toPoint() : nullptr;
       if (!pt) continue;
-      const geo::LocalXY xy = scene.frame.toLocal(pt->getY(), pt->getX());
+      const double lat = pt->getY(), lon = pt->getX();
+      if (!(std::abs(lat) <= 90 && std::abs(lon) <= 180))
+        throw InputError("walk: " + file + " " + layerName + " " +
+                         std::to_string(p.waypoints.size() + 1) + ": lat/lon out of range");
+      const geo::LocalXY xy = scene.frame.toLocal(lat, lon);
+      if (!scene.grid.contains(xy.x, xy.y))
+        throw InputError("walk: " + file + " " + layerName + " " +
+                         std::to_string(p.waypoints.size() + 1) + " (lat " + std::to_string(lat) +
+                         ", lon " + std::to_string(lon) + ") is outside the scene");
       p.waypoints.push_back({xy.x, xy.y, {}, {}, {}});
     }
     if (!p.waypoints.empty()) break;
@@ -154,6 +162,13 @@ std::vector<CameraPose> walkPoses(const WalkPath& path, const SceneBundle& scene
     wpTime[i] = wp[i].timeS.value_or(wpArc[i] / path.speedMps);
   }
   const double duration = wpTime.back() - wpTime.front();
+  // A day of video at 12 fps: more is a mistake (a waypoint's time, a pace),
+  // not a walkthrough, and would run for days.
+  constexpr double kMaxFrames = 1'000'000;
+  if (!(duration * path.fps < kMaxFrames))
+    throw InputError("walk: the path would take " + shownNumber(duration) + " s at " +
+                     shownNumber(path.fps) + " fps, over " + shownNumber(kMaxFrames) +
+                     " frames; raise --speed, lower --fps or check the waypoints' times");
   const std::size_t frames =
       std::max<std::size_t>(2, std::size_t(std::floor(duration * path.fps)) + 1);
   auto at = [&](double arc) {

@@ -328,3 +328,31 @@ TEST(Walk, waypointTimesSetThePace) {
     EXPECT_NE(std::string(e.what()).find("time_s"), std::string::npos) << e.what();
   }
 }
+
+// Found by fuzz_walk_path: a GPX point 1,600 km away made a path of millions of
+// frames (a hang). Points must lie in the scene, and a path is at most 10^6 frames.
+TEST(Walk, aGpxPointOutsideTheSceneOrAPathOfMillionsOfFramesIsRefused) {
+  const fs::path dir = test::freshDir("walk_gpx_far");
+  test::writeFile(dir / "far.gpx", R"(<?xml version="1.0"?>
+<gpx version="1.1" creator="test" xmlns="http://www.topografix.com/GPX/1/1">
+<trk><name>ridge</name><trkseg>
+<trkpt lat="32.790" lon="34.990"/><trkpt lat="32.793" lon="17.988"/><trkpt lat="32.796" lon="34.985"/>
+</trkseg></trk></gpx>
+)");
+  try {
+    (void)bundle::readWalkPath((dir / "far.gpx").string(), sample());
+    ADD_FAILURE() << "accepted a point outside the scene";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("track_points 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the scene"), std::string::npos) << e.what();
+  }
+  test::writeFile(dir / "slow.toml", "[walk]\nspeed_mps = 0.001\n\n[[waypoints]]\nlat = 32.79\n"
+                                     "lon = 34.99\n\n[[waypoints]]\nlat = 32.796\nlon = 34.985\n");
+  const bundle::WalkPath slow = bundle::readWalkPath((dir / "slow.toml").string(), sample());
+  try {
+    (void)bundle::walkPoses(slow, sample());
+    ADD_FAILURE() << "made a path of ~" << 800 / 0.001 * slow.fps << " frames";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frames"), std::string::npos) << e.what();
+  }
+}
