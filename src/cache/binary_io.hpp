@@ -58,7 +58,7 @@ public:
     const auto n = pod<std::uint64_t>();
     needItems(n, sizeof(T)); // before allocating: a damaged count must not ask for terabytes
     std::vector<T> v(n);
-    std::memcpy(v.data(), buf_.data() + pos_, n * sizeof(T));
+    if (n) std::memcpy(v.data(), buf_.data() + pos_, n * sizeof(T)); // data() may be null at 0
     pos_ += n * sizeof(T);
     return v;
   }
@@ -76,7 +76,7 @@ public:
       throw std::runtime_error("cache: grid size mismatch");
     needItems(n, sizeof(T));
     geo::Grid<T> g(spec);
-    std::memcpy(g.values().data(), buf_.data() + pos_, n * sizeof(T));
+    if (n) std::memcpy(g.values().data(), buf_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return g;
   }
