@@ -262,6 +262,57 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   return out;
 }
 
+void pushPullFill(Grid<float>& grid) {
+  // Pull: each coarser level averages its valid children (NaN where none).
+  struct Level {
+    int w, h;
+    std::vector<float> v;
+  };
+  std::vector<Level> levels{
+      {grid.width(), grid.height(), {grid.values().begin(), grid.values().end()}}};
+  auto hasHoles = [](const Level& l) {
+    return std::any_of(l.v.begin(), l.v.end(), [](float x) { return std::isnan(x); });
+  };
+  while (hasHoles(levels.back()) && (levels.back().w > 1 || levels.back().h > 1)) {
+    const Level& f = levels.back();
+    Level c{(f.w + 1) / 2, (f.h + 1) / 2, {}};
+    c.v.assign(std::size_t(c.w) * c.h, std::numeric_limits<float>::quiet_NaN());
+    for (int r = 0; r < c.h; ++r)
+      for (int q = 0; q < c.w; ++q) {
+        double sum = 0;
+        int n = 0;
+        for (int dr = 0; dr < 2; ++dr)
+          for (int dq = 0; dq < 2; ++dq) {
+            const int fr = 2 * r + dr, fq = 2 * q + dq;
+            if (fr >= f.h || fq >= f.w) continue;
+            const float x = f.v[std::size_t(fr) * f.w + fq];
+            if (!std::isnan(x)) sum += x, ++n;
+          }
+        if (n) c.v[std::size_t(r) * c.w + q] = float(sum / n);
+      }
+    levels.push_back(std::move(c));
+  }
+  // Push: holes take the bilinear value of the (filled) level above them.
+  for (std::size_t k = levels.size() - 1; k-- > 0;) {
+    Level& f = levels[k];
+    const Level& c = levels[k + 1];
+    for (int r = 0; r < f.h; ++r)
+      for (int q = 0; q < f.w; ++q) {
+        float& x = f.v[std::size_t(r) * f.w + q];
+        if (!std::isnan(x)) continue;
+        const double cq = std::clamp((q + 0.5) / 2 - 0.5, 0.0, double(c.w - 1));
+        const double cr = std::clamp((r + 0.5) / 2 - 0.5, 0.0, double(c.h - 1));
+        const int q0 = int(cq), r0 = int(cr);
+        const int q1 = std::min(q0 + 1, c.w - 1), r1 = std::min(r0 + 1, c.h - 1);
+        const double u = cq - q0, t = cr - r0;
+        auto at = [&](int qq, int rr) { return double(c.v[std::size_t(rr) * c.w + qq]); };
+        x = float((1 - t) * ((1 - u) * at(q0, r0) + u * at(q1, r0)) +
+                  t * ((1 - u) * at(q0, r1) + u * at(q1, r1)));
+      }
+  }
+  std::copy(levels[0].v.begin(), levels[0].v.end(), grid.values().begin());
+}
+
 std::size_t fillHoles(Grid<float>& grid, const char* what) {
   initGdal();
   std::size_t holes = 0;
@@ -270,6 +321,12 @@ std::size_t fillHoles(Grid<float>& grid, const char* what) {
   if (holes == 0) return 0;
   if (holes == grid.values().size())
     throw InputError(std::string(what) + ": no valid value inside the scene extent (all nodata)");
+  // GDAL's fill costs about holes x 32² samples (a 26 x 6323 grid of holes ran
+  // past fuzz_raster's 20 s): past 50,000 hole cells the pyramid alone fills.
+  if (holes > 50000) {
+    pushPullFill(grid);
+    return holes;
+  }
   const GridSpec& s = grid.spec();
   detail::DatasetPtr ds(
       GDALCreate(GDALGetDriverByName("MEM"), "", s.width, s.height, 1, GDT_Float32, nullptr));
@@ -278,19 +335,19 @@ std::size_t fillHoles(Grid<float>& grid, const char* what) {
   detail::check(GDALRasterIO(band, GF_Write, 0, 0, s.width, s.height, grid.values().data(), s.width,
                              s.height, GDT_Float32, 0, 0),
                 std::string(what) + ": cannot stage the grid for hole filling");
-  // Grow the search distance until every hole is reached: small voids stay cheap.
-  for (double dist = 32;; dist *= 4) {
-    if (GDALFillNodata(band, nullptr, dist, 0, 0, nullptr, nullptr, nullptr) != CE_None)
-      throw InputError(std::string(what) + ": GDAL could not fill nodata holes (" +
-                       detail::lastGdalError() + ")");
-    detail::check(GDALRasterIO(band, GF_Read, 0, 0, s.width, s.height, grid.values().data(),
-                               s.width, s.height, GDT_Float32, 0, 0),
-                  std::string(what) + ": cannot read the filled grid");
-    bool left = false;
-    for (float v : grid.values())
-      left = left || std::isnan(v);
-    if (!left || dist > std::max(s.width, s.height)) break;
-  }
+  // GDAL's inverse-distance fill reaches 32 cells: every void of a real DEM.
+  // What it leaves (a DEM that is mostly nodata, a sea filled on request) is
+  // filled by a push-pull pyramid, whose cost follows the grid.
+  if (GDALFillNodata(band, nullptr, 32, 0, 0, nullptr, nullptr, nullptr) != CE_None)
+    throw InputError(std::string(what) + ": GDAL could not fill nodata holes (" +
+                     detail::lastGdalError() + ")");
+  detail::check(GDALRasterIO(band, GF_Read, 0, 0, s.width, s.height, grid.values().data(), s.width,
+                             s.height, GDT_Float32, 0, 0),
+                std::string(what) + ": cannot read the filled grid");
+  bool left = false;
+  for (float v : grid.values())
+    left = left || std::isnan(v);
+  if (left) pushPullFill(grid);
   return holes;
 }
 

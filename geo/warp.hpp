@@ -25,8 +25,13 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
 Grid<std::uint8_t> sourceFootprint(const RasterSource& source, const LocalFrame& frame,
                                    const GridSpec& target);
 
-// Fills NaN holes of a grid with GDAL's inverse-distance FillNodata; returns the
-// number of cells filled. Throws when the grid has no valid cell at all.
+// Fills NaN holes of a grid with GDAL's inverse-distance FillNodata (32 cells
+// around each hole), and what that leaves by pushPullFill; returns the number
+// of cells filled. Throws when the grid has no valid cell at all.
 std::size_t fillHoles(Grid<float>& grid, const char* what);
+
+// Fills every NaN of a grid that has at least one value: a pyramid of averages
+// of the valid cells, pushed back down bilinearly into the holes. O(cells).
+void pushPullFill(Grid<float>& grid);
 
 } // namespace macchia::geo

@@ -1,9 +1,12 @@
 // Inputs the fuzz targets (tests/fuzz, scripts/fuzz) found crashing, kept as
 // tests: each now gets its clean answer.
 #include "cache/stage_codec.hpp"
+#include "geo/warp.hpp"
 #include "scene/scene.hpp"
 
+#include <cmath>
 #include <gtest/gtest.h>
+#include <limits>
 #include <stdexcept>
 
 using namespace macchia;
@@ -25,4 +28,22 @@ TEST(FuzzRegressions, aCacheEntryCountBeyondItsBytesIsATruncatedEntry) {
   EXPECT_THROW(cache::decodeScattering(b), std::runtime_error);
   EXPECT_THROW(cache::decodeGeoreferenced(b), std::runtime_error);
   EXPECT_THROW(cache::decodeClassification(b, ClassifyOptions{}), std::runtime_error);
+}
+
+// fuzz_raster: a 24 x 6144 GeoTIFF of nodata (a 26 x 6323 grid, 99.7 % holes)
+// kept GDAL's inverse-distance fill busy past 20 s. Large holes now take the
+// push-pull pyramid: every cell filled, within the range of the valid ones.
+TEST(FuzzRegressions, aGridOfMostlyHolesIsFilledByThePyramid) {
+  geo::Grid<float> g(geo::GridSpec{26, 6323, 0, 6323 * 535.0, 535.0},
+                     std::numeric_limits<float>::quiet_NaN());
+  for (int r = 0; r < g.height(); r += 97)
+    g(r % 26, r) = float(r % 500);
+  g(0, 0) = -50.0f;
+  const std::size_t filled = geo::fillHoles(g, "test");
+  EXPECT_GT(filled, g.values().size() * 9 / 10);
+  for (float v : g.values()) {
+    ASSERT_TRUE(std::isfinite(v));
+    ASSERT_GE(v, -50.0f);
+    ASSERT_LE(v, 499.0f);
+  }
 }
