@@ -111,17 +111,36 @@ BundleReader::BundleReader(const fs::path& dir)
   regions_ = scatter::RegionGrid::over(b.grid, regionM_);
   if (report.contains("splat")) {
     const auto& s = report["splat"];
+    // Sizes are checked from the headers before any pixel is decoded: a
+    // bundle's PNG claiming 30000 x 30000 must not cost a gigabyte.
+    auto sized = [&](const fs::path& p, int w, int h, bool exact) {
+      const io::ImageSize z = io::imageSize(p.string());
+      if (exact ? (z.width != w || z.height != h) : (z.width > w || z.height > h))
+        throw InputError("render: " + p.string() + " is " + std::to_string(z.width) + " x " +
+                         std::to_string(z.height) + " pixels; expected " +
+                         (exact ? "" : "at most ") + std::to_string(w) + " x " + std::to_string(h) +
+                         " (report.json splat)");
+      return io::readImage8(p.string());
+    };
+    int sw = 0, sh = 0, maps = 0;
+    try {
+      sw = s.at("width").get<int>(), sh = s.at("height").get<int>(), maps = s.at("maps").get<int>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("render: " + (dir / "report.json").string() + " splat: " + e.what());
+    }
+    if (sw < 1 || sh < 1 || sw > 65536 || sh > 65536 || maps < 0 || maps > 8)
+      throw InputError("render: " + (dir / "report.json").string() +
+                       " splat: width/height 1..65536 and maps 0..8 expected");
     for (const auto& t : s.at("textures")) {
       GroundTexture g;
       g.name = t.at("name");
       g.tileM = t.at("tile_m");
-      g.image = io::readImage8(need(dir, t.at("file").get<std::string>()).string());
+      g.image = sized(need(dir, t.at("file").get<std::string>()), 4096, 4096, false);
       b.textures.push_back(std::move(g));
     }
-    for (int m = 0; m < s.at("maps").get<int>(); ++m)
-      b.splatMaps.push_back(
-          io::readImage8(need(dir, "splat_" + std::to_string(m) + ".png").string()));
-    b.colourMap = io::readImage8(need(dir, "colormap.png").string());
+    for (int m = 0; m < maps; ++m)
+      b.splatMaps.push_back(sized(need(dir, "splat_" + std::to_string(m) + ".png"), sw, sh, true));
+    b.colourMap = sized(need(dir, "colormap.png"), sw, sh, true);
   }
   if (fs::exists(dir / "species.json")) {
     try {

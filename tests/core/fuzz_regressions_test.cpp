@@ -1,8 +1,12 @@
 // Inputs the fuzz targets (tests/fuzz, scripts/fuzz) found crashing, kept as
 // tests: each now gets its clean answer.
+#include "bundle/bundle.hpp"
 #include "cache/stage_codec.hpp"
+#include "geo/error.hpp"
 #include "geo/warp.hpp"
+#include "io/image_file.hpp"
 #include "scene/scene.hpp"
+#include "support/test_support.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -45,5 +49,23 @@ TEST(FuzzRegressions, aGridOfMostlyHolesIsFilledByThePyramid) {
     ASSERT_TRUE(std::isfinite(v));
     ASSERT_GE(v, -50.0f);
     ASSERT_LE(v, 499.0f);
+  }
+}
+
+// fuzz_bundle: a splat map whose PNG header claims far more pixels than the
+// bundle's splat grid was decoded whole (a gigabyte, past 20 s). Sizes are
+// now checked from the header against report.json first.
+TEST(FuzzRegressions, aBundleImageOfTheWrongSizeIsRefusedBeforeDecoding) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::freshDir("fuzz_bundle_png") / "b";
+  fs::copy(test::sampleBundle(), dir, fs::copy_options::recursive);
+  const io::Image8 big{2000, 1500, 4, std::vector<std::uint8_t>(2000 * 1500 * 4, 9)};
+  io::writeImage((dir / "splat_0.png").string(), big);
+  try {
+    (void)bundle::loadBundle(dir);
+    ADD_FAILURE() << "read a splat map of the wrong size";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("splat_0.png is 2000 x 1500 pixels"), std::string::npos)
+        << e.what();
   }
 }
