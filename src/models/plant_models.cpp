@@ -157,10 +157,12 @@ PlantMesh build(Archetype a, const scatter::SpeciesDef& s, double h, double r, i
     for (int i = 0; i < lobes; ++i) {
       const double ang = 2 * M_PI * (i + rng.uniform() * 0.5) / lobes,
                    d = 0.55 * R * std::sqrt(rng.uniform());
+      // Drawn one statement at a time: argument order is unspecified, and the
+      // models must not depend on the compiler.
+      const double k = rng.uniform(0.85, 1.1), dz = rng.uniform(-0.04, 0.05);
       b.blob({top[0] + float(d * std::cos(ang)), top[1] + float(d * std::sin(ang)),
-              0.80f * H + float(rng.uniform(-0.04, 0.05) * H)},
-             {0.52f * R, 0.52f * R, 0.11f * H}, sub, shade(c, rng.uniform(0.85, 1.1)),
-             seed + std::uint64_t(i), 0.25f);
+              0.80f * H + float(dz * H)},
+             {0.52f * R, 0.52f * R, 0.11f * H}, sub, shade(c, k), seed + std::uint64_t(i), 0.25f);
     }
     b.blob({top[0], top[1], 0.86f * H}, {0.62f * R, 0.62f * R, 0.12f * H}, sub, c, seed + 99, 0.2f);
     break;
@@ -172,9 +174,10 @@ PlantMesh build(Archetype a, const scatter::SpeciesDef& s, double h, double r, i
     if (detail > 0)
       for (int i = 0; i < 2 + detail; ++i) {
         const double ang = rng.uniform(0, 2 * M_PI);
+        const double k = rng.uniform(0.9, 1.1);
         b.blob({float(0.45 * R * std::cos(ang)), float(0.45 * R * std::sin(ang)), float(0.55 * H)},
-               {0.5f * R, 0.5f * R, 0.28f * H}, sub, shade(c, rng.uniform(0.9, 1.1)),
-               seed + 10 + std::uint64_t(i), 0.25f);
+               {0.5f * R, 0.5f * R, 0.28f * H}, sub, shade(c, k), seed + 10 + std::uint64_t(i),
+               0.25f);
       }
     break;
   }
@@ -186,10 +189,10 @@ PlantMesh build(Archetype a, const scatter::SpeciesDef& s, double h, double r, i
     const int lobes = 2 + detail * 2;
     for (int i = 0; i < lobes; ++i) {
       const double ang = 2 * M_PI * (i + rng.uniform() * 0.6) / lobes;
+      const double k = rng.uniform(0.88, 1.1), dz = rng.uniform(-0.06, 0.08);
       b.blob({float(0.45 * R * std::cos(ang)), float(0.45 * R * std::sin(ang)),
-              float((0.62 + rng.uniform(-0.06, 0.08)) * H)},
-             {0.55f * R, 0.55f * R, 0.30f * H}, sub, shade(c, rng.uniform(0.88, 1.1)),
-             seed + std::uint64_t(i), 0.3f);
+              float((0.62 + dz) * H)},
+             {0.55f * R, 0.55f * R, 0.30f * H}, sub, shade(c, k), seed + std::uint64_t(i), 0.3f);
     }
     break;
   }
@@ -199,9 +202,10 @@ PlantMesh build(Archetype a, const scatter::SpeciesDef& s, double h, double r, i
     const int lobes = 2 + detail * 2;
     for (int i = 0; i < lobes; ++i) {
       const double ang = 2 * M_PI * (i + rng.uniform() * 0.5) / lobes;
+      const double k = rng.uniform(0.85, 1.1), dz = rng.uniform(0, 0.15);
       b.blob({float(0.35 * R * std::cos(ang)), float(0.35 * R * std::sin(ang)),
-              float((0.55 + rng.uniform(0, 0.15)) * H)},
-             {0.62f * R, 0.62f * R, 0.38f * H}, sub, shade({62, 86, 44}, rng.uniform(0.85, 1.1)),
+              float((0.55 + dz) * H)},
+             {0.62f * R, 0.62f * R, 0.38f * H}, sub, shade({62, 86, 44}, k),
              seed + std::uint64_t(i), 0.3f);
     }
     b.blob({0, 0, 0.6f * H}, {0.8f * R, 0.8f * R, 0.42f * H}, sub, c, seed + 77, 0.28f);
@@ -213,9 +217,10 @@ PlantMesh build(Archetype a, const scatter::SpeciesDef& s, double h, double r, i
            0.3f, true);
     for (int i = 0; i < detail * 2; ++i) {
       const double ang = rng.uniform(0, 2 * M_PI);
+      const double k = rng.uniform(0.85, 1.15);
       b.blob({float(0.5 * R * std::cos(ang)), float(0.5 * R * std::sin(ang)), float(0.35 * H)},
-             {0.5f * R, 0.5f * R, 0.4f * H}, sub, shade(c, rng.uniform(0.85, 1.15)),
-             seed + 5 + std::uint64_t(i), 0.3f, true);
+             {0.5f * R, 0.5f * R, 0.4f * H}, sub, shade(c, k), seed + 5 + std::uint64_t(i), 0.3f,
+             true);
     }
     break;
   }
