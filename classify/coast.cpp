@@ -50,10 +50,7 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
       for (int c = 0; c < w; ++c) {
         const int lab = labels.at<int>(r, c);
         if (lab == 0) continue;
-        const int ic = int(std::floor(cm.spec().colOf(g.centreX(c)) + 0.5));
-        const int ir = int(std::floor(cm.spec().rowOf(g.centreY(r)) + 0.5));
-        if (ic < 0 || ir < 0 || ic >= cm.width() || ir >= cm.height()) continue;
-        const std::uint8_t k = cm(ic, ir);
+        const std::uint8_t k = classAtCell(cm, g, c, r);
         if (k == kNoClass) continue;
         ++imaged[lab];
         if (k < image->isWater.size() && image->isWater[k]) ++water[lab];

@@ -3,6 +3,7 @@
 #include "geo/contour.hpp"
 #include "geo/grid.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -24,6 +25,16 @@ struct ImageWater {
   const geo::Grid<std::uint8_t>* classMap = nullptr;
   std::vector<bool> isWater; // per class index
 };
+
+// The class of the image pixel nearest a DEM cell's centre; kNoClass outside
+// the image or where it has no data.
+inline std::uint8_t classAtCell(const geo::Grid<std::uint8_t>& classMap, const geo::GridSpec& dem,
+                                int col, int row) {
+  const int ic = int(std::floor(classMap.spec().colOf(dem.centreX(col)) + 0.5));
+  const int ir = int(std::floor(classMap.spec().rowOf(dem.centreY(row)) + 0.5));
+  if (ic < 0 || ir < 0 || ic >= classMap.width() || ir >= classMap.height()) return kNoClass;
+  return classMap(ic, ir);
+}
 
 // One sea definition for every later stage.
 //

@@ -35,10 +35,7 @@ void countImageWater(const cv::Mat& labels, const geo::GridSpec& g, const Classi
     for (int col = 0; col < g.width; ++col) {
       const int lab = labels.at<int>(r, col);
       if (lab == 0) continue;
-      const int ic = int(std::floor(cm.spec().colOf(g.centreX(col)) + 0.5));
-      const int ir = int(std::floor(cm.spec().rowOf(g.centreY(r)) + 0.5));
-      if (ic < 0 || ir < 0 || ic >= cm.width() || ir >= cm.height()) continue;
-      const std::uint8_t k = cm(ic, ir);
+      const std::uint8_t k = classify::classAtCell(cm, g, col, r);
       if (k == classify::kNoClass) continue;
       ++holes[lab].imaged;
       if (k < isWater.size() && isWater[k]) ++holes[lab].water;
