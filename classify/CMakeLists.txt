@@ -9,12 +9,17 @@ add_library(macchia_classify STATIC
   coast.cpp
   preview.cpp
   sky.cpp
+  features.cpp
+  forest.cpp
+  accuracy.cpp
+  training_samples.cpp
+  accuracy_chart.cpp
 )
 target_include_directories(macchia_classify PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_classify
   PUBLIC macchia::geo
-  PRIVATE opencv_core opencv_imgproc TBB::tbb)
+  PRIVATE opencv_core opencv_imgproc opencv_ml TBB::tbb)
 macchia_target_settings(macchia_classify)
 add_library(macchia::classify ALIAS macchia_classify)
 # Previews and the skyline are not kernels: -O2 (no result changes).
-set_source_files_properties(preview.cpp sky.cpp PROPERTIES COMPILE_OPTIONS -O2)
+set_source_files_properties(preview.cpp sky.cpp accuracy_chart.cpp PROPERTIES COMPILE_OPTIONS -O2)

@@ -11,7 +11,7 @@ if(NOT TARGET GeographicLib::GeographicLib)
 endif()
 
 find_package(GDAL CONFIG REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(OpenImageIO CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)

@@ -10,7 +10,7 @@
 namespace macchia::geo {
 
 RgbImage toRgbImage(const std::vector<Grid<float>>& bands, double lo, double hi) {
-  RgbImage img{Grid<Rgb8>(bands.at(0).spec()), Grid<std::uint8_t>(bands[0].spec(), 0), 0};
+  RgbImage img{Grid<Rgb8>(bands.at(0).spec()), Grid<std::uint8_t>(bands[0].spec(), 0), 0, {}};
   auto byte = [lo, hi](float v) {
     const double t = (double(v) - lo) / (hi - lo);
     return std::uint8_t(std::clamp(std::lround(t * 255.0), 0l, 255l));

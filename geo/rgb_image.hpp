@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace macchia::geo {
@@ -13,6 +15,8 @@ struct RgbImage {
   Grid<Rgb8> rgb;
   Grid<std::uint8_t> valid; // 1 = data
   std::size_t validPixels = 0;
+  // Further bands on the same grid, by name, in the source's units (NaN = no data).
+  std::vector<std::pair<std::string, Grid<float>>> extra;
 };
 
 // Three float bands (NaN = no data) to 8-bit: [lo, hi] maps to 0..255.

@@ -173,13 +173,23 @@ bool windowUnder(const RasterSource& source, const SourceMapping& map, const Gri
   return win[2] > 0 && win[3] > 0;
 }
 
+namespace {
+
+std::vector<Grid<float>> warpAtSourceResolution(const RasterSource& source,
+                                                const std::vector<int>& bands,
+                                                const LocalFrame& frame, const GridSpec& target,
+                                                Resampling resampling, const ProgressFn& progress);
+
+} // namespace
+
 std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vector<int>& bands,
                                      const LocalFrame& frame, const GridSpec& target,
                                      Resampling resampling, const ProgressFn& progress) {
   initGdal();
   // A raster much finer than the grid is first read at twice the grid's
   // resolution (GDAL's overviews or a decimated read): the warp then costs
-  // what the scene grid costs, not what the file does.
+  // what the scene grid costs, not what the file does. Once only: a window a
+  // pixel or two wide cannot be made coarser (it recursed without end).
   const auto px = source.pixelSizeMeters();
   const double factor = std::floor(target.cellM / std::min(px[0], px[1]) / 2.0);
   if (factor >= 2 && std::isfinite(factor)) {
@@ -194,9 +204,18 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
       std::vector<int> renumbered(bands.size());
       for (std::size_t i = 0; i < bands.size(); ++i)
         renumbered[i] = int(i) + 1;
-      return warpToLocal(coarse, renumbered, frame, target, resampling, progress);
+      return warpAtSourceResolution(coarse, renumbered, frame, target, resampling, progress);
     }
   }
+  return warpAtSourceResolution(source, bands, frame, target, resampling, progress);
+}
+
+namespace {
+
+std::vector<Grid<float>> warpAtSourceResolution(const RasterSource& source,
+                                                const std::vector<int>& bands,
+                                                const LocalFrame& frame, const GridSpec& target,
+                                                Resampling resampling, const ProgressFn& progress) {
   auto* src = static_cast<GDALDatasetH>(source.gdalHandle());
   const int n = int(bands.size());
   detail::DatasetPtr dst(GDALCreate(GDALGetDriverByName("MEM"), "", target.width, target.height, n,
@@ -261,6 +280,8 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   }
   return out;
 }
+
+} // namespace
 
 void pushPullFill(Grid<float>& grid) {
   // Pull: each coarser level averages its valid children (NaN where none).

@@ -5,6 +5,7 @@
 #include "geo/raster_source.hpp"
 #include "geo/rgb_image.hpp"
 #include "pipeline/outputs.hpp"
+#include "pipeline/report.hpp"
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 
@@ -29,16 +30,28 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("-o,--output", *out, "Class map PNG with legend")->required();
   cmd->add_flag("--no-haze", *noHaze, "Skip the haze correction");
   cmd->add_flag("--json", *json, "Print the class shares as JSON");
+  auto training = std::make_shared<std::string>();
+  auto accuracyPng = std::make_shared<std::string>();
+  cmd->add_option("--training", *training,
+                  "Labelled points / polygons (GeoJSON, GeoPackage; property 'class'): trains "
+                  "the forest (method = \"trained\") or measures the HSV rules, and prints "
+                  "the accuracy; the image must be georeferenced");
+  cmd->add_option("--accuracy-png", *accuracyPng,
+                  "With labels: write the confusion matrices here (classes_accuracy.png)");
   cmd->callback([=, &exitCode] {
     const Scene scene = loadScene(*scenePath);
     if (scene.classify.classes.classes.empty())
       throw InputError(*scenePath + ": no [[classes]] to classify with");
     ClassifySettings settings = scene.classify;
     if (*noHaze) settings.haze.enabled = false;
+    if (!training->empty()) {
+      settings.training = std::filesystem::path(*training);
+      settings.trainingAsWritten = *training;
+    }
     geo::SourceOptions o;
     o.what = "classify";
-    // Plain pictures are fine here: georeferencing is not needed.
-    o.boundsLonLat = geo::LonLatBox{0, 0, 1, 1};
+    // Plain pictures are fine here unless labels must fall on them.
+    if (!settings.training) o.boundsLonLat = geo::LonLatBox{0, 0, 1, 1};
     const geo::RasterSource src = geo::RasterSource::open(*image, o);
     const std::vector<int> bands =
         scene.georeference.image ? scene.georeference.image->bands : std::vector<int>{1, 2, 3};
@@ -54,12 +67,45 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
                            ? *scene.georeference.image->valueRange
                            : std::array<double, 2>{0.0, 255.0};
     const geo::RgbImage img = geo::toRgbImage(geo::readNativeBands(src, bands), range[0], range[1]);
-    const Classification c = classifyRgb(settings, img.rgb, img.valid, nullptr);
+    ClassifyContext context;
+    std::vector<std::pair<std::string, geo::Grid<float>>> extra;
+    if (settings.training) {
+      // The native grid's units are pixels (readNativeBands): labels map
+      // through the image's own CRS and geotransform; blocks stay metres.
+      const auto gt = src.geoTransform();
+      const double h = src.height();
+      context.toGrid = [&src, gt, h](const geo::LonLat& p) {
+        const auto xy = src.fromLonLat(p.lon, p.lat);
+        return geo::LocalXY{(xy[0] - gt[0]) / gt[1], h - (xy[1] - gt[3]) / gt[5]};
+      };
+      const double mpp = src.pixelSizeMeters()[0];
+      if (!(mpp > 0)) throw InputError("classify: " + *image + " has no usable pixel size");
+      settings.forest.blockM /= mpp;
+      if (scene.georeference.image) {
+        const auto& in = *scene.georeference.image;
+        const auto extraGrids = geo::readNativeBands(src, in.extraBands);
+        for (std::size_t i = 0; i < extraGrids.size(); ++i)
+          extra.emplace_back(in.extraBandNames[i], extraGrids[i]);
+        context.bands = &extra;
+      }
+    }
+    Classification c = classifyRgb(settings, img.rgb, img.valid, nullptr, context);
+    c.accuracy.blockM = scene.classify.forest.blockM;
     writeClassPreview(*out, c);
+    if (!accuracyPng->empty()) {
+      if (!c.accuracy.present())
+        throw InputError("classify: --accuracy-png needs labels (--training or classify.training)");
+      writeAccuracyPreview(*accuracyPng, c);
+    }
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < c.classes.classes.size(); ++k)
       j[c.classes.classes[k].name] = c.fractions[k];
     if (*json) {
+      if (c.accuracy.present()) {
+        nlohmann::ordered_json all = {{"classes", j},
+                                      {"accuracy", accuracyReport(c.accuracy, c.classes)}};
+        j = std::move(all);
+      }
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf("%s: %zu valid pixels, haze removed R %.1f G %.1f B %.1f\n", image->c_str(),
@@ -68,6 +114,15 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
         std::printf("  %-22s %-6s %6.2f %%\n", c.classes.classes[k].name.c_str(),
                     std::string(classify::coverName(c.classes.classes[k].cover)).c_str(),
                     100.0 * c.fractions[k]);
+      if (c.accuracy.present()) {
+        const auto cover = classify::coverConfusion(c.accuracy, c.classes);
+        std::printf("accuracy (%s, %lld labelled pixels): %.1f %% of classes, %.1f %% of cover "
+                    "types\n",
+                    c.accuracy.method == "spatial_cv" ? "spatial cross-validation"
+                                                      : "map vs labels",
+                    static_cast<long long>(c.accuracy.samples()), 100.0 * c.accuracy.overall(),
+                    100.0 * classify::overallOf(cover, classify::kCoverCount));
+      }
       std::printf("wrote %s\n", out->c_str());
     }
     exitCode = 0;

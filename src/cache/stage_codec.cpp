@@ -2,6 +2,8 @@
 
 #include "cache/binary_io.hpp"
 
+#include <stdexcept>
+
 namespace macchia::cache {
 
 namespace {
@@ -40,6 +42,11 @@ std::vector<char> encode(const Georeferenced& g) {
     w.grid(g.image->rgb);
     w.grid(g.image->valid);
     w.pod(std::uint64_t(g.image->validPixels));
+    w.pod(std::uint64_t(g.image->extra.size()));
+    for (const auto& [name, band] : g.image->extra) {
+      w.str(name);
+      w.grid(band);
+    }
   }
   w.pod(g.dem.minM);
   w.pod(g.dem.maxM);
@@ -72,6 +79,13 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
     img.rgb = r.grid<geo::Rgb8>();
     img.valid = r.grid<std::uint8_t>();
     img.validPixels = r.pod<std::uint64_t>();
+    const auto bands = r.count(8);
+    for (std::size_t i = 0; i < bands; ++i) {
+      std::string name = r.str();
+      img.extra.emplace_back(std::move(name), r.grid<float>());
+      if (!(img.extra.back().second.spec() == img.rgb.spec()))
+        throw std::runtime_error("cache: an image band's grid differs from the image's");
+    }
     g.image = std::move(img);
   }
   g.dem.minM = r.pod<double>();
@@ -99,6 +113,14 @@ std::vector<char> encode(const Classification& c) {
   w.grid(c.weights.coverage);
   w.vec(c.fractions);
   w.pod(std::uint64_t(c.speckleRemoved));
+  const classify::Accuracy& a = c.accuracy;
+  w.str(a.method);
+  w.pod(std::int64_t(a.folds));
+  w.pod(a.blockM);
+  w.pod(std::int64_t(a.classCount));
+  w.vec(a.confusion);
+  w.pod(a.samplesOutside);
+  w.vec(c.trainingPerClass);
   return std::move(w.buffer());
 }
 
@@ -114,6 +136,18 @@ Classification decodeClassification(const std::vector<char>& bytes,
   c.weights.coverage = r.grid<float>();
   c.fractions = r.vec<double>();
   c.speckleRemoved = r.pod<std::uint64_t>();
+  classify::Accuracy& a = c.accuracy;
+  a.method = r.str();
+  a.folds = int(r.pod<std::int64_t>());
+  a.blockM = r.pod<double>();
+  const auto n = r.pod<std::int64_t>();
+  a.confusion = r.vec<std::int64_t>();
+  if (n < 0 || n > classify::kMaxClasses || a.confusion.size() != std::size_t(n) * std::size_t(n) ||
+      (n > 0 && std::size_t(n) != c.classes.classes.size()))
+    throw std::runtime_error("cache: the accuracy's confusion matrix does not match the classes");
+  a.classCount = int(n);
+  a.samplesOutside = r.pod<std::int64_t>();
+  c.trainingPerClass = r.vec<std::uint64_t>();
   return c;
 }
 

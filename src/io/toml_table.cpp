@@ -212,6 +212,13 @@ std::vector<std::pair<std::string, TomlTable>> TomlTable::namedTables(std::strin
   return out;
 }
 
+std::vector<std::string> TomlTable::keys() const {
+  std::vector<std::string> out;
+  for (auto&& [k, v] : *table_)
+    out.emplace_back(k.str());
+  return out;
+}
+
 void TomlTable::finish() const {
   for (auto&& [k, v] : *table_) {
     if (!used_.count(k.str())) {

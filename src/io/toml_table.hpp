@@ -49,6 +49,9 @@ public:
   // Sub-tables of a table, in file order: [species.pine], [species.oak], ...
   std::vector<std::pair<std::string, TomlTable>> namedTables(std::string_view key);
 
+  // This table's keys, in key order.
+  std::vector<std::string> keys() const;
+
   // Throws for the first key of this table that no getter asked for.
   void finish() const;
 

@@ -72,6 +72,7 @@ void refuseOutputHoldingInputs(const Scene& scene, const std::filesystem::path& 
     inputs.insert(inputs.end(), r.input.paths.begin(), r.input.paths.end());
   for (const auto& t : scene.texturing.textures)
     if (!t.procedural) inputs.push_back(t.path);
+  if (scene.classify.training) inputs.push_back(*scene.classify.training);
   for (const fs::path& in : inputs) {
     const fs::path p = fs::weakly_canonical(fs::absolute(in), ec);
     const auto [a, b] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
@@ -123,6 +124,11 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         "classify", keys.classify, cache, result.stages,
         [&] { return shown("classify", [&] { return *classifyImage(scene.classify, geo); }); },
         [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene.classify); });
+
+  if (classes)
+    for (std::string& w :
+         classificationWarnings(scene.classify, *classes, geo, scene.sea.seaLevelM))
+      result.warnings.push_back(std::move(w));
 
   {
     // Cheap next to the stages around it, so not cached: holes, fill, slope.
@@ -197,6 +203,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (classes) {
     report["classes"] = classesReport(*classes);
     report["haze"] = hazeReport(scene, *classes);
+    report["classify"] = classifyReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);
   if (textured) report["splat"] = splatReport(scene, *textured);

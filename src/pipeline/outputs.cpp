@@ -1,5 +1,6 @@
 #include "pipeline/outputs.hpp"
 
+#include "classify/accuracy_chart.hpp"
 #include "classify/preview.hpp"
 #include "geo/geojson.hpp"
 #include "geo/geotiff.hpp"
@@ -226,6 +227,10 @@ void writeClassPreview(const std::string& path, const Classification& c) {
                                                       previewScale(c.classMap.spec()))));
 }
 
+void writeAccuracyPreview(const std::string& path, const Classification& c) {
+  io::writeImage(path, toImage(classify::accuracyChart(c.accuracy, c.classes)));
+}
+
 void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
                        const Classification& c) {
   geo::GeoTiffOptions o;
@@ -240,6 +245,7 @@ void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
   geo::writeGeoTiff(bundle.path("classes.tif"), {&c.classMap}, geo.frame, o);
   bundle.path("classes.tif.aux.xml"); // GDAL wrote the class names there (PAM)
   writeClassPreview(bundle.path("classes.png"), c);
+  if (c.accuracy.present()) writeAccuracyPreview(bundle.path("classes_accuracy.png"), c);
   char before[96], after[160];
   std::snprintf(before, sizeof before, "before: image as read");
   std::snprintf(after, sizeof after, "after: haze removed (R %.0f, G %.0f, B %.0f)", c.haze.haze[0],

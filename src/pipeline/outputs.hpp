@@ -32,5 +32,7 @@ void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
 
 // The class map PNG with its legend (also `macchia classify`).
 void writeClassPreview(const std::string& path, const Classification& c);
+// The confusion matrices of c.accuracy (classes_accuracy.png).
+void writeAccuracyPreview(const std::string& path, const Classification& c);
 
 } // namespace macchia

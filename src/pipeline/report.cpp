@@ -57,6 +57,90 @@ nlohmann::ordered_json classesReport(const Classification& c) {
   return j;
 }
 
+namespace {
+
+nlohmann::ordered_json shareOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(r9(v)) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json matrixJson(const std::vector<std::int64_t>& m, int n) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int i = 0; i < n; ++i)
+    rows.push_back(std::vector<std::int64_t>(m.begin() + std::ptrdiff_t(i) * n,
+                                             m.begin() + std::ptrdiff_t(i + 1) * n));
+  return rows;
+}
+
+nlohmann::ordered_json perRow(const std::vector<std::int64_t>& m, int n,
+                              const std::vector<std::string>& names) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (int k = 0; k < n; ++k) {
+    std::int64_t row = 0;
+    for (int c = 0; c < n; ++c)
+      row += m[std::size_t(k) * n + c];
+    j[names[std::size_t(k)]] = {{"samples", row},
+                                {"recall", shareOrNull(classify::recallOf(m, n, k))},
+                                {"precision", shareOrNull(classify::precisionOf(m, n, k))}};
+  }
+  return j;
+}
+
+} // namespace
+
+nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
+                                      const classify::ClassSet& classes) {
+  std::vector<std::string> names;
+  for (const auto& c : classes.classes)
+    names.push_back(c.name);
+  // Cover types the table uses, in the fixed cover order.
+  const std::vector<std::int64_t> full = classify::coverConfusion(a, classes);
+  std::vector<int> used;
+  for (int k = 0; k < classify::kCoverCount; ++k)
+    for (const auto& c : classes.classes)
+      if (int(c.cover) == k) {
+        used.push_back(k);
+        break;
+      }
+  std::vector<std::string> covers;
+  std::vector<std::int64_t> cover;
+  for (int i : used) {
+    covers.emplace_back(classify::coverName(classify::Cover(i)));
+    for (int j : used)
+      cover.push_back(full[std::size_t(i) * classify::kCoverCount + j]);
+  }
+  const int nc = int(used.size());
+  nlohmann::ordered_json j = {{"method", a.method}};
+  if (a.method == "spatial_cv") {
+    j["folds"] = a.folds;
+    j["block_m"] = a.blockM;
+  }
+  j["samples"] = a.samples();
+  j["samples_outside"] = a.samplesOutside;
+  j["overall"] = shareOrNull(a.overall());
+  j["overall_cover"] = shareOrNull(classify::overallOf(cover, nc));
+  j["per_class"] = perRow(a.confusion, a.classCount, names);
+  j["per_cover"] = perRow(cover, nc, covers);
+  j["classes"] = names;
+  j["confusion"] = matrixJson(a.confusion, a.classCount);
+  j["covers"] = covers;
+  j["cover_confusion"] = matrixJson(cover, nc);
+  return j;
+}
+
+nlohmann::ordered_json classifyReport(const Scene& scene, const Classification& c) {
+  const auto& s = scene.classify;
+  nlohmann::ordered_json j = {{"method", s.method == ClassifyMethod::Trained ? "trained" : "hsv"}};
+  if (s.training) {
+    j["training"] = s.trainingAsWritten;
+    nlohmann::ordered_json per = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < c.trainingPerClass.size(); ++k)
+      per[c.classes.classes[k].name] = c.trainingPerClass[k];
+    j["training_pixels"] = per;
+  }
+  if (c.accuracy.present()) j["accuracy"] = accuracyReport(c.accuracy, c.classes);
+  return j;
+}
+
 nlohmann::ordered_json hazeReport(const Scene& scene, const Classification& c) {
   return {{"enabled", scene.classify.haze.enabled},
           {"dark_object", {c.haze.darkObject[0], c.haze.darkObject[1], c.haze.darkObject[2]}},

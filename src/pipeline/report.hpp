@@ -18,6 +18,10 @@ nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo
 // "classes": share of the valid image per class name (sums to 1).
 nlohmann::ordered_json classesReport(const Classification& c);
 nlohmann::ordered_json hazeReport(const Scene& scene, const Classification& c);
+// report.json "classify": method, training labels, accuracy (docs/report.md).
+nlohmann::ordered_json classifyReport(const Scene& scene, const Classification& c);
+nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
+                                      const classify::ClassSet& classes);
 // "coast": sea_level_m, coast_height_m, rings, length_m, land_area_km2, sea_fraction.
 nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
 // "splat": textures (name, file, tile_m, map, channel, mean colour), maps, coverage.

@@ -1,6 +1,7 @@
 #pragma once
 // The scene file, parsed: everything the pipeline does is decided by this plus its seed.
 #include "classify/coast.hpp"
+#include "classify/forest.hpp"
 #include "classify/haze.hpp"
 #include "classify/hsv_classes.hpp"
 #include "geo/local_frame.hpp"
@@ -26,6 +27,10 @@ struct RasterInput {
   std::vector<int> bands;                          // 1-based; DEM: one band, image: R, G, B
   std::optional<std::array<double, 2>> valueRange; // image: source values mapped to 0..255
   geo::Resampling resampling = geo::Resampling::Bilinear;
+  // image.extra_bands = { nir = 4, ... }: further bands for the trained
+  // classifier, by name (names sorted, as TOML tables are), 1-based.
+  std::vector<std::string> extraBandNames;
+  std::vector<int> extraBands;
 };
 
 struct SyntheticInput {
@@ -92,8 +97,18 @@ struct DemOptions {
 };
 
 // [[classes]], [classify].
+// [classify] method: the paper's HSV boxes, or a random forest trained on labels.
+enum class ClassifyMethod { Hsv, Trained };
+
 struct ClassifySettings {
+  ClassifyMethod method = ClassifyMethod::Hsv;
   classify::ClassSet classes; // empty: no classification (no image)
+  // [classify] training: labelled points / polygons (GeoJSON, GeoPackage);
+  // required by "trained", optional with "hsv" (then only measured against).
+  std::optional<std::filesystem::path> training;
+  std::string trainingAsWritten;
+  classify::ForestSettings forest;
+  std::uint64_t seed = 1; // copy of scene.seed
   classify::HazeSettings haze;
   int minAreaPx = 4;        // speckle below this many pixels is merged away
   double smoothingM = 60.0; // class weights ramp across borders over this width

@@ -123,6 +123,11 @@ private:
 
 // ---- Inputs -----------------------------------------------------------------
 
+// An optional file: its content is the field.
+template <class V> void fields(V& v, std::filesystem::path& p) {
+  v.file("", p);
+}
+
 template <class V> void fields(V& v, geo::LonLatBox& b) {
   v.leaf("0", b.west);
   v.leaf("1", b.south);
@@ -140,6 +145,8 @@ template <class V> void fields(V& v, RasterInput& r) {
   v.leaf("bands", r.bands);
   v.leaf("value_range", r.valueRange);
   v.leaf("resampling", r.resampling);
+  v.leaf("extra_band_names", r.extraBandNames);
+  v.leaf("extra_bands", r.extraBands);
 }
 
 template <class V> void fields(V& v, SyntheticInput& s) {
@@ -220,7 +227,16 @@ template <class V> void fields(V& v, classify::ClassDef& c) {
 }
 
 template <class V> void fields(V& v, ClassifyOptions& c) {
+  v.leaf("classify.method", c.method);
   v.list("classes", c.classes.classes, [](const classify::ClassDef& d) { return d.name; });
+  v.optional("classify.training", c.training);
+  v.leaf("classify.forest.trees", c.forest.trees);
+  v.leaf("classify.forest.max_depth", c.forest.maxDepth);
+  v.leaf("classify.forest.min_samples", c.forest.minSamples);
+  v.leaf("classify.forest.window_px", c.forest.windowPx);
+  v.leaf("classify.forest.folds", c.forest.folds);
+  v.leaf("classify.forest.block_m", c.forest.blockM);
+  v.copy("scene.seed", c.seed);
   v.leaf("classify.fallback", c.classes.fallback);
   v.leaf("classify.min_area_px", c.minAreaPx);
   v.leaf("classify.smoothing_m", c.smoothingM);

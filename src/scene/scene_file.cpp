@@ -153,8 +153,37 @@ void readClasses(TomlTable& top, Scene& s) {
   }
 }
 
+void readForest(TomlTable& t, classify::ForestSettings& f) {
+  auto integer = [&t](const char* key, int& v, int lo, int hi) {
+    const std::int64_t x = t.integer(key, v);
+    if (x < lo || x > hi)
+      t.fail(key, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+    v = int(x);
+  };
+  integer("trees", f.trees, 1, 1000);
+  integer("max_depth", f.maxDepth, 1, 40);
+  integer("min_samples", f.minSamples, 1, 1000);
+  integer("window_px", f.windowPx, 3, 15);
+  if (f.windowPx % 2 == 0) t.fail("window_px", "expected an odd number of pixels");
+  integer("folds", f.folds, 2, 20);
+  f.blockM = t.number("block_m", f.blockM);
+  t.requireRange("block_m", f.blockM, 30.0, 100000.0);
+  t.finish();
+}
+
 void readClassifySettings(TomlTable& t, Scene& s) {
   auto& c = s.classify;
+  c.method = t.choice("method", {"hsv", "trained"}, "hsv") == "trained" ? ClassifyMethod::Trained
+                                                                        : ClassifyMethod::Hsv;
+  if (auto p = t.optString("training")) {
+    const std::filesystem::path fp(*p);
+    c.training = fp.is_absolute() ? fp : s.dir / fp;
+    c.trainingAsWritten = *p;
+  }
+  if (c.method == ClassifyMethod::Trained && !c.training)
+    t.fail("method", "method = \"trained\" needs classify.training (a GeoJSON or GeoPackage of "
+                     "points or polygons with a 'class' property)");
+  if (auto f = t.optTable("forest")) readForest(*f, c.forest);
   if (auto f = t.optString("fallback")) {
     int idx = -1;
     for (std::size_t i = 0; i < c.classes.classes.size(); ++i)
@@ -412,6 +441,7 @@ void resolveCopies(Scene& s) {
   s.georeference.fileLabel = s.file.filename().string();
   s.georeference.seed = s.seed;
   s.classify.landAboveM = s.sea.coastHeightM;
+  s.classify.seed = s.seed;
   s.dem.fileLabel = s.file.filename().string();
   s.dem.seaLevelM = s.sea.seaLevelM;
   s.dem.coastHeightM = s.sea.coastHeightM;
@@ -474,6 +504,16 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
                                      "[synthetic] table (an fBm heightmap)");
   if (auto t = top.optTable("image")) {
     s.georeference.image = readRaster(*t, s, "image", 3);
+    if (auto extra = t->optTable("extra_bands")) {
+      for (const std::string& name : extra->keys()) {
+        const std::int64_t b = extra->integer(name, 0);
+        if (b < 1 || b > 100000) extra->fail(name, "expected a 1-based band number");
+        auto& img = *s.georeference.image;
+        img.extraBandNames.push_back(name);
+        img.extraBands.push_back(int(b));
+      }
+      extra->finish();
+    }
     if (auto r = t->optNumbers("value_range", 2)) {
       if (!((*r)[1] > (*r)[0])) t->fail("value_range", "expected [low, high] with low < high");
       s.georeference.image->valueRange = std::array<double, 2>{(*r)[0], (*r)[1]};
@@ -499,8 +539,10 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   if (!s.classify.classes.classes.empty())
     s.classify.classes.fallback = int(s.classify.classes.classes.size()) - 1; // the catch-all
   if (auto t = top.optTable("classify")) readClassifySettings(*t, s);
+  // A trained classifier learns the classes from labels: no HSV boxes needed.
   for (std::size_t i = 0; i < s.classify.classes.classes.size(); ++i)
-    if (s.classify.classes.classes[i].boxes.empty() && int(i) != s.classify.classes.fallback)
+    if (s.classify.method == ClassifyMethod::Hsv && s.classify.classes.classes[i].boxes.empty() &&
+        int(i) != s.classify.classes.fallback)
       throw InputError(file.string() + " classes[" + std::to_string(i) + "] (" +
                        s.classify.classes.classes[i].name +
                        "): no hue/sat/val and no ranges, so it can never match; only the "

@@ -2,20 +2,85 @@
 
 #include "classify/classifier.hpp"
 #include "classify/cleanup.hpp"
+#include "classify/features.hpp"
+#include "classify/forest.hpp"
+#include "classify/training_samples.hpp"
+#include "geo/error.hpp"
+#include "geo/labelled_shapes.hpp"
+#include "geo/terrain_params.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace macchia {
 
+namespace {
+
+// A training file holds at most this many features (points or polygons).
+constexpr std::size_t kMaxTrainingFeatures = 1'000'000;
+
+classify::SampleSet readSamples(const ClassifySettings& settings,
+                                const geo::Grid<std::uint8_t>& valid,
+                                const ClassifyContext& context) {
+  if (!context.toGrid)
+    throw InputError("classify.training: " + settings.trainingAsWritten +
+                     ": labels need a georeferenced image to fall on");
+  const auto shapes =
+      geo::readLabelledShapes(settings.training->string(), "class", kMaxTrainingFeatures);
+  classify::SampleSet set =
+      classify::trainingSamples(shapes, settings.classes, context.toGrid, valid,
+                                settings.forest.blockM, settings.trainingAsWritten);
+  if (set.samples.empty())
+    throw InputError("classify.training: none of the " + std::to_string(shapes.size()) +
+                     " labels in " + settings.trainingAsWritten +
+                     " falls on the image's data (wrong CRS or another place?)");
+  return set;
+}
+
+} // namespace
+
 Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo::Rgb8>& rgb,
                            const geo::Grid<std::uint8_t>& valid,
-                           const geo::Grid<std::uint8_t>* landMask) {
+                           const geo::Grid<std::uint8_t>* landMask,
+                           const ClassifyContext& context) {
   Classification out;
   out.classes = settings.classes;
   out.haze = classify::estimateHaze(rgb, landMask ? landMask : &valid, settings.haze);
   out.corrected = classify::applyHaze(rgb, out.haze);
-  const classify::Classifier classifier(settings.classes);
-  out.classMap = classifier.classify(out.corrected, &valid, nullptr);
   const int n = int(settings.classes.classes.size());
+  std::optional<classify::SampleSet> labels;
+  if (settings.training) labels = readSamples(settings, valid, context);
+  if (settings.method == ClassifyMethod::Trained) {
+    classify::FeatureInputs in;
+    in.rgb = &out.corrected;
+    if (context.bands)
+      for (const auto& [name, band] : *context.bands)
+        in.bands.emplace_back(name, &band);
+    in.heightM = context.heightM;
+    in.slopeDeg = context.slopeDeg;
+    in.windowPx = settings.forest.windowPx;
+    const classify::Features features = classify::computeFeatures(in);
+    out.classMap = classify::classifyWithForest(features, valid, labels->samples, n,
+                                                settings.forest, settings.seed);
+    out.accuracy =
+        classify::crossValidate(features, labels->samples, n, settings.forest, settings.seed);
+  } else {
+    const classify::Classifier classifier(settings.classes);
+    out.classMap = classifier.classify(out.corrected, &valid, nullptr);
+  }
   out.speckleRemoved = classify::removeSpeckle(out.classMap, n, settings.minAreaPx);
+  if (labels) {
+    if (settings.method == ClassifyMethod::Hsv) {
+      std::vector<classify::LabelledPixel> px;
+      for (const auto& s : labels->samples)
+        px.push_back({s.pixel, s.cls});
+      const auto values = out.classMap.values();
+      out.accuracy = classify::agreement({values.begin(), values.end()}, px, n);
+    }
+    out.accuracy.samplesOutside = std::int64_t(labels->outside);
+    out.trainingPerClass.assign(labels->perClass.begin(), labels->perClass.end());
+  }
   out.fractions = classify::classFractions(out.classMap, n);
   out.weights = classify::classWeights(out.classMap, n, settings.smoothingM);
   return out;
@@ -37,7 +102,99 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
     }
   // Too little land to find a dark object on: use the whole image.
   const bool useLand = landCount >= 1000;
-  return classifyRgb(options, img.rgb, img.valid, useLand ? &land : nullptr);
+  ClassifyContext context;
+  context.toGrid = [&geo](const geo::LonLat& p) { return geo.frame.toLocal(p.lat, p.lon); };
+  context.bands = &img.extra;
+  context.heightM = &geo.elevationM;
+  std::optional<geo::TerrainParams> terrain;
+  if (options.method == ClassifyMethod::Trained) {
+    // The DEM's holes are still NaN here: the forest reads them as missing.
+    terrain = geo::computeTerrainParams(geo.elevationM);
+    context.slopeDeg = &terrain->slopeDeg;
+  }
+  return classifyRgb(options, img.rgb, img.valid, useLand ? &land : nullptr, context);
+}
+
+std::vector<std::string> classificationWarnings(const ClassifySettings& settings,
+                                                const Classification& c, const Georeferenced& geo,
+                                                double seaLevelM) {
+  std::vector<std::string> out;
+  if (!geo.image) return out;
+  const ImageLayer& img = *geo.image;
+  const auto& classes = c.classes.classes;
+  const std::size_t n = classes.size();
+  // Water above sea level: 10 m is well beyond SRTM's noise over flat land.
+  constexpr double kHighM = 10.0;
+  std::vector<std::size_t> count(n, 0), high(n, 0), low(n, 0);
+  std::vector<double> highest(n, -1e300);
+  const geo::GridSpec& spec = c.classMap.spec();
+  for (int r = 0; r < spec.height; ++r)
+    for (int col = 0; col < spec.width; ++col) {
+      const std::uint8_t k = c.classMap(col, r);
+      if (k >= n) continue;
+      ++count[k];
+      const double z = geo::sampleBilinear(geo.elevationM, spec.centreX(col), spec.centreY(r));
+      if (!std::isfinite(z)) continue;
+      if (z <= seaLevelM) ++low[k];
+      if (z > seaLevelM + kHighM) ++high[k], highest[k] = std::max(highest[k], z);
+    }
+  const double cellKm2 = spec.cellM * spec.cellM / 1e6;
+  char b[512];
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string& name = classes[k].name;
+    if (classes[k].cover == classify::Cover::Water && count[k] &&
+        high[k] > std::max<std::size_t>(20, count[k] / 100)) {
+      std::snprintf(b, sizeof b,
+                    "classify: water class \"%s\" covers %.2f km² (%.1f %% of it) of land more "
+                    "than %.0f m above sea_level_m (up to %.0f m): shadow or dark vegetation "
+                    "read as water? The sea is decided by the DEM there, but the class's cover "
+                    "elsewhere is suspect",
+                    name.c_str(), double(high[k]) * cellKm2,
+                    100.0 * double(high[k]) / double(count[k]), kHighM, highest[k]);
+      out.emplace_back(b);
+    }
+    if (c.fractions[k] > 0.5 &&
+        !(classes[k].cover == classify::Cover::Water && low[k] * 2 > count[k])) {
+      std::snprintf(b, sizeof b,
+                    "classify: class \"%s\" takes %.0f %% of the image: are the class rules "
+                    "(or the training labels) too broad?",
+                    name.c_str(), 100.0 * c.fractions[k]);
+      out.emplace_back(b);
+    }
+    if (count[k] == 0) {
+      std::snprintf(b, sizeof b, "classify: class \"%s\" takes no pixel of the image%s",
+                    name.c_str(),
+                    settings.method == ClassifyMethod::Trained && k < c.trainingPerClass.size() &&
+                            c.trainingPerClass[k] < 10
+                        ? " (it has fewer than 10 training pixels)"
+                        : "");
+      out.emplace_back(b);
+    }
+  }
+  if (settings.haze.enabled) {
+    if (c.haze.haze[0] == 0 && c.haze.haze[1] == 0 && c.haze.haze[2] == 0)
+      out.emplace_back("classify.haze: the haze correction subtracted nothing (the dark object "
+                       "is 0 in some band): the image is already corrected, or stretched so "
+                       "dark objects clip; disable it or give image.value_range");
+    // Clipped pixels: a channel at 0 in at least the dark-object percentile
+    // of the image, so the dark object is the clipping, not the darkest ground.
+    std::size_t clipped = 0;
+    for (std::size_t i = 0; i < img.rgb.values().size(); ++i) {
+      const geo::Rgb8 v = img.rgb.values()[i];
+      if (img.valid.values()[i] && (v.r == 0 || v.g == 0 || v.b == 0)) ++clipped;
+    }
+    const double share = img.validPixels ? 100.0 * double(clipped) / double(img.validPixels) : 0;
+    if (clipped > 0 && share >= settings.haze.darkPercentile) {
+      std::snprintf(b, sizeof b,
+                    "classify.haze: %.2f %% of the image's pixels have a band at 0 (clipped), "
+                    "at least the dark-object percentile (%.2f %%): the haze estimate is driven "
+                    "by clipped pixels, not by the darkest ground; give image.value_range so "
+                    "dark objects keep their value",
+                    share, settings.haze.darkPercentile);
+      out.emplace_back(b);
+    }
+  }
+  return out;
 }
 
 } // namespace macchia

@@ -1,12 +1,15 @@
 #pragma once
 // Stage 2: land cover from the image in HSV (PIPELINE.md §2).
+#include "classify/accuracy.hpp"
 #include "classify/class_weights.hpp"
 #include "classify/haze.hpp"
 #include "classify/hsv_classes.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace macchia {
@@ -19,6 +22,19 @@ struct Classification {
   classify::ClassWeights weights;   // smoothed per-class memberships + coverage
   std::vector<double> fractions;    // share of valid pixels per class
   std::size_t speckleRemoved = 0;
+  // Against the scene's training labels: spatially cross-validated (trained)
+  // or plain agreement (HSV); absent without labels.
+  classify::Accuracy accuracy;
+  std::vector<std::uint64_t> trainingPerClass; // labelled pixels per class
+};
+
+// What classification may use besides the image: where lon/lat falls on the
+// image grid (for training labels), further bands and the terrain under it.
+struct ClassifyContext {
+  std::function<geo::LocalXY(const geo::LonLat&)> toGrid; // empty: not georeferenced
+  const std::vector<std::pair<std::string, geo::Grid<float>>>* bands = nullptr;
+  const geo::Grid<float>* heightM = nullptr;
+  const geo::Grid<float>* slopeDeg = nullptr;
 };
 
 // Classifies the georeferenced image; nullopt when the scene has none. The dark
@@ -30,6 +46,15 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
 // The same on any image (`macchia classify`): `landMask` may be null.
 Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo::Rgb8>& rgb,
                            const geo::Grid<std::uint8_t>& valid,
-                           const geo::Grid<std::uint8_t>* landMask);
+                           const geo::Grid<std::uint8_t>* landMask,
+                           const ClassifyContext& context = {});
+
+// What a user should check about a class map (stderr and report.json
+// "warnings"): a water class on land well above sea_level_m, a haze correction
+// that subtracted nothing or whose dark object is clipped pixels, a class over
+// half of the image (water the DEM agrees with aside), a class with no pixel.
+std::vector<std::string> classificationWarnings(const ClassifySettings& settings,
+                                                const Classification& c, const Georeferenced& geo,
+                                                double seaLevelM);
 
 } // namespace macchia

@@ -113,6 +113,11 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
       throw InputError(sceneName + " image.value_range: " + scene.image->pathsAsWritten[0] +
                        " has " + sources_->image->dataType(scene.image->bands[0]) +
                        " bands; give the source values that map to 0 and 255, e.g. [0.0, 0.25]");
+    for (std::size_t i = 0; i < scene.image->extraBands.size(); ++i)
+      if (scene.image->extraBands[i] > have)
+        throw InputError(sceneName + " image.extra_bands." + scene.image->extraBandNames[i] +
+                         ": band " + std::to_string(scene.image->extraBands[i]) + " asked, but " +
+                         scene.image->pathsAsWritten[0] + " has " + std::to_string(have));
   }
 
   for (const CustomRaster& r : scene.rasters) {
@@ -304,6 +309,16 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     if (img.validPixels == 0)
       throw InputError(scene_.fileLabel + " image: " + in.pathsAsWritten[0] +
                        " has no valid pixel inside the scene extent");
+    if (!in.extraBands.empty()) {
+      // In the file's own units (reflectance, DN): indices and the forest need no 0..255.
+      auto extra = geo::warpToLocal(*sources_->image, in.extraBands, plan_.frame, *plan_.imageGrid,
+                                    in.resampling);
+      for (std::size_t i = 0; i < extra.size(); ++i) {
+        for (float& v : extra[i].values())
+          if (!std::isfinite(v) || std::abs(v) > 1e15f) v = std::numeric_limits<float>::quiet_NaN();
+        img.extra.emplace_back(in.extraBandNames[i], std::move(extra[i]));
+      }
+    }
     out.image = std::move(img);
   }
 

@@ -2,7 +2,9 @@
 
 #include "mesh/mesher.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 namespace macchia {
 
@@ -12,7 +14,11 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
   mesh::MeshSettings s;
   s.errorBoundM = options.errorM;
   s.lods = options.lods;
-  s.tileM = options.tileM;
+  // A tile of a few cells is all overhead (a coarse DEM under the default
+  // 1 km tile gave a million glTF meshes): tiles hold at least 16 cells a
+  // side, a whole multiple of tile_m so they stay on the scatter regions.
+  const double cellM = geo.elevationM.spec().cellM;
+  s.tileM = options.tileM * std::max(1.0, std::ceil(16.0 * cellM / options.tileM));
   s.pixelIsArea = true;
   // The shoreline's vertices, at sea level: sea meets land where the coast is.
   std::vector<mesh::ForcedPoint> forced;

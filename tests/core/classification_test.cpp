@@ -2,9 +2,9 @@
 #include "geo/error.hpp"
 #include "geo/raster_source.hpp"
 #include "scene/scene.hpp"
-#include "stages/dem_nodata.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
+#include "stages/dem_nodata.hpp"
 #include "support/test_support.hpp"
 
 #include <gtest/gtest.h>

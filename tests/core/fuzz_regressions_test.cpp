@@ -6,6 +6,10 @@
 #include "geo/warp.hpp"
 #include "io/image_file.hpp"
 #include "scene/scene.hpp"
+#include "stages/coastline.hpp"
+#include "stages/dem_nodata.hpp"
+#include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -68,4 +72,30 @@ TEST(FuzzRegressions, aBundleImageOfTheWrongSizeIsRefusedBeforeDecoding) {
     EXPECT_NE(std::string(e.what()).find("splat_0.png is 2000 x 1500 pixels"), std::string::npos)
         << e.what();
   }
+}
+
+// fuzz_raster: a 12 x 24 geographic GeoTIFF whose pixels are 553 m wide and
+// 219 km tall. Its first read at twice the grid's resolution left a window
+// one pixel wide, which cannot get coarser: the warp recursed until the stack
+// overflowed. Then its 55 km cells under 1 km mesh tiles made 270,000 tiles
+// and a 1.1 GB terrain.glb. Now the warp decimates once and tiles hold at
+// least 16 cells a side.
+TEST(FuzzRegressions, aRasterOfVeryTallPixelsWarpsOnceAndMeshesIntoFewTiles) {
+  const auto dir = test::freshDir("tall_pixels");
+  test::writeFile(
+      dir / "s.toml",
+      "[scene]\nname = \"r\"\nseed = 1\n[dem]\npath = \"" +
+          (test::sourceDir() / "tests/fuzz/regressions/fuzz_raster-tall-anisotropic-pixels.tif")
+              .string() +
+          "\"\n[limits]\nmax_cells = 200000\n");
+  const Scene scene = loadScene(dir / "s.toml");
+  Georeferencer g(scene.georeference);
+  Georeferenced geo = g.run();
+  resolveDem(scene.dem, geo, std::nullopt);
+  ASSERT_GT(geo.elevationM.spec().cells(), 50u); // 1 x 94 cells of 54.6 km
+  const classify::Coast coast = reconstructCoastline(scene.sea, geo, std::nullopt);
+  const Meshing m = meshTerrain(scene.mesh, geo, coast);
+  const double cell = geo.elevationM.spec().cellM;
+  EXPECT_GE(m.mesh.tileM, 16.0 * cell);
+  EXPECT_LE(m.mesh.tiles.size(), 16u); // was 270,702
 }

@@ -2,8 +2,8 @@
 #include "geo/raster_source.hpp"
 #include "scatter/cover_files.hpp"
 #include "scene/scene.hpp"
-#include "stages/dem_nodata.hpp"
 #include "stages/coastline.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/scattering.hpp"
 #include "support/test_support.hpp"
 

@@ -121,6 +121,9 @@ Scene everyPartPresent() {
   for (auto& c : s.classify.classes.classes)
     if (!c.ownBox && !c.boxes.empty()) c.ownBox = true;
   s.classify.classes.classes.front().boxes.push_back({}); // one in [[ranges]] too
+  s.classify.training = test::sampleScene();
+  g.image->extraBandNames = {"nir"};
+  g.image->extraBands = {1};
   return s;
 }
 

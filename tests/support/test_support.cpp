@@ -13,6 +13,9 @@ namespace macchia::test {
 
 namespace fs = std::filesystem;
 
+fs::path sourceDir() {
+  return fs::path(MACCHIA_SAMPLES).parent_path();
+}
 fs::path sampleDir() {
   return fs::path(MACCHIA_SAMPLES) / "haifa_carmel";
 }

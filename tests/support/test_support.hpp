@@ -7,6 +7,7 @@
 
 namespace macchia::test {
 
+std::filesystem::path sourceDir();   // the repository's root
 std::filesystem::path sampleDir();   // data_samples/haifa_carmel
 std::filesystem::path sampleScene(); // .../scene.toml
 std::filesystem::path macchiaExe();
