@@ -96,8 +96,10 @@ Features computeFeatures(const FeatureInputs& in) {
       if (ndvi) *o++ = index(nir, red, i);
       if (ndwi) *o++ = index(green, nir, i);
       const double x = spec.centreX(c), y = spec.centreY(r);
-      if (in.heightM) *o++ = orMissing(geo::sampleBilinear(*in.heightM, x, y));
-      if (in.slopeDeg) *o++ = orMissing(geo::sampleBilinear(*in.slopeDeg, x, y));
+      const double z = in.heightM ? geo::sampleBilinear(*in.heightM, x, y) : 0.0;
+      const bool low = z <= in.terrainFloorM;
+      if (in.heightM) *o++ = orMissing(low ? in.terrainFloorM : z);
+      if (in.slopeDeg) *o++ = low ? 0.0f : orMissing(geo::sampleBilinear(*in.slopeDeg, x, y));
     }
   }
   return f;

@@ -18,6 +18,10 @@ struct FeatureInputs {
   // Terrain on any grid of the same frame, sampled at pixel centres (optional).
   const geo::Grid<float>* heightM = nullptr;
   const geo::Grid<float>* slopeDeg = nullptr;
+  // Heights below this read as it, with slope 0: on the low coast the image
+  // alone decides water from land (SRTM predates the port's quays; a height
+  // feature taught the forest that breakwaters at 0 m are sea).
+  double terrainFloorM = -1e9;
   int windowPx = 5; // texture window (odd)
 };
 

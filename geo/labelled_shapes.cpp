@@ -124,6 +124,48 @@ std::vector<LabelledShape> readLabelledShapes(const std::string& path, const std
   return out;
 }
 
+std::vector<std::vector<LonLat>> readLines(const std::string& path, const std::string& what) {
+  initGdal();
+  requireRegularFile(path, what.c_str());
+  CPLErrorReset();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, kLabelDrivers));
+  if (!ds)
+    throw InputError(what + ": GDAL cannot read " + path + " as GeoJSON or GeoPackage (" +
+                     detail::lastGdalError() + ")");
+  const OGRSpatialReference ll = detail::wgs84LonLat();
+  std::vector<std::vector<LonLat>> out;
+  for (OGRLayer* layer : ds->GetLayers()) {
+    std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> toLonLat;
+    if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
+      OGRSpatialReference s(*srs);
+      s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+      if (!s.IsSame(&ll)) toLonLat.reset(OGRCreateCoordinateTransformation(&s, &ll));
+      if (!s.IsSame(&ll) && !toLonLat)
+        throw InputError(what + ": " + path + ": cannot transform its CRS to WGS 84");
+    }
+    for (auto& f : *layer) {
+      OGRGeometry* g = f->GetGeometryRef();
+      if (!g) continue;
+      if (toLonLat && g->transform(toLonLat.get()) != OGRERR_NONE)
+        throw InputError(what + ": " + path + ": coordinates that do not transform to WGS 84");
+      auto add = [&](const OGRLineString& l) {
+        std::vector<LonLat> line;
+        for (int i = 0; i < l.getNumPoints(); ++i)
+          line.push_back({l.getX(i), l.getY(i)});
+        if (line.size() >= 2) out.push_back(std::move(line));
+      };
+      const auto type = wkbFlatten(g->getGeometryType());
+      if (type == wkbLineString) add(*g->toLineString());
+      if (type == wkbMultiLineString)
+        for (const OGRLineString* l : *g->toMultiLineString())
+          add(*l);
+    }
+  }
+  if (out.empty()) throw InputError(what + ": " + path + " holds no line");
+  return out;
+}
+
 std::vector<std::size_t> cellsInPolygon(const GridSpec& grid,
                                         const std::vector<std::vector<LocalXY>>& rings) {
   if (rings.empty() || rings[0].empty()) return {};

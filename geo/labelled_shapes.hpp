@@ -25,6 +25,10 @@ struct LabelledShape {
 std::vector<LabelledShape> readLabelledShapes(const std::string& path, const std::string& property,
                                               std::size_t maxFeatures);
 
+// Every LineString / MultiLineString of a vector file (GeoJSON, GeoPackage;
+// any CRS) in WGS 84 lon/lat: a digitised shoreline. Throws InputError.
+std::vector<std::vector<LonLat>> readLines(const std::string& path, const std::string& what);
+
 // Cells of `grid` whose centres lie inside the polygon (rings in the grid's
 // metres: outer ring, then holes), as row-major indices (GDAL's rasterizer).
 std::vector<std::size_t> cellsInPolygon(const GridSpec& grid,

@@ -88,6 +88,8 @@ add_library(macchia_pipeline STATIC
   stages/georeference.cpp
   stages/classification.cpp
   stages/dem_nodata.cpp
+  stages/coast_fusion.cpp
+  pipeline/shoreline_check.cpp
   stages/coastline.cpp
   stages/texturing.cpp
   stages/scattering.cpp

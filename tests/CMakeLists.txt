@@ -151,7 +151,8 @@ macchia_add_test(viewer_tests FIXTURE sample
 # The window itself starts and draws frames under Xvfb, with the editor's panel:
 # on the light sample (test_support.hpp), written here at configure time.
 file(READ ${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml LIGHT_SCENE)
-foreach(f srtm3_tiles/N32E034.hgt srtm3_tiles/N32E035.hgt landsat8_rgb.tif)
+foreach(f srtm3_tiles/N32E034.hgt srtm3_tiles/N32E035.hgt landsat8_rgb.tif
+          labels/reference_shoreline.geojson)
   string(REPLACE "\"${f}\"" "\"${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/${f}\"" LIGHT_SCENE
                  "${LIGHT_SCENE}")
 endforeach()

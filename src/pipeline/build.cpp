@@ -6,6 +6,7 @@
 #include "io/output_bundle.hpp"
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
+#include "pipeline/shoreline_check.hpp"
 #include "pipeline/size_checks.hpp"
 #include "pipeline/stage_keys.hpp"
 #include "stages/classification.hpp"
@@ -73,6 +74,7 @@ void refuseOutputHoldingInputs(const Scene& scene, const std::filesystem::path& 
   for (const auto& t : scene.texturing.textures)
     if (!t.procedural) inputs.push_back(t.path);
   if (scene.classify.training) inputs.push_back(*scene.classify.training);
+  if (scene.referenceShoreline) inputs.push_back(*scene.referenceShoreline);
   for (const fs::path& in : inputs) {
     const fs::path p = fs::weakly_canonical(fs::absolute(in), ec);
     const auto [a, b] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
@@ -129,6 +131,20 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     for (std::string& w :
          classificationWarnings(scene.classify, *classes, geo, scene.sea.seaLevelM))
       result.warnings.push_back(std::move(w));
+
+  // The coast without the image's fusion, for the reference shoreline's
+  // comparison only (the DEM's own threshold line).
+  std::optional<ShorelineDistance> demOnly;
+  std::vector<std::vector<geo::LocalXY>> reference;
+  if (scene.referenceShoreline) {
+    reference = readReferenceShoreline(scene.referenceShoreline->string(), geo.frame);
+    Georeferenced plain = geo;
+    DemOptions noFusion = scene.dem;
+    noFusion.fuseImage = false;
+    resolveDem(noFusion, plain, classes);
+    demOnly = shorelineDistance(reference, reconstructCoastline(scene.sea, plain, classes),
+                                plain.elevationM.spec());
+  }
 
   {
     // Cheap next to the stages around it, so not cached: holes, fill, slope.
@@ -206,6 +222,21 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["classify"] = classifyReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);
+  report["coast"]["fused_raised_cells"] = geo.dem.fusedRaised;
+  report["coast"]["fused_lowered_cells"] = geo.dem.fusedLowered;
+  report["coast"]["fused_edge_cells"] = geo.dem.fusedEdge;
+  if (scene.referenceShoreline) {
+    const ShorelineDistance fused = shorelineDistance(reference, coast, geo.elevationM.spec());
+    auto r3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+    report["coast"]["reference_shoreline"] = {{"file", scene.referenceShorelineAsWritten},
+                                              {"length_m", r3(fused.referenceLengthM)},
+                                              {"mean_distance_m", r3(fused.meanM)},
+                                              {"median_distance_m", r3(fused.medianM)},
+                                              {"p90_distance_m", r3(fused.p90M)},
+                                              {"dem_only_mean_distance_m", r3(demOnly->meanM)},
+                                              {"dem_only_median_distance_m", r3(demOnly->medianM)},
+                                              {"dem_only_p90_distance_m", r3(demOnly->p90M)}};
+  }
   if (textured) report["splat"] = splatReport(scene, *textured);
   report["mesh"] = meshReport(meshed);
   if (!exported.is_null()) report["export"] = exported;

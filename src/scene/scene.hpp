@@ -94,6 +94,8 @@ struct DemOptions {
   double coastHeightM = 5.0;  // copy of sea.coast_height_m: an edge hole's rim must be below
   double minImageShare = 0.2; // copy of sea.min_image_share
   double waterShare = 0.5;    // copy of sea.water_share
+  bool fuseImage = true;      // copy of sea.fuse_image: the coast follows the image's water edge
+  double minAreaM2 = 20000.0; // copy of sea.min_area_m2: smaller image islets are not raised
 };
 
 // [[classes]], [classify].
@@ -196,6 +198,10 @@ struct Scene {
   ScatterOptions scatter;
   MeshOptions mesh;
   OutputSettings output;
+  // [sea] reference_shoreline: a digitised shoreline (GeoJSON lines) the
+  // report measures the coast against; changes no output but report.json.
+  std::optional<std::filesystem::path> referenceShoreline;
+  std::string referenceShorelineAsWritten;
 };
 
 // The stream seed of a named object (texture, species): independent of the

@@ -189,6 +189,8 @@ template <class V> void fields(V& v, DemOptions& d) {
   v.copy("sea.coast_height_m", d.coastHeightM);
   v.copy("sea.min_image_share", d.minImageShare);
   v.copy("sea.water_share", d.waterShare);
+  v.copy("sea.fuse_image", d.fuseImage);
+  v.copy("sea.min_area_m2", d.minAreaM2);
 }
 
 // ---- Classes ------------------------------------------------------------------

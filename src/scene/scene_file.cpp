@@ -232,6 +232,12 @@ void readSea(TomlTable& t, Scene& s) {
   t.requireRange("min_image_share", z.minImageShare, 0.0, 1.0);
   z.waterShare = t.number("water_share", z.waterShare);
   t.requireRange("water_share", z.waterShare, 0.0, 1.0);
+  s.dem.fuseImage = t.boolean("fuse_image", s.dem.fuseImage);
+  if (auto p = t.optString("reference_shoreline")) {
+    const std::filesystem::path fp(*p);
+    s.referenceShoreline = fp.is_absolute() ? fp : s.dir / fp;
+    s.referenceShorelineAsWritten = *p;
+  }
   t.finish();
 }
 
@@ -447,6 +453,7 @@ void resolveCopies(Scene& s) {
   s.dem.coastHeightM = s.sea.coastHeightM;
   s.dem.minImageShare = s.sea.minImageShare;
   s.dem.waterShare = s.sea.waterShare;
+  s.dem.minAreaM2 = s.sea.minAreaM2;
   s.texturing.fileLabel = s.file.filename().string();
   s.texturing.seed = s.seed;
   s.texturing.maxImagePixels = s.georeference.limits.maxImagePixels;

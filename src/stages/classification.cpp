@@ -59,6 +59,7 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
         in.bands.emplace_back(name, &band);
     in.heightM = context.heightM;
     in.slopeDeg = context.slopeDeg;
+    in.terrainFloorM = context.terrainFloorM;
     in.windowPx = settings.forest.windowPx;
     const classify::Features features = classify::computeFeatures(in);
     out.classMap = classify::classifyWithForest(features, valid, labels->samples, n,
@@ -111,6 +112,7 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
     // The DEM's holes are still NaN here: the forest reads them as missing.
     terrain = geo::computeTerrainParams(geo.elevationM);
     context.slopeDeg = &terrain->slopeDeg;
+    context.terrainFloorM = options.landAboveM; // sea.coast_height_m
   }
   return classifyRgb(options, img.rgb, img.valid, useLand ? &land : nullptr, context);
 }

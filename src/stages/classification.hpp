@@ -35,6 +35,7 @@ struct ClassifyContext {
   const std::vector<std::pair<std::string, geo::Grid<float>>>* bands = nullptr;
   const geo::Grid<float>* heightM = nullptr;
   const geo::Grid<float>* slopeDeg = nullptr;
+  double terrainFloorM = -1e9; // classify::FeatureInputs::terrainFloorM
 };
 
 // Classifies the georeferenced image; nullopt when the scene has none. The dark

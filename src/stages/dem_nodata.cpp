@@ -2,6 +2,7 @@
 
 #include "geo/terrain_params.hpp"
 #include "geo/warp.hpp"
+#include "stages/coast_fusion.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -190,6 +191,10 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
         " cells) had no DEM height and was filled as land by interpolation; if that is sea, set "
         "[dem] nodata_is = \"sea\" (or check [dem] nodata and the extent)");
 
+  if (classes) {
+    const CoastFusion f = fuseImageCoast(o, geo, *classes);
+    d.fusedRaised = f.raised, d.fusedLowered = f.lowered, d.fusedEdge = f.edge;
+  }
   d.minM = std::numeric_limits<double>::max();
   d.maxM = std::numeric_limits<double>::lowest();
   for (float v : z.values()) {

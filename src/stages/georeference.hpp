@@ -35,6 +35,8 @@ struct DemSummary {
   // Set by resolveDem: kDemNodata cells made sea / filled as land (cells
   // outside the DEM are always filled from their neighbours, sea or land).
   std::size_t nodataSeaCells = 0, nodataFilled = 0;
+  // Set by resolveDem's coast fusion (stages/coast_fusion.hpp).
+  std::size_t fusedRaised = 0, fusedLowered = 0, fusedEdge = 0;
   std::vector<std::string> sources; // as written in the scene, or "synthetic fBm"
 };
 

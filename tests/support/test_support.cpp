@@ -104,7 +104,8 @@ bool dirIsEmptyOrMissing(const fs::path& p) {
 
 std::string sampleSceneText(bool light) {
   std::string s = readFile(sampleScene());
-  for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif"}) {
+  for (const char* f : {"srtm3_tiles/N32E034.hgt", "srtm3_tiles/N32E035.hgt", "landsat8_rgb.tif",
+                        "labels/reference_shoreline.geojson"}) {
     const std::string q = std::string(1, '"').append(f).append(1, '"'); // (GCC 12 PR105651)
     const auto pos = s.find(q);
     EXPECT_NE(pos, std::string::npos) << q;

@@ -1,0 +1,241 @@
+#include "stages/coast_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace macchia {
+
+namespace {
+
+// Heights the edge cells get: sea_level_m + (land share - 1/2) x this, so
+// the contour crosses between two edge cells where the shares say.
+constexpr double kEdgeSlopeM = 4.0;
+// Cells pushed off sea level stay at least this far from it, so the sea
+// surface never z-fights the terrain.
+constexpr double kMinOffsetM = 0.25;
+constexpr int kNearSeaCells = 4;
+
+} // namespace
+
+CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classification& c) {
+  CoastFusion out;
+  if (!o.fuseImage || !geo.image) return out;
+  geo::Grid<float>& z = geo.elevationM;
+  const geo::GridSpec& g = z.spec();
+  const geo::Grid<std::uint8_t>& cm = c.classMap;
+  const geo::GridSpec& ig = cm.spec();
+  const std::size_t n = c.classes.classes.size();
+  std::vector<bool> isWater(n);
+  for (std::size_t k = 0; k < n; ++k)
+    isWater[k] = c.classes.classes[k].cover == classify::Cover::Water;
+
+  // Water share of the image pixels whose centres fall in each DEM cell
+  // (NaN: no image data there). One pixel per cell when the grids match.
+  geo::Grid<float> share(g, std::nanf(""));
+  {
+    geo::Grid<float> water(g, 0.0f), count(g, 0.0f);
+    for (int r = 0; r < ig.height; ++r)
+      for (int col = 0; col < ig.width; ++col) {
+        const std::uint8_t k = cm(col, r);
+        if (k >= n) continue;
+        const int dc = int(std::floor((ig.centreX(col) - g.xMinM) / g.cellM));
+        const int dr = int(std::floor((g.yMaxM - ig.centreY(r)) / g.cellM));
+        if (dc < 0 || dr < 0 || dc >= g.width || dr >= g.height) continue;
+        count(dc, dr) += 1.0f;
+        if (isWater[k]) water(dc, dr) += 1.0f;
+      }
+    for (std::size_t i = 0; i < g.cells(); ++i)
+      if (count.values()[i] > 0) share.values()[i] = water.values()[i] / count.values()[i];
+  }
+
+  // Image sea: 4-connected water areas that reach a DEM sea cell.
+  const float seaLevel = float(o.seaLevelM);
+  geo::Grid<std::uint8_t> imageSea(g, 0);
+  {
+    std::vector<std::size_t> stack;
+    geo::Grid<std::uint8_t> seen(g, 0);
+    auto isWaterCell = [&](std::size_t i) { return share.values()[i] > 0.5f; };
+    for (std::size_t start = 0; start < g.cells(); ++start) {
+      if (seen.values()[start] || !isWaterCell(start)) continue;
+      std::vector<std::size_t> part;
+      bool touchesSea = false;
+      stack.push_back(start);
+      seen.values()[start] = 1;
+      while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        part.push_back(i);
+        touchesSea = touchesSea || z.values()[i] <= seaLevel;
+        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
+        const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
+        for (int k = 0; k < 4; ++k) {
+          const int nc = col + dc[k], nr = r + dr[k];
+          if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+          const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
+          if (seen.values()[j] || !isWaterCell(j)) continue;
+          seen.values()[j] = 1;
+          stack.push_back(j);
+        }
+      }
+      if (touchesSea)
+        for (std::size_t i : part)
+          imageSea.values()[i] = 1;
+    }
+  }
+
+  // DEM land the image sees as mostly sea (SRTM's bumps off the shore, a few
+  // metres high and surrounded by water): an islet the image denies is
+  // lowered whatever its height. A real islet shows as land.
+  geo::Grid<std::uint8_t> deniedIslet(g, 0);
+  {
+    geo::Grid<std::uint8_t> seen(g, 0);
+    std::vector<std::size_t> stack, part;
+    for (std::size_t start = 0; start < g.cells(); ++start) {
+      if (seen.values()[start] || !(z.values()[start] > seaLevel)) continue;
+      part.clear();
+      bool edgeOfScene = false;
+      std::size_t imaged = 0, sea = 0;
+      stack.push_back(start);
+      seen.values()[start] = 1;
+      while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        part.push_back(i);
+        imaged += !std::isnan(share.values()[i]);
+        sea += imageSea.values()[i];
+        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
+        edgeOfScene = edgeOfScene || col == 0 || r == 0 || col == g.width - 1 || r == g.height - 1;
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nc = col + dc, nr = r + dr;
+            if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+            const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
+            if (seen.values()[j] || !(z.values()[j] > seaLevel)) continue;
+            seen.values()[j] = 1;
+            stack.push_back(j);
+          }
+      }
+      if (!edgeOfScene && double(imaged) >= o.minImageShare * double(part.size()) &&
+          double(sea) >= o.waterShare * double(imaged))
+        for (std::size_t i : part)
+          deniedIslet.values()[i] = 1;
+    }
+  }
+
+  // Cells within kNearSeaCells of the DEM's sea: there, image sea is sea at
+  // any height (SRTM's radar bumps reach 10 m in the surf); farther inland
+  // only low land is lowered (dark woods and shadows are no sea).
+  geo::Grid<std::uint8_t> nearSea(g, 0);
+  {
+    std::vector<std::size_t> ring, next;
+    for (std::size_t i = 0; i < g.cells(); ++i)
+      if (z.values()[i] <= seaLevel) nearSea.values()[i] = 1, ring.push_back(i);
+    for (int step = 0; step < kNearSeaCells; ++step) {
+      next.clear();
+      for (std::size_t i : ring) {
+        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nc = col + dc, nr = r + dr;
+            if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+            const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
+            if (nearSea.values()[j]) continue;
+            nearSea.values()[j] = 1;
+            next.push_back(j);
+          }
+      }
+      ring.swap(next);
+    }
+  }
+
+  // The image's say per cell: +1 land, -1 sea, 0 none (no data, or water
+  // that is no sea: inland, or on land above coast_height_m).
+  const float coastHeight = float(o.coastHeightM);
+  geo::Grid<std::int8_t> say(g, 0);
+  for (std::size_t i = 0; i < g.cells(); ++i) {
+    const float s = share.values()[i];
+    if (std::isnan(s)) continue;
+    if (s < 0.5f) {
+      say.values()[i] = 1;
+    } else if (imageSea.values()[i] &&
+               (z.values()[i] <= coastHeight || deniedIslet.values()[i] || nearSea.values()[i])) {
+      say.values()[i] = -1;
+    }
+  }
+  // Image land on DEM sea smaller than min_area_m2 (a ship, a bright wave)
+  // stays sea: the coastline would merge it away, and its raised cells would
+  // poke through the water.
+  {
+    const double minCells = o.minAreaM2 / (g.cellM * g.cellM);
+    geo::Grid<std::uint8_t> seen(g, 0);
+    std::vector<std::size_t> stack, part;
+    for (std::size_t start = 0; start < g.cells(); ++start) {
+      if (seen.values()[start] || say.values()[start] != 1 || z.values()[start] > seaLevel)
+        continue;
+      part.clear();
+      bool onLand = false;
+      stack.push_back(start);
+      seen.values()[start] = 1;
+      while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        part.push_back(i);
+        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nc = col + dc, nr = r + dr;
+            if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+            const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
+            if (say.values()[j] != 1) continue;
+            if (z.values()[j] > seaLevel) {
+              onLand = true; // joined to DEM land: a quay on the shore
+              continue;
+            }
+            if (seen.values()[j]) continue;
+            seen.values()[j] = 1;
+            stack.push_back(j);
+          }
+      }
+      if (!onLand && double(part.size()) < minCells)
+        for (std::size_t i : part)
+          say.values()[i] = 0;
+    }
+  }
+  const geo::Grid<float> before = z;
+  for (int r = 0; r < g.height; ++r)
+    for (int col = 0; col < g.width; ++col) {
+      const std::int8_t here = say(col, r);
+      if (here == 0) continue;
+      // An edge cell: a 4-neighbour the image puts on the other side.
+      bool edge = false;
+      const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4 && !edge; ++k) {
+        const int nc = col + dc[k], nr = r + dr[k];
+        if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+        edge = say(nc, nr) == -here;
+      }
+      const float z0 = before(col, r);
+      const float land = 1.0f - share(col, r);
+      const float target =
+          seaLevel +
+          float(here) * std::max(float(kMinOffsetM), std::abs(land - 0.5f) * float(kEdgeSlopeM));
+      float& zz = z(col, r);
+      if (edge) {
+        // At the edge the image sets the height, so the contour falls between
+        // the edge cells where their shares say; higher land (a cliff) keeps
+        // its height, which moves the crossing less than half a cell seawards.
+        zz = here > 0 ? std::max(z0, target) : std::min(z0, target);
+        ++out.edge;
+      } else if (here > 0 && z0 <= seaLevel) {
+        zz = target;
+      } else if (here < 0 && z0 > seaLevel) {
+        zz = target;
+      }
+      if (z0 <= seaLevel && zz > seaLevel) ++out.raised;
+      if (z0 > seaLevel && zz <= seaLevel) ++out.lowered;
+    }
+  return out;
+}
+
+} // namespace macchia
