@@ -173,13 +173,15 @@ std::vector<std::size_t> cellsInPolygon(const GridSpec& grid,
   for (const LocalXY& p : rings[0])
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   // Only the polygon's window of the grid is rasterised.
-  const int c0 = std::max(0, int(std::floor((x0 - grid.xMinM) / grid.cellM)));
-  const int c1 = std::min(grid.width, int(std::ceil((x1 - grid.xMinM) / grid.cellM)));
-  const int r0 = std::max(0, int(std::floor((grid.yMaxM - y1) / grid.cellM)));
-  const int r1 = std::min(grid.height, int(std::ceil((grid.yMaxM - y0) / grid.cellM)));
-  if (!(std::isfinite(x0) && std::isfinite(x1) && std::isfinite(y0) && std::isfinite(y1)) ||
-      c1 <= c0 || r1 <= r0)
+  if (!(std::isfinite(x0) && std::isfinite(x1) && std::isfinite(y0) && std::isfinite(y1)))
     return {};
+  // Clamped as doubles: a polygon far off the grid is past what an int holds.
+  auto cell = [](double v, int n) { return int(std::clamp(v, 0.0, double(n))); };
+  const int c0 = cell(std::floor((x0 - grid.xMinM) / grid.cellM), grid.width);
+  const int c1 = cell(std::ceil((x1 - grid.xMinM) / grid.cellM), grid.width);
+  const int r0 = cell(std::floor((grid.yMaxM - y1) / grid.cellM), grid.height);
+  const int r1 = cell(std::ceil((grid.yMaxM - y0) / grid.cellM), grid.height);
+  if (c1 <= c0 || r1 <= r0) return {};
   const int w = c1 - c0, h = r1 - r0;
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
   std::unique_ptr<GDALDataset> ds(mem->Create("", w, h, 1, GDT_Byte, nullptr));

@@ -70,8 +70,17 @@ struct RasterSource::Impl {
 
   void finish() {
     GDALGetGeoTransform(h(), gt.data());
-    if (!GDALInvGeoTransform(gt.data(), invGt.data()))
-      throw InputError(what + ": " + paths[0] + " has a degenerate geotransform");
+    // A pixel of (nearly) zero width inverts to pixels of 1e300 (found by fuzz_raster).
+    const double det = gt[1] * gt[5] - gt[2] * gt[4];
+    bool finite = std::isfinite(det) && std::sqrt(std::abs(det)) >= 1e-12;
+    if (finite && GDALInvGeoTransform(gt.data(), invGt.data()))
+      for (double v : invGt)
+        finite = finite && std::isfinite(v);
+    else
+      finite = false;
+    if (!finite)
+      throw InputError(what + ": " + paths[0] + " has a degenerate geotransform (pixel size " +
+                       std::to_string(gt[1]) + " x " + std::to_string(gt[5]) + ")");
     srs = *GDALDataset::FromHandle(h())->GetSpatialRef();
     srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     OGRSpatialReference ll = detail::wgs84LonLat();
@@ -406,10 +415,17 @@ bool RasterSource::hasDataIn(const LonLatBox& box, int band) const {
   GDALApplyGeoTransform(impl_->invGt.data(), x1, y1, &c[1], &r[1]);
   GDALApplyGeoTransform(impl_->invGt.data(), x0, y1, &c[2], &r[2]);
   GDALApplyGeoTransform(impl_->invGt.data(), x1, y0, &c[3], &r[3]);
-  const int cmin = std::max(0, int(std::floor(*std::min_element(c, c + 4))));
-  const int rmin = std::max(0, int(std::floor(*std::min_element(r, r + 4))));
-  const int cmax = std::min(width(), int(std::ceil(*std::max_element(c, c + 4))));
-  const int rmax = std::min(height(), int(std::ceil(*std::max_element(r, r + 4))));
+  // Clamped as doubles: a wild geotransform puts the box ±1e30 pixels away,
+  // past what an int holds (UBSan: float-cast-overflow, found by fuzz_raster).
+  const double lo[2] = {*std::min_element(c, c + 4), *std::min_element(r, r + 4)};
+  const double hi[2] = {*std::max_element(c, c + 4), *std::max_element(r, r + 4)};
+  if (!(std::isfinite(lo[0]) && std::isfinite(lo[1]) && std::isfinite(hi[0]) &&
+        std::isfinite(hi[1])))
+    return true; // cannot tell: let the warp decide
+  const int cmin = int(std::clamp(std::floor(lo[0]), 0.0, double(width())));
+  const int rmin = int(std::clamp(std::floor(lo[1]), 0.0, double(height())));
+  const int cmax = int(std::clamp(std::ceil(hi[0]), 0.0, double(width())));
+  const int rmax = int(std::clamp(std::ceil(hi[1]), 0.0, double(height())));
   if (cmax <= cmin || rmax <= rmin) return false;
   const int bw = std::min(cmax - cmin, 2048), bh = std::min(rmax - rmin, 2048);
   std::vector<float> buf(static_cast<std::size_t>(bw) * bh);
@@ -466,8 +482,8 @@ std::optional<double> RasterSource::valueAt(double lon, double lat, int band) co
   const auto xy = fromLonLat(lon, lat);
   double col = 0, row = 0;
   GDALApplyGeoTransform(impl_->invGt.data(), xy[0], xy[1], &col, &row);
+  if (!(col >= 0 && row >= 0 && col < width() && row < height())) return std::nullopt;
   const int c = int(std::floor(col)), r = int(std::floor(row));
-  if (c < 0 || r < 0 || c >= width() || r >= height()) return std::nullopt;
   double v = 0;
   if (GDALRasterIO(GDALGetRasterBand(impl_->h(), band), GF_Read, c, r, 1, 1, &v, 1, 1, GDT_Float64,
                    0, 0) != CE_None)

@@ -48,6 +48,8 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
       settings.training = std::filesystem::path(*training);
       settings.trainingAsWritten = *training;
     }
+    if (!accuracyPng->empty() && !settings.training)
+      throw InputError("classify: --accuracy-png needs labels (--training or classify.training)");
     geo::SourceOptions o;
     o.what = "classify";
     // Plain pictures are fine here unless labels must fall on them.
@@ -92,11 +94,7 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
     Classification c = classifyRgb(settings, img.rgb, img.valid, nullptr, context);
     c.accuracy.blockM = scene.classify.forest.blockM;
     writeClassPreview(*out, c);
-    if (!accuracyPng->empty()) {
-      if (!c.accuracy.present())
-        throw InputError("classify: --accuracy-png needs labels (--training or classify.training)");
-      writeAccuracyPreview(*accuracyPng, c);
-    }
+    if (!accuracyPng->empty()) writeAccuracyPreview(*accuracyPng, c);
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < c.classes.classes.size(); ++k)
       j[c.classes.classes[k].name] = c.fractions[k];

@@ -205,3 +205,27 @@ TEST(ClassRules, classifyCommandPrintsTheShares) {
   EXPECT_GT(j["deep_sea"].get<double>(), 0.1);
   EXPECT_TRUE(fs::exists(out));
 }
+
+// `macchia classify --training`: the forest on the image alone (no DEM there),
+// its cross-validated accuracy as JSON and the confusion matrices as a PNG.
+TEST(ClassRules, classifyCommandTrainsAndReportsTheAccuracy) {
+  const fs::path dir = test::freshDir("cls_train");
+  const auto r = test::runMacchia({"classify", (test::sampleDir() / "landsat8_rgb.tif").string(),
+                                   "--scene", (test::sampleDir() / "scene_trained.toml").string(),
+                                   "-o", (dir / "c.png").string(), "--accuracy-png",
+                                   (dir / "a.png").string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["accuracy"]["method"], "spatial_cv");
+  EXPECT_EQ(j["accuracy"]["block_m"].get<double>(), 1000.0);
+  EXPECT_GE(j["accuracy"]["samples"].get<int>(), 290);
+  EXPECT_GT(j["accuracy"]["overall_cover"].get<double>(), 0.7); // measured 0.82 without the DEM
+  EXPECT_TRUE(fs::exists(dir / "a.png"));
+  const auto bad =
+      test::runMacchia({"classify", (test::sampleDir() / "landsat8_rgb.tif").string(), "--scene",
+                        test::sampleScene().string(), "-o", (dir / "c2.png").string(),
+                        "--accuracy-png", (dir / "a2.png").string()});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("--accuracy-png needs labels"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "c2.png")); // refused before any output
+}

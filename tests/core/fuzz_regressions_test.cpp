@@ -3,6 +3,7 @@
 #include "bundle/bundle.hpp"
 #include "cache/stage_codec.hpp"
 #include "geo/error.hpp"
+#include "geo/raster_source.hpp"
 #include "geo/warp.hpp"
 #include "io/image_file.hpp"
 #include "scene/scene.hpp"
@@ -98,4 +99,20 @@ TEST(FuzzRegressions, aRasterOfVeryTallPixelsWarpsOnceAndMeshesIntoFewTiles) {
   const double cell = geo.elevationM.spec().cellM;
   EXPECT_GE(m.mesh.tileM, 16.0 * cell);
   EXPECT_LE(m.mesh.tiles.size(), 16u); // was 270,702
+}
+
+// fuzz_raster: a GeoTIFF whose pixels are 0 wide (a geotransform that only
+// just inverts) put the scene box 1e300 pixels away: an int cast overflowed
+// (UBSan). Such a raster is now refused when it opens; box-to-pixel
+// conversions clamp as doubles.
+TEST(FuzzRegressions, aRasterOfZeroWidthPixelsIsRefusedByName) {
+  const auto file = test::sourceDir() / "tests/fuzz/regressions/fuzz_raster-zero-width-pixels.tif";
+  try {
+    geo::SourceOptions o;
+    o.what = "regression dem";
+    geo::RasterSource::open(file.string(), o);
+    ADD_FAILURE() << "opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("degenerate geotransform"), std::string::npos) << e.what();
+  }
 }
