@@ -16,6 +16,51 @@ constexpr double kEdgeSlopeM = 4.0;
 constexpr double kMinOffsetM = 0.25;
 constexpr int kNearSeaCells = 4;
 
+// Per image pixel: 1 water, 0 land, NaN no data; a pixel on the water edge
+// (a 4-neighbour of the other kind) gets the share of water its colour says,
+// unmixed linearly between the mean colours of its water and its land
+// neighbours: the edge falls inside the pixel, where a digitiser puts it.
+geo::Grid<float> waterFraction(const Classification& c, const std::vector<bool>& isWater) {
+  const geo::Grid<std::uint8_t>& cm = c.classMap;
+  const geo::GridSpec& ig = cm.spec();
+  const std::size_t n = isWater.size();
+  geo::Grid<float> out(ig, std::nanf(""));
+  auto kind = [&](int col, int r) { // 1 water, 0 land, -1 none
+    const std::uint8_t k = cm(col, r);
+    return k >= n ? -1 : isWater[k] ? 1 : 0;
+  };
+  const bool colours = c.corrected.spec() == ig;
+  for (int r = 0; r < ig.height; ++r)
+    for (int col = 0; col < ig.width; ++col) {
+      const int here = kind(col, r);
+      if (here < 0) continue;
+      out(col, r) = float(here);
+      if (!colours) continue;
+      double sum[2][3] = {}, cnt[2] = {};
+      const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4; ++k) {
+        const int nc = col + dc[k], nr = r + dr[k];
+        if (nc < 0 || nr < 0 || nc >= ig.width || nr >= ig.height) continue;
+        const int there = kind(nc, nr);
+        if (there < 0) continue;
+        const geo::Rgb8 v = c.corrected(nc, nr);
+        sum[there][0] += v.r, sum[there][1] += v.g, sum[there][2] += v.b, ++cnt[there];
+      }
+      if (cnt[0] == 0 || cnt[1] == 0) continue; // not on the edge, or no reference of its own kind
+      const geo::Rgb8 v = c.corrected(col, r);
+      double d[3], e[3], dd = 0, de = 0;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double water = sum[1][ch] / cnt[1], land = sum[0][ch] / cnt[0];
+        d[ch] = water - land;
+        e[ch] = double(ch == 0 ? v.r : ch == 1 ? v.g : v.b) - land;
+        dd += d[ch] * d[ch], de += d[ch] * e[ch];
+      }
+      if (dd < 100.0) continue; // water and land look alike here: keep the class
+      out(col, r) = float(std::clamp(de / dd, 0.0, 1.0));
+    }
+  return out;
+}
+
 } // namespace
 
 CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classification& c) {
@@ -32,18 +77,19 @@ CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classi
 
   // Water share of the image pixels whose centres fall in each DEM cell
   // (NaN: no image data there). One pixel per cell when the grids match.
+  const geo::Grid<float> pixelWater = waterFraction(c, isWater);
   geo::Grid<float> share(g, std::nanf(""));
   {
     geo::Grid<float> water(g, 0.0f), count(g, 0.0f);
     for (int r = 0; r < ig.height; ++r)
       for (int col = 0; col < ig.width; ++col) {
-        const std::uint8_t k = cm(col, r);
-        if (k >= n) continue;
+        const float w = pixelWater(col, r);
+        if (std::isnan(w)) continue;
         const int dc = int(std::floor((ig.centreX(col) - g.xMinM) / g.cellM));
         const int dr = int(std::floor((g.yMaxM - ig.centreY(r)) / g.cellM));
         if (dc < 0 || dr < 0 || dc >= g.width || dr >= g.height) continue;
         count(dc, dr) += 1.0f;
-        if (isWater[k]) water(dc, dr) += 1.0f;
+        water(dc, dr) += w;
       }
     for (std::size_t i = 0; i < g.cells(); ++i)
       if (count.values()[i] > 0) share.values()[i] = water.values()[i] / count.values()[i];

@@ -33,8 +33,8 @@ TEST(CoastFusion, theSampleCoastIsCloserToTheDigitisedShorelineThanTheDemAlone) 
   EXPECT_GT(dem.referenceLengthM, 25000.0);
   EXPECT_GT(dem.meanM, 100.0) << "the DEM alone (measured 142 m)";
   EXPECT_LT(fused.meanM, 0.5 * dem.meanM) << "fused " << fused.meanM << ", DEM " << dem.meanM;
-  EXPECT_LT(fused.meanM, 45.0); // measured 35 m: 1.2 DEM cells
-  EXPECT_LE(fused.medianM, 30.0);
+  EXPECT_LT(fused.meanM, 30.0); // within one DEM cell (measured 25.9 m; the DEM alone 142 m)
+  EXPECT_LT(fused.medianM, 22.0); // measured 18.6 m
 }
 
 // A flat 2 m DEM whose left third the image sees as sea joined to the DEM's
