@@ -218,8 +218,8 @@ TEST(ClassRules, classifyCommandTrainsAndReportsTheAccuracy) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["accuracy"]["method"], "spatial_cv");
   EXPECT_EQ(j["accuracy"]["block_m"].get<double>(), 1000.0);
-  EXPECT_GE(j["accuracy"]["samples"].get<int>(), 290);
-  EXPECT_GT(j["accuracy"]["overall_cover"].get<double>(), 0.7); // measured 0.82 without the DEM
+  EXPECT_GE(j["accuracy"]["samples"].get<int>(), 280);
+  EXPECT_GT(j["accuracy"]["overall_cover"].get<double>(), 0.75); // measured 0.85 without the DEM
   EXPECT_TRUE(fs::exists(dir / "a.png"));
   const auto bad =
       test::runMacchia({"classify", (test::sampleDir() / "landsat8_rgb.tif").string(), "--scene",

@@ -33,7 +33,7 @@ TEST(CoastFusion, theSampleCoastIsCloserToTheDigitisedShorelineThanTheDemAlone) 
   EXPECT_GT(dem.referenceLengthM, 25000.0);
   EXPECT_GT(dem.meanM, 100.0) << "the DEM alone (measured 142 m)";
   EXPECT_LT(fused.meanM, 0.5 * dem.meanM) << "fused " << fused.meanM << ", DEM " << dem.meanM;
-  EXPECT_LT(fused.meanM, 30.0); // within one DEM cell (measured 25.9 m; the DEM alone 142 m)
+  EXPECT_LT(fused.meanM, 30.0);   // within one DEM cell (measured 25.9 m; the DEM alone 142 m)
   EXPECT_LT(fused.medianM, 22.0); // measured 18.6 m
 }
 

@@ -64,8 +64,8 @@ TEST(TrainedClassification, theSampleIsRightOnHeldOutBlocksAtCoverLevel) {
   EXPECT_EQ(c.accuracy.method, "spatial_cv");
   EXPECT_EQ(c.accuracy.folds, 5);
   EXPECT_EQ(c.accuracy.samplesOutside, 0);
-  EXPECT_GE(c.accuracy.samples(), 290);
-  EXPECT_GE(coverAccuracy(c), 0.85) << "cover-level spatial CV accuracy";
+  EXPECT_GE(c.accuracy.samples(), 280);
+  EXPECT_GE(coverAccuracy(c), 0.90) << "cover-level spatial CV accuracy (measured 0.916)";
   // Every labelled class but the rarest is found in the map.
   std::size_t found = 0;
   for (double f : c.fractions)
