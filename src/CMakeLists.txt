@@ -90,6 +90,7 @@ add_library(macchia_pipeline STATIC
   stages/dem_nodata.cpp
   stages/coast_fusion.cpp
   pipeline/shoreline_check.cpp
+  pipeline/test_island.cpp
   stages/coastline.cpp
   stages/texturing.cpp
   stages/scattering.cpp

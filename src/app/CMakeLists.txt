@@ -28,6 +28,7 @@ add_executable(macchia
   cmd_render.cpp
   cmd_view.cpp
   cmd_compare.cpp
+  cmd_test_island.cpp
   cmd_walk.cpp
 )
 target_link_libraries(macchia PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)

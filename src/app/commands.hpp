@@ -12,5 +12,6 @@ void addRenderCommand(CLI::App& app, int& exitCode);
 void addViewCommand(CLI::App& app, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
 void addWalkCommand(CLI::App& app, int& exitCode);
+void addTestIslandCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app
