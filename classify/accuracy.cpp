@@ -1,5 +1,6 @@
 #include "classify/accuracy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -46,6 +47,22 @@ std::vector<std::int64_t> coverConfusion(const Accuracy& a, const ClassSet& clas
       const int cj = int(classes.classes[std::size_t(j)].cover);
       out[std::size_t(ci) * kCoverCount + cj] += a.confusion[std::size_t(i) * n + j];
     }
+  return out;
+}
+
+CoverConfusion usedCoverConfusion(const Accuracy& a, const ClassSet& classes) {
+  const std::vector<std::int64_t> full = coverConfusion(a, classes);
+  std::vector<int> used;
+  for (int k = 0; k < kCoverCount; ++k)
+    if (std::any_of(classes.classes.begin(), classes.classes.end(),
+                    [k](const ClassDef& c) { return int(c.cover) == k; }))
+      used.push_back(k);
+  CoverConfusion out;
+  for (int i : used) {
+    out.names.emplace_back(coverName(Cover(i)));
+    for (int j : used)
+      out.confusion.push_back(full[std::size_t(i) * kCoverCount + std::size_t(j)]);
+  }
   return out;
 }
 

@@ -24,6 +24,14 @@ struct Accuracy {
 
 // Rows and columns summed by cover type (kCoverCount x kCoverCount).
 std::vector<std::int64_t> coverConfusion(const Accuracy& a, const ClassSet& classes);
+
+// The same for only the cover types the class table uses, in cover order.
+struct CoverConfusion {
+  std::vector<std::string> names;
+  std::vector<std::int64_t> confusion; // names.size() squared
+  int count() const { return int(names.size()); }
+};
+CoverConfusion usedCoverConfusion(const Accuracy& a, const ClassSet& classes);
 double overallOf(const std::vector<std::int64_t>& confusion, int n);
 // Recall and precision of row/column k; NaN when nothing is in it.
 double recallOf(const std::vector<std::int64_t>& confusion, int n, int k);

@@ -74,22 +74,7 @@ geo::Grid<geo::Rgb8> accuracyChart(const Accuracy& a, const ClassSet& classes) {
   std::vector<std::string> names;
   for (const auto& c : classes.classes)
     names.push_back(c.name);
-  // Only the cover types the table uses.
-  const std::vector<std::int64_t> full = coverConfusion(a, classes);
-  std::vector<int> used;
-  for (int k = 0; k < kCoverCount; ++k)
-    for (const auto& c : classes.classes)
-      if (int(c.cover) == k) {
-        used.push_back(k);
-        break;
-      }
-  std::vector<std::string> coverNames;
-  std::vector<std::int64_t> cover;
-  for (int i : used) {
-    coverNames.emplace_back(coverName(Cover(i)));
-    for (int j : used)
-      cover.push_back(full[std::size_t(i) * kCoverCount + j]);
-  }
+  const CoverConfusion cover = usedCoverConfusion(a, classes);
   const int width = 150 + 34 * std::max(n, 1) + 70;
   const int height = 2 * (160 + 34 * (n + 1)) + 90;
   cv::Mat m(height, std::max(width, 640), CV_8UC3, cv::Scalar(255, 255, 255));
@@ -98,7 +83,7 @@ geo::Grid<geo::Rgb8> accuracyChart(const Accuracy& a, const ClassSet& classes) {
                 "%s: %lld labelled pixels, overall %s%% (classes), %s%% (covers)",
                 a.method == "spatial_cv" ? "spatial cross-validation" : "map vs labels",
                 static_cast<long long>(a.samples()), percent(a.overall()).c_str(),
-                percent(overallOf(cover, int(used.size()))).c_str());
+                percent(overallOf(cover.confusion, cover.count())).c_str());
   cv::putText(m, head, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1, cv::LINE_AA);
   if (a.method == "spatial_cv") {
     std::snprintf(head, sizeof head, "%d folds of %.0f m blocks; rows: reference, columns: map",
@@ -106,7 +91,7 @@ geo::Grid<geo::Rgb8> accuracyChart(const Accuracy& a, const ClassSet& classes) {
     cv::putText(m, head, {8, 40}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kInk, 1, cv::LINE_AA);
   }
   const int y = drawMatrix(m, 8, 70, "classes", names, a.confusion);
-  const int bottom = drawMatrix(m, 8, y + 10, "cover types", coverNames, cover);
+  const int bottom = drawMatrix(m, 8, y + 10, "cover types", cover.names, cover.confusion);
   // Drawn in RGB order, as every preview; cut below the last matrix.
   return gridFromMat(m(cv::Rect(0, 0, m.cols, std::min(m.rows, bottom))).clone());
 }

@@ -92,23 +92,8 @@ nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
   std::vector<std::string> names;
   for (const auto& c : classes.classes)
     names.push_back(c.name);
-  // Cover types the table uses, in the fixed cover order.
-  const std::vector<std::int64_t> full = classify::coverConfusion(a, classes);
-  std::vector<int> used;
-  for (int k = 0; k < classify::kCoverCount; ++k)
-    for (const auto& c : classes.classes)
-      if (int(c.cover) == k) {
-        used.push_back(k);
-        break;
-      }
-  std::vector<std::string> covers;
-  std::vector<std::int64_t> cover;
-  for (int i : used) {
-    covers.emplace_back(classify::coverName(classify::Cover(i)));
-    for (int j : used)
-      cover.push_back(full[std::size_t(i) * classify::kCoverCount + j]);
-  }
-  const int nc = int(used.size());
+  const classify::CoverConfusion cover = classify::usedCoverConfusion(a, classes);
+  const int nc = cover.count();
   nlohmann::ordered_json j = {{"method", a.method}};
   if (a.method == "spatial_cv") {
     j["folds"] = a.folds;
@@ -117,13 +102,13 @@ nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
   j["samples"] = a.samples();
   j["samples_outside"] = a.samplesOutside;
   j["overall"] = shareOrNull(a.overall());
-  j["overall_cover"] = shareOrNull(classify::overallOf(cover, nc));
+  j["overall_cover"] = shareOrNull(classify::overallOf(cover.confusion, nc));
   j["per_class"] = perRow(a.confusion, a.classCount, names);
-  j["per_cover"] = perRow(cover, nc, covers);
+  j["per_cover"] = perRow(cover.confusion, nc, cover.names);
   j["classes"] = names;
   j["confusion"] = matrixJson(a.confusion, a.classCount);
-  j["covers"] = covers;
-  j["cover_confusion"] = matrixJson(cover, nc);
+  j["covers"] = cover.names;
+  j["cover_confusion"] = matrixJson(cover.confusion, nc);
   return j;
 }
 

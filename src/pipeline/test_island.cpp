@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -36,6 +37,12 @@ geo::Rgb8 colourOf(const classify::Classifier& c, int k,
       }
   if (bestD < 0) throw InputError("test island: no colour falls in class " + std::to_string(k));
   return best;
+}
+
+std::string islandName(double km2) {
+  char b[64];
+  std::snprintf(b, sizeof b, "test island %g km2", km2);
+  return b;
 }
 
 int classNamed(const classify::ClassSet& s, classify::Cover cover, const char* preferred) {
@@ -137,9 +144,8 @@ TestIsland makeTestIsland(const std::filesystem::path& templateScene,
 
   // The scene: the template's tables, with this island's inputs and frame.
   toml::table scene = io::parseTomlFile(templateScene.string());
-  scene.insert_or_assign("scene",
-                         toml::table{{"name", "test island " + std::to_string(o.landKm2) + " km2"},
-                                     {"seed", std::int64_t(o.seed & 0x7FFFFFFFFFFFull)}});
+  scene.insert_or_assign("scene", toml::table{{"name", islandName(o.landKm2)},
+                                              {"seed", std::int64_t(o.seed & 0x7FFFFFFFFFFFull)}});
   scene.insert_or_assign("dem", toml::table{{"path", "dem.tif"}});
   scene.insert_or_assign("image", toml::table{{"path", "image.tif"}});
   scene.insert_or_assign("frame", toml::table{{"projection", "enu"}, {"cell_m", o.cellM}});

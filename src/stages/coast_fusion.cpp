@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace macchia {
@@ -15,6 +16,40 @@ constexpr double kEdgeSlopeM = 4.0;
 // surface never z-fights the terrain.
 constexpr double kMinOffsetM = 0.25;
 constexpr int kNearSeaCells = 4;
+
+// fn(j) for each neighbour j of cell i inside the grid: 4 or 8 of them.
+template <class Fn> void forNeighbours(const geo::GridSpec& g, std::size_t i, bool eight, Fn&& fn) {
+  const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc) {
+      if ((dr == 0 && dc == 0) || (!eight && dr != 0 && dc != 0)) continue;
+      const int nc = col + dc, nr = r + dr;
+      if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+      fn(std::size_t(nr) * std::size_t(g.width) + std::size_t(nc));
+    }
+}
+
+// done(cells) for each 4- or 8-connected area of cells where inside(i).
+template <class Inside, class Done>
+void eachComponent(const geo::GridSpec& g, bool eight, Inside&& inside, Done&& done) {
+  std::vector<std::uint8_t> seen(g.cells(), 0);
+  std::vector<std::size_t> stack, part;
+  for (std::size_t start = 0; start < g.cells(); ++start) {
+    if (seen[start] || !inside(start)) continue;
+    part.clear();
+    stack.push_back(start);
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      part.push_back(i);
+      forNeighbours(g, i, eight, [&](std::size_t j) {
+        if (!seen[j] && inside(j)) seen[j] = 1, stack.push_back(j);
+      });
+    }
+    done(std::as_const(part));
+  }
+}
 
 // Per image pixel: 1 water, 0 land, NaN no data; a pixel on the water edge
 // (a 4-neighbour of the other kind) gets the share of water its colour says,
@@ -98,76 +133,35 @@ CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classi
   // Image sea: 4-connected water areas that reach a DEM sea cell.
   const float seaLevel = float(o.seaLevelM);
   geo::Grid<std::uint8_t> imageSea(g, 0);
-  {
-    std::vector<std::size_t> stack;
-    geo::Grid<std::uint8_t> seen(g, 0);
-    auto isWaterCell = [&](std::size_t i) { return share.values()[i] > 0.5f; };
-    for (std::size_t start = 0; start < g.cells(); ++start) {
-      if (seen.values()[start] || !isWaterCell(start)) continue;
-      std::vector<std::size_t> part;
-      bool touchesSea = false;
-      stack.push_back(start);
-      seen.values()[start] = 1;
-      while (!stack.empty()) {
-        const std::size_t i = stack.back();
-        stack.pop_back();
-        part.push_back(i);
-        touchesSea = touchesSea || z.values()[i] <= seaLevel;
-        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
-        const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
-        for (int k = 0; k < 4; ++k) {
-          const int nc = col + dc[k], nr = r + dr[k];
-          if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
-          const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
-          if (seen.values()[j] || !isWaterCell(j)) continue;
-          seen.values()[j] = 1;
-          stack.push_back(j);
-        }
-      }
-      if (touchesSea)
-        for (std::size_t i : part)
-          imageSea.values()[i] = 1;
-    }
-  }
+  eachComponent(
+      g, false, [&](std::size_t i) { return share.values()[i] > 0.5f; },
+      [&](const std::vector<std::size_t>& part) {
+        if (std::any_of(part.begin(), part.end(),
+                        [&](std::size_t i) { return z.values()[i] <= seaLevel; }))
+          for (std::size_t i : part)
+            imageSea.values()[i] = 1;
+      });
 
   // DEM land the image sees as mostly sea (SRTM's bumps off the shore, a few
   // metres high and surrounded by water): an islet the image denies is
   // lowered whatever its height. A real islet shows as land.
   geo::Grid<std::uint8_t> deniedIslet(g, 0);
-  {
-    geo::Grid<std::uint8_t> seen(g, 0);
-    std::vector<std::size_t> stack, part;
-    for (std::size_t start = 0; start < g.cells(); ++start) {
-      if (seen.values()[start] || !(z.values()[start] > seaLevel)) continue;
-      part.clear();
-      bool edgeOfScene = false;
-      std::size_t imaged = 0, sea = 0;
-      stack.push_back(start);
-      seen.values()[start] = 1;
-      while (!stack.empty()) {
-        const std::size_t i = stack.back();
-        stack.pop_back();
-        part.push_back(i);
-        imaged += !std::isnan(share.values()[i]);
-        sea += imageSea.values()[i];
-        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
-        edgeOfScene = edgeOfScene || col == 0 || r == 0 || col == g.width - 1 || r == g.height - 1;
-        for (int dr = -1; dr <= 1; ++dr)
-          for (int dc = -1; dc <= 1; ++dc) {
-            const int nc = col + dc, nr = r + dr;
-            if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
-            const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
-            if (seen.values()[j] || !(z.values()[j] > seaLevel)) continue;
-            seen.values()[j] = 1;
-            stack.push_back(j);
-          }
-      }
-      if (!edgeOfScene && double(imaged) >= o.minImageShare * double(part.size()) &&
-          double(sea) >= o.waterShare * double(imaged))
-        for (std::size_t i : part)
-          deniedIslet.values()[i] = 1;
-    }
-  }
+  eachComponent(
+      g, true, [&](std::size_t i) { return z.values()[i] > seaLevel; },
+      [&](const std::vector<std::size_t>& part) {
+        std::size_t imaged = 0, sea = 0;
+        for (std::size_t i : part) {
+          imaged += !std::isnan(share.values()[i]);
+          sea += imageSea.values()[i];
+          const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
+          if (col == 0 || r == 0 || col == g.width - 1 || r == g.height - 1)
+            return; // the scene edge
+        }
+        if (double(imaged) >= o.minImageShare * double(part.size()) &&
+            double(sea) >= o.waterShare * double(imaged))
+          for (std::size_t i : part)
+            deniedIslet.values()[i] = 1;
+      });
 
   // Cells within kNearSeaCells of the DEM's sea: there, image sea is sea at
   // any height (SRTM's radar bumps reach 10 m in the surf); farther inland
@@ -179,18 +173,10 @@ CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classi
       if (z.values()[i] <= seaLevel) nearSea.values()[i] = 1, ring.push_back(i);
     for (int step = 0; step < kNearSeaCells; ++step) {
       next.clear();
-      for (std::size_t i : ring) {
-        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
-        for (int dr = -1; dr <= 1; ++dr)
-          for (int dc = -1; dc <= 1; ++dc) {
-            const int nc = col + dc, nr = r + dr;
-            if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
-            const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
-            if (nearSea.values()[j]) continue;
-            nearSea.values()[j] = 1;
-            next.push_back(j);
-          }
-      }
+      for (std::size_t i : ring)
+        forNeighbours(g, i, true, [&](std::size_t j) {
+          if (!nearSea.values()[j]) nearSea.values()[j] = 1, next.push_back(j);
+        });
       ring.swap(next);
     }
   }
@@ -211,43 +197,22 @@ CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classi
   }
   // Image land on DEM sea smaller than min_area_m2 (a ship, a bright wave)
   // stays sea: the coastline would merge it away, and its raised cells would
-  // poke through the water.
-  {
-    const double minCells = o.minAreaM2 / (g.cellM * g.cellM);
-    geo::Grid<std::uint8_t> seen(g, 0);
-    std::vector<std::size_t> stack, part;
-    for (std::size_t start = 0; start < g.cells(); ++start) {
-      if (seen.values()[start] || say.values()[start] != 1 || z.values()[start] > seaLevel)
-        continue;
-      part.clear();
-      bool onLand = false;
-      stack.push_back(start);
-      seen.values()[start] = 1;
-      while (!stack.empty()) {
-        const std::size_t i = stack.back();
-        stack.pop_back();
-        part.push_back(i);
-        const int col = int(i % std::size_t(g.width)), r = int(i / std::size_t(g.width));
-        for (int dr = -1; dr <= 1; ++dr)
-          for (int dc = -1; dc <= 1; ++dc) {
-            const int nc = col + dc, nr = r + dr;
-            if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
-            const std::size_t j = std::size_t(nr) * std::size_t(g.width) + std::size_t(nc);
-            if (say.values()[j] != 1) continue;
-            if (z.values()[j] > seaLevel) {
-              onLand = true; // joined to DEM land: a quay on the shore
-              continue;
-            }
-            if (seen.values()[j]) continue;
-            seen.values()[j] = 1;
-            stack.push_back(j);
-          }
-      }
-      if (!onLand && double(part.size()) < minCells)
+  // poke through the water. Joined to DEM land it is a quay on the shore.
+  const double minCells = o.minAreaM2 / (g.cellM * g.cellM);
+  auto imageLand = [&](std::size_t i) { return say.values()[i] == 1; };
+  eachComponent(
+      g, true, [&](std::size_t i) { return imageLand(i) && z.values()[i] <= seaLevel; },
+      [&](const std::vector<std::size_t>& part) {
+        if (double(part.size()) >= minCells) return;
+        bool onLand = false;
         for (std::size_t i : part)
-          say.values()[i] = 0;
-    }
-  }
+          forNeighbours(g, i, true, [&](std::size_t j) {
+            onLand = onLand || (imageLand(j) && z.values()[j] > seaLevel);
+          });
+        if (!onLand)
+          for (std::size_t i : part)
+            say.values()[i] = 0;
+      });
   const geo::Grid<float> before = z;
   for (int r = 0; r < g.height; ++r)
     for (int col = 0; col < g.width; ++col) {
@@ -255,12 +220,8 @@ CoastFusion fuseImageCoast(const DemOptions& o, Georeferenced& geo, const Classi
       if (here == 0) continue;
       // An edge cell: a 4-neighbour the image puts on the other side.
       bool edge = false;
-      const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4 && !edge; ++k) {
-        const int nc = col + dc[k], nr = r + dr[k];
-        if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
-        edge = say(nc, nr) == -here;
-      }
+      forNeighbours(g, std::size_t(r) * std::size_t(g.width) + std::size_t(col), false,
+                    [&](std::size_t j) { edge = edge || say.values()[j] == -here; });
       const float z0 = before(col, r);
       const float land = 1.0f - share(col, r);
       const float target =
