@@ -4,6 +4,7 @@
 #include "geo/error.hpp"
 #include "geo/geotiff.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <mutex>
@@ -79,12 +80,11 @@ const geo::TerrainSurface& SceneBundle::surface() const {
 }
 
 struct BundleReader::Files {
-  // Parsed once on first use: a region's parts are cut from them.
-  std::once_flag tilesOnce, grassOnce, plantsOnce;
+  std::once_flag tilesOnce, grassOnce, coverOnce;
   std::vector<TileData> tiles;
-  scatter::GrassField grass;
-  std::vector<scatter::PlantRow> plants;                  // in plants.csv order
-  std::vector<std::vector<std::uint32_t>> plantsOfRegion; // indices into plants
+  scatter::GrassField grass; // whole, for loadBundle
+  std::unique_ptr<scatter::RegionFile> grassFile, plantsFile;
+  std::vector<int> grassSpecies; // grass.bin's grass index -> species index
 };
 
 BundleReader::BundleReader(const fs::path& dir)
@@ -217,38 +217,98 @@ bool BundleReader::hasCover() const {
   return !header_.species.empty();
 }
 
-const scatter::GrassField& BundleReader::grassField() const {
-  std::call_once(files_->grassOnce, [&] {
-    if (hasCover()) files_->grass = scatter::readGrassFile(need(header_.dir, "grass.bin").string());
+void BundleReader::openCover() const {
+  std::call_once(files_->coverOnce, [&] {
+    if (!hasCover()) return;
+    auto same = [&](const scatter::RegionGrid& g) {
+      return g.cols == regions_.cols && g.rows == regions_.rows &&
+             std::abs(g.regionM - regions_.regionM) < 1e-9 &&
+             std::abs(g.xMinM - regions_.xMinM) < 0.01 && std::abs(g.yMaxM - regions_.yMaxM) < 0.01;
+    };
+    auto grass = scatter::openGrassFile(need(header_.dir, "grass.bin").string());
+    auto plants = scatter::openPlantsFile(need(header_.dir, "plants.bin").string());
+    for (const auto* f : {grass.get(), plants.get()})
+      if (!same(f->regions()))
+        throw InputError("render: " + f->path() +
+                         ": its regions differ from report.json's grid and scatter.region_m");
+    const auto& sp = header_.species;
+    if (grass->names().size() > 16)
+      throw InputError("render: " + grass->path() + ": more than 16 grass species");
+    for (const std::string& name : grass->names()) {
+      int k = -1;
+      for (std::size_t i = 0; i < sp.size(); ++i)
+        if (sp[i].def.name == name && !sp[i].def.highCover()) k = int(i);
+      if (k < 0)
+        throw InputError("render: " + grass->path() + ": grass species \"" + name +
+                         "\" is not a grass species of species.json");
+      files_->grassSpecies.push_back(k);
+    }
+    if (plants->names().size() != sp.size())
+      throw InputError("render: " + plants->path() + ": names " +
+                       std::to_string(plants->names().size()) + " species; species.json has " +
+                       std::to_string(sp.size()));
+    files_->grassFile = std::move(grass);
+    files_->plantsFile = std::move(plants);
   });
-  return files_->grass;
+}
+
+const std::vector<int>& BundleReader::grassSpecies() const {
+  openCover();
+  return files_->grassSpecies;
 }
 
 std::vector<scatter::GrassInstance> BundleReader::grass(int region) const {
-  const scatter::GrassField& g = grassField();
-  if (region < 0 || std::size_t(region) >= g.perRegion.size()) return {};
-  return g.perRegion[std::size_t(region)];
+  openCover();
+  if (!files_->grassFile) return {};
+  auto g = scatter::readGrassRegion(*files_->grassFile, region);
+  const std::size_t n = files_->grassSpecies.size();
+  for (const auto& gi : g)
+    if (std::size_t(gi.grassIndex()) >= n)
+      throw InputError("render: " + files_->grassFile->path() + ": region " +
+                       std::to_string(region) + " has an instance of grass species " +
+                       std::to_string(gi.grassIndex()) + "; the file names " + std::to_string(n));
+  return g;
 }
 
-void BundleReader::readPlants() const {
-  std::call_once(files_->plantsOnce, [&] {
-    files_->plantsOfRegion.assign(std::size_t(regions_.count()), {});
-    if (!hasCover()) return;
-    files_->plants = scatter::readPlantsCsv(need(header_.dir, "plants.csv").string());
-    for (std::size_t i = 0; i < files_->plants.size(); ++i) {
-      const int r = regions_.indexOf(files_->plants[i].x, files_->plants[i].y);
-      if (r >= 0) files_->plantsOfRegion[std::size_t(r)].push_back(std::uint32_t(i));
-    }
-  });
-}
-
-std::vector<scatter::PlantRow> BundleReader::plants(int region) const {
-  readPlants();
-  std::vector<scatter::PlantRow> out;
-  if (region < 0 || std::size_t(region) >= files_->plantsOfRegion.size()) return out;
-  for (std::uint32_t i : files_->plantsOfRegion[std::size_t(region)])
-    out.push_back(files_->plants[i]);
+std::vector<scatter::PlacedPlant> BundleReader::plants(int region) const {
+  openCover();
+  std::vector<scatter::PlacedPlant> out;
+  if (!files_->plantsFile) return out;
+  const auto& sp = header_.species;
+  for (const auto& p : scatter::readPlantsRegion(*files_->plantsFile, region)) {
+    if (p.species >= sp.size() || !sp[p.species].def.highCover())
+      throw InputError("render: " + files_->plantsFile->path() + ": region " +
+                       std::to_string(region) + " has a plant of species " +
+                       std::to_string(p.species) + ", not a high-cover species of species.json");
+    if (!std::isfinite(p.z) || std::abs(p.z) > 1e5)
+      throw InputError("render: " + files_->plantsFile->path() + ": region " +
+                       std::to_string(region) + " has a plant at height " + std::to_string(p.z));
+    out.push_back(scatter::placed(files_->plantsFile->regions(), region, p));
+  }
   return out;
+}
+
+std::size_t BundleReader::grassBytes(int region) const {
+  openCover();
+  return files_->grassFile ? files_->grassFile->count(region) * sizeof(scatter::GrassInstance) : 0;
+}
+
+std::size_t BundleReader::plantBytes(int region) const {
+  openCover();
+  return files_->plantsFile ? files_->plantsFile->count(region) * sizeof(scatter::PlacedPlant) : 0;
+}
+
+const scatter::GrassField& BundleReader::grassField() const {
+  std::call_once(files_->grassOnce, [&] {
+    if (!hasCover()) return;
+    auto& g = files_->grass;
+    g.regions = files_->grassFile ? files_->grassFile->regions() : regions_;
+    g.species = grassSpecies();
+    g.perRegion.resize(std::size_t(regions_.count()));
+    for (int r = 0; r < regions_.count(); ++r)
+      g.perRegion[std::size_t(r)] = grass(r);
+  });
+  return files_->grass;
 }
 
 SceneBundle loadBundle(const fs::path& dir) {
@@ -256,11 +316,15 @@ SceneBundle loadBundle(const fs::path& dir) {
   // The reader is ours alone: its parts move into the bundle, nothing is copied.
   reader.terrainTiles();
   reader.grassField();
-  reader.readPlants();
+  std::vector<scatter::PlacedPlant> plants;
+  for (int r = 0; r < reader.regions().count(); ++r) {
+    auto p = reader.plants(r);
+    plants.insert(plants.end(), p.begin(), p.end());
+  }
   SceneBundle b = std::move(reader.header_);
   b.tiles = std::move(reader.files_->tiles);
   b.grass = std::move(reader.files_->grass);
-  b.plants = std::move(reader.files_->plants);
+  b.plants = std::move(plants);
   return b;
 }
 

@@ -55,7 +55,7 @@ struct SceneBundle {
   // Terrain cover, when the scene has species.
   std::vector<SpeciesInfo> species;
   scatter::GrassField grass;
-  std::vector<scatter::PlantRow> plants;
+  std::vector<scatter::PlacedPlant> plants; // region by region (plants.bin order)
   std::size_t triangles(int lod) const;
   // The drawn terrain (LOD 0 of the tiles, over the DEM where no tile is), with
   // the shore distance as its sea test: what cameras and walks stand on. Built
@@ -90,13 +90,21 @@ public:
   bool hasCover() const;
   const std::vector<TileData>& terrainTiles() const;
   std::optional<TileData> terrainTile(int col, int row) const;
+  // A region's cover, read from grass.bin / plants.bin on each call (pread:
+  // nothing else of the file is read or kept).
   std::vector<scatter::GrassInstance> grass(int region) const;
+  std::vector<scatter::PlacedPlant> plants(int region) const;
+  // The bytes a region's cover takes in memory (what reading it costs).
+  std::size_t grassBytes(int region) const;
+  std::size_t plantBytes(int region) const;
+  // grass.bin's grass index -> species index (into header().species).
+  const std::vector<int>& grassSpecies() const;
+  // Every grass instance at once (loadBundle).
   const scatter::GrassField& grassField() const;
-  std::vector<scatter::PlantRow> plants(int region) const;
 
 private:
   friend SceneBundle loadBundle(const std::filesystem::path& dir);
-  void readPlants() const;
+  void openCover() const;
   struct Files;
   SceneBundle header_;
   double regionM_ = 128.0;

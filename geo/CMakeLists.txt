@@ -14,6 +14,7 @@ add_library(macchia_geo STATIC
   files.cpp
   rgb_image.cpp
   labelled_shapes.cpp
+  point_layer.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo
@@ -24,4 +25,4 @@ add_library(macchia::geo ALIAS macchia_geo)
 # File formats and frame plumbing, not kernels: -O2 compiles them faster and
 # changes no result (IEEE rules hold at every level; no -ffast-math).
 set_source_files_properties(geotiff.cpp geojson.cpp raster_source.cpp local_frame.cpp files.cpp
-  rgb_image.cpp labelled_shapes.cpp PROPERTIES COMPILE_OPTIONS -O2)
+  rgb_image.cpp labelled_shapes.cpp point_layer.cpp PROPERTIES COMPILE_OPTIONS -O2)

@@ -359,7 +359,10 @@ std::size_t fillHoles(Grid<float>& grid, const char* what) {
   // GDAL's inverse-distance fill reaches 32 cells: every void of a real DEM.
   // What it leaves (a DEM that is mostly nodata, a sea filled on request) is
   // filled by a push-pull pyramid, whose cost follows the grid.
-  if (GDALFillNodata(band, nullptr, 32, 0, 0, nullptr, nullptr, nullptr) != CE_None)
+  // Its work rasters stay in memory: by default GDAL writes them as GeoTIFFs
+  // in the working directory, and a killed run would leave them there.
+  char* fillOptions[] = {const_cast<char*>("TEMP_FILE_DRIVER=MEM"), nullptr};
+  if (GDALFillNodata(band, nullptr, 32, 0, 0, fillOptions, nullptr, nullptr) != CE_None)
     throw InputError(std::string(what) + ": GDAL could not fill nodata holes (" +
                      detail::lastGdalError() + ")");
   detail::check(GDALRasterIO(band, GF_Read, 0, 0, s.width, s.height, grid.values().data(), s.width,

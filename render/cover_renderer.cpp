@@ -85,9 +85,11 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
       g.regionFirst.push_back(GLuint(inst.size() / 4));
       for (const auto& gi : scene.grass.perRegion[std::size_t(r)]) {
         const auto p = scene.grass.position(r, gi);
-        const int layer = gi.species < g.grassLayerOf.size() ? g.grassLayerOf[gi.species] : -1;
+        const int s = scene.grass.speciesOf(gi);
+        const int layer =
+            s >= 0 && std::size_t(s) < g.grassLayerOf.size() ? g.grassLayerOf[std::size_t(s)] : -1;
         if (layer < 0) continue;
-        inst.insert(inst.end(), {float(p[0]), float(p[1]), gi.scale / 255.0f, float(layer)});
+        inst.insert(inst.end(), {float(p[0]), float(p[1]), gi.scale(), float(layer)});
       }
       g.regionCount.push_back(GLuint(inst.size() / 4) - g.regionFirst.back());
     }
@@ -214,25 +216,13 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
   std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
                                                     std::vector<std::vector<float>>(levels));
   lastChoices.assign(scene_.plants.size(), {});
-  const auto& names = scene_.species;
-  std::vector<int> speciesOfRow(scene_.plants.size(), -1);
-  {
-    // Species names to indices once per frame (rows carry names).
-    std::map<std::string, int> idx;
-    for (std::size_t i = 0; i < names.size(); ++i)
-      idx[names[i].def.name] = int(i);
-    for (std::size_t i = 0; i < scene_.plants.size(); ++i) {
-      auto it = idx.find(scene_.plants[i].species);
-      speciesOfRow[i] = it == idx.end() ? -1 : it->second;
-    }
-  }
   st.instancesPerLod.assign(levels, 0);
   const glm::dmat4 m = glm::transpose(vp);
   const glm::dvec4 planes[5] = {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] - m[2]};
   for (std::size_t i = 0; i < scene_.plants.size(); ++i) {
     const auto& p = scene_.plants[i];
-    const int sp = speciesOfRow[i];
-    if (sp < 0 || g.highOf[std::size_t(sp)] < 0) continue;
+    const int sp = p.species;
+    if (sp < 0 || std::size_t(sp) >= g.highOf.size() || g.highOf[std::size_t(sp)] < 0) continue;
     const glm::dvec3 c(p.x, p.y, p.z + 0.5 * p.heightM);
     const double r = std::max(p.radiusM, 0.5 * p.heightM) + 1.0;
     bool visible = true;

@@ -96,6 +96,7 @@ add_library(macchia_pipeline STATIC
   stages/scattering.cpp
   stages/meshing.cpp
   export/scene_glb.cpp
+  export/plant_inventory.cpp
   cache/stage_cache.cpp
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp

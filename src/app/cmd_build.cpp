@@ -26,11 +26,18 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--cache-dir", *cacheDir,
                   "Stage cache folder (default $MACCHIA_CACHE_DIR, $XDG_CACHE_HOME/macchia or "
                   "~/.cache/macchia)");
+  auto inventory = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--inventory", *inventory,
+                  "Plant inventories besides plants.gpkg: csv, geojson (comma-separated), or "
+                  "none; default both when the scene has at most 500,000 plants")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"csv", "geojson", "none"}));
   cmd->callback([=, &exitCode] {
     const Scene scene = loadScene(*scenePath);
     ProgressLine line;
     BuildOptions options;
     options.force = *force;
+    if (!inventory->empty()) options.inventory = *inventory;
     if (!*noCache)
       options.cache =
           cacheDir->empty() ? cache::StageCache::defaultLocation() : cache::StageCache(*cacheDir);

@@ -194,6 +194,7 @@ std::vector<char> encode(const Scattering& s) {
   Writer w;
   w.pod(s.grass.regions);
   w.pod(std::uint64_t(s.grass.candidates));
+  w.vec(s.grass.species);
   w.pod(std::uint64_t(s.grass.perRegion.size()));
   for (const auto& r : s.grass.perRegion)
     w.vec(r);
@@ -212,6 +213,7 @@ Scattering decodeScattering(const std::vector<char>& bytes) {
   Scattering s;
   s.grass.regions = r.pod<scatter::RegionGrid>();
   s.grass.candidates = r.pod<std::uint64_t>();
+  s.grass.species = r.vec<int>();
   s.grass.perRegion.resize(r.count(8));
   for (auto& g : s.grass.perRegion)
     g = r.vec<scatter::GrassInstance>();

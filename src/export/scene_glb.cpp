@@ -178,13 +178,13 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     std::size_t k = 0;
     for (int r = 0; r < cover.grass.regions.count(); ++r)
       for (const auto& g : cover.grass.perRegion[std::size_t(r)]) {
-        if (g.species != s) continue;
+        if (cover.grass.speciesOf(g) != int(s)) continue;
         if (k++ % step) continue;
         const auto p = cover.grass.position(r, g);
         t.push_back(gl(float(p[0]), float(p[1]), ground(p[0], p[1])));
-        ang.push_back(float(g.rotation * 2.0 * M_PI / 256.0));
+        ang.push_back(float(g.rotation() * 2.0 * M_PI / 256.0));
         sc.push_back(
-            float(sp.def.heightMinM + (sp.def.heightMaxM - sp.def.heightMinM) * g.scale / 255.0));
+            float(sp.def.heightMinM + (sp.def.heightMaxM - sp.def.heightMinM) * g.scale()));
       }
     if (t.empty()) continue;
     // Two unit quads crossed at right angles, 1 m tall.

@@ -17,8 +17,11 @@
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <future>
 #include <nlohmann/json.hpp>
 
 namespace macchia {
@@ -186,21 +189,54 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       [&] { return shown("mesh", [&] { return meshTerrain(scene.mesh, geo, coast); }); },
       cache::decodeMeshing);
 
-  nlohmann::ordered_json exported;
+  nlohmann::ordered_json exported, inventory, writeSeconds = nlohmann::ordered_json::object();
   {
     const auto start = std::chrono::steady_clock::now();
+    auto lap = [&, t = start](const char* what) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      writeSeconds[what] = std::round(std::chrono::duration<double>(now - t).count() * 1e3) / 1e3;
+      t = now;
+    };
     showProgress("write", 0.0);
+    const std::unique_ptr<geo::MeshSurface> drawn =
+        drawnSurface(geo, meshed, coast, scene.sea.seaLevelM);
+    // The plant inventory (a GeoPackage's index is built on one thread) is
+    // written beside everything else.
+    std::future<double> inventoryJob;
+    if (scattered) {
+      InventoryFormats formats;
+      if (options.inventory) {
+        const auto& l = *options.inventory;
+        formats.csv = std::find(l.begin(), l.end(), "csv") != l.end();
+        formats.geojson = std::find(l.begin(), l.end(), "geojson") != l.end();
+      } else {
+        formats.csv = formats.geojson =
+            scattered->plants.size() <= BuildOptions::kInventoryAutoPlants;
+      }
+      inventory = nlohmann::ordered_json::array({"gpkg"});
+      if (formats.csv) inventory.push_back("csv");
+      if (formats.geojson) inventory.push_back("geojson");
+      const InventoryPaths paths = claimInventory(bundle, formats);
+      inventoryJob = std::async(std::launch::async, [&, paths] {
+        const auto t = std::chrono::steady_clock::now();
+        writePlantInventory(paths, scene, geo, *scattered, *drawn);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      });
+    }
+    lap("surface");
     writeGeorefOutputs(bundle, scene, geo, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
     writeCoastOutputs(bundle, geo, coast, classes);
+    lap("rasters");
     showProgress("write", 0.2);
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
+    lap("textures");
     showProgress("write", 0.4);
-    const std::unique_ptr<geo::MeshSurface> drawn =
-        drawnSurface(geo, meshed, coast, scene.sea.seaLevelM);
     if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered, *drawn);
+    lap("cover");
     showProgress("write", 0.6);
     writeMeshOutputs(bundle, geo, meshed, textured);
+    lap("terrain.glb");
     showProgress("write", 0.7);
     if (scattered) {
       const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, meshed,
@@ -208,6 +244,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       exported = {{"plant_instances", st.plantInstances},
                   {"grass_instances", st.grassInstances},
                   {"grass_total", st.grassTotal}};
+    }
+    lap("scene.glb");
+    if (inventoryJob.valid()) {
+      const double took = inventoryJob.get(); // rethrows what the writer threw
+      writeSeconds["inventory"] = std::round(took * 1e3) / 1e3;
+      lap("inventory_wait");
     }
     showProgress("write", 1.0);
     const double took =
@@ -243,8 +285,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scattered) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);
+    report["inventory"] = {{"formats", inventory}};
   }
   report["stages"] = stagesReport(result.stages);
+  report["stages"]["write"]["parts"] = writeSeconds;
   // One list every stage appends to; empty when all went as expected.
   report["warnings"] = result.warnings;
   io::writeFileAtomic(bundle.path("report.json"), report.dump(2) + "\n");

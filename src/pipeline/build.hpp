@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct BuildOptions {
   cache::StageCache cache;
   // Replace DIR even when it is not a Macchia bundle (--force).
   bool force = false;
+  // Plant inventories besides plants.gpkg ("csv", "geojson"); unset: both when
+  // the scene has at most kInventoryAutoPlants high-cover plants, else none.
+  std::optional<std::vector<std::string>> inventory;
+  static constexpr std::size_t kInventoryAutoPlants = 500'000;
 };
 
 struct BuildResult {

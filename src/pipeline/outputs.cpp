@@ -2,6 +2,7 @@
 
 #include "classify/accuracy_chart.hpp"
 #include "classify/preview.hpp"
+#include "export/plant_inventory.hpp"
 #include "geo/geojson.hpp"
 #include "geo/geotiff.hpp"
 #include "geo/hillshade.hpp"
@@ -19,6 +20,7 @@
 #include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
 
 namespace macchia {
 
@@ -118,45 +120,30 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
     }
     io::writeFileAtomic(bundle.path("species.json"), j.dump(2) + "\n");
   }
-  // plants.csv: one row per high-cover plant.
+  // plants.bin: what the renderer draws, region by region, on the drawn ground.
   {
-    // Built in memory and written checked: a full disk is an error, not a short file.
-    std::string f;
-    f.reserve(sc.plants.size() * 110 + 128);
-    f += "species,kind,x_m,y_m,z_m,lon,lat,elevation_m,rotation_deg,scale,age,radius_m,height_m\n";
-    char buf[512];
-    for (const scatter::Plant& p : sc.plants) {
-      const auto& d = defs[p.species];
-      const double z = ground.terrainM(p.x, p.y);
-      const double elevation = geo::sampleBilinear(geo.elevationM, p.x, p.y);
-      const geo::LonLat ll = geo.frame.toLonLat(p.x, p.y);
-      const double scale = p.radiusM / d.radiusM;
-      std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.3f,%.3f,%.8f,%.8f,%.3f,%.2f,%.4f,%d,%.3f,%.3f\n",
-                    d.name.c_str(), kKinds[int(d.kind)], double(p.x), double(p.y), z, ll.lon,
-                    ll.lat, elevation, p.rotation * 360.0 / 256.0, scale, int(p.age),
-                    double(p.radiusM), p.heightM * scale);
-      f += buf;
+    const auto& rg = sc.grass.regions;
+    std::vector<std::size_t> first(std::size_t(rg.count()) + 1, 0);
+    for (const scatter::Plant& p : sc.plants)
+      ++first[std::size_t(rg.indexOf(p.x, p.y)) + 1];
+    for (std::size_t r = 1; r < first.size(); ++r)
+      first[r] += first[r - 1];
+    std::vector<std::vector<scatter::PlantInstance>> perRegion(std::size_t(rg.count()));
+    for (std::size_t r = 0; r + 1 < first.size(); ++r)
+      perRegion[r].resize(first[r + 1] - first[r]);
+    std::vector<std::size_t> at(first.begin(), first.end() - 1);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> slot(sc.plants.size());
+    for (std::size_t i = 0; i < sc.plants.size(); ++i) {
+      const auto r = std::size_t(rg.indexOf(sc.plants[i].x, sc.plants[i].y));
+      slot[i] = {std::uint32_t(r), std::uint32_t(at[r]++ - first[r])};
     }
-    io::writeFileAtomic(bundle.path("plants.csv"), f);
-  }
-  // plants.geojson: the same in lon/lat for QGIS.
-  {
-    std::vector<geo::Feature> features;
-    features.reserve(sc.plants.size());
-    for (const scatter::Plant& p : sc.plants) {
-      const auto& d = defs[p.species];
-      geo::Feature f;
-      f.kind = geo::Feature::Kind::Point;
-      f.parts = {{{double(p.x), double(p.y)}}};
-      const double scale = p.radiusM / d.radiusM;
-      f.properties = {{"species", d.name},
-                      {"kind", std::string(kKinds[int(d.kind)])},
-                      {"height_m", std::round(p.heightM * scale * 1000.0) / 1000.0},
-                      {"radius_m", std::round(double(p.radiusM) * 1000.0) / 1000.0},
-                      {"age", std::int64_t(p.age)}};
-      features.push_back(std::move(f));
-    }
-    geo::writeGeoJson(bundle.path("plants.geojson"), features, geo.frame, "plants");
+    tbb::parallel_for(std::size_t(0), sc.plants.size(), [&](std::size_t i) {
+      const scatter::Plant& p = sc.plants[i];
+      const double scale = p.radiusM / defs[p.species].radiusM;
+      perRegion[slot[i].first][slot[i].second] = scatter::plantInstance(
+          rg, int(slot[i].first), p, ground.terrainM(p.x, p.y), p.heightM * scale);
+    });
+    scatter::writePlantsFile(bundle.path("plants.bin"), rg, perRegion, names);
   }
   // Grass: every instance in grass.bin; a per-region summary in grass_regions.csv.
   scatter::writeGrassFile(bundle.path("grass.bin"), sc.grass, names);
@@ -170,7 +157,7 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
     for (int r = 0; r < rg.count(); ++r) {
       std::vector<std::size_t> per(defs.size(), 0);
       for (const auto& g : sc.grass.perRegion[std::size_t(r)])
-        ++per[g.species];
+        ++per[std::size_t(sc.grass.speciesOf(g))];
       char buf[160];
       std::snprintf(buf, sizeof buf, "%d,%d,%d,%.3f,%.3f,%zu", r, r % rg.cols, r / rg.cols,
                     rg.x0(r % rg.cols), rg.y1(r / rg.cols),
@@ -212,6 +199,23 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
       toImage(scatter::plotPlants(w, sc.plants, defs, coast.sea,
                                   scene.scatter.survival ? "high cover: survival simulation"
                                                          : "high cover (survival off)")));
+}
+
+InventoryPaths claimInventory(io::OutputBundle& bundle, const InventoryFormats& formats) {
+  return {bundle.path("plants.gpkg"), formats.csv ? bundle.path("plants.csv") : "",
+          formats.geojson ? bundle.path("plants.geojson") : ""};
+}
+
+void writePlantInventory(const InventoryPaths& paths, const Scene& scene, const Georeferenced& geo,
+                         const Scattering& sc, const geo::TerrainSurface& ground) {
+  std::vector<scatter::SpeciesDef> defs;
+  for (const auto& s : scene.scatter.species)
+    defs.push_back(s.def);
+  exporting::writePlantsGeoPackage(paths.gpkg, sc.plants, defs, geo.frame);
+  if (!paths.csv.empty())
+    exporting::writePlantsCsv(paths.csv, sc.plants, defs, geo.frame, geo.elevationM, ground);
+  if (!paths.geojson.empty())
+    exporting::writePlantsGeoJson(paths.geojson, sc.plants, defs, geo.frame);
 }
 
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,

@@ -21,10 +21,26 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
 
 void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Texturing& t);
 
-// plants.csv's z_m is on `ground` (the drawn surface); elevation_m is the DEM's.
+// Which plant inventories a build writes besides plants.gpkg.
+struct InventoryFormats {
+  bool csv = true, geojson = true;
+};
+
+// species.json, plants.bin, grass.bin, grass_regions.csv and the scatter plots;
+// plants.bin's z is on `ground` (the drawn surface).
 void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
                          const classify::Coast& coast, const Scattering& sc,
                          const geo::TerrainSurface& ground);
+
+// plants.gpkg, and plants.csv / plants.geojson as chosen (csv's z_m on
+// `ground`, its elevation_m the DEM's). The paths are claimed in the bundle
+// first (one thread), so the writing may run beside other writers.
+struct InventoryPaths {
+  std::string gpkg, csv, geojson; // empty: not written
+};
+InventoryPaths claimInventory(io::OutputBundle& bundle, const InventoryFormats& formats);
+void writePlantInventory(const InventoryPaths& paths, const Scene& scene, const Georeferenced& geo,
+                         const Scattering& sc, const geo::TerrainSurface& ground);
 
 // terrain.glb, textured with the colour map when there is one.
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,

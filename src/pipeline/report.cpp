@@ -179,7 +179,7 @@ nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s) {
     ++n[p.species];
   for (const auto& r : s.grass.perRegion)
     for (const auto& g : r)
-      ++n[g.species];
+      ++n[std::size_t(s.grass.speciesOf(g))];
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < scene.scatter.species.size(); ++i)
     j[scene.scatter.species[i].def.name] = n[i];
@@ -205,6 +205,7 @@ nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
                      {"plants", s.plants.size()},
                      {"seeds_dropped", s.survivalStats.seedsDropped},
                      {"seeds_off_area", s.survivalStats.seedsOffArea},
+                     {"seeds_without_room", s.survivalStats.seedsWithoutRoom},
                      {"died_in_competition", s.survivalStats.diedInCompetition},
                      {"died_of_age", s.survivalStats.diedOfAge}};
   j["high_cover"] = scene.scatter.survival ? "survival" : "collision";

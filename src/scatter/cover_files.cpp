@@ -2,92 +2,239 @@
 
 #include "geo/error.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace macchia::scatter {
 
 namespace {
-template <class T> void put(std::ofstream& f, const T& v) {
-  f.write(reinterpret_cast<const char*>(&v), sizeof(T));
+template <class T> void put(std::string& f, const T& v) {
+  f.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
-template <class T> T get(std::ifstream& f, const std::string& path) {
-  T v;
-  if (!f.read(reinterpret_cast<char*>(&v), sizeof(T)))
-    throw InputError(path + ": truncated grass file");
-  return v;
-}
-} // namespace
 
-void writeGrassFile(const std::string& path, const GrassField& g,
-                    const std::vector<std::string>& names) {
-  std::ofstream f(path, std::ios::binary);
-  f.write("MACGRASS", 8);
-  put(f, std::uint32_t(1));
-  put(f, g.regions.xMinM);
-  put(f, g.regions.yMaxM);
-  put(f, g.regions.regionM);
-  put(f, std::int32_t(g.regions.cols));
-  put(f, std::int32_t(g.regions.rows));
-  put(f, std::uint32_t(names.size()));
+// Header and index in memory, then the records straight from their vectors.
+template <class Record>
+void writeRegionFile(const std::string& path, const char magic[8], std::uint32_t version,
+                     const RegionGrid& g, const std::vector<std::vector<Record>>& perRegion,
+                     const std::vector<std::string>& names) {
+  if (perRegion.size() != std::size_t(g.count()))
+    throw std::invalid_argument("writeRegionFile: one record list per region expected");
+  std::string head(magic, 8);
+  put(head, version);
+  put(head, std::uint32_t(sizeof(Record)));
+  put(head, g.xMinM);
+  put(head, g.yMaxM);
+  put(head, g.regionM);
+  put(head, std::int32_t(g.cols));
+  put(head, std::int32_t(g.rows));
+  put(head, std::uint32_t(names.size()));
   for (const auto& n : names) {
-    put(f, std::uint16_t(n.size()));
-    f.write(n.data(), std::streamsize(n.size()));
+    put(head, std::uint16_t(n.size()));
+    head += n;
   }
-  std::uint64_t offset = 0;
-  for (const auto& r : g.perRegion) {
-    put(f, offset);
-    put(f, std::uint32_t(r.size()));
-    offset += r.size();
+  std::uint64_t first = 0;
+  for (const auto& r : perRegion) {
+    put(head, first);
+    put(head, std::uint32_t(r.size()));
+    first += r.size();
   }
-  static_assert(sizeof(GrassInstance) == 8);
-  for (const auto& r : g.perRegion)
-    f.write(reinterpret_cast<const char*>(r.data()),
-            std::streamsize(r.size() * sizeof(GrassInstance)));
+  std::ofstream f(path, std::ios::binary);
+  f.write(head.data(), std::streamsize(head.size()));
+  for (const auto& r : perRegion)
+    f.write(reinterpret_cast<const char*>(r.data()), std::streamsize(r.size() * sizeof(Record)));
   f.close(); // a full disk often shows only when the last buffer is flushed
   if (!f) throw OutputError("output: cannot write " + path + " (" + std::strerror(errno) + ")");
 }
 
-GrassField readGrassFile(const std::string& path, std::vector<std::string>* names) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError("grass: cannot open " + path);
-  char magic[8];
-  if (!f.read(magic, 8) || std::memcmp(magic, "MACGRASS", 8) != 0)
-    throw InputError(path + ": not a Macchia grass file");
-  if (get<std::uint32_t>(f, path) != 1) throw InputError(path + ": unsupported grass file version");
-  GrassField g;
-  g.regions.xMinM = get<double>(f, path);
-  g.regions.yMaxM = get<double>(f, path);
-  g.regions.regionM = get<double>(f, path);
-  g.regions.cols = get<std::int32_t>(f, path);
-  g.regions.rows = get<std::int32_t>(f, path);
-  if (g.regions.cols <= 0 || g.regions.rows <= 0 || g.regions.count() > 100'000'000)
-    throw InputError(path + ": bad region grid");
-  const auto n = get<std::uint32_t>(f, path);
+constexpr char kGrassMagic[8] = {'M', 'A', 'C', 'G', 'R', 'A', 'S', 'S'};
+constexpr char kPlantMagic[8] = {'M', 'A', 'C', 'P', 'L', 'A', 'N', 'T'};
+} // namespace
+
+void writeGrassFile(const std::string& path, const GrassField& g,
+                    const std::vector<std::string>& names) {
+  std::vector<std::string> grassNames;
+  for (int s : g.species)
+    grassNames.push_back(names.at(std::size_t(s)));
+  writeRegionFile(path, kGrassMagic, 2, g.regions, g.perRegion, grassNames);
+}
+
+void writePlantsFile(const std::string& path, const RegionGrid& regions,
+                     const std::vector<std::vector<PlantInstance>>& perRegion,
+                     const std::vector<std::string>& names) {
+  writeRegionFile(path, kPlantMagic, 1, regions, perRegion, names);
+}
+
+RegionFile::RegionFile(const std::string& path, const char magic[8], std::uint32_t version,
+                       std::uint32_t recordBytes)
+    : path_(path)
+    , recordBytes_(recordBytes) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    throw InputError(path + ": not a regular file");
+  }
+  const auto size = std::uint64_t(st.st_size);
+  std::uint64_t at = 0;
+  auto bytes = [&](void* dst, std::size_t n) {
+    if (at + n > size || ::pread(fd_, dst, n, off_t(at)) != ssize_t(n)) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(path + ": truncated (the header or index ends past the file)");
+    }
+    at += n;
+  };
+  auto get = [&]<class T>(T) {
+    T v;
+    bytes(&v, sizeof v);
+    return v;
+  };
+  auto fail = [&](const std::string& what) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(path + ": " + what);
+  };
+  char m[8];
+  bytes(m, 8);
+  if (std::memcmp(m, magic, 8) != 0)
+    fail("not a Macchia " + std::string(magic, 8) + " file (wrong magic)");
+  if (get(std::uint32_t()) != version)
+    fail("unsupported version (expected " + std::to_string(version) + "; rebuild the bundle)");
+  if (get(std::uint32_t()) != recordBytes)
+    fail("records of the wrong size (expected " + std::to_string(recordBytes) + " bytes)");
+  regions_.xMinM = get(double());
+  regions_.yMaxM = get(double());
+  regions_.regionM = get(double());
+  regions_.cols = get(std::int32_t());
+  regions_.rows = get(std::int32_t());
+  if (!std::isfinite(regions_.xMinM) || !std::isfinite(regions_.yMaxM) ||
+      !(regions_.regionM >= 1 && regions_.regionM <= 1e5))
+    fail("bad region grid origin or size");
+  if (regions_.cols <= 0 || regions_.rows <= 0 ||
+      std::uint64_t(regions_.cols) * std::uint64_t(regions_.rows) * 12 > size)
+    fail("bad region grid (" + std::to_string(regions_.cols) + " x " +
+         std::to_string(regions_.rows) + " regions do not fit in the file)");
+  const auto n = get(std::uint32_t());
+  if (n > 4096) fail("too many species names (" + std::to_string(n) + ")");
   for (std::uint32_t i = 0; i < n; ++i) {
-    std::string s(get<std::uint16_t>(f, path), '\0');
-    f.read(s.data(), std::streamsize(s.size()));
-    if (names) names->push_back(std::move(s));
+    std::string s(get(std::uint16_t()), '\0');
+    bytes(s.data(), s.size());
+    names_.push_back(std::move(s));
   }
-  std::vector<std::uint32_t> counts(static_cast<std::size_t>(g.regions.count()));
-  for (auto& c : counts) {
-    get<std::uint64_t>(f, path);
-    c = get<std::uint32_t>(f, path);
+  const std::size_t k = std::size_t(regions_.count());
+  first_.resize(k);
+  count_.resize(k);
+  std::vector<char> index(k * 12);
+  bytes(index.data(), index.size());
+  dataStart_ = at;
+  for (std::size_t i = 0; i < k; ++i) {
+    std::memcpy(&first_[i], index.data() + 12 * i, 8);
+    std::memcpy(&count_[i], index.data() + 12 * i + 8, 4);
+    // Regions follow each other: the index cannot point anywhere else.
+    if (first_[i] != total_) fail("index out of order at region " + std::to_string(i));
+    total_ += count_[i];
   }
-  g.perRegion.resize(counts.size());
-  for (std::size_t i = 0; i < counts.size(); ++i) {
-    g.perRegion[i].resize(counts[i]);
-    if (!f.read(reinterpret_cast<char*>(g.perRegion[i].data()),
-                std::streamsize(counts[i] * sizeof(GrassInstance))))
-      throw InputError(path + ": truncated grass file");
+  if (dataStart_ + total_ * recordBytes_ != size)
+    fail("holds " + std::to_string(size - std::min(size, dataStart_)) +
+         " bytes of records; its index says " + std::to_string(total_) + " x " +
+         std::to_string(recordBytes_));
+}
+
+RegionFile::~RegionFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t RegionFile::count(int region) const {
+  return region >= 0 && std::size_t(region) < count_.size() ? count_[std::size_t(region)] : 0;
+}
+
+void RegionFile::read(int region, void* out) const {
+  const std::size_t n = count(region) * recordBytes_;
+  if (!n) return;
+  auto* dst = static_cast<char*>(out);
+  std::uint64_t at = dataStart_ + first_[std::size_t(region)] * recordBytes_;
+  for (std::size_t done = 0; done < n;) {
+    const ssize_t got = ::pread(fd_, dst + done, n - done, off_t(at + done));
+    if (got <= 0)
+      throw InputError(path_ + ": cannot read region " + std::to_string(region) + " (" +
+                       (got < 0 ? std::strerror(errno) : "file shrank") + ")");
+    done += std::size_t(got);
   }
+}
+
+std::unique_ptr<RegionFile> openGrassFile(const std::string& path) {
+  return std::make_unique<RegionFile>(path, kGrassMagic, 2, std::uint32_t(sizeof(GrassInstance)));
+}
+
+std::unique_ptr<RegionFile> openPlantsFile(const std::string& path) {
+  return std::make_unique<RegionFile>(path, kPlantMagic, 1, std::uint32_t(sizeof(PlantInstance)));
+}
+
+std::vector<GrassInstance> readGrassRegion(const RegionFile& f, int region) {
+  std::vector<GrassInstance> out(f.count(region));
+  f.read(region, out.data());
+  return out;
+}
+
+std::vector<PlantInstance> readPlantsRegion(const RegionFile& f, int region) {
+  std::vector<PlantInstance> out(f.count(region));
+  f.read(region, out.data());
+  return out;
+}
+
+GrassField readGrassFile(const std::string& path, std::vector<std::string>* names) {
+  const auto f = openGrassFile(path);
+  GrassField g;
+  g.regions = f->regions();
+  if (names) *names = f->names();
+  if (f->names().size() > 16) throw InputError(path + ": more than 16 grass species");
+  for (std::size_t i = 0; i < f->names().size(); ++i)
+    g.species.push_back(int(i));
+  g.perRegion.resize(std::size_t(g.regions.count()));
+  for (int r = 0; r < g.regions.count(); ++r)
+    g.perRegion[std::size_t(r)] = readGrassRegion(*f, r);
   return g;
+}
+
+PlacedPlant placed(const RegionGrid& g, int region, const PlantInstance& p) {
+  const double step = g.regionM / 65536.0;
+  PlacedPlant out;
+  out.x = g.x0(region % g.cols) + (p.u + 0.5) * step;
+  out.y = g.y1(region / g.cols) - (p.v + 0.5) * step;
+  out.z = p.z;
+  out.heightM = p.heightCm / 100.0;
+  out.radiusM = p.radiusCm / 100.0;
+  out.rotationDeg = p.rotation * 360.0 / 256.0;
+  out.species = p.species;
+  out.age = p.age;
+  return out;
+}
+
+PlantInstance plantInstance(const RegionGrid& g, int region, const Plant& p, double z,
+                            double heightM) {
+  const double step = 65536.0 / g.regionM;
+  PlantInstance out;
+  out.u = std::uint16_t(std::clamp((p.x - g.x0(region % g.cols)) * step, 0.0, 65535.0));
+  out.v = std::uint16_t(std::clamp((g.y1(region / g.cols) - p.y) * step, 0.0, 65535.0));
+  out.z = float(z);
+  out.species = p.species;
+  out.rotation = p.rotation;
+  out.age = p.age;
+  out.heightCm = std::uint16_t(std::clamp(std::lround(heightM * 100.0), 0l, 65535l));
+  out.radiusCm = std::uint16_t(std::clamp(std::lround(double(p.radiusM) * 100.0), 0l, 65535l));
+  return out;
 }
 
 std::vector<PlantRow> readPlantsCsv(const std::string& path) {

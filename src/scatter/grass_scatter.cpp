@@ -3,6 +3,7 @@
 #include "scatter/random.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <tbb/parallel_for.h>
 
 namespace macchia::scatter {
@@ -12,11 +13,13 @@ GrassField scatterGrass(const CoverField& field, const std::vector<int>& grassSp
   GrassField out;
   out.regions = regions;
   out.perRegion.resize(std::size_t(regions.count()));
+  out.species = grassSpecies;
   if (grassSpecies.empty()) return out;
   const geo::GridSpec& g = field.extent;
   const int nx = int(std::floor(g.widthM() / s.cellM)), ny = int(std::floor(g.heightM() / s.cellM));
   std::vector<std::size_t> candidates(std::size_t(regions.count()), 0);
   const int k = int(grassSpecies.size());
+  if (k > 16) throw std::invalid_argument("scatterGrass: at most 16 grass species (4 bits)");
   tbb::parallel_for(0, regions.count(), [&](int region) {
     const int rc = region % regions.cols, rr = region / regions.cols;
     // The grass cells whose centres lie in this region.
@@ -28,7 +31,7 @@ GrassField scatterGrass(const CoverField& field, const std::vector<int>& grassSp
     Pcg32 rng(streamOf(seed, 0x4752415353ull /* GRASS */, std::uint64_t(region)));
     std::vector<double> w(static_cast<std::size_t>(k));
     auto& dst = out.perRegion[std::size_t(region)];
-    const double step = 65536.0 / regions.regionM;
+    const double step = GrassInstance::kSteps / regions.regionM;
     for (int j = j0; j < j1; ++j)
       for (int i = i0; i < i1; ++i) {
         const double x = g.xMinM + (i + rng.uniform()) * s.cellM;
@@ -52,12 +55,9 @@ GrassField scatterGrass(const CoverField& field, const std::vector<int>& grassSp
             break;
           }
         }
-        GrassInstance gi;
-        gi.u = std::uint16_t(std::clamp((x - x0) * step, 0.0, 65535.0));
-        gi.v = std::uint16_t(std::clamp((y1 - y) * step, 0.0, 65535.0));
-        gi.species = std::uint8_t(grassSpecies[chosen]);
-        gi.scale = std::uint8_t(bits & 255u);
-        gi.rotation = std::uint8_t((bits >> 8) & 255u);
+        const int gu = int(std::clamp((x - x0) * step, 0.0, step * regions.regionM - 1));
+        const int gv = int(std::clamp((y1 - y) * step, 0.0, step * regions.regionM - 1));
+        const GrassInstance gi = GrassInstance::make(gu, gv, chosen, int(bits & 255u) >> 4);
         dst.push_back(gi);
       }
   });

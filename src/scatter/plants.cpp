@@ -29,8 +29,8 @@ std::size_t GrassField::total() const {
 
 std::array<double, 2> GrassField::position(int region, const GrassInstance& g) const {
   const int col = region % regions.cols, row = region / regions.cols;
-  const double step = regions.regionM / 65536.0;
-  return {regions.x0(col) + (g.u + 0.5) * step, regions.y1(row) - (g.v + 0.5) * step};
+  const double step = regions.regionM / GrassInstance::kSteps;
+  return {regions.x0(col) + (g.u() + 0.5) * step, regions.y1(row) - (g.v() + 0.5) * step};
 }
 
 } // namespace macchia::scatter

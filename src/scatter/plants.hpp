@@ -27,7 +27,7 @@ struct SpeciesDef {
   bool highCover() const { return kind != SpeciesKind::Grass; }
 };
 
-// A high-cover plant (20 bytes).
+// A high-cover plant as the scatter works on it (20 bytes).
 struct Plant {
   float x = 0, y = 0; // local metres
   float radiusM = 0;  // current collision radius (grows in the survival run)
@@ -49,22 +49,54 @@ struct RegionGrid {
   double y1(int row) const { return yMaxM - row * regionM; }
 };
 
-// A grass billboard in 8 bytes: position inside its region in 1/65536 steps.
+// A grass billboard in 4 bytes: its position inside its region in 1/4096
+// steps (3 cm in a 128 m region; region_m is at most 1024 m), the index of its
+// species among the scene's grass species (at most 16) and its height between
+// the species' min and max in 16 steps. Its heading is a hash of the bits
+// (rotation()): one value fewer to store for 30 M instances on an island.
 struct GrassInstance {
-  std::uint16_t u = 0, v = 0; // east / south offset from the region's north-west corner
-  std::uint8_t species = 0;
-  std::uint8_t scale = 0;    // height between the species' min and max, 0..255
-  std::uint8_t rotation = 0; // 256 steps per turn
-  std::uint8_t reserved = 0;
+  std::uint32_t bits = 0;
+  static constexpr int kSteps = 4096;
+  static GrassInstance make(int u, int v, int grassIndex, int scale) {
+    return {std::uint32_t(u & 0xFFF) | std::uint32_t(v & 0xFFF) << 12 |
+            std::uint32_t(grassIndex & 0xF) << 24 | std::uint32_t(scale & 0xF) << 28};
+  }
+  int u() const { return int(bits & 0xFFFu); }         // east from the region's west edge
+  int v() const { return int((bits >> 12) & 0xFFFu); } // south from its north edge
+  int grassIndex() const { return int((bits >> 24) & 0xFu); }
+  float scale() const { return float(bits >> 28) / 15.0f; } // 0..1
+  // Heading in 256 steps per turn, the same wherever it is read.
+  std::uint8_t rotation() const {
+    std::uint32_t h = bits * 0x9E3779B1u;
+    return std::uint8_t((h ^ (h >> 15)) >> 24);
+  }
 };
+static_assert(sizeof(GrassInstance) == 4);
 
 struct GrassField {
   RegionGrid regions;
+  std::vector<int> species;                          // grass index -> scene species index
   std::vector<std::vector<GrassInstance>> perRegion; // region-major
   std::size_t candidates = 0;
   std::size_t total() const;
   // Local position of an instance of region r.
   std::array<double, 2> position(int region, const GrassInstance& g) const;
+  int speciesOf(const GrassInstance& g) const {
+    return std::size_t(g.grassIndex()) < species.size() ? species[std::size_t(g.grassIndex())] : -1;
+  }
 };
+
+// A high-cover plant as the renderer reads it, 16 bytes: its position inside
+// its region in 1/65536 steps, its ground height on the drawn terrain, species,
+// heading, age, and its current height and collision radius in centimetres.
+struct PlantInstance {
+  std::uint16_t u = 0, v = 0; // east / south of the region's north-west corner
+  float z = 0;                // metres, on LOD 0 of the terrain
+  std::uint16_t species = 0;  // index into the scene's species list
+  std::uint8_t rotation = 0;  // 256 steps per turn
+  std::uint8_t age = 0;
+  std::uint16_t heightCm = 0, radiusCm = 0;
+};
+static_assert(sizeof(PlantInstance) == 16);
 
 } // namespace macchia::scatter

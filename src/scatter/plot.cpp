@@ -90,10 +90,12 @@ geo::Grid<geo::Rgb8> plotGrass(const PlotWindow& w, const GrassField& grass, dou
       continue;
     for (const GrassInstance& g : grass.perRegion[std::size_t(reg)]) {
       const auto p = grass.position(reg, g);
-      const auto& c = species[g.species].colour;
+      const int s = grass.speciesOf(g);
+      if (s < 0) continue;
+      const auto& c = species[std::size_t(s)].colour;
       cv::circle(m, toPx(w, p[0], p[1], shift), r, cv::Scalar(c[0], c[1], c[2]), cv::FILLED,
                  cv::LINE_AA, shift);
-      used.insert(g.species);
+      used.insert(s);
     }
   }
   legend(m, species, used, title);

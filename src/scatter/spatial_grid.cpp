@@ -14,9 +14,9 @@ SpatialGrid::SpatialGrid(const geo::GridSpec& e, double maxRadiusM, std::size_t 
     , nx_(std::max(1, int(std::ceil(e.widthM() / cell_))))
     , ny_(std::max(1, int(std::ceil(e.heightM() / cell_))))
     , bx_((nx_ + 31) / 32)
-    , next_(std::make_unique_for_overwrite<std::int32_t[]>(capacity)) { // written before read
+    , nodes_(std::make_unique_for_overwrite<Node[]>(capacity)) { // written before read
   assignLarge(head_, std::size_t(bx_) * std::size_t((ny_ + 31) / 32) * 1024u, std::int32_t(-1));
-  adviseHugePages(next_.get(), capacity * sizeof(std::int32_t));
+  adviseHugePages(nodes_.get(), capacity * sizeof(Node));
 }
 
 void SpatialGrid::clear() {
@@ -31,20 +31,21 @@ int SpatialGrid::cellOf(double x, double y, int& cx, int& cy) const {
 
 void SpatialGrid::insert(const std::vector<Plant>& plants, std::int32_t i) {
   int cx, cy;
-  const int c = cellOf(plants[std::size_t(i)].x, plants[std::size_t(i)].y, cx, cy);
-  next_[std::size_t(i)] = head_[std::size_t(c)];
+  const Plant& p = plants[std::size_t(i)];
+  const int c = cellOf(p.x, p.y, cx, cy);
+  nodes_[std::size_t(i)] = {p.x, p.y, p.radiusM, head_[std::size_t(c)]};
   head_[std::size_t(c)] = i;
 }
 
-bool SpatialGrid::collides(const std::vector<Plant>& plants, double x, double y, double r) const {
+bool SpatialGrid::collides(const std::vector<Plant>&, double x, double y, double r) const {
   int cx, cy;
   cellOf(x, y, cx, cy);
   // Float like the plants themselves: 1 mm at 10 km, far below any radius.
   const float fx = float(x), fy = float(y), fr = float(r);
   auto hit = [&](int xx, int yy) {
-    for (std::int32_t i = head_[slot(xx, yy)]; i >= 0; i = next_[std::size_t(i)]) {
-      const Plant& p = plants[std::size_t(i)];
-      const float ddx = p.x - fx, ddy = p.y - fy, rr = p.radiusM + fr;
+    for (std::int32_t i = head_[slot(xx, yy)]; i >= 0; i = nodes_[std::size_t(i)].next) {
+      const Node& p = nodes_[std::size_t(i)];
+      const float ddx = p.x - fx, ddy = p.y - fy, rr = p.r + fr;
       if (ddx * ddx + ddy * ddy < rr * rr) return true;
     }
     return false;

@@ -10,6 +10,8 @@ namespace macchia::scatter {
 
 // A uniform grid of cells (4 x the largest radius) over the extent, each a
 // linked list of plant indices: a collision query visits 2 x 2 cells, O(1).
+// The lists' nodes hold the discs themselves: a query walks one array, not
+// the plants and a link array in turn (two cache misses a hop instead of one).
 class SpatialGrid {
 public:
   SpatialGrid(const geo::GridSpec& extent, double maxRadiusM, std::size_t capacity);
@@ -30,8 +32,12 @@ private:
   }
   double x0_, y1_, cell_;
   int nx_, ny_, bx_;
+  struct Node {
+    float x, y, r;
+    std::int32_t next;
+  };
   std::vector<std::int32_t> head_;
-  std::unique_ptr<std::int32_t[]> next_;
+  std::unique_ptr<Node[]> nodes_;
 };
 
 } // namespace macchia::scatter

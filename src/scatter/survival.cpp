@@ -1,23 +1,41 @@
 #include "scatter/survival.hpp"
 
 #include "scatter/collision_scatter.hpp"
+#include "scatter/huge_pages.hpp"
 #include "scatter/random.hpp"
 #include "scatter/spatial_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 namespace macchia::scatter {
 
 namespace {
+// Everything the ranking looks at, inline: the sort touches no other memory.
 struct Candidate {
   float viability;
-  std::uint8_t isSeed;
+  std::uint8_t age, isSeed;
   std::uint32_t index; // into the combined list
 };
+// Buffers live across iterations: on a VM a fresh 100 MB allocation costs a
+// page fault per 4 KB, more than the work done in it.
+template <class T> void reserveLarge(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() >= n) return;
+  std::vector<T> bigger;
+  bigger.reserve(n + n / 4);
+  adviseHugePages(bigger.data(), bigger.capacity() * sizeof(T));
+  bigger.insert(bigger.end(), v.begin(), v.end());
+  v.swap(bigger);
+}
+template <class T> void sized(std::vector<T>& v, std::size_t n) {
+  reserveLarge(v, n);
+  v.resize(n);
+}
 } // namespace
 
 std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<SpeciesDef>& species,
@@ -32,39 +50,26 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
       maxRadius = std::max(maxRadius, s.radiusM);
       maxSeeds = std::max(maxSeeds, s.kind == SpeciesKind::Rock ? 0 : s.seedsPerIteration);
     }
+  // A plant's weight where it stands, sampled once in its life (plants do not move).
+  std::vector<double> weight(plants.size()), allWeight, seedWeight;
+  std::vector<Plant> all, seeds, next;
+  std::vector<std::uint8_t> seedOk;
+  std::vector<Candidate> order;
+  std::unique_ptr<SpatialGrid> grid;
+  std::size_t gridCapacity = 0;
+  tbb::parallel_for(std::size_t(0), plants.size(), [&](std::size_t i) {
+    weight[i] = field.weight(plants[i].species, plants[i].x, plants[i].y);
+  });
   SurvivalStats st;
   for (int it = 0; it < settings.iterations; ++it) {
     const std::size_t n = plants.size();
-    // 1. Seeds, into fixed slots per plant (then compacted in order).
-    std::vector<Plant> seeds(n * std::size_t(maxSeeds));
-    std::vector<std::uint8_t> seedOk(seeds.size(), 0);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-      const Plant& p = plants[i];
-      const SpeciesDef& s = species[p.species];
-      if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) return;
-      Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), i));
-      for (int k = 0; k < s.seedsPerIteration; ++k) {
-        const double a = 2 * M_PI * rng.uniform(), r = s.seedRadiusM * std::sqrt(rng.uniform());
-        const std::uint32_t bits = rng.next();
-        const double x = p.x + r * std::cos(a), y = p.y + r * std::sin(a);
-        const std::size_t slot = i * std::size_t(maxSeeds) + std::size_t(k);
-        if (!field.inside(x, y) || !field.onLand(x, y) || field.weight(p.species, x, y) <= 0)
-          continue;
-        seeds[slot] = makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits);
-        seedOk[slot] = 1;
-      }
-    });
-    std::size_t dropped = 0, kept = 0;
+    // 1. Age and grow; the old die.
+    all.clear();
+    allWeight.clear();
+    reserveLarge(all, n * std::size_t(1 + maxSeeds));
+    reserveLarge(allWeight, all.capacity());
     for (std::size_t i = 0; i < n; ++i) {
-      const SpeciesDef& s = species[plants[i].species];
-      if (s.kind != SpeciesKind::Rock && plants[i].age >= s.maturityAge)
-        dropped += std::size_t(s.seedsPerIteration);
-    }
-
-    // 2. Age and grow; the old die.
-    std::vector<Plant> all;
-    all.reserve(n + seeds.size());
-    for (Plant p : plants) {
+      Plant p = plants[i];
       const SpeciesDef& s = species[p.species];
       if (s.kind != SpeciesKind::Rock) {
         p.age = std::uint8_t(std::min(255, p.age + 1));
@@ -75,49 +80,94 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
         p.radiusM = float(std::min(s.radiusM, p.radiusM + s.growth * s.radiusM));
       }
       all.push_back(p);
+      allWeight.push_back(weight[i]);
     }
     const std::size_t existing = all.size();
-    for (std::size_t i = 0; i < seeds.size(); ++i)
-      if (seedOk[i]) all.push_back(seeds[i]), ++kept;
-    st.seedsDropped += dropped;
-    st.seedsOffArea += dropped - kept;
-
-    // 3. Competition, greedily by viability.
-    std::vector<Candidate> order(all.size());
-    tbb::parallel_for(std::size_t(0), all.size(), [&](std::size_t i) {
-      const Plant& p = all[i];
-      const SpeciesDef& s = species[p.species];
-      const float v =
-          s.kind == SpeciesKind::Rock
-              ? std::numeric_limits<float>::infinity()
-              : float(field.weight(p.species, p.x, p.y) * (0.25 + 0.75 * p.radiusM / s.radiusM));
-      order[i] = {v, std::uint8_t(i >= existing), std::uint32_t(i)};
-    });
-    tbb::parallel_sort(order.begin(), order.end(), [&](const Candidate& a, const Candidate& b) {
-      if (a.viability != b.viability) return a.viability > b.viability;
-      if (all[a.index].age != all[b.index].age) return all[a.index].age > all[b.index].age;
-      return a.index < b.index;
-    });
-    // Free places per region: capacity minus the plants already there.
+    // Free places per region: capacity minus the plants already there. It only
+    // falls, so a seed landing where there is none can never take root.
     std::vector<std::int64_t> free(capacity.begin(), capacity.end());
     for (std::size_t i = 0; i < existing; ++i)
       --free[std::size_t(regions.indexOf(all[i].x, all[i].y))];
-    std::vector<Plant> next;
-    next.reserve(all.size());
-    SpatialGrid grid(field.extent, maxRadius, all.size());
+
+    // 2. Seeds from the plants as they were, into fixed slots per plant (then
+    // compacted in order); a seed is tested where it lands.
+    sized(seeds, n * std::size_t(maxSeeds));
+    sized(seedWeight, seeds.size());
+    sized(seedOk, seeds.size()); // 1 took, 2 off the area, 3 no room, 0 no seed
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, seedOk.size(), 1 << 16), [&](auto r) {
+      std::fill(seedOk.begin() + std::ptrdiff_t(r.begin()),
+                seedOk.begin() + std::ptrdiff_t(r.end()), std::uint8_t(0));
+    });
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+      const Plant& p = plants[i];
+      const SpeciesDef& s = species[p.species];
+      if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) return;
+      Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), i));
+      for (int k = 0; k < s.seedsPerIteration; ++k) {
+        const double a = 2 * M_PI * rng.uniform(), r = s.seedRadiusM * std::sqrt(rng.uniform());
+        const std::uint32_t bits = rng.next();
+        const double x = p.x + r * std::cos(a), y = p.y + r * std::sin(a);
+        const std::size_t slot = i * std::size_t(maxSeeds) + std::size_t(k);
+        seedOk[slot] = 2;
+        if (!field.inside(x, y)) continue;
+        if (free[std::size_t(regions.indexOf(x, y))] <= 0) {
+          seedOk[slot] = 3;
+          continue;
+        }
+        if (!field.onLand(x, y)) continue;
+        const double w = field.weight(p.species, x, y);
+        if (w <= 0) continue;
+        seeds[slot] = makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits);
+        seedWeight[slot] = w;
+        seedOk[slot] = 1;
+      }
+    });
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      if (!seedOk[i]) continue;
+      ++st.seedsDropped;
+      if (seedOk[i] == 2) ++st.seedsOffArea;
+      if (seedOk[i] == 3) ++st.seedsWithoutRoom;
+      if (seedOk[i] == 1) all.push_back(seeds[i]), allWeight.push_back(seedWeight[i]);
+    }
+
+    // 3. Competition, greedily by viability.
+    sized(order, all.size());
+    tbb::parallel_for(std::size_t(0), all.size(), [&](std::size_t i) {
+      const Plant& p = all[i];
+      const SpeciesDef& s = species[p.species];
+      const float v = s.kind == SpeciesKind::Rock
+                          ? std::numeric_limits<float>::infinity()
+                          : float(allWeight[i] * (0.25 + 0.75 * p.radiusM / s.radiusM));
+      order[i] = {v, p.age, std::uint8_t(i >= existing), std::uint32_t(i)};
+    });
+    tbb::parallel_sort(order.begin(), order.end(), [](const Candidate& a, const Candidate& b) {
+      if (a.viability != b.viability) return a.viability > b.viability;
+      if (a.age != b.age) return a.age > b.age;
+      return a.index < b.index;
+    });
+    next.clear();
+    reserveLarge(next, all.size());
+    weight.clear();
+    if (!grid || gridCapacity < all.size()) {
+      gridCapacity = all.size() + all.size() / 4;
+      grid = std::make_unique<SpatialGrid>(field.extent, maxRadius, gridCapacity);
+    } else {
+      grid->clear();
+    }
     for (const Candidate& c : order) {
       const Plant& p = all[c.index];
       const std::size_t region = std::size_t(regions.indexOf(p.x, p.y));
       if (c.isSeed && free[region] <= 0) continue; // no room left here
-      if (grid.collides(next, p.x, p.y, p.radiusM)) {
+      if (grid->collides(next, p.x, p.y, p.radiusM)) {
         if (!c.isSeed) ++st.diedInCompetition;
         continue;
       }
       if (c.isSeed) --free[region];
       next.push_back(p);
-      grid.insert(next, std::int32_t(next.size() - 1));
+      weight.push_back(allWeight[c.index]);
+      grid->insert(next, std::int32_t(next.size() - 1));
     }
-    plants = std::move(next); // viability order: deterministic, so are the next streams
+    plants.swap(next); // viability order: deterministic, so are the next streams
   }
   if (stats) *stats = st;
   return plants;

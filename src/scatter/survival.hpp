@@ -12,16 +12,18 @@ struct SurvivalSettings {
 };
 
 struct SurvivalStats {
-  std::size_t seedsDropped = 0, seedsOffArea = 0, diedInCompetition = 0, diedOfAge = 0;
+  std::size_t seedsDropped = 0, seedsOffArea = 0, seedsWithoutRoom = 0, diedInCompetition = 0,
+              diedOfAge = 0;
 };
 
 // The survival (ecosystem) simulation after Lane & Prusinkiewicz (2002) and
 // Deussen et al. (1998). Each iteration:
 //  1. every plant at or past its maturity age drops seeds_per_iteration seeds at
 //     uniform random points within its seeding radius; a seed off the terrain,
-//     in the sea, or where its species' weight is 0 is removed;
+//     in a region with no free place left, in the sea, or where its species'
+//     weight is 0 is removed;
 //  2. every plant ages by one and grows by `growth` of its full radius; plants
-//     past their maximum age die;
+//     past their maximum age die (computed first: it sets the free places);
 //  3. competition: plants that overlap (by current radius) fight, and the less
 //     viable dies. Viability = weight at the plant's spot x (0.25 + 0.75 x
 //     radius / full radius): a strong spot and a large (old) plant win; ties

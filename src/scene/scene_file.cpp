@@ -5,6 +5,8 @@
 #include "scene/scene_table.hpp"
 #include "scene/weights_reader.hpp"
 
+#include <algorithm>
+
 namespace macchia {
 
 namespace {
@@ -331,7 +333,7 @@ void readScatter(TomlTable& top, Scene& s) {
   auto& sc = s.scatter;
   if (auto t = top.optTable("scatter")) {
     sc.regionM = t->number("region_m", sc.regionM);
-    t->requireRange("region_m", sc.regionM, 8.0, 100000.0);
+    t->requireRange("region_m", sc.regionM, 8.0, 1024.0);
     sc.grassCellM = t->number("grass_cell_m", sc.grassCellM);
     t->requireRange("grass_cell_m", sc.grassCellM, 0.05, 1000.0);
     sc.grassDensity = t->number("grass_density", sc.grassDensity);
@@ -413,6 +415,11 @@ void readScatter(TomlTable& top, Scene& s) {
     sc.species.push_back(std::move(sp));
   }
   if (sc.species.size() > 250) top.fail("species", "at most 250 species");
+  const auto grassCount = std::count_if(sc.species.begin(), sc.species.end(),
+                                        [](const SpeciesSpec& p) { return !p.def.highCover(); });
+  if (grassCount > 16)
+    top.fail("species", "at most 16 grass species (grass.bin holds 4 bits of species); got " +
+                            std::to_string(grassCount));
   // Regions of one scatter pass must not reach each other (collision_scatter.hpp).
   if (sc.regionM < 8.0 * maxRadius)
     top.fail("scatter", "scatter.region_m (" + std::to_string(sc.regionM) +

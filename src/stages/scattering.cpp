@@ -12,6 +12,20 @@ namespace {
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
+// A stable counting sort by region.
+std::vector<scatter::Plant> byRegion(std::vector<scatter::Plant> plants,
+                                     const scatter::RegionGrid& regions) {
+  std::vector<std::size_t> at(std::size_t(regions.count()) + 1, 0);
+  std::vector<std::uint32_t> region(plants.size());
+  for (std::size_t i = 0; i < plants.size(); ++i)
+    ++at[(region[i] = std::uint32_t(regions.indexOf(plants[i].x, plants[i].y))) + 1];
+  for (std::size_t r = 1; r < at.size(); ++r)
+    at[r] += at[r - 1];
+  std::vector<scatter::Plant> out(plants.size());
+  for (std::size_t i = 0; i < plants.size(); ++i)
+    out[at[region[i]]++] = plants[i];
+  return out;
+}
 } // namespace
 
 std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options,
@@ -75,6 +89,9 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     out.plants = scatter::simulateSurvival(field, defs, std::move(start), regions, capacity,
                                            {sc.survivalIterations}, geo::mix64(seed + 2),
                                            &out.survivalStats);
+    // Region order, as the collision scatter gives it: the files keep
+    // neighbours together and the renderer reads a region in one piece.
+    out.plants = byRegion(std::move(out.plants), regions);
     out.survivalSeconds = since(t);
   } else {
     out.plants = out.collisionOnly;

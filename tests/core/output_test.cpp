@@ -142,7 +142,7 @@ TEST(Output, aWriteFailingPartWayIsExit3AndLeavesNoOutput) {
   const fs::path dir = test::freshDir("output_write_fails");
   const fs::path scene = test::writeSampleScene(dir / "scene", true);
   std::set<std::string> failed;
-  // Limits that stop, first, a GeoTIFF, a PNG, the CSV and the GeoJSON.
+  // Limits that stop, first, a GeoTIFF, a PNG, then the larger cover files.
   for (const char* limit : {"3000", "50000", "200000", "12000000"}) {
     const fs::path out = dir / (std::string("out-") + limit);
     const auto r = test::runMacchiaUnder(
@@ -156,7 +156,13 @@ TEST(Output, aWriteFailingPartWayIsExit3AndLeavesNoOutput) {
         fs::path(r.err.substr(at + 13, r.err.find(' ', at + 13) - at - 13)).extension().string());
     EXPECT_FALSE(fs::exists(out)) << limit;
   }
-  EXPECT_EQ(failed, (std::set<std::string>{".tif", ".png", ".csv", ".geojson"}));
+  // The plant inventory is written beside the rest: which file meets the limit
+  // first past 200 kB depends on timing; each is named with the OS error.
+  EXPECT_TRUE(failed.count(".tif") && failed.count(".png")) << ::testing::PrintToString(failed);
+  for (const auto& e : failed)
+    EXPECT_TRUE((std::set<std::string>{".tif", ".png", ".bin", ".csv", ".geojson", ".gpkg", ".glb"})
+                    .count(e))
+        << e;
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
 }

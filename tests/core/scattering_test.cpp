@@ -9,6 +9,7 @@
 
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ogrsf_frmts.h>
 
@@ -31,13 +32,16 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
   std::vector<std::string> names;
   const auto grass = scatter::readGrassFile((sampleBuild() / "grass.bin").string(), &names);
   const Scene scene = loadScene(test::sampleScene());
-  ASSERT_EQ(names.size(), scene.scatter.species.size());
+  std::size_t grassSpecies = 0;
+  for (const auto& s : scene.scatter.species)
+    grassSpecies += s.def.highCover() ? 0 : 1;
+  ASSERT_EQ(names.size(), grassSpecies); // grass.bin names its grass species only
   std::map<std::string, std::size_t> counted;
   for (const auto& r : rows)
     ++counted[r.species];
   for (const auto& region : grass.perRegion)
     for (const auto& g : region)
-      ++counted[names[g.species]];
+      ++counted[names.at(std::size_t(g.grassIndex()))];
   for (const auto& s : scene.scatter.species)
     EXPECT_EQ(counted[s.def.name], j["plants"][s.def.name].get<std::size_t>()) << s.def.name;
   EXPECT_GT(rows.size(), 50000u);       // maquis on the Carmel
@@ -59,6 +63,33 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
   ASSERT_TRUE(ds);
   ASSERT_TRUE(ds->GetLayer(0)->GetSpatialRef());
   EXPECT_EQ(std::size_t(ds->GetLayer(0)->GetFeatureCount()), rows.size());
+  GDALClose(ds);
+
+  // plants.gpkg: every plant, WGS 84, spatially indexed, species names in a coded domain.
+  ds = GDALDataset::Open((sampleBuild() / "plants.gpkg").c_str(), GDAL_OF_VECTOR);
+  ASSERT_TRUE(ds);
+  OGRLayer* layer = ds->GetLayerByName("plants");
+  ASSERT_TRUE(layer);
+  ASSERT_TRUE(layer->GetSpatialRef());
+  EXPECT_EQ(layer->GetSpatialRef()->GetEPSGGeogCS(), 4326);
+  EXPECT_EQ(std::size_t(layer->GetFeatureCount()), rows.size());
+  OGRLayer* idx = ds->ExecuteSQL("SELECT HasSpatialIndex('plants', 'geom')", nullptr, nullptr);
+  ASSERT_TRUE(idx);
+  std::unique_ptr<OGRFeature> hasIndex(idx->GetNextFeature());
+  EXPECT_EQ(hasIndex->GetFieldAsInteger(0), 1);
+  ds->ReleaseResultSet(idx);
+  const auto* domain = dynamic_cast<const OGRCodedFieldDomain*>(ds->GetFieldDomain("species"));
+  ASSERT_TRUE(domain);
+  std::map<std::string, std::string> codes;
+  for (const OGRCodedValue* v = domain->GetEnumeration(); v->pszCode; ++v)
+    codes[v->pszCode] = v->pszValue ? v->pszValue : "";
+  // Per species, the same counts as plants.csv.
+  std::map<std::string, std::size_t> inGpkg;
+  layer->ResetReading();
+  for (auto& f : *layer)
+    ++inGpkg[codes[f->GetFieldAsString("species")]];
+  for (const auto& s : scene.scatter.species)
+    if (s.def.highCover()) EXPECT_EQ(inGpkg[s.def.name], counted[s.def.name]) << s.def.name;
   GDALClose(ds);
 }
 
@@ -89,7 +120,7 @@ TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
       if (++checked % 7) continue;
       const auto p = sc->grass.position(r, g);
       ASSERT_FALSE(seaAt(p[0], p[1]));
-      ASSERT_GT(geo::sampleBilinear(w[g.species], p[0], p[1]), 0.0);
+      ASSERT_GT(geo::sampleBilinear(w[std::size_t(sc->grass.speciesOf(g))], p[0], p[1]), 0.0);
     }
   // Rocks only on slopes of 12° and more (their slope factor), up to the weight grid's
   // interpolation.

@@ -1,5 +1,5 @@
 // The bundle reader: a copy of the sample bundle with one of its files replaced
-// by the input (report.json, the grass file, plants.csv, species.json, the
+// by the input (report.json, the grass and plant files, species.json, the
 // terrain glTF, a splat map) -> a bundle, or a clear error.
 #include "bundle/bundle.hpp"
 #include "fuzz_support.hpp"
@@ -18,7 +18,7 @@ const fs::path& copy() {
   }();
   return dir;
 }
-const char* kFiles[] = {"report.json",  "grass.bin",   "plants.csv",
+const char* kFiles[] = {"report.json",  "grass.bin",   "plants.bin",
                         "species.json", "terrain.glb", "splat_0.png"};
 } // namespace
 

@@ -96,7 +96,7 @@ TEST(GrassGrid, rouletteFrequenciesMatchTheWeights) {
   std::array<double, 3> n{};
   for (const auto& r : g.perRegion)
     for (const auto& gi : r)
-      ++n[gi.species];
+      ++n[std::size_t(g.speciesOf(gi))];
   const double total = n[0] + n[1] + n[2];
   EXPECT_EQ(total, 400.0 * 300.0); // the weights sum to 1: no "no grass" share
   const double expected[3] = {0.2 * total, 0.3 * total, 0.5 * total};
