@@ -329,3 +329,18 @@ SceneBundle loadBundle(const fs::path& dir) {
 }
 
 } // namespace macchia::bundle
+
+namespace macchia::bundle {
+
+SceneBundle openBundle(const fs::path& dir) {
+  auto reader = std::make_shared<BundleReader>(dir);
+  reader->terrainTiles();
+  // The cover files' headers and indexes are checked now, not mid-frame.
+  if (reader->hasCover()) (void)reader->grassSpecies();
+  SceneBundle b = reader->header();
+  b.tiles = std::move(reader->files_->tiles); // the reader's copy is not used again
+  b.cover = std::move(reader);
+  return b;
+}
+
+} // namespace macchia::bundle

@@ -41,6 +41,8 @@ struct SpeciesInfo {
   std::string model;       // model archetype, or "grass"
 };
 
+class BundleReader;
+
 struct SceneBundle {
   std::filesystem::path dir;
   geo::LocalFrame frame = geo::LocalFrame::enu(0, 0);
@@ -56,6 +58,9 @@ struct SceneBundle {
   std::vector<SpeciesInfo> species;
   scatter::GrassField grass;
   std::vector<scatter::PlacedPlant> plants; // region by region (plants.bin order)
+  // openBundle: grass and plants stay on disk, read region by region from here
+  // (grass and plants above are empty).
+  std::shared_ptr<const BundleReader> cover;
   std::size_t triangles(int lod) const;
   // The drawn terrain (LOD 0 of the tiles, over the DEM where no tile is), with
   // the shore distance as its sea test: what cameras and walks stand on. Built
@@ -104,6 +109,7 @@ public:
 
 private:
   friend SceneBundle loadBundle(const std::filesystem::path& dir);
+  friend SceneBundle openBundle(const std::filesystem::path& dir);
   void openCover() const;
   struct Files;
   SceneBundle header_;
@@ -112,10 +118,14 @@ private:
   std::shared_ptr<Files> files_;
 };
 
-// The whole bundle at once (what the renderer draws today): DIR's report.json,
-// terrain.glb, the splat and colour maps, textures/, dem_local.tif,
-// shore_distance.tif and the cover. Throws InputError naming a missing or
-// broken file.
+// The whole bundle at once: DIR's report.json, terrain.glb, the splat and
+// colour maps, textures/, dem_local.tif, shore_distance.tif and the cover.
+// Throws InputError naming a missing or broken file.
 SceneBundle loadBundle(const std::filesystem::path& dir);
+
+// The same but the cover: grass and plants stay on disk and the renderer pages
+// them in by distance through `cover` (what render, walk and the viewer use:
+// an island's 30 M instances are never all in memory).
+SceneBundle openBundle(const std::filesystem::path& dir);
 
 } // namespace macchia::bundle

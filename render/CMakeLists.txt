@@ -21,6 +21,7 @@ add_library(macchia_render STATIC
   renderer.cpp
   cover_selection.cpp
   cover_renderer.cpp
+  region_pager.cpp
   ${SHADER_HEADER}
 )
 target_include_directories(macchia_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

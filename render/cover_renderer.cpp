@@ -3,6 +3,7 @@
 #include "geo/noise.hpp"
 #include "models/plant_models.hpp"
 #include "render/gl_util.hpp"
+#include "render/region_pager.hpp"
 #include "render/shader_sources.hpp"
 
 #include <cmath>
@@ -21,15 +22,25 @@ std::string fragSrc(const char* body) {
          shaders::kDither + body;
 }
 constexpr int kImpostor = 128;
+
+// A grass region on the GPU: its instances (x, y, scale, layer as floats).
+struct GrassRegionGpu {
+  GlObject vao, instances;
+  GLsizei count = 0;
+  std::size_t bytes = 0;
+};
 } // namespace
 
 struct CoverRenderer::Gpu {
   GlObject grassProg, plantProg, impostorProg;
   GLuint height = 0;
   glm::vec4 rect;
-  // Grass: every instance in one buffer, region by region.
-  GlObject grassVao, grassQuad, grassInstances, grassTextures;
-  std::vector<GLuint> regionFirst, regionCount;
+  // The cover near the camera, paged in region by region.
+  std::unique_ptr<RegionPager> pager;
+  std::vector<int> grassSpecies;          // grass index -> species index
+  std::map<int, GrassRegionGpu> grassGpu; // regions within the grass distance
+  GlObject grassQuad, grassTextures;
+  bool hasGrass = false;
   std::vector<int> grassLayerOf; // species index -> texture layer
   std::vector<glm::vec2> heightRange;
   double groundMin = 0, groundMax = 0;
@@ -47,8 +58,9 @@ struct CoverRenderer::Gpu {
 };
 
 CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
-                             const glm::vec4& rect)
+                             const glm::vec4& rect, bool streaming)
     : scene_(scene)
+    , streaming_(streaming)
     , gpu_(std::make_unique<Gpu>()) {
   auto& g = *gpu_;
   g.height = heightTexture;
@@ -79,38 +91,48 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
   glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
   glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
   if (!textures.empty()) {
-    std::vector<float> inst;
-    inst.reserve(scene.grass.total() * 4);
-    for (int r = 0; r < scene.grass.regions.count(); ++r) {
-      g.regionFirst.push_back(GLuint(inst.size() / 4));
-      for (const auto& gi : scene.grass.perRegion[std::size_t(r)]) {
-        const auto p = scene.grass.position(r, gi);
-        const int s = scene.grass.speciesOf(gi);
-        const int layer =
-            s >= 0 && std::size_t(s) < g.grassLayerOf.size() ? g.grassLayerOf[std::size_t(s)] : -1;
-        if (layer < 0) continue;
-        inst.insert(inst.end(), {float(p[0]), float(p[1]), gi.scale(), float(layer)});
-      }
-      g.regionCount.push_back(GLuint(inst.size() / 4) - g.regionFirst.back());
-    }
-    g.grassVao = makeVertexArray();
-    g.grassInstances = makeBuffer();
-    glBindVertexArray(g.grassVao.id());
-    glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
-    glBindBuffer(GL_ARRAY_BUFFER, g.grassInstances.id());
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(inst.size() * 4), inst.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 16, nullptr);
-    glVertexAttribDivisor(1, 1);
-    glBindVertexArray(0);
+    g.hasGrass = true;
     std::vector<const std::uint8_t*> layers;
     for (const auto& t : textures)
       layers.push_back(t.pixels.data());
     g.grassTextures = textureArray(textures[0].width, textures[0].height, layers, 4, true);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
+  // --- the cover near the camera: from the bundle's files, or from memory ---
+  if (scene.cover) {
+    g.grassSpecies = scene.cover->grassSpecies();
+    const auto reader = scene.cover;
+    g.pager = std::make_unique<RegionPager>(
+        reader->regions(), settings.maxDistanceM,
+        [reader](int r) {
+          return RegionCover{reader->grass(r), reader->plants(r)};
+        },
+        streaming);
+  } else {
+    g.grassSpecies = scene.grass.species;
+    // loadBundle's plants come region by region: each region is a range.
+    const scatter::RegionGrid& rg = scene.grass.regions.count() > 0
+                                        ? scene.grass.regions
+                                        : scatter::RegionGrid::over(scene.grid, 128.0);
+    auto first = std::make_shared<std::vector<std::size_t>>(std::size_t(rg.count()) + 1, 0);
+    for (const auto& p : scene.plants)
+      ++(*first)[std::size_t(rg.indexOf(p.x, p.y)) + 1];
+    for (std::size_t r = 1; r < first->size(); ++r)
+      (*first)[r] += (*first)[r - 1];
+    const SceneBundle* s = &scene;
+    g.pager = std::make_unique<RegionPager>(
+        rg, settings.maxDistanceM,
+        [s, first](int r) {
+          RegionCover c;
+          if (std::size_t(r) < s->grass.perRegion.size())
+            c.grass = s->grass.perRegion[std::size_t(r)];
+          c.plants.assign(s->plants.begin() + std::ptrdiff_t((*first)[std::size_t(r)]),
+                          s->plants.begin() + std::ptrdiff_t((*first)[std::size_t(r) + 1]));
+          return c;
+        },
+        false);
   }
 
   // --- high cover: models at 3 LODs + an impostor baked from LOD 0 ---
@@ -211,44 +233,81 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
     glUniform1i(uniform(p, "uHeight"), 5);
   };
 
+  auto uploadGrass = [&](int region, const std::vector<scatter::GrassInstance>& grass) {
+    const scatter::RegionGrid& rg = g.pager->regions();
+    const double step = rg.regionM / scatter::GrassInstance::kSteps;
+    const double x0 = rg.x0(region % rg.cols), y1 = rg.y1(region / rg.cols);
+    std::vector<float> inst;
+    inst.reserve(grass.size() * 4);
+    for (const auto& gi : grass) {
+      const int k = gi.grassIndex();
+      const int s = std::size_t(k) < g.grassSpecies.size() ? g.grassSpecies[std::size_t(k)] : -1;
+      const int layer =
+          s >= 0 && std::size_t(s) < g.grassLayerOf.size() ? g.grassLayerOf[std::size_t(s)] : -1;
+      if (layer < 0) continue;
+      inst.insert(inst.end(), {float(x0 + (gi.u() + 0.5) * step), float(y1 - (gi.v() + 0.5) * step),
+                               gi.scale(), float(layer)});
+    }
+    GrassRegionGpu out;
+    out.count = GLsizei(inst.size() / 4);
+    out.bytes = inst.size() * sizeof(float);
+    out.vao = makeVertexArray();
+    out.instances = makeBuffer();
+    glBindVertexArray(out.vao.id());
+    glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, out.instances.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(inst.size() * 4), inst.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 16, nullptr);
+    glVertexAttribDivisor(1, 1);
+    glBindVertexArray(0);
+    return out;
+  };
+
+  // The regions within reach: read now (offscreen) or as they come (streaming).
+  g.pager->setReach(std::max(settings.maxDistanceM, settings.grassDistanceM));
+  g.pager->update(cam.x, cam.y);
+  if (!streaming_) g.pager->wait();
+  const auto& resident = g.pager->resident();
+
   // High cover: per plant its LOD(s), then one instanced draw per (species, LOD).
   const int levels = 4; // three meshes and the impostor
   std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
                                                     std::vector<std::vector<float>>(levels));
-  lastChoices.assign(scene_.plants.size(), {});
   st.instancesPerLod.assign(levels, 0);
   const glm::dmat4 m = glm::transpose(vp);
   const glm::dvec4 planes[5] = {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] - m[2]};
-  for (std::size_t i = 0; i < scene_.plants.size(); ++i) {
-    const auto& p = scene_.plants[i];
-    const int sp = p.species;
-    if (sp < 0 || std::size_t(sp) >= g.highOf.size() || g.highOf[std::size_t(sp)] < 0) continue;
-    const glm::dvec3 c(p.x, p.y, p.z + 0.5 * p.heightM);
-    const double r = std::max(p.radiusM, 0.5 * p.heightM) + 1.0;
-    bool visible = true;
-    for (const auto& pl : planes)
-      if (pl.x * c.x + pl.y * c.y + pl.z * c.z + pl.w < -r * glm::length(glm::dvec3(pl)))
-        visible = false;
-    if (!visible) continue;
-    const double d = glm::length(c - cam);
-    const LodChoice ch = chooseLod(d, p.heightM, levels, settings);
-    lastChoices[i] = ch;
-    auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
-    const float scale = float(std::max(0.05, p.heightM / gs.heightM));
-    const float rot = float(p.rotationDeg * M_PI / 180.0);
-    if (ch.lodA >= 0 && ch.fadeA > 0) {
-      inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].insert(
-          inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].end(),
-          {float(p.x), float(p.y), scale, rot, ch.fadeA});
-      ++st.instancesPerLod[std::size_t(ch.lodA)];
+  for (const auto& [region, cover] : resident)
+    for (const scatter::PlacedPlant& p : cover->plants) {
+      const int sp = p.species;
+      if (sp < 0 || std::size_t(sp) >= g.highOf.size() || g.highOf[std::size_t(sp)] < 0) continue;
+      const glm::dvec3 c(p.x, p.y, p.z + 0.5 * p.heightM);
+      const double r = std::max(p.radiusM, 0.5 * p.heightM) + 1.0;
+      bool visible = true;
+      for (const auto& pl : planes)
+        if (pl.x * c.x + pl.y * c.y + pl.z * c.z + pl.w < -r * glm::length(glm::dvec3(pl)))
+          visible = false;
+      if (!visible) continue;
+      const double d = glm::length(c - cam);
+      const LodChoice ch = chooseLod(d, p.heightM, levels, settings);
+      auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
+      const float scale = float(std::max(0.05, p.heightM / gs.heightM));
+      const float rot = float(p.rotationDeg * M_PI / 180.0);
+      if (ch.lodA >= 0 && ch.fadeA > 0) {
+        inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].insert(
+            inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].end(),
+            {float(p.x), float(p.y), scale, rot, ch.fadeA});
+        ++st.instancesPerLod[std::size_t(ch.lodA)];
+      }
+      if (ch.lodB >= 0 && ch.fadeB > 0) {
+        inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].insert(
+            inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].end(),
+            {float(p.x), float(p.y), scale, rot, -ch.fadeB});
+        ++st.instancesPerLod[std::size_t(ch.lodB)];
+      }
     }
-    if (ch.lodB >= 0 && ch.fadeB > 0) {
-      inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].insert(
-          inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].end(),
-          {float(p.x), float(p.y), scale, rot, -ch.fadeB});
-      ++st.instancesPerLod[std::size_t(ch.lodB)];
-    }
-  }
   std::vector<float> all;
   std::vector<std::vector<std::pair<GLuint, GLsizei>>> ranges(
       g.high.size(), std::vector<std::pair<GLuint, GLsizei>>(levels));
@@ -296,10 +355,20 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
     }
   }
 
-  // Grass: whole regions, by one distance and one frustum test each.
-  if (g.grassVao.id()) {
-    const auto regions =
-        visibleGrassRegions(scene_.grass.regions, cam, vp, g.groundMin, g.groundMax, settings);
+  // Grass: whole regions, by one distance and one frustum test each; a
+  // region's instances go to the GPU when it first shows and leave when it is
+  // out of reach.
+  if (g.hasGrass) {
+    const auto& rg = g.pager->regions();
+    const auto regions = visibleGrassRegions(rg, cam, vp, g.groundMin, g.groundMax, settings);
+    for (auto it = g.grassGpu.begin(); it != g.grassGpu.end();)
+      if (!resident.count(it->first) ||
+          std::hypot(rg.x0(it->first % rg.cols) + 0.5 * rg.regionM - cam.x,
+                     rg.y1(it->first / rg.cols) - 0.5 * rg.regionM - cam.y) >
+              1.25 * settings.grassDistanceM + rg.regionM)
+        it = g.grassGpu.erase(it);
+      else
+        ++it;
     bindHeight(g.grassProg.id());
     const GLuint gp = g.grassProg.id();
     glUniform2fv(uniform(gp, "uHeightRange"), GLsizei(g.heightRange.size()),
@@ -309,15 +378,26 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
     glActiveTexture(GL_TEXTURE7);
     glBindTexture(GL_TEXTURE_2D_ARRAY, g.grassTextures.id());
     glUniform1i(uniform(gp, "uGrass"), 7);
-    glBindVertexArray(g.grassVao.id());
     for (int r : regions) {
-      const GLsizei n = GLsizei(g.regionCount[std::size_t(r)]);
+      const auto res = resident.find(r);
+      if (res == resident.end()) continue; // not read yet (streaming)
+      auto gpu = g.grassGpu.find(r);
+      if (gpu == g.grassGpu.end())
+        gpu = g.grassGpu.emplace(r, uploadGrass(r, res->second->grass)).first;
+      const GLsizei n = gpu->second.count;
       if (!n) continue;
-      glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, n, g.regionFirst[std::size_t(r)]);
+      glBindVertexArray(gpu->second.vao.id());
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
       ++st.grassRegions;
       st.billboards += std::size_t(n);
     }
   }
+  const PagerStats ps = g.pager->stats();
+  st.residentRegions = ps.resident;
+  st.pendingRegions = ps.pending;
+  st.residentBytes = ps.bytes;
+  for (const auto& [r, gpu] : g.grassGpu)
+    st.grassGpuBytes += gpu.bytes;
   glBindVertexArray(0);
   return st;
 }

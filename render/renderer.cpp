@@ -72,7 +72,7 @@ struct Renderer::Gpu {
   GpuTimer timer;
 };
 
-Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
+Renderer::Renderer(const SceneBundle& scene, Lighting lighting, bool streaming)
     : scene_(scene)
     , lighting_(lighting)
     , gpu_(std::make_unique<Gpu>()) {
@@ -189,7 +189,7 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting)
     }
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
     glViewport(vp[0], vp[1], vp[2], vp[3]);
-    gpu_->cover = std::make_unique<CoverRenderer>(scene, gpu_->heightTex.id(), rect);
+    gpu_->cover = std::make_unique<CoverRenderer>(scene, gpu_->heightTex.id(), rect, streaming);
   }
 }
 
@@ -334,6 +334,10 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
     st.grassRegions = cs.grassRegions;
     st.billboards = cs.billboards;
     st.instancesPerLod = cs.instancesPerLod;
+    st.residentRegions = cs.residentRegions;
+    st.pendingRegions = cs.pendingRegions;
+    st.residentBytes = cs.residentBytes;
+    st.grassGpuBytes = cs.grassGpuBytes;
   }
   gpu_->timer.end();
   st.frameMs = gpu_->timer.lastMs(); // an earlier frame's: drawing never waits for the GPU

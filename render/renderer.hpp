@@ -28,6 +28,10 @@ struct FrameStats {
   int grassRegions = 0;                     // grass regions drawn
   std::size_t billboards = 0;               // grass billboards drawn
   std::vector<std::size_t> instancesPerLod; // high cover: meshes LOD 0..2, then the billboard
+  // Paging: cover regions in memory (and still being read), their bytes, and
+  // the grass instance buffers on the GPU.
+  int residentRegions = 0, pendingRegions = 0;
+  std::size_t residentBytes = 0, grassGpuBytes = 0;
 };
 
 // Reversed depth (0 at the far plane, more precision far away): the depth
@@ -40,7 +44,9 @@ inline constexpr float kSkyDepth = 0.0f;
 // `pixelError` pixels, and are culled by the view frustum.
 class Renderer {
 public:
-  explicit Renderer(const SceneBundle& scene, Lighting lighting = {});
+  // `streaming`: the cover is paged in on a background thread and drawn as it
+  // arrives (the viewer); otherwise every frame is complete (offscreen).
+  explicit Renderer(const SceneBundle& scene, Lighting lighting = {}, bool streaming = false);
   ~Renderer();
   // Into the bound framebuffer of the given size.
   FrameStats draw(const CameraPose& camera, int width, int height);

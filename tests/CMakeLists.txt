@@ -140,6 +140,7 @@ macchia_add_test(mesh_tests FIXTURE sample
 
 macchia_add_test(render_tests FIXTURE sample
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
+          render/region_pager_test.cpp
   LIBS macchia::app
   LABELS gl)
 

@@ -49,7 +49,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     if (*noRefine) opt.iterations = 0;
     // The photo is checked before the (slow) bundle is loaded.
     geo::requireRegularFile(*photo, "compare: photo");
-    const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
+    const bundle::SceneBundle bundle = bundle::openBundle(bundleFor(*input));
     const app::CompareResult r = app::comparePhoto(bundle, *photo, opt, *out, *force);
     std::printf("camera: heading %.2f -> %.2f deg, pitch %.2f -> %.2f deg; skyline error %.2f -> "
                 "%.2f px (%dx%d)\n",

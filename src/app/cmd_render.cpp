@@ -30,7 +30,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--sun-azimuth", *sunAz, "Sun azimuth, degrees clockwise from north");
   cmd->add_option("--sun-elevation", *sunEl, "Sun elevation above the horizon, degrees");
   cmd->add_option("-o,--output", *out, "Output PNG");
-  cmd->add_flag("--stats", *stats, "Print frame time, triangles and tiles drawn as JSON");
+  cmd->add_flag("--stats", *stats,
+                "Print frame time, triangles, tiles drawn and the cover paged in as JSON");
   cmd->callback([=, &exitCode] {
     const ImageSize sz = parseSize(*size, "render --size");
     const int w = sz.width, h = sz.height;
@@ -41,7 +42,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     if (std::filesystem::is_directory(*out))
       throw InputError("render -o: " + *out + " is a folder; give the PNG's file name");
     const bundle::CameraRequest r = camera->request();
-    const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
+    const bundle::SceneBundle bundle = bundle::openBundle(bundleFor(*input));
     const bundle::CameraPose pose = bundle::resolveCamera(bundle, r);
     render::Lighting light;
     light.sunAzimuthDeg = *sunAz;
@@ -63,6 +64,10 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                                   {"billboards", img.stats.billboards},
                                   // high cover: meshes LOD 0, 1, 2, then the billboard (impostor)
                                   {"instances_per_lod", img.stats.instancesPerLod},
+                                  // the cover paged in for this view (regions within reach)
+                                  {"resident_regions", img.stats.residentRegions},
+                                  {"resident_bytes", img.stats.residentBytes},
+                                  {"grass_gpu_bytes", img.stats.grassGpuBytes},
                                   {"size", {w, h}}};
       std::printf("%s\n", j.dump().c_str());
     }

@@ -51,7 +51,7 @@ void addWalkCommand(CLI::App& app, int& exitCode) {
     if (*oSize) sz = parseSize(*size, "walk --size");
     const auto fov = camera->fovDeg();
     const auto pitch = camera->pitchDeg();
-    const bundle::SceneBundle bundle = bundle::loadBundle(bundleFor(*input));
+    const bundle::SceneBundle bundle = bundle::openBundle(bundleFor(*input));
     bundle::WalkPath path = bundle::readWalkPath(*pathFile, bundle);
     if (*fly) { // flying defaults, where the path file does not say
       path.fly = true;

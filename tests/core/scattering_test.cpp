@@ -156,3 +156,44 @@ TEST(SpeciesRules, badSpeciesAreClearErrorsNamingTheKey) {
                 .find("species[0].kind: expected one of"),
             std::string::npos);
 }
+
+// plants.gpkg is always written; CSV and GeoJSON only when asked for (or for
+// scenes of at most 500,000 plants, as the sample): every plant in every layer.
+TEST(SampleScatter, inventoryFormatsFollowTheFlag) {
+  const fs::path dir = test::freshDir("inventory_flag");
+  const fs::path scene = test::writeSampleScene(dir / "scene", true);
+  auto build = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{
+        "build",       scene.string(),          "-o", (dir / name).string(), "-q",
+        "--cache-dir", (dir / "cache").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::runMacchia(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return nlohmann::json::parse(test::readFile(dir / name / "report.json"));
+  };
+  const auto none = build("none", {"--inventory", "none"});
+  EXPECT_EQ(none["inventory"]["formats"], nlohmann::json::array({"gpkg"}));
+  EXPECT_TRUE(fs::exists(dir / "none" / "plants.gpkg"));
+  EXPECT_TRUE(fs::exists(dir / "none" / "plants.bin"));
+  EXPECT_FALSE(fs::exists(dir / "none" / "plants.csv"));
+  EXPECT_FALSE(fs::exists(dir / "none" / "plants.geojson"));
+  const auto csv = build("csv", {"--inventory", "csv"});
+  EXPECT_EQ(csv["inventory"]["formats"], nlohmann::json::array({"gpkg", "csv"}));
+  EXPECT_TRUE(fs::exists(dir / "csv" / "plants.csv"));
+  EXPECT_FALSE(fs::exists(dir / "csv" / "plants.geojson"));
+  const auto dflt = build("default", {});
+  EXPECT_EQ(dflt["inventory"]["formats"], nlohmann::json::array({"gpkg", "csv", "geojson"}));
+  // The same plants in the GeoPackage as in the CSV.
+  EXPECT_EQ(test::readFile(dir / "none" / "plants.gpkg"),
+            test::readFile(dir / "default" / "plants.gpkg"));
+  const auto rows = scatter::readPlantsCsv((dir / "csv" / "plants.csv").string());
+  geo::initGdal();
+  GDALDataset* ds = GDALDataset::Open((dir / "none" / "plants.gpkg").c_str(), GDAL_OF_VECTOR);
+  ASSERT_TRUE(ds);
+  EXPECT_EQ(std::size_t(ds->GetLayerByName("plants")->GetFeatureCount()), rows.size());
+  GDALClose(ds);
+  const auto bad = test::runMacchia(
+      {"build", scene.string(), "-o", (dir / "bad").string(), "--inventory", "shapefile"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--inventory"), std::string::npos) << bad.err;
+}

@@ -34,8 +34,8 @@ ViewerApp::ViewerApp(const std::string& input, InputSource& in, Clock& clock,
     o.cache = cache_;
     lastStages_ = buildScene(editor_->scene(), bundleDir_, o).stages;
   }
-  bundle_ = std::make_unique<SceneBundle>(loadBundle(bundleDir_));
-  renderer_ = std::make_unique<Renderer>(*bundle_);
+  bundle_ = std::make_unique<SceneBundle>(openBundle(bundleDir_));
+  renderer_ = std::make_unique<Renderer>(*bundle_, Lighting{}, true);
   CameraRequest start;
   start.aglM = 40;
   start.pitchDeg = -12;
@@ -53,7 +53,7 @@ void ViewerApp::rebuild() {
 }
 
 void ViewerApp::swapIn(std::unique_ptr<SceneBundle> next) {
-  auto nextRenderer = std::make_unique<Renderer>(*next);
+  auto nextRenderer = std::make_unique<Renderer>(*next, Lighting{}, true);
   renderer_ = std::move(nextRenderer);
   bundle_ = std::move(next);
   controller_->setScene(*bundle_);
@@ -73,7 +73,7 @@ bool ViewerApp::frame(int width, int height) {
         lastStages_ = done->result.stages;
         lastError_.clear();
         loading_ = std::async(std::launch::async, [dir = bundleDir_] {
-          return std::make_unique<SceneBundle>(loadBundle(dir));
+          return std::make_unique<SceneBundle>(openBundle(dir));
         });
       } else {
         lastError_ = done->error;
