@@ -74,11 +74,12 @@ add_library(macchia_mesh STATIC
   mesh/mesher.cpp
   mesh/gltf_writer.cpp
   mesh/glb_builder.cpp
+  mesh/meshopt_glb.cpp
 )
 target_include_directories(macchia_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_mesh
   PUBLIC macchia::geo
-  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb)
+  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb meshoptimizer::meshoptimizer)
 macchia_target_settings(macchia_mesh)
 add_library(macchia::mesh ALIAS macchia_mesh)
 

@@ -30,7 +30,7 @@ int positionsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& p)
     for (int k = 0; k < 3; ++k)
       lo[std::size_t(k)] = std::min(lo[std::size_t(k)], v[std::size_t(k)]),
       hi[std::size_t(k)] = std::max(hi[std::size_t(k)], v[std::size_t(k)]);
-  return b.accessor(b.view(p.data(), p.size() * 12, kArrayBuffer), kFloat, p.size(), "VEC3",
+  return b.accessor(b.attributeView(p.data(), p.size(), 12, kArrayBuffer), kFloat, p.size(), "VEC3",
                     {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]});
 }
 
@@ -38,7 +38,7 @@ int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
   std::uint32_t hi = 0;
   for (auto i : idx)
     hi = std::max(hi, i);
-  return b.accessor(b.view(idx.data(), idx.size() * 4, kElementArrayBuffer), kUint32, idx.size(),
+  return b.accessor(b.indexView(idx.data(), idx.size(), std::size_t(hi) + 1), kUint32, idx.size(),
                     "SCALAR", {0}, {hi});
 }
 
@@ -50,9 +50,9 @@ json instancing(GlbBuilder& b, const std::vector<std::array<float, 3>>& t,
     rot.insert(rot.end(), {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)});
     sc.insert(sc.end(), {scale[i], scale[i], scale[i]});
   }
-  const int at = b.accessor(b.view(t.data(), t.size() * 12, 0), kFloat, t.size(), "VEC3");
-  const int ar = b.accessor(b.view(rot.data(), rot.size() * 4, 0), kFloat, t.size(), "VEC4");
-  const int as = b.accessor(b.view(sc.data(), sc.size() * 4, 0), kFloat, t.size(), "VEC3");
+  const int at = b.accessor(b.attributeView(t.data(), t.size(), 12, 0), kFloat, t.size(), "VEC3");
+  const int ar = b.accessor(b.attributeView(rot.data(), t.size(), 16, 0), kFloat, t.size(), "VEC4");
+  const int as = b.accessor(b.attributeView(sc.data(), t.size(), 12, 0), kFloat, t.size(), "VEC3");
   return {{"EXT_mesh_gpu_instancing",
            {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
 }
@@ -62,9 +62,11 @@ json instancing(GlbBuilder& b, const std::vector<std::array<float, 3>>& t,
 SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
                             const Meshing& m, const Scattering& cover,
                             const std::optional<Texturing>& texturing,
-                            const geo::TerrainSurface& surface, std::size_t maxGrass) {
+                            const geo::TerrainSurface& surface, std::size_t maxGrass,
+                            bool meshopt) {
   SceneGlbStats st;
   GlbBuilder b;
+  b.meshopt = meshopt;
   json meshes = json::array(), nodes = json::array(), scene0 = json::array(),
        materials = json::array(), images = json::array(), textures = json::array(),
        samplers = json::array();
@@ -102,10 +104,10 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
       uv.insert(uv.end(), {l.uvs[i][0], l.uvs[i][1]});
     }
     const int ap = positionsAccessor(b, pos);
-    const int an =
-        b.accessor(b.view(nrm.data(), nrm.size() * 12, kArrayBuffer), kFloat, nrm.size(), "VEC3");
-    const int at =
-        b.accessor(b.view(uv.data(), uv.size() * 4, kArrayBuffer), kFloat, pos.size(), "VEC2");
+    const int an = b.accessor(b.attributeView(nrm.data(), nrm.size(), 12, kArrayBuffer), kFloat,
+                              nrm.size(), "VEC3");
+    const int at = b.accessor(b.attributeView(uv.data(), uv.size() / 2, 8, kArrayBuffer), kFloat,
+                              pos.size(), "VEC2");
     meshes.push_back(
         {{"name", "terrain_" + std::to_string(tile.col) + "_" + std::to_string(tile.row)},
          {"primitives",
@@ -147,17 +149,18 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     materials.push_back(
         {{"name", sp.def.name},
          {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
-    const int ac =
-        b.accessor(b.view(col.data(), col.size() * 4, kArrayBuffer), kFloat, pos.size(), "VEC3");
-    meshes.push_back({{"name", sp.def.name},
-                      {"primitives",
-                       {{{"attributes",
-                          {{"POSITION", positionsAccessor(b, pos)},
-                           {"NORMAL", b.accessor(b.view(nrm.data(), nrm.size() * 12, kArrayBuffer),
-                                                 kFloat, nrm.size(), "VEC3")},
-                           {"COLOR_0", ac}}},
-                         {"indices", indicesAccessor(b, lod.indices)},
-                         {"material", int(materials.size() - 1)}}}}});
+    const int ac = b.accessor(b.attributeView(col.data(), col.size() / 3, 12, kArrayBuffer), kFloat,
+                              pos.size(), "VEC3");
+    meshes.push_back(
+        {{"name", sp.def.name},
+         {"primitives",
+          {{{"attributes",
+             {{"POSITION", positionsAccessor(b, pos)},
+              {"NORMAL", b.accessor(b.attributeView(nrm.data(), nrm.size(), 12, kArrayBuffer),
+                                    kFloat, nrm.size(), "VEC3")},
+              {"COLOR_0", ac}}},
+            {"indices", indicesAccessor(b, lod.indices)},
+            {"material", int(materials.size() - 1)}}}}});
     nodes.push_back({{"name", sp.def.name},
                      {"mesh", int(meshes.size() - 1)},
                      {"extensions", instancing(b, t, ang, sc)},
@@ -203,16 +206,17 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                           {{"baseColorTexture", {{"index", tex}}},
                            {"metallicFactor", 0.0},
                            {"roughnessFactor", 1.0}}}});
-    meshes.push_back({{"name", sp.def.name},
-                      {"primitives",
-                       {{{"attributes",
-                          {{"POSITION", positionsAccessor(b, pos)},
-                           {"NORMAL", b.accessor(b.view(nrm.data(), nrm.size() * 12, kArrayBuffer),
-                                                 kFloat, 8, "VEC3")},
-                           {"TEXCOORD_0", b.accessor(b.view(uv.data(), uv.size() * 4, kArrayBuffer),
-                                                     kFloat, 8, "VEC2")}}},
-                         {"indices", indicesAccessor(b, idx)},
-                         {"material", int(materials.size() - 1)}}}}});
+    meshes.push_back(
+        {{"name", sp.def.name},
+         {"primitives",
+          {{{"attributes",
+             {{"POSITION", positionsAccessor(b, pos)},
+              {"NORMAL", b.accessor(b.attributeView(nrm.data(), nrm.size(), 12, kArrayBuffer),
+                                    kFloat, 8, "VEC3")},
+              {"TEXCOORD_0", b.accessor(b.attributeView(uv.data(), uv.size() / 2, 8, kArrayBuffer),
+                                        kFloat, 8, "VEC2")}}},
+            {"indices", indicesAccessor(b, idx)},
+            {"material", int(materials.size() - 1)}}}}});
     nodes.push_back(
         {{"name", sp.def.name + " (grass, every " + std::to_string(step) + ". instance)"},
          {"mesh", int(meshes.size() - 1)},

@@ -2,7 +2,7 @@
 // DIR/scene.glb: the whole scene in one glTF — terrain tiles (LOD 0), every
 // high-cover plant as an instance of its species' model (EXT_mesh_gpu_instancing,
 // used but not required), and a documented subset of the grass, all standing on
-// `ground` (the drawn surface, as the renderer places them).
+// `ground` (the drawn surface, as the renderer places them); meshopt-compressed.
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
@@ -20,10 +20,12 @@ struct SceneGlbStats {
 
 // Grass: every k-th instance, k the smallest that keeps at most `maxGrass`
 // (viewers choke on millions of instances); each species a crossed-quad
-// billboard textured with its blade texture (alpha mask).
+// billboard textured with its blade texture (alpha mask). `meshopt`: geometry
+// and instance attributes compressed (EXT_meshopt_compression, required).
 SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
                             const Meshing& mesh, const Scattering& cover,
                             const std::optional<Texturing>& texturing,
-                            const geo::TerrainSurface& ground, std::size_t maxGrass = 100000);
+                            const geo::TerrainSurface& ground, std::size_t maxGrass = 100000,
+                            bool meshopt = true);
 
 } // namespace macchia::exporting

@@ -5,8 +5,50 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <meshoptimizer.h>
 
 namespace macchia::mesh {
+
+int GlbBuilder::compressedView(const std::vector<unsigned char>& encoded, std::size_t bytes,
+                               std::size_t stride, std::size_t count, const char* mode,
+                               int target) {
+  while (bin_.size() % 4)
+    bin_.push_back(0);
+  const std::size_t offset = bin_.size();
+  bin_.insert(bin_.end(), encoded.begin(), encoded.end());
+  json v = {{"buffer", 1}, {"byteOffset", fallbackBytes_}, {"byteLength", bytes}};
+  // byteStride belongs to vertex-attribute views only; the extension always has it.
+  if (target == kArrayBuffer) v["byteStride"] = stride;
+  if (target) v["target"] = target;
+  v["extensions"] = {{"EXT_meshopt_compression",
+                      {{"buffer", 0},
+                       {"byteOffset", offset},
+                       {"byteLength", encoded.size()},
+                       {"byteStride", stride},
+                       {"mode", mode},
+                       {"count", count}}}};
+  fallbackBytes_ += (bytes + 3) / 4 * 4;
+  views_.push_back(v);
+  return int(views_.size() - 1);
+}
+
+int GlbBuilder::attributeView(const void* data, std::size_t count, std::size_t stride, int target) {
+  // The extension's attribute mode takes strides that are multiples of 4, up to 256.
+  if (!meshopt || count == 0 || stride % 4 || stride > 256)
+    return view(data, count * stride, target);
+  meshopt_encodeVertexVersion(0); // the version EXT_meshopt_compression specifies
+  std::vector<unsigned char> enc(meshopt_encodeVertexBufferBound(count, stride));
+  enc.resize(meshopt_encodeVertexBuffer(enc.data(), enc.size(), data, count, stride));
+  return compressedView(enc, count * stride, stride, count, "ATTRIBUTES", target);
+}
+
+int GlbBuilder::indexView(const std::uint32_t* data, std::size_t count, std::size_t vertices) {
+  if (!meshopt || count == 0 || count % 3) return view(data, count * 4, kElementArrayBuffer);
+  meshopt_encodeIndexVersion(1);
+  std::vector<unsigned char> enc(meshopt_encodeIndexBufferBound(count, vertices));
+  enc.resize(meshopt_encodeIndexBuffer(enc.data(), enc.size(), data, count));
+  return compressedView(enc, count * 4, 4, count, "TRIANGLES", kElementArrayBuffer);
+}
 
 void GlbBuilder::write(const std::string& path, json& root) {
   while (bin_.size() % 4)
@@ -14,6 +56,16 @@ void GlbBuilder::write(const std::string& path, json& root) {
   root["accessors"] = accessors_;
   root["bufferViews"] = views_;
   root["buffers"] = {{{"byteLength", bin_.size()}}};
+  if (fallbackBytes_) {
+    // The decoded views' home: no data, only its size.
+    root["buffers"].push_back(
+        {{"byteLength", fallbackBytes_},
+         {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+    for (const char* list : {"extensionsUsed", "extensionsRequired"}) {
+      if (!root.contains(list)) root[list] = json::array();
+      root[list].push_back("EXT_meshopt_compression");
+    }
+  }
   std::string text = root.dump();
   while (text.size() % 4)
     text.push_back(' ');

@@ -1,5 +1,6 @@
 #pragma once
 // A small GLB (binary glTF 2.0) writer: one buffer, 4-byte aligned views.
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -12,6 +13,11 @@ inline constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 class GlbBuilder {
 public:
   using json = nlohmann::ordered_json;
+  // Compress vertex attributes, instance attributes and triangle indices with
+  // meshoptimizer (EXT_meshopt_compression, lossless: no filters). Their
+  // bufferViews then live in a fallback buffer with no data (buffer 1), and the
+  // extension is required: a viewer decodes them (three.js' MeshoptDecoder).
+  bool meshopt = false;
   // Appends bytes to the binary chunk (4-byte aligned) and returns a bufferView index.
   int view(const void* data, std::size_t bytes, int target) {
     while (bin_.size() % 4)
@@ -23,6 +29,11 @@ public:
     views_.push_back(v);
     return int(views_.size() - 1);
   }
+  // Like view(), for `count` elements of `stride` bytes (vertex or instance
+  // attributes) or, with `indices`, uint32 triangle indices: compressed when
+  // `meshopt` is set.
+  int attributeView(const void* data, std::size_t count, std::size_t stride, int target);
+  int indexView(const std::uint32_t* data, std::size_t count, std::size_t vertices);
   int accessor(int view, int componentType, std::size_t count, const char* type, json min = nullptr,
                json max = nullptr) {
     json a = {
@@ -38,7 +49,10 @@ public:
   void write(const std::string& path, json& root);
 
 private:
+  int compressedView(const std::vector<unsigned char>& encoded, std::size_t bytes,
+                     std::size_t stride, std::size_t count, const char* mode, int target);
   std::vector<char> bin_;
+  std::size_t fallbackBytes_ = 0; // the uncompressed size of the compressed views
   json views_ = json::array(), accessors_ = json::array();
 };
 

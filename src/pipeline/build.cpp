@@ -23,8 +23,18 @@
 #include <cstring>
 #include <future>
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 
 namespace macchia {
+
+namespace {
+// Monotonic: the stage whose figure jumps is the one that raised the peak.
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return std::round(double(u.ru_maxrss) / 1024.0 * 10.0) / 10.0;
+}
+} // namespace
 
 namespace {
 
@@ -43,7 +53,7 @@ T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCach
       double computed = 0;
       std::memcpy(&computed, bytes->data(), sizeof computed);
       T value = decode(std::vector<char>(bytes->begin() + sizeof computed, bytes->end()));
-      runs.push_back({name, seconds(), true, computed});
+      runs.push_back({name, seconds(), true, computed, peakRssMb()});
       return value;
     } catch (const std::exception&) {
       // A damaged entry is a miss.
@@ -51,7 +61,7 @@ T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCach
   }
   T value = compute();
   const double took = seconds();
-  runs.push_back({name, took, false, took});
+  runs.push_back({name, took, false, took, peakRssMb()});
   if (cache.enabled()) {
     std::vector<char> entry(sizeof took);
     std::memcpy(entry.data(), &took, sizeof took);
@@ -156,7 +166,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       result.warnings.push_back(std::move(w));
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.stages.push_back({"dem", took, false, took});
+    result.stages.push_back({"dem", took, false, took, peakRssMb()});
   }
 
   const classify::Coast coast = cachedStage<classify::Coast>(
@@ -254,7 +264,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     showProgress("write", 1.0);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.stages.push_back({"write", took, false, took});
+    result.stages.push_back({"write", took, false, took, peakRssMb()});
   }
 
   nlohmann::ordered_json report = georefReport(scene, geo);

@@ -16,6 +16,7 @@ struct StageRun {
   double seconds = 0.0; // spent in this run
   bool reused = false;
   double computedSeconds = 0.0; // what computing it took (in an earlier run when reused)
+  double peakRssMb = 0.0;       // the process's peak resident memory at the stage's end
 };
 
 struct BuildOptions {

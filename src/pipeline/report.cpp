@@ -234,7 +234,7 @@ nlohmann::ordered_json meshReport(const Meshing& m) {
 nlohmann::ordered_json stagesReport(const std::vector<StageRun>& runs) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const StageRun& r : runs) {
-    j[r.name] = {{"seconds", r3(r.seconds)}, {"reused", r.reused}};
+    j[r.name] = {{"seconds", r3(r.seconds)}, {"reused", r.reused}, {"peak_rss_mb", r.peakRssMb}};
     if (r.reused) j[r.name]["computed_seconds"] = r3(r.computedSeconds);
   }
   return j;

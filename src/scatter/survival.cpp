@@ -51,9 +51,8 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
       maxSeeds = std::max(maxSeeds, s.kind == SpeciesKind::Rock ? 0 : s.seedsPerIteration);
     }
   // A plant's weight where it stands, sampled once in its life (plants do not move).
-  std::vector<double> weight(plants.size()), allWeight, seedWeight;
-  std::vector<Plant> all, seeds, next;
-  std::vector<std::uint8_t> seedOk;
+  std::vector<double> weight(plants.size()), allWeight;
+  std::vector<Plant> all, next;
   std::vector<Candidate> order;
   std::unique_ptr<SpatialGrid> grid;
   std::size_t gridCapacity = 0;
@@ -66,7 +65,7 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
     // 1. Age and grow; the old die.
     all.clear();
     allWeight.clear();
-    reserveLarge(all, n * std::size_t(1 + maxSeeds));
+    reserveLarge(all, n + n * std::size_t(maxSeeds) / 2);
     reserveLarge(allWeight, all.capacity());
     for (std::size_t i = 0; i < n; ++i) {
       Plant p = plants[i];
@@ -89,45 +88,59 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
     for (std::size_t i = 0; i < existing; ++i)
       --free[std::size_t(regions.indexOf(all[i].x, all[i].y))];
 
-    // 2. Seeds from the plants as they were, into fixed slots per plant (then
-    // compacted in order); a seed is tested where it lands.
-    sized(seeds, n * std::size_t(maxSeeds));
-    sized(seedWeight, seeds.size());
-    sized(seedOk, seeds.size()); // 1 took, 2 off the area, 3 no room, 0 no seed
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, seedOk.size(), 1 << 16), [&](auto r) {
-      std::fill(seedOk.begin() + std::ptrdiff_t(r.begin()),
-                seedOk.begin() + std::ptrdiff_t(r.end()), std::uint8_t(0));
-    });
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-      const Plant& p = plants[i];
-      const SpeciesDef& s = species[p.species];
-      if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) return;
-      Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), i));
-      for (int k = 0; k < s.seedsPerIteration; ++k) {
-        const double a = 2 * M_PI * rng.uniform(), r = s.seedRadiusM * std::sqrt(rng.uniform());
-        const std::uint32_t bits = rng.next();
-        const double x = p.x + r * std::cos(a), y = p.y + r * std::sin(a);
-        const std::size_t slot = i * std::size_t(maxSeeds) + std::size_t(k);
-        seedOk[slot] = 2;
-        if (!field.inside(x, y)) continue;
-        if (free[std::size_t(regions.indexOf(x, y))] <= 0) {
-          seedOk[slot] = 3;
-          continue;
+    // Accepted plants can be no more than the existing ones and the free places.
+    std::size_t mostAccepted = existing;
+    for (std::int64_t f : free)
+      mostAccepted += std::size_t(std::max<std::int64_t>(0, f));
+
+    // 2. Seeds from the plants as they were, in fixed chunks of plants (so the
+    // order does not depend on the threads), each seed tested where it lands;
+    // only the seeds that pass are kept.
+    constexpr std::size_t kChunk = 8192;
+    struct Chunk {
+      std::vector<Plant> seeds;
+      std::vector<double> weight;
+      std::size_t dropped = 0, offArea = 0, noRoom = 0;
+    };
+    std::vector<Chunk> chunks((n + kChunk - 1) / kChunk);
+    tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t c) {
+      Chunk& out = chunks[c];
+      for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+        const Plant& p = plants[i];
+        const SpeciesDef& s = species[p.species];
+        if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) continue;
+        Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), i));
+        for (int k = 0; k < s.seedsPerIteration; ++k) {
+          const double a = 2 * M_PI * rng.uniform(), r = s.seedRadiusM * std::sqrt(rng.uniform());
+          const std::uint32_t bits = rng.next();
+          const double x = p.x + r * std::cos(a), y = p.y + r * std::sin(a);
+          ++out.dropped;
+          if (!field.inside(x, y)) {
+            ++out.offArea;
+            continue;
+          }
+          if (free[std::size_t(regions.indexOf(x, y))] <= 0) {
+            ++out.noRoom;
+            continue;
+          }
+          const double w = field.onLand(x, y) ? field.weight(p.species, x, y) : 0.0;
+          if (w <= 0) {
+            ++out.offArea;
+            continue;
+          }
+          out.seeds.push_back(
+              makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits));
+          out.weight.push_back(w);
         }
-        if (!field.onLand(x, y)) continue;
-        const double w = field.weight(p.species, x, y);
-        if (w <= 0) continue;
-        seeds[slot] = makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits);
-        seedWeight[slot] = w;
-        seedOk[slot] = 1;
       }
     });
-    for (std::size_t i = 0; i < seeds.size(); ++i) {
-      if (!seedOk[i]) continue;
-      ++st.seedsDropped;
-      if (seedOk[i] == 2) ++st.seedsOffArea;
-      if (seedOk[i] == 3) ++st.seedsWithoutRoom;
-      if (seedOk[i] == 1) all.push_back(seeds[i]), allWeight.push_back(seedWeight[i]);
+    for (Chunk& c : chunks) {
+      st.seedsDropped += c.dropped;
+      st.seedsOffArea += c.offArea;
+      st.seedsWithoutRoom += c.noRoom;
+      all.insert(all.end(), c.seeds.begin(), c.seeds.end());
+      allWeight.insert(allWeight.end(), c.weight.begin(), c.weight.end());
+      c = Chunk();
     }
 
     // 3. Competition, greedily by viability.
@@ -146,10 +159,10 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
       return a.index < b.index;
     });
     next.clear();
-    reserveLarge(next, all.size());
+    reserveLarge(next, mostAccepted);
     weight.clear();
-    if (!grid || gridCapacity < all.size()) {
-      gridCapacity = all.size() + all.size() / 4;
+    if (!grid || gridCapacity < mostAccepted) {
+      gridCapacity = mostAccepted + mostAccepted / 8;
       grid = std::make_unique<SpatialGrid>(field.extent, maxRadius, gridCapacity);
     } else {
       grid->clear();

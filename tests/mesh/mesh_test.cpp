@@ -2,19 +2,23 @@
 
 // tinygltf as a strict reader (its implementation is in macchia_bundle).
 #include "bundle/tiny_gltf.hpp"
+#include "geo/error.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "io/image_file.hpp"
+#include "mesh/glb_builder.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "mesh/mesher.hpp"
+#include "mesh/meshopt_glb.hpp"
 #include "scene/scene.hpp"
-#include "stages/dem_nodata.hpp"
 #include "stages/coastline.hpp"
+#include "stages/dem_nodata.hpp"
 #include "stages/meshing.hpp"
 #include "support/gltf_check.hpp"
 #include "support/test_support.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -332,6 +336,19 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
   const auto report = test::validateGltf(out / "scene.glb");
   EXPECT_EQ(report["errors"], 0) << report.dump();
   EXPECT_EQ(report["warnings"], 0) << report.dump();
+  // It is meshopt-compressed: the validator does not look inside the
+  // compressed views, so its plain twin is validated and read below.
+  const std::string glbText = test::readFile(out / "scene.glb");
+  const std::vector<char> glb(glbText.begin(), glbText.end());
+  const fs::path twin = test::freshDir("scene_glb_twin") / "scene_plain.glb";
+  {
+    const auto plain = mesh::decodeMeshoptGlb(glb, "scene.glb");
+    EXPECT_LT(glb.size(), plain.size() * 3 / 4); // compression pays
+    test::writeFile(twin, std::string(plain.begin(), plain.end()));
+  }
+  const auto twinReport = test::validateGltf(twin);
+  EXPECT_EQ(twinReport["errors"], 0) << twinReport.dump();
+  EXPECT_EQ(twinReport["warnings"], 0) << twinReport.dump();
 
   // plants.csv: count per species and the first plant of each.
   std::map<std::string, std::size_t> csvCount;
@@ -361,11 +378,12 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
       },
       nullptr);
   std::string err, warn;
-  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (out / "scene.glb").string())) << err;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, twin.string())) << err;
   EXPECT_NE(std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(),
                       "EXT_mesh_gpu_instancing"),
             model.extensionsUsed.end());
-  EXPECT_TRUE(model.extensionsRequired.empty()); // viewers without it still open the file
+  // Viewers without instancing still open the (decoded) file.
+  EXPECT_TRUE(model.extensionsRequired.empty());
 
   const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
   std::map<std::string, std::size_t> glbCount;
@@ -406,4 +424,84 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
   EXPECT_EQ(grass, j["export"]["grass_instances"].get<std::size_t>());
   EXPECT_GT(grass, 10000u);
   EXPECT_LE(grass, j["export"]["grass_total"].get<std::size_t>());
+}
+
+// The compression is lossless: a GLB built with meshopt on decodes to the very
+// bytes of the one built with it off (vertex and instance attributes; the
+// triangles in their order and winding, each maybe starting at another of its
+// corners, as meshopt's index codec does), and all pass the validator.
+TEST(Gltf, meshoptCompressedViewsDecodeToTheUncompressedBytes) {
+  std::vector<float> pos, rot;
+  std::vector<std::uint32_t> idx;
+  std::uint32_t h = 1;
+  auto rnd = [&] { return float((h = h * 1664525u + 1013904223u) >> 8) / 16777216.0f; };
+  for (int i = 0; i < 3000; ++i)
+    pos.insert(pos.end(), {rnd() * 100, rnd() * 10, rnd() * 100});
+  for (int i = 0; i + 2 < 3000; ++i)
+    idx.insert(idx.end(), {std::uint32_t(i), std::uint32_t(i + 1), std::uint32_t(i + 2)});
+  for (int i = 0; i < 500; ++i) {
+    const float a = rnd() * 6.28f;
+    rot.insert(rot.end(), {0.0f, std::sin(a / 2), 0.0f, std::cos(a / 2)});
+  }
+  auto build = [&](bool meshopt, const fs::path& path) {
+    mesh::GlbBuilder b;
+    b.meshopt = meshopt;
+    nlohmann::ordered_json root = {{"asset", {{"version", "2.0"}}}};
+    std::array<float, 3> lo{1e9f, 1e9f, 1e9f}, hi{-1e9f, -1e9f, -1e9f};
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      lo[i % 3] = std::min(lo[i % 3], pos[i]), hi[i % 3] = std::max(hi[i % 3], pos[i]);
+    const int ap =
+        b.accessor(b.attributeView(pos.data(), 3000, 12, mesh::kArrayBuffer), mesh::kFloat, 3000,
+                   "VEC3", {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]});
+    const int ai = b.accessor(b.indexView(idx.data(), idx.size(), 3000), mesh::kUint32, idx.size(),
+                              "SCALAR", {0}, {2999});
+    const int at = b.accessor(b.attributeView(pos.data(), 500, 12, 0), mesh::kFloat, 500, "VEC3");
+    const int ar = b.accessor(b.attributeView(rot.data(), 500, 16, 0), mesh::kFloat, 500, "VEC4");
+    root["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+    root["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", ap}}}, {"indices", ai}}}}}};
+    root["nodes"] = {{{"mesh", 0},
+                      {"extensions",
+                       {{"EXT_mesh_gpu_instancing",
+                         {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}}}}}}}}};
+    root["scenes"] = {{{"nodes", {0}}}};
+    root["scene"] = 0;
+    b.write(path.string(), root);
+    const std::string t = test::readFile(path);
+    return std::vector<char>(t.begin(), t.end());
+  };
+  const fs::path dir = test::freshDir("meshopt_views");
+  const auto plain = build(false, dir / "plain.glb");
+  const auto packed = build(true, dir / "packed.glb");
+  EXPECT_LT(packed.size(), plain.size());
+  EXPECT_NE(std::string(packed.begin(), packed.end()).find("EXT_meshopt_compression"),
+            std::string::npos);
+  const auto twin = mesh::decodeMeshoptGlb(packed, "packed.glb");
+  test::writeFile(dir / "twin.glb", std::string(twin.begin(), twin.end()));
+  // The same binary chunk: every view decodes to its uncompressed bytes.
+  auto binOf = [](const std::vector<char>& g) {
+    std::uint32_t jl;
+    std::memcpy(&jl, g.data() + 12, 4);
+    return std::string(g.begin() + 20 + jl + 8, g.end());
+  };
+  const std::string a = binOf(twin), b = binOf(plain);
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t idxAt = pos.size() * 4, idxEnd = idxAt + idx.size() * 4;
+  EXPECT_TRUE(a.compare(0, idxAt, b, 0, idxAt) == 0); // positions
+  EXPECT_TRUE(a.compare(idxEnd, std::string::npos, b, idxEnd, std::string::npos) == 0);
+  std::vector<std::uint32_t> decoded(idx.size());
+  std::memcpy(decoded.data(), a.data() + idxAt, idx.size() * 4);
+  std::size_t sameTriangles = 0;
+  for (std::size_t t = 0; t < idx.size(); t += 3)
+    for (int r = 0; r < 3; ++r)
+      if (decoded[t] == idx[t + std::size_t(r)] && decoded[t + 1] == idx[t + (r + 1) % 3] &&
+          decoded[t + 2] == idx[t + (r + 2) % 3]) {
+        ++sameTriangles;
+        break;
+      }
+  EXPECT_EQ(sameTriangles, idx.size() / 3);
+  for (const char* f : {"plain.glb", "packed.glb", "twin.glb"}) {
+    const auto r = test::validateGltf(dir / f);
+    EXPECT_EQ(r["errors"], 0) << f << ": " << r.dump();
+  }
+  EXPECT_THROW(mesh::decodeMeshoptGlb(std::vector<char>(10, 'x'), "junk.glb"), InputError);
 }
