@@ -1,9 +1,16 @@
 // The bundle read back region by region, and the one terrain surface it stands on.
 #include "bundle/bundle.hpp"
 #include "bundle/camera.hpp"
+#include "geo/error.hpp"
+#include "scatter/cover_files.hpp"
 #include "support/test_support.hpp"
 
+#include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <gtest/gtest.h>
+
+namespace fs = std::filesystem;
 
 using namespace macchia;
 
@@ -50,4 +57,41 @@ TEST(TerrainSurface, plantsAndCamerasStandOnTheDrawnTerrain) {
   r.lat = 32.8070, r.lon = 34.9832, r.aglM = 1.7;
   const bundle::CameraPose pose = bundle::resolveCamera(b, r);
   EXPECT_NEAR(pose.position.z - ground.groundM(pose.position.x, pose.position.y), 1.7, 1e-9);
+}
+
+// plants.bin and grass.bin as a stranger may hand them over: every header,
+// index or size that does not hold is a clear error naming the file, never a
+// read past the end or an allocation the file cannot back.
+TEST(BundleReader, brokenCoverFilesAreClearErrors) {
+  const fs::path dir = test::freshDir("broken_cover");
+  const std::string plants = test::readFile(test::sampleBundle() / "plants.bin");
+  const std::string grass = test::readFile(test::sampleBundle() / "grass.bin");
+  auto expectError = [&](const std::string& bytes, bool isPlants, const std::string& expected) {
+    const fs::path f = dir / (isPlants ? "plants.bin" : "grass.bin");
+    test::writeFile(f, bytes);
+    try {
+      (void)(isPlants ? scatter::openPlantsFile(f.string()) : scatter::openGrassFile(f.string()));
+      ADD_FAILURE() << "no error for " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(f.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  expectError(plants.substr(0, 5), true, "truncated");
+  expectError("MACGRASS" + plants.substr(8), true, "wrong magic");
+  expectError(grass.substr(0, 8) + std::string("\x07\0\0\0", 4) + grass.substr(12), false,
+              "unsupported version");
+  expectError(plants.substr(0, plants.size() - 16), true, "bytes of records");
+  expectError(plants + "extra", true, "bytes of records");
+  std::string huge = grass;
+  const std::int32_t cols = 1 << 30;
+  std::memcpy(huge.data() + 8 + 4 + 4 + 24, &cols, 4); // cols after magic, version, size, 3 f64
+  expectError(huge, false, "do not fit in the file");
+  std::string nan = plants;
+  const double bad = std::nan("");
+  std::memcpy(nan.data() + 16, &bad, 8);
+  expectError(nan, true, "bad region grid");
+  // The reader as a whole names the file too.
+  const auto good = scatter::openPlantsFile((test::sampleBundle() / "plants.bin").string());
+  EXPECT_GT(good->total(), 50000u);
 }
