@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <glm/gtc/type_ptr.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -20,9 +21,20 @@ using bundle::TileLodData;
 
 namespace {
 
+// A tile's LODs on the GPU: the coarsest always, the finer ones while they are
+// drawn (uploaded when first chosen, dropped after kTileLodIdleFrames unused).
 struct TileGpu {
-  std::vector<MeshGpu> lods;
+  std::vector<std::optional<MeshGpu>> lods;
+  std::vector<std::uint64_t> lastUsed; // frame number
 };
+constexpr std::uint64_t kTileLodIdleFrames = 120;
+// The viewer uploads at most this many LOD meshes a frame and draws the finest
+// one it has meanwhile; offscreen frames upload what they need.
+constexpr int kStreamingUploadsPerFrame = 8;
+
+std::size_t meshBytes(const TileLodData& l) {
+  return l.vertices.size() * sizeof(float) + l.indices.size() * sizeof(std::uint32_t);
+}
 
 std::string withCommon(const char* body) {
   return std::string("#version 410 core\n") + shaders::kCommon + body;
@@ -67,6 +79,8 @@ struct Renderer::Gpu {
   GlObject terrain, sky, sea, heightProg, heightTex, heightFbo;
   std::unique_ptr<CoverRenderer> cover;
   std::vector<TileGpu> tiles;
+  std::uint64_t frame = 0;
+  std::size_t terrainBytes = 0; // tile meshes on the GPU
   GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
   int textureCount = 0;
   GpuTimer timer;
@@ -85,10 +99,15 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting, bool streaming)
                           withCommon(shaders::kSkyFrag).c_str());
   gpu_->sea = makeProgram("sea", withCommon(shaders::kSeaVert).c_str(),
                           withCommon(shaders::kSeaFrag).c_str());
+  streaming_ = streaming;
   for (const TileData& t : scene.tiles) {
     TileGpu g;
-    for (const TileLodData& l : t.lods)
-      g.lods.push_back(uploadMesh(l.vertices, l.indices, {3, 3, 2})); // position, normal, uv
+    g.lods.resize(t.lods.size());
+    g.lastUsed.assign(t.lods.size(), 0);
+    if (!t.lods.empty()) {
+      g.lods.back() = uploadMesh(t.lods.back().vertices, t.lods.back().indices, {3, 3, 2});
+      gpu_->terrainBytes += meshBytes(t.lods.back());
+    }
     gpu_->tiles.push_back(std::move(g));
   }
   glBindVertexArray(0);
@@ -183,9 +202,15 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting, bool streaming)
     glUseProgram(gpu_->heightProg.id());
     const glm::vec4 rect(float(gr.xMinM), float(gr.yMaxM), float(hw * res), float(hh * res));
     glUniform4fv(uniform(gpu_->heightProg.id(), "uRect"), 1, glm::value_ptr(rect));
-    for (const TileGpu& t : gpu_->tiles) {
-      glBindVertexArray(t.lods[0].vao.id());
-      glDrawElements(GL_TRIANGLES, t.lods[0].count, GL_UNSIGNED_INT, nullptr);
+    // Tile by tile: LOD 0 of the whole island is never on the GPU at once.
+    for (std::size_t i = 0; i < scene.tiles.size(); ++i) {
+      const auto& lods = scene.tiles[i].lods;
+      if (lods.empty()) continue;
+      std::optional<MeshGpu> temp;
+      const MeshGpu* m = gpu_->tiles[i].lods[0] ? &*gpu_->tiles[i].lods[0] : nullptr;
+      if (!m) m = &temp.emplace(uploadMesh(lods[0].vertices, lods[0].indices, {3, 3, 2}));
+      glBindVertexArray(m->vao.id());
+      glDrawElements(GL_TRIANGLES, m->count, GL_UNSIGNED_INT, nullptr);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
     glViewport(vp[0], vp[1], vp[2], vp[3]);
@@ -303,16 +328,41 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
   glUniform1i(uniform(tp, "uShore"), 3);
   const std::vector<int> lods = chooseLods(cam, width, height);
   st.tilesPerLod.assign(scene_.tiles.empty() ? 0 : scene_.tiles[0].lods.size(), 0);
+  const std::uint64_t frame = ++gpu_->frame;
+  int uploads = 0;
   for (std::size_t t = 0; t < lods.size(); ++t) {
     if (lods[t] < 0) continue;
-    const TileGpu& g = gpu_->tiles[t];
-    const MeshGpu& m = g.lods[std::size_t(lods[t])];
+    TileGpu& g = gpu_->tiles[t];
+    int lod = lods[t];
+    if (!g.lods[std::size_t(lod)]) {
+      if (!streaming_ || uploads < kStreamingUploadsPerFrame) {
+        const TileLodData& l = scene_.tiles[t].lods[std::size_t(lod)];
+        g.lods[std::size_t(lod)] = uploadMesh(l.vertices, l.indices, {3, 3, 2});
+        gpu_->terrainBytes += meshBytes(l);
+        ++uploads;
+      } else {
+        while (!g.lods[std::size_t(lod)]) // the finest one there is, for now
+          ++lod;
+      }
+    }
+    g.lastUsed[std::size_t(lod)] = frame;
+    const MeshGpu& m = *g.lods[std::size_t(lod)];
     glBindVertexArray(m.vao.id());
     glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
     st.triangles += std::size_t(m.count / 3);
     ++st.tilesDrawn;
-    ++st.tilesPerLod[std::size_t(lods[t])];
+    ++st.tilesPerLod[std::size_t(lod)];
   }
+  // Finer LODs not drawn for a while leave the GPU (the coarsest stays).
+  for (std::size_t t = 0; t < gpu_->tiles.size(); ++t) {
+    TileGpu& g = gpu_->tiles[t];
+    for (std::size_t k = 0; k + 1 < g.lods.size(); ++k)
+      if (g.lods[k] && frame - g.lastUsed[k] > kTileLodIdleFrames) {
+        g.lods[k].reset();
+        gpu_->terrainBytes -= meshBytes(scene_.tiles[t].lods[k]);
+      }
+  }
+  st.terrainGpuBytes = gpu_->terrainBytes;
 
   // The sea, over the terrain below sea level.
   glDisable(GL_CULL_FACE);

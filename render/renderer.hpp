@@ -32,6 +32,8 @@ struct FrameStats {
   // the grass instance buffers on the GPU.
   int residentRegions = 0, pendingRegions = 0;
   std::size_t residentBytes = 0, grassGpuBytes = 0;
+  std::size_t terrainGpuBytes = 0; // tile LOD meshes on the GPU (the coarsest of every tile,
+                                   // the finer ones while drawn)
 };
 
 // Reversed depth (0 at the far plane, more precision far away): the depth
@@ -62,6 +64,7 @@ private:
   struct Gpu;
   const SceneBundle& scene_;
   Lighting lighting_;
+  bool streaming_ = false;
   std::unique_ptr<Gpu> gpu_;
 };
 

@@ -68,6 +68,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                                   {"resident_regions", img.stats.residentRegions},
                                   {"resident_bytes", img.stats.residentBytes},
                                   {"grass_gpu_bytes", img.stats.grassGpuBytes},
+                                  {"terrain_gpu_bytes", img.stats.terrainGpuBytes},
                                   {"size", {w, h}}};
       std::printf("%s\n", j.dump().c_str());
     }

@@ -2,6 +2,8 @@
 // the reach, not the size of the scene; a paged render equals a whole one.
 #include "bundle/camera.hpp"
 #include "geo/error.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
 #include "render/region_pager.hpp"
 #include "render/renderer.hpp"
 #include "support/test_support.hpp"
@@ -119,4 +121,33 @@ TEST(RegionPager, renderStatsReportTheResidentCover) {
   EXPECT_GT(j["resident_regions"].get<int>(), 0);
   EXPECT_GT(j["resident_bytes"].get<std::size_t>(), 0u);
   EXPECT_GT(j["grass_gpu_bytes"].get<std::size_t>(), 0u);
+}
+
+// Terrain tiles: the coarsest LOD of every tile stays on the GPU, the finer
+// ones only while they are drawn.
+TEST(RegionPager, terrainLodsOnTheGpuFollowTheView) {
+  const bundle::SceneBundle b = bundle::openBundle(test::sampleBundle());
+  std::size_t all = 0, coarsest = 0;
+  for (const auto& t : b.tiles) {
+    for (const auto& l : t.lods)
+      all += (l.vertices.size() + l.indices.size()) * 4;
+    coarsest += (t.lods.back().vertices.size() + t.lods.back().indices.size()) * 4;
+  }
+  OffscreenContext ctx;
+  Renderer renderer(b);
+  RenderTarget target(64, 36, 1);
+  target.bind();
+  bundle::CameraRequest q;
+  q.lat = 32.8070, q.lon = 34.9832, q.aglM = 2, q.headingDeg = 60, q.pitchDeg = -4, q.fovDeg = 75;
+  const FrameStats near = renderer.draw(bundle::resolveCamera(b, q), 64, 36);
+  EXPECT_GT(near.terrainGpuBytes, coarsest);
+  EXPECT_LT(near.terrainGpuBytes, all);
+  // High above, looking at the sea: the near tiles' fine LODs go after a while.
+  q.aglM = 3000, q.headingDeg = 270, q.pitchDeg = -10;
+  const auto far = bundle::resolveCamera(b, q);
+  FrameStats later;
+  for (int i = 0; i < 130; ++i)
+    later = renderer.draw(far, 64, 36);
+  EXPECT_LT(later.terrainGpuBytes, near.terrainGpuBytes);
+  EXPECT_GE(later.terrainGpuBytes, coarsest);
 }
