@@ -65,8 +65,8 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
     // 1. Age and grow; the old die.
     all.clear();
     allWeight.clear();
-    reserveLarge(all, n + n * std::size_t(maxSeeds) / 2);
-    reserveLarge(allWeight, all.capacity());
+    reserveLarge(all, n);
+    reserveLarge(allWeight, n);
     for (std::size_t i = 0; i < n; ++i) {
       Plant p = plants[i];
       const SpeciesDef& s = species[p.species];
@@ -134,6 +134,11 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
         }
       }
     });
+    std::size_t kept = existing;
+    for (const Chunk& c : chunks)
+      kept += c.seeds.size();
+    reserveLarge(all, kept); // no doubling reallocation on the way
+    reserveLarge(allWeight, kept);
     for (Chunk& c : chunks) {
       st.seedsDropped += c.dropped;
       st.seedsOffArea += c.offArea;
