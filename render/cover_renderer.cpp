@@ -218,7 +218,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
 CoverRenderer::~CoverRenderer() = default;
 
 CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
-                               const std::function<void(unsigned)>& common) {
+                               const std::function<void(unsigned)>& common, bool complete) {
   auto& g = *gpu_;
   CoverStats st;
   const glm::mat4 vpf(vp);
@@ -269,7 +269,7 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
   // The regions within reach: read now (offscreen) or as they come (streaming).
   g.pager->setReach(std::max(settings.maxDistanceM, settings.grassDistanceM));
   g.pager->update(cam.x, cam.y);
-  if (!streaming_) g.pager->wait();
+  if (!streaming_ || complete) g.pager->wait();
   const auto& resident = g.pager->resident();
 
   // High cover: per plant its LOD(s), then one instanced draw per (species, LOD).

@@ -30,8 +30,9 @@ public:
                 bool streaming = false);
   ~CoverRenderer();
   // Shared uniforms (sun, haze, camera) are set by the caller on each program via `common`.
+  // `complete`: wait for every region within reach even when streaming.
   CoverStats draw(const glm::dvec3& camera, const glm::dmat4& viewProj,
-                  const std::function<void(unsigned)>& common);
+                  const std::function<void(unsigned)>& common, bool complete = false);
   CoverSettings settings;
 
 private:

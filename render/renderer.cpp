@@ -254,7 +254,7 @@ std::vector<int> Renderer::chooseLods(const CameraPose& cam, int width, int heig
   return out;
 }
 
-FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
+FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool complete) {
   const auto t0 = std::chrono::steady_clock::now();
   gpu_->timer.begin();
   FrameStats st;
@@ -335,7 +335,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
     TileGpu& g = gpu_->tiles[t];
     int lod = lods[t];
     if (!g.lods[std::size_t(lod)]) {
-      if (!streaming_ || uploads < kStreamingUploadsPerFrame) {
+      if (!streaming_ || complete || uploads < kStreamingUploadsPerFrame) {
         const TileLodData& l = scene_.tiles[t].lods[std::size_t(lod)];
         g.lods[std::size_t(lod)] = uploadMesh(l.vertices, l.indices, {3, 3, 2});
         gpu_->terrainBytes += meshBytes(l);
@@ -380,7 +380,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height) {
 
   // Terrain cover.
   if (gpu_->cover) {
-    const CoverStats cs = gpu_->cover->draw(cam.position, vp, common);
+    const CoverStats cs = gpu_->cover->draw(cam.position, vp, common, complete);
     st.grassRegions = cs.grassRegions;
     st.billboards = cs.billboards;
     st.instancesPerLod = cs.instancesPerLod;

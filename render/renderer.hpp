@@ -51,7 +51,9 @@ public:
   explicit Renderer(const SceneBundle& scene, Lighting lighting = {}, bool streaming = false);
   ~Renderer();
   // Into the bound framebuffer of the given size.
-  FrameStats draw(const CameraPose& camera, int width, int height);
+  // `complete`: even when streaming, wait for every region and upload every
+  // tile LOD this view needs (the viewer's screenshots: what `render` makes).
+  FrameStats draw(const CameraPose& camera, int width, int height, bool complete = false);
   // The LOD each tile would take (-1: culled), for tests and stats.
   std::vector<int> chooseLods(const CameraPose& camera, int width, int height) const;
   double pixelError = 1.5;

@@ -128,7 +128,7 @@ void ViewerApp::screenshot(const std::string& png, int width, int height) {
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &prev);
   RenderTarget target(width, height, 4);
   target.bind();
-  renderer_->draw(pose, width, height);
+  renderer_->draw(pose, width, height, true); // complete, whatever is still streaming in
   const std::vector<std::uint8_t> rgb = target.readRgb();
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
   io::writeImage(png, width, height, 3, rgb.data());
