@@ -288,16 +288,6 @@ std::vector<scatter::PlacedPlant> BundleReader::plants(int region) const {
   return out;
 }
 
-std::size_t BundleReader::grassBytes(int region) const {
-  openCover();
-  return files_->grassFile ? files_->grassFile->count(region) * sizeof(scatter::GrassInstance) : 0;
-}
-
-std::size_t BundleReader::plantBytes(int region) const {
-  openCover();
-  return files_->plantsFile ? files_->plantsFile->count(region) * sizeof(scatter::PlacedPlant) : 0;
-}
-
 const scatter::GrassField& BundleReader::grassField() const {
   std::call_once(files_->grassOnce, [&] {
     if (!hasCover()) return;

@@ -99,9 +99,6 @@ public:
   // nothing else of the file is read or kept).
   std::vector<scatter::GrassInstance> grass(int region) const;
   std::vector<scatter::PlacedPlant> plants(int region) const;
-  // The bytes a region's cover takes in memory (what reading it costs).
-  std::size_t grassBytes(int region) const;
-  std::size_t plantBytes(int region) const;
   // grass.bin's grass index -> species index (into header().species).
   const std::vector<int>& grassSpecies() const;
   // Every grass instance at once (loadBundle).

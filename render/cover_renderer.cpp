@@ -23,6 +23,17 @@ std::string fragSrc(const char* body) {
 }
 constexpr int kImpostor = 128;
 
+// A vertex array with the unit quad as attribute 0, left bound (billboards and
+// impostors add their instance attributes).
+GlObject quadArray(GLuint quad) {
+  GlObject vao = makeVertexArray();
+  glBindVertexArray(vao.id());
+  glBindBuffer(GL_ARRAY_BUFFER, quad);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+  return vao;
+}
+
 // A grass region on the GPU: its instances (x, y, scale, layer as floats).
 struct GrassRegionGpu {
   GlObject vao, instances;
@@ -165,11 +176,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
   }
   g.instanceBuffer = makeBuffer();
   // Instance attributes for every mesh VAO and the impostor VAO (set per draw offset).
-  g.impostorVao = makeVertexArray();
-  glBindVertexArray(g.impostorVao.id());
-  glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+  g.impostorVao = quadArray(g.grassQuad.id());
   glBindVertexArray(0);
   if (!g.high.empty()) {
     // Bake impostors: each model's side view, one layer each.
@@ -251,12 +258,8 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
     GrassRegionGpu out;
     out.count = GLsizei(inst.size() / 4);
     out.bytes = inst.size() * sizeof(float);
-    out.vao = makeVertexArray();
+    out.vao = quadArray(g.grassQuad.id());
     out.instances = makeBuffer();
-    glBindVertexArray(out.vao.id());
-    glBindBuffer(GL_ARRAY_BUFFER, g.grassQuad.id());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
     glBindBuffer(GL_ARRAY_BUFFER, out.instances.id());
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(inst.size() * 4), inst.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(1);

@@ -34,6 +34,11 @@ int positionsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& p)
                     {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]});
 }
 
+int normalsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& n) {
+  return b.accessor(b.attributeView(n.data(), n.size(), 12, kArrayBuffer), kFloat, n.size(),
+                    "VEC3");
+}
+
 int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
   std::uint32_t hi = 0;
   for (auto i : idx)
@@ -104,8 +109,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
       uv.insert(uv.end(), {l.uvs[i][0], l.uvs[i][1]});
     }
     const int ap = positionsAccessor(b, pos);
-    const int an = b.accessor(b.attributeView(nrm.data(), nrm.size(), 12, kArrayBuffer), kFloat,
-                              nrm.size(), "VEC3");
+    const int an = normalsAccessor(b, nrm);
     const int at = b.accessor(b.attributeView(uv.data(), uv.size() / 2, 8, kArrayBuffer), kFloat,
                               pos.size(), "VEC2");
     meshes.push_back(
@@ -151,16 +155,14 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
          {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
     const int ac = b.accessor(b.attributeView(col.data(), col.size() / 3, 12, kArrayBuffer), kFloat,
                               pos.size(), "VEC3");
-    meshes.push_back(
-        {{"name", sp.def.name},
-         {"primitives",
-          {{{"attributes",
-             {{"POSITION", positionsAccessor(b, pos)},
-              {"NORMAL", b.accessor(b.attributeView(nrm.data(), nrm.size(), 12, kArrayBuffer),
-                                    kFloat, nrm.size(), "VEC3")},
-              {"COLOR_0", ac}}},
-            {"indices", indicesAccessor(b, lod.indices)},
-            {"material", int(materials.size() - 1)}}}}});
+    meshes.push_back({{"name", sp.def.name},
+                      {"primitives",
+                       {{{"attributes",
+                          {{"POSITION", positionsAccessor(b, pos)},
+                           {"NORMAL", normalsAccessor(b, nrm)},
+                           {"COLOR_0", ac}}},
+                         {"indices", indicesAccessor(b, lod.indices)},
+                         {"material", int(materials.size() - 1)}}}}});
     nodes.push_back({{"name", sp.def.name},
                      {"mesh", int(meshes.size() - 1)},
                      {"extensions", instancing(b, t, ang, sc)},
@@ -211,8 +213,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
          {"primitives",
           {{{"attributes",
              {{"POSITION", positionsAccessor(b, pos)},
-              {"NORMAL", b.accessor(b.attributeView(nrm.data(), nrm.size(), 12, kArrayBuffer),
-                                    kFloat, 8, "VEC3")},
+              {"NORMAL", normalsAccessor(b, nrm)},
               {"TEXCOORD_0", b.accessor(b.attributeView(uv.data(), uv.size() / 2, 8, kArrayBuffer),
                                         kFloat, 8, "VEC2")}}},
             {"indices", indicesAccessor(b, idx)},

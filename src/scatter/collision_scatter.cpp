@@ -117,7 +117,7 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
         }
         if (chosen < 0) break;
         const SpeciesDef& d = species[std::size_t(high[chosen])];
-        if (!grid.collides(plants, x, y, d.radiusM)) {
+        if (!grid.collides(x, y, d.radiusM)) {
           const std::size_t idx = base[std::size_t(region)] + n++;
           plants[idx] = makePlant(d, high[chosen], x, y, d.radiusM, rng.next());
           grid.insert(plants, std::int32_t(idx));

@@ -37,7 +37,7 @@ void SpatialGrid::insert(const std::vector<Plant>& plants, std::int32_t i) {
   head_[std::size_t(c)] = i;
 }
 
-bool SpatialGrid::collides(const std::vector<Plant>&, double x, double y, double r) const {
+bool SpatialGrid::collides(double x, double y, double r) const {
   int cx, cy;
   cellOf(x, y, cx, cy);
   // Float like the plants themselves: 1 mm at 10 km, far below any radius.

@@ -19,7 +19,7 @@ public:
   // Registers plants[i] (its index must be < capacity).
   void insert(const std::vector<Plant>& plants, std::int32_t i);
   // Whether a disc at (x, y) of radius r overlaps any registered plant.
-  bool collides(const std::vector<Plant>& plants, double x, double y, double r) const;
+  bool collides(double x, double y, double r) const;
   double cellM() const { return cell_; }
 
 private:

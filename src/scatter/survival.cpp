@@ -176,7 +176,7 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
       const Plant& p = all[c.index];
       const std::size_t region = std::size_t(regions.indexOf(p.x, p.y));
       if (c.isSeed && free[region] <= 0) continue; // no room left here
-      if (grid->collides(next, p.x, p.y, p.radiusM)) {
+      if (grid->collides(p.x, p.y, p.radiusM)) {
         if (!c.isSeed) ++st.diedInCompetition;
         continue;
       }
