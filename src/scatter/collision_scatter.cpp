@@ -120,7 +120,7 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
         if (!grid.collides(x, y, d.radiusM)) {
           const std::size_t idx = base[std::size_t(region)] + n++;
           plants[idx] = makePlant(d, high[chosen], x, y, d.radiusM, rng.next());
-          grid.insert(plants, std::int32_t(idx));
+          grid.insert(plants[idx].x, plants[idx].y, plants[idx].radiusM);
           break;
         }
         ++c;

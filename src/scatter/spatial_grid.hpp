@@ -1,24 +1,26 @@
 #pragma once
 #include "geo/grid.hpp"
-#include "scatter/plants.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 namespace macchia::scatter {
 
-// A uniform grid of cells (4 x the largest radius) over the extent, each a
-// linked list of plant indices: a collision query visits 2 x 2 cells, O(1).
-// The lists' nodes hold the discs themselves: a query walks one array, not
-// the plants and a link array in turn (two cache misses a hop instead of one).
+// A uniform grid of cells (4 x the largest radius) over the extent; each cell
+// is a list of chunks of four discs. A collision query visits 2 x 2 cells and
+// reads one cache line per four discs: the discs of a cell sit together, not
+// one scattered node per disc (the survival run queries ~100 M times in
+// viability order, spatially random, so every hop used to be a cache miss).
+// Inserts into cells no other thread touches may run in parallel.
 class SpatialGrid {
 public:
+  // `capacity`: the most discs that will be inserted between clears.
   SpatialGrid(const geo::GridSpec& extent, double maxRadiusM, std::size_t capacity);
   void clear();
-  // Registers plants[i] (its index must be < capacity).
-  void insert(const std::vector<Plant>& plants, std::int32_t i);
-  // Whether a disc at (x, y) of radius r overlaps any registered plant.
+  void insert(float x, float y, float r);
+  // Whether a disc at (x, y) of radius r overlaps any inserted disc.
   bool collides(double x, double y, double r) const;
   double cellM() const { return cell_; }
 
@@ -32,12 +34,15 @@ private:
   }
   double x0_, y1_, cell_;
   int nx_, ny_, bx_;
-  struct Node {
-    float x, y, r;
-    std::int32_t next;
+  static constexpr int kPerChunk = 4;
+  struct alignas(64) Chunk {
+    float x[kPerChunk], y[kPerChunk], r[kPerChunk];
+    std::int32_t count, next; // discs used here; the cell's older chunk or -1
   };
-  std::vector<std::int32_t> head_;
-  std::unique_ptr<Node[]> nodes_;
+  std::vector<std::int32_t> head_; // newest chunk of each cell, or -1
+  std::unique_ptr<Chunk[]> chunks_;
+  std::size_t chunkCapacity_ = 0;
+  std::atomic<std::int32_t> used_{0};
 };
 
 } // namespace macchia::scatter

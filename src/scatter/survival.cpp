@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <tbb/blocked_range.h>
@@ -16,11 +17,37 @@
 namespace macchia::scatter {
 
 namespace {
-// Everything the ranking looks at, inline: the sort touches no other memory.
+// The ranking in one integer: viability (non-negative, so its float bits
+// order like it; inverted, highest first), then age (oldest first); ties go to
+// the earlier index. One integer compare instead of three.
 struct Candidate {
-  float viability;
-  std::uint8_t age, isSeed;
+  std::uint64_t rank;
   std::uint32_t index; // into the combined list
+  static Candidate make(float viability, std::uint8_t age, std::uint32_t index) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &viability, sizeof bits);
+    return {std::uint64_t(~bits) << 8 | std::uint64_t(255 - age), index};
+  }
+  bool operator<(const Candidate& o) const {
+    return rank != o.rank ? rank < o.rank : index < o.index;
+  }
+};
+// What the greedy pass reads of a candidate, in viability order: written over
+// the sorted ranking in place (both are 16 bytes), so it costs no memory.
+struct Disc {
+  float x, y, r;
+  std::uint32_t index; // into the combined list
+};
+union Entry {
+  Candidate rank;
+  Disc disc;
+};
+static_assert(sizeof(Entry) == sizeof(Candidate) && sizeof(Disc) == sizeof(Candidate));
+// Seeds come from fixed runs of parents, so their order does not depend on
+// the threads.
+constexpr std::size_t kSeedChunk = 8192;
+struct SeedCounts {
+  std::size_t kept = 0, dropped = 0, offArea = 0, noRoom = 0;
 };
 // Buffers live across iterations: on a VM a fresh 100 MB allocation costs a
 // page fault per 4 KB, more than the work done in it.
@@ -53,7 +80,9 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
   // A plant's weight where it stands, sampled once in its life (plants do not move).
   std::vector<double> weight(plants.size()), allWeight;
   std::vector<Plant> all, next;
-  std::vector<Candidate> order;
+  std::vector<Entry> order;
+  std::vector<std::size_t> seedAt;
+  std::vector<SeedCounts> counts;
   std::unique_ptr<SpatialGrid> grid;
   std::size_t gridCapacity = 0;
   tbb::parallel_for(std::size_t(0), plants.size(), [&](std::size_t i) {
@@ -96,16 +125,27 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
     // 2. Seeds from the plants as they were, in fixed chunks of plants (so the
     // order does not depend on the threads), each seed tested where it lands;
     // only the seeds that pass are kept.
-    constexpr std::size_t kChunk = 8192;
-    struct Chunk {
-      std::vector<Plant> seeds;
-      std::vector<double> weight;
-      std::size_t dropped = 0, offArea = 0, noRoom = 0;
-    };
-    std::vector<Chunk> chunks((n + kChunk - 1) / kChunk);
-    tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t c) {
-      Chunk& out = chunks[c];
-      for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+    // Each run of parents writes its seeds straight into the combined list,
+    // in a slot sized for all the seeds it can drop; the slots are closed up
+    // after. (Buffers that live across iterations cost no page faults.)
+    const std::size_t runs = (n + kSeedChunk - 1) / kSeedChunk;
+    seedAt.assign(runs + 1, existing);
+    for (std::size_t c = 0; c < runs; ++c) {
+      std::size_t most = 0;
+      for (std::size_t i = c * kSeedChunk; i < std::min(n, (c + 1) * kSeedChunk); ++i) {
+        const SpeciesDef& s = species[plants[i].species];
+        if (s.kind != SpeciesKind::Rock && plants[i].age >= s.maturityAge)
+          most += std::size_t(s.seedsPerIteration);
+      }
+      seedAt[c + 1] = seedAt[c] + most;
+    }
+    sized(all, seedAt[runs]);
+    sized(allWeight, seedAt[runs]);
+    counts.assign(runs, SeedCounts{});
+    tbb::parallel_for(std::size_t(0), runs, [&](std::size_t c) {
+      SeedCounts& out = counts[c];
+      std::size_t at = seedAt[c];
+      for (std::size_t i = c * kSeedChunk; i < std::min(n, (c + 1) * kSeedChunk); ++i) {
         const Plant& p = plants[i];
         const SpeciesDef& s = species[p.species];
         if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) continue;
@@ -128,25 +168,28 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
             ++out.offArea;
             continue;
           }
-          out.seeds.push_back(
-              makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits));
-          out.weight.push_back(w);
+          all[at] = makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits);
+          allWeight[at++] = w;
         }
       }
+      out.kept = at - seedAt[c];
     });
     std::size_t kept = existing;
-    for (const Chunk& c : chunks)
-      kept += c.seeds.size();
-    reserveLarge(all, kept); // no doubling reallocation on the way
-    reserveLarge(allWeight, kept);
-    for (Chunk& c : chunks) {
-      st.seedsDropped += c.dropped;
-      st.seedsOffArea += c.offArea;
-      st.seedsWithoutRoom += c.noRoom;
-      all.insert(all.end(), c.seeds.begin(), c.seeds.end());
-      allWeight.insert(allWeight.end(), c.weight.begin(), c.weight.end());
-      c = Chunk();
+    for (std::size_t c = 0; c < runs; ++c) {
+      const SeedCounts& k = counts[c];
+      st.seedsDropped += k.dropped;
+      st.seedsOffArea += k.offArea;
+      st.seedsWithoutRoom += k.noRoom;
+      if (kept != seedAt[c]) { // close up: the slot only moves down
+        std::copy_n(all.begin() + std::ptrdiff_t(seedAt[c]), k.kept,
+                    all.begin() + std::ptrdiff_t(kept));
+        std::copy_n(allWeight.begin() + std::ptrdiff_t(seedAt[c]), k.kept,
+                    allWeight.begin() + std::ptrdiff_t(kept));
+      }
+      kept += k.kept;
     }
+    all.resize(kept);
+    allWeight.resize(kept);
 
     // 3. Competition, greedily by viability.
     sized(order, all.size());
@@ -156,13 +199,10 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
       const float v = s.kind == SpeciesKind::Rock
                           ? std::numeric_limits<float>::infinity()
                           : float(allWeight[i] * (0.25 + 0.75 * p.radiusM / s.radiusM));
-      order[i] = {v, p.age, std::uint8_t(i >= existing), std::uint32_t(i)};
+      order[i].rank = Candidate::make(v, p.age, std::uint32_t(i));
     });
-    tbb::parallel_sort(order.begin(), order.end(), [](const Candidate& a, const Candidate& b) {
-      if (a.viability != b.viability) return a.viability > b.viability;
-      if (a.age != b.age) return a.age > b.age;
-      return a.index < b.index;
-    });
+    tbb::parallel_sort(order.begin(), order.end(),
+                       [](const Entry& a, const Entry& b) { return a.rank < b.rank; });
     next.clear();
     reserveLarge(next, mostAccepted);
     weight.clear();
@@ -172,18 +212,27 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
     } else {
       grid->clear();
     }
-    for (const Candidate& c : order) {
-      const Plant& p = all[c.index];
-      const std::size_t region = std::size_t(regions.indexOf(p.x, p.y));
-      if (c.isSeed && free[region] <= 0) continue; // no room left here
-      if (grid->collides(p.x, p.y, p.radiusM)) {
-        if (!c.isSeed) ++st.diedInCompetition;
+    // The greedy pass is serial: gather what it reads into viability order in
+    // parallel first, so it streams through memory instead of missing the
+    // cache once per candidate.
+    tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t k) {
+      const std::uint32_t index = order[k].rank.index;
+      const Plant& p = all[index];
+      order[k].disc = {p.x, p.y, p.radiusM, index};
+    });
+    for (const Entry& e : order) {
+      const Disc& d = e.disc;
+      const bool isSeed = d.index >= existing;
+      const std::size_t region = std::size_t(regions.indexOf(d.x, d.y));
+      if (isSeed && free[region] <= 0) continue; // no room left here
+      if (grid->collides(d.x, d.y, d.r)) {
+        if (!isSeed) ++st.diedInCompetition;
         continue;
       }
-      if (c.isSeed) --free[region];
-      next.push_back(p);
-      weight.push_back(allWeight[c.index]);
-      grid->insert(next, std::int32_t(next.size() - 1));
+      if (isSeed) --free[region];
+      next.push_back(all[d.index]);
+      weight.push_back(allWeight[d.index]);
+      grid->insert(d.x, d.y, d.r);
     }
     plants.swap(next); // viability order: deterministic, so are the next streams
   }

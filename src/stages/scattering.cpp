@@ -44,7 +44,7 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
                                        const std::optional<Classification>& classes,
                                        const classify::Coast& coast) {
   if (options.species.empty()) return std::nullopt;
-  const std::vector<geo::Grid<float>> w = speciesWeights(options, geo, classes, coast);
+  std::vector<geo::Grid<float>> w = speciesWeights(options, geo, classes, coast);
   scatter::CoverField field;
   field.extent = geo.elevationM.spec();
   field.sea = &coast.sea;
@@ -66,6 +66,12 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   auto t = std::chrono::steady_clock::now();
   out.grass = scatter::scatterGrass(field, grass, regions, {sc.grassCellM, sc.grassDensity}, seed);
   out.gridSeconds = since(t);
+  // The grass weights are spent: on a whole island they are gigabytes the
+  // high-cover passes do not read.
+  for (int g : grass) {
+    w[std::size_t(g)] = geo::Grid<float>();
+    field.weights[std::size_t(g)] = nullptr;
+  }
 
   t = std::chrono::steady_clock::now();
   scatter::CollisionSettings cs;
