@@ -58,6 +58,10 @@ TileLodData lodFromNode(const tinygltf::Model& m, const tinygltf::Node& node) {
 
 } // namespace
 
+geo::LonLat SceneBundle::centreLonLat() const {
+  return frame.toLonLat(0.5 * (grid.xMinM + grid.xMaxM()), 0.5 * (grid.yMinM() + grid.yMaxM));
+}
+
 std::size_t SceneBundle::triangles(int lod) const {
   std::size_t t = 0;
   for (const auto& tile : tiles)
@@ -101,6 +105,17 @@ BundleReader::BundleReader(const fs::path& dir)
                                           : geo::LocalFrame::enu(lat, lon);
     b.grid = {f.at("width"), f.at("height"), f.at("x_min_m"), f.at("y_max_m"), f.at("cell_m")};
     b.seaLevelM = report.at("coast").at("sea_level_m");
+    if (report.contains("light") && report["light"].contains("datetime_utc")) {
+      const auto& l = report["light"];
+      b.lightMoment = geo::parseIsoTime(l.at("datetime_utc").get<std::string>(),
+                                        (dir / "report.json").string() + " light.datetime_utc");
+      const double az = l.at("sun_azimuth_deg"), el = l.at("sun_elevation_deg");
+      if (!(az >= -360 && az <= 720 && el >= -90 && el <= 90))
+        throw InputError(
+            "render: " + (dir / "report.json").string() +
+            " light: sun_azimuth_deg -360..720 and sun_elevation_deg -90..90 expected");
+      b.sun = geo::SunPosition{az, el};
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError("render: " + (dir / "report.json").string() +
                      " lacks a key the renderer needs (" + e.what() + ")");
@@ -131,6 +146,13 @@ BundleReader::BundleReader(const fs::path& dir)
     if (sw < 1 || sh < 1 || sw > 65536 || sh > 65536 || maps < 0 || maps > 8)
       throw InputError("render: " + (dir / "report.json").string() +
                        " splat: width/height 1..65536 and maps 0..8 expected");
+    if (s.contains("detail_tint")) {
+      const double k = s["detail_tint"].get<double>();
+      if (!(k >= 0 && k <= 1))
+        throw InputError("render: " + (dir / "report.json").string() +
+                         " splat.detail_tint: expected 0..1");
+      b.detailTint = k;
+    }
     for (const auto& t : s.at("textures")) {
       GroundTexture g;
       g.name = t.at("name");

@@ -3,6 +3,7 @@
 // renderer draws what the pipeline produced and computes none of it.
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
+#include "geo/solar.hpp"
 #include "geo/terrain_surface.hpp"
 #include "io/image_file.hpp"
 #include "scatter/cover_files.hpp"
@@ -48,8 +49,14 @@ struct SceneBundle {
   geo::LocalFrame frame = geo::LocalFrame::enu(0, 0);
   geo::GridSpec grid;
   double seaLevelM = 0.5;
+  // The scene's moment and its sun at the grid's centre (report.json light);
+  // none when the scene names no moment.
+  std::optional<geo::UtcTime> lightMoment;
+  std::optional<geo::SunPosition> sun;
+  geo::LonLat centreLonLat() const;
   std::vector<TileData> tiles;
   std::vector<GroundTexture> textures;
+  double detailTint = 0; // report.json splat.detail_tint: near detail scaled to the colour map
   std::vector<io::Image8> splatMaps; // RGBA; texture k: map k / 4, channel k % 4
   io::Image8 colourMap;              // RGB
   geo::Grid<float> elevationM;       // the DEM grid

@@ -89,6 +89,14 @@ WalkPath readWalkPath(const std::string& file, const SceneBundle& scene) {
       const geo::LocalXY xy = scene.frame.toLocal((*target)[1], (*target)[0]);
       p.target = glm::dvec3(xy.x, xy.y, scene.surface().groundM(xy.x, xy.y) + 2.0);
     }
+    if (auto start = t->optString("start")) {
+      try {
+        p.start = geo::parseIsoTime(*start, "start");
+      } catch (const InputError&) {
+        t->fail("start", "expected an ISO 8601 date and time with its zone, e.g. "
+                         "\"2020-06-05T17:30+03:00\"");
+      }
+    }
     if (auto size = t->optString("size")) {
       if (std::sscanf(size->c_str(), "%dx%d", &p.width, &p.height) != 2 || p.width < 8 ||
           p.height < 8)

@@ -3,6 +3,7 @@
 // frame along it, clamped above the terrain surface (no GL: app/walk_video draws it).
 #include "bundle/bundle.hpp"
 #include "bundle/camera.hpp"
+#include "geo/utc_time.hpp"
 
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct WalkPath {
   double fovDeg = 70, pitchDeg = 0;
   int width = 960, height = 540;
   bool speedGiven = false, heightGiven = false; // by the path file (not defaults)
+  // [walk] start: the moment of the first frame; the sun follows the path's
+  // clock from there (none: the scene's own light throughout).
+  std::optional<geo::UtcTime> start;
 };
 
 // TOML ([walk] and [[waypoints]] with lat/lon or x/y) or GPX (tracks, routes or

@@ -31,3 +31,10 @@ endif()
 if(MACCHIA_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
 endif()
+
+# libnova (sun position) ships no CMake or pkg-config file: an imported target.
+find_path(NOVA_INCLUDE_DIR libnova/solar.h REQUIRED)
+find_library(NOVA_LIBRARY nova REQUIRED)
+add_library(libnova::nova UNKNOWN IMPORTED)
+set_target_properties(libnova::nova PROPERTIES IMPORTED_LOCATION ${NOVA_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${NOVA_INCLUDE_DIR})

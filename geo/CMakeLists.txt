@@ -1,4 +1,5 @@
-# geo: rasters, georeferencing, the local frame, terrain parameters (GDAL, GeographicLib).
+# geo: rasters, georeferencing, the local frame, terrain parameters, the sun (GDAL,
+# GeographicLib, libnova).
 add_library(macchia_geo STATIC
   local_frame.cpp
   raster_source.cpp
@@ -15,11 +16,13 @@ add_library(macchia_geo STATIC
   rgb_image.cpp
   labelled_shapes.cpp
   point_layer.cpp
+  solar.cpp
+  utc_time.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo
   PUBLIC TBB::tbb
-  PRIVATE GDAL::GDAL GeographicLib::GeographicLib)
+  PRIVATE GDAL::GDAL GeographicLib::GeographicLib libnova::nova)
 macchia_target_settings(macchia_geo)
 add_library(macchia::geo ALIAS macchia_geo)
 # File formats and frame plumbing, not kernels: -O2 compiles them faster and

@@ -1,9 +1,11 @@
 #include "render/renderer.hpp"
 
+#include "geo/colour_space.hpp"
 #include "render/cover_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
+#include "texturing/light_model.hpp"
 #include "texturing/texture.hpp"
 
 #include <chrono>
@@ -83,12 +85,31 @@ struct Renderer::Gpu {
   std::size_t terrainBytes = 0; // tile meshes on the GPU
   GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
   int textureCount = 0;
+  std::vector<glm::vec3> textureMeans; // linear, what the splat's detail is tinted from
   GpuTimer timer;
 };
 
-Renderer::Renderer(const SceneBundle& scene, Lighting lighting, bool streaming)
+Lighting sceneLighting(const SceneBundle& scene) {
+  Lighting l;
+  if (scene.sun) {
+    l.sunAzimuthDeg = scene.sun->azimuthDeg;
+    l.sunElevationDeg = scene.sun->elevationDeg;
+  }
+  return l;
+}
+
+Lighting lightingAt(const SceneBundle& scene, const geo::UtcTime& t) {
+  const geo::LonLat c = scene.centreLonLat();
+  const geo::SunPosition sun = geo::sunPosition(t, c.lat, c.lon);
+  Lighting l;
+  l.sunAzimuthDeg = sun.azimuthDeg;
+  l.sunElevationDeg = sun.elevationDeg;
+  return l;
+}
+
+Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, bool streaming)
     : scene_(scene)
-    , lighting_(lighting)
+    , lighting_(lighting ? *lighting : sceneLighting(scene))
     , gpu_(std::make_unique<Gpu>()) {
   if (epoxy_gl_version() < 45 && !epoxy_has_gl_extension("GL_ARB_clip_control"))
     throw std::runtime_error(
@@ -134,6 +155,14 @@ Renderer::Renderer(const SceneBundle& scene, Lighting lighting, bool streaming)
       }
     }
     gpu_->ground = textureArray(tw, th, layers, 3, true);
+    for (const std::uint8_t* px : layers) { // linear means (every 7th texel is plenty)
+      glm::dvec3 sum(0.0);
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < std::size_t(tw) * th; i += 7, ++n)
+        sum += glm::dvec3(geo::srgb8ToLinear(px[i * 3]), geo::srgb8ToLinear(px[i * 3 + 1]),
+                          geo::srgb8ToLinear(px[i * 3 + 2]));
+      gpu_->textureMeans.push_back(glm::vec3(sum / double(std::max<std::size_t>(n, 1))));
+    }
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
     std::vector<const std::uint8_t*> maps;
@@ -268,7 +297,9 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
                se = glm::radians(lighting_.sunElevationDeg);
   const glm::vec3 sun(float(std::sin(sa) * std::cos(se)), float(std::cos(sa) * std::cos(se)),
                       float(std::sin(se)));
-  const glm::vec3 sunColour(1.45f, 1.36f, 1.20f), skyAmbient(0.30f, 0.36f, 0.46f);
+  using texturing::kSkyAmbient, texturing::kSunColour; // the de-lit albedo's light too
+  const glm::vec3 sunColour(kSunColour[0], kSunColour[1], kSunColour[2]),
+      skyAmbient(kSkyAmbient[0], kSkyAmbient[1], kSkyAmbient[2]);
   const float haze = float(3.0 / lighting_.visibilityM);
   const glm::vec3 camf(cam.position);
 
@@ -310,6 +341,11 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   for (std::size_t k = 0; k < scene_.textures.size() && k < std::size_t(kMaxTextures); ++k)
     tiles[k] = float(scene_.textures[k].tileM);
   glUniform1fv(uniform(tp, "uTileM"), kMaxTextures, tiles);
+  glm::vec3 means[kMaxTextures] = {};
+  for (std::size_t k = 0; k < gpu_->textureMeans.size() && k < std::size_t(kMaxTextures); ++k)
+    means[k] = gpu_->textureMeans[k];
+  glUniform3fv(uniform(tp, "uMean"), kMaxTextures, glm::value_ptr(means[0]));
+  glUniform1f(uniform(tp, "uDetailTint"), float(scene_.detailTint));
   glUniform1f(uniform(tp, "uDetailNear"), 250.0f);
   glUniform1f(uniform(tp, "uDetailFar"), 1600.0f);
   glUniform1f(uniform(tp, "uSeaLevel"), float(scene_.seaLevelM));
@@ -397,7 +433,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
 }
 
 RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera, int width,
-                              int height, const Lighting& lighting) {
+                              int height, std::optional<Lighting> lighting) {
   OffscreenContext ctx;
   Renderer renderer(scene, lighting);
   RenderTarget target(width, height, 4);

@@ -5,6 +5,7 @@
 
 #include <glm/glm.hpp>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace macchia::render {
@@ -18,6 +19,12 @@ struct Lighting {
   double sunElevationDeg = 47;
   double visibilityM = 40000; // aerial perspective: haze reaches 95 % at sea level here
 };
+
+// The scene's own light: the sun of its moment (report.json light) when it
+// names one, else the fixed default above.
+Lighting sceneLighting(const SceneBundle& scene);
+// The sun of moment `t` over the scene's centre.
+Lighting lightingAt(const SceneBundle& scene, const geo::UtcTime& t);
 
 struct FrameStats {
   double frameMs = 0;        // GPU time of the newest finished frame (GL timer queries)
@@ -48,7 +55,9 @@ class Renderer {
 public:
   // `streaming`: the cover is paged in on a background thread and drawn as it
   // arrives (the viewer); otherwise every frame is complete (offscreen).
-  explicit Renderer(const SceneBundle& scene, Lighting lighting = {}, bool streaming = false);
+  // No lighting: sceneLighting(scene).
+  explicit Renderer(const SceneBundle& scene, std::optional<Lighting> lighting = std::nullopt,
+                    bool streaming = false);
   ~Renderer();
   // Into the bound framebuffer of the given size.
   // `complete`: even when streaming, wait for every region and upload every
@@ -61,6 +70,9 @@ public:
   // The GPU time of the last drawn frame; `wait` blocks until it is known.
   double gpuFrameMs(bool wait = false);
   const SceneBundle& scene() const { return scene_; }
+  // Per frame (a walk whose clock moves the sun): read by the next draw.
+  void setLighting(const Lighting& l) { lighting_ = l; }
+  const Lighting& lighting() const { return lighting_; }
 
 private:
   struct Gpu;
@@ -78,6 +90,6 @@ struct RenderedImage {
 
 // One offscreen frame (EGL, no window): context, renderer, 4x MSAA target.
 RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera, int width,
-                              int height, const Lighting& lighting = {});
+                              int height, std::optional<Lighting> lighting = std::nullopt);
 
 } // namespace macchia::render

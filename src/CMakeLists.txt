@@ -54,6 +54,7 @@ add_library(macchia_core STATIC
   texturing/procedural_textures.cpp
   texturing/texture_io.cpp
   texturing/splat.cpp
+  texturing/albedo.cpp
   scatter/plants.cpp
   scatter/grass_scatter.cpp
   scatter/spatial_grid.cpp

@@ -118,7 +118,7 @@ endfunction()
 
 macchia_add_test(geo_tests
   SOURCES geo/local_frame_test.cpp geo/raster_source_test.cpp geo/terrain_params_test.cpp
-          geo/synthetic_terrain_test.cpp geo/terrain_surface_test.cpp
+          geo/synthetic_terrain_test.cpp geo/terrain_surface_test.cpp geo/solar_test.cpp
   LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
 
 macchia_add_test(classify_tests
@@ -140,8 +140,8 @@ macchia_add_test(mesh_tests FIXTURE sample
 
 macchia_add_test(render_tests FIXTURE sample
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
-          render/region_pager_test.cpp
-  LIBS macchia::app
+          render/region_pager_test.cpp render/nadir_colour_test.cpp
+  LIBS macchia::app ${OpenCV_LIBS}
   LABELS gl)
 
 macchia_add_test(viewer_tests FIXTURE sample

@@ -7,6 +7,8 @@ uniform sampler2D uColourMap;   // sRGB
 uniform sampler2D uShore;       // signed distance to the shore, metres
 uniform int uTextureCount;
 uniform float uTileM[32]; // kMaxTextures (src/scene/scene.hpp)
+uniform vec3 uMean[32];   // each texture's mean colour, linear
+uniform float uDetailTint; // 1: near detail takes the colour map's colour
 uniform float uDetailNear;
 uniform float uDetailFar;
 uniform float uSeaLevel;
@@ -22,7 +24,7 @@ void main() {
   vec2 p = vWorld.xy;
   vec2 dx = dFdx(p), dy = dFdy(p);
   if (dist < uDetailFar && uTextureCount > 0) {
-    vec3 near = vec3(0.0);
+    vec3 near = vec3(0.0), mean = vec3(0.0);
     float total = 0.0;
     int maps = (uTextureCount + 3) / 4;
     for (int m = 0; m < maps; ++m) {
@@ -33,11 +35,16 @@ void main() {
         if (i < uTextureCount && wi > 0.004) {
           float s = 1.0 / uTileM[i];
           near += wi * textureGrad(uGround, vec3(p * s, float(i)), dx * s, dy * s).rgb;
+          mean += wi * uMean[i];
           total += wi;
         }
       }
     }
     near /= max(total, 1e-3);
+    mean /= max(total, 1e-3);
+    // Detail without changing the place's colour: the texture's variation
+    // around its own mean, carried by the colour map's colour.
+    near = mix(near, near * far / max(mean, vec3(1e-3)), uDetailTint);
     albedo = mix(near, far, smoothstep(uDetailNear, uDetailFar, dist));
   }
   // Wet sand just above the waterline.

@@ -20,33 +20,43 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   auto out = std::make_shared<std::string>("shot.png");
   auto size = std::make_shared<std::string>("1280x720");
   auto stats = std::make_shared<bool>(false);
-  auto sunAz = std::make_shared<double>(render::Lighting{}.sunAzimuthDeg);
-  auto sunEl = std::make_shared<double>(render::Lighting{}.sunElevationDeg);
+  auto sunAz = std::make_shared<double>(0.0);
+  auto sunEl = std::make_shared<double>(0.0);
+  auto when = std::make_shared<std::string>();
   cmd->add_option("SCENE_OR_DIR", *input, "A scene file (.toml) or a bundle built by macchia build")
       ->required();
   auto camera = std::make_shared<CameraOptions>(cmd, "render", bundle::CameraRequest{},
                                                 "(default: the scene centre)");
   cmd->add_option("--size", *size, "Image size WxH");
-  cmd->add_option("--sun-azimuth", *sunAz, "Sun azimuth, degrees clockwise from north");
-  cmd->add_option("--sun-elevation", *sunEl, "Sun elevation above the horizon, degrees");
+  auto* oTime = cmd->add_option("--time", *when,
+                                "The sun of this moment (ISO 8601 with its zone, e.g. "
+                                "2020-06-05T16:30+03:00; default: the scene's [light] datetime "
+                                "or its image's acquisition)");
+  auto* oAz = cmd->add_option("--sun-azimuth", *sunAz,
+                              "Sun azimuth, degrees clockwise from north (overrides --time)");
+  auto* oEl = cmd->add_option("--sun-elevation", *sunEl,
+                              "Sun elevation above the horizon, degrees (overrides --time)");
   cmd->add_option("-o,--output", *out, "Output PNG");
   cmd->add_flag("--stats", *stats,
                 "Print frame time, triangles, tiles drawn and the cover paged in as JSON");
   cmd->callback([=, &exitCode] {
     const ImageSize sz = parseSize(*size, "render --size");
     const int w = sz.width, h = sz.height;
-    if (!(*sunAz >= -360 && *sunAz <= 720))
+    if (*oAz && !(*sunAz >= -360 && *sunAz <= 720))
       throw InputError("render --sun-azimuth: expected degrees in -360..720");
-    if (!(*sunEl >= -90 && *sunEl <= 90))
+    if (*oEl && !(*sunEl >= -90 && *sunEl <= 90))
       throw InputError("render --sun-elevation: expected degrees in -90..90");
+    std::optional<geo::UtcTime> moment;
+    if (*oTime) moment = geo::parseIsoTime(*when, "render --time");
     if (std::filesystem::is_directory(*out))
       throw InputError("render -o: " + *out + " is a folder; give the PNG's file name");
     const bundle::CameraRequest r = camera->request();
     const bundle::SceneBundle bundle = bundle::openBundle(bundleFor(*input));
     const bundle::CameraPose pose = bundle::resolveCamera(bundle, r);
-    render::Lighting light;
-    light.sunAzimuthDeg = *sunAz;
-    light.sunElevationDeg = *sunEl;
+    render::Lighting light =
+        moment ? render::lightingAt(bundle, *moment) : render::sceneLighting(bundle);
+    if (*oAz) light.sunAzimuthDeg = *sunAz;
+    if (*oEl) light.sunElevationDeg = *sunEl;
     const render::RenderedImage img = render::renderOffscreen(bundle, pose, w, h, light);
     const std::string tmp = *out + ".tmp.png";
     io::writeImage(tmp, img.width, img.height, 3, img.rgb.data());

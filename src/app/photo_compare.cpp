@@ -56,8 +56,22 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
   const io::Image8 photoSmall = loadPhoto(photo, w, h);
   const std::vector<int> photoSky = classify::skyline(toGrid(w, h, photoSmall.pixels.data()));
 
+  // The light of the moment the photo was taken, when its EXIF says it whole.
+  std::optional<Lighting> light;
+  if (!exif.dateTimeOriginal.empty()) {
+    if (const auto t = geo::exifTime(exif.dateTimeOriginal, exif.offsetTimeOriginal)) {
+      light = lightingAt(scene, *t);
+      res.notes.push_back("sun of " + t->iso() + " (EXIF DateTimeOriginal " +
+                          exif.dateTimeOriginal + " " + exif.offsetTimeOriginal + ")");
+    } else {
+      res.notes.push_back("EXIF DateTimeOriginal \"" + exif.dateTimeOriginal +
+                          "\" without a usable OffsetTimeOriginal: the scene's own sun");
+    }
+  }
+  res.sunAzimuthDeg = (light ? *light : sceneLighting(scene)).sunAzimuthDeg;
+  res.sunElevationDeg = (light ? *light : sceneLighting(scene)).sunElevationDeg;
   OffscreenContext ctx;
-  Renderer renderer(scene);
+  Renderer renderer(scene, light);
   auto renderAt = [&](const CameraPose& p, int rw, int rh) {
     RenderTarget target(rw, rh, 4);
     target.bind();
@@ -136,6 +150,7 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
       {"skyline_error_px", {{"before", res.skylineBeforePx}, {"after", res.skylineAfterPx}}},
       {"skyline_columns", res.skylineColumns},
       {"refine_iterations", res.iterationsUsed},
+      {"sun", {{"azimuth_deg", res.sunAzimuthDeg}, {"elevation_deg", res.sunElevationDeg}}},
       {"notes", res.notes}};
   io::writeFileAtomic(bundle.path("compare.json"), j.dump(2) + "\n");
   bundle.commit();

@@ -16,6 +16,7 @@ struct CompareResult {
   double skylineBeforePx = 0, skylineAfterPx = 0; // at the refine size
   int skylineColumns = 0, iterationsUsed = 0;
   int width = 0, height = 0;
+  double sunAzimuthDeg = 0, sunElevationDeg = 0; // the light it was rendered in
   std::vector<std::string> notes;
 };
 

@@ -44,6 +44,9 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   std::future<void> pendingWrite;
   for (std::size_t f = 0; f < poses.size(); ++f) {
+    if (path.start) // the sun follows the walk's clock
+      renderer.setLighting(render::lightingAt(
+          scene, {path.start->unixSeconds + std::int64_t(std::llround(double(f) / path.fps))}));
     target.bind();
     renderer.draw(poses[f], path.width, path.height);
     std::vector<std::uint8_t> rgb = target.readRgb();
@@ -63,7 +66,9 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
                       {"alt_m", p.position.z},
                       {"above_ground_m", p.position.z - ground},
                       {"heading_deg", p.headingDeg},
-                      {"pitch_deg", p.pitchDeg}});
+                      {"pitch_deg", p.pitchDeg},
+                      {"sun_azimuth_deg", renderer.lighting().sunAzimuthDeg},
+                      {"sun_elevation_deg", renderer.lighting().sunElevationDeg}});
     if (progress) progress(f + 1, poses.size());
   }
   if (pendingWrite.valid()) pendingWrite.get();

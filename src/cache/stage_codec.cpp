@@ -305,6 +305,15 @@ std::vector<char> encode(const Texturing& t) {
   std::vector<std::uint8_t> zero(s.everywhereZero.begin(), s.everywhereZero.end());
   w.vec(zero);
   w.pod(s.uncoveredFraction);
+  w.pod(std::uint8_t(t.delit ? 1 : 0));
+  if (t.delit) {
+    const auto& d = *t.delit;
+    w.pod(d.sunAzimuthDeg);
+    w.pod(d.sunElevationDeg);
+    w.pod(d.imageHillshadeR);
+    w.pod(d.albedoHillshadeR);
+    w.grid(d.albedo);
+  }
   return std::move(w.buffer());
 }
 
@@ -331,6 +340,15 @@ Texturing decodeTexturing(const std::vector<char>& bytes) {
   const auto zero = r.vec<std::uint8_t>();
   s.everywhereZero.assign(zero.begin(), zero.end());
   s.uncoveredFraction = r.pod<double>();
+  if (r.pod<std::uint8_t>()) {
+    Texturing::DeLit d;
+    d.sunAzimuthDeg = r.pod<double>();
+    d.sunElevationDeg = r.pod<double>();
+    d.imageHillshadeR = r.pod<double>();
+    d.albedoHillshadeR = r.pod<double>();
+    d.albedo = r.grid<geo::Rgb8>();
+    t.delit = std::move(d);
+  }
   return t;
 }
 

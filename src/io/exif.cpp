@@ -70,6 +70,12 @@ PhotoExif readExif(const std::string& path) {
     e.focal35mm = check("FocalLengthIn35mmFilm", f, 1, 5000, "mm");
   if (auto f = number(s, "Exif:FocalLength"); f && *f != 0)
     e.focalMm = check("FocalLength", f, 0.1, 5000, "mm");
+  // Strings from strangers: only their length is trusted here; geo::exifTime
+  // parses them and refuses what is not a moment.
+  e.dateTimeOriginal = s.get_string_attribute("Exif:DateTimeOriginal").substr(0, 64);
+  e.offsetTimeOriginal = s.get_string_attribute("Exif:OffsetTimeOriginal").substr(0, 16);
+  if (e.offsetTimeOriginal.empty())
+    e.offsetTimeOriginal = s.get_string_attribute("Exif:OffsetTime").substr(0, 16);
   return e;
 }
 
@@ -94,6 +100,9 @@ void writeJpegWithExif(const std::string& path, int width, int height, const uns
   }
   if (e.focal35mm) spec.attribute("Exif:FocalLengthIn35mmFilm", int(std::lround(*e.focal35mm)));
   if (e.focalMm) spec.attribute("Exif:FocalLength", float(*e.focalMm));
+  if (!e.dateTimeOriginal.empty()) spec.attribute("Exif:DateTimeOriginal", e.dateTimeOriginal);
+  if (!e.offsetTimeOriginal.empty())
+    spec.attribute("Exif:OffsetTimeOriginal", e.offsetTimeOriginal);
   spec.attribute("CompressionQuality", 95);
   auto out = OIIO::ImageOutput::create(path);
   if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb) ||

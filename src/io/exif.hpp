@@ -12,6 +12,8 @@ struct PhotoExif {
   bool headingMagnetic = false;         // GPSImgDirectionRef = "M"
   std::optional<double> focal35mm;      // Exif:FocalLengthIn35mmFilm
   std::optional<double> focalMm;        // Exif:FocalLength
+  std::string dateTimeOriginal;         // "YYYY:MM:DD HH:MM:SS", local to the camera
+  std::string offsetTimeOriginal;       // its zone, "+02:00" (EXIF 2.31)
 };
 
 PhotoExif readExif(const std::string& path);

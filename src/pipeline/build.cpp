@@ -274,6 +274,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["classify"] = classifyReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);
+  report["light"] = lightReport(scene, geo);
   report["coast"]["fused_raised_cells"] = geo.dem.fusedRaised;
   report["coast"]["fused_lowered_cells"] = geo.dem.fusedLowered;
   report["coast"]["fused_edge_cells"] = geo.dem.fusedEdge;

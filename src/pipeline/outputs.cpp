@@ -94,6 +94,19 @@ void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, c
   geo::GeoTiffOptions o;
   o.description = "Macchia colour map: weighted mean texture colours";
   geo::writeGeoTiff(bundle.path("colormap.tif"), {&r, &gr, &b}, geo.frame, o);
+  if (t.delit) {
+    const auto& a = t.delit->albedo;
+    io::writeImage(bundle.path("albedo.png"), toImage(a));
+    geo::Grid<std::uint8_t> ar(a.spec()), ag(a.spec()), ab(a.spec());
+    for (std::size_t i = 0; i < a.spec().cells(); ++i) {
+      const geo::Rgb8 v = a.values()[i];
+      ar.values()[i] = v.r, ag.values()[i] = v.g, ab.values()[i] = v.b;
+    }
+    geo::GeoTiffOptions ao;
+    ao.description = "Macchia de-lit albedo: the haze-corrected image over its acquisition "
+                     "sun's shading (sRGB)";
+    geo::writeGeoTiff(bundle.path("albedo.tif"), {&ar, &ag, &ab}, geo.frame, ao);
+  }
 }
 
 void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,

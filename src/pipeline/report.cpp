@@ -1,5 +1,7 @@
 #include "pipeline/report.hpp"
 
+#include "geo/solar.hpp"
+
 #include <cmath>
 
 namespace macchia {
@@ -13,6 +15,21 @@ double r3(double v) {
   return std::round(v * 1e3) / 1e3;
 }
 } // namespace
+
+nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo) {
+  const auto& moment = scene.light.moment();
+  if (!moment) return {{"source", "default"}};
+  const auto& g = geo.elevationM.spec();
+  const geo::LonLat c =
+      geo.frame.toLonLat(0.5 * (g.xMinM + g.xMaxM()), 0.5 * (g.yMinM() + g.yMaxM));
+  const geo::SunPosition sun = geo::sunPosition(*moment, c.lat, c.lon);
+  return {{"source", scene.light.datetime ? "light.datetime" : "image.acquired"},
+          {"datetime_utc", moment->iso()},
+          {"at_lon", r9(c.lon)},
+          {"at_lat", r9(c.lat)},
+          {"sun_azimuth_deg", r3(sun.azimuthDeg)},
+          {"sun_elevation_deg", r3(sun.elevationDeg)}};
+}
 
 nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo) {
   nlohmann::ordered_json j;
@@ -148,6 +165,16 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
   j["width"] = t.splat.grid.width;
   j["height"] = t.splat.grid.height;
   j["maps"] = t.splat.maps.size();
+  j["image_blend"] = scene.texturing.imageBlend;
+  j["detail_tint"] = scene.texturing.detailTint;
+  if (t.delit) {
+    const auto& d = *t.delit;
+    j["albedo"] = {{"file", "albedo.png"},
+                   {"acquisition_sun_azimuth_deg", r3(d.sunAzimuthDeg)},
+                   {"acquisition_sun_elevation_deg", r3(d.sunElevationDeg)},
+                   {"image_hillshade_r", r3(d.imageHillshadeR)},
+                   {"albedo_hillshade_r", r3(d.albedoHillshadeR)}};
+  }
   j["textures"] = nlohmann::ordered_json::array();
   nlohmann::ordered_json coverage = nlohmann::ordered_json::object();
   nlohmann::ordered_json zero = nlohmann::ordered_json::array();

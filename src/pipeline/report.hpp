@@ -24,6 +24,9 @@ nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
                                       const classify::ClassSet& classes);
 // "coast": sea_level_m, coast_height_m, rings, length_m, land_area_km2, sea_fraction.
 nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
+// The sun of the scene's moment at the grid's centre ("source": "default" when
+// the scene names no moment: the renderer's fixed sun).
+nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo);
 // "splat": textures (name, file, tile_m, map, channel, mean colour), maps, coverage.
 nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t);
 // "plants": count per species (high cover, and grass instances); "scatter": per algorithm.

@@ -7,6 +7,7 @@
 #include "geo/local_frame.hpp"
 #include "geo/raster_source.hpp"
 #include "geo/synthetic_terrain.hpp"
+#include "geo/utc_time.hpp"
 #include "geo/warp.hpp"
 #include "scatter/plants.hpp"
 #include "texturing/texture.hpp"
@@ -140,7 +141,13 @@ struct TexturingSettings {
   int textureSize = 512;       // procedural texture pixels (a power of two)
   int fallback = 0;            // texture index where no texture has weight
   double imageBlend =
-      0.0; // colour map: share of the (haze-corrected) image colour where it has data
+      0.0; // colour map: share of the image's colour (de-lit, see delight) where it has data
+  // Divide the acquisition sun's shading out of the image before it colours the
+  // terrain (needs [image] acquired); off: the image as it is.
+  bool delight = true;
+  // Near detail textures scaled to the colour map's colour (1) or as they are (0).
+  double detailTint = 1.0;
+  std::optional<double> imageAcquiredS; // copy of image.acquired, seconds since 1970 UTC
   std::size_t maxImagePixels = Limits{}.maxImagePixels; // copy of limits.max_image_pixels
   std::vector<TextureDef> textures;
 };
@@ -185,6 +192,15 @@ struct OutputSettings {
   double plotWindowM = 300.0; // scatter.plot_window_m: the scatter_*.png window
 };
 
+// The moment whose sun lights the scene: [light] datetime, else the image's
+// [image] acquired (its light is the one the image holds), else none (the
+// renderer's fixed default sun).
+struct LightSettings {
+  std::optional<geo::UtcTime> imageAcquired;
+  std::optional<geo::UtcTime> datetime;
+  const std::optional<geo::UtcTime>& moment() const { return datetime ? datetime : imageAcquired; }
+};
+
 struct Scene {
   std::filesystem::path file; // the scene file, as given
   std::filesystem::path dir;  // its folder: relative paths start here
@@ -198,6 +214,7 @@ struct Scene {
   ScatterOptions scatter;
   MeshOptions mesh;
   OutputSettings output;
+  LightSettings light;
   // [sea] reference_shoreline: a digitised shoreline (GeoJSON lines) the
   // report measures the coast against; changes no output but report.json.
   std::optional<std::filesystem::path> referenceShoreline;

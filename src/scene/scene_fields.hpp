@@ -328,6 +328,9 @@ template <class V> void fields(V& v, TextureOptions& t) {
   v.leaf("texturing.texture_size", t.textureSize);
   v.leaf("texturing.fallback", t.fallback);
   v.leaf("texturing.image_blend", t.imageBlend);
+  v.leaf("texturing.delight", t.delight);
+  v.leaf("texturing.detail_tint", t.detailTint);
+  v.copy("image.acquired", t.imageAcquiredS);
   v.copy("limits.max_image_pixels", t.maxImagePixels);
   v.list("textures", t.textures, [](const TextureDef& d) { return d.name; });
 }

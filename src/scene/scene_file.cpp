@@ -30,6 +30,17 @@ geo::LonLatBox readLonLatBox(TomlTable& t, std::string_view key) {
   return b;
 }
 
+// An ISO 8601 moment with its zone (geo::parseIsoTime), the error at its key.
+geo::UtcTime readMoment(const TomlTable& t, std::string_view key, const std::string& text) {
+  try {
+    return geo::parseIsoTime(text, std::string(key));
+  } catch (const InputError&) {
+    t.fail(key, "expected an ISO 8601 date and time with its zone, e.g. "
+                "\"2020-06-05T08:12:00Z\" or \"2020-06-05T10:12+02:00\" (got \"" +
+                    text.substr(0, 64) + "\")");
+  }
+}
+
 RasterInput readRaster(TomlTable& t, const Scene& s, const std::string& what, int bandCount) {
   RasterInput in;
   std::optional<std::vector<std::string>> paths = t.optStrings("paths");
@@ -269,6 +280,9 @@ void readTexturing(TomlTable& top, Scene& s) {
       t->fail("texture_size", "expected a power of two in 16..4096");
     tx.imageBlend = t->number("image_blend", tx.imageBlend);
     t->requireRange("image_blend", tx.imageBlend, 0.0, 1.0);
+    tx.delight = t->boolean("delight", tx.delight);
+    tx.detailTint = t->number("detail_tint", tx.detailTint);
+    t->requireRange("detail_tint", tx.detailTint, 0.0, 1.0);
     fallbackName = t->optString("fallback");
     fallbackWhere = t->where("fallback");
     t->finish();
@@ -464,6 +478,8 @@ void resolveCopies(Scene& s) {
   s.texturing.fileLabel = s.file.filename().string();
   s.texturing.seed = s.seed;
   s.texturing.maxImagePixels = s.georeference.limits.maxImagePixels;
+  if (s.light.imageAcquired)
+    s.texturing.imageAcquiredS = double(s.light.imageAcquired->unixSeconds);
   s.scatter.seed = s.seed;
   s.scatter.splatCellM = s.texturing.cellM;
   s.scatter.seaLevelM = s.sea.seaLevelM;
@@ -528,6 +544,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
       }
       extra->finish();
     }
+    if (auto a = t->optString("acquired")) s.light.imageAcquired = readMoment(*t, "acquired", *a);
     if (auto r = t->optNumbers("value_range", 2)) {
       if (!((*r)[1] > (*r)[0])) t->fail("value_range", "expected [low, high] with low < high");
       s.georeference.image->valueRange = std::array<double, 2>{(*r)[0], (*r)[1]};
@@ -582,6 +599,11 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
       if (*m < 1) t->fail("max_image_pixels", "expected a positive integer");
       s.georeference.limits.maxImagePixels = std::size_t(*m);
     }
+    t->finish();
+  }
+
+  if (auto t = top.optTable("light")) {
+    if (auto d = t->optString("datetime")) s.light.datetime = readMoment(*t, "datetime", *d);
     t->finish();
   }
 

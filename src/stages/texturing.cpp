@@ -2,9 +2,12 @@
 
 #include "geo/colour_space.hpp"
 #include "geo/error.hpp"
+#include "geo/solar.hpp"
+#include "texturing/albedo.hpp"
 #include "weights/weighting.hpp"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
 
 namespace macchia {
@@ -68,35 +71,61 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   // Beyond the paper: the colour map (distant terrain) can lean towards the real
   // image's colour, so the place reads as itself from the air. Mixed in linear
   // light, where the image has data and above the coastal band.
+  const geo::GridSpec& dem = geo.elevationM.spec();
+  if (classes && options.delight && options.imageAcquiredS && classes->corrected.spec() == dem &&
+      coast.sea.spec() == dem) {
+    const geo::LonLat c =
+        geo.frame.toLonLat(0.5 * (dem.xMinM + dem.xMaxM()), 0.5 * (dem.yMinM() + dem.yMaxM));
+    const geo::SunPosition sun =
+        geo::sunPosition({std::int64_t(*options.imageAcquiredS)}, c.lat, c.lon);
+    const double a = sun.azimuthDeg * M_PI / 180, e = sun.elevationDeg * M_PI / 180;
+    geo::Grid<std::uint8_t> valid(dem, 0), land(dem, 0);
+    for (int r = 0; r < dem.height; ++r)
+      for (int cc = 0; cc < dem.width; ++cc) {
+        valid(cc, r) = classes->classMap(cc, r) != classify::kNoClass;
+        land(cc, r) = coast.sea(cc, r) == 0;
+      }
+    texturing::DeLitAlbedo d =
+        texturing::deLight(classes->corrected, valid, geo.elevationM, land,
+                           {std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e)});
+    out.delit = Texturing::DeLit{sun.azimuthDeg, sun.elevationDeg, d.imageHillshadeR,
+                                 d.albedoHillshadeR, std::move(d.albedo)};
+  }
   if (classes && options.imageBlend > 0) {
     const auto lin = geo::srgb8ToLinear;
     const auto srgb = geo::linearToSrgb8;
-    const auto& img = classes->corrected;
+    const auto& img = out.delit ? out.delit->albedo : classes->corrected;
     geo::Grid<geo::Rgb8>& cm = out.splat.colourMap;
+    // The image's colour at every texel, in linear light: bicubic, so that the
+    // image's detail (30 m Landsat pixels on 10 m texels) stays as sharp as it is.
+    const auto& is = img.spec();
+    cv::Mat src(is.height, is.width, CV_32FC3), up;
+    for (int r = 0; r < is.height; ++r)
+      for (int c = 0; c < is.width; ++c) {
+        const geo::Rgb8 v = img(c, r);
+        src.at<cv::Vec3f>(r, c) = cv::Vec3f(float(lin(v.r)), float(lin(v.g)), float(lin(v.b)));
+      }
+    // Texel centres on the image grid (both grids share the DEM's extent).
+    cv::Mat mapX(cm.height(), cm.width(), CV_32FC1), mapY(cm.height(), cm.width(), CV_32FC1);
     for (int r = 0; r < cm.height(); ++r)
+      for (int c = 0; c < cm.width(); ++c) {
+        mapX.at<float>(r, c) = float(is.colOf(cm.spec().centreX(c)));
+        mapY.at<float>(r, c) = float(is.rowOf(cm.spec().centreY(r)));
+      }
+    cv::remap(src, up, mapX, mapY, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+    tbb::parallel_for(0, cm.height(), [&](int r) {
       for (int c = 0; c < cm.width(); ++c) {
         const double x = cm.spec().centreX(c), y = cm.spec().centreY(r);
         const double k = options.imageBlend * geo::sampleBilinear(classes->weights.coverage, x, y) *
                          geo::sampleBilinear(coast.classInfluence, x, y);
         if (k <= 0) continue;
-        // The image colour at this texel (bilinear over the image grid).
-        const auto& s = img.spec();
-        const double fc = std::clamp(s.colOf(x), 0.0, s.width - 1.0),
-                     fr = std::clamp(s.rowOf(y), 0.0, s.height - 1.0);
-        const int c0 = std::min(int(fc), s.width - 2), r0 = std::min(int(fr), s.height - 2);
-        const double tx = fc - c0, ty = fr - r0;
-        auto ch = [&](int k3) {
-          auto at = [&](int cc, int rr) {
-            const geo::Rgb8 v = img(cc, rr);
-            return lin(k3 == 0 ? v.r : k3 == 1 ? v.g : v.b);
-          };
-          return (at(c0, r0) * (1 - tx) + at(c0 + 1, r0) * tx) * (1 - ty) +
-                 (at(c0, r0 + 1) * (1 - tx) + at(c0 + 1, r0 + 1) * tx) * ty;
-        };
+        const cv::Vec3f v = up.at<cv::Vec3f>(r, c);
         geo::Rgb8& o = cm(c, r);
-        o = {srgb(lin(o.r) * (1 - k) + ch(0) * k), srgb(lin(o.g) * (1 - k) + ch(1) * k),
-             srgb(lin(o.b) * (1 - k) + ch(2) * k)};
+        o = {srgb(lin(o.r) * (1 - k) + std::clamp(double(v[0]), 0.0, 1.0) * k),
+             srgb(lin(o.g) * (1 - k) + std::clamp(double(v[1]), 0.0, 1.0) * k),
+             srgb(lin(o.b) * (1 - k) + std::clamp(double(v[2]), 0.0, 1.0) * k)};
       }
+    });
   }
   return out;
 }

@@ -16,6 +16,14 @@ namespace macchia {
 struct Texturing {
   std::vector<texturing::Texture> textures; // in scene order
   texturing::SplatMaps splat;
+  // The image de-lit with its acquisition sun (texturing.delight, [image]
+  // acquired): what the colour map leans to. Absent otherwise.
+  struct DeLit {
+    double sunAzimuthDeg = 0, sunElevationDeg = 0;
+    double imageHillshadeR = 0, albedoHillshadeR = 0;
+    geo::Grid<geo::Rgb8> albedo; // on the image (DEM) grid; black where the image has none
+  };
+  std::optional<DeLit> delit;
 };
 
 // The parameter rasters every weight reads, from the earlier stages.

@@ -115,3 +115,14 @@ TEST(BadInput, missingSceneFile) {
   EXPECT_NE(r.err.find("scene: file not found: /nonexistent/scene.toml"), std::string::npos);
   EXPECT_FALSE(fs::exists("/tmp/never"));
 }
+
+TEST(BadInput, momentsWithoutAZoneOrNotAMomentAreRefusedAtTheirKey) {
+  expectCleanFailure({"acquired",
+                      "[dem]\n" + kTiles + "[image]\npath = \"" + s("landsat8_rgb.tif") +
+                          "\"\nacquired = \"2020-06-05T08:12\"\n",
+                      "image.acquired: expected an ISO 8601 date and time with its zone"});
+  expectCleanFailure({"datetime",
+                      "[dem]\n" + kTiles + "[light]\ndatetime = \"2020-02-30T10:00Z\"\n",
+                      "light.datetime: expected an ISO 8601 date and time with its zone"});
+  expectCleanFailure({"lightkey", "[dem]\n" + kTiles + "[light]\nsun = 3\n", "light.sun"});
+}

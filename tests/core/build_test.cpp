@@ -36,7 +36,8 @@ TEST(Build, writesTheBundleAndEveryGeoTiffHasItsCrs) {
                         "hillshade.png", "report.json"})
     EXPECT_TRUE(fs::exists(sampleBuild() / f)) << f;
   geo::initGdal();
-  for (const char* f : {"dem_local.tif", "slope.tif", "aspect.tif", "image_local.tif"}) {
+  for (const char* f :
+       {"dem_local.tif", "slope.tif", "aspect.tif", "image_local.tif", "albedo.tif"}) {
     GDALDataset* ds = GDALDataset::Open((sampleBuild() / f).c_str(), GDAL_OF_RASTER);
     ASSERT_TRUE(ds) << f;
     ASSERT_TRUE(ds->GetSpatialRef()) << f;
@@ -160,4 +161,18 @@ TEST(Info, describesTheSrtmTile) {
   EXPECT_EQ(j["bands"][0]["nodata_count"], 5); // the 5 voids PROVENANCE.md reports
   EXPECT_EQ(j["bands"][0]["min"], -370);
   EXPECT_EQ(j["bands"][0]["max"], 1243);
+}
+
+TEST(Build, theLightIsTheSunOfTheImagesAcquisition) {
+  const auto j = nlohmann::json::parse(test::readFile(sampleBuild() / "report.json"));
+  const auto& l = j.at("light");
+  EXPECT_EQ(l.at("source"), "image.acquired");
+  EXPECT_EQ(l.at("datetime_utc"), "2020-06-05T08:12:00Z");
+  // 10:12 mean solar time in early June at 32.8° N: high in the east-south-east.
+  EXPECT_NEAR(l.at("sun_azimuth_deg").get<double>(), 113, 3);
+  EXPECT_NEAR(l.at("sun_elevation_deg").get<double>(), 68.5, 1.5);
+  const auto& a = j.at("splat").at("albedo");
+  EXPECT_EQ(a.at("file"), "albedo.png");
+  EXPECT_DOUBLE_EQ(a.at("acquisition_sun_azimuth_deg").get<double>(),
+                   l.at("sun_azimuth_deg").get<double>());
 }

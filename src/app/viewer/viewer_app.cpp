@@ -35,7 +35,7 @@ ViewerApp::ViewerApp(const std::string& input, InputSource& in, Clock& clock,
     lastStages_ = buildScene(editor_->scene(), bundleDir_, o).stages;
   }
   bundle_ = std::make_unique<SceneBundle>(openBundle(bundleDir_));
-  renderer_ = std::make_unique<Renderer>(*bundle_, Lighting{}, true);
+  renderer_ = std::make_unique<Renderer>(*bundle_, std::nullopt, true);
   CameraRequest start;
   start.aglM = 40;
   start.pitchDeg = -12;
@@ -53,7 +53,7 @@ void ViewerApp::rebuild() {
 }
 
 void ViewerApp::swapIn(std::unique_ptr<SceneBundle> next) {
-  auto nextRenderer = std::make_unique<Renderer>(*next, Lighting{}, true);
+  auto nextRenderer = std::make_unique<Renderer>(*next, std::nullopt, true);
   renderer_ = std::move(nextRenderer);
   bundle_ = std::move(next);
   controller_->setScene(*bundle_);

@@ -1,0 +1,28 @@
+#pragma once
+// A de-lit albedo from an image of the place: the image holds the light of its
+// acquisition moment, so draping it and shading it again doubles the shading.
+// Dividing out that sun's shading on the DEM (texturing/light_model.hpp, as
+// the renderer draws it) leaves the ground's own colour; the renderer's light
+// then puts back the shading of whatever moment the scene is seen at.
+#include "geo/grid.hpp"
+#include "geo/rgb_image.hpp"
+
+#include <optional>
+
+namespace macchia::texturing {
+
+struct DeLitAlbedo {
+  geo::Grid<geo::Rgb8> albedo; // sRGB-encoded, on the image grid; 0,0,0 where the image has none
+  geo::Grid<std::uint8_t> valid;
+  // Lightness (Rec. 709 luma of linear light) against the acquisition
+  // hillshade (the direct-sun term), over valid land: before and after.
+  double imageHillshadeR = 0, albedoHillshadeR = 0;
+};
+
+// `image`: the haze-corrected image (sRGB) on `elevationM`'s grid; `land`:
+// where it counts (1); sun: unit vector towards the acquisition sun.
+DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
+                    const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& land,
+                    const std::array<double, 3>& sun);
+
+} // namespace macchia::texturing
