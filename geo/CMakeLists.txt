@@ -18,6 +18,7 @@ add_library(macchia_geo STATIC
   point_layer.cpp
   solar.cpp
   utc_time.cpp
+  horizon.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo

@@ -229,12 +229,10 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
   auto& g = *gpu_;
   CoverStats st;
   const glm::mat4 vpf(vp);
-  const glm::vec3 skyAmbient(0.30f, 0.36f, 0.46f);
   auto bindHeight = [&](GLuint p) {
     common(p);
     glUniformMatrix4fv(uniform(p, "uViewProj"), 1, GL_FALSE, glm::value_ptr(vpf));
     glUniform4fv(uniform(p, "uRect"), 1, glm::value_ptr(g.rect));
-    glUniform3fv(uniform(p, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
     glActiveTexture(GL_TEXTURE5);
     glBindTexture(GL_TEXTURE_2D, g.height);
     glUniform1i(uniform(p, "uHeight"), 5);

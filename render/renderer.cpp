@@ -1,6 +1,7 @@
 #include "render/renderer.hpp"
 
 #include "geo/colour_space.hpp"
+#include "geo/horizon.hpp"
 #include "render/cover_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
@@ -84,6 +85,9 @@ struct Renderer::Gpu {
   std::uint64_t frame = 0;
   std::size_t terrainBytes = 0; // tile meshes on the GPU
   GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
+  // The terrain's shadow for the sun it was computed for, and its sky view.
+  GlObject sunSeen, skySeen;
+  double seenAzimuthDeg = NAN, seenElevationDeg = NAN;
   int textureCount = 0;
   std::vector<glm::vec3> textureMeans; // linear, what the splat's detail is tinted from
   GpuTimer timer;
@@ -184,6 +188,9 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
   const auto& sd = scene.shoreDistanceM;
   gpu_->shore = texture2d(sd.width(), sd.height(), 1, sd.values().data(), GL_R32F, GL_RED, GL_FLOAT,
                           false, GL_CLAMP_TO_EDGE);
+  const geo::Grid<std::uint8_t> sky = geo::skyView(scene.elevationM);
+  gpu_->skySeen = texture2d(sky.width(), sky.height(), 1, sky.values().data(), GL_R8, GL_RED,
+                            GL_UNSIGNED_BYTE, false, GL_CLAMP_TO_EDGE);
 
   // The sea: a square far beyond the scene, at sea level.
   const double cx = 0.5 * (scene.grid.xMinM + scene.grid.xMaxM()),
@@ -297,9 +304,10 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
                se = glm::radians(lighting_.sunElevationDeg);
   const glm::vec3 sun(float(std::sin(sa) * std::cos(se)), float(std::cos(sa) * std::cos(se)),
                       float(std::sin(se)));
-  using texturing::kSkyAmbient, texturing::kSunColour; // the de-lit albedo's light too
-  const glm::vec3 sunColour(kSunColour[0], kSunColour[1], kSunColour[2]),
-      skyAmbient(kSkyAmbient[0], kSkyAmbient[1], kSkyAmbient[2]);
+  // The de-lit albedo's light too (src/texturing/light_model.hpp).
+  const texturing::SunAndSky light = texturing::lightAt(lighting_.sunElevationDeg);
+  const glm::vec3 sunColour(light.sun[0], light.sun[1], light.sun[2]),
+      skyAmbient(light.sky[0], light.sky[1], light.sky[2]);
   const float haze = float(3.0 / lighting_.visibilityM);
   const glm::vec3 camf(cam.position);
 
@@ -309,12 +317,36 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glClearDepth(kSkyDepth);
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // Cast shadows of the terrain for this sun: recomputed when it has moved
+  // (a walk's clock), a quarter of a degree being below what a frame shows.
+  if (!(std::abs(lighting_.sunAzimuthDeg - gpu_->seenAzimuthDeg) < 0.25 &&
+        std::abs(lighting_.sunElevationDeg - gpu_->seenElevationDeg) < 0.1)) {
+    const geo::Grid<std::uint8_t> seen =
+        geo::sunVisibility(scene_.elevationM, lighting_.sunAzimuthDeg, lighting_.sunElevationDeg);
+    gpu_->sunSeen = texture2d(seen.width(), seen.height(), 1, seen.values().data(), GL_R8, GL_RED,
+                              GL_UNSIGNED_BYTE, false, GL_CLAMP_TO_EDGE);
+    gpu_->seenAzimuthDeg = lighting_.sunAzimuthDeg;
+    gpu_->seenElevationDeg = lighting_.sunElevationDeg;
+  }
+  // Units 10 and 11 for every program (the cover's own textures use 5..7).
+  glActiveTexture(GL_TEXTURE10);
+  glBindTexture(GL_TEXTURE_2D, gpu_->sunSeen.id());
+  glActiveTexture(GL_TEXTURE11);
+  glBindTexture(GL_TEXTURE_2D, gpu_->skySeen.id());
+  const geo::GridSpec& dg = scene_.elevationM.spec();
+  const glm::vec4 gridMap(float(dg.xMinM), float(dg.yMaxM), float(1.0 / dg.widthM()),
+                          float(1.0 / dg.heightM()));
   auto common = [&](GLuint p) {
     glUseProgram(p);
     glUniform3fv(uniform(p, "uSunDir"), 1, glm::value_ptr(sun));
     glUniform3fv(uniform(p, "uSunColour"), 1, glm::value_ptr(sunColour));
     glUniform3fv(uniform(p, "uCamera"), 1, glm::value_ptr(camf));
     glUniform1f(uniform(p, "uHazeDensity"), haze);
+    glUniform1i(uniform(p, "uSunSeen"), 10);
+    glUniform1i(uniform(p, "uSkySeen"), 11);
+    glUniform4fv(uniform(p, "uGridMap"), 1, glm::value_ptr(gridMap));
+    glUniform3fv(uniform(p, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
+    glUniform1f(uniform(p, "uSkyLevel"), float(light.sky[2] / texturing::kSkyAmbient[2]));
   };
 
   // Sky behind everything.

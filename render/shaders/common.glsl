@@ -3,6 +3,16 @@ uniform vec3 uSunDir;      // towards the sun, local frame (z up)
 uniform vec3 uSunColour;   // linear radiance of direct sun
 uniform vec3 uCamera;      // local metres
 uniform float uHazeDensity; // per metre
+uniform sampler2D uSunSeen; // DEM grid: the sun seen (1) or hidden by terrain (0)
+uniform sampler2D uSkySeen; // DEM grid: the share of the sky the terrain leaves open
+uniform vec4 uGridMap;      // the DEM grid: x min, y max, 1 / width, 1 / height (metres)
+uniform float uSkyLevel;    // the sky's brightness for this sun (1 when high; texturing::lightAt)
+
+vec2 gridUv(vec2 xy) {
+  return vec2((xy.x - uGridMap.x) * uGridMap.z, (uGridMap.y - xy.y) * uGridMap.w);
+}
+float sunSeen(vec3 world) { return texture(uSunSeen, gridUv(world.xy)).r; }
+float skySeen(vec3 world) { return texture(uSkySeen, gridUv(world.xy)).r; }
 
 // sRGB-encoded colour to linear light (IEC 61966-2-1; geo/colour_space.hpp on the CPU).
 vec3 srgbToLinear(vec3 s) {
@@ -13,7 +23,7 @@ vec3 skyColour(vec3 dir) {
   float e = clamp(dir.z, -0.2, 1.0);
   vec3 horizon = vec3(0.70, 0.78, 0.86);
   vec3 zenith = vec3(0.16, 0.34, 0.66);
-  vec3 c = mix(horizon, zenith, pow(max(e, 0.0), 0.55));
+  vec3 c = mix(horizon, zenith, pow(max(e, 0.0), 0.55)) * uSkyLevel;
   float s = max(dot(normalize(dir), uSunDir), 0.0);
   c += uSunColour * (0.08 * pow(s, 8.0) + 0.25 * pow(s, 64.0));
   return c;

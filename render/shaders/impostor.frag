@@ -8,6 +8,7 @@ out vec4 oColour;
 void main() {
   vec4 t = texture(uImpostors, vec3(vUv, uLayer));
   if (t.a < 0.5 || !ditherKeep(vFade)) discard;
-  vec3 c = t.rgb * (uSunColour * (0.35 + 0.5 * max(uSunDir.z, 0.0)) + uSkyAmbient);
+  vec3 c = t.rgb * (uSunColour * (0.35 + 0.5 * max(uSunDir.z, 0.0)) * sunSeen(vWorld) +
+                    uSkyAmbient * skySeen(vWorld));
   oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
 }

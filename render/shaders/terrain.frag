@@ -52,7 +52,8 @@ void main() {
   float wet = (1.0 - smoothstep(0.0, 14.0, shore)) * (1.0 - smoothstep(0.3, 2.5, vWorld.z - uSeaLevel));
   albedo *= mix(1.0, 0.62, wet);
   vec3 n = normalize(vNormal);
-  float sun = max(dot(n, uSunDir), 0.0);
-  vec3 colour = albedo * (uSunColour * sun + uSkyAmbient * (0.55 + 0.45 * n.z));
+  // As src/texturing/light_model.hpp, which the de-lit albedo divides out.
+  float sun = max(dot(n, uSunDir), 0.0) * sunSeen(vWorld);
+  vec3 colour = albedo * (uSunColour * sun + uSkyAmbient * (0.55 + 0.45 * n.z) * skySeen(vWorld));
   oColour = vec4(toneMap(applyHaze(colour, vWorld)), 1.0);
 }

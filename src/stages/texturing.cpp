@@ -78,16 +78,14 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
         geo.frame.toLonLat(0.5 * (dem.xMinM + dem.xMaxM()), 0.5 * (dem.yMinM() + dem.yMaxM));
     const geo::SunPosition sun =
         geo::sunPosition({std::int64_t(*options.imageAcquiredS)}, c.lat, c.lon);
-    const double a = sun.azimuthDeg * M_PI / 180, e = sun.elevationDeg * M_PI / 180;
     geo::Grid<std::uint8_t> valid(dem, 0), land(dem, 0);
     for (int r = 0; r < dem.height; ++r)
       for (int cc = 0; cc < dem.width; ++cc) {
         valid(cc, r) = classes->classMap(cc, r) != classify::kNoClass;
         land(cc, r) = coast.sea(cc, r) == 0;
       }
-    texturing::DeLitAlbedo d =
-        texturing::deLight(classes->corrected, valid, geo.elevationM, land,
-                           {std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e)});
+    texturing::DeLitAlbedo d = texturing::deLight(classes->corrected, valid, geo.elevationM, land,
+                                                  sun.azimuthDeg, sun.elevationDeg);
     out.delit = Texturing::DeLit{sun.azimuthDeg, sun.elevationDeg, d.imageHillshadeR,
                                  d.albedoHillshadeR, std::move(d.albedo)};
   }

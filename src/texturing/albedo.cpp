@@ -1,6 +1,7 @@
 #include "texturing/albedo.hpp"
 
 #include "geo/colour_space.hpp"
+#include "geo/horizon.hpp"
 #include "texturing/light_model.hpp"
 
 #include <cmath>
@@ -27,7 +28,13 @@ double luma(const Rgb& c) {
 
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
                     const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& land,
-                    const std::array<double, 3>& sun) {
+                    double sunAzimuthDeg, double sunElevationDeg) {
+  const double a = sunAzimuthDeg * M_PI / 180, e = sunElevationDeg * M_PI / 180;
+  const std::array<double, 3> sun{std::sin(a) * std::cos(e), std::cos(a) * std::cos(e),
+                                  std::sin(e)};
+  const geo::Grid<std::uint8_t> seen = geo::sunVisibility(z, sunAzimuthDeg, sunElevationDeg);
+  const geo::Grid<std::uint8_t> sky = geo::skyView(z);
+  const SunAndSky light = lightAt(sunElevationDeg);
   const geo::GridSpec& g = z.spec();
   if (image.width() != g.width || image.height() != g.height || land.width() != g.width ||
       land.height() != g.height || imageValid.width() != g.width || imageValid.height() != g.height)
@@ -48,8 +55,9 @@ DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint
       const double dzdy = (z(c, rn) - z(c, rs)) / ((rs - rn) * g.cellM);
       const double len = std::sqrt(dzdx * dzdx + dzdy * dzdy + 1.0);
       const std::array<double, 3> n{-dzdx / len, -dzdy / len, 1.0 / len};
-      const Rgb s = shading(n, sun);
-      direct(c, r) = float(std::max(0.0, n[0] * sun[0] + n[1] * sun[1] + n[2] * sun[2]));
+      const double vis = seen(c, r) / 255.0;
+      const Rgb s = shading(light, n, sun, vis, sky(c, r) / 255.0);
+      direct(c, r) = float(std::max(0.0, n[0] * sun[0] + n[1] * sun[1] + n[2] * sun[2]) * vis);
       const geo::Rgb8 px = image(c, r);
       const std::uint8_t v[3] = {px.r, px.g, px.b};
       std::uint8_t a[3];

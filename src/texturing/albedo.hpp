@@ -20,9 +20,10 @@ struct DeLitAlbedo {
 };
 
 // `image`: the haze-corrected image (sRGB) on `elevationM`'s grid; `land`:
-// where it counts (1); sun: unit vector towards the acquisition sun.
+// where it counts (1); sun: towards the acquisition sun (azimuth, elevation);
+// its shadows and the sky's openness come from the DEM (geo/horizon.hpp).
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
                     const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& land,
-                    const std::array<double, 3>& sun);
+                    double sunAzimuthDeg, double sunElevationDeg);
 
 } // namespace macchia::texturing

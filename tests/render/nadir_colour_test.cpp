@@ -3,6 +3,7 @@
 // correlation), and the light of the morning and the afternoon on slopes.
 #include "bundle/camera.hpp"
 #include "geo/geotiff.hpp"
+#include "geo/horizon.hpp"
 #include "render/renderer.hpp"
 #include "support/test_support.hpp"
 
@@ -169,4 +170,40 @@ TEST(NadirColour, morningLightsEastFacingSlopesAndAfternoonWestFacingOnes) {
               eastPm, westPm);
   EXPECT_GT(eastAm, westAm * 1.1);
   EXPECT_GT(westPm, eastPm * 1.1);
+}
+
+// At a low sun, slopes that face it but lie in the terrain's cast shadow are
+// drawn darker than slopes that face it in the open.
+TEST(NadirColour, aLowSunCastsTheRidgesShadowsIntoTheValleys) {
+  const auto& s = sample();
+  const geo::UtcTime evening = geo::parseIsoTime("2020-06-05T18:50+03:00", "t");
+  const render::Lighting light = render::lightingAt(s, evening);
+  ASSERT_LT(light.sunElevationDeg, 12);
+  ASSERT_GT(light.sunElevationDeg, 2);
+  const geo::Grid<std::uint8_t> seen =
+      geo::sunVisibility(s.elevationM, light.sunAzimuthDeg, light.sunElevationDeg);
+  const auto cells = cellColours(render::renderOffscreen(s, nadir(), kSize, kSize, light));
+  const double a = glm::radians(light.sunAzimuthDeg), e = glm::radians(light.sunElevationDeg);
+  const glm::dvec3 sun(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
+  const auto& g = s.grid;
+  double lit = 0, shaded = 0;
+  std::size_t nLit = 0, nShaded = 0;
+  for (int r = 1; r + 1 < g.height; ++r)
+    for (int c = 1; c + 1 < g.width; ++c) {
+      const cv::Vec3f v = cells[std::size_t(r) * g.width + c];
+      if (std::isnan(v[0])) continue;
+      const double dzdx = (s.elevationM(c + 1, r) - s.elevationM(c - 1, r)) / (2 * g.cellM);
+      const double dzdy = (s.elevationM(c, r - 1) - s.elevationM(c, r + 1)) / (2 * g.cellM);
+      const glm::dvec3 n = glm::normalize(glm::dvec3(-dzdx, -dzdy, 1.0));
+      if (glm::dot(n, sun) < 0.15) continue; // facing the sun only
+      const double y = 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
+      if (seen(c, r) == 0) shaded += y, ++nShaded;
+      if (seen(c, r) == 255) lit += y, ++nLit;
+    }
+  ASSERT_GT(nShaded, 100u);
+  ASSERT_GT(nLit, 1000u);
+  std::printf("facing the sun at %.1f°: lit %.3f (%zu cells), in cast shadow %.3f (%zu)\n",
+              light.sunElevationDeg, lit / nLit, nLit, shaded / nShaded, nShaded);
+  // Without cast shadows both would be alike (both face the sun).
+  EXPECT_LT(shaded / nShaded, 0.8 * lit / nLit);
 }
