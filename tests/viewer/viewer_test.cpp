@@ -254,3 +254,30 @@ TEST(Viewer, screenshotWritesWhatMacchiaRenderMakesForThatPose) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
 }
+
+TEST(Viewer, aSunHourChosenInThePanelIsTheRenderCommandsTime) {
+  const fs::path dir = test::freshDir("viewer_time");
+  OffscreenContext ctx;
+  RenderTarget target(160, 90, 4);
+  target.bind();
+  Script in;
+  FakeClock clock;
+  ViewerApp app(sample().dir.string(), in, clock);
+  ASSERT_TRUE(app.frame(160, 90));
+  const double noonEl = app.lighting().sunElevationDeg;
+  app.setMoment(geo::parseIsoTime("2020-06-05T18:40:00+03:00", "t"));
+  EXPECT_LT(app.lighting().sunElevationDeg, noonEl - 30); // the evening sun, low in the west
+  EXPECT_GT(app.lighting().sunAzimuthDeg, 270);
+  ASSERT_TRUE(app.frame(160, 90));
+  const std::string png = (dir / "view.png").string();
+  app.screenshot(png, 160, 90);
+  const std::string cmd = app.renderCommand((dir / "render.png").string(), 160, 90);
+  EXPECT_NE(cmd.find(" --time 2020-06-05T15:40:00Z"), std::string::npos) << cmd;
+  std::vector<std::string> args;
+  std::istringstream words(cmd.substr(std::string("macchia ").size()));
+  for (std::string w; words >> w;)
+    args.push_back(w);
+  const auto r = test::runMacchia(args);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
+}

@@ -52,8 +52,14 @@ void ViewerApp::rebuild() {
   editor_->rebuild(bundleDir_, cache_);
 }
 
+void ViewerApp::setMoment(const geo::UtcTime& t) {
+  moment_ = t;
+  renderer_->setLighting(lightingAt(*bundle_, t));
+}
+
 void ViewerApp::swapIn(std::unique_ptr<SceneBundle> next) {
-  auto nextRenderer = std::make_unique<Renderer>(*next, std::nullopt, true);
+  auto nextRenderer = std::make_unique<Renderer>(
+      *next, moment_ ? std::optional<Lighting>(lightingAt(*next, *moment_)) : std::nullopt, true);
   renderer_ = std::move(nextRenderer);
   bundle_ = std::move(next);
   controller_->setScene(*bundle_);
@@ -108,7 +114,7 @@ std::string ViewerApp::renderCommand(const std::string& png, int width, int heig
       "--size %dx%d -o %s",
       bundleDir_.string().c_str(), ll.lat, ll.lon, p.position.z, p.headingDeg, p.pitchDeg, p.fovDeg,
       width, height, png.c_str());
-  return buf;
+  return moment_ ? std::string(buf) + " --time " + moment_->iso() : std::string(buf);
 }
 
 void ViewerApp::screenshot(const std::string& png, int width, int height) {

@@ -15,6 +15,7 @@ namespace macchia::app {
 
 using bundle::CameraRequest;
 using render::FrameStats;
+using render::Lighting;
 using render::Renderer;
 
 class ViewerApp {
@@ -42,6 +43,11 @@ public:
   void screenshot(const std::string& png, int width, int height);
   std::string status() const; // lat, lon, altitude, heading for the overlay
   double frameMs() const { return frameMs_; }
+  // The sun's moment when the panel chose one (none: the scene's own light);
+  // the screenshot's command line carries it as --time.
+  const std::optional<geo::UtcTime>& moment() const { return moment_; }
+  void setMoment(const geo::UtcTime& t);
+  const Lighting& lighting() const { return renderer_->lighting(); }
 
 private:
   void swapIn(std::unique_ptr<SceneBundle> next);
@@ -55,6 +61,7 @@ private:
   // drawing; only its GL upload (the new Renderer) happens on the draw thread.
   std::future<std::unique_ptr<SceneBundle>> loading_;
   std::unique_ptr<Renderer> renderer_;
+  std::optional<geo::UtcTime> moment_;
   std::unique_ptr<CameraController> controller_;
   FrameStats stats_;
   std::vector<StageRun> lastStages_;

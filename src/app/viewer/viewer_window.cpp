@@ -88,6 +88,22 @@ void panel(ViewerApp& app, std::string& saveAs) {
     plants += n;
   ImGui::Text("grass %zu billboards in %d regions  plants %zu", st.billboards, st.grassRegions,
               plants);
+  {
+    // The sun by the hour of the scene's day (local mean solar time), whole minutes.
+    const SceneBundle& b = app.bundle();
+    const std::int64_t day = app.moment()    ? app.moment()->unixSeconds / 86400
+                             : b.lightMoment ? b.lightMoment->unixSeconds / 86400
+                                             : 18434; // 2020-06-21: midsummer
+    const double lonHours = b.centreLonLat().lon / 15.0;
+    const std::int64_t now = app.moment()    ? app.moment()->unixSeconds
+                             : b.lightMoment ? b.lightMoment->unixSeconds
+                                             : day * 86400 + std::int64_t((12 - lonHours) * 3600);
+    float hour = float(std::fmod(double(now - day * 86400) / 3600.0 + lonHours + 24.0, 24.0));
+    if (ImGui::SliderFloat("sun: solar hour", &hour, 4.0f, 21.0f, "%.2f"))
+      app.setMoment({day * 86400 + std::int64_t(std::llround((hour - lonHours) * 60.0)) * 60});
+    const Lighting& l = app.lighting();
+    ImGui::Text("sun azimuth %.1f°, elevation %.1f°", l.sunAzimuthDeg, l.sunElevationDeg);
+  }
   bool walk = app.camera().walking();
   if (ImGui::Checkbox("walk (Tab)", &walk)) app.camera().setWalking(walk);
   ImGui::TextDisabled("WASD/arrows move, Q/E down/up, Shift fast, right-drag look, F12 screenshot");
