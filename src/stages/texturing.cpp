@@ -70,7 +70,7 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   out.splat = texturing::computeSplat(weighting, means, options.fallback);
   // Beyond the paper: the colour map (distant terrain) can lean towards the real
   // image's colour, so the place reads as itself from the air. Mixed in linear
-  // light, where the image has data and above the coastal band.
+  // light, where the image has data and shows land on land.
   const geo::GridSpec& dem = geo.elevationM.spec();
   if (classes && options.delight && options.imageAcquiredS && classes->corrected.spec() == dem &&
       coast.sea.spec() == dem) {
@@ -111,11 +111,25 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
         mapY.at<float>(r, c) = float(is.rowOf(cm.spec().centreY(r)));
       }
     cv::remap(src, up, mapX, mapY, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+    // Where the image shows land and the coast is land: the image's colour is
+    // the ground's, even in the coastal band below h_c (there the classes do
+    // not drive the cover, but the colour is still the place's). Where it shows
+    // water over land (a shore the DEM and the image place differently) the
+    // textures' colour stays.
+    geo::Grid<float> imageLand(is, 0.0f);
+    const bool onDem = is == coast.sea.spec();
+    for (int r = 0; r < is.height; ++r)
+      for (int c = 0; c < is.width; ++c) {
+        const std::uint8_t k = classes->classMap(c, r);
+        const bool land = k != classify::kNoClass && k < classes->classes.classes.size() &&
+                          classes->classes.classes[k].cover != classify::Cover::Water;
+        imageLand(c, r) = land && (!onDem || coast.sea(c, r) == 0) ? 1.0f : 0.0f;
+      }
     tbb::parallel_for(0, cm.height(), [&](int r) {
       for (int c = 0; c < cm.width(); ++c) {
         const double x = cm.spec().centreX(c), y = cm.spec().centreY(r);
         const double k = options.imageBlend * geo::sampleBilinear(classes->weights.coverage, x, y) *
-                         geo::sampleBilinear(coast.classInfluence, x, y);
+                         geo::sampleBilinear(imageLand, x, y);
         if (k <= 0) continue;
         const cv::Vec3f v = up.at<cv::Vec3f>(r, c);
         geo::Rgb8& o = cm(c, r);

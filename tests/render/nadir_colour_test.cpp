@@ -124,9 +124,9 @@ TEST(NadirColour, theSampleFromAboveHasItsImagesColours) {
               g.meanDeltaE, g.lightnessR, g.cells);
   EXPECT_GT(g.cells, 20000u);
   // Issue 19 asks for 6 and 0.9; before the de-lit albedo this was 10.9 and
-  // 0.85 (docs/benchmarks.md, "Colour from above").
-  EXPECT_LE(g.meanDeltaE, 8.5);
-  EXPECT_GE(g.lightnessR, 0.86);
+  // 0.85, now 6.5 and 0.98 (docs/benchmarks.md, "Colour from above").
+  EXPECT_LE(g.meanDeltaE, 7.0);
+  EXPECT_GE(g.lightnessR, 0.95);
 }
 
 TEST(NadirColour, theDeLitAlbedoHoldsLittleOfTheAcquisitionShading) {
