@@ -189,6 +189,17 @@ BundleReader::BundleReader(const fs::path& dir)
   }
   b.elevationM = geo::readLocalGeoTiff(need(dir, "dem_local.tif").string(), b.frame);
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
+  if (fs::is_regular_file(dir / "sky_view.tif")) {
+    const geo::Grid<float> sky = geo::readLocalGeoTiff((dir / "sky_view.tif").string(), b.frame);
+    if (sky.spec() == b.elevationM.spec()) { // else the renderer computes its own
+      b.skyView = geo::Grid<std::uint8_t>(sky.spec(), 255);
+      for (std::size_t i = 0; i < sky.values().size(); ++i) {
+        const float v = sky.values()[i];
+        b.skyView.values()[i] =
+            std::uint8_t(std::isfinite(v) ? std::clamp(v, 0.0f, 255.0f) : 255.0f);
+      }
+    }
+  }
 }
 
 const std::vector<TileData>& BundleReader::terrainTiles() const {

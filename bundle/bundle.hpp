@@ -61,6 +61,7 @@ struct SceneBundle {
   io::Image8 colourMap;              // RGB
   geo::Grid<float> elevationM;       // the DEM grid
   geo::Grid<float> shoreDistanceM;   // > 0 on land, < 0 at sea
+  geo::Grid<std::uint8_t> skyView;   // sky_view.tif (255 = the whole sky); empty in older bundles
   // Terrain cover, when the scene has species.
   std::vector<SpeciesInfo> species;
   scatter::GrassField grass;

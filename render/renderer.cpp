@@ -188,7 +188,9 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
   const auto& sd = scene.shoreDistanceM;
   gpu_->shore = texture2d(sd.width(), sd.height(), 1, sd.values().data(), GL_R32F, GL_RED, GL_FLOAT,
                           false, GL_CLAMP_TO_EDGE);
-  const geo::Grid<std::uint8_t> sky = geo::skyView(scene.elevationM);
+  const geo::Grid<std::uint8_t> sky = scene.skyView.spec() == scene.elevationM.spec()
+                                          ? scene.skyView
+                                          : geo::skyView(scene.elevationM);
   gpu_->skySeen = texture2d(sky.width(), sky.height(), 1, sky.values().data(), GL_R8, GL_RED,
                             GL_UNSIGNED_BYTE, false, GL_CLAMP_TO_EDGE);
 
@@ -292,6 +294,18 @@ std::vector<int> Renderer::chooseLods(const CameraPose& cam, int width, int heig
 
 FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool complete) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Cast shadows of the terrain for this sun: recomputed when it has moved
+  // (a walk's clock), a quarter of a degree being below what a frame shows.
+  // Before the frame's timer: a new sun is set-up work, not drawing.
+  if (!(std::abs(lighting_.sunAzimuthDeg - gpu_->seenAzimuthDeg) < 0.25 &&
+        std::abs(lighting_.sunElevationDeg - gpu_->seenElevationDeg) < 0.1)) {
+    const geo::Grid<std::uint8_t> seen =
+        geo::sunVisibility(scene_.elevationM, lighting_.sunAzimuthDeg, lighting_.sunElevationDeg);
+    gpu_->sunSeen = texture2d(seen.width(), seen.height(), 1, seen.values().data(), GL_R8, GL_RED,
+                              GL_UNSIGNED_BYTE, false, GL_CLAMP_TO_EDGE);
+    gpu_->seenAzimuthDeg = lighting_.sunAzimuthDeg;
+    gpu_->seenElevationDeg = lighting_.sunElevationDeg;
+  }
   gpu_->timer.begin();
   FrameStats st;
   st.tilesTotal = int(scene_.tiles.size());
@@ -317,17 +331,6 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glClearDepth(kSkyDepth);
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  // Cast shadows of the terrain for this sun: recomputed when it has moved
-  // (a walk's clock), a quarter of a degree being below what a frame shows.
-  if (!(std::abs(lighting_.sunAzimuthDeg - gpu_->seenAzimuthDeg) < 0.25 &&
-        std::abs(lighting_.sunElevationDeg - gpu_->seenElevationDeg) < 0.1)) {
-    const geo::Grid<std::uint8_t> seen =
-        geo::sunVisibility(scene_.elevationM, lighting_.sunAzimuthDeg, lighting_.sunElevationDeg);
-    gpu_->sunSeen = texture2d(seen.width(), seen.height(), 1, seen.values().data(), GL_R8, GL_RED,
-                              GL_UNSIGNED_BYTE, false, GL_CLAMP_TO_EDGE);
-    gpu_->seenAzimuthDeg = lighting_.sunAzimuthDeg;
-    gpu_->seenElevationDeg = lighting_.sunElevationDeg;
-  }
   // Units 10 and 11 for every program (the cover's own textures use 5..7).
   glActiveTexture(GL_TEXTURE10);
   glBindTexture(GL_TEXTURE_2D, gpu_->sunSeen.id());

@@ -2,6 +2,7 @@ in vec2 vUv;
 flat in float vLayer;
 in float vFade;
 in vec3 vWorld;
+in vec2 vSeen;
 uniform sampler2DArray uGrass;
 uniform vec3 uSkyAmbient;
 out vec4 oColour;
@@ -10,7 +11,7 @@ void main() {
   if (t.a < 0.5 || !ditherKeep(vFade)) discard;
   // Blades catch the sun from above and the sky all round; darker at the base.
   float light = 0.55 + 0.45 * max(uSunDir.z, 0.0);
-  vec3 c = t.rgb * (uSunColour * light * 0.8 * sunSeen(vWorld) + uSkyAmbient * skySeen(vWorld)) *
+  vec3 c = t.rgb * (uSunColour * light * 0.8 * vSeen.x + uSkyAmbient * vSeen.y) *
            mix(0.6, 1.0, 1.0 - vUv.y);
   oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
 }

@@ -9,6 +9,7 @@ out vec2 vUv;
 flat out float vLayer;
 out float vFade;
 out vec3 vWorld;
+out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
 void main() {
   vec2 p = aInstance.xy;
   int layer = int(aInstance.w);
@@ -23,5 +24,6 @@ void main() {
   vLayer = aInstance.w;
   vFade = clamp((uDistance - length(world - uCamera)) / uFade, 0.0, 1.0);
   vWorld = world;
+  vSeen = vec2(sunSeen(world), skySeen(world));
   gl_Position = uViewProj * vec4(world, 1.0);
 }

@@ -1,5 +1,6 @@
 in vec2 vUv;
 in vec3 vWorld;
+in vec2 vSeen;
 in float vFade;
 uniform sampler2DArray uImpostors;
 uniform float uLayer;
@@ -8,7 +9,7 @@ out vec4 oColour;
 void main() {
   vec4 t = texture(uImpostors, vec3(vUv, uLayer));
   if (t.a < 0.5 || !ditherKeep(vFade)) discard;
-  vec3 c = t.rgb * (uSunColour * (0.35 + 0.5 * max(uSunDir.z, 0.0)) * sunSeen(vWorld) +
-                    uSkyAmbient * skySeen(vWorld));
+  vec3 c = t.rgb * (uSunColour * (0.35 + 0.5 * max(uSunDir.z, 0.0)) * vSeen.x +
+                    uSkyAmbient * vSeen.y);
   oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
 }

@@ -7,6 +7,7 @@ uniform vec2 uSize;  // model width (2 x radius) and height at scale 1
 uniform float uLayer;
 out vec2 vUv;
 out vec3 vWorld;
+out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
 out float vFade;
 void main() {
   vec2 p = aInstance.xy;
@@ -16,6 +17,7 @@ void main() {
                vec3(side * (aCorner.x - 0.5) * uSize.x * aInstance.z, aCorner.y * uSize.y * aInstance.z);
   vUv = vec2(aCorner.x, 1.0 - aCorner.y);
   vWorld = world;
+  vSeen = vec2(sunSeen(world), skySeen(world));
   vFade = aFade;
   gl_Position = uViewProj * vec4(world, 1.0);
 }

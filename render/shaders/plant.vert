@@ -8,6 +8,7 @@ uniform mat4 uViewProj;
 out vec3 vNormal;
 out vec3 vColour;
 out vec3 vWorld;
+out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
 out float vFade;
 void main() {
   float c = cos(aInstance.w), s = sin(aInstance.w);
@@ -17,6 +18,7 @@ void main() {
   vNormal = vec3(r * aNormal.xy, aNormal.z);
   vColour = aColour;
   vWorld = world;
+  vSeen = vec2(sunSeen(world), skySeen(world));
   vFade = aFade;
   gl_Position = uViewProj * vec4(world, 1.0);
 }

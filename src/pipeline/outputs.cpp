@@ -6,6 +6,7 @@
 #include "geo/geojson.hpp"
 #include "geo/geotiff.hpp"
 #include "geo/hillshade.hpp"
+#include "geo/horizon.hpp"
 #include "io/image_file.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "models/plant_models.hpp"
@@ -47,6 +48,12 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
   aspectOpts.description = "Macchia aspect, degrees clockwise from true north (NaN: flat)";
   aspectOpts.nodata = std::numeric_limits<double>::quiet_NaN();
   geo::writeGeoTiff(bundle.path("aspect.tif"), {&geo.terrain.aspectDeg}, geo.frame, aspectOpts);
+  // Computed once here, not each time a renderer opens the bundle (a second on an island).
+  geo::GeoTiffOptions skyOpts;
+  skyOpts.description =
+      "Macchia sky-view factor: share of the sky the terrain leaves open, 255 = 1";
+  const geo::Grid<std::uint8_t> sky = geo::skyView(geo.elevationM);
+  geo::writeGeoTiff(bundle.path("sky_view.tif"), {&sky}, geo.frame, skyOpts);
   if (geo.image) {
     geo::Grid<std::uint8_t> r(geo.image->rgb.spec()), g(r.spec()), b(r.spec()), a(r.spec());
     for (std::size_t i = 0; i < r.values().size(); ++i) {

@@ -36,8 +36,8 @@ TEST(Build, writesTheBundleAndEveryGeoTiffHasItsCrs) {
                         "hillshade.png", "report.json"})
     EXPECT_TRUE(fs::exists(sampleBuild() / f)) << f;
   geo::initGdal();
-  for (const char* f :
-       {"dem_local.tif", "slope.tif", "aspect.tif", "image_local.tif", "albedo.tif"}) {
+  for (const char* f : {"dem_local.tif", "slope.tif", "aspect.tif", "image_local.tif", "albedo.tif",
+                        "sky_view.tif"}) {
     GDALDataset* ds = GDALDataset::Open((sampleBuild() / f).c_str(), GDAL_OF_RASTER);
     ASSERT_TRUE(ds) << f;
     ASSERT_TRUE(ds->GetSpatialRef()) << f;
