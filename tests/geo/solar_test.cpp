@@ -2,6 +2,7 @@
 #include "geo/solar.hpp"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <gtest/gtest.h>
 
@@ -13,25 +14,28 @@ constexpr double kDeg = M_PI / 180.0;
 // NOAA's general solar position (Spencer's series for the declination and the
 // equation of time): a second, independent formula, good to ~0.2°, without
 // refraction.
+// Spencer's fractional year (radians) of a UTC moment: the day of its year
+// (std::chrono's calendar) and the hour.
+double fractionalYear(const UtcTime& t) {
+  using namespace std::chrono;
+  const sys_seconds at{seconds{t.unixSeconds}};
+  const sys_days day = floor<days>(at);
+  const year y = year_month_day{day}.year();
+  const double dayOfYear = double((day - sys_days{y / January / 1}).count());
+  const double hours = double((at - day).count()) / 3600.0;
+  return 2 * M_PI / (y.is_leap() ? 366 : 365) * (dayOfYear + (hours - 12) / 24);
+}
+double declinationRad(double g) {
+  return 0.006918 - 0.399912 * std::cos(g) + 0.070257 * std::sin(g) - 0.006758 * std::cos(2 * g) +
+         0.000907 * std::sin(2 * g) - 0.002697 * std::cos(3 * g) + 0.00148 * std::sin(3 * g);
+}
+
 SunPosition noaa(const UtcTime& t, double lat, double lon) {
-  // Fractional year from the calendar day of the UTC date.
-  const std::int64_t d = t.unixSeconds / 86400;
-  const double hours = double(t.unixSeconds - d * 86400) / 3600.0;
-  // Day of the year: days since the last 1 January.
-  std::int64_t y = 1970, left = d;
-  for (;;) {
-    const int len = (y % 4 == 0 && (y % 100 != 0 || y % 400 == 0)) ? 366 : 365;
-    if (left < len) break;
-    left -= len;
-    ++y;
-  }
-  const int len = (y % 4 == 0 && (y % 100 != 0 || y % 400 == 0)) ? 366 : 365;
-  const double g = 2 * M_PI / len * (double(left) + (hours - 12) / 24);
+  const double g = fractionalYear(t);
   const double eqtime = 229.18 * (0.000075 + 0.001868 * std::cos(g) - 0.032077 * std::sin(g) -
                                   0.014615 * std::cos(2 * g) - 0.040849 * std::sin(2 * g));
-  const double decl = 0.006918 - 0.399912 * std::cos(g) + 0.070257 * std::sin(g) -
-                      0.006758 * std::cos(2 * g) + 0.000907 * std::sin(2 * g) -
-                      0.002697 * std::cos(3 * g) + 0.00148 * std::sin(3 * g);
+  const double decl = declinationRad(g);
+  const double hours = double(t.unixSeconds % 86400) / 3600.0;
   const double tst = hours * 60 + eqtime + 4 * lon; // true solar time, minutes
   const double ha = (tst / 4 - 180) * kDeg;
   const double phi = lat * kDeg;
@@ -44,19 +48,9 @@ SunPosition noaa(const UtcTime& t, double lat, double lon) {
   return {az, 90 - zen / kDeg};
 }
 
-double declinationDeg(const UtcTime& t) { // from the same series, for the noon invariant
-  const std::int64_t d = t.unixSeconds / 86400;
-  std::int64_t y = 1970, left = d;
-  for (;;) {
-    const int len = (y % 4 == 0 && (y % 100 != 0 || y % 400 == 0)) ? 366 : 365;
-    if (left < len) break;
-    left -= len;
-    ++y;
-  }
-  const double g = 2 * M_PI / 365 * double(left);
-  return (0.006918 - 0.399912 * std::cos(g) + 0.070257 * std::sin(g) - 0.006758 * std::cos(2 * g) +
-          0.000907 * std::sin(2 * g) - 0.002697 * std::cos(3 * g) + 0.00148 * std::sin(3 * g)) /
-         kDeg;
+// For the noon invariant.
+double declinationDeg(const UtcTime& t) {
+  return declinationRad(fractionalYear(t)) / kDeg;
 }
 } // namespace
 

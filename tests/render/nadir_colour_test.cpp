@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 using namespace macchia;
 
@@ -127,6 +128,24 @@ TEST(NadirColour, theSampleFromAboveHasItsImagesColours) {
   // 0.85, now 6.5 and 0.98 (docs/benchmarks.md, "Colour from above").
   EXPECT_LE(g.meanDeltaE, 7.0);
   EXPECT_GE(g.lightnessR, 0.95);
+  // The same in the northern and southern thirds alone (the port and city; the
+  // wadis and the beach): the whole-sample figure is not one part's average.
+  const auto cells = cellColours(img);
+  const auto image = imageColours();
+  const int H = sample().grid.height, W = sample().grid.width;
+  for (const auto& [name, r0, r1] :
+       {std::tuple{"north", 0, H / 3}, std::tuple{"south", 2 * H / 3, H}}) {
+    std::vector<cv::Vec3f> part(cells.size(), cv::Vec3f(NAN, NAN, NAN));
+    for (int r = r0; r < r1; ++r)
+      for (int c = 0; c < W; ++c)
+        part[std::size_t(r) * W + c] = cells[std::size_t(r) * W + c];
+    const Agreement b = against(part, image);
+    std::printf("  %s third: mean dE76 %.2f, lightness r %.3f over %zu cells\n", name, b.meanDeltaE,
+                b.lightnessR, b.cells);
+    EXPECT_GT(b.cells, 3000u) << name;
+    EXPECT_LE(b.meanDeltaE, 7.5) << name;
+    EXPECT_GE(b.lightnessR, 0.95) << name;
+  }
 }
 
 TEST(NadirColour, theDeLitAlbedoHoldsLittleOfTheAcquisitionShading) {

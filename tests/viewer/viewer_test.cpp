@@ -230,6 +230,25 @@ TEST(Editor, aSavedEditedSceneBuildsToTheEditedResultByteForByte) {
   EXPECT_EQ(j["coast"]["coast_height_m"], 7.0);
 }
 
+namespace {
+// The viewer's screenshot against what its printed `macchia render` command
+// line (run minus the program name) makes; returns the command.
+std::string expectScreenshotIsItsRenderCommand(ViewerApp& app, const fs::path& dir) {
+  const std::string png = (dir / "view.png").string();
+  app.screenshot(png, 160, 90);
+  const std::string cmd = app.renderCommand((dir / "render.png").string(), 160, 90);
+  EXPECT_EQ(cmd.rfind("macchia render ", 0), 0u);
+  std::vector<std::string> args;
+  std::istringstream words(cmd.substr(std::string("macchia ").size()));
+  for (std::string w; words >> w;)
+    args.push_back(w);
+  const auto r = test::runMacchia(args);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
+  return cmd;
+}
+} // namespace
+
 TEST(Viewer, screenshotWritesWhatMacchiaRenderMakesForThatPose) {
   const fs::path dir = test::freshDir("viewer_shot");
   OffscreenContext ctx;
@@ -241,18 +260,7 @@ TEST(Viewer, screenshotWritesWhatMacchiaRenderMakesForThatPose) {
   in.next.forward = true;
   for (int i = 0; i < 3; ++i)
     ASSERT_TRUE(app.frame(160, 90));
-  const std::string png = (dir / "view.png").string();
-  app.screenshot(png, 160, 90);
-  const std::string cmd = app.renderCommand((dir / "render.png").string(), 160, 90);
-  ASSERT_EQ(cmd.rfind("macchia render ", 0), 0u);
-  // Run the printed command line (minus the program name) and compare the pictures.
-  std::vector<std::string> args;
-  std::istringstream words(cmd.substr(std::string("macchia ").size()));
-  for (std::string w; words >> w;)
-    args.push_back(w);
-  const auto r = test::runMacchia(args);
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
+  expectScreenshotIsItsRenderCommand(app, dir);
 }
 
 TEST(Viewer, aSunHourChosenInThePanelIsTheRenderCommandsTime) {
@@ -269,15 +277,6 @@ TEST(Viewer, aSunHourChosenInThePanelIsTheRenderCommandsTime) {
   EXPECT_LT(app.lighting().sunElevationDeg, noonEl - 30); // the evening sun, low in the west
   EXPECT_GT(app.lighting().sunAzimuthDeg, 270);
   ASSERT_TRUE(app.frame(160, 90));
-  const std::string png = (dir / "view.png").string();
-  app.screenshot(png, 160, 90);
-  const std::string cmd = app.renderCommand((dir / "render.png").string(), 160, 90);
+  const std::string cmd = expectScreenshotIsItsRenderCommand(app, dir);
   EXPECT_NE(cmd.find(" --time 2020-06-05T15:40:00Z"), std::string::npos) << cmd;
-  std::vector<std::string> args;
-  std::istringstream words(cmd.substr(std::string("macchia ").size()));
-  for (std::string w; words >> w;)
-    args.push_back(w);
-  const auto r = test::runMacchia(args);
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
 }
