@@ -15,7 +15,7 @@ using namespace macchia::scatter;
 struct Field {
   geo::GridSpec dem;
   geo::Grid<std::uint8_t> sea;
-  std::vector<geo::Grid<float>> w;
+  std::vector<WeightGrid> w;
   CoverField field;
   Field(double sizeM, int species)
       : dem{int(sizeM / 10), int(sizeM / 10), 0, sizeM, 10} {
@@ -25,7 +25,7 @@ struct Field {
       for (int r = 0; r < dem.height; ++r)
         for (int c = 0; c < dem.width; ++c)
           g(c, r) = float(0.5 + 0.5 * std::sin(0.01 * c * (k + 1) + 0.013 * r)) / float(species);
-      w.push_back(std::move(g));
+      w.push_back(WeightGrid::from(g));
     }
     field.extent = dem;
     field.sea = &sea;
@@ -58,8 +58,7 @@ BENCHMARK(grassCandidates)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterat
 
 void highCover12M(benchmark::State& state) {
   static Field f(10000, 1);
-  for (auto& v : f.w[0].values())
-    v = 1.0f;
+  f.w[0] = WeightGrid::from(geo::Grid<float>(f.dem, 1.0f));
   SpeciesDef s;
   s.radiusM = 1.0;
   s.densityPerHa = 1200; // 12 M plants on 10,000 ha, centres >= 2 m apart
@@ -96,8 +95,7 @@ void survival100k(benchmark::State& state) {
   SpeciesDef b = a;
   b.radiusM = 2.0;
   for (auto& g : f.w)
-    for (auto& v : g.values())
-      v = 1.0f;
+    g = WeightGrid::from(geo::Grid<float>(f.dem, 1.0f));
   const RegionGrid regions = RegionGrid::over(f.dem, 128);
   const std::vector<SpeciesDef> species{a, b};
   const auto start = scatterHighCover(f.field, species, {0, 1}, regions, {}, 4);

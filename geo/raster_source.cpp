@@ -10,6 +10,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <filesystem>
+#include <gdal.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <limits>
@@ -43,6 +44,11 @@ void initGdal() {
     // what we write, and inputs are never touched.
     CPLSetConfigOption("GDAL_PAM_ENABLED", "NO");
     CPLSetConfigOption("GDAL_NUM_THREADS", "1");
+    // GDAL's block cache defaults to 5 % of the machine's memory and fills
+    // with the blocks of every raster written: on an island that is a gigabyte
+    // held through the write. Rasters are read and written in whole rows, so
+    // a small cache costs nothing. GDAL_CACHEMAX still overrides.
+    if (!CPLGetConfigOption("GDAL_CACHEMAX", nullptr)) GDALSetCacheMax64(std::int64_t(128) << 20);
     CPLSetErrorHandler(CPLQuietErrorHandler);
     GDALAllRegister();
   });

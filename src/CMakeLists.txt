@@ -60,6 +60,7 @@ add_library(macchia_core STATIC
   scatter/spatial_grid.cpp
   scatter/collision_scatter.cpp
   scatter/survival.cpp
+  scatter/weight_grid.cpp
   scatter/plot.cpp
   scatter/cover_files.cpp
   models/plant_models.cpp

@@ -192,6 +192,11 @@ classify::Coast decodeCoast(const std::vector<char>& bytes) {
 
 std::vector<char> encode(const Scattering& s) {
   Writer w;
+  // Sized once: on an island this is hundreds of MB, and a growing buffer
+  // would hold twice that at its last doubling.
+  w.buffer().reserve(1024 + s.grass.species.size() * sizeof(int) + s.grass.perRegion.size() * 8 +
+                     s.grass.total() * sizeof(scatter::GrassInstance) +
+                     (s.plants.size() + s.collisionOnly.size()) * sizeof(scatter::Plant));
   w.pod(s.grass.regions);
   w.pod(std::uint64_t(s.grass.candidates));
   w.vec(s.grass.species);

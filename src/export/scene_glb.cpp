@@ -5,6 +5,7 @@
 #include "mesh/glb_builder.hpp"
 #include "models/plant_models.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -51,6 +52,8 @@ int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
 json instancing(GlbBuilder& b, const std::vector<std::array<float, 3>>& t,
                 const std::vector<float>& angle, const std::vector<float>& scale) {
   std::vector<float> rot, sc;
+  rot.reserve(4 * t.size());
+  sc.reserve(3 * t.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     rot.insert(rot.end(), {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)});
     sc.insert(sc.end(), {scale[i], scale[i], scale[i]});
@@ -134,6 +137,11 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     std::vector<float> ang, sc;
     const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
                                               models::modelSeed(sp.def.name));
+    const auto n = std::size_t(std::count_if(cover.plants.begin(), cover.plants.end(),
+                                             [&](const auto& p) { return p.species == s; }));
+    t.reserve(n);
+    ang.reserve(n);
+    sc.reserve(n);
     for (const auto& p : cover.plants) {
       if (p.species != s) continue;
       t.push_back(gl(p.x, p.y, ground(p.x, p.y)));

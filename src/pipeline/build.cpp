@@ -52,7 +52,8 @@ T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCach
     try {
       double computed = 0;
       std::memcpy(&computed, bytes->data(), sizeof computed);
-      T value = decode(std::vector<char>(bytes->begin() + sizeof computed, bytes->end()));
+      bytes->erase(bytes->begin(), bytes->begin() + sizeof computed); // in place: no copy
+      T value = decode(*bytes);
       runs.push_back({name, seconds(), true, computed, peakRssMb()});
       return value;
     } catch (const std::exception&) {
@@ -63,10 +64,11 @@ T cachedStage(const std::string& name, std::uint64_t key, const cache::StageCach
   const double took = seconds();
   runs.push_back({name, took, false, took, peakRssMb()});
   if (cache.enabled()) {
-    std::vector<char> entry(sizeof took);
-    std::memcpy(entry.data(), &took, sizeof took);
-    const std::vector<char> body = cache::encode(value);
-    entry.insert(entry.end(), body.begin(), body.end());
+    // The seconds go in front of the body in place (encoders leave room), not
+    // into a second copy: an island's scatter entry is hundreds of MB.
+    std::vector<char> entry = cache::encode(value);
+    const auto* t = reinterpret_cast<const char*>(&took);
+    entry.insert(entry.begin(), t, t + sizeof took);
     cache.put(name, key, entry);
   }
   return value;

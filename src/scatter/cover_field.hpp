@@ -1,6 +1,7 @@
 #pragma once
 #include "geo/grid.hpp"
 #include "geo/terrain_surface.hpp"
+#include "scatter/weight_grid.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -13,7 +14,7 @@ struct CoverField {
   geo::GridSpec extent;                         // the DEM grid: nothing outside it
   const geo::Grid<std::uint8_t>* sea = nullptr; // DEM grid, 1 = sea
   const geo::DemSurface* surface = nullptr;     // its sea test: the shore distance
-  std::vector<const geo::Grid<float>*> weights; // per species of the scene
+  std::vector<const WeightGrid*> weights;       // per species of the scene
 
   bool inside(double x, double y) const { return extent.contains(x, y); }
   // On land: the sea mask's cell is land and the point is on the land side of the shore.
@@ -25,7 +26,7 @@ struct CoverField {
     return !surface || !surface->inSea(x, y);
   }
   double weight(int species, double x, double y) const {
-    return geo::sampleBilinear(*weights[std::size_t(species)], x, y);
+    return weights[std::size_t(species)]->sample(x, y);
   }
 };
 

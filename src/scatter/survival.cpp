@@ -6,6 +6,7 @@
 #include "scatter/spatial_grid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -17,32 +18,43 @@
 namespace macchia::scatter {
 
 namespace {
-// The ranking in one integer: viability (non-negative, so its float bits
-// order like it; inverted, highest first), then age (oldest first); ties go to
-// the earlier index. One integer compare instead of three.
-struct Candidate {
-  std::uint64_t rank;
-  std::uint32_t index; // into the combined list
-  static Candidate make(float viability, std::uint8_t age, std::uint32_t index) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &viability, sizeof bits);
-    return {std::uint64_t(~bits) << 8 | std::uint64_t(255 - age), index};
-  }
-  bool operator<(const Candidate& o) const {
-    return rank != o.rank ? rank < o.rank : index < o.index;
-  }
+// A candidate as the simulation holds it: its viability (weight where it
+// stands x size, kept up to date as it grows: the weight is sampled once in a
+// plant's life, plants do not move) and the plant. One list holds the plants,
+// then the seeds; it is sorted and thinned in place, so a candidate costs 24
+// bytes and nothing else.
+struct Entry {
+  float viability; // infinite for rocks
+  Plant plant;
 };
-// What the greedy pass reads of a candidate, in viability order: written over
-// the sorted ranking in place (both are 16 bytes), so it costs no memory.
-struct Disc {
-  float x, y, r;
-  std::uint32_t index; // into the combined list
-};
-union Entry {
-  Candidate rank;
-  Disc disc;
-};
-static_assert(sizeof(Entry) == sizeof(Candidate) && sizeof(Disc) == sizeof(Candidate));
+static_assert(sizeof(Entry) == 24);
+
+// Viability per unit weight: a large (old) plant wins.
+double sizeFactor(const Plant& p, const SpeciesDef& s) {
+  return 0.25 + 0.75 * double(p.radiusM) / s.radiusM;
+}
+
+template <class F> std::uint32_t bitsOf(F f) {
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+// Highest viability first (non-negative floats order like their bits), then
+// the oldest (standing plants before seeds), then a total order over the rest
+// of what a candidate holds: entries that compare equal are the same bytes, so
+// any sort, on any number of threads, gives one result.
+bool before(const Entry& a, const Entry& b) {
+  const std::uint32_t va = bitsOf(a.viability), vb = bitsOf(b.viability);
+  if (va != vb) return va > vb;
+  const Plant &p = a.plant, &q = b.plant;
+  if (p.age != q.age) return p.age > q.age;
+  const auto key = [](const Plant& r) {
+    return std::array<std::uint64_t, 3>{std::uint64_t(bitsOf(r.x)) << 32 | bitsOf(r.y),
+                                        std::uint64_t(bitsOf(r.radiusM)) << 32 | bitsOf(r.heightM),
+                                        std::uint64_t(r.species) << 8 | r.rotation};
+  };
+  return key(p) < key(q);
+}
 // Seeds come from fixed runs of parents, so their order does not depend on
 // the threads.
 constexpr std::size_t kSeedChunk = 8192;
@@ -71,52 +83,41 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
                                     const SurvivalSettings& settings, std::uint64_t seed,
                                     SurvivalStats* stats) {
   double maxRadius = 0;
-  int maxSeeds = 0;
   for (const SpeciesDef& s : species)
-    if (s.highCover()) {
-      maxRadius = std::max(maxRadius, s.radiusM);
-      maxSeeds = std::max(maxSeeds, s.kind == SpeciesKind::Rock ? 0 : s.seedsPerIteration);
-    }
-  // A plant's weight where it stands, sampled once in its life (plants do not move).
-  std::vector<double> weight(plants.size()), allWeight;
-  std::vector<Plant> all, next;
-  std::vector<Entry> order;
+    if (s.highCover()) maxRadius = std::max(maxRadius, s.radiusM);
+  const auto dies = [&](const Plant& p) {
+    const SpeciesDef& s = species[p.species];
+    return s.kind != SpeciesKind::Rock && std::min(255, p.age + 1) > s.maxAge;
+  };
+  // The plants, then the seeds of an iteration.
+  std::vector<Entry> pool;
+  sized(pool, plants.size());
+  tbb::parallel_for(std::size_t(0), plants.size(), [&](std::size_t i) {
+    const Plant& p = plants[i];
+    const SpeciesDef& s = species[p.species];
+    pool[i] = {s.kind == SpeciesKind::Rock
+                   ? std::numeric_limits<float>::infinity()
+                   : float(field.weight(p.species, p.x, p.y) * sizeFactor(p, s)),
+               p};
+  });
+  plants = std::vector<Plant>();
   std::vector<std::size_t> seedAt;
   std::vector<SeedCounts> counts;
   std::unique_ptr<SpatialGrid> grid;
   std::size_t gridCapacity = 0;
-  tbb::parallel_for(std::size_t(0), plants.size(), [&](std::size_t i) {
-    weight[i] = field.weight(plants[i].species, plants[i].x, plants[i].y);
-  });
   SurvivalStats st;
   for (int it = 0; it < settings.iterations; ++it) {
-    const std::size_t n = plants.size();
-    // 1. Age and grow; the old die.
-    all.clear();
-    allWeight.clear();
-    reserveLarge(all, n);
-    reserveLarge(allWeight, n);
-    for (std::size_t i = 0; i < n; ++i) {
-      Plant p = plants[i];
-      const SpeciesDef& s = species[p.species];
-      if (s.kind != SpeciesKind::Rock) {
-        p.age = std::uint8_t(std::min(255, p.age + 1));
-        if (p.age > s.maxAge) {
-          ++st.diedOfAge;
-          continue;
-        }
-        p.radiusM = float(std::min(s.radiusM, p.radiusM + s.growth * s.radiusM));
-      }
-      all.push_back(p);
-      allWeight.push_back(weight[i]);
-    }
-    const std::size_t existing = all.size();
-    // Free places per region: capacity minus the plants already there. It only
-    // falls, so a seed landing where there is none can never take root.
+    const std::size_t n = pool.size();
+    // 1. Free places per region: capacity minus the plants that live on (the
+    // old die). It only falls, so a seed landing where there is none can never
+    // take root.
     std::vector<std::int64_t> free(capacity.begin(), capacity.end());
-    for (std::size_t i = 0; i < existing; ++i)
-      --free[std::size_t(regions.indexOf(all[i].x, all[i].y))];
-
+    std::size_t existing = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!dies(pool[i].plant)) {
+        --free[std::size_t(regions.indexOf(pool[i].plant.x, pool[i].plant.y))];
+        ++existing;
+      }
     // Accepted plants can be no more than the existing ones and the free places.
     std::size_t mostAccepted = existing;
     for (std::int64_t f : free)
@@ -124,29 +125,28 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
 
     // 2. Seeds from the plants as they were, in fixed chunks of plants (so the
     // order does not depend on the threads), each seed tested where it lands;
-    // only the seeds that pass are kept.
-    // Each run of parents writes its seeds straight into the combined list,
-    // in a slot sized for all the seeds it can drop; the slots are closed up
-    // after. (Buffers that live across iterations cost no page faults.)
+    // only the seeds that pass are kept. Each run of parents writes its seeds
+    // after the plants, in a slot sized for all the seeds it can drop; the
+    // slots are closed up after.
     const std::size_t runs = (n + kSeedChunk - 1) / kSeedChunk;
-    seedAt.assign(runs + 1, existing);
+    seedAt.assign(runs + 1, n);
     for (std::size_t c = 0; c < runs; ++c) {
       std::size_t most = 0;
       for (std::size_t i = c * kSeedChunk; i < std::min(n, (c + 1) * kSeedChunk); ++i) {
-        const SpeciesDef& s = species[plants[i].species];
-        if (s.kind != SpeciesKind::Rock && plants[i].age >= s.maturityAge)
+        const Plant& p = pool[i].plant;
+        const SpeciesDef& s = species[p.species];
+        if (s.kind != SpeciesKind::Rock && p.age >= s.maturityAge)
           most += std::size_t(s.seedsPerIteration);
       }
       seedAt[c + 1] = seedAt[c] + most;
     }
-    sized(all, seedAt[runs]);
-    sized(allWeight, seedAt[runs]);
+    sized(pool, seedAt[runs]);
     counts.assign(runs, SeedCounts{});
     tbb::parallel_for(std::size_t(0), runs, [&](std::size_t c) {
       SeedCounts& out = counts[c];
       std::size_t at = seedAt[c];
       for (std::size_t i = c * kSeedChunk; i < std::min(n, (c + 1) * kSeedChunk); ++i) {
-        const Plant& p = plants[i];
+        const Plant& p = pool[i].plant;
         const SpeciesDef& s = species[p.species];
         if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) continue;
         Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), i));
@@ -168,76 +168,75 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
             ++out.offArea;
             continue;
           }
-          all[at] = makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits);
-          allWeight[at++] = w;
+          const Plant seedling =
+              makePlant(s, p.species, x, y, std::max(0.05, s.growth) * s.radiusM, bits);
+          pool[at++] = {float(w * sizeFactor(seedling, s)), seedling};
         }
       }
       out.kept = at - seedAt[c];
     });
-    std::size_t kept = existing;
+    // 3. The plants age and grow in place; the old die.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      Entry e = pool[i];
+      Plant& p = e.plant;
+      const SpeciesDef& s = species[p.species];
+      if (s.kind != SpeciesKind::Rock) {
+        if (dies(p)) {
+          ++st.diedOfAge;
+          continue;
+        }
+        const double weight = e.viability / sizeFactor(p, s);
+        p.age = std::uint8_t(std::min(255, p.age + 1));
+        p.radiusM = float(std::min(s.radiusM, p.radiusM + s.growth * s.radiusM));
+        e.viability = float(weight * sizeFactor(p, s));
+      }
+      pool[kept++] = e;
+    }
     for (std::size_t c = 0; c < runs; ++c) {
       const SeedCounts& k = counts[c];
       st.seedsDropped += k.dropped;
       st.seedsOffArea += k.offArea;
       st.seedsWithoutRoom += k.noRoom;
-      if (kept != seedAt[c]) { // close up: the slot only moves down
-        std::copy_n(all.begin() + std::ptrdiff_t(seedAt[c]), k.kept,
-                    all.begin() + std::ptrdiff_t(kept));
-        std::copy_n(allWeight.begin() + std::ptrdiff_t(seedAt[c]), k.kept,
-                    allWeight.begin() + std::ptrdiff_t(kept));
-      }
+      if (kept != seedAt[c]) // close up: the slot only moves down
+        std::copy_n(pool.begin() + std::ptrdiff_t(seedAt[c]), k.kept,
+                    pool.begin() + std::ptrdiff_t(kept));
       kept += k.kept;
     }
-    all.resize(kept);
-    allWeight.resize(kept);
+    pool.resize(kept);
 
-    // 3. Competition, greedily by viability.
-    sized(order, all.size());
-    tbb::parallel_for(std::size_t(0), all.size(), [&](std::size_t i) {
-      const Plant& p = all[i];
-      const SpeciesDef& s = species[p.species];
-      const float v = s.kind == SpeciesKind::Rock
-                          ? std::numeric_limits<float>::infinity()
-                          : float(allWeight[i] * (0.25 + 0.75 * p.radiusM / s.radiusM));
-      order[i].rank = Candidate::make(v, p.age, std::uint32_t(i));
-    });
-    tbb::parallel_sort(order.begin(), order.end(),
-                       [](const Entry& a, const Entry& b) { return a.rank < b.rank; });
-    next.clear();
-    reserveLarge(next, mostAccepted);
-    weight.clear();
+    // 4. Competition, greedily by viability.
+    tbb::parallel_sort(pool.begin(), pool.end(), before);
     if (!grid || gridCapacity < mostAccepted) {
       gridCapacity = mostAccepted + mostAccepted / 8;
       grid = std::make_unique<SpatialGrid>(field.extent, maxRadius, gridCapacity);
     } else {
       grid->clear();
     }
-    // The greedy pass is serial: gather what it reads into viability order in
-    // parallel first, so it streams through memory instead of missing the
-    // cache once per candidate.
-    tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t k) {
-      const std::uint32_t index = order[k].rank.index;
-      const Plant& p = all[index];
-      order[k].disc = {p.x, p.y, p.radiusM, index};
-    });
-    for (const Entry& e : order) {
-      const Disc& d = e.disc;
-      const bool isSeed = d.index >= existing;
-      const std::size_t region = std::size_t(regions.indexOf(d.x, d.y));
+    // The winners close up in place, in viability order: deterministic, so
+    // are the next iteration's streams.
+    std::size_t winners = 0;
+    for (std::size_t k = 0; k < pool.size(); ++k) {
+      const Entry e = pool[k];
+      const Plant& p = e.plant;
+      const std::size_t region = std::size_t(regions.indexOf(p.x, p.y));
+      // Standing plants are at least one iteration old (rocks do not age, but never seed).
+      const bool isSeed = p.age == 0 && species[p.species].kind != SpeciesKind::Rock;
       if (isSeed && free[region] <= 0) continue; // no room left here
-      if (grid->collides(d.x, d.y, d.r)) {
+      if (grid->collides(p.x, p.y, p.radiusM)) {
         if (!isSeed) ++st.diedInCompetition;
         continue;
       }
       if (isSeed) --free[region];
-      next.push_back(all[d.index]);
-      weight.push_back(allWeight[d.index]);
-      grid->insert(d.x, d.y, d.r);
+      pool[winners++] = e;
+      grid->insert(p.x, p.y, p.radiusM);
     }
-    plants.swap(next); // viability order: deterministic, so are the next streams
+    pool.resize(winners);
   }
   if (stats) *stats = st;
-  return plants;
+  std::vector<Plant> out(pool.size());
+  tbb::parallel_for(std::size_t(0), pool.size(), [&](std::size_t i) { out[i] = pool[i].plant; });
+  return out;
 }
 
 } // namespace macchia::scatter

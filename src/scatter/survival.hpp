@@ -27,7 +27,8 @@ struct SurvivalStats {
 //  3. competition: plants that overlap (by current radius) fight, and the less
 //     viable dies. Viability = weight at the plant's spot x (0.25 + 0.75 x
 //     radius / full radius): a strong spot and a large (old) plant win; ties
-//     go to the older plant, then to the earlier one. Resolved greedily in
+//     go to the older plant, then to a standing plant over a seed, then by
+//     position (a total order, so the result does not depend on the sort). Resolved greedily in
 //     order of viability, so no two plants overlap afterwards. Resources are
 //     finite: a region holds at most its carrying capacity (the density the
 //     weights ask for, as for the collision scatter), so seedlings take only

@@ -28,23 +28,27 @@ std::vector<scatter::Plant> byRegion(std::vector<scatter::Plant> plants,
 }
 } // namespace
 
-std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options,
-                                             const Georeferenced& geo,
-                                             const std::optional<Classification>& classes,
-                                             const classify::Coast& coast) {
+std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
+                                                const Georeferenced& geo,
+                                                const std::optional<Classification>& classes,
+                                                const classify::Coast& coast) {
   std::vector<weights::WeightSpec> specs;
   for (const SpeciesSpec& s : options.species)
     specs.push_back(s.weights);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
-  return weights::GridWeighting(specs, params, splatGrid(options.splatCellM, geo.elevationM.spec()))
-      .grids();
+  const weights::GridWeighting weighting(specs, params,
+                                         splatGrid(options.splatCellM, geo.elevationM.spec()));
+  std::vector<scatter::WeightGrid> out;
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    out.push_back(scatter::WeightGrid::from(weighting.grid(k)));
+  return out;
 }
 
 std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,
                                        const std::optional<Classification>& classes,
                                        const classify::Coast& coast) {
   if (options.species.empty()) return std::nullopt;
-  std::vector<geo::Grid<float>> w = speciesWeights(options, geo, classes, coast);
+  std::vector<scatter::WeightGrid> w = speciesWeights(options, geo, classes, coast);
   scatter::CoverField field;
   field.extent = geo.elevationM.spec();
   field.sea = &coast.sea;
@@ -69,22 +73,19 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   // The grass weights are spent: on a whole island they are gigabytes the
   // high-cover passes do not read.
   for (int g : grass) {
-    w[std::size_t(g)] = geo::Grid<float>();
+    w[std::size_t(g)] = scatter::WeightGrid();
     field.weights[std::size_t(g)] = nullptr;
   }
 
-  t = std::chrono::steady_clock::now();
   scatter::CollisionSettings cs;
   cs.attemptsPerPlant = sc.attemptsPerPlant;
   cs.maxPlants = sc.maxPlants;
-  out.collisionOnly =
-      scatter::scatterHighCover(field, defs, high, regions, cs, seed, &out.collisionStats);
-  out.collisionSeconds = since(t);
-
   if (sc.survival) {
     t = std::chrono::steady_clock::now();
-    cs.densityScale = sc.survivalStart;
-    auto start = scatter::scatterHighCover(field, defs, high, regions, cs, geo::mix64(seed + 1));
+    scatter::CollisionSettings startSettings = cs;
+    startSettings.densityScale = sc.survivalStart;
+    auto start =
+        scatter::scatterHighCover(field, defs, high, regions, startSettings, geo::mix64(seed + 1));
     // Start from a population of mixed ages, as in a grown landscape.
     for (std::size_t i = 0; i < start.size(); ++i) {
       const auto& d = defs[start[i].species];
@@ -99,9 +100,14 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     // neighbours together and the renderer reads a region in one piece.
     out.plants = byRegion(std::move(out.plants), regions);
     out.survivalSeconds = since(t);
-  } else {
-    out.plants = out.collisionOnly;
   }
+  // The collision scatter at full density, for its plot and figures: after
+  // the survival run, so the two lists never hold memory at the same time.
+  t = std::chrono::steady_clock::now();
+  out.collisionOnly =
+      scatter::scatterHighCover(field, defs, high, regions, cs, seed, &out.collisionStats);
+  out.collisionSeconds = since(t);
+  if (!sc.survival) out.plants = out.collisionOnly;
   return out;
 }
 

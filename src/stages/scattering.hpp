@@ -24,10 +24,10 @@ struct Scattering {
 };
 
 // Per-species weight rasters (Eq. 1) on the splat grid, one per scene species.
-std::vector<geo::Grid<float>> speciesWeights(const ScatterOptions& options,
-                                             const Georeferenced& geo,
-                                             const std::optional<Classification>& classes,
-                                             const classify::Coast& coast);
+std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
+                                                const Georeferenced& geo,
+                                                const std::optional<Classification>& classes,
+                                                const classify::Coast& coast);
 
 // nullopt when the scene declares no species.
 std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,

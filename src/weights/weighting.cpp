@@ -102,4 +102,17 @@ std::vector<geo::Grid<float>> GridWeighting::grids() const {
   return out;
 }
 
+geo::Grid<float> GridWeighting::grid(std::size_t object) const {
+  geo::Grid<float> out(grid_);
+  const int w = grid_.width;
+  const WeightSpec& spec = specs_[object];
+  tbb::parallel_for(0, grid_.height, [&](int r) {
+    float* acc = out.row(r);
+    std::fill(acc, acc + w, 1.0f);
+    for (std::size_t k = 0; k < spec.factors.size(); ++k)
+      applyFactor(spec.factors[k], factorRasters_[object][k]->row(r), acc, w);
+  });
+  return out;
+}
+
 } // namespace macchia::weights

@@ -25,6 +25,8 @@ public:
   void row(int r, const std::vector<float*>& out) const;
   // Whole grids, one per object (for tests and small scenes).
   std::vector<geo::Grid<float>> grids() const;
+  // One object's whole grid: a large scene holds one float grid at a time.
+  geo::Grid<float> grid(std::size_t object) const;
 
 private:
   std::vector<WeightSpec> specs_;

@@ -111,8 +111,7 @@ TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
   };
   for (const auto& p : sc->plants) {
     ASSERT_FALSE(seaAt(p.x, p.y));
-    ASSERT_GT(geo::sampleBilinear(w[p.species], p.x, p.y), 0.0)
-        << scene.scatter.species[p.species].def.name;
+    ASSERT_GT(w[p.species].sample(p.x, p.y), 0.0) << scene.scatter.species[p.species].def.name;
   }
   std::size_t checked = 0;
   for (int r = 0; r < sc->grass.regions.count(); ++r)
@@ -120,7 +119,7 @@ TEST(SampleScatter, noPlantInTheSeaOrWhereItsSpeciesHasNoWeight) {
       if (++checked % 7) continue;
       const auto p = sc->grass.position(r, g);
       ASSERT_FALSE(seaAt(p[0], p[1]));
-      ASSERT_GT(geo::sampleBilinear(w[std::size_t(sc->grass.speciesOf(g))], p[0], p[1]), 0.0);
+      ASSERT_GT(w[std::size_t(sc->grass.speciesOf(g))].sample(p[0], p[1]), 0.0);
     }
   // Rocks only on slopes of 12° and more (their slope factor), up to the weight grid's
   // interpolation.

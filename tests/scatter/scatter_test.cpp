@@ -18,7 +18,7 @@ struct Field {
   geo::Grid<float> shore{dem, 100.0f};
   geo::Grid<float> elevation{dem, 10.0f};
   geo::DemSurface surface{elevation, 0.5, &shore};
-  std::vector<geo::Grid<float>> w;
+  std::vector<WeightGrid> w;
   CoverField field;
   explicit Field(std::vector<float> weights, bool withSea = true) {
     if (withSea)
@@ -26,7 +26,7 @@ struct Field {
         for (int c = 0; c < 4; ++c)
           sea(c, r) = 1, shore(c, r) = -50;
     for (float v : weights)
-      w.emplace_back(geo::GridSpec{80, 60, 0, 300, 5}, v);
+      w.push_back(WeightGrid::from(geo::Grid<float>(geo::GridSpec{80, 60, 0, 300, 5}, v)));
     field.extent = dem;
     field.sea = &sea;
     field.surface = &surface;
@@ -142,7 +142,7 @@ TEST(HighCover, noPlantWhereItsWeightIsZero) {
   Field f({1.0f, 0.0f});
   for (int r = 0; r < 60; ++r)
     for (int c = 0; c < 40; ++c)
-      f.w[0](c, r) = 0.0f; // species 0 absent from the west half
+      f.w[0].steps(c, r) = 0; // species 0 absent from the west half
   const auto plants = scatterHighCover(f.field, {shrub(1.0, 200), shrub(1.0, 200)}, {0, 1},
                                        RegionGrid::over(f.dem, 64), {}, 9);
   EXPECT_GT(plants.size(), 500u);
