@@ -116,6 +116,13 @@ BundleReader::BundleReader(const fs::path& dir)
             " light: sun_azimuth_deg -360..720 and sun_elevation_deg -90..90 expected");
       b.sun = geo::SunPosition{az, el};
     }
+    if (report.contains("light") && report["light"].contains("visibility_km")) {
+      const double v = report["light"].at("visibility_km");
+      if (!(v >= 1 && v <= 500))
+        throw InputError("render: " + (dir / "report.json").string() +
+                         " light.visibility_km: 1..500 expected");
+      b.visibilityM = v * 1000;
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError("render: " + (dir / "report.json").string() +
                      " lacks a key the renderer needs (" + e.what() + ")");

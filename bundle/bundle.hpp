@@ -53,6 +53,7 @@ struct SceneBundle {
   // none when the scene names no moment.
   std::optional<geo::UtcTime> lightMoment;
   std::optional<geo::SunPosition> sun;
+  double visibilityM = 40000; // report.json light.visibility_km: the air's haze
   geo::LonLat centreLonLat() const;
   std::vector<TileData> tiles;
   std::vector<GroundTexture> textures;

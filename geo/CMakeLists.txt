@@ -19,6 +19,7 @@ add_library(macchia_geo STATIC
   solar.cpp
   utc_time.cpp
   horizon.cpp
+  atmosphere.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo

@@ -1,5 +1,6 @@
 #include "render/renderer.hpp"
 
+#include "geo/atmosphere.hpp"
 #include "geo/colour_space.hpp"
 #include "geo/horizon.hpp"
 #include "render/cover_renderer.hpp"
@@ -59,6 +60,18 @@ GlObject texture2d(int w, int h, int channels, const void* data, GLenum internal
   return t;
 }
 
+GlObject texture3d(int w, int h, int d, const void* rgb) {
+  GlObject t = makeTexture();
+  glBindTexture(GL_TEXTURE_3D, t.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGB16F, w, h, d, 0, GL_RGB, GL_FLOAT, rgb);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTexParameteri(GL_TEXTURE_3D, wrap, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
 // Frustum planes (a, b, c, d) from a view-projection matrix with [0, 1] depth.
 std::array<glm::dvec4, 5> frustumPlanes(const glm::dmat4& vp) {
   const glm::dmat4 m = glm::transpose(vp);
@@ -88,6 +101,12 @@ struct Renderer::Gpu {
   // The terrain's shadow for the sun it was computed for, and its sky view.
   GlObject sunSeen, skySeen;
   double seenAzimuthDeg = NAN, seenElevationDeg = NAN;
+  // The air (geo/atmosphere.hpp) and its tables for the sun and the camera
+  // height they were baked for.
+  std::unique_ptr<geo::Atmosphere> air;
+  GlObject skyView, airIn, airT;
+  geo::SkyTables airGrid;
+  double airAzimuthDeg = NAN, airElevationDeg = NAN, airAltitudeM = NAN;
   int textureCount = 0;
   std::vector<glm::vec3> textureMeans; // linear, what the splat's detail is tinted from
   GpuTimer timer;
@@ -95,6 +114,7 @@ struct Renderer::Gpu {
 
 Lighting sceneLighting(const SceneBundle& scene) {
   Lighting l;
+  l.visibilityM = scene.visibilityM;
   if (scene.sun) {
     l.sunAzimuthDeg = scene.sun->azimuthDeg;
     l.sunElevationDeg = scene.sun->elevationDeg;
@@ -108,6 +128,7 @@ Lighting lightingAt(const SceneBundle& scene, const geo::UtcTime& t) {
   Lighting l;
   l.sunAzimuthDeg = sun.azimuthDeg;
   l.sunElevationDeg = sun.elevationDeg;
+  l.visibilityM = scene.visibilityM;
   return l;
 }
 
@@ -306,6 +327,30 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
     gpu_->seenAzimuthDeg = lighting_.sunAzimuthDeg;
     gpu_->seenElevationDeg = lighting_.sunElevationDeg;
   }
+  // The sky and the aerial perspective for this sun and camera height:
+  // re-baked (~10 ms) when either has moved by what a frame could show.
+  if (!gpu_->air || gpu_->air->visibilityM() != lighting_.visibilityM)
+    gpu_->air = std::make_unique<geo::Atmosphere>(lighting_.visibilityM), gpu_->airAltitudeM = NAN;
+  // The camera's height on a fixed ladder (5 m steps up to 250 m, then 2 %
+  // steps), so that every renderer of one view bakes the same tables.
+  const double h = std::max(1.0, cam.position.z);
+  const double cameraAltitudeM =
+      h < 250 ? std::max(1.0, 5 * std::round(h / 5))
+              : 250 * std::pow(1.02, std::round(std::log(h / 250) / std::log(1.02)));
+  if (!(std::abs(lighting_.sunAzimuthDeg - gpu_->airAzimuthDeg) < 0.25 &&
+        std::abs(lighting_.sunElevationDeg - gpu_->airElevationDeg) < 0.1 &&
+        cameraAltitudeM == gpu_->airAltitudeM)) {
+    gpu_->airGrid = geo::bakeSkyTables(*gpu_->air, cameraAltitudeM, lighting_.sunAzimuthDeg,
+                                       lighting_.sunElevationDeg);
+    const geo::SkyTables& t = gpu_->airGrid;
+    gpu_->skyView = texture2d(t.skyU, t.skyV, 3, t.sky.data(), GL_RGB16F, GL_RGB, GL_FLOAT, false,
+                              GL_CLAMP_TO_EDGE);
+    gpu_->airIn = texture3d(t.airU, t.airV, t.airW, t.inscatter.data());
+    gpu_->airT = texture3d(t.airU, t.airV, t.airW, t.transmittance.data());
+    gpu_->airAzimuthDeg = lighting_.sunAzimuthDeg;
+    gpu_->airElevationDeg = lighting_.sunElevationDeg;
+    gpu_->airAltitudeM = cameraAltitudeM;
+  }
   gpu_->timer.begin();
   FrameStats st;
   st.tilesTotal = int(scene_.tiles.size());
@@ -322,7 +367,13 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   const texturing::SunAndSky light = texturing::lightAt(lighting_.sunElevationDeg);
   const glm::vec3 sunColour(light.sun[0], light.sun[1], light.sun[2]),
       skyAmbient(light.sky[0], light.sky[1], light.sky[2]);
-  const float haze = float(3.0 / lighting_.visibilityM);
+  // The air's radiance is per unit of the sun's irradiance above it; the
+  // renderer's unit is the light model's (a white level surface under the sun
+  // overhead shows kSunColour from the sun).
+  const auto overhead = geo::sunTransmittance(90.0);
+  const glm::vec3 sunScale(float(M_PI * texturing::kSunColour[0] / overhead[0]),
+                           float(M_PI * texturing::kSunColour[1] / overhead[1]),
+                           float(M_PI * texturing::kSunColour[2] / overhead[2]));
   const glm::vec3 camf(cam.position);
 
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
@@ -336,6 +387,15 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glBindTexture(GL_TEXTURE_2D, gpu_->sunSeen.id());
   glActiveTexture(GL_TEXTURE11);
   glBindTexture(GL_TEXTURE_2D, gpu_->skySeen.id());
+  glActiveTexture(GL_TEXTURE12);
+  glBindTexture(GL_TEXTURE_2D, gpu_->skyView.id());
+  glActiveTexture(GL_TEXTURE13);
+  glBindTexture(GL_TEXTURE_3D, gpu_->airIn.id());
+  glActiveTexture(GL_TEXTURE14);
+  glBindTexture(GL_TEXTURE_3D, gpu_->airT.id());
+  const geo::SkyTables& air = gpu_->airGrid;
+  const glm::vec2 skyGrid(air.skyU, air.skyV);
+  const glm::vec3 airGrid(air.airU, air.airV, air.airW);
   const geo::GridSpec& dg = scene_.elevationM.spec();
   const glm::vec4 gridMap(float(dg.xMinM), float(dg.yMaxM), float(1.0 / dg.widthM()),
                           float(1.0 / dg.heightM()));
@@ -344,12 +404,18 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
     glUniform3fv(uniform(p, "uSunDir"), 1, glm::value_ptr(sun));
     glUniform3fv(uniform(p, "uSunColour"), 1, glm::value_ptr(sunColour));
     glUniform3fv(uniform(p, "uCamera"), 1, glm::value_ptr(camf));
-    glUniform1f(uniform(p, "uHazeDensity"), haze);
+    glUniform1i(uniform(p, "uSkyView"), 12);
+    glUniform1i(uniform(p, "uAirIn"), 13);
+    glUniform1i(uniform(p, "uAirT"), 14);
+    glUniform2fv(uniform(p, "uSkyGrid"), 1, glm::value_ptr(skyGrid));
+    glUniform3fv(uniform(p, "uAirGrid"), 1, glm::value_ptr(airGrid));
+    glUniform1f(uniform(p, "uAirMaxDist"), float(air.maxDistanceM));
+    glUniform1f(uniform(p, "uAirOn"), lighting_.aerialPerspective ? 1.0f : 0.0f);
+    glUniform3fv(uniform(p, "uSunScale"), 1, glm::value_ptr(sunScale));
     glUniform1i(uniform(p, "uSunSeen"), 10);
     glUniform1i(uniform(p, "uSkySeen"), 11);
     glUniform4fv(uniform(p, "uGridMap"), 1, glm::value_ptr(gridMap));
     glUniform3fv(uniform(p, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
-    glUniform1f(uniform(p, "uSkyLevel"), float(light.sky[2] / texturing::kSkyAmbient[2]));
   };
 
   // Sky behind everything.

@@ -17,7 +17,10 @@ using bundle::SceneBundle;
 struct Lighting {
   double sunAzimuthDeg = 235; // a Mediterranean summer afternoon
   double sunElevationDeg = 47;
-  double visibilityM = 40000; // aerial perspective: haze reaches 95 % at sea level here
+  double visibilityM = 40000; // the air's aerosol (geo::Atmosphere): 2 % contrast left here
+  // The air between the camera and what it sees. Off: the ground as a
+  // surface-reflectance product shows it (the sky is still drawn).
+  bool aerialPerspective = true;
 };
 
 // The scene's own light: the sun of its moment (report.json light) when it

@@ -2,11 +2,19 @@
 uniform vec3 uSunDir;      // towards the sun, local frame (z up)
 uniform vec3 uSunColour;   // linear radiance of direct sun
 uniform vec3 uCamera;      // local metres
-uniform float uHazeDensity; // per metre
 uniform sampler2D uSunSeen; // DEM grid: the sun seen (1) or hidden by terrain (0)
 uniform sampler2D uSkySeen; // DEM grid: the share of the sky the terrain leaves open
 uniform vec4 uGridMap;      // the DEM grid: x min, y max, 1 / width, 1 / height (metres)
-uniform float uSkyLevel;    // the sky's brightness for this sun (1 when high; texturing::lightAt)
+// The air (geo/atmosphere.hpp, geo::SkyTables): the sky's radiance by view
+// direction, the aerial perspective by direction and distance, per unit of
+// the sun's irradiance (uSunScale turns that into the light model's units).
+uniform sampler2D uSkyView;
+uniform sampler3D uAirIn, uAirT;
+uniform vec2 uSkyGrid;
+uniform vec3 uAirGrid;
+uniform float uAirMaxDist;
+uniform float uAirOn; // 0: no air between the camera and the surfaces
+uniform vec3 uSunScale;
 
 vec2 gridUv(vec2 xy) {
   return vec2((xy.x - uGridMap.x) * uGridMap.z, (uGridMap.y - xy.y) * uGridMap.w);
@@ -19,29 +27,31 @@ vec3 srgbToLinear(vec3 s) {
   return mix(s / 12.92, pow((s + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), s));
 }
 
-vec3 skyColour(vec3 dir) {
-  float e = clamp(dir.z, -0.2, 1.0);
-  vec3 horizon = vec3(0.70, 0.78, 0.86);
-  vec3 zenith = vec3(0.16, 0.34, 0.66);
-  vec3 c = mix(horizon, zenith, pow(max(e, 0.0), 0.55)) * uSkyLevel;
-  float s = max(dot(normalize(dir), uSunDir), 0.0);
-  c += uSunColour * (0.08 * pow(s, 8.0) + 0.25 * pow(s, 64.0));
-  return c;
+// A direction as the tables hold it: the azimuth from the sun's (the sky is
+// symmetric about it), 0..1; the elevation, denser near the horizon.
+vec2 airUv(vec3 dir) {
+  const float PI = 3.14159265;
+  float d = atan(dir.x, dir.y) - atan(uSunDir.x, uSunDir.y);
+  float u = abs(mod(d + PI, 2.0 * PI) - PI) / PI;
+  float e = asin(clamp(dir.z, -1.0, 1.0)) / (0.5 * PI);
+  return vec2(u, 0.5 + 0.5 * sign(e) * sqrt(abs(e)));
 }
 
-// The haze towards a point: exponential height fog (scale height 1.2 km),
-// integrated along the ray, in the colour of the horizon sky.
+vec3 skyColour(vec3 dir) {
+  vec2 uv = (airUv(normalize(dir)) * (uSkyGrid - 1.0) + 0.5) / uSkyGrid;
+  return texture(uSkyView, uv).rgb * uSunScale;
+}
+
+// Aerial perspective: what gets through of a surface's light and what the
+// air adds between it and the camera.
 vec3 applyHaze(vec3 colour, vec3 world) {
+  if (uAirOn < 0.5) return colour;
   vec3 d = world - uCamera;
   float dist = length(d);
-  const float H = 1200.0;
-  float h0 = max(uCamera.z, 0.0), h1 = max(world.z, 0.0);
-  float dh = h1 - h0;
-  float column = abs(dh) > 1.0 ? H * (exp(-h0 / H) - exp(-h1 / H)) / dh : exp(-h0 / H);
-  float f = 1.0 - exp(-dist * uHazeDensity * column);
   vec3 dir = d / max(dist, 1e-3);
-  vec3 haze = skyColour(vec3(dir.xy, 0.02)) * vec3(0.86, 0.92, 1.0); // a bluish summer haze
-  return mix(colour, haze, f);
+  float w = sqrt(clamp(dist / uAirMaxDist, 0.0, 1.0));
+  vec3 at = (vec3(airUv(dir), w) * (uAirGrid - 1.0) + 0.5) / uAirGrid;
+  return colour * texture(uAirT, at).rgb + texture(uAirIn, at).rgb * uSunScale;
 }
 
 // Filmic tone curve (Narkowicz's ACES fit): keeps bright sand and sky from clipping.

@@ -23,6 +23,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   auto sunAz = std::make_shared<double>(0.0);
   auto sunEl = std::make_shared<double>(0.0);
   auto when = std::make_shared<std::string>();
+  auto visibilityKm = std::make_shared<double>(40.0);
+  auto noAir = std::make_shared<bool>(false);
   cmd->add_option("SCENE_OR_DIR", *input, "A scene file (.toml) or a bundle built by macchia build")
       ->required();
   auto camera = std::make_shared<CameraOptions>(cmd, "render", bundle::CameraRequest{},
@@ -36,6 +38,12 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                               "Sun azimuth, degrees clockwise from north (overrides --time)");
   auto* oEl = cmd->add_option("--sun-elevation", *sunEl,
                               "Sun elevation above the horizon, degrees (overrides --time)");
+  auto* oVis = cmd->add_option("--visibility-km", *visibilityKm,
+                               "The air's visibility at sea level, km, 1..500 (default: the "
+                               "scene's [light] visibility_km)");
+  cmd->add_flag("--no-air", *noAir,
+                "No air between the camera and the ground, as a surface-reflectance image "
+                "shows it (the sky is still drawn)");
   cmd->add_option("-o,--output", *out, "Output PNG");
   cmd->add_flag("--stats", *stats,
                 "Print frame time, triangles, tiles drawn and the cover paged in as JSON");
@@ -46,6 +54,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
       throw InputError("render --sun-azimuth: expected degrees in -360..720");
     if (*oEl && !(*sunEl >= -90 && *sunEl <= 90))
       throw InputError("render --sun-elevation: expected degrees in -90..90");
+    if (*oVis && !(*visibilityKm >= 1 && *visibilityKm <= 500))
+      throw InputError("render --visibility-km: expected 1..500");
     std::optional<geo::UtcTime> moment;
     if (*oTime) moment = geo::parseIsoTime(*when, "render --time");
     if (std::filesystem::is_directory(*out))
@@ -57,6 +67,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
         moment ? render::lightingAt(bundle, *moment) : render::sceneLighting(bundle);
     if (*oAz) light.sunAzimuthDeg = *sunAz;
     if (*oEl) light.sunElevationDeg = *sunEl;
+    if (*oVis) light.visibilityM = *visibilityKm * 1000;
+    light.aerialPerspective = !*noAir;
     const render::RenderedImage img = render::renderOffscreen(bundle, pose, w, h, light);
     const std::string tmp = *out + ".tmp.png";
     io::writeImage(tmp, img.width, img.height, 3, img.rgb.data());

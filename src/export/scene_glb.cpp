@@ -48,19 +48,25 @@ int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
                     "SCALAR", {0}, {hi});
 }
 
-// Instance transforms: translation (glTF axes), rotation about +Y, uniform scale.
-json instancing(GlbBuilder& b, const std::vector<std::array<float, 3>>& t,
-                const std::vector<float>& angle, const std::vector<float>& scale) {
-  std::vector<float> rot, sc;
-  rot.reserve(4 * t.size());
-  sc.reserve(3 * t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    rot.insert(rot.end(), {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)});
-    sc.insert(sc.end(), {scale[i], scale[i], scale[i]});
-  }
-  const int at = b.accessor(b.attributeView(t.data(), t.size(), 12, 0), kFloat, t.size(), "VEC3");
-  const int ar = b.accessor(b.attributeView(rot.data(), t.size(), 16, 0), kFloat, t.size(), "VEC4");
-  const int as = b.accessor(b.attributeView(sc.data(), t.size(), 12, 0), kFloat, t.size(), "VEC3");
+// Instance transforms: translation (glTF axes), rotation about +Y, uniform
+// scale. Each array is encoded and freed before the next is made: on an
+// island a species has millions of instances.
+json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vector<float>&& angle,
+                std::vector<float>&& scale) {
+  const std::size_t n = t.size();
+  const int at = b.accessor(b.attributeView(t.data(), n, 12, 0), kFloat, n, "VEC3");
+  t = {};
+  std::vector<float> v;
+  v.reserve(4 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    v.insert(v.end(), {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)});
+  angle = {};
+  const int ar = b.accessor(b.attributeView(v.data(), n, 16, 0), kFloat, n, "VEC4");
+  v.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    v.insert(v.end(), {scale[i], scale[i], scale[i]});
+  scale = {};
+  const int as = b.accessor(b.attributeView(v.data(), n, 12, 0), kFloat, n, "VEC3");
   return {{"EXT_mesh_gpu_instancing",
            {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
 }
@@ -171,12 +177,13 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                            {"COLOR_0", ac}}},
                          {"indices", indicesAccessor(b, lod.indices)},
                          {"material", int(materials.size() - 1)}}}}});
+    const std::size_t instances = t.size();
     nodes.push_back({{"name", sp.def.name},
                      {"mesh", int(meshes.size() - 1)},
-                     {"extensions", instancing(b, t, ang, sc)},
-                     {"extras", {{"species", sp.def.name}, {"instances", t.size()}}}});
+                     {"extensions", instancing(b, std::move(t), std::move(ang), std::move(sc))},
+                     {"extras", {{"species", sp.def.name}, {"instances", instances}}}});
     coverChildren.push_back(int(nodes.size() - 1));
-    st.plantInstances += t.size();
+    st.plantInstances += instances;
   }
 
   // Grass: a documented subset, as crossed textured quads.
@@ -226,13 +233,14 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                                         kFloat, 8, "VEC2")}}},
             {"indices", indicesAccessor(b, idx)},
             {"material", int(materials.size() - 1)}}}}});
+    const std::size_t instances = t.size();
     nodes.push_back(
         {{"name", sp.def.name + " (grass, every " + std::to_string(step) + ". instance)"},
          {"mesh", int(meshes.size() - 1)},
-         {"extensions", instancing(b, t, ang, sc)},
-         {"extras", {{"species", sp.def.name}, {"instances", t.size()}, {"subset_every", step}}}});
+         {"extensions", instancing(b, std::move(t), std::move(ang), std::move(sc))},
+         {"extras", {{"species", sp.def.name}, {"instances", instances}, {"subset_every", step}}}});
     coverChildren.push_back(int(nodes.size() - 1));
-    st.grassInstances += t.size();
+    st.grassInstances += instances;
   }
   nodes.push_back({{"name", "cover"}, {"children", coverChildren}});
   scene0.push_back(int(nodes.size() - 1));

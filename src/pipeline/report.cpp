@@ -18,7 +18,8 @@ double r3(double v) {
 
 nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo) {
   const auto& moment = scene.light.moment();
-  if (!moment) return {{"source", "default"}};
+  const double visibility = r3(scene.light.visibilityKm);
+  if (!moment) return {{"source", "default"}, {"visibility_km", visibility}};
   const auto& g = geo.elevationM.spec();
   const geo::LonLat c =
       geo.frame.toLonLat(0.5 * (g.xMinM + g.xMaxM()), 0.5 * (g.yMinM() + g.yMaxM));
@@ -28,7 +29,8 @@ nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo)
           {"at_lon", r9(c.lon)},
           {"at_lat", r9(c.lat)},
           {"sun_azimuth_deg", r3(sun.azimuthDeg)},
-          {"sun_elevation_deg", r3(sun.elevationDeg)}};
+          {"sun_elevation_deg", r3(sun.elevationDeg)},
+          {"visibility_km", visibility}};
 }
 
 nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo) {

@@ -148,6 +148,9 @@ struct TexturingSettings {
   // Near detail textures scaled to the colour map's colour (1) or as they are (0).
   double detailTint = 1.0;
   std::optional<double> imageAcquiredS; // copy of image.acquired, seconds since 1970 UTC
+  // Copy of image.surface_reflectance: the colour map takes the image as it is
+  // (the haze correction is for the classes); else the haze-corrected image.
+  bool imageSurfaceReflectance = false;
   std::size_t maxImagePixels = Limits{}.maxImagePixels; // copy of limits.max_image_pixels
   std::vector<TextureDef> textures;
 };
@@ -197,8 +200,14 @@ struct OutputSettings {
 // renderer's fixed default sun).
 struct LightSettings {
   std::optional<geo::UtcTime> imageAcquired;
+  // [image] surface_reflectance: the product already has the air taken out
+  // (e.g. Landsat Collection Level-2), so its colours are the ground's.
+  bool imageSurfaceReflectance = false;
   std::optional<geo::UtcTime> datetime;
   const std::optional<geo::UtcTime>& moment() const { return datetime ? datetime : imageAcquired; }
+  // The meteorological range at sea level (how far a dark hill still shows
+  // against the sky): the aerosol of the renderer's air, its haze and sky.
+  double visibilityKm = 40;
 };
 
 struct Scene {

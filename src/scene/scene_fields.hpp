@@ -331,6 +331,7 @@ template <class V> void fields(V& v, TextureOptions& t) {
   v.leaf("texturing.delight", t.delight);
   v.leaf("texturing.detail_tint", t.detailTint);
   v.copy("image.acquired", t.imageAcquiredS);
+  v.copy("image.surface_reflectance", t.imageSurfaceReflectance);
   v.copy("limits.max_image_pixels", t.maxImagePixels);
   v.list("textures", t.textures, [](const TextureDef& d) { return d.name; });
 }

@@ -480,6 +480,7 @@ void resolveCopies(Scene& s) {
   s.texturing.maxImagePixels = s.georeference.limits.maxImagePixels;
   if (s.light.imageAcquired)
     s.texturing.imageAcquiredS = double(s.light.imageAcquired->unixSeconds);
+  s.texturing.imageSurfaceReflectance = s.light.imageSurfaceReflectance;
   s.scatter.seed = s.seed;
   s.scatter.splatCellM = s.texturing.cellM;
   s.scatter.seaLevelM = s.sea.seaLevelM;
@@ -545,6 +546,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
       extra->finish();
     }
     if (auto a = t->optString("acquired")) s.light.imageAcquired = readMoment(*t, "acquired", *a);
+    s.light.imageSurfaceReflectance = t->boolean("surface_reflectance", false);
     if (auto r = t->optNumbers("value_range", 2)) {
       if (!((*r)[1] > (*r)[0])) t->fail("value_range", "expected [low, high] with low < high");
       s.georeference.image->valueRange = std::array<double, 2>{(*r)[0], (*r)[1]};
@@ -604,6 +606,8 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
 
   if (auto t = top.optTable("light")) {
     if (auto d = t->optString("datetime")) s.light.datetime = readMoment(*t, "datetime", *d);
+    s.light.visibilityKm = t->number("visibility_km", s.light.visibilityKm);
+    t->requireRange("visibility_km", s.light.visibilityKm, 1.0, 500.0);
     t->finish();
   }
 

@@ -72,7 +72,12 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   // image's colour, so the place reads as itself from the air. Mixed in linear
   // light, where the image has data and shows land on land.
   const geo::GridSpec& dem = geo.elevationM.spec();
-  if (classes && options.delight && options.imageAcquiredS && classes->corrected.spec() == dem &&
+  // The image's own colours when it is surface reflectance (the air already
+  // out of it); else the haze-corrected ones.
+  const geo::Grid<geo::Rgb8>* colours = classes ? &classes->corrected : nullptr;
+  if (classes && options.imageSurfaceReflectance && geo.image && geo.image->rgb.spec() == dem)
+    colours = &geo.image->rgb;
+  if (classes && options.delight && options.imageAcquiredS && colours->spec() == dem &&
       coast.sea.spec() == dem) {
     const geo::LonLat c =
         geo.frame.toLonLat(0.5 * (dem.xMinM + dem.xMaxM()), 0.5 * (dem.yMinM() + dem.yMaxM));
@@ -84,15 +89,15 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
         valid(cc, r) = classes->classMap(cc, r) != classify::kNoClass;
         land(cc, r) = coast.sea(cc, r) == 0;
       }
-    texturing::DeLitAlbedo d = texturing::deLight(classes->corrected, valid, geo.elevationM, land,
-                                                  sun.azimuthDeg, sun.elevationDeg);
+    texturing::DeLitAlbedo d =
+        texturing::deLight(*colours, valid, geo.elevationM, land, sun.azimuthDeg, sun.elevationDeg);
     out.delit = Texturing::DeLit{sun.azimuthDeg, sun.elevationDeg, d.imageHillshadeR,
                                  d.albedoHillshadeR, std::move(d.albedo)};
   }
   if (classes && options.imageBlend > 0) {
     const auto lin = geo::srgb8ToLinear;
     const auto srgb = geo::linearToSrgb8;
-    const auto& img = out.delit ? out.delit->albedo : classes->corrected;
+    const auto& img = out.delit ? out.delit->albedo : *colours;
     geo::Grid<geo::Rgb8>& cm = out.splat.colourMap;
     // The image's colour at every texel, in linear light: bicubic, so that the
     // image's detail (30 m Landsat pixels on 10 m texels) stays as sharp as it is.

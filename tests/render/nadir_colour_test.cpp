@@ -119,7 +119,10 @@ std::vector<cv::Vec3f> imageColours() {
 } // namespace
 
 TEST(NadirColour, theSampleFromAboveHasItsImagesColours) {
-  const auto img = render::renderOffscreen(sample(), nadir(), kSize, kSize); // the image's sun
+  // The image's sun; no air between, as the surface-reflectance image shows it.
+  render::Lighting light = render::sceneLighting(sample());
+  light.aerialPerspective = false;
+  const auto img = render::renderOffscreen(sample(), nadir(), kSize, kSize, light);
   const Agreement g = against(cellColours(img), imageColours());
   std::printf("nadir vs image: mean dE76 %.2f, lightness r %.3f over %zu land cells\n",
               g.meanDeltaE, g.lightnessR, g.cells);

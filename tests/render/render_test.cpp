@@ -55,7 +55,8 @@ TEST(Render, fromTheCarmelRidgeTheSeaIsBlueAndTheTopIsSky) {
   const auto img = shot(camera(32.80, 34.99, 150, 290, 0), 320, 180);
   const Rgb sky = meanIn(img, 0, 30);
   EXPECT_GT(sky.b, sky.r + 15);
-  EXPECT_GT(sky.b, 180);
+  // 20-30° up, away from the morning sun: the darker side of a clear sky.
+  EXPECT_GT(sky.b, 140);
   // Below the horizon (row 90) and above the shore, the view crosses 3-8 km of open sea.
   const Rgb sea = meanIn(img, 100, 110);
   EXPECT_GT(sea.b, sea.r + 15) << sea.r << " " << sea.g << " " << sea.b;
