@@ -370,6 +370,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   // The air's radiance is per unit of the sun's irradiance above it; the
   // renderer's unit is the light model's (a white level surface under the sun
   // overhead shows kSunColour from the sun).
+  const float exposure = float(texturing::exposureAt(lighting_.sunElevationDeg));
   const auto overhead = geo::sunTransmittance(90.0);
   const glm::vec3 sunScale(float(M_PI * texturing::kSunColour[0] / overhead[0]),
                            float(M_PI * texturing::kSunColour[1] / overhead[1]),
@@ -412,6 +413,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
     glUniform1f(uniform(p, "uAirMaxDist"), float(air.maxDistanceM));
     glUniform1f(uniform(p, "uAirOn"), lighting_.aerialPerspective ? 1.0f : 0.0f);
     glUniform3fv(uniform(p, "uSunScale"), 1, glm::value_ptr(sunScale));
+    glUniform1f(uniform(p, "uExposure"), exposure);
     glUniform1i(uniform(p, "uSunSeen"), 10);
     glUniform1i(uniform(p, "uSkySeen"), 11);
     glUniform4fv(uniform(p, "uGridMap"), 1, glm::value_ptr(gridMap));

@@ -55,7 +55,8 @@ vec3 applyHaze(vec3 colour, vec3 world) {
 }
 
 // Filmic tone curve (Narkowicz's ACES fit): keeps bright sand and sky from clipping.
+uniform float uExposure; // texturing::exposureAt(the sun's elevation)
 vec3 toneMap(vec3 c) {
-  c *= 0.72;
+  c *= uExposure;
   return clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
 }

@@ -35,6 +35,7 @@ DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint
   const geo::Grid<std::uint8_t> seen = geo::sunVisibility(z, sunAzimuthDeg, sunElevationDeg);
   const geo::Grid<std::uint8_t> sky = geo::skyView(z);
   const SunAndSky light = lightAt(sunElevationDeg);
+  const double exposure = exposureAt(sunElevationDeg);
   const geo::GridSpec& g = z.spec();
   if (image.width() != g.width || image.height() != g.height || land.width() != g.width ||
       land.height() != g.height || imageValid.width() != g.width || imageValid.height() != g.height)
@@ -63,7 +64,7 @@ DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint
       std::uint8_t a[3];
       for (int k = 0; k < 3; ++k) {
         // The radiance the renderer would have to show for this display value.
-        const double radiance = inverseToneMap(geo::srgb8ToLinear(v[k]));
+        const double radiance = inverseToneMap(geo::srgb8ToLinear(v[k]), exposure);
         a[k] = geo::linearToSrgb8(std::min(1.0, radiance / std::max(s[std::size_t(k)], 1e-3)));
       }
       out.albedo(c, r) = {a[0], a[1], a[2]};

@@ -44,18 +44,35 @@ inline Rgb shading(const SunAndSky& light, const std::array<double, 3>& n,
           light.sun[2] * direct + light.sky[2] * sky};
 }
 
-// The filmic tone curve (Narkowicz's ACES fit, exposure 0.72): radiance to
+// The light on a level, open surface (Rec. 709 luma): the sun's share and the sky's.
+inline double levelLight(double elevationDeg) {
+  const SunAndSky l = lightAt(elevationDeg);
+  const auto luma = [](const Rgb& c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; };
+  return luma(l.sun) * std::max(0.0, std::sin(elevationDeg * M_PI / 180)) + luma(l.sky);
+}
+
+// Exposure from that light, as a camera sets it: 0.72 from a sun 60° up on,
+// opening up as the sun sinks, part way (the square root of the light's fall,
+// at most 3 x: dusk still looks like dusk). The de-lit albedo inverts the tone
+// curve at the exposure of its acquisition sun, so the image's own moment
+// renders as the image.
+inline double exposureAt(double elevationDeg) {
+  return 0.72 * std::clamp(std::sqrt(levelLight(60.0) / std::max(1e-6, levelLight(elevationDeg))),
+                           1.0, 3.0);
+}
+
+// The filmic tone curve (Narkowicz's ACES fit) at an exposure: radiance to
 // display-linear 0..1, and back.
-inline double toneMap(double c) {
-  c *= 0.72;
+inline double toneMap(double c, double exposure = 0.72) {
+  c *= exposure;
   return std::clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
 }
-inline double inverseToneMap(double y) {
+inline double inverseToneMap(double y, double exposure = 0.72) {
   // y (2.43 x² + 0.59 x + 0.14) = 2.51 x² + 0.03 x, x = 0.72 c: the root >= 0.
   y = std::clamp(y, 0.0, 0.999);
   const double a = 2.43 * y - 2.51, b = 0.59 * y - 0.03, c = 0.14 * y;
   const double x = (-b - std::sqrt(std::max(0.0, b * b - 4 * a * c))) / (2 * a);
-  return std::max(0.0, x) / 0.72;
+  return std::max(0.0, x) / exposure;
 }
 
 } // namespace macchia::texturing

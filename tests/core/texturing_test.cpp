@@ -7,6 +7,7 @@
 #include "stages/dem_nodata.hpp"
 #include "stages/texturing.hpp"
 #include "support/test_support.hpp"
+#include "texturing/light_model.hpp"
 #include "weights/weighting.hpp"
 
 #include <cstdlib>
@@ -278,4 +279,24 @@ TEST(SampleTexturing, tintMultipliesTheTexturesColoursInLinearLight) {
                 0.05 * factors[c]) // 8-bit rounding of dark values
         << "channel " << c;
   EXPECT_EQ(plain->textures[1].pixels, tinted->textures[1].pixels); // only its own texture
+}
+
+// A camera opens up as the sun sinks, part way; from 60° up it is the fixed
+// exposure the de-lit albedo was made with, and the tone curve inverts exactly
+// at any exposure (the albedo of a low acquisition sun renders back as its image).
+TEST(LightModel, exposureOpensUpAtDuskAndTheToneCurveInvertsAtAnyExposure) {
+  EXPECT_DOUBLE_EQ(texturing::exposureAt(60.0), 0.72);
+  EXPECT_DOUBLE_EQ(texturing::exposureAt(75.0), 0.72);
+  double last = 0.72;
+  for (double el : {45.0, 30.0, 15.0, 5.0, 1.0}) {
+    const double e = texturing::exposureAt(el);
+    EXPECT_GT(e, last) << el;
+    last = e;
+  }
+  EXPECT_LE(texturing::exposureAt(-5.0), 3 * 0.72 + 1e-12);
+  for (double exposure : {0.72, 1.3, 2.1})
+    for (double y : {0.02, 0.2, 0.5, 0.9}) {
+      const double c = texturing::inverseToneMap(y, exposure);
+      EXPECT_NEAR(texturing::toneMap(c, exposure), y, 1e-9) << exposure << " " << y;
+    }
 }
