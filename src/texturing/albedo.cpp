@@ -29,8 +29,8 @@ double luma(const Rgb& c) {
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
                     const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& land,
                     double sunAzimuthDeg, double sunElevationDeg) {
-  const double a = sunAzimuthDeg * M_PI / 180, e = sunElevationDeg * M_PI / 180;
-  const std::array<double, 3> sun{std::sin(a) * std::cos(e), std::cos(a) * std::cos(e),
+  const double az = sunAzimuthDeg * M_PI / 180, e = sunElevationDeg * M_PI / 180;
+  const std::array<double, 3> sun{std::sin(az) * std::cos(e), std::cos(az) * std::cos(e),
                                   std::sin(e)};
   const geo::Grid<std::uint8_t> seen = geo::sunVisibility(z, sunAzimuthDeg, sunElevationDeg);
   const geo::Grid<std::uint8_t> sky = geo::skyView(z);
