@@ -39,7 +39,7 @@ Rgb3 expNeg(const Rgb3& tau) {
 }
 // The transmittance table's mapping (Bruneton 2017): the distance to the top
 // between its least and most at this altitude, so the horizon is resolved.
-constexpr double kH = 1123311.6; // sqrt(kRt^2 - kRg^2)
+const double kH = std::sqrt(kRt * kRt - kRg * kRg); // the top's distance from the horizon
 void toUv(double r, double mu, double& u, double& v) {
   const double rho = std::sqrt(std::max(0.0, r * r - kRg * kRg));
   const double d = toTop(r, mu), dMin = kRt - r, dMax = rho + kH;

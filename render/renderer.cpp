@@ -60,6 +60,11 @@ GlObject texture2d(int w, int h, int channels, const void* data, GLenum internal
   return t;
 }
 
+void bindTexture(int unit, GLenum target, const GlObject& t) {
+  glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+  glBindTexture(target, t.id());
+}
+
 GlObject texture3d(int w, int h, int d, const void* rgb) {
   GlObject t = makeTexture();
   glBindTexture(GL_TEXTURE_3D, t.id());
@@ -329,8 +334,10 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   }
   // The sky and the aerial perspective for this sun and camera height:
   // re-baked (~10 ms) when either has moved by what a frame could show.
-  if (!gpu_->air || gpu_->air->visibilityM() != lighting_.visibilityM)
-    gpu_->air = std::make_unique<geo::Atmosphere>(lighting_.visibilityM), gpu_->airAltitudeM = NAN;
+  if (!gpu_->air || gpu_->air->visibilityM() != lighting_.visibilityM) {
+    gpu_->air = std::make_unique<geo::Atmosphere>(lighting_.visibilityM);
+    gpu_->airAltitudeM = NAN;
+  }
   // The camera's height on a fixed ladder (5 m steps up to 250 m, then 2 %
   // steps), so that every renderer of one view bakes the same tables.
   const double h = std::max(1.0, cam.position.z);
@@ -383,17 +390,12 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glClearDepth(kSkyDepth);
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  // Units 10 and 11 for every program (the cover's own textures use 5..7).
-  glActiveTexture(GL_TEXTURE10);
-  glBindTexture(GL_TEXTURE_2D, gpu_->sunSeen.id());
-  glActiveTexture(GL_TEXTURE11);
-  glBindTexture(GL_TEXTURE_2D, gpu_->skySeen.id());
-  glActiveTexture(GL_TEXTURE12);
-  glBindTexture(GL_TEXTURE_2D, gpu_->skyView.id());
-  glActiveTexture(GL_TEXTURE13);
-  glBindTexture(GL_TEXTURE_3D, gpu_->airIn.id());
-  glActiveTexture(GL_TEXTURE14);
-  glBindTexture(GL_TEXTURE_3D, gpu_->airT.id());
+  // Units 10..14 for every program (the cover's own textures use 5..7).
+  bindTexture(10, GL_TEXTURE_2D, gpu_->sunSeen);
+  bindTexture(11, GL_TEXTURE_2D, gpu_->skySeen);
+  bindTexture(12, GL_TEXTURE_2D, gpu_->skyView);
+  bindTexture(13, GL_TEXTURE_3D, gpu_->airIn);
+  bindTexture(14, GL_TEXTURE_3D, gpu_->airT);
   const geo::SkyTables& air = gpu_->airGrid;
   const glm::vec2 skyGrid(air.skyU, air.skyV);
   const glm::vec3 airGrid(air.airU, air.airV, air.airW);
@@ -453,14 +455,10 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glUniform1f(uniform(tp, "uDetailFar"), 1600.0f);
   glUniform1f(uniform(tp, "uSeaLevel"), float(scene_.seaLevelM));
   glUniform3fv(uniform(tp, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, gpu_->splat.id());
-  glActiveTexture(GL_TEXTURE1);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, gpu_->ground.id());
-  glActiveTexture(GL_TEXTURE2);
-  glBindTexture(GL_TEXTURE_2D, gpu_->colourMap.id());
-  glActiveTexture(GL_TEXTURE3);
-  glBindTexture(GL_TEXTURE_2D, gpu_->shore.id());
+  bindTexture(0, GL_TEXTURE_2D_ARRAY, gpu_->splat);
+  bindTexture(1, GL_TEXTURE_2D_ARRAY, gpu_->ground);
+  bindTexture(2, GL_TEXTURE_2D, gpu_->colourMap);
+  bindTexture(3, GL_TEXTURE_2D, gpu_->shore);
   glUniform1i(uniform(tp, "uSplat"), 0);
   glUniform1i(uniform(tp, "uGround"), 1);
   glUniform1i(uniform(tp, "uColourMap"), 2);

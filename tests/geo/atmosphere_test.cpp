@@ -109,6 +109,19 @@ TEST(Atmosphere, tablesMatchTheMarchTheyWereBakedFrom) {
   const auto near = t.transmittance[row * t.airU];
   EXPECT_FLOAT_EQ(near[1], 1.0f);
   EXPECT_LT(far[1], 0.2f);
+  // That column against its own march: the direction as the table maps it
+  // (u = 0: the sun's azimuth; v: elevation sign(s) s² 90°, s = 2 v - 1).
+  const double v = double(row) / (t.airV - 1), sv = 2 * v - 1;
+  const Dir3 dir = towards(235, (sv < 0 ? -1 : 1) * sv * sv * 90);
+  std::vector<double> marks;
+  for (int k = 0; k < t.airW; ++k)
+    marks.push_back(t.maxDistanceM * std::pow(double(k) / (t.airW - 1), 2));
+  const auto march = air.alongMarks(200, dir, towards(235, 47), marks);
+  const auto farIn = t.inscatter[std::size_t(t.airW - 1) * slice + row * t.airU];
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_NEAR(far[c], march.back().transmittance[c], 1e-6) << c;
+    EXPECT_NEAR(farIn[c], march.back().inscatter[c], 1e-6 + 1e-5 * march.back().inscatter[c]) << c;
+  }
   for (const auto& s : t.sky)
     for (float c : s)
       EXPECT_TRUE(std::isfinite(c) && c >= 0);

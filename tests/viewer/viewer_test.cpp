@@ -9,6 +9,7 @@
 #include "support/test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -247,17 +248,26 @@ std::string expectScreenshotIsItsRenderCommand(ViewerApp& app, const fs::path& d
   EXPECT_EQ(io::readImage8(png).pixels, io::readImage8((dir / "render.png").string()).pixels);
   return cmd;
 }
+
+// The viewer on the sample at 160 x 90, offscreen, with scripted input and a fake clock.
+struct SampleViewer {
+  OffscreenContext ctx;
+  RenderTarget target{160, 90, 4};
+  Script in;
+  FakeClock clock;
+  std::unique_ptr<ViewerApp> app;
+  SampleViewer() {
+    target.bind();
+    app = std::make_unique<ViewerApp>(sample().dir.string(), in, clock);
+  }
+};
 } // namespace
 
 TEST(Viewer, screenshotWritesWhatMacchiaRenderMakesForThatPose) {
   const fs::path dir = test::freshDir("viewer_shot");
-  OffscreenContext ctx;
-  RenderTarget target(160, 90, 4);
-  target.bind();
-  Script in;
-  FakeClock clock;
-  ViewerApp app(sample().dir.string(), in, clock);
-  in.next.forward = true;
+  SampleViewer v;
+  ViewerApp& app = *v.app;
+  v.in.next.forward = true;
   for (int i = 0; i < 3; ++i)
     ASSERT_TRUE(app.frame(160, 90));
   expectScreenshotIsItsRenderCommand(app, dir);
@@ -265,12 +275,8 @@ TEST(Viewer, screenshotWritesWhatMacchiaRenderMakesForThatPose) {
 
 TEST(Viewer, aSunHourChosenInThePanelIsTheRenderCommandsTime) {
   const fs::path dir = test::freshDir("viewer_time");
-  OffscreenContext ctx;
-  RenderTarget target(160, 90, 4);
-  target.bind();
-  Script in;
-  FakeClock clock;
-  ViewerApp app(sample().dir.string(), in, clock);
+  SampleViewer v;
+  ViewerApp& app = *v.app;
   ASSERT_TRUE(app.frame(160, 90));
   const double noonEl = app.lighting().sunElevationDeg;
   app.setMoment(geo::parseIsoTime("2020-06-05T18:40:00+03:00", "t"));
