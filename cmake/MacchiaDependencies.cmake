@@ -11,6 +11,8 @@ if(NOT TARGET GeographicLib::GeographicLib)
 endif()
 
 find_package(GDAL CONFIG REQUIRED)
+# SQLite: the GeoPackage R-tree is bulk-loaded into the file GDAL wrote.
+find_package(SQLite3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(OpenImageIO CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)

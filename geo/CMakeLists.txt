@@ -16,6 +16,7 @@ add_library(macchia_geo STATIC
   rgb_image.cpp
   labelled_shapes.cpp
   point_layer.cpp
+  gpkg_rtree.cpp
   solar.cpp
   utc_time.cpp
   horizon.cpp
@@ -24,7 +25,7 @@ add_library(macchia_geo STATIC
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo
   PUBLIC TBB::tbb
-  PRIVATE GDAL::GDAL GeographicLib::GeographicLib libnova::nova)
+  PRIVATE GDAL::GDAL GeographicLib::GeographicLib libnova::nova SQLite::SQLite3)
 macchia_target_settings(macchia_geo)
 add_library(macchia::geo ALIAS macchia_geo)
 # File formats and frame plumbing, not kernels: -O2 compiles them faster and

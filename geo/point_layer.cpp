@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 #include "geo/gdal_util.hpp"
+#include "geo/gpkg_rtree.hpp"
 #include "geo/raster_source.hpp"
 
 #include <cpl_conv.h>
@@ -48,7 +49,8 @@ void writePointGeoPackage(const std::string& path, const PointLayer& in, const L
     if (!ds->AddFieldDomain(codedDomain(d), why)) fail("cannot add domain " + d.name + ": " + why);
 
   OGRSpatialReference ll = detail::wgs84LonLat();
-  char** lopts = CSLSetNameValue(nullptr, "SPATIAL_INDEX", "YES");
+  // The index is bulk-loaded after GDAL has closed the file (gpkg_rtree.hpp).
+  char** lopts = CSLSetNameValue(nullptr, "SPATIAL_INDEX", "NO");
   if (!in.description.empty())
     lopts = CSLSetNameValue(lopts, "DESCRIPTION", in.description.c_str());
   OGRLayer* layer = ds->CreateLayer(in.name.c_str(), &ll, wkbPoint, lopts);
@@ -84,9 +86,11 @@ void writePointGeoPackage(const std::string& path, const PointLayer& in, const L
     if (layer->CreateFeature(&feat) != OGRERR_NONE) fail("cannot add point " + std::to_string(i));
   }
   if (ds->CommitTransaction() != OGRERR_NONE) fail("cannot commit the points");
+  const RtreeTarget index{in.name, layer->GetGeometryColumn(), layer->GetFIDColumn()};
   CPLErrorReset();
-  ds.reset(); // builds the spatial index and closes the file
+  ds.reset();
   if (CPLGetLastErrorType() >= CE_Failure) fail("cannot finish the GeoPackage");
+  addPointRtree(path, index, lonLat);
 }
 
 } // namespace macchia::geo

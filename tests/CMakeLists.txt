@@ -119,7 +119,7 @@ endfunction()
 macchia_add_test(geo_tests
   SOURCES geo/local_frame_test.cpp geo/raster_source_test.cpp geo/terrain_params_test.cpp
           geo/synthetic_terrain_test.cpp geo/terrain_surface_test.cpp geo/solar_test.cpp
-          geo/horizon_test.cpp geo/atmosphere_test.cpp
+          geo/horizon_test.cpp geo/atmosphere_test.cpp geo/gpkg_rtree_test.cpp
   LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
 
 macchia_add_test(classify_tests
@@ -166,6 +166,13 @@ add_test(NAME ViewerWindowSmokeUnderXvfb
   COMMAND xvfb-run -a -s "-screen 0 1280x720x24" $<TARGET_FILE:macchia> view
           ${MACCHIA_TEST_ROOT}/light-sample/scene.toml --frames 5 --size 640x360)
 set_tests_properties(ViewerWindowSmokeUnderXvfb PROPERTIES LABELS gl TIMEOUT 300
+  FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
+
+# The sample's plant inventory passes GDAL's GeoPackage validator (python3-gdal).
+add_test(NAME GeoPackage.sampleInventoryPassesGdalsValidator
+  COMMAND /usr/bin/python3 -m osgeo_utils.samples.validate_gpkg
+          ${MACCHIA_TEST_ROOT}/sample-bundle/haifa/plants.gpkg)
+set_tests_properties(GeoPackage.sampleInventoryPassesGdalsValidator PROPERTIES
   FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
 macchia_add_test(core_tests FIXTURE sample

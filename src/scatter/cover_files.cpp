@@ -43,11 +43,11 @@ void writeRegionFile(const std::string& path, const char magic[8], std::uint32_t
     put(head, std::uint16_t(n.size()));
     head += n;
   }
-  std::uint64_t first = 0;
   for (const auto& r : perRegion) {
-    put(head, first);
+    if (r.size() > UINT32_MAX)
+      throw OutputError("output: cannot write " + path + " (a region holds " +
+                        std::to_string(r.size()) + " records; at most 4294967295)");
     put(head, std::uint32_t(r.size()));
-    first += r.size();
   }
   std::ofstream f(path, std::ios::binary);
   f.write(head.data(), std::streamsize(head.size()));
@@ -59,6 +59,8 @@ void writeRegionFile(const std::string& path, const char magic[8], std::uint32_t
 
 constexpr char kGrassMagic[8] = {'M', 'A', 'C', 'G', 'R', 'A', 'S', 'S'};
 constexpr char kPlantMagic[8] = {'M', 'A', 'C', 'P', 'L', 'A', 'N', 'T'};
+// Version 3 / 2: the index holds counts only (4 bytes a region, was 12).
+constexpr std::uint32_t kGrassVersion = 3, kPlantVersion = 2;
 } // namespace
 
 void writeGrassFile(const std::string& path, const GrassField& g,
@@ -66,13 +68,13 @@ void writeGrassFile(const std::string& path, const GrassField& g,
   std::vector<std::string> grassNames;
   for (int s : g.species)
     grassNames.push_back(names.at(std::size_t(s)));
-  writeRegionFile(path, kGrassMagic, 2, g.regions, g.perRegion, grassNames);
+  writeRegionFile(path, kGrassMagic, kGrassVersion, g.regions, g.perRegion, grassNames);
 }
 
 void writePlantsFile(const std::string& path, const RegionGrid& regions,
                      const std::vector<std::vector<PlantInstance>>& perRegion,
                      const std::vector<std::string>& names) {
-  writeRegionFile(path, kPlantMagic, 1, regions, perRegion, names);
+  writeRegionFile(path, kPlantMagic, kPlantVersion, regions, perRegion, names);
 }
 
 RegionFile::RegionFile(const std::string& path, const char magic[8], std::uint32_t version,
@@ -123,7 +125,7 @@ RegionFile::RegionFile(const std::string& path, const char magic[8], std::uint32
       !(regions_.regionM >= 1 && regions_.regionM <= 1e5))
     fail("bad region grid origin or size");
   if (regions_.cols <= 0 || regions_.rows <= 0 ||
-      std::uint64_t(regions_.cols) * std::uint64_t(regions_.rows) * 12 > size)
+      std::uint64_t(regions_.cols) * std::uint64_t(regions_.rows) * 4 > size)
     fail("bad region grid (" + std::to_string(regions_.cols) + " x " +
          std::to_string(regions_.rows) + " regions do not fit in the file)");
   const auto n = get(std::uint32_t());
@@ -136,15 +138,14 @@ RegionFile::RegionFile(const std::string& path, const char magic[8], std::uint32
   const std::size_t k = std::size_t(regions_.count());
   first_.resize(k);
   count_.resize(k);
-  std::vector<char> index(k * 12);
-  bytes(index.data(), index.size());
+  bytes(count_.data(), k * 4);
   dataStart_ = at;
+  // Regions follow each other: each starts where the one before it ends.
+  const std::uint64_t most = (size - std::min(size, dataStart_)) / recordBytes_;
   for (std::size_t i = 0; i < k; ++i) {
-    std::memcpy(&first_[i], index.data() + 12 * i, 8);
-    std::memcpy(&count_[i], index.data() + 12 * i + 8, 4);
-    // Regions follow each other: the index cannot point anywhere else.
-    if (first_[i] != total_) fail("index out of order at region " + std::to_string(i));
+    first_[i] = total_;
     total_ += count_[i];
+    if (total_ > most) break; // the size check below names it; no overflow on the way
   }
   if (dataStart_ + total_ * recordBytes_ != size)
     fail("holds " + std::to_string(size - std::min(size, dataStart_)) +
@@ -175,11 +176,13 @@ void RegionFile::read(int region, void* out) const {
 }
 
 std::unique_ptr<RegionFile> openGrassFile(const std::string& path) {
-  return std::make_unique<RegionFile>(path, kGrassMagic, 2, std::uint32_t(sizeof(GrassInstance)));
+  return std::make_unique<RegionFile>(path, kGrassMagic, kGrassVersion,
+                                      std::uint32_t(sizeof(GrassInstance)));
 }
 
 std::unique_ptr<RegionFile> openPlantsFile(const std::string& path) {
-  return std::make_unique<RegionFile>(path, kPlantMagic, 1, std::uint32_t(sizeof(PlantInstance)));
+  return std::make_unique<RegionFile>(path, kPlantMagic, kPlantVersion,
+                                      std::uint32_t(sizeof(PlantInstance)));
 }
 
 std::vector<GrassInstance> readGrassRegion(const RegionFile& f, int region) {

@@ -12,11 +12,11 @@
 namespace macchia::scatter {
 
 // grass.bin and plants.bin, little endian:
-//   magic ("MACGRASS" / "MACPLANT"), u32 version (grass 2, plants 1), u32 record bytes,
+//   magic ("MACGRASS" / "MACPLANT"), u32 version (grass 3, plants 2), u32 record bytes,
 //   f64 x_min, f64 y_max, f64 region_m, i32 cols, i32 rows,
 //   u32 name count, per name: u16 length + bytes (grass: the grass species in
 //   grass-index order; plants: every species of the scene, in scene order),
-//   per region (cols x rows, row-major): u64 first record, u32 count,
+//   per region (cols x rows, row-major): u32 count (each region starts where the last ends),
 //   then the records, region by region (GrassInstance: 4 bytes, PlantInstance: 16).
 void writeGrassFile(const std::string& path, const GrassField& grass,
                     const std::vector<std::string>& speciesNames);

@@ -89,7 +89,9 @@ TEST(SampleScatter, plantsCsvGeoJsonAndGrassFileAgreeWithTheReport) {
   for (auto& f : *layer)
     ++inGpkg[codes[f->GetFieldAsString("species")]];
   for (const auto& s : scene.scatter.species)
-    if (s.def.highCover()) EXPECT_EQ(inGpkg[s.def.name], counted[s.def.name]) << s.def.name;
+    if (s.def.highCover()) {
+      EXPECT_EQ(inGpkg[s.def.name], counted[s.def.name]) << s.def.name;
+    }
   GDALClose(ds);
 }
 
