@@ -28,7 +28,7 @@ struct PinnedDate {
 };
 } // namespace
 
-void writePointGeoPackage(const std::string& path, const PointLayer& in, const LocalFrame& frame) {
+void writePointGeoPackage(const std::string& path, PointLayer in, const LocalFrame& frame) {
   initGdal();
   const PinnedDate pinned;
   auto fail = [&](const std::string& what) {
@@ -68,10 +68,11 @@ void writePointGeoPackage(const std::string& path, const PointLayer& in, const L
   tbb::parallel_for(std::size_t(0), in.points.size(), [&](std::size_t i) {
     lonLat[i] = frame.toLonLat(in.points[i].x, in.points[i].y);
   });
+  in.points = {};
   if (ds->StartTransaction() != OGRERR_NONE) fail("cannot start a transaction");
   OGRFeature feat(layer->GetLayerDefn());
   OGRPoint pt;
-  for (std::size_t i = 0; i < in.points.size(); ++i) {
+  for (std::size_t i = 0; i < lonLat.size(); ++i) {
     feat.SetFID(OGRNullFID);
     for (std::size_t c = 0; c < in.columns.size(); ++c) {
       const float v = in.columns[c].values[i];
@@ -86,6 +87,7 @@ void writePointGeoPackage(const std::string& path, const PointLayer& in, const L
     if (layer->CreateFeature(&feat) != OGRERR_NONE) fail("cannot add point " + std::to_string(i));
   }
   if (ds->CommitTransaction() != OGRERR_NONE) fail("cannot commit the points");
+  in.columns = {};
   const RtreeTarget index{in.name, layer->GetGeometryColumn(), layer->GetFIDColumn()};
   CPLErrorReset();
   ds.reset();

@@ -31,8 +31,8 @@ struct PointLayer {
 };
 
 // Byte-identical for the same layer: what GDAL stamps (OGR_CURRENT_DATE) is
-// pinned. Throws OutputError naming the file.
-void writePointGeoPackage(const std::string& path, const PointLayer& layer,
-                          const LocalFrame& frame);
+// pinned. The layer is taken by value and freed as it is written (an island's
+// inventory is tens of millions of points). Throws OutputError naming the file.
+void writePointGeoPackage(const std::string& path, PointLayer layer, const LocalFrame& frame);
 
 } // namespace macchia::geo

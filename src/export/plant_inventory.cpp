@@ -53,7 +53,7 @@ void writePlantsGeoPackage(const std::string& path, const std::vector<scatter::P
     layer.columns[3].values[i] = p.radiusM;
     layer.columns[4].values[i] = float(p.age);
   }
-  geo::writePointGeoPackage(path, layer, frame);
+  geo::writePointGeoPackage(path, std::move(layer), frame);
 }
 
 void writePlantsCsv(const std::string& path, const std::vector<scatter::Plant>& plants,

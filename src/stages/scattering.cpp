@@ -36,11 +36,12 @@ std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
   for (const SpeciesSpec& s : options.species)
     specs.push_back(s.weights);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
-  const weights::GridWeighting weighting(specs, params,
-                                         splatGrid(options.splatCellM, geo.elevationM.spec()));
   std::vector<scatter::WeightGrid> out;
-  for (std::size_t k = 0; k < specs.size(); ++k)
-    out.push_back(scatter::WeightGrid::from(weighting.grid(k)));
+  weights::streamObjectGrids(specs, params, splatGrid(options.splatCellM, geo.elevationM.spec()),
+                             [&](std::size_t, geo::Grid<float>&& g) {
+                               out.push_back(scatter::WeightGrid::from(g));
+                               g = geo::Grid<float>();
+                             });
   return out;
 }
 

@@ -81,14 +81,19 @@ void applyFactor(const Factor& f, const float* v, float* acc, int n) {
     acc[i] *= float(f(v[i])); // points, wrapped aspect
 }
 
+namespace {
+// One object's weights on row r from its factors' rasters.
+void weightRow(const WeightSpec& spec, const std::vector<const geo::Grid<float>*>& in, int r,
+               float* acc, int w) {
+  std::fill(acc, acc + w, 1.0f);
+  for (std::size_t k = 0; k < spec.factors.size(); ++k)
+    applyFactor(spec.factors[k], in[k]->row(r), acc, w);
+}
+} // namespace
+
 void GridWeighting::row(int r, const std::vector<float*>& out) const {
-  const int w = grid_.width;
-  for (std::size_t o = 0; o < specs_.size(); ++o) {
-    float* acc = out[o];
-    std::fill(acc, acc + w, 1.0f);
-    for (std::size_t k = 0; k < specs_[o].factors.size(); ++k)
-      applyFactor(specs_[o].factors[k], factorRasters_[o][k]->row(r), acc, w);
-  }
+  for (std::size_t o = 0; o < specs_.size(); ++o)
+    weightRow(specs_[o], factorRasters_[o], r, out[o], grid_.width);
 }
 
 std::vector<geo::Grid<float>> GridWeighting::grids() const {
@@ -102,17 +107,30 @@ std::vector<geo::Grid<float>> GridWeighting::grids() const {
   return out;
 }
 
-geo::Grid<float> GridWeighting::grid(std::size_t object) const {
-  geo::Grid<float> out(grid_);
-  const int w = grid_.width;
-  const WeightSpec& spec = specs_[object];
-  tbb::parallel_for(0, grid_.height, [&](int r) {
-    float* acc = out.row(r);
-    std::fill(acc, acc + w, 1.0f);
-    for (std::size_t k = 0; k < spec.factors.size(); ++k)
-      applyFactor(spec.factors[k], factorRasters_[object][k]->row(r), acc, w);
-  });
-  return out;
+void streamObjectGrids(const std::vector<WeightSpec>& specs, const Parameters& params,
+                       const geo::GridSpec& grid,
+                       const std::function<void(std::size_t, geo::Grid<float>&&)>& take) {
+  std::map<std::string, std::size_t> lastUser;
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    for (const Factor& f : specs[k].factors)
+      lastUser[f.param.key()] = k;
+  std::map<std::string, geo::Grid<float>> rasters;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const WeightSpec& spec = specs[k];
+    std::vector<const geo::Grid<float>*> in;
+    for (const Factor& f : spec.factors) {
+      auto it = rasters.find(f.param.key());
+      if (it == rasters.end())
+        it = rasters.emplace(f.param.key(), params.raster(f.param, grid)).first;
+      in.push_back(&it->second);
+    }
+    geo::Grid<float> out(grid);
+    tbb::parallel_for(0, grid.height,
+                      [&](int r) { weightRow(spec, in, r, out.row(r), grid.width); });
+    for (const Factor& f : spec.factors)
+      if (lastUser.at(f.param.key()) == k) rasters.erase(f.param.key());
+    take(k, std::move(out));
+  }
 }
 
 } // namespace macchia::weights

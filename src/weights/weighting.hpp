@@ -3,6 +3,7 @@
 #include "weights/factor.hpp"
 #include "weights/parameters.hpp"
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,8 +26,6 @@ public:
   void row(int r, const std::vector<float*>& out) const;
   // Whole grids, one per object (for tests and small scenes).
   std::vector<geo::Grid<float>> grids() const;
-  // One object's whole grid: a large scene holds one float grid at a time.
-  geo::Grid<float> grid(std::size_t object) const;
 
 private:
   std::vector<WeightSpec> specs_;
@@ -34,6 +33,14 @@ private:
   std::map<std::string, geo::Grid<float>> rasters_;
   std::vector<std::vector<const geo::Grid<float>*>> factorRasters_; // per object, per factor
 };
+
+// Eq. (1) for each object in turn, for scenes too large to hold every
+// parameter raster at once: a parameter's raster is computed when the first
+// object reads it and freed after the last one has; `take(k, grid)` gets
+// object k's weights, in order.
+void streamObjectGrids(const std::vector<WeightSpec>& specs, const Parameters& params,
+                       const geo::GridSpec& grid,
+                       const std::function<void(std::size_t, geo::Grid<float>&&)>& take);
 
 // Multiplies acc[i] by factor(values[i]) for n values.
 void applyFactor(const Factor& f, const float* values, float* acc, int n);

@@ -125,6 +125,28 @@ TEST(Weights, equationOneIsTheProductOfTheFactorsOnHandComputedCases) {
       EXPECT_NEAR(g[0](c, r), weightAt(spec, params, fx.spec.centreX(c), fx.spec.centreY(r)), 1e-5);
 }
 
+// Streamed one object at a time (rasters freed after their last reader), the
+// same weights bit for bit as all at once, in order.
+TEST(Weights, streamedGridsAreTheSameAsAllAtOnce) {
+  Fixture fx;
+  const Parameters params(fx.inputs());
+  WeightSpec a, b, c;
+  a.factors = {factor(ParamRef::Kind::Slope, 0, 40, trapezoid(0.5, 0.0))};
+  b.factors = {factor(ParamRef::Kind::Elevation, 0, 100, trapezoid(0.0, 0.5)),
+               factor(ParamRef::Kind::Slope, 5, 30, trapezoid(0.2, 0.2))};
+  c.factors = {factor(ParamRef::Kind::Elevation, 20, 90, trapezoid(0.3, 0.0))};
+  const auto all = GridWeighting({a, b, c}, params, fx.spec).grids();
+  std::vector<std::size_t> order;
+  streamObjectGrids({a, b, c}, params, fx.spec, [&](std::size_t k, geo::Grid<float>&& g) {
+    order.push_back(k);
+    ASSERT_LT(k, all.size());
+    EXPECT_TRUE(std::equal(g.values().begin(), g.values().end(), all[k].values().begin(),
+                           all[k].values().end()))
+        << k;
+  });
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 1, 2}));
+}
+
 TEST(Weights, unknownValuesCountAsOneOnGridsToo) {
   const Factor f = factor(ParamRef::Kind::Slope, 10, 30, trapezoid(0.5, 0.0));
   const float v[4] = {std::nanf(""), 5.0f, 15.0f, std::nanf("")};
