@@ -22,6 +22,7 @@ add_library(macchia_render STATIC
   cover_selection.cpp
   cover_renderer.cpp
   region_pager.cpp
+  shadow_cascades.cpp
   ${SHADER_HEADER}
 )
 target_include_directories(macchia_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -66,6 +66,7 @@ struct CoverRenderer::Gpu {
   std::vector<SpeciesGpu> high;
   std::vector<int> highOf; // species index -> entry in `high`, -1 for grass
   GlObject instanceBuffer, impostorVao, impostors;
+  GlObject shadowProg, shadowBuffer;
 };
 
 CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
@@ -86,6 +87,9 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
       makeProgram("plant", src(shaders::kPlantVert).c_str(), fragSrc(shaders::kPlantFrag).c_str());
   g.impostorProg = makeProgram("impostor", src(shaders::kImpostorVert).c_str(),
                                fragSrc(shaders::kImpostorFrag).c_str());
+  g.shadowProg = makeProgram("plant shadow", src(shaders::kShadowVert).c_str(),
+                             fragSrc(shaders::kShadowFrag).c_str());
+  g.shadowBuffer = makeBuffer();
 
   // --- grass ---
   g.grassLayerOf.assign(scene.species.size(), -1);
@@ -223,6 +227,88 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
 }
 
 CoverRenderer::~CoverRenderer() = default;
+
+std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
+                                       const std::array<ShadowCascade, 2>& cascades, unsigned fbo,
+                                       unsigned depthArray, int mapSize,
+                                       const std::function<void(unsigned)>& common, bool complete) {
+  auto& g = *gpu_;
+  if (g.high.empty()) return 0;
+  g.pager->setReach(std::max(settings.maxDistanceM, settings.grassDistanceM));
+  g.pager->update(cam.x, cam.y);
+  if (!streaming_ || complete) g.pager->wait();
+  const int levels = 4;
+  std::size_t drawn = 0;
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, mapSize, mapSize);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE); // leaves are open surfaces: both sides cast
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 2.0f);
+  glUseProgram(g.shadowProg.id());
+  common(g.shadowProg.id());
+  glUniform4fv(uniform(g.shadowProg.id(), "uRect"), 1, glm::value_ptr(g.rect));
+  glActiveTexture(GL_TEXTURE5);
+  glBindTexture(GL_TEXTURE_2D, g.height);
+  glUniform1i(uniform(g.shadowProg.id(), "uHeight"), 5);
+  for (std::size_t ci = 0; ci < cascades.size(); ++ci) {
+    const ShadowCascade& c = cascades[ci];
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depthArray, 0, GLint(ci));
+    glClearDepth(1.0);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // Per (species, mesh LOD): x, y, scale, rotation, fade (whole).
+    std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
+                                                      std::vector<std::vector<float>>(3));
+    for (const auto& [region, cover] : g.pager->resident())
+      for (const scatter::PlacedPlant& p : cover->plants) {
+        const int sp = p.species;
+        if (sp < 0 || std::size_t(sp) >= g.highOf.size() || g.highOf[std::size_t(sp)] < 0) continue;
+        const glm::dvec3 at(p.x, p.y, p.z + 0.5 * p.heightM);
+        const double reach = c.radiusM + std::max(p.radiusM, p.heightM) + 30.0;
+        if (glm::length(at - c.centre) > reach) continue;
+        const LodChoice ch = chooseLod(glm::length(at - cam), p.heightM, levels, settings);
+        // Plants drawn as billboards are too far for their shadows to show.
+        if (ch.lodA < 0 || ch.lodA > 2) continue;
+        auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
+        auto& v = inst[std::size_t(gs.layer)][std::size_t(ch.lodA)];
+        v.insert(v.end(), {float(p.x), float(p.y), float(std::max(0.05, p.heightM / gs.heightM)),
+                           float(p.rotationDeg * M_PI / 180.0), 1.0f});
+      }
+    std::vector<float> all;
+    std::vector<std::array<GLsizei, 2>> ranges;
+    for (std::size_t s = 0; s < g.high.size(); ++s)
+      for (int l = 0; l < 3; ++l) {
+        ranges.push_back({GLsizei(all.size() / 5), GLsizei(inst[s][std::size_t(l)].size() / 5)});
+        all.insert(all.end(), inst[s][std::size_t(l)].begin(), inst[s][std::size_t(l)].end());
+      }
+    if (all.empty()) continue;
+    const glm::mat4 vp(c.viewProj);
+    glUniformMatrix4fv(uniform(g.shadowProg.id(), "uViewProj"), 1, GL_FALSE, glm::value_ptr(vp));
+    glBindBuffer(GL_ARRAY_BUFFER, g.shadowBuffer.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STREAM_DRAW);
+    for (std::size_t s = 0; s < g.high.size(); ++s)
+      for (int l = 0; l < 3; ++l) {
+        const auto [first, count] = ranges[s * 3 + std::size_t(l)];
+        if (!count) continue;
+        glBindVertexArray(g.high[s].lods[std::size_t(l)].vao.id());
+        glBindBuffer(GL_ARRAY_BUFFER, g.shadowBuffer.id());
+        glEnableVertexAttribArray(3);
+        glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 20, nullptr);
+        glVertexAttribDivisor(3, 1);
+        glEnableVertexAttribArray(4);
+        glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(16));
+        glVertexAttribDivisor(4, 1);
+        glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].lods[std::size_t(l)].count,
+                                            GL_UNSIGNED_INT, nullptr, count, GLuint(first));
+        drawn += std::size_t(count);
+      }
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glBindVertexArray(0);
+  return drawn;
+}
 
 CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
                                const std::function<void(unsigned)>& common, bool complete) {

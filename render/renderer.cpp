@@ -7,6 +7,7 @@
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
+#include "render/shadow_cascades.hpp"
 #include "texturing/light_model.hpp"
 #include "texturing/texture.hpp"
 
@@ -114,8 +115,35 @@ struct Renderer::Gpu {
   double airAzimuthDeg = NAN, airElevationDeg = NAN, airAltitudeM = NAN;
   int textureCount = 0;
   std::vector<glm::vec3> textureMeans; // linear, what the splat's detail is tinted from
+  // The plants' shadow cascades: a depth texture array (one layer each) and
+  // its framebuffer; a lit 1 x 1 stand-in when shadows are off.
+  GlObject shadowDepth, shadowFbo, shadowLit;
   GpuTimer timer;
 };
+
+namespace {
+constexpr int kShadowMapSize = 2048;
+
+// A depth texture array for shadow lookups: compared (1 where the reference is
+// nearer the sun), filtered, and lit outside.
+GlObject shadowArray(int size, const float* depth) {
+  GlObject t = makeTexture();
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t.id());
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_DEPTH_COMPONENT32F, size, size, 2);
+  if (depth)
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, size, size, 2, GL_DEPTH_COMPONENT, GL_FLOAT,
+                    depth);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+  const float lit[4] = {1, 1, 1, 1};
+  glTexParameterfv(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BORDER_COLOR, lit);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  return t;
+}
+} // namespace
 
 Lighting sceneLighting(const SceneBundle& scene) {
   Lighting l;
@@ -280,6 +308,8 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
     glViewport(vp[0], vp[1], vp[2], vp[3]);
     gpu_->cover = std::make_unique<CoverRenderer>(scene, gpu_->heightTex.id(), rect, streaming);
   }
+  const float lit[2] = {1.0f, 1.0f};
+  gpu_->shadowLit = shadowArray(1, lit);
 }
 
 double Renderer::gpuFrameMs(bool wait) {
@@ -383,6 +413,12 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
                            float(M_PI * texturing::kSunColour[1] / overhead[1]),
                            float(M_PI * texturing::kSunColour[2] / overhead[2]));
   const glm::vec3 camf(cam.position);
+  const bool shadows = lighting_.plantShadows && gpu_->cover && lighting_.sunElevationDeg > 1.0;
+  const std::array<ShadowCascade, 2> cascades =
+      shadowCascades(scene_, cam, aspect, glm::dvec3(sun), kShadowMapSize);
+  const glm::mat4 shadowVp[2] = {glm::mat4(cascades[0].viewProj), glm::mat4(cascades[1].viewProj)};
+  GLint target = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
 
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_FRAMEBUFFER_SRGB);
@@ -420,7 +456,29 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
     glUniform1i(uniform(p, "uSkySeen"), 11);
     glUniform4fv(uniform(p, "uGridMap"), 1, glm::value_ptr(gridMap));
     glUniform3fv(uniform(p, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
+    glUniform1i(uniform(p, "uShadow"), 15);
+    glUniform1f(uniform(p, "uShadowOn"), shadows ? 1.0f : 0.0f);
+    glUniformMatrix4fv(uniform(p, "uShadowVP"), 2, GL_FALSE, glm::value_ptr(shadowVp[0]));
+    glUniform2f(uniform(p, "uShadowFar"), float(cascades[0].farM), float(cascades[1].farM));
+    glUniform2f(uniform(p, "uShadowTexel"), float(cascades[0].texelM), float(cascades[1].texelM));
   };
+
+  // The plants' shadows, from the sun, before anything reads them.
+  if (shadows) {
+    if (!gpu_->shadowDepth.id()) {
+      gpu_->shadowDepth = shadowArray(kShadowMapSize, nullptr);
+      gpu_->shadowFbo = makeFramebuffer();
+      glBindFramebuffer(GL_FRAMEBUFFER, gpu_->shadowFbo.id());
+      glDrawBuffer(GL_NONE);
+      glReadBuffer(GL_NONE);
+    }
+    st.shadowCasters =
+        gpu_->cover->drawShadows(cam.position, cascades, gpu_->shadowFbo.id(),
+                                 gpu_->shadowDepth.id(), kShadowMapSize, common, complete);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+    glViewport(0, 0, width, height);
+  }
+  bindTexture(15, GL_TEXTURE_2D_ARRAY, shadows ? gpu_->shadowDepth : gpu_->shadowLit);
 
   // Sky behind everything.
   glDisable(GL_DEPTH_TEST);

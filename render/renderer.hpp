@@ -21,6 +21,9 @@ struct Lighting {
   // The air between the camera and what it sees. Off: the ground as a
   // surface-reflectance product shows it (the sky is still drawn).
   bool aerialPerspective = true;
+  // The plants' cast shadows on the terrain, the grass and each other
+  // (render/shadow_cascades.hpp). Off: only the terrain's own shadows.
+  bool plantShadows = true;
 };
 
 // The scene's own light: the sun of its moment (report.json light) when it
@@ -44,6 +47,7 @@ struct FrameStats {
   std::size_t residentBytes = 0, grassGpuBytes = 0;
   std::size_t terrainGpuBytes = 0; // tile LOD meshes on the GPU (the coarsest of every tile,
                                    // the finer ones while drawn)
+  std::size_t shadowCasters = 0;   // plant instances drawn into the shadow cascades
 };
 
 // Reversed depth (0 at the far plane, more precision far away): the depth

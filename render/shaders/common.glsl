@@ -20,6 +20,27 @@ vec2 gridUv(vec2 xy) {
   return vec2((xy.x - uGridMap.x) * uGridMap.z, (uGridMap.y - xy.y) * uGridMap.w);
 }
 float sunSeen(vec3 world) { return texture(uSunSeen, gridUv(world.xy)).r; }
+
+// The plants' cast shadows (render/shadow_cascades.hpp): two cascades of one
+// depth map seen from the sun, the near one inside the far one. 1 lit, 0 shadowed.
+uniform sampler2DArrayShadow uShadow;
+uniform mat4 uShadowVP[2];
+uniform vec2 uShadowFar;   // where each cascade ends, metres from the camera
+uniform vec2 uShadowTexel; // a texel of each, in metres
+uniform float uShadowOn;
+float plantShadow(vec3 world, vec3 normal) {
+  if (uShadowOn < 0.5) return 1.0;
+  float d = distance(world, uCamera);
+  if (d > uShadowFar.y) return 1.0;
+  int c = d < uShadowFar.x ? 0 : 1;
+  // Pushed off the surface by a texel and a half: no acne on sunlit ground.
+  vec4 s = uShadowVP[c] * vec4(world + normal * (1.5 * uShadowTexel[c]), 1.0);
+  vec3 p = vec3(s.xy * 0.5 + 0.5, s.z);
+  // One bilinear compare (2 x 2 texels): software GL pays for every tap.
+  float lit = texture(uShadow, vec4(p.xy, float(c), p.z));
+  // The far cascade fades out over its last tenth.
+  return mix(lit, 1.0, smoothstep(0.9 * uShadowFar.y, uShadowFar.y, d));
+}
 float skySeen(vec3 world) { return texture(uSkySeen, gridUv(world.xy)).r; }
 
 // sRGB-encoded colour to linear light (IEC 61966-2-1; geo/colour_space.hpp on the CPU).

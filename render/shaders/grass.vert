@@ -24,6 +24,6 @@ void main() {
   vLayer = aInstance.w;
   vFade = clamp((uDistance - length(world - uCamera)) / uFade, 0.0, 1.0);
   vWorld = world;
-  vSeen = vec2(sunSeen(world), skySeen(world));
+  vSeen = vec2(sunSeen(world) * plantShadow(world, vec3(0.0, 0.0, 1.0)), skySeen(world));
   gl_Position = uViewProj * vec4(world, 1.0);
 }

@@ -53,7 +53,7 @@ void main() {
   albedo *= mix(1.0, 0.62, wet);
   vec3 n = normalize(vNormal);
   // As src/texturing/light_model.hpp, which the de-lit albedo divides out.
-  float sun = max(dot(n, uSunDir), 0.0) * sunSeen(vWorld);
+  float sun = max(dot(n, uSunDir), 0.0) * sunSeen(vWorld) * plantShadow(vWorld, n);
   vec3 colour = albedo * (uSunColour * sun + uSkyAmbient * (0.55 + 0.45 * n.z) * skySeen(vWorld));
   oColour = vec4(toneMap(applyHaze(colour, vWorld)), 1.0);
 }

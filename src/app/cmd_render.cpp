@@ -25,6 +25,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   auto when = std::make_shared<std::string>();
   auto visibilityKm = std::make_shared<double>(40.0);
   auto noAir = std::make_shared<bool>(false);
+  auto noShadows = std::make_shared<bool>(false);
   cmd->add_option("SCENE_OR_DIR", *input, "A scene file (.toml) or a bundle built by macchia build")
       ->required();
   auto camera = std::make_shared<CameraOptions>(cmd, "render", bundle::CameraRequest{},
@@ -44,6 +45,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--no-air", *noAir,
                 "No air between the camera and the ground, as a surface-reflectance image "
                 "shows it (the sky is still drawn)");
+  cmd->add_flag("--no-shadows", *noShadows,
+                "No plant shadows (the terrain still shades itself and casts its own)");
   cmd->add_option("-o,--output", *out, "Output PNG");
   cmd->add_flag("--stats", *stats,
                 "Print frame time, triangles, tiles drawn and the cover paged in as JSON");
@@ -69,6 +72,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     if (*oEl) light.sunElevationDeg = *sunEl;
     if (*oVis) light.visibilityM = *visibilityKm * 1000;
     light.aerialPerspective = !*noAir;
+    light.plantShadows = !*noShadows;
     const render::RenderedImage img = render::renderOffscreen(bundle, pose, w, h, light);
     const std::string tmp = *out + ".tmp.png";
     io::writeImage(tmp, img.width, img.height, 3, img.rgb.data());
@@ -91,6 +95,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                                   {"resident_bytes", img.stats.residentBytes},
                                   {"grass_gpu_bytes", img.stats.grassGpuBytes},
                                   {"terrain_gpu_bytes", img.stats.terrainGpuBytes},
+                                  {"shadow_casters", img.stats.shadowCasters},
                                   {"size", {w, h}}};
       std::printf("%s\n", j.dump().c_str());
     }

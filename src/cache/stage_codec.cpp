@@ -317,6 +317,7 @@ std::vector<char> encode(const Texturing& t) {
     w.pod(d.sunElevationDeg);
     w.pod(d.imageHillshadeR);
     w.pod(d.albedoHillshadeR);
+    w.pod(d.albedoHillshadeRWithinClass);
     w.grid(d.albedo);
   }
   return std::move(w.buffer());
@@ -351,6 +352,7 @@ Texturing decodeTexturing(const std::vector<char>& bytes) {
     d.sunElevationDeg = r.pod<double>();
     d.imageHillshadeR = r.pod<double>();
     d.albedoHillshadeR = r.pod<double>();
+    d.albedoHillshadeRWithinClass = r.pod<double>();
     d.albedo = r.grid<geo::Rgb8>();
     t.delit = std::move(d);
   }

@@ -175,7 +175,8 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
                    {"acquisition_sun_azimuth_deg", r3(d.sunAzimuthDeg)},
                    {"acquisition_sun_elevation_deg", r3(d.sunElevationDeg)},
                    {"image_hillshade_r", r3(d.imageHillshadeR)},
-                   {"albedo_hillshade_r", r3(d.albedoHillshadeR)}};
+                   {"albedo_hillshade_r", r3(d.albedoHillshadeR)},
+                   {"albedo_hillshade_r_within_class", r3(d.albedoHillshadeRWithinClass)}};
   }
   j["textures"] = nlohmann::ordered_json::array();
   nlohmann::ordered_json coverage = nlohmann::ordered_json::object();

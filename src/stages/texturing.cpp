@@ -90,9 +90,14 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
         land(cc, r) = coast.sea(cc, r) == 0;
       }
     texturing::DeLitAlbedo d =
-        texturing::deLight(*colours, valid, geo.elevationM, land, sun.azimuthDeg, sun.elevationDeg);
-    out.delit = Texturing::DeLit{sun.azimuthDeg, sun.elevationDeg, d.imageHillshadeR,
-                                 d.albedoHillshadeR, std::move(d.albedo)};
+        texturing::deLight(*colours, valid, geo.elevationM, land, sun.azimuthDeg, sun.elevationDeg,
+                           &classes->classMap);
+    out.delit = Texturing::DeLit{sun.azimuthDeg,
+                                 sun.elevationDeg,
+                                 d.imageHillshadeR,
+                                 d.albedoHillshadeR,
+                                 d.albedoHillshadeRWithinClass,
+                                 std::move(d.albedo)};
   }
   if (classes && options.imageBlend > 0) {
     const auto lin = geo::srgb8ToLinear;

@@ -20,7 +20,7 @@ struct Texturing {
   // acquired): what the colour map leans to. Absent otherwise.
   struct DeLit {
     double sunAzimuthDeg = 0, sunElevationDeg = 0;
-    double imageHillshadeR = 0, albedoHillshadeR = 0;
+    double imageHillshadeR = 0, albedoHillshadeR = 0, albedoHillshadeRWithinClass = 0;
     geo::Grid<geo::Rgb8> albedo; // on the image (DEM) grid; black where the image has none
   };
   std::optional<DeLit> delit;

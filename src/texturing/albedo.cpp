@@ -4,6 +4,7 @@
 #include "geo/horizon.hpp"
 #include "texturing/light_model.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <tbb/parallel_for.h>
@@ -28,7 +29,8 @@ double luma(const Rgb& c) {
 
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
                     const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& land,
-                    double sunAzimuthDeg, double sunElevationDeg) {
+                    double sunAzimuthDeg, double sunElevationDeg,
+                    const geo::Grid<std::uint8_t>* classes) {
   const double az = sunAzimuthDeg * M_PI / 180, e = sunElevationDeg * M_PI / 180;
   const std::array<double, 3> sun{std::sin(az) * std::cos(e), std::cos(az) * std::cos(e),
                                   std::sin(e)};
@@ -72,9 +74,11 @@ DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint
     }
   });
   std::vector<double> hill, before, after;
+  std::vector<std::uint8_t> cls;
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
       if (!out.valid(c, r) || !land(c, r)) continue;
+      if (classes) cls.push_back((*classes)(c, r));
       const geo::Rgb8 i = image(c, r), a = out.albedo(c, r);
       hill.push_back(direct(c, r));
       before.push_back(
@@ -84,6 +88,14 @@ DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint
     }
   out.imageHillshadeR = correlation(before, hill);
   out.albedoHillshadeR = correlation(after, hill);
+  if (classes) {
+    std::array<double, 256> n{}, sa{}, sh{};
+    for (std::size_t i = 0; i < cls.size(); ++i)
+      n[cls[i]] += 1, sa[cls[i]] += after[i], sh[cls[i]] += hill[i];
+    for (std::size_t i = 0; i < cls.size(); ++i)
+      after[i] -= sa[cls[i]] / n[cls[i]], hill[i] -= sh[cls[i]] / n[cls[i]];
+    out.albedoHillshadeRWithinClass = correlation(after, hill);
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include "geo/grid.hpp"
 #include "geo/rgb_image.hpp"
 
+#include <cmath>
 #include <optional>
 
 namespace macchia::texturing {
@@ -17,6 +18,11 @@ struct DeLitAlbedo {
   // Lightness (Rec. 709 luma of linear light) against the acquisition
   // hillshade (the direct-sun term), over valid land: before and after.
   double imageHillshadeR = 0, albedoHillshadeR = 0;
+  // The albedo's correlation within land cover classes (pooled over the
+  // classes, each about its own means): what the lighting left, apart from
+  // where each cover grows (towns and fields on the flat, sunlit ground,
+  // woods on shaded slopes). NaN without classes.
+  double albedoHillshadeRWithinClass = std::nan("");
 };
 
 // `image`: the haze-corrected image (sRGB) on `elevationM`'s grid; `land`:
@@ -24,6 +30,7 @@ struct DeLitAlbedo {
 // its shadows and the sky's openness come from the DEM (geo/horizon.hpp).
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
                     const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& land,
-                    double sunAzimuthDeg, double sunElevationDeg);
+                    double sunAzimuthDeg, double sunElevationDeg,
+                    const geo::Grid<std::uint8_t>* classes = nullptr);
 
 } // namespace macchia::texturing

@@ -158,6 +158,9 @@ TEST(NadirColour, theDeLitAlbedoHoldsLittleOfTheAcquisitionShading) {
   EXPECT_LT(a.at("albedo_hillshade_r").get<double>(), 0.23);
   EXPECT_LT(a.at("albedo_hillshade_r").get<double>(),
             a.at("image_hillshade_r").get<double>() - 0.05);
+  // Within each land cover class the lighting is gone; what is left overall is
+  // where the covers grow (towns and fields on the flat, sunlit ground).
+  EXPECT_LT(std::abs(a.at("albedo_hillshade_r_within_class").get<double>()), 0.05);
 }
 
 // Slopes facing the sun are brighter: east-facing ones in the morning, west-facing

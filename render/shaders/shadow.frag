@@ -1,0 +1,2 @@
+// The plants into the sun's depth map: depth only.
+void main() {}
