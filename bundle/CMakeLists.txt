@@ -5,6 +5,7 @@ find_package(TinyGLTF CONFIG REQUIRED)
 add_library(macchia_bundle STATIC
   bundle.cpp
   camera.cpp
+  camera_clearance.cpp
   walk_path.cpp
   photo_camera.cpp
   tiny_gltf_impl.cpp

@@ -2,6 +2,7 @@
 #include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "app/scene_or_bundle.hpp"
+#include "bundle/camera_clearance.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
 #include "render/renderer.hpp"
@@ -65,7 +66,12 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
       throw InputError("render -o: " + *out + " is a folder; give the PNG's file name");
     const bundle::CameraRequest r = camera->request();
     const bundle::SceneBundle bundle = bundle::openBundle(bundleFor(*input));
-    const bundle::CameraPose pose = bundle::resolveCamera(bundle, r);
+    bundle::CameraPose pose = bundle::resolveCamera(bundle, r);
+    const bundle::Clearance clear = bundle::clearOfPlants(bundle, pose.position);
+    if (!clear.note.empty()) {
+      pose.position = clear.position;
+      std::fprintf(stderr, "macchia: note: %s\n", clear.note.c_str());
+    }
     render::Lighting light =
         moment ? render::lightingAt(bundle, *moment) : render::sceneLighting(bundle);
     if (*oAz) light.sunAzimuthDeg = *sunAz;

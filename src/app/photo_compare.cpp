@@ -1,5 +1,6 @@
 #include "app/photo_compare.hpp"
 
+#include "bundle/camera_clearance.hpp"
 #include "classify/sky.hpp"
 #include "geo/error.hpp"
 #include "io/exif.hpp"
@@ -47,6 +48,12 @@ CompareResult comparePhoto(const SceneBundle& scene, const std::string& photo,
   CompareResult res;
   const CameraRequest req = cameraFromExif(scene, exif, o, photo, res.notes);
   res.exifPose = resolveCamera(scene, req);
+  // A photo is taken in the open: an eye in a modelled bush is the model's doing.
+  const bundle::Clearance clear = bundle::clearOfPlants(scene, res.exifPose.position);
+  if (!clear.note.empty()) {
+    res.exifPose.position = clear.position;
+    res.notes.push_back(clear.note);
+  }
 
   // Refine at a working size; the outputs are at the photo's size.
   const int outW = o.maxWidth > 0 ? std::min(exif.width, o.maxWidth) : exif.width;

@@ -1,5 +1,6 @@
 #include "app/walk_video.hpp"
 
+#include "bundle/camera_clearance.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
 #include "io/output_bundle.hpp"
@@ -36,7 +37,16 @@ std::string shellQuoted(const std::string& s) {
 
 WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std::string& outDir,
                       const std::function<void(std::size_t, std::size_t)>& progress, bool force) {
-  const std::vector<CameraPose> poses = walkPoses(path, scene);
+  std::vector<CameraPose> poses = walkPoses(path, scene);
+  // The eye kept out of crowns and bushes on the way (bundle/camera_clearance.hpp).
+  std::vector<double> keptClear(poses.size(), 0.0);
+  std::size_t clearedFrames = 0;
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    const bundle::Clearance c = bundle::clearOfPlants(scene, poses[f].position);
+    poses[f].position = c.position;
+    keptClear[f] = c.movedM + c.liftedM;
+    clearedFrames += keptClear[f] > 0;
+  }
   io::OutputBundle bundle(outDir, "walk", force);
   OffscreenContext ctx;
   Renderer renderer(scene);
@@ -68,7 +78,8 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
                       {"heading_deg", p.headingDeg},
                       {"pitch_deg", p.pitchDeg},
                       {"sun_azimuth_deg", renderer.lighting().sunAzimuthDeg},
-                      {"sun_elevation_deg", renderer.lighting().sunElevationDeg}});
+                      {"sun_elevation_deg", renderer.lighting().sunElevationDeg},
+                      {"kept_clear_m", keptClear[f]}});
     if (progress) progress(f + 1, poses.size());
   }
   if (pendingWrite.valid()) pendingWrite.get();
@@ -78,6 +89,7 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
                               {"fps", path.fps},
                               {"size", {path.width, path.height}},
                               {"mode", path.fly ? "fly" : "walk"},
+                              {"frames_kept_clear", clearedFrames},
                               {"poses", frames}};
   io::writeFileAtomic(bundle.path("walk.json"), j.dump(2) + "\n");
   // A video when Debian's ffmpeg is there.
@@ -98,6 +110,9 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
   } else {
     res.note = "ffmpeg is not installed (Debian package ffmpeg): wrote the PNG frames only";
   }
+  if (clearedFrames)
+    res.note += "; the eye was kept out of plants in " + std::to_string(clearedFrames) +
+                " frames (walk.json kept_clear_m)";
   bundle.commit();
   return res;
 }

@@ -1,6 +1,7 @@
 // The bundle read back region by region, and the one terrain surface it stands on.
 #include "bundle/bundle.hpp"
 #include "bundle/camera.hpp"
+#include "bundle/camera_clearance.hpp"
 #include "geo/error.hpp"
 #include "scatter/cover_files.hpp"
 #include "support/test_support.hpp"
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <gtest/gtest.h>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -94,4 +96,51 @@ TEST(BundleReader, brokenCoverFilesAreClearErrors) {
   // The reader as a whole names the file too.
   const auto good = scatter::openPlantsFile((test::sampleBundle() / "plants.bin").string());
   EXPECT_GT(good->total(), 50000u);
+}
+
+// The eye is kept out of plants: out of a bush by a short lift, out of a
+// tree's crown sideways at the same height above the ground, and an eye
+// already clear stays where it is. render says what it did.
+TEST(CameraClearance, theEyeLeavesBushesAndCrownsAndSaysSo) {
+  const bundle::SceneBundle b = bundle::openBundle(test::sampleBundle());
+  ASSERT_TRUE(b.cover && b.cover->hasCover());
+  const auto& rg = b.cover->regions();
+  std::optional<scatter::PlacedPlant> bush, tree;
+  for (int r = 0; r < rg.count() && (!bush || !tree); ++r) {
+    for (const auto& p : b.cover->plants(r)) {
+      const auto kind = b.species.at(std::size_t(p.species)).def.kind;
+      if (!bush && kind == scatter::SpeciesKind::Shrub && p.heightM > 1.2 && p.heightM < 2.5 &&
+          p.radiusM > 0.5)
+        bush = p;
+      if (!tree && kind == scatter::SpeciesKind::Tree && p.heightM > 5 && p.radiusM > 1) tree = p;
+    }
+  }
+  ASSERT_TRUE(bush && tree);
+  const auto& ground = b.surface();
+
+  const glm::dvec3 inBush(bush->x + 0.2, bush->y, bush->z + 0.5 * bush->heightM);
+  const bundle::Clearance a = bundle::clearOfPlants(b, inBush);
+  EXPECT_GT(a.liftedM + a.movedM, 0.1);
+  EXPECT_FALSE(a.note.empty());
+  EXPECT_GE(a.position.z, bush->z + bush->heightM - 0.05); // over its top (or beside it)
+  const bundle::Clearance again = bundle::clearOfPlants(b, a.position);
+  EXPECT_EQ(again.position, a.position) << again.note;
+  EXPECT_TRUE(again.note.empty());
+
+  const double agl = 0.7 * tree->heightM;
+  const glm::dvec3 inCrown(tree->x, tree->y + 0.3, ground.groundM(tree->x, tree->y + 0.3) + agl);
+  const bundle::Clearance t = bundle::clearOfPlants(b, inCrown);
+  EXPECT_GT(t.movedM, 0.5 * tree->radiusM) << t.note;
+  EXPECT_GT(std::hypot(t.position.x - tree->x, t.position.y - tree->y), tree->radiusM);
+  EXPECT_NEAR(t.position.z - ground.groundM(t.position.x, t.position.y), agl + t.liftedM, 1e-6);
+  EXPECT_NE(t.note.find(b.species.at(std::size_t(tree->species)).def.name), std::string::npos)
+      << t.note;
+  EXPECT_TRUE(bundle::clearOfPlants(b, t.position).note.empty());
+
+  // The README's maquis camera stands in a mastic at 1.7 m: render lifts it and says so.
+  const auto r = test::runMacchia({"render", test::sampleBundle().string(), "--lat", "32.8070",
+                                   "--lon", "34.9832", "--agl", "1.7", "--size", "32x18", "-o",
+                                   (test::freshDir("clearance") / "c.png").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("camera: kept out of a"), std::string::npos) << r.err;
 }

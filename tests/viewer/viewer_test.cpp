@@ -2,6 +2,7 @@
 #include "app/editor/scene_editor.hpp"
 #include "app/viewer/camera_controller.hpp"
 #include "app/viewer/viewer_app.hpp"
+#include "bundle/camera_clearance.hpp"
 #include "geo/error.hpp"
 #include "io/image_file.hpp"
 #include "render/gl_context.hpp"
@@ -57,17 +58,23 @@ TEST(Walk, scriptedWalkOf100MetresKeepsEyeHeightAndStaysOutOfTheSea) {
   in.forward = true;
   in.fast = true; // 7 m/s
   const glm::dvec3 start = c.pose().position;
-  double walked = 0;
+  double walked = 0, lifted = 0;
   for (int i = 0; i < 2000 && walked < 100; ++i) {
     const glm::dvec3 before = c.pose().position;
     c.update(in, 1.0 / 30.0);
     walked += glm::length(glm::dvec2(c.pose().position - before));
     const auto& p = c.pose().position;
-    ASSERT_NEAR(p.z - c.groundAt(p.x, p.y), 1.7, 1e-9);
+    // Eye height, or over a bush on the way (at most 1.5 m more); never in a plant.
+    ASSERT_GE(p.z - c.groundAt(p.x, p.y), 1.7 - 1e-9);
+    ASSERT_LE(p.z - c.groundAt(p.x, p.y), 1.7 + 1.5 + 1e-6);
+    lifted = std::max(lifted, p.z - c.groundAt(p.x, p.y) - 1.7);
+    ASSERT_TRUE(bundle::clearOfPlants(sample(), p).note.empty()) << i;
     ASSERT_FALSE(c.inSea(p.x, p.y));
   }
   EXPECT_GE(walked, 100.0);
-  EXPECT_NEAR(glm::length(glm::dvec2(c.pose().position - start)), walked, 0.5); // straight ahead
+  EXPECT_GT(lifted, 0.1); // the walk starts in a mastic: over it
+  // Straight ahead, give or take the steps round tall bushes.
+  EXPECT_NEAR(glm::length(glm::dvec2(c.pose().position - start)), walked, 3.0);
 }
 
 // The same walk through the viewer itself: scripted keys (Tab, then W with
@@ -97,13 +104,14 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
     EXPECT_GT(app.stats().tilesDrawn, 0);
     const auto& p = app.camera().pose().position;
     walked += glm::length(glm::dvec2(p - before));
-    ASSERT_NEAR(p.z - app.camera().groundAt(p.x, p.y), 1.7, 1e-9) << "frame " << frames;
+    ASSERT_GE(p.z - app.camera().groundAt(p.x, p.y), 1.7 - 1e-9) << "frame " << frames;
+    ASSERT_LE(p.z - app.camera().groundAt(p.x, p.y), 1.7 + 1.5 + 1e-6) << "frame " << frames;
     ASSERT_FALSE(app.camera().inSea(p.x, p.y));
   }
   EXPECT_GE(walked, 100.0);
   // 7 m/s at 10 frames a second: about 143 frames for 100 m.
-  EXPECT_NEAR(frames, 100.0 / 7.0 * 10.0, 4.0);
-  EXPECT_NEAR(glm::length(glm::dvec2(app.camera().pose().position - start)), walked, 0.5);
+  EXPECT_NEAR(frames, 100.0 / 7.0 * 10.0, 6.0);
+  EXPECT_NEAR(glm::length(glm::dvec2(app.camera().pose().position - start)), walked, 3.0);
   in.next.quit = true;
   EXPECT_FALSE(app.frame(32, 18));
 }

@@ -1,5 +1,7 @@
 #include "app/viewer/camera_controller.hpp"
 
+#include "bundle/camera_clearance.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +59,8 @@ void CameraController::update(const InputState& in, double dt) {
   if (walk_) {
     if (inSea(next.x, next.y)) return; // no wading into the sea: the step is refused
     next.z = groundAt(next.x, next.y) + eyeHeightM;
+    // Over a bush, round a tall one: the eye never walks into a plant.
+    next = clearOfPlants(*scene_, next).position;
   } else {
     next.z = std::max(next.z, groundAt(next.x, next.y) + 0.5);
   }
