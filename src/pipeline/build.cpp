@@ -298,6 +298,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scattered) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);
+    if (classes)
+      report["scatter"]["built_and_water"] = builtCoverReport(scene, *scattered, *classes);
     report["inventory"] = {{"formats", inventory}};
   }
   report["stages"] = stagesReport(result.stages);

@@ -216,6 +216,44 @@ nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s) {
   return j;
 }
 
+nlohmann::ordered_json builtCoverReport(const Scene& scene, const Scattering& s,
+                                        const Classification& classes) {
+  const geo::Grid<std::uint8_t>& m = classes.classMap;
+  const geo::GridSpec& g = m.spec();
+  std::vector<std::size_t> n(scene.scatter.species.size(), 0), water(n.size(), 0);
+  std::size_t builtCells = 0;
+  for (std::uint8_t v : m.values())
+    builtCells += v < classes.classes.classes.size() &&
+                  classes.classes.classes[v].cover == classify::Cover::Built;
+  for (const auto& p : s.plants) {
+    const int c = int(std::floor((p.x - g.xMinM) / g.cellM)),
+              r = int(std::floor((g.yMaxM - p.y) / g.cellM));
+    if (c < 0 || r < 0 || c >= g.width || r >= g.height) continue;
+    const std::uint8_t v = m(c, r);
+    if (v >= classes.classes.classes.size()) continue;
+    const classify::Cover cover = classes.classes.classes[v].cover;
+    n[p.species] += cover == classify::Cover::Built;
+    water[p.species] += cover == classify::Cover::Water;
+  }
+  nlohmann::ordered_json per = nlohmann::ordered_json::object(),
+                         wet = nlohmann::ordered_json::object();
+  std::size_t total = 0, totalWet = 0;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!scene.scatter.species[i].def.highCover()) continue;
+    per[scene.scatter.species[i].def.name] = n[i];
+    wet[scene.scatter.species[i].def.name] = water[i];
+    total += n[i], totalWet += water[i];
+  }
+  const double ha = double(builtCells) * g.cellM * g.cellM / 1e4;
+  return {{"garden_share", scene.scatter.gardenShare},
+          {"built_ha", std::round(ha * 100) / 100},
+          {"plants_on_built", total},
+          {"plants_on_built_per_ha", ha > 0 ? std::round(total / ha * 100) / 100 : 0.0},
+          {"plants_on_built_by_species", per},
+          {"plants_on_water", totalWet},
+          {"plants_on_water_by_species", wet}};
+}
+
 nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
   nlohmann::ordered_json j;
   j["region_m"] = scene.scatter.regionM;

@@ -32,6 +32,10 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t);
 // "plants": count per species (high cover, and grass instances); "scatter": per algorithm.
 nlohmann::ordered_json plantsReport(const Scene& scene, const Scattering& s);
 nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s);
+// High cover on the cells the image classifies as built or water (class map
+// cells), per species, against scatter.garden_share.
+nlohmann::ordered_json builtCoverReport(const Scene& scene, const Scattering& s,
+                                        const Classification& classes);
 // "mesh": triangles, vertices, tiles, lods, error_bound_m, max_error_m, rms_error_m, seconds.
 nlohmann::ordered_json meshReport(const Meshing& m);
 // "stages": per stage its seconds — the only place timings are written.

@@ -175,6 +175,10 @@ struct ScatterSettings {
   double attemptsPerPlant = 4.0;
   int survivalIterations = 12;
   double survivalStart = 0.3; // the survival run starts from this share of the density
+  // High cover on land the image shows built: this share of its weight is kept
+  // (gardens, street trees); on water it keeps none. Applies in the coastal
+  // band too, where the other class factors count as 1.
+  double gardenShare = 0.1;
   std::size_t maxPlants = 5'000'000;
   std::vector<SpeciesSpec> species;
 };

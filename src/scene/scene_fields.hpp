@@ -368,6 +368,7 @@ template <class V> void fields(V& v, ScatterOptions& s) {
   v.leaf("scatter.attempts_per_plant", s.attemptsPerPlant);
   v.leaf("scatter.survival_iterations", s.survivalIterations);
   v.leaf("scatter.survival_start", s.survivalStart);
+  v.leaf("scatter.garden_share", s.gardenShare);
   v.leaf("scatter.max_plants", s.maxPlants);
   v.list("species", s.species, [](const SpeciesSpec& p) { return p.def.name; });
 }

@@ -360,6 +360,8 @@ void readScatter(TomlTable& top, Scene& s) {
       t->fail("survival_iterations", "expected 0..10000");
     sc.survivalStart = t->number("survival_start", sc.survivalStart);
     t->requireRange("survival_start", sc.survivalStart, 0.0, 1.0);
+    sc.gardenShare = t->number("garden_share", sc.gardenShare);
+    t->requireRange("garden_share", sc.gardenShare, 0.0, 1.0);
     if (auto m = t->optInteger("max_plants")) {
       if (*m < 1) t->fail("max_plants", "expected a positive integer");
       sc.maxPlants = std::size_t(*m);

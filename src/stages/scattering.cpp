@@ -4,7 +4,9 @@
 #include "stages/texturing.hpp"
 #include "weights/weighting.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <tbb/parallel_for.h>
 
 namespace macchia {
 
@@ -28,6 +30,36 @@ std::vector<scatter::Plant> byRegion(std::vector<scatter::Plant> plants,
 }
 } // namespace
 
+geo::Grid<float> highCoverKept(const ScatterOptions& options,
+                               const std::optional<Classification>& classes,
+                               const geo::GridSpec& grid) {
+  if (!classes) return {};
+  std::vector<std::size_t> built, water;
+  for (std::size_t k = 0; k < classes->classes.classes.size(); ++k) {
+    const classify::Cover c = classes->classes.classes[k].cover;
+    if (c == classify::Cover::Built) built.push_back(k);
+    if (c == classify::Cover::Water) water.push_back(k);
+  }
+  if (built.empty() && water.empty()) return {};
+  const auto& w = classes->weights;
+  geo::Grid<float> out(grid);
+  tbb::parallel_for(0, grid.height, [&](int r) {
+    const double y = grid.centreY(r);
+    for (int c = 0; c < grid.width; ++c) {
+      const double x = grid.centreX(c);
+      double b = 0, wet = 0;
+      for (std::size_t k : built)
+        b += geo::sampleBilinear(w.perClass[k], x, y);
+      for (std::size_t k : water)
+        wet += geo::sampleBilinear(w.perClass[k], x, y);
+      // Where the image has no data it says nothing about the cover.
+      const double seen = w.coverage.empty() ? 1.0 : geo::sampleBilinear(w.coverage, x, y);
+      out(c, r) = float(std::clamp(1.0 - seen * (wet + (1.0 - options.gardenShare) * b), 0.0, 1.0));
+    }
+  });
+  return out;
+}
+
 std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
                                                 const Georeferenced& geo,
                                                 const std::optional<Classification>& classes,
@@ -36,12 +68,19 @@ std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
   for (const SpeciesSpec& s : options.species)
     specs.push_back(s.weights);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
+  const geo::GridSpec grid = splatGrid(options.splatCellM, geo.elevationM.spec());
+  const geo::Grid<float> keep = highCoverKept(options, classes, grid);
   std::vector<scatter::WeightGrid> out;
-  weights::streamObjectGrids(specs, params, splatGrid(options.splatCellM, geo.elevationM.spec()),
-                             [&](std::size_t, geo::Grid<float>&& g) {
-                               out.push_back(scatter::WeightGrid::from(g));
-                               g = geo::Grid<float>();
-                             });
+  weights::streamObjectGrids(specs, params, grid, [&](std::size_t k, geo::Grid<float>&& g) {
+    if (!keep.empty() && options.species[k].def.highCover()) {
+      const auto kept = keep.values();
+      auto w = g.values();
+      for (std::size_t i = 0; i < w.size(); ++i)
+        w[i] *= kept[i];
+    }
+    out.push_back(scatter::WeightGrid::from(g));
+    g = geo::Grid<float>();
+  });
   return out;
 }
 

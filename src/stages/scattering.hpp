@@ -23,7 +23,15 @@ struct Scattering {
   double gridSeconds = 0, collisionSeconds = 0, survivalSeconds = 0;
 };
 
-// Per-species weight rasters (Eq. 1) on the splat grid, one per scene species.
+// The share of a high-cover species' weight kept on each cell of `grid`: 1 but
+// where the image shows water (0) or built land (scatter.garden_share), by the
+// classes' smoothed memberships; empty without classes.
+geo::Grid<float> highCoverKept(const ScatterOptions& options,
+                               const std::optional<Classification>& classes,
+                               const geo::GridSpec& grid);
+
+// Per-species weight rasters (Eq. 1) on the splat grid, one per scene species,
+// high cover times highCoverKept.
 std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
                                                 const Georeferenced& geo,
                                                 const std::optional<Classification>& classes,

@@ -7,6 +7,7 @@
 #include "support/test_support.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -137,9 +138,13 @@ TEST(CameraClearance, theEyeLeavesBushesAndCrownsAndSaysSo) {
       << t.note;
   EXPECT_TRUE(bundle::clearOfPlants(b, t.position).note.empty());
 
-  // The README's maquis camera stands in a mastic at 1.7 m: render lifts it and says so.
-  const auto r = test::runMacchia({"render", test::sampleBundle().string(), "--lat", "32.8070",
-                                   "--lon", "34.9832", "--agl", "1.7", "--size", "32x18", "-o",
+  // A camera asked for inside the bush: render lifts it and says so.
+  const geo::LonLat at = b.frame.toLonLat(bush->x + 0.1, bush->y);
+  char lat[32], lon[32];
+  std::snprintf(lat, sizeof lat, "%.8f", at.lat);
+  std::snprintf(lon, sizeof lon, "%.8f", at.lon);
+  const auto r = test::runMacchia({"render", test::sampleBundle().string(), "--lat", lat, "--lon",
+                                   lon, "--agl", "0.8", "--size", "32x18", "-o",
                                    (test::freshDir("clearance") / "c.png").string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find("camera: kept out of a"), std::string::npos) << r.err;

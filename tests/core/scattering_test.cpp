@@ -198,3 +198,40 @@ TEST(SampleScatter, inventoryFormatsFollowTheFlag) {
   EXPECT_EQ(bad.exitCode, 2) << bad.err;
   EXPECT_NE(bad.err.find("--inventory"), std::string::npos) << bad.err;
 }
+
+// High cover keeps off the land the image shows built (but for gardens, at
+// scatter.garden_share of its weight) and off water, in the coastal band too.
+TEST(SampleScatter, highCoverKeepsOffBuiltLandButForGardens) {
+  const fs::path dir = test::freshDir("garden_share");
+  const fs::path scene = test::writeSampleScene(dir / "scene", true);
+  std::string text = test::readFile(scene);
+  const auto at = text.find("[scatter]\n");
+  ASSERT_NE(at, std::string::npos);
+  auto build = [&](const std::string& name, const std::string& share) {
+    std::string t = text;
+    t.insert(at + 10, "garden_share = " + share + "\n");
+    const fs::path s = dir / "scene" / (name + ".toml");
+    test::writeFile(s, t);
+    const auto r =
+        test::runMacchia({"build", s.string(), "-o", (dir / name).string(), "-q", "--cache-dir",
+                          (dir / "cache").string(), "--inventory", "none"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return nlohmann::json::parse(test::readFile(dir / name / "report.json"));
+  };
+  const auto everywhere = build("everywhere", "1.0"), gardens = build("gardens", "0.1");
+  const auto& a = everywhere.at("scatter").at("built_and_water");
+  const auto& b = gardens.at("scatter").at("built_and_water");
+  EXPECT_EQ(b.at("garden_share").get<double>(), 0.1);
+  EXPECT_GT(a.at("built_ha").get<double>(), 10.0);
+  const double before = a.at("plants_on_built").get<double>();
+  const double after = b.at("plants_on_built").get<double>();
+  EXPECT_GT(before, 500);
+  EXPECT_LT(after, 0.5 * before) << "gardens only";
+  EXPECT_GT(after, 0.02 * before) << "gardens still";
+  // Elsewhere the cover stays what it was (competition shifts it a little).
+  const double allA = everywhere.at("scatter").at("survival").at("plants").get<double>();
+  const double allB = gardens.at("scatter").at("survival").at("plants").get<double>();
+  // On water only where a water cell's smoothed share is not whole (its edges).
+  EXPECT_LT(b.at("plants_on_water").get<double>(), 0.002 * allB);
+  EXPECT_NEAR(allB - after, allA - before, 0.1 * (allA - before));
+}
