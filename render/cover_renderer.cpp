@@ -23,6 +23,19 @@ std::string fragSrc(const char* body) {
 }
 constexpr int kImpostor = 128;
 
+// Binds `vao` with the plant instances of `buffer` as attributes 3 (x, y,
+// scale, rotation) and 4 (fade), one per instance, 20 bytes each.
+void bindPlantInstances(GLuint vao, GLuint buffer) {
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 20, nullptr);
+  glVertexAttribDivisor(3, 1);
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(16));
+  glVertexAttribDivisor(4, 1);
+}
+
 // A vertex array with the unit quad as attribute 0, left bound (billboards and
 // impostors add their instance attributes).
 GlObject quadArray(GLuint quad) {
@@ -292,14 +305,7 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
       for (int l = 0; l < 3; ++l) {
         const auto [first, count] = ranges[s * 3 + std::size_t(l)];
         if (!count) continue;
-        glBindVertexArray(g.high[s].lods[std::size_t(l)].vao.id());
-        glBindBuffer(GL_ARRAY_BUFFER, g.shadowBuffer.id());
-        glEnableVertexAttribArray(3);
-        glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 20, nullptr);
-        glVertexAttribDivisor(3, 1);
-        glEnableVertexAttribArray(4);
-        glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(16));
-        glVertexAttribDivisor(4, 1);
+        bindPlantInstances(g.high[s].lods[std::size_t(l)].vao.id(), g.shadowBuffer.id());
         glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].lods[std::size_t(l)].count,
                                             GL_UNSIGNED_INT, nullptr, count, GLuint(first));
         drawn += std::size_t(count);
@@ -407,16 +413,7 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
   if (!all.empty()) {
     glBindBuffer(GL_ARRAY_BUFFER, g.instanceBuffer.id());
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STREAM_DRAW);
-    auto instanceAttribs = [&](GLuint vao) {
-      glBindVertexArray(vao);
-      glBindBuffer(GL_ARRAY_BUFFER, g.instanceBuffer.id());
-      glEnableVertexAttribArray(3);
-      glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 20, nullptr);
-      glVertexAttribDivisor(3, 1);
-      glEnableVertexAttribArray(4);
-      glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(16));
-      glVertexAttribDivisor(4, 1);
-    };
+    auto instanceAttribs = [&](GLuint vao) { bindPlantInstances(vao, g.instanceBuffer.id()); };
     glEnable(GL_CULL_FACE);
     bindHeight(g.plantProg.id());
     for (std::size_t s = 0; s < g.high.size(); ++s)
