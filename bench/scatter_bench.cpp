@@ -99,7 +99,7 @@ void survival100k(benchmark::State& state) {
   const RegionGrid regions = RegionGrid::over(f.dem, 128);
   const std::vector<SpeciesDef> species{a, b};
   const auto start = scatterHighCover(f.field, species, {0, 1}, regions, {}, 4);
-  const auto capacity = regionTargets(f.field, species, {0, 1}, regions, 1.0);
+  const auto capacity = speciesTargets(f.field, species, {0, 1}, regions, {});
   std::size_t n = 0;
   for (auto _ : state) {
     const auto out = simulateSurvival(f.field, species, start, regions, capacity, {100}, 5);

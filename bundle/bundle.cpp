@@ -184,6 +184,10 @@ BundleReader::BundleReader(const fs::path& dir)
         s.def.heightMinM = j.at("height_m")[0];
         s.def.heightMaxM = j.at("height_m")[1];
         s.def.radiusM = j.at("radius_m");
+        if (j.contains("crown_radius_m")) { // bundles before it: the collision radius
+          s.def.crownMinM = j.at("crown_radius_m")[0];
+          s.def.crownMaxM = j.at("crown_radius_m")[1];
+        }
         for (int c = 0; c < 3; ++c)
           s.def.colour[std::size_t(c)] = std::uint8_t(j.at("colour")[std::size_t(c)].get<int>());
         s.model = j.at("model");
@@ -196,6 +200,8 @@ BundleReader::BundleReader(const fs::path& dir)
   }
   b.elevationM = geo::readLocalGeoTiff(need(dir, "dem_local.tif").string(), b.frame);
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
+  if (fs::exists(dir / "buildings.bin"))
+    b.buildings = town::readBuildingsFile((dir / "buildings.bin").string());
   if (fs::is_regular_file(dir / "sky_view.tif")) {
     const geo::Grid<float> sky = geo::readLocalGeoTiff((dir / "sky_view.tif").string(), b.frame);
     if (sky.spec() == b.elevationM.spec()) { // else the renderer computes its own

@@ -8,6 +8,7 @@
 #include "io/image_file.hpp"
 #include "scatter/cover_files.hpp"
 #include "scatter/plants.hpp"
+#include "town/buildings.hpp"
 
 #include <array>
 #include <filesystem>
@@ -70,6 +71,8 @@ struct SceneBundle {
   // openBundle: grass and plants stay on disk, read region by region from here
   // (grass and plants above are empty).
   std::shared_ptr<const BundleReader> cover;
+  // The town, when the scene has one (buildings.bin; older bundles have none).
+  std::vector<town::Building> buildings;
   std::size_t triangles(int lod) const;
   // The drawn terrain (LOD 0 of the tiles, over the DEM where no tile is), with
   // the shore distance as its sea test: what cameras and walks stand on. Built

@@ -74,7 +74,8 @@ Crown crownOf(const SceneBundle& s, const scatter::PlacedPlant& q, double margin
 }
 } // namespace
 
-Clearance clearOfPlants(const SceneBundle& s, const glm::dvec3& eye, double margin) {
+Clearance clearOfPlants(const SceneBundle& s, const glm::dvec3& eye, double margin,
+                        double maxLift) {
   Clearance out;
   out.position = eye;
   const double agl = eye.z - s.surface().groundM(eye.x, eye.y);
@@ -98,9 +99,10 @@ Clearance clearOfPlants(const SceneBundle& s, const glm::dvec3& eye, double marg
     const double d = std::hypot(p.x - c.x, p.y - c.y);
     const double u = std::min(1.0, d / c.radius),
                  w = std::clamp((p.z - c.zMid) / c.halfHeight, -1.0, 1.0);
-    // Over a bush when that is a short climb; else sideways at this height.
+    // Over a bush when that is a short climb (maxLift in all, over however
+    // many bushes of a thicket); else sideways at this height.
     const double lift = c.zMid + c.halfHeight * std::sqrt(1.0 - u * u) + 1e-3 - p.z;
-    if (!c.tree && lift <= 1.5) {
+    if (!c.tree && out.liftedM + lift <= maxLift) {
       p.z += lift;
       out.liftedM += lift;
       continue;

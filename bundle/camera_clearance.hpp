@@ -19,9 +19,13 @@ struct Clearance {
 };
 
 // The eye pushed out of every plant that holds it, `marginM` clear: out of a
-// bush by lifting it over the top when that is at most 1.5 m, else (and out
-// of trees) sideways, away from the plant's axis, keeping its height above the
-// ground. Reads the plants near the eye (the paged cover or the loaded list).
-Clearance clearOfPlants(const SceneBundle& scene, const glm::dvec3& eye, double marginM = 0.3);
+// bush by lifting it over the top when that is at most `maxLiftM` in all, else
+// (and out of trees) sideways, away from the plant's axis, keeping its height
+// above the ground. Reads the plants near the eye (the paged cover or the
+// loaded list). A single camera (render, compare, walk frames) lifts 1.5 m at
+// most; the viewer's walk mode rides over the thicket (kWalkOverBushesM).
+inline constexpr double kWalkOverBushesM = 3.5;
+Clearance clearOfPlants(const SceneBundle& scene, const glm::dvec3& eye, double marginM = 0.3,
+                        double maxLiftM = 1.5);
 
 } // namespace macchia::bundle

@@ -6,7 +6,7 @@ cmake_minimum_required(VERSION 3.25)
 # Layer of a source folder, and of an include prefix ("scatter/plants.hpp" is core).
 set(LAYER_geo geo)
 set(LAYER_classify classify)
-set(LAYER_core io weights texturing scatter models)
+set(LAYER_core io weights texturing scatter models town)
 set(LAYER_mesh mesh)
 set(LAYER_pipeline scene stages cache pipeline export)
 set(LAYER_bundle bundle)

@@ -51,8 +51,15 @@ public:
   Db(const Db&) = delete;
   Db& operator=(const Db&) = delete;
   [[noreturn]] void fail(const std::string& what) const {
-    throw OutputError("output: cannot write " + path_ + " (" + what +
-                      (db_ ? std::string(": ") + sqlite3_errmsg(db_) : std::string()) + ")");
+    std::string why = what;
+    if (db_) {
+      why += std::string(": ") + sqlite3_errmsg(db_);
+      // SQLite's "disk I/O error" hides the OS's reason (a full disk, a file
+      // too large): name it.
+      if (const int e = sqlite3_system_errno(db_); e != 0)
+        why += std::string(" (") + std::strerror(e) + ")";
+    }
+    throw OutputError("output: cannot write " + path_ + " (" + why + ")");
   }
   void exec(const std::string& sql) {
     if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK)

@@ -5,7 +5,9 @@
 #include "geo/gpkg_rtree.hpp"
 #include "geo/raster_source.hpp"
 
+#include <cerrno>
 #include <cpl_conv.h>
+#include <cstring>
 #include <memory>
 #include <ogrsf_frmts.h>
 #include <tbb/parallel_for.h>
@@ -32,8 +34,12 @@ void writePointGeoPackage(const std::string& path, PointLayer in, const LocalFra
   initGdal();
   const PinnedDate pinned;
   auto fail = [&](const std::string& what) {
-    throw OutputError("output: cannot write " + path + " (" + what + ": " +
-                      detail::lastGdalError() + ")");
+    // SQLite's "disk I/O error" hides the OS's reason: name a full disk or a
+    // file too large when that is what the last failed write met.
+    const int e = errno;
+    std::string why = detail::lastGdalError();
+    if (e == EFBIG || e == ENOSPC || e == EDQUOT) why += std::string(" (") + std::strerror(e) + ")";
+    throw OutputError("output: cannot write " + path + " (" + what + ": " + why + ")");
   };
   for (const PointColumn& c : in.columns)
     if (c.values.size() != in.points.size())

@@ -21,6 +21,7 @@ add_library(macchia_render STATIC
   renderer.cpp
   cover_selection.cpp
   cover_renderer.cpp
+  building_renderer.cpp
   region_pager.cpp
   shadow_cascades.cpp
   ${SHADER_HEADER}

@@ -6,6 +6,8 @@
 #include "render/region_pager.hpp"
 #include "render/shader_sources.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <glm/gtc/type_ptr.hpp>
@@ -23,17 +25,32 @@ std::string fragSrc(const char* body) {
 }
 constexpr int kImpostor = 128;
 
+// A plant instance: x, y, scale (its height over the model's), rotation,
+// fade, and its width against its height (its crown over the model's, over
+// the scale): crowns vary apart from heights.
+constexpr int kInstanceFloats = 6;
+
 // Binds `vao` with the plant instances of `buffer` as attributes 3 (x, y,
-// scale, rotation) and 4 (fade), one per instance, 20 bytes each.
+// scale, rotation) and 4 (fade, width), one per instance, 24 bytes each.
 void bindPlantInstances(GLuint vao, GLuint buffer) {
+  constexpr GLsizei stride = kInstanceFloats * sizeof(float);
   glBindVertexArray(vao);
   glBindBuffer(GL_ARRAY_BUFFER, buffer);
   glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 20, nullptr);
+  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, stride, nullptr);
   glVertexAttribDivisor(3, 1);
   glEnableVertexAttribArray(4);
-  glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(16));
+  glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(16));
   glVertexAttribDivisor(4, 1);
+}
+
+// The instance's scale and width for a plant of `heightM` and crown `crownM`
+// drawn with a model made at `modelHeightM` and `modelCrownM`.
+std::array<float, 2> plantScale(double heightM, double crownM, double modelHeightM,
+                                double modelCrownM) {
+  const double scale = std::max(0.05, heightM / modelHeightM);
+  const double wide = crownM > 0 ? std::clamp(crownM / modelCrownM / scale, 0.25, 4.0) : 1.0;
+  return {float(scale), float(wide)};
 }
 
 // A vertex array with the unit quad as attribute 0, left bound (billboards and
@@ -73,7 +90,7 @@ struct CoverRenderer::Gpu {
     int species = -1;
     std::vector<MeshGpu> lods;
     glm::vec2 size{1, 1};
-    double heightM = 1;
+    double heightM = 1, crownM = 1; // the size the model is made at
     int layer = 0;
   };
   std::vector<SpeciesGpu> high;
@@ -174,6 +191,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
     Gpu::SpeciesGpu s;
     s.species = int(i);
     s.heightM = model.heightM;
+    s.crownM = model.radiusM;
     s.size = {float(2.2 * model.radiusM), float(1.05 * model.heightM)};
     s.layer = int(g.high.size());
     for (const auto& lod : model.lods) {
@@ -271,7 +289,7 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
     glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depthArray, 0, GLint(ci));
     glClearDepth(1.0);
     glClear(GL_DEPTH_BUFFER_BIT);
-    // Per (species, mesh LOD): x, y, scale, rotation, fade (whole).
+    // Per (species, mesh LOD): the instances, fade whole.
     std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
                                                       std::vector<std::vector<float>>(3));
     for (const auto& [region, cover] : g.pager->resident())
@@ -286,14 +304,16 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
         if (ch.lodA < 0 || ch.lodA > 2) continue;
         auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
         auto& v = inst[std::size_t(gs.layer)][std::size_t(ch.lodA)];
-        v.insert(v.end(), {float(p.x), float(p.y), float(std::max(0.05, p.heightM / gs.heightM)),
-                           float(p.rotationDeg * M_PI / 180.0), 1.0f});
+        const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
+        v.insert(v.end(),
+                 {float(p.x), float(p.y), scale, float(p.rotationDeg * M_PI / 180.0), 1.0f, wide});
       }
     std::vector<float> all;
     std::vector<std::array<GLsizei, 2>> ranges;
     for (std::size_t s = 0; s < g.high.size(); ++s)
       for (int l = 0; l < 3; ++l) {
-        ranges.push_back({GLsizei(all.size() / 5), GLsizei(inst[s][std::size_t(l)].size() / 5)});
+        ranges.push_back({GLsizei(all.size() / kInstanceFloats),
+                          GLsizei(inst[s][std::size_t(l)].size() / kInstanceFloats)});
         all.insert(all.end(), inst[s][std::size_t(l)].begin(), inst[s][std::size_t(l)].end());
       }
     if (all.empty()) continue;
@@ -386,18 +406,18 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
       const double d = glm::length(c - cam);
       const LodChoice ch = chooseLod(d, p.heightM, levels, settings);
       auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
-      const float scale = float(std::max(0.05, p.heightM / gs.heightM));
+      const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
       const float rot = float(p.rotationDeg * M_PI / 180.0);
       if (ch.lodA >= 0 && ch.fadeA > 0) {
         inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].insert(
             inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].end(),
-            {float(p.x), float(p.y), scale, rot, ch.fadeA});
+            {float(p.x), float(p.y), scale, rot, ch.fadeA, wide});
         ++st.instancesPerLod[std::size_t(ch.lodA)];
       }
       if (ch.lodB >= 0 && ch.fadeB > 0) {
         inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].insert(
             inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].end(),
-            {float(p.x), float(p.y), scale, rot, -ch.fadeB});
+            {float(p.x), float(p.y), scale, rot, -ch.fadeB, wide});
         ++st.instancesPerLod[std::size_t(ch.lodB)];
       }
     }
@@ -406,8 +426,8 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
       g.high.size(), std::vector<std::pair<GLuint, GLsizei>>(levels));
   for (std::size_t s = 0; s < g.high.size(); ++s)
     for (int l = 0; l < levels; ++l) {
-      ranges[s][std::size_t(l)] = {GLuint(all.size() / 5),
-                                   GLsizei(inst[s][std::size_t(l)].size() / 5)};
+      ranges[s][std::size_t(l)] = {GLuint(all.size() / kInstanceFloats),
+                                   GLsizei(inst[s][std::size_t(l)].size() / kInstanceFloats)};
       all.insert(all.end(), inst[s][std::size_t(l)].begin(), inst[s][std::size_t(l)].end());
     }
   if (!all.empty()) {

@@ -3,6 +3,7 @@
 #include "geo/atmosphere.hpp"
 #include "geo/colour_space.hpp"
 #include "geo/horizon.hpp"
+#include "render/building_renderer.hpp"
 #include "render/cover_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
@@ -100,6 +101,7 @@ bool boxVisible(const std::array<glm::dvec4, 5>& planes, const std::array<float,
 struct Renderer::Gpu {
   GlObject terrain, sky, sea, heightProg, heightTex, heightFbo;
   std::unique_ptr<CoverRenderer> cover;
+  std::unique_ptr<BuildingRenderer> buildings;
   std::vector<TileGpu> tiles;
   std::uint64_t frame = 0;
   std::size_t terrainBytes = 0; // tile meshes on the GPU
@@ -308,6 +310,8 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
     glViewport(vp[0], vp[1], vp[2], vp[3]);
     gpu_->cover = std::make_unique<CoverRenderer>(scene, gpu_->heightTex.id(), rect, streaming);
   }
+  if (!scene.buildings.empty())
+    gpu_->buildings = std::make_unique<BuildingRenderer>(scene.buildings);
   const float lit[2] = {1.0f, 1.0f};
   gpu_->shadowLit = shadowArray(1, lit);
 }
@@ -572,6 +576,13 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glBindVertexArray(gpu_->seaVao.id());
   glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
   glBindVertexArray(0);
+
+  // The town.
+  if (gpu_->buildings) {
+    const BuildingStats bs = gpu_->buildings->draw(cam.position, vp, common, gpu_->colourMap.id());
+    st.buildingsNear = bs.near;
+    st.buildingsFar = bs.far;
+  }
 
   // Terrain cover.
   if (gpu_->cover) {

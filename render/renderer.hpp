@@ -48,6 +48,7 @@ struct FrameStats {
   std::size_t terrainGpuBytes = 0; // tile LOD meshes on the GPU (the coarsest of every tile,
                                    // the finer ones while drawn)
   std::size_t shadowCasters = 0;   // plant instances drawn into the shadow cascades
+  std::size_t buildingsNear = 0, buildingsFar = 0; // buildings drawn with and without detail
 };
 
 // Reversed depth (0 at the far plane, more precision far away): the depth

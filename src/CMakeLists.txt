@@ -1,7 +1,8 @@
 # The core layer (src/): three libraries, each with one job —
 #   macchia_core      the stages' algorithms and the bundle's file formats
 #                     (weights, texturing, scatter, plant models, image/TOML I/O);
-#   macchia_mesh      the terrain mesher and glTF writing (CGAL stays in here);
+#   macchia_mesh      the terrain mesher and glTF writing (CGAL: here and in the
+#                     pipeline's town layout, never in the renderer);
 #   macchia_pipeline  the scene file, the stages run from it, the stage cache,
 #                     the bundle writer (`macchia build`).
 # app/ (its own CMakeLists, added after render/) is the CLI, viewer and editor.
@@ -64,6 +65,7 @@ add_library(macchia_core STATIC
   scatter/plot.cpp
   scatter/cover_files.cpp
   models/plant_models.cpp
+  town/buildings.cpp
 )
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
@@ -93,6 +95,8 @@ add_library(macchia_pipeline STATIC
   stages/dem_nodata.cpp
   stages/coast_fusion.cpp
   pipeline/shoreline_check.cpp
+  pipeline/canopy_check.cpp
+  stages/town.cpp
   pipeline/test_island.cpp
   stages/coastline.cpp
   stages/texturing.cpp
@@ -113,7 +117,7 @@ add_library(macchia_pipeline STATIC
 target_include_directories(macchia_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_pipeline
   PUBLIC macchia::core macchia::mesh nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc TBB::tbb CGAL::CGAL)
 macchia_target_settings(macchia_pipeline)
 add_library(macchia::pipeline ALIAS macchia_pipeline)
 

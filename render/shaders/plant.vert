@@ -3,7 +3,7 @@ layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec3 aColour;
 layout(location = 3) in vec4 aInstance; // x, y, scale, rotation (radians)
-layout(location = 4) in float aFade;    // dithered fade, negative: the complement
+layout(location = 4) in vec2 aFadeWide; // dithered fade (negative: the complement), width
 uniform mat4 uViewProj;
 out vec3 vNormal;
 out vec3 vColour;
@@ -13,12 +13,12 @@ out float vFade;
 void main() {
   float c = cos(aInstance.w), s = sin(aInstance.w);
   mat2 r = mat2(c, s, -s, c);
-  vec3 local = vec3(r * aPosition.xy, aPosition.z) * aInstance.z;
+  vec3 local = vec3(r * aPosition.xy * aFadeWide.y, aPosition.z) * aInstance.z;
   vec3 world = vec3(aInstance.xy, groundAt(aInstance.xy) - 0.1 * aInstance.z) + local;
-  vNormal = vec3(r * aNormal.xy, aNormal.z);
+  vNormal = normalize(vec3(r * aNormal.xy / aFadeWide.y, aNormal.z));
   vColour = aColour;
   vWorld = world;
   vSeen = vec2(sunSeen(world), skySeen(world));
-  vFade = aFade;
+  vFade = aFadeWide.x;
   gl_Position = uViewProj * vec4(world, 1.0);
 }

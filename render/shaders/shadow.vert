@@ -2,10 +2,11 @@
 // nothing else (no lighting inputs to fetch).
 layout(location = 0) in vec3 aPosition;
 layout(location = 3) in vec4 aInstance; // x, y, scale, rotation (radians)
+layout(location = 4) in vec2 aFadeWide; // the width against the height
 uniform mat4 uViewProj;
 void main() {
   float c = cos(aInstance.w), s = sin(aInstance.w);
-  vec3 local = vec3(mat2(c, s, -s, c) * aPosition.xy, aPosition.z) * aInstance.z;
+  vec3 local = vec3(mat2(c, s, -s, c) * aPosition.xy * aFadeWide.y, aPosition.z) * aInstance.z;
   vec3 world = vec3(aInstance.xy, groundAt(aInstance.xy) - 0.1 * aInstance.z) + local;
   gl_Position = uViewProj * vec4(world, 1.0);
 }

@@ -102,6 +102,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                                   {"grass_gpu_bytes", img.stats.grassGpuBytes},
                                   {"terrain_gpu_bytes", img.stats.terrainGpuBytes},
                                   {"shadow_casters", img.stats.shadowCasters},
+                                  {"buildings_near", img.stats.buildingsNear},
+                                  {"buildings_far", img.stats.buildingsFar},
                                   {"size", {w, h}}};
       std::printf("%s\n", j.dump().c_str());
     }

@@ -207,6 +207,8 @@ std::vector<char> encode(const Scattering& s) {
   w.vec(s.collisionOnly);
   w.pod(s.collisionStats);
   w.pod(s.survivalStats);
+  w.vec(s.expectedPerSpecies);
+  w.vec(s.placedPerSpecies);
   w.pod(s.gridSeconds);
   w.pod(s.collisionSeconds);
   w.pod(s.survivalSeconds);
@@ -226,6 +228,8 @@ Scattering decodeScattering(const std::vector<char>& bytes) {
   s.collisionOnly = r.vec<scatter::Plant>();
   s.collisionStats = r.pod<scatter::CollisionStats>();
   s.survivalStats = r.pod<scatter::SurvivalStats>();
+  s.expectedPerSpecies = r.vec<std::size_t>();
+  s.placedPerSpecies = r.vec<std::size_t>();
   s.gridSeconds = r.pod<double>();
   s.collisionSeconds = r.pod<double>();
   s.survivalSeconds = r.pod<double>();

@@ -42,6 +42,7 @@ void writePlantsGeoPackage(const std::string& path, const std::vector<scatter::P
                    {"kind", true, "plant_kind", std::vector<float>(n)},
                    {"height_m", false, "", std::vector<float>(n)},
                    {"radius_m", false, "", std::vector<float>(n)},
+                   {"crown_radius_m", false, "", std::vector<float>(n)},
                    {"age", true, "", std::vector<float>(n)}};
   for (std::size_t i = 0; i < n; ++i) {
     const scatter::Plant& p = plants[i];
@@ -51,7 +52,8 @@ void writePlantsGeoPackage(const std::string& path, const std::vector<scatter::P
     layer.columns[1].values[i] = float(int(d.kind));
     layer.columns[2].values[i] = float(currentHeight(p, d));
     layer.columns[3].values[i] = p.radiusM;
-    layer.columns[4].values[i] = float(p.age);
+    layer.columns[4].values[i] = float(scatter::crownRadiusM(d, p));
+    layer.columns[5].values[i] = float(p.age);
   }
   geo::writePointGeoPackage(path, std::move(layer), frame);
 }
@@ -87,12 +89,14 @@ void writePlantsCsv(const std::string& path, const std::vector<scatter::Plant>& 
       f += std::to_string(int(p.age));
       f += ',';
       fixed(f, p.radiusM, 3), f += ',';
-      fixed(f, p.heightM * scale, 3);
+      fixed(f, p.heightM * scale, 3), f += ',';
+      fixed(f, scatter::crownRadiusM(d, p), 3);
       f += '\n';
     }
   });
   std::string all =
-      "species,kind,x_m,y_m,z_m,lon,lat,elevation_m,rotation_deg,scale,age,radius_m,height_m\n";
+      "species,kind,x_m,y_m,z_m,lon,lat,elevation_m,rotation_deg,scale,age,radius_m,height_m,"
+      "crown_radius_m\n";
   std::size_t size = all.size();
   for (const auto& p : parts)
     size += p.size();
@@ -118,6 +122,7 @@ void writePlantsGeoJson(const std::string& path, const std::vector<scatter::Plan
                     {"kind", std::string(kKinds[int(d.kind)])},
                     {"height_m", std::round(currentHeight(p, d) * 1000.0) / 1000.0},
                     {"radius_m", std::round(double(p.radiusM) * 1000.0) / 1000.0},
+                    {"crown_radius_m", std::round(scatter::crownRadiusM(d, p) * 1000.0) / 1000.0},
                     {"age", std::int64_t(p.age)}};
     features.push_back(std::move(f));
   }

@@ -48,11 +48,14 @@ int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
                     "SCALAR", {0}, {hi});
 }
 
-// Instance transforms: translation (glTF axes), rotation about +Y, uniform
-// scale. Each array is encoded and freed before the next is made: on an
-// island a species has millions of instances.
+// Instance transforms: translation (glTF axes), rotation about +Y, scale
+// (across: `across`, or `scale` where it is empty; up: `scale`; along z:
+// `depth`, else as across). Each array
+// is encoded and freed before the next is made: on an island a species has
+// millions of instances.
 json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vector<float>&& angle,
-                std::vector<float>&& scale) {
+                std::vector<float>&& scale, std::vector<float>&& across = {},
+                std::vector<float>&& depth = {}) {
   const std::size_t n = t.size();
   const int at = b.accessor(b.attributeView(t.data(), n, 12, 0), kFloat, n, "VEC3");
   t = {};
@@ -64,11 +67,69 @@ json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vecto
   const int ar = b.accessor(b.attributeView(v.data(), n, 16, 0), kFloat, n, "VEC4");
   v.clear();
   for (std::size_t i = 0; i < n; ++i)
-    v.insert(v.end(), {scale[i], scale[i], scale[i]});
+    v.insert(v.end(), {across.empty() ? scale[i] : across[i], scale[i],
+                       depth.empty() ? (across.empty() ? scale[i] : across[i]) : depth[i]});
   scale = {};
+  across = {};
+  depth = {};
   const int as = b.accessor(b.attributeView(v.data(), n, 12, 0), kFloat, n, "VEC3");
   return {{"EXT_mesh_gpu_instancing",
            {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
+}
+
+// A unit box in glTF axes: x and z across (-0.5..0.5), y up (0..1); flat
+// faces, outward normals, counter-clockwise from outside.
+void unitBox(std::vector<std::array<float, 3>>& pos, std::vector<std::array<float, 3>>& nrm,
+             std::vector<std::uint32_t>& idx) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (float sign : {1.0f, -1.0f}) {
+      std::array<float, 3> n{0, 0, 0};
+      n[std::size_t(axis)] = sign;
+      // Two axes across the face with t1 x t2 = n: corners counter-clockwise.
+      const std::array<float, 3> t1{n[1], n[2], n[0]};
+      const std::array<float, 3> t2{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2],
+                                    n[0] * t1[1] - n[1] * t1[0]};
+      const auto base = std::uint32_t(pos.size());
+      for (const auto& [a, c] :
+           std::array<std::array<float, 2>, 4>{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}}) {
+        std::array<float, 3> p;
+        for (std::size_t k = 0; k < 3; ++k)
+          p[k] = 0.5f * (n[k] + a * t1[k] + c * t2[k]);
+        p[1] += 0.5f; // y from 0 to 1
+        pos.push_back(p);
+        nrm.push_back(n);
+      }
+      idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+}
+
+// A unit hip roof over the unit box's top: eaves at y 0, the ridge at y 1
+// along x, from -0.25 to 0.25.
+void unitHipRoof(std::vector<std::array<float, 3>>& pos, std::vector<std::array<float, 3>>& nrm,
+                 std::vector<std::uint32_t>& idx) {
+  const std::array<float, 3> e0{-0.5f, 0, 0.5f}, e1{0.5f, 0, 0.5f}, e2{0.5f, 0, -0.5f},
+      e3{-0.5f, 0, -0.5f}, r0{-0.25f, 1, 0}, r1{0.25f, 1, 0};
+  auto face = [&](std::vector<std::array<float, 3>> pts) {
+    const auto& a = pts[0];
+    const auto& b = pts[1];
+    const auto& c = pts[2];
+    const std::array<float, 3> d1{b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+        d2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    std::array<float, 3> n{d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2],
+                           d1[0] * d2[1] - d1[1] * d2[0]};
+    const float l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (auto& k : n)
+      k /= l;
+    const auto base = std::uint32_t(pos.size());
+    for (const auto& q : pts)
+      pos.push_back(q), nrm.push_back(n);
+    for (std::uint32_t k = 1; k + 1 < pts.size(); ++k)
+      idx.insert(idx.end(), {base, base + k, base + k + 1});
+  };
+  face({e0, e1, r1, r0}); // south slope (+z)
+  face({e2, e3, r0, r1}); // north slope
+  face({e1, e2, r1});     // east hip
+  face({e3, e0, r0});     // west hip
 }
 
 } // namespace
@@ -76,7 +137,8 @@ json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vecto
 SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
                             const Meshing& m, const Scattering& cover,
                             const std::optional<Texturing>& texturing,
-                            const geo::TerrainSurface& surface, std::size_t maxGrass,
+                            const geo::TerrainSurface& surface,
+                            const std::vector<town::Building>& buildings, std::size_t maxGrass,
                             bool meshopt) {
   SceneGlbStats st;
   GlbBuilder b;
@@ -140,7 +202,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     const auto& sp = scene.scatter.species[s];
     if (!sp.def.highCover()) continue;
     std::vector<std::array<float, 3>> t;
-    std::vector<float> ang, sc;
+    std::vector<float> ang, sc, wide;
     const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
                                               models::modelSeed(sp.def.name));
     const auto n = std::size_t(std::count_if(cover.plants.begin(), cover.plants.end(),
@@ -148,11 +210,13 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     t.reserve(n);
     ang.reserve(n);
     sc.reserve(n);
+    wide.reserve(n);
     for (const auto& p : cover.plants) {
       if (p.species != s) continue;
       t.push_back(gl(p.x, p.y, ground(p.x, p.y)));
       ang.push_back(float(p.rotation * 2.0 * M_PI / 256.0));
       sc.push_back(float(p.heightM * (p.radiusM / sp.def.radiusM) / model.heightM));
+      wide.push_back(float(scatter::crownRadiusM(sp.def, p) / model.radiusM));
     }
     if (t.empty()) continue;
     const auto& lod = model.lods[0];
@@ -180,7 +244,8 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     const std::size_t instances = t.size();
     nodes.push_back({{"name", sp.def.name},
                      {"mesh", int(meshes.size() - 1)},
-                     {"extensions", instancing(b, std::move(t), std::move(ang), std::move(sc))},
+                     {"extensions",
+                      instancing(b, std::move(t), std::move(ang), std::move(sc), std::move(wide))},
                      {"extras", {{"species", sp.def.name}, {"instances", instances}}}});
     coverChildren.push_back(int(nodes.size() - 1));
     st.plantInstances += instances;
@@ -244,6 +309,64 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
   }
   nodes.push_back({{"name", "cover"}, {"children", coverChildren}});
   scene0.push_back(int(nodes.size() - 1));
+
+  // Buildings: a box per building, one node per wall colour, and the tiled
+  // roofs, each instanced (translation at the footprint's centre on its base,
+  // turned to its heading, scaled to width x height x depth).
+  if (!buildings.empty()) {
+    json townChildren = json::array();
+    std::vector<std::array<float, 3>> boxPos, boxNrm, roofPos, roofNrm;
+    std::vector<std::uint32_t> boxIdx, roofIdx;
+    unitBox(boxPos, boxNrm, boxIdx);
+    unitHipRoof(roofPos, roofNrm, roofIdx);
+    const auto linear = [](const std::array<std::uint8_t, 3>& c) {
+      return json::array(
+          {geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]), geo::srgb8ToLinear(c[2]), 1.0});
+    };
+    auto addInstanced = [&](const std::string& name, const std::array<std::uint8_t, 3>& colour,
+                            const std::vector<std::array<float, 3>>& pos,
+                            const std::vector<std::array<float, 3>>& nrm,
+                            const std::vector<std::uint32_t>& idx, bool roof, int wall) {
+      std::vector<std::array<float, 3>> t;
+      std::vector<float> ang, up, across, depth;
+      for (const town::Building& bd : buildings) {
+        if (roof ? bd.roof != town::Roof::Tiled : bd.wall != wall) continue;
+        t.push_back(gl(bd.x, bd.y, roof ? bd.eavesM : bd.baseM));
+        ang.push_back(bd.headingRad);
+        up.push_back(float(roof ? bd.ridgeM() : bd.eavesM - bd.baseM));
+        across.push_back(bd.widthM);
+        depth.push_back(bd.depthM);
+      }
+      if (t.empty()) return std::size_t(0);
+      materials.push_back({{"name", name},
+                           {"pbrMetallicRoughness",
+                            {{"baseColorFactor", linear(colour)},
+                             {"metallicFactor", 0.0},
+                             {"roughnessFactor", 0.85}}}});
+      meshes.push_back(
+          {{"name", name},
+           {"primitives",
+            {{{"attributes",
+               {{"POSITION", positionsAccessor(b, pos)}, {"NORMAL", normalsAccessor(b, nrm)}}},
+              {"indices", indicesAccessor(b, idx)},
+              {"material", int(materials.size() - 1)}}}}});
+      const std::size_t n = t.size();
+      nodes.push_back({{"name", name},
+                       {"mesh", int(meshes.size() - 1)},
+                       {"extensions", instancing(b, std::move(t), std::move(ang), std::move(up),
+                                                 std::move(across), std::move(depth))},
+                       {"extras", {{"town", roof ? "tiled roofs" : "walls"}, {"instances", n}}}});
+      townChildren.push_back(int(nodes.size() - 1));
+      return n;
+    };
+    for (int w = 0; w < int(town::kWallColours.size()); ++w)
+      st.buildingInstances +=
+          addInstanced("walls_" + std::to_string(w), town::kWallColours[std::size_t(w)], boxPos,
+                       boxNrm, boxIdx, false, w);
+    addInstanced("tiled_roofs", town::kTerracotta, roofPos, roofNrm, roofIdx, true, 0);
+    nodes.push_back({{"name", "town"}, {"children", townChildren}});
+    scene0.push_back(int(nodes.size() - 1));
+  }
 
   json root = {{"asset",
                 {{"version", "2.0"},

@@ -1,13 +1,15 @@
 #pragma once
 // DIR/scene.glb: the whole scene in one glTF — terrain tiles (LOD 0), every
 // high-cover plant as an instance of its species' model (EXT_mesh_gpu_instancing,
-// used but not required), and a documented subset of the grass, all standing on
+// used but not required), a documented subset of the grass, and the town's
+// buildings (boxes per wall colour and tiled roofs, instanced), all standing on
 // `ground` (the drawn surface, as the renderer places them); meshopt-compressed.
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
+#include "town/buildings.hpp"
 
 #include <optional>
 #include <string>
@@ -15,7 +17,7 @@
 namespace macchia::exporting {
 
 struct SceneGlbStats {
-  std::size_t plantInstances = 0, grassInstances = 0, grassTotal = 0;
+  std::size_t plantInstances = 0, grassInstances = 0, grassTotal = 0, buildingInstances = 0;
 };
 
 // Grass: every k-th instance, k the smallest that keeps at most `maxGrass`
@@ -25,7 +27,8 @@ struct SceneGlbStats {
 SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
                             const Meshing& mesh, const Scattering& cover,
                             const std::optional<Texturing>& texturing,
-                            const geo::TerrainSurface& ground, std::size_t maxGrass = 100000,
-                            bool meshopt = true);
+                            const geo::TerrainSurface& ground,
+                            const std::vector<town::Building>& buildings,
+                            std::size_t maxGrass = 100000, bool meshopt = true);
 
 } // namespace macchia::exporting

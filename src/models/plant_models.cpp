@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <opencv2/imgproc.hpp>
 
 namespace macchia::models {
 
@@ -280,10 +281,22 @@ PlantModel makePlantModel(const scatter::SpeciesDef& s, Archetype a, std::uint64
   m.species = s.name;
   m.archetype = a;
   m.heightM = 0.5 * (s.heightMinM + s.heightMaxM);
-  m.radiusM = s.radiusM;
+  m.radiusM = s.crownMean(); // drawn at the crown, not the collision disc
   for (int detail = 2; detail >= 0; --detail)
     m.lods.push_back(build(a, s, m.heightM, m.radiusM, detail, seed));
   return m;
+}
+
+std::vector<std::array<float, 2>> crownOutline(const PlantModel& model) {
+  std::vector<cv::Point2f> xy;
+  for (const auto& p : model.lods.at(0).positions)
+    xy.emplace_back(float(p[0] / model.radiusM), float(p[1] / model.radiusM));
+  std::vector<cv::Point2f> hull;
+  if (xy.size() >= 3) cv::convexHull(xy, hull, /*clockwise=*/false);
+  std::vector<std::array<float, 2>> out;
+  for (const auto& p : hull)
+    out.push_back({p.x, p.y});
+  return out;
 }
 
 io::Image8 makeGrassTexture(const scatter::SpeciesDef& s, std::uint64_t seed, int w, int h) {

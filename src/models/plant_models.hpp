@@ -41,6 +41,10 @@ std::uint64_t modelSeed(const std::string& speciesName);
 PlantModel makePlantModel(const scatter::SpeciesDef& species, Archetype archetype,
                           std::uint64_t seed);
 
+// The model's outline seen from above at a crown radius of 1: the convex hull
+// of its finest mesh, counter-clockwise (the canopy cover is measured with it).
+std::vector<std::array<float, 2>> crownOutline(const PlantModel& model);
+
 // A grass billboard texture (RGBA, alpha cutout) drawn for a grass species:
 // blades, stalks and flower heads in its colours.
 io::Image8 makeGrassTexture(const scatter::SpeciesDef& species, std::uint64_t seed, int width = 64,

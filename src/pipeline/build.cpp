@@ -16,6 +16,7 @@
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
+#include "stages/town.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -196,6 +197,20 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         },
         cache::decodeScattering);
 
+  // Built land as a town: not cached (it takes a fraction of a second); no
+  // plant stands inside a building.
+  Town town;
+  CoverCleared cleared;
+  if (classes && scene.town.enabled) {
+    const auto start = std::chrono::steady_clock::now();
+    town =
+        shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.sea); });
+    if (scattered) cleared = clearBuildingsOfCover(*scattered, town.buildings);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.stages.push_back({"town", took, false, took, peakRssMb()});
+  }
+
   const Meshing meshed = cachedStage<Meshing>(
       "mesh", keys.mesh, cache, result.stages,
       [&] { return shown("mesh", [&] { return meshTerrain(scene.mesh, geo, coast); }); },
@@ -235,6 +250,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
       });
     }
+    standOnGround(town.buildings, *drawn, scene.town.storeyM);
     lap("surface");
     writeGeorefOutputs(bundle, scene, geo, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
@@ -245,6 +261,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     lap("textures");
     showProgress("write", 0.4);
     if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered, *drawn);
+    if (classes && scene.town.enabled) writeTownOutputs(bundle, geo, town, scene.town.storeyM);
     lap("cover");
     showProgress("write", 0.6);
     writeMeshOutputs(bundle, geo, meshed, textured);
@@ -252,8 +269,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     showProgress("write", 0.7);
     if (scattered) {
       const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, meshed,
-                                               *scattered, textured, *drawn);
+                                               *scattered, textured, *drawn, town.buildings);
       exported = {{"plant_instances", st.plantInstances},
+                  {"building_instances", st.buildingInstances},
                   {"grass_instances", st.grassInstances},
                   {"grass_total", st.grassTotal}};
     }
@@ -298,10 +316,13 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scattered) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);
-    if (classes)
+    if (classes) {
       report["scatter"]["built_and_water"] = builtCoverReport(scene, *scattered, *classes);
+      report["cover"] = coverReport(scene, *scattered, *classes, coast);
+    }
     report["inventory"] = {{"formats", inventory}};
   }
+  if (classes && scene.town.enabled) report["buildings"] = townReport(scene, town, cleared);
   report["stages"] = stagesReport(result.stages);
   report["stages"]["write"]["parts"] = writeSeconds;
   // One list every stage appends to; empty when all went as expected.

@@ -136,6 +136,7 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
                                            : "grass"},
                    {"height_m", {d.heightMinM, d.heightMaxM}},
                    {"radius_m", d.radiusM},
+                   {"crown_radius_m", {d.crownMin(), d.crownMax()}},
                    {"colour", {d.colour[0], d.colour[1], d.colour[2]}}});
     }
     io::writeFileAtomic(bundle.path("species.json"), j.dump(2) + "\n");
@@ -159,9 +160,11 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
     }
     tbb::parallel_for(std::size_t(0), sc.plants.size(), [&](std::size_t i) {
       const scatter::Plant& p = sc.plants[i];
-      const double scale = p.radiusM / defs[p.species].radiusM;
-      perRegion[slot[i].first][slot[i].second] = scatter::plantInstance(
-          rg, int(slot[i].first), p, ground.terrainM(p.x, p.y), p.heightM * scale);
+      const auto& d = defs[p.species];
+      const double scale = p.radiusM / d.radiusM;
+      perRegion[slot[i].first][slot[i].second] =
+          scatter::plantInstance(rg, int(slot[i].first), p, ground.terrainM(p.x, p.y),
+                                 p.heightM * scale, scatter::crownRadiusM(d, p));
     });
     scatter::writePlantsFile(bundle.path("plants.bin"), rg, perRegion, names);
   }
@@ -219,6 +222,33 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
       toImage(scatter::plotPlants(w, sc.plants, defs, coast.sea,
                                   scene.scatter.survival ? "high cover: survival simulation"
                                                          : "high cover (survival off)")));
+}
+
+void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Town& town,
+                      double storeyM) {
+  town::writeBuildingsFile(bundle.path("buildings.bin"), town.buildings);
+  std::vector<geo::Feature> features;
+  features.reserve(town.buildings.size());
+  for (const town::Building& b : town.buildings) {
+    geo::Feature f;
+    f.kind = geo::Feature::Kind::Polygon;
+    f.parts.emplace_back();
+    for (const auto& c : b.corners())
+      f.parts[0].push_back({c[0], c[1]});
+    const auto& w = town::kWallColours[b.wall];
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", w[0], w[1], w[2]);
+    const auto r2 = [](double v) { return std::round(v * 100.0) / 100.0; };
+    f.properties = {{"storeys", std::int64_t(b.storeys)},
+                    {"height_m", r2(b.storeys * storeyM + b.ridgeM())},
+                    {"base_m", r2(b.baseM)},
+                    {"eaves_m", r2(b.eavesM)},
+                    {"roof", std::string(b.roof == town::Roof::Tiled ? "tiled" : "flat")},
+                    {"wall", std::string(hex)},
+                    {"area_m2", r2(b.areaM2())}};
+    features.push_back(std::move(f));
+  }
+  geo::writeGeoJson(bundle.path("buildings.geojson"), features, geo.frame, "buildings");
 }
 
 InventoryPaths claimInventory(io::OutputBundle& bundle, const InventoryFormats& formats) {

@@ -1,4 +1,5 @@
 #pragma once
+#include "stages/town.hpp"
 // The files each stage adds to the bundle (docs/report.md lists them).
 #include "classify/coast.hpp"
 #include "io/output_bundle.hpp"
@@ -43,6 +44,10 @@ void writePlantInventory(const InventoryPaths& paths, const Scene& scene, const 
                          const Scattering& sc, const geo::TerrainSurface& ground);
 
 // terrain.glb, textured with the colour map when there is one.
+// buildings.bin (the renderer's) and buildings.geojson (footprints in lon/lat,
+// with storeys, heights, roof and wall colour, for GIS).
+void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Town& town,
+                      double storeyM);
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,
                       const std::optional<Texturing>& texturing);
 

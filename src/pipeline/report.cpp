@@ -1,6 +1,8 @@
 #include "pipeline/report.hpp"
 
 #include "geo/solar.hpp"
+#include "models/plant_models.hpp"
+#include "pipeline/canopy_check.hpp"
 
 #include <cmath>
 
@@ -254,6 +256,61 @@ nlohmann::ordered_json builtCoverReport(const Scene& scene, const Scattering& s,
           {"plants_on_water_by_species", wet}};
 }
 
+nlohmann::ordered_json coverReport(const Scene& scene, const Scattering& s,
+                                   const Classification& classes, const classify::Coast& coast) {
+  std::vector<scatter::SpeciesDef> defs;
+  std::vector<std::vector<std::array<float, 2>>> outlines;
+  for (const auto& sp : scene.scatter.species) {
+    defs.push_back(sp.def);
+    outlines.emplace_back();
+    if (sp.def.highCover())
+      outlines.back() = models::crownOutline(models::makePlantModel(
+          sp.def, models::archetypeOf(sp.model, sp.def), models::modelSeed(sp.def.name)));
+  }
+  std::vector<int> pixelCover(256, -1);
+  for (std::size_t k = 0; k < classes.classes.classes.size() && k < 256; ++k)
+    pixelCover[k] = int(classes.classes.classes[k].cover);
+  const auto share =
+      canopyByCover(s.plants, defs, outlines, classes.classMap, pixelCover, coast.sea);
+  nlohmann::ordered_json canopy = nlohmann::ordered_json::object(),
+                         area = nlohmann::ordered_json::object();
+  for (int k = 0; k < classify::kCoverCount; ++k) {
+    const CanopyShare& c = share[std::size_t(k)];
+    if (c.pixels == 0) continue;
+    const std::string name(classify::coverName(classify::Cover(k)));
+    canopy[name] = std::round(c.fraction() * 1e4) / 1e4;
+    area[name] = std::round(c.areaM2 / 1e4 * 100) / 100;
+  }
+  return {{"canopy", canopy}, {"canopy_land_ha", area}, {"canopy_raster_m", 0.5}};
+}
+
+nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const CoverCleared& cleared) {
+  nlohmann::ordered_json storeys = nlohmann::ordered_json::object();
+  double sum = 0;
+  for (std::size_t k = 0; k < t.storeys.size(); ++k) {
+    storeys[std::to_string(k + 1)] = t.storeys[k];
+    sum += double(k + 1) * double(t.storeys[k]);
+  }
+  const double n = double(t.buildings.size());
+  const auto r4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+  return {{"count", t.buildings.size()},
+          {"built_ha", std::round(t.builtAreaM2 / 1e4 * 100) / 100},
+          {"footprint_ha", std::round(t.footprintM2 / 1e4 * 100) / 100},
+          {"footprint_fraction", t.builtAreaM2 > 0 ? r4(t.footprintM2 / t.builtAreaM2) : 0.0},
+          {"on_built_fraction", t.footprintM2 > 0 ? r4(t.onBuiltM2 / t.footprintM2) : 0.0},
+          {"storeys", storeys},
+          {"mean_storeys", n > 0 ? r4(sum / n) : 0.0},
+          {"tiled_roof_share", n > 0 ? r4(double(t.tiled) / n) : 0.0},
+          {"storey_m", scene.town.storeyM},
+          {"districts", t.districts},
+          {"blocks", t.blocks},
+          {"lots", t.lots},
+          {"dropped_overlapping", t.overlapping},
+          {"plants_removed", cleared.plants},
+          {"grass_removed", cleared.grass},
+          {"seconds", r3(t.seconds)}};
+}
+
 nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
   nlohmann::ordered_json j;
   j["region_m"] = scene.scatter.regionM;
@@ -277,6 +334,22 @@ nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
                      {"died_in_competition", s.survivalStats.diedInCompetition},
                      {"died_of_age", s.survivalStats.diedOfAge}};
   j["high_cover"] = scene.scatter.survival ? "survival" : "collision";
+  // density_per_ha is the density at the end: what the weights ask for
+  // against what stands.
+  std::vector<std::size_t> placed = s.placedPerSpecies;
+  placed.resize(scene.scatter.species.size(), 0);
+  nlohmann::ordered_json density = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < scene.scatter.species.size(); ++i) {
+    const auto& d = scene.scatter.species[i].def;
+    if (!d.highCover()) continue;
+    const std::size_t want = i < s.expectedPerSpecies.size() ? s.expectedPerSpecies[i] : 0;
+    density[d.name] = {{"density_per_ha", d.densityPerHa},
+                       {"expected", want},
+                       {"placed", placed[i]},
+                       {"placed_over_expected",
+                        want > 0 ? std::round(double(placed[i]) / double(want) * 1e4) / 1e4 : 0.0}};
+  }
+  j["density"] = density;
   return j;
 }
 

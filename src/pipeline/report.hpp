@@ -7,6 +7,7 @@
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
+#include "stages/town.hpp"
 
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -36,6 +37,13 @@ nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s);
 // cells), per species, against scatter.garden_share.
 nlohmann::ordered_json builtCoverReport(const Scene& scene, const Scattering& s,
                                         const Classification& classes);
+// "cover": the canopy cover per land cover (canopy_check.hpp) — the share of
+// its land pixels' area under the crowns as drawn.
+nlohmann::ordered_json coverReport(const Scene& scene, const Scattering& s,
+                                   const Classification& classes, const classify::Coast& coast);
+// "buildings": the town on built land (stages/town.hpp).
+nlohmann::ordered_json townReport(const Scene& scene, const Town& town,
+                                  const CoverCleared& cleared);
 // "mesh": triangles, vertices, tiles, lods, error_bound_m, max_error_m, rms_error_m, seconds.
 nlohmann::ordered_json meshReport(const Meshing& m);
 // "stages": per stage its seconds — the only place timings are written.

@@ -24,28 +24,62 @@ Plant makePlant(const SpeciesDef& s, int speciesIndex, double x, double y, doubl
   return p;
 }
 
-std::vector<std::size_t> regionTargets(const CoverField& field,
-                                       const std::vector<SpeciesDef>& species,
-                                       const std::vector<int>& high, const RegionGrid& regions,
-                                       double densityScale) {
-  std::vector<double> target(std::size_t(regions.count()), 0.0);
+std::vector<std::size_t> SpeciesTargets::regionTotals() const {
+  const std::size_t n = speciesCount > 0 ? perRegion.size() / std::size_t(speciesCount) : 0;
+  std::vector<std::size_t> out(n, 0);
+  for (std::size_t i = 0; i < perRegion.size(); ++i)
+    out[i / std::size_t(speciesCount)] += perRegion[i];
+  return out;
+}
+
+std::vector<std::size_t> SpeciesTargets::speciesTotals() const {
+  std::vector<std::size_t> out(std::size_t(std::max(0, speciesCount)), 0);
+  for (std::size_t i = 0; i < perRegion.size(); ++i)
+    out[i % std::size_t(speciesCount)] += perRegion[i];
+  return out;
+}
+
+SpeciesTargets speciesTargets(const CoverField& field, const std::vector<SpeciesDef>& species,
+                              const std::vector<int>& high, const RegionGrid& regions,
+                              const CollisionSettings& settings) {
+  const std::size_t ns = species.size(), nr = std::size_t(regions.count());
+  std::vector<double> want(nr * ns, 0.0);
   if (!high.empty()) {
+    std::vector<double> perM2(ns, 0.0);
+    for (int q : high)
+      perM2[std::size_t(q)] = species[std::size_t(q)].densityPerHa * settings.densityScale / 1e4;
     const geo::GridSpec& wg = field.weights[std::size_t(high[0])]->spec();
+    const double cellM2 = wg.cellM * wg.cellM;
     for (int r = 0; r < wg.height; ++r)
       for (int c = 0; c < wg.width; ++c) {
         const double x = wg.centreX(c), y = wg.centreY(r);
         if (!field.inside(x, y) || !field.onLand(x, y)) continue;
-        double lambda = 0; // plants per m²
+        double* at = &want[std::size_t(regions.indexOf(x, y)) * ns];
         for (int q : high)
-          lambda += (*field.weights[std::size_t(q)])(c, r) * species[std::size_t(q)].densityPerHa *
-                    densityScale / 1e4;
-        target[std::size_t(regions.indexOf(x, y))] += lambda * wg.cellM * wg.cellM;
+          at[q] += (*field.weights[std::size_t(q)])(c, r) * perM2[std::size_t(q)] * cellM2;
       }
   }
-  std::vector<std::size_t> out(target.size());
-  for (std::size_t i = 0; i < target.size(); ++i)
-    out[i] = std::size_t(std::llround(target[i]));
+  SpeciesTargets out;
+  out.speciesCount = int(ns);
+  out.perRegion.assign(nr * ns, 0);
+  for (std::size_t q = 0; q < ns; ++q) {
+    double sum = 0;
+    std::int64_t given = 0;
+    for (std::size_t r = 0; r < nr; ++r) {
+      sum += want[r * ns + q];
+      const auto upTo = std::int64_t(std::floor(sum + 0.5));
+      out.perRegion[r * ns + q] = std::uint32_t(std::max<std::int64_t>(0, upTo - given));
+      given = std::max(given, upTo);
+    }
+  }
   return out;
+}
+
+std::vector<std::size_t> regionTargets(const CoverField& field,
+                                       const std::vector<SpeciesDef>& species,
+                                       const std::vector<int>& high, const RegionGrid& regions,
+                                       const CollisionSettings& settings) {
+  return speciesTargets(field, species, high, regions, settings).regionTotals();
 }
 
 std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<SpeciesDef>& species,
@@ -66,8 +100,7 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
   if (lambdaMax <= 0) return none;
   const geo::GridSpec& e = field.extent;
 
-  const std::vector<std::size_t> want =
-      regionTargets(field, species, high, regions, s.densityScale);
+  const std::vector<std::size_t> want = regionTargets(field, species, high, regions, s);
   std::vector<std::size_t> base(std::size_t(regions.count()) + 1, 0);
   for (int i = 0; i < regions.count(); ++i)
     base[std::size_t(i) + 1] = base[std::size_t(i)] + want[std::size_t(i)];

@@ -31,13 +31,32 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
                                     const CollisionSettings& settings, std::uint64_t seed,
                                     CollisionStats* stats = nullptr);
 
-// The number of plants each region should hold: λ = Σ weight x density
-// integrated over the region's land (the targets above; the survival run's
-// carrying capacity).
+// The number of plants of each species each region should hold: its weight x
+// density integrated over the region's land (the survival run's carrying
+// capacity, and with it what density_per_ha means: the density at the end of
+// the simulation). Each species' fractions are carried from region to region
+// in row order, so its total is its integral over the whole extent, rounded
+// once: a sparse species is not rounded away region by region.
+struct SpeciesTargets {
+  int speciesCount = 0;                 // per region: one slot per scene species
+  std::vector<std::uint32_t> perRegion; // [region * speciesCount + species]
+  std::uint32_t at(int region, int species) const {
+    return perRegion[std::size_t(region) * std::size_t(speciesCount) + std::size_t(species)];
+  }
+  std::vector<std::size_t> regionTotals() const;
+  std::vector<std::size_t> speciesTotals() const;
+};
+SpeciesTargets speciesTargets(const CoverField& field, const std::vector<SpeciesDef>& species,
+                              const std::vector<int>& highSpecies, const RegionGrid& regions,
+                              const CollisionSettings& settings);
+
+// The number of plants each region should hold (the collision scatter's
+// targets): the sum over species of speciesTargets.
 std::vector<std::size_t> regionTargets(const CoverField& field,
                                        const std::vector<SpeciesDef>& species,
                                        const std::vector<int>& highSpecies,
-                                       const RegionGrid& regions, double densityScale);
+                                       const RegionGrid& regions,
+                                       const CollisionSettings& settings);
 
 // Draws the full-grown height and rotation of a new plant.
 Plant makePlant(const SpeciesDef& s, int speciesIndex, double x, double y, double radiusM,

@@ -226,7 +226,7 @@ PlacedPlant placed(const RegionGrid& g, int region, const PlantInstance& p) {
 }
 
 PlantInstance plantInstance(const RegionGrid& g, int region, const Plant& p, double z,
-                            double heightM) {
+                            double heightM, double crownM) {
   const double step = 65536.0 / g.regionM;
   PlantInstance out;
   out.u = std::uint16_t(std::clamp((p.x - g.x0(region % g.cols)) * step, 0.0, 65535.0));
@@ -236,7 +236,7 @@ PlantInstance plantInstance(const RegionGrid& g, int region, const Plant& p, dou
   out.rotation = p.rotation;
   out.age = p.age;
   out.heightCm = std::uint16_t(std::clamp(std::lround(heightM * 100.0), 0l, 65535l));
-  out.radiusCm = std::uint16_t(std::clamp(std::lround(double(p.radiusM) * 100.0), 0l, 65535l));
+  out.radiusCm = std::uint16_t(std::clamp(std::lround(crownM * 100.0), 0l, 65535l));
   return out;
 }
 
@@ -248,7 +248,7 @@ std::vector<PlantRow> readPlantsCsv(const std::string& path) {
   std::vector<PlantRow> rows;
   std::size_t at = text.find('\n'); // after the header
   std::size_t lineNo = 1;
-  std::array<std::string_view, 13> c;
+  std::array<std::string_view, 14> c;
   while (at != std::string::npos && at + 1 < text.size()) {
     const std::size_t start = at + 1;
     at = text.find('\n', start);
@@ -264,7 +264,7 @@ std::vector<PlantRow> readPlantsCsv(const std::string& path) {
       from = comma + 1;
     }
     if (n < c.size())
-      throw InputError(path + ":" + std::to_string(lineNo) + ": expected 13 columns, got " +
+      throw InputError(path + ":" + std::to_string(lineNo) + ": expected 14 columns, got " +
                        std::to_string(n));
     auto number = [&](int k) {
       double v = 0;
@@ -280,7 +280,7 @@ std::vector<PlantRow> readPlantsCsv(const std::string& path) {
     r.species = std::string(c[0]);
     r.x = number(2), r.y = number(3), r.z = number(4);
     r.rotationDeg = number(8), r.scale = number(9), r.age = int(number(10));
-    r.radiusM = number(11), r.heightM = number(12);
+    r.radiusM = number(11), r.heightM = number(12), r.crownM = number(13);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -60,7 +60,8 @@ std::vector<PlantInstance> readPlantsRegion(const RegionFile& f, int region);
 // Every region at once; `speciesNames` gets the file's grass species names.
 GrassField readGrassFile(const std::string& path, std::vector<std::string>* speciesNames = nullptr);
 
-// A plant as drawn: local metres, its current height and radius.
+// A plant as drawn: local metres, its current height and crown radius (the
+// crown as drawn, plants.bin's radius; the collision radius is in plants.gpkg).
 struct PlacedPlant {
   double x = 0, y = 0, z = 0, radiusM = 0, heightM = 0, rotationDeg = 0;
   int species = 0; // index into the scene's species list
@@ -69,12 +70,12 @@ struct PlacedPlant {
 PlacedPlant placed(const RegionGrid& regions, int region, const PlantInstance& p);
 // The renderer's record of a plant of `region` (the inverse of placed(), to 1/65536 of a region).
 PlantInstance plantInstance(const RegionGrid& regions, int region, const Plant& p, double z,
-                            double heightM);
+                            double heightM, double crownM);
 
 // plants.csv as written by the build: the instances back, for tests.
 struct PlantRow {
   std::string species;
-  double x = 0, y = 0, z = 0, radiusM = 0, heightM = 0, rotationDeg = 0, scale = 1;
+  double x = 0, y = 0, z = 0, radiusM = 0, heightM = 0, rotationDeg = 0, scale = 1, crownM = 0;
   int age = 0;
 };
 std::vector<PlantRow> readPlantsCsv(const std::string& path);

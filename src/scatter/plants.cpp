@@ -1,8 +1,24 @@
 #include "scatter/plants.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace macchia::scatter {
+
+double fullCrownRadiusM(const SpeciesDef& s, const Plant& p) {
+  const double lo = s.crownMin(), hi = s.crownMax();
+  if (!(hi > lo)) return lo;
+  const double span = s.heightMaxM - s.heightMinM;
+  const double tall = span > 0 ? std::clamp((p.heightM - s.heightMinM) / span, 0.0, 1.0) : 0.5;
+  std::uint32_t bx, by;
+  std::memcpy(&bx, &p.x, 4);
+  std::memcpy(&by, &p.y, 4);
+  std::uint64_t h = (std::uint64_t(bx) << 32 | by) * 0x9E3779B97F4A7C15ull;
+  h ^= h >> 29;
+  const double own = double(h >> 40) / double(1ull << 24);
+  return lo + (hi - lo) * (0.5 * tall + 0.5 * own);
+}
 
 RegionGrid RegionGrid::over(const geo::GridSpec& g, double regionM) {
   RegionGrid r;

@@ -16,6 +16,9 @@ struct SpeciesDef {
   std::string name;
   SpeciesKind kind = SpeciesKind::Shrub;
   double radiusM = 1.0; // collision radius at full size (high cover)
+  // Crown radius range at full size, as drawn (0: the collision radius). The
+  // crown may be wider than the collision disc: crowns overlap, stems do not.
+  double crownMinM = 0, crownMaxM = 0;
   double heightMinM = 0.5, heightMaxM = 1.0;
   double densityPerHa = 100.0; // high cover: plants per hectare where the weight is 1
   double seedRadiusM = 5.0;    // survival: seeds fall within this distance
@@ -25,6 +28,9 @@ struct SpeciesDef {
   double growth = 0.1;                  // share of full size gained per iteration
   std::array<std::uint8_t, 3> colour{}; // scatter plots and legends
   bool highCover() const { return kind != SpeciesKind::Grass; }
+  double crownMin() const { return crownMinM > 0 ? crownMinM : radiusM; }
+  double crownMax() const { return crownMaxM > 0 ? crownMaxM : radiusM; }
+  double crownMean() const { return 0.5 * (crownMin() + crownMax()); }
 };
 
 // A high-cover plant as the scatter works on it (20 bytes).
@@ -36,6 +42,15 @@ struct Plant {
   std::uint8_t age = 0;      // iterations survived
   std::uint8_t rotation = 0; // heading, 256 steps per turn
 };
+
+// A plant's crown radius as drawn, full-grown: within its species' range, from
+// its height's place in the height range (a taller plant is wider) and as much
+// again from its own position's hash, so no two are alike.
+double fullCrownRadiusM(const SpeciesDef& s, const Plant& p);
+// As it stands: the full crown x the share of its full size it has grown to.
+inline double crownRadiusM(const SpeciesDef& s, const Plant& p) {
+  return fullCrownRadiusM(s, p) * (double(p.radiusM) / s.radiusM);
+}
 
 // Square regions of region_m aligned to the DEM grid's north-west corner: the
 // renderer culls them as a whole; terrain tiles are whole multiples of them.

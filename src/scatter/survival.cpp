@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -79,7 +80,7 @@ template <class T> void sized(std::vector<T>& v, std::size_t n) {
 
 std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<SpeciesDef>& species,
                                     std::vector<Plant> plants, const RegionGrid& regions,
-                                    const std::vector<std::size_t>& capacity,
+                                    const SpeciesTargets& capacity,
                                     const SurvivalSettings& settings, std::uint64_t seed,
                                     SurvivalStats* stats) {
   double maxRadius = 0;
@@ -102,26 +103,50 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
   });
   plants = std::vector<Plant>();
   std::vector<std::size_t> seedAt;
+  std::vector<std::int32_t> free;
   std::vector<SeedCounts> counts;
   std::unique_ptr<SpatialGrid> grid;
   std::size_t gridCapacity = 0;
   SurvivalStats st;
+  const std::size_t ns = std::size_t(capacity.speciesCount);
+  if (capacity.perRegion.size() != std::size_t(regions.count()) * ns || ns < species.size())
+    throw std::invalid_argument("simulateSurvival: capacity has no slot per region and species");
+  // A plant's place: its region's slot for its species.
+  const auto slotOf = [&](const Plant& p, double x, double y) {
+    return std::size_t(regions.indexOf(x, y)) * ns + p.species;
+  };
+  // A start beyond a species' capacity keeps its first plants only: rocks,
+  // which never seed, start at full density, and the roulette of the start
+  // scatter does not keep each species to its own share.
+  {
+    std::vector<std::int32_t> left(capacity.perRegion.begin(), capacity.perRegion.end());
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      const Plant& p = pool[i].plant;
+      std::int32_t& l = left[slotOf(p, p.x, p.y)];
+      if (l <= 0) continue;
+      --l;
+      pool[kept++] = pool[i];
+    }
+    pool.resize(kept);
+  }
   for (int it = 0; it < settings.iterations; ++it) {
     const std::size_t n = pool.size();
-    // 1. Free places per region: capacity minus the plants that live on (the
-    // old die). It only falls, so a seed landing where there is none can never
-    // take root.
-    std::vector<std::int64_t> free(capacity.begin(), capacity.end());
+    // 1. Free places per region and species: capacity minus the plants that
+    // live on (the old die). It only falls, so a seed landing where there is
+    // none can never take root.
+    free.assign(capacity.perRegion.begin(), capacity.perRegion.end());
     std::size_t existing = 0;
     for (std::size_t i = 0; i < n; ++i)
       if (!dies(pool[i].plant)) {
-        --free[std::size_t(regions.indexOf(pool[i].plant.x, pool[i].plant.y))];
+        const Plant& p = pool[i].plant;
+        --free[slotOf(p, p.x, p.y)];
         ++existing;
       }
     // Accepted plants can be no more than the existing ones and the free places.
     std::size_t mostAccepted = existing;
-    for (std::int64_t f : free)
-      mostAccepted += std::size_t(std::max<std::int64_t>(0, f));
+    for (std::int32_t f : free)
+      mostAccepted += std::size_t(std::max<std::int32_t>(0, f));
 
     // 2. Seeds from the plants as they were, in fixed chunks of plants (so the
     // order does not depend on the threads), each seed tested where it lands;
@@ -159,7 +184,7 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
             ++out.offArea;
             continue;
           }
-          if (free[std::size_t(regions.indexOf(x, y))] <= 0) {
+          if (free[slotOf(p, x, y)] <= 0) {
             ++out.noRoom;
             continue;
           }
@@ -219,15 +244,15 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
     for (std::size_t k = 0; k < pool.size(); ++k) {
       const Entry e = pool[k];
       const Plant& p = e.plant;
-      const std::size_t region = std::size_t(regions.indexOf(p.x, p.y));
+      const std::size_t slot = slotOf(p, p.x, p.y);
       // Standing plants are at least one iteration old (rocks do not age, but never seed).
       const bool isSeed = p.age == 0 && species[p.species].kind != SpeciesKind::Rock;
-      if (isSeed && free[region] <= 0) continue; // no room left here
+      if (isSeed && free[slot] <= 0) continue; // no room left here for its species
       if (grid->collides(p.x, p.y, p.radiusM)) {
         if (!isSeed) ++st.diedInCompetition;
         continue;
       }
-      if (isSeed) --free[region];
+      if (isSeed) --free[slot];
       pool[winners++] = e;
       grid->insert(p.x, p.y, p.radiusM);
     }

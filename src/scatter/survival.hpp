@@ -1,4 +1,5 @@
 #pragma once
+#include "scatter/collision_scatter.hpp"
 #include "scatter/cover_field.hpp"
 #include "scatter/plants.hpp"
 
@@ -32,13 +33,15 @@ struct SurvivalStats {
 //     order of viability, so no two plants overlap afterwards. Resources are
 //     finite: a region holds at most its carrying capacity (the density the
 //     weights ask for, as for the collision scatter), so seedlings take only
-//     the places free there, the most viable first.
+//     the places free there, the most viable first. Capacity is per species:
+//     each species' density_per_ha is what stands at the end, where seeds
+//     reach and room allows.
 // Rocks do not seed, grow, age or lose. Same-species groves emerge because
 // seeds fall near their parent. Seeding is parallel with a stream per
 // (iteration, plant); the result does not depend on the thread count.
 std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<SpeciesDef>& species,
                                     std::vector<Plant> plants, const RegionGrid& regions,
-                                    const std::vector<std::size_t>& capacity,
+                                    const SpeciesTargets& capacity,
                                     const SurvivalSettings& settings, std::uint64_t seed,
                                     SurvivalStats* stats = nullptr);
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 // The scene file, parsed: everything the pipeline does is decided by this plus its seed.
 #include "classify/coast.hpp"
 #include "classify/forest.hpp"
@@ -184,6 +185,22 @@ struct ScatterSettings {
 };
 using ScatterOptions = ScatterSettings;
 
+// [town]: buildings where the class map shows built land (stages/town.hpp).
+struct TownOptions {
+  bool enabled = true;              // with an image that has a built class
+  std::uint64_t seed = 1;           // copy of scene.seed
+  double streetM = 9;               // street width between blocks
+  double blockLengthM = 76;         // along the streets
+  double blockDepthM = 42;          // between two parallel streets: two rows of lots back to back
+  double lotMinM = 9, lotMaxM = 18; // lot frontages
+  double emptyLotShare = 0.12;      // lots left open: yards, gardens, squares
+  double districtM = 360;           // each district's street grid takes its own heading
+  std::array<double, 6> storeyWeights{0.12, 0.2, 0.22, 0.2, 0.14, 0.12}; // 1..6 storeys
+  double storeyM = 3.1;
+  double tiledRoofShare = 0.3; // terracotta hip roofs (more on low houses), else flat terraces
+  double minOnBuilt = 0.9;     // a footprint's share that must lie on built pixels
+};
+
 // [mesh].
 struct MeshOptions {
   double errorM = 1.0;       // LOD 0 vertical error bound
@@ -226,6 +243,7 @@ struct Scene {
   TextureOptions texturing;
   ScatterOptions scatter;
   MeshOptions mesh;
+  TownOptions town;
   OutputSettings output;
   LightSettings light;
   // [sea] reference_shoreline: a digitised shoreline (GeoJSON lines) the

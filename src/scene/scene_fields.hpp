@@ -348,7 +348,9 @@ template <class V> void fields(V& v, SpeciesSpec& s) {
   v.leaf("height_m.1", d.heightMaxM);
   v.leaf("colour", d.colour);
   v.leaf("radius_m", d.radiusM, high ? Offer{"radius (m)", 0.1, 10} : Offer{});
-  v.leaf("density_per_ha", d.densityPerHa, high ? Offer{"density (/ha)", 1, 2000} : Offer{});
+  v.leaf("crown_radius_m.0", d.crownMinM);
+  v.leaf("crown_radius_m.1", d.crownMaxM);
+  v.leaf("density_per_ha", d.densityPerHa, high ? Offer{"density (/ha)", 1, 4000} : Offer{});
   v.leaf("seed_radius_m", d.seedRadiusM);
   v.leaf("seeds_per_iteration", d.seedsPerIteration);
   v.leaf("maturity_age", d.maturityAge);

@@ -404,6 +404,15 @@ void readScatter(TomlTable& top, Scene& s) {
       if (!(d.radiusM > 0 && d.radiusM <= 1000))
         t.fail("radius_m",
                "expected a collision radius in (0, 1000] m, got " + std::to_string(d.radiusM));
+      if (auto cr = t.optNumbers("crown_radius_m", 2)) {
+        d.crownMinM = (*cr)[0];
+        d.crownMaxM = (*cr)[1];
+        if (!(d.crownMinM > 0 && d.crownMaxM >= d.crownMinM && d.crownMaxM <= 100 &&
+              d.crownMaxM >= d.radiusM))
+          t.fail("crown_radius_m", "expected [min, max] full-grown crown radii with 0 < min <= "
+                                   "max <= 100 m and max >= radius_m (" +
+                                       std::to_string(d.radiusM) + " m)");
+      }
       d.densityPerHa = t.number("density_per_ha");
       if (!(d.densityPerHa > 0 && d.densityPerHa <= 1e6))
         t.fail("density_per_ha", "expected a density in (0, 1000000] plants per hectare");
@@ -420,8 +429,8 @@ void readScatter(TomlTable& top, Scene& s) {
       t.requireRange("growth", d.growth, 0.0, 1.0);
       maxRadius = std::max(maxRadius, d.radiusM);
     } else {
-      for (const char* k : {"radius_m", "density_per_ha", "seed_radius_m", "seeds_per_iteration",
-                            "maturity_age", "max_age", "growth"})
+      for (const char* k : {"radius_m", "crown_radius_m", "density_per_ha", "seed_radius_m",
+                            "seeds_per_iteration", "maturity_age", "max_age", "growth"})
         if (t.has(k))
           t.fail(k, "grass is scattered on the jittered grid: this key belongs to shrubs, trees "
                     "and rocks");
@@ -464,11 +473,52 @@ void readMesh(TomlTable& top, Scene& s) {
   }
 }
 
+void readTown(TomlTable& top, Scene& s) {
+  auto& o = s.town;
+  auto t = top.optTable("town");
+  if (!t) return;
+  o.enabled = t->boolean("enabled", o.enabled);
+  o.streetM = t->number("street_m", o.streetM);
+  t->requireRange("street_m", o.streetM, 2.0, 100.0);
+  if (auto b = t->optNumbers("block_m", 2)) {
+    o.blockLengthM = (*b)[0], o.blockDepthM = (*b)[1];
+    if (!(o.blockLengthM >= 10 && o.blockLengthM <= 1000 && o.blockDepthM >= 10 &&
+          o.blockDepthM <= 1000))
+      t->fail("block_m", "expected [length, depth] of a block, each 10..1000 m");
+  }
+  if (auto l = t->optNumbers("lot_width_m", 2)) {
+    o.lotMinM = (*l)[0], o.lotMaxM = (*l)[1];
+    if (!(o.lotMinM >= 4 && o.lotMaxM >= o.lotMinM && o.lotMaxM <= 200))
+      t->fail("lot_width_m", "expected [min, max] lot frontages with 4 <= min <= max <= 200 m");
+  }
+  o.emptyLotShare = t->number("empty_lot_share", o.emptyLotShare);
+  t->requireRange("empty_lot_share", o.emptyLotShare, 0.0, 0.95);
+  o.districtM = t->number("district_m", o.districtM);
+  t->requireRange("district_m", o.districtM, 50.0, 10000.0);
+  if (auto w = t->optNumbers("storey_weights", 6)) {
+    double sum = 0;
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!((*w)[k] >= 0)) t->fail("storey_weights", "expected 6 weights >= 0 (1..6 storeys)");
+      o.storeyWeights[k] = (*w)[k];
+      sum += (*w)[k];
+    }
+    if (!(sum > 0)) t->fail("storey_weights", "expected at least one weight above 0");
+  }
+  o.storeyM = t->number("storey_m", o.storeyM);
+  t->requireRange("storey_m", o.storeyM, 2.0, 6.0);
+  o.tiledRoofShare = t->number("tiled_roof_share", o.tiledRoofShare);
+  t->requireRange("tiled_roof_share", o.tiledRoofShare, 0.0, 1.0);
+  o.minOnBuilt = t->number("min_on_built", o.minOnBuilt);
+  t->requireRange("min_on_built", o.minOnBuilt, 0.5, 1.0);
+  t->finish();
+}
+
 // Values the scene file says once that more than one stage reads: each stage's
 // options hold their own copy, so a stage needs nothing else of the scene.
 void resolveCopies(Scene& s) {
   s.georeference.fileLabel = s.file.filename().string();
   s.georeference.seed = s.seed;
+  s.town.seed = s.seed;
   s.classify.landAboveM = s.sea.coastHeightM;
   s.classify.seed = s.seed;
   s.dem.fileLabel = s.file.filename().string();
@@ -593,6 +643,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   readTexturing(top, s);
   readScatter(top, s);
   readMesh(top, s);
+  readTown(top, s);
 
   if (auto t = top.optTable("limits")) {
     if (auto m = t->optInteger("max_cells")) {

@@ -122,17 +122,29 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   cs.maxPlants = sc.maxPlants;
   if (sc.survival) {
     t = std::chrono::steady_clock::now();
+    // The simulation starts sparse; rocks, which never seed, start (and end)
+    // at full density, scattered first on their own: where a plant of the
+    // second pass lands on one, the rock wins the first competition.
+    std::vector<int> rocks, living;
+    for (int k : high)
+      (defs[std::size_t(k)].kind == scatter::SpeciesKind::Rock ? rocks : living).push_back(k);
     scatter::CollisionSettings startSettings = cs;
     startSettings.densityScale = sc.survivalStart;
-    auto start =
-        scatter::scatterHighCover(field, defs, high, regions, startSettings, geo::mix64(seed + 1));
+    auto start = scatter::scatterHighCover(field, defs, rocks, regions, cs, geo::mix64(seed + 3));
+    {
+      auto growing = scatter::scatterHighCover(field, defs, living, regions, startSettings,
+                                               geo::mix64(seed + 1));
+      start.insert(start.end(), growing.begin(), growing.end());
+    }
     // Start from a population of mixed ages, as in a grown landscape.
     for (std::size_t i = 0; i < start.size(); ++i) {
       const auto& d = defs[start[i].species];
       start[i].age =
           std::uint8_t((geo::mix64(seed ^ i) % std::uint64_t(std::max(1, d.maxAge / 2))));
     }
-    const auto capacity = scatter::regionTargets(field, defs, high, regions, 1.0);
+    const scatter::SpeciesTargets capacity =
+        scatter::speciesTargets(field, defs, high, regions, cs);
+    out.expectedPerSpecies = capacity.speciesTotals();
     out.plants = scatter::simulateSurvival(field, defs, std::move(start), regions, capacity,
                                            {sc.survivalIterations}, geo::mix64(seed + 2),
                                            &out.survivalStats);
@@ -147,7 +159,14 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   out.collisionOnly =
       scatter::scatterHighCover(field, defs, high, regions, cs, seed, &out.collisionStats);
   out.collisionSeconds = since(t);
-  if (!sc.survival) out.plants = out.collisionOnly;
+  if (!sc.survival) {
+    out.plants = out.collisionOnly;
+    out.expectedPerSpecies =
+        scatter::speciesTargets(field, defs, high, regions, cs).speciesTotals();
+  }
+  out.placedPerSpecies.assign(defs.size(), 0);
+  for (const auto& p : out.plants)
+    ++out.placedPerSpecies[p.species];
   return out;
 }
 

@@ -20,6 +20,12 @@ struct Scattering {
       collisionOnly; // the collision scatter at full density (Fig. 4 middle)
   scatter::CollisionStats collisionStats;
   scatter::SurvivalStats survivalStats;
+  // Per scene species: the plants its density_per_ha and weights ask for
+  // (high cover; 0 for grass).
+  std::vector<std::size_t> expectedPerSpecies;
+  // What stood at the end of the scatter, per scene species (before buildings
+  // took their ground: report buildings.plants_removed).
+  std::vector<std::size_t> placedPerSpecies;
   double gridSeconds = 0, collisionSeconds = 0, survivalSeconds = 0;
 };
 

@@ -79,8 +79,8 @@ TEST(Build, reportCarriesTheContractKeys) {
 // starts), in pipeline order.
 TEST(Build, sameSceneGivesByteIdenticalOutputsAndShowsEveryStage) {
   const fs::path again = test::freshDir("build_b") / "haifa";
-  const auto r =
-      test::runMacchia({"build", test::sampleScene().string(), "-o", again.string(), "--no-cache"});
+  const auto r = test::runMacchia({"build", test::sampleScene().string(), "-o", again.string(),
+                                   "--no-cache", "--inventory", "csv,geojson"}); // as the fixture
   ASSERT_EQ(r.exitCode, 0) << r.err;
   std::size_t at = 0;
   for (const char* stage :

@@ -387,7 +387,7 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
 
   const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
   std::map<std::string, std::size_t> glbCount;
-  std::size_t grass = 0;
+  std::size_t grass = 0, buildings = 0;
   for (const auto& n : model.nodes) {
     const auto ext = n.extensions.find("EXT_mesh_gpu_instancing");
     if (ext == n.extensions.end()) continue;
@@ -398,6 +398,10 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
               acc.count);
     EXPECT_EQ(model.accessors.at(std::size_t(attrs.Get("SCALE").GetNumberAsInt())).count,
               acc.count);
+    if (n.extras.Has("town")) { // the buildings: boxes by wall colour, tiled roofs
+      if (n.extras.Get("town").Get<std::string>() == "walls") buildings += acc.count;
+      continue;
+    }
     const std::string species = n.extras.Get("species").Get<std::string>();
     if (n.extras.Has("subset_every")) {
       grass += acc.count;
@@ -416,6 +420,10 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
     EXPECT_TRUE(found) << species;
   }
   EXPECT_EQ(glbCount, csvCount);
+  // Every building of the town, once.
+  EXPECT_EQ(buildings, j["buildings"]["count"].get<std::size_t>());
+  EXPECT_EQ(buildings, j["export"]["building_instances"].get<std::size_t>());
+  EXPECT_GT(buildings, 100u);
   std::size_t plants = 0;
   for (const auto& [name, n] : csvCount)
     plants += n;

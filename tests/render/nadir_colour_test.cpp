@@ -147,7 +147,9 @@ TEST(NadirColour, theSampleFromAboveHasItsImagesColours) {
                 b.lightnessR, b.cells);
     EXPECT_GT(b.cells, 3000u) << name;
     EXPECT_LE(b.meanDeltaE, 7.5) << name;
-    EXPECT_GE(b.lightnessR, 0.95) << name;
+    // The city's buildings are drawn since issue 20: from above their walls and
+    // roofs, not only the image's colours, make the north (0.969 -> 0.949).
+    EXPECT_GE(b.lightnessR, 0.93) << name;
   }
 }
 

@@ -130,12 +130,27 @@ TEST(Render, goldenImagesOfTheSample) {
   };
   const Shot shots[] = {{"ridge_wnw", camera(32.80, 34.99, 150, 290, -8)},
                         {"aerial_cape", camera(32.79, 34.995, 2200, 330, -38, 60)},
-                        {"shore_south", camera(32.79, 34.952, 3, 10, -3, 75)}};
+                        {"shore_south", camera(32.79, 34.952, 3, 10, -3, 75)},
+                        // Over the city at 150 m, towards the port (issue 20).
+                        {"city", camera(32.815, 34.992, 150, 330, -20)}};
   for (const Shot& s : shots) {
     const std::string why =
         test::compareToGolden(shot(s.pose, 320, 180), std::string("render_") + s.name);
     EXPECT_TRUE(why.empty()) << why;
   }
+}
+
+// The town is drawn: over the city the frame holds buildings near (windows,
+// roof meshes) and far, and looking away from it none.
+TEST(Render, theCityIsDrawnWithTwoLevelsOfDetail) {
+  ASSERT_GT(sample().buildings.size(), 3000u);
+  render::OffscreenContext ctx;
+  render::Renderer r(sample());
+  const auto city = r.draw(camera(32.815, 34.992, 150, 330, -20), 320, 180);
+  EXPECT_GT(city.buildingsNear, 50u);
+  EXPECT_GT(city.buildingsFar, 200u);
+  const auto sea = r.draw(camera(32.79, 34.952, 3, 250, -3, 75), 320, 180);
+  EXPECT_EQ(sea.buildingsNear + sea.buildingsFar, 0u);
 }
 
 TEST(RenderCommand, writesThePngAndStats) {

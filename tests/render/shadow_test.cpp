@@ -18,12 +18,14 @@ const bundle::SceneBundle& sample() {
 }
 } // namespace
 
-// Looking straight down on the maquis with the sun low in the west: with the
+// Looking straight down on scattered shrubs (grassland in the south-west, a
+// tenth of it under crowns: in the maquis's thicket a shadow falls on a
+// neighbour's crown either way) with the sun low in the west: with the
 // plants' shadows the frame is darker, never lighter, and what darkens lies
-// east of the plants (the darkened pixels' centre is east of the plants').
+// east of the plants.
 TEST(PlantShadows, takeLightAwayOnTheSideAwayFromTheSun) {
   bundle::CameraRequest q;
-  q.lat = 32.8070, q.lon = 34.9832, q.aglM = 60, q.headingDeg = 0, q.pitchDeg = -89.9;
+  q.lat = 32.7853, q.lon = 34.9701, q.aglM = 60, q.headingDeg = 0, q.pitchDeg = -89.9;
   q.fovDeg = 60;
   const bundle::CameraPose pose = bundle::resolveCamera(sample(), q);
   render::Lighting light = render::sceneLighting(sample());

@@ -160,7 +160,7 @@ TEST(Survival, growsSameSpeciesGrovesWhereCollisionScatteringMixes) {
   CollisionSettings sparse;
   sparse.densityScale = 0.1;
   const auto start = scatterHighCover(f.field, species, {0, 1}, regions, sparse, 22);
-  const auto capacity = regionTargets(f.field, species, {0, 1}, regions, 1.0);
+  const auto capacity = speciesTargets(f.field, species, {0, 1}, regions, {});
   const auto grown = simulateSurvival(f.field, species, start, regions, capacity, {25}, 23);
   expectNoOverlap(grown);
   // At the same density (within 15 %).
@@ -168,6 +168,47 @@ TEST(Survival, growsSameSpeciesGrovesWhereCollisionScatteringMixes) {
   const double mixed = sameSpeciesNeighbourShare(random), groves = sameSpeciesNeighbourShare(grown);
   EXPECT_NEAR(mixed, 0.5, 0.06);
   EXPECT_GT(groves, mixed + 0.2) << "random " << mixed << ", survival " << groves;
+}
+
+TEST(HighCover, aSparseSpeciesKeepsItsWholeTargetAcrossRegions) {
+  // 0.5 plants/ha on 10.8 ha of land: a region of 0.41 ha holds 0.2 of one,
+  // which rounding region by region would make none.
+  Field f({1.0f});
+  const RegionGrid regions = RegionGrid::over(f.dem, 64);
+  const SpeciesTargets t = speciesTargets(f.field, {shrub(1.0, 0.5)}, {0}, regions, {});
+  ASSERT_EQ(t.speciesTotals().size(), 1u);
+  EXPECT_NEAR(double(t.speciesTotals()[0]), 0.5 * 10.8, 1.0);
+  std::size_t regionsWithOne = 0;
+  for (std::size_t n : t.regionTotals())
+    regionsWithOne += n > 0;
+  EXPECT_EQ(regionsWithOne, t.speciesTotals()[0]); // one here, one there: never two in a region
+}
+
+TEST(Survival, endsAtEachSpeciesDensityFromASparseStart) {
+  // density_per_ha is the density at the end: each species within 10 % of
+  // what its weights ask for, from 30 % of it (rocks, which never seed, from
+  // all of it).
+  Field f({1.0f, 0.8f, 1.0f}, false);
+  SpeciesDef rock = shrub(0.8, 25);
+  rock.kind = SpeciesKind::Rock;
+  const std::vector<SpeciesDef> species{shrub(0.8, 300), shrub(1.5, 60), rock};
+  const RegionGrid regions = RegionGrid::over(f.dem, 64);
+  CollisionSettings sparse;
+  sparse.densityScale = 0.3;
+  auto start = scatterHighCover(f.field, species, {2}, regions, {}, 4);
+  const auto living = scatterHighCover(f.field, species, {0, 1}, regions, sparse, 5);
+  start.insert(start.end(), living.begin(), living.end());
+  const SpeciesTargets want = speciesTargets(f.field, species, {0, 1, 2}, regions, {});
+  const auto grown = simulateSurvival(f.field, species, start, regions, want, {12}, 6);
+  expectNoOverlap(grown);
+  std::vector<std::size_t> n(3, 0);
+  for (const auto& p : grown)
+    ++n[p.species];
+  const auto expected = want.speciesTotals();
+  EXPECT_NEAR(double(expected[0]), 300 * 12.0, 12.0);
+  EXPECT_NEAR(double(expected[1]), 0.8 * 60 * 12.0, 12.0);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_NEAR(double(n[k]), double(expected[k]), 0.1 * double(expected[k])) << "species " << k;
 }
 
 TEST(Survival, theOldDieAndRocksStay) {
@@ -178,13 +219,14 @@ TEST(Survival, theOldDieAndRocksStay) {
   SpeciesDef rock = shrub(1.0, 20);
   rock.kind = SpeciesKind::Rock;
   const RegionGrid regions = RegionGrid::over(f.dem, 64);
-  const auto start = scatterHighCover(f.field, {annual, rock}, {0, 1}, regions, {}, 1);
-  std::size_t rocks = 0;
-  for (const auto& p : start)
-    rocks += p.species == 1;
+  // As the stage does: the rocks first, alone, then the rest.
+  auto start = scatterHighCover(f.field, {annual, rock}, {1}, regions, {}, 1);
+  const std::size_t rocks = start.size();
+  const auto annuals = scatterHighCover(f.field, {annual, rock}, {0}, regions, {}, 2);
+  start.insert(start.end(), annuals.begin(), annuals.end());
   const auto after =
       simulateSurvival(f.field, {annual, rock}, start, regions,
-                       regionTargets(f.field, {annual, rock}, {0, 1}, regions, 1.0), {4}, 2);
+                       speciesTargets(f.field, {annual, rock}, {0, 1}, regions, {}), {4}, 2);
   EXPECT_EQ(after.size(), rocks);
   for (const auto& p : after)
     EXPECT_EQ(p.species, 1);
@@ -198,7 +240,7 @@ TEST(Scatter, sameSeedSamePlantsWithOneAndTwoThreads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     auto plants = scatterHighCover(f.field, species, {0, 1}, regions, {}, 77);
     plants = simulateSurvival(f.field, species, plants, regions,
-                              regionTargets(f.field, species, {0, 1}, regions, 1.0), {6}, 78);
+                              speciesTargets(f.field, species, {0, 1}, regions, {}), {6}, 78);
     const GrassField g = scatterGrass(f.field, {2}, regions, {1.5, 1.0}, 79);
     std::string bytes(reinterpret_cast<const char*>(plants.data()), plants.size() * sizeof(Plant));
     for (const auto& r : g.perRegion)

@@ -64,11 +64,12 @@ TEST(Walk, scriptedWalkOf100MetresKeepsEyeHeightAndStaysOutOfTheSea) {
     c.update(in, 1.0 / 30.0);
     walked += glm::length(glm::dvec2(c.pose().position - before));
     const auto& p = c.pose().position;
-    // Eye height, or over a bush on the way (at most 1.5 m more); never in a plant.
+    // Eye height, or over the thicket on the way (at most 3.5 m more); never in a plant.
     ASSERT_GE(p.z - c.groundAt(p.x, p.y), 1.7 - 1e-9);
-    ASSERT_LE(p.z - c.groundAt(p.x, p.y), 1.7 + 1.5 + 1e-6);
+    ASSERT_LE(p.z - c.groundAt(p.x, p.y), 1.7 + bundle::kWalkOverBushesM + 1e-6);
     lifted = std::max(lifted, p.z - c.groundAt(p.x, p.y) - 1.7);
-    ASSERT_TRUE(bundle::clearOfPlants(sample(), p).note.empty()) << i;
+    ASSERT_TRUE(bundle::clearOfPlants(sample(), p, 0.3, bundle::kWalkOverBushesM).note.empty())
+        << i;
     ASSERT_FALSE(c.inSea(p.x, p.y));
   }
   EXPECT_GE(walked, 100.0);
@@ -105,7 +106,8 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
     const auto& p = app.camera().pose().position;
     walked += glm::length(glm::dvec2(p - before));
     ASSERT_GE(p.z - app.camera().groundAt(p.x, p.y), 1.7 - 1e-9) << "frame " << frames;
-    ASSERT_LE(p.z - app.camera().groundAt(p.x, p.y), 1.7 + 1.5 + 1e-6) << "frame " << frames;
+    ASSERT_LE(p.z - app.camera().groundAt(p.x, p.y), 1.7 + bundle::kWalkOverBushesM + 1e-6)
+        << "frame " << frames;
     ASSERT_FALSE(app.camera().inSea(p.x, p.y));
   }
   EXPECT_GE(walked, 100.0);

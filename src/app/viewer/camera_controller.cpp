@@ -59,8 +59,9 @@ void CameraController::update(const InputState& in, double dt) {
   if (walk_) {
     if (inSea(next.x, next.y)) return; // no wading into the sea: the step is refused
     next.z = groundAt(next.x, next.y) + eyeHeightM;
-    // Over a bush, round a tall one: the eye never walks into a plant.
-    next = clearOfPlants(*scene_, next).position;
+    // Over the maquis (a thicket's bushes up to 3.5 m over the eye), round the
+    // trees: the eye never walks into a plant, and a thicket does not stop it.
+    next = clearOfPlants(*scene_, next, 0.3, bundle::kWalkOverBushesM).position;
   } else {
     next.z = std::max(next.z, groundAt(next.x, next.y) + 0.5);
   }

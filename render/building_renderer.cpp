@@ -1,0 +1,166 @@
+#include "render/building_renderer.hpp"
+
+#include "geo/colour_space.hpp"
+#include "render/gl_util.hpp"
+#include "render/shader_sources.hpp"
+
+#include <array>
+#include <cmath>
+#include <glm/gtc/type_ptr.hpp>
+#include <string>
+
+namespace macchia::render {
+
+namespace {
+// Position, normal: 6 floats a vertex.
+void face(std::vector<float>& v, std::vector<std::uint32_t>& idx, const std::vector<glm::vec3>& pts,
+          const glm::vec3& inside) {
+  glm::vec3 n = glm::normalize(glm::cross(pts[1] - pts[0], pts[2] - pts[0]));
+  std::vector<glm::vec3> q = pts;
+  glm::vec3 centre(0);
+  for (const auto& p : q)
+    centre += p / float(q.size());
+  if (glm::dot(n, centre - inside) < 0) { // counter-clockwise from outside
+    std::reverse(q.begin(), q.end());
+    n = -n;
+  }
+  const auto base = std::uint32_t(v.size() / 6);
+  for (const auto& p : q)
+    v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+  for (std::uint32_t k = 1; k + 1 < q.size(); ++k)
+    idx.insert(idx.end(), {base, base + k, base + k + 1});
+}
+
+// x, y from -0.5 to 0.5, z from 0 to 1.
+MeshGpu unitBox() {
+  std::vector<float> v;
+  std::vector<std::uint32_t> idx;
+  const glm::vec3 in(0, 0, 0.5f);
+  const float a = 0.5f;
+  face(v, idx, {{-a, -a, 1}, {a, -a, 1}, {a, a, 1}, {-a, a, 1}}, in);
+  face(v, idx, {{-a, -a, 0}, {a, -a, 0}, {a, a, 0}, {-a, a, 0}}, in);
+  face(v, idx, {{a, -a, 0}, {a, a, 0}, {a, a, 1}, {a, -a, 1}}, in);
+  face(v, idx, {{-a, -a, 0}, {-a, a, 0}, {-a, a, 1}, {-a, -a, 1}}, in);
+  face(v, idx, {{-a, a, 0}, {a, a, 0}, {a, a, 1}, {-a, a, 1}}, in);
+  face(v, idx, {{-a, -a, 0}, {a, -a, 0}, {a, -a, 1}, {-a, -a, 1}}, in);
+  return uploadMesh(v, idx, {3, 3});
+}
+
+// Eaves at z 0 round the unit footprint, the ridge at z 1 along x.
+MeshGpu unitHipRoof() {
+  std::vector<float> v;
+  std::vector<std::uint32_t> idx;
+  const glm::vec3 in(0, 0, 0.3f), e0(-0.5f, -0.5f, 0), e1(0.5f, -0.5f, 0), e2(0.5f, 0.5f, 0),
+      e3(-0.5f, 0.5f, 0), r0(-0.25f, 0, 1), r1(0.25f, 0, 1);
+  face(v, idx, {e0, e1, r1, r0}, in);
+  face(v, idx, {e2, e3, r0, r1}, in);
+  face(v, idx, {e1, e2, r1}, in);
+  face(v, idx, {e3, e0, r0}, in);
+  return uploadMesh(v, idx, {3, 3});
+}
+
+glm::vec3 linear(const std::array<std::uint8_t, 3>& c) {
+  return {geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]), geo::srgb8ToLinear(c[2])};
+}
+} // namespace
+
+struct BuildingRenderer::Gpu {
+  GlObject prog;
+  MeshGpu box, roof;
+  GlObject instances;
+};
+
+BuildingRenderer::BuildingRenderer(const std::vector<town::Building>& buildings)
+    : gpu_(std::make_unique<Gpu>())
+    , buildings_(buildings) {
+  const std::string head = std::string("#version 420 core\n") + shaders::kCommon;
+  gpu_->prog = makeProgram("building", (head + shaders::kBuildingVert).c_str(),
+                           (head + shaders::kBuildingFrag).c_str());
+  gpu_->box = unitBox();
+  gpu_->roof = unitHipRoof();
+  gpu_->instances = makeBuffer();
+  for (const MeshGpu* m : {&gpu_->box, &gpu_->roof}) {
+    glBindVertexArray(m->vao.id());
+    glBindBuffer(GL_ARRAY_BUFFER, gpu_->instances.id());
+    for (int k = 0; k < 3; ++k) {
+      glEnableVertexAttribArray(GLuint(3 + k));
+      glVertexAttribPointer(GLuint(3 + k), 4, GL_FLOAT, GL_FALSE, 48,
+                            reinterpret_cast<void*>(std::uintptr_t(16 * k)));
+      glVertexAttribDivisor(GLuint(3 + k), 1);
+    }
+  }
+  glBindVertexArray(0);
+}
+
+BuildingRenderer::~BuildingRenderer() = default;
+
+BuildingStats BuildingRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
+                                     const std::function<void(unsigned)>& common,
+                                     unsigned colourMap) {
+  BuildingStats st;
+  if (buildings_.empty()) return st;
+  // Instances: near boxes, near tiled roofs, far boxes (their tops in the roof's colour).
+  std::vector<float> nearBox, nearRoof, farFlat, farTiled;
+  const glm::dmat4 m = glm::transpose(vp);
+  const glm::dvec4 planes[5] = {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] - m[2]};
+  std::array<glm::vec3, town::kWallColours.size()> walls;
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    walls[k] = linear(town::kWallColours[k]);
+  for (const town::Building& b : buildings_) {
+    const glm::dvec3 c(b.x, b.y, 0.5 * (b.baseM + b.eavesM));
+    const double r =
+        0.5 * std::hypot(double(b.widthM), double(b.depthM), double(b.eavesM - b.baseM)) + 1;
+    bool visible = true;
+    for (const auto& pl : planes)
+      if (pl.x * c.x + pl.y * c.y + pl.z * c.z + pl.w < -r * glm::length(glm::dvec3(pl)))
+        visible = false;
+    if (!visible) continue;
+    const bool near = glm::length(c - cam) < kNearM;
+    const glm::vec3& w = walls[b.wall];
+    const float look = float(b.storeys) + 0.01f * float(b.storeyDm) / 1.0f;
+    const float inst[12] = {b.x,      b.y,      b.baseM,      b.eavesM,
+                            b.widthM, b.depthM, b.headingRad, float(b.ridgeM()),
+                            w.r,      w.g,      w.b,          look};
+    const bool tiled = b.roof == town::Roof::Tiled;
+    auto& box = near ? nearBox : (tiled ? farTiled : farFlat);
+    box.insert(box.end(), inst, inst + 12);
+    if (near && tiled) nearRoof.insert(nearRoof.end(), inst, inst + 12);
+    ++(near ? st.near : st.far);
+  }
+  std::vector<float> all;
+  const std::size_t nb = nearBox.size() / 12, nr = nearRoof.size() / 12, ff = farFlat.size() / 12,
+                    ft = farTiled.size() / 12;
+  all.reserve(nearBox.size() + nearRoof.size() + farFlat.size() + farTiled.size());
+  for (const auto* v : {&nearBox, &nearRoof, &farFlat, &farTiled})
+    all.insert(all.end(), v->begin(), v->end());
+  if (all.empty()) return st;
+  glBindBuffer(GL_ARRAY_BUFFER, gpu_->instances.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * sizeof(float)), all.data(), GL_STREAM_DRAW);
+  const GLuint p = gpu_->prog.id();
+  common(p);
+  glUniformMatrix4fv(uniform(p, "uViewProj"), 1, GL_FALSE, glm::value_ptr(glm::mat4(vp)));
+  const glm::vec3 tiles = linear(town::kTerracotta), terrace = linear(town::kTerrace);
+  glUniform3fv(uniform(p, "uTiles"), 1, glm::value_ptr(tiles));
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, colourMap);
+  glUniform1i(uniform(p, "uColourMap"), 2);
+  glEnable(GL_CULL_FACE);
+  auto drawRange = [&](const MeshGpu& mesh, std::size_t first, std::size_t count, bool roof,
+                       bool detail, const glm::vec3& top) {
+    if (count == 0) return;
+    glUniform1f(uniform(p, "uRoof"), roof ? 1.0f : 0.0f);
+    glUniform1f(uniform(p, "uDetail"), detail ? 1.0f : 0.0f);
+    glUniform3fv(uniform(p, "uRoofTop"), 1, glm::value_ptr(top));
+    glBindVertexArray(mesh.vao.id());
+    glDrawElementsInstancedBaseInstance(GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT, nullptr,
+                                        GLsizei(count), GLuint(first));
+  };
+  drawRange(gpu_->box, 0, nb, false, true, terrace);
+  drawRange(gpu_->roof, nb, nr, true, true, tiles);
+  drawRange(gpu_->box, nb + nr, ff, false, false, terrace);
+  drawRange(gpu_->box, nb + nr + ff, ft, false, false, tiles);
+  glBindVertexArray(0);
+  return st;
+}
+
+} // namespace macchia::render
