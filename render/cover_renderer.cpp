@@ -300,8 +300,10 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
         const double reach = c.radiusM + std::max(p.radiusM, p.heightM) + 30.0;
         if (glm::length(at - c.centre) > reach) continue;
         const LodChoice ch = chooseLod(glm::length(at - cam), p.heightM, levels, settings);
-        // Plants drawn as billboards are too far for their shadows to show.
-        if (ch.lodA < 0 || ch.lodA > 2) continue;
+        // Plants drawn at the coarsest mesh or as billboards are too far for
+        // their shadows to show (a 2 m shrub past 80 m, a 12 m pine past
+        // 480 m): in a thicket they would be tens of thousands of casters.
+        if (ch.lodA < 0 || ch.lodA > 1) continue;
         auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
         auto& v = inst[std::size_t(gs.layer)][std::size_t(ch.lodA)];
         const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);

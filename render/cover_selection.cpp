@@ -12,11 +12,11 @@ float grassFade(double d, const CoverSettings& s) {
 
 LodChoice chooseLod(double d, double h, int levels, const CoverSettings& s) {
   LodChoice c;
-  if (d > s.maxDistanceM) return c;
+  const double far = std::min(s.maxDistanceM, s.billboardPerHeight * std::max(h, 0.5));
+  if (d > far) return c;
   for (int k = 0; k < levels; ++k) {
-    const double limit = k < levels - 1
-                             ? s.lodDistance[std::size_t(std::min(k, 2))] * std::max(h, 0.5)
-                             : s.maxDistanceM;
+    const double limit =
+        k < levels - 1 ? s.lodDistance[std::size_t(std::min(k, 2))] * std::max(h, 0.5) : far;
     if (k == levels - 1 || d < limit) {
       c.lodA = k;
       c.fadeA = 1.0f;
@@ -27,9 +27,8 @@ LodChoice chooseLod(double d, double h, int levels, const CoverSettings& s) {
         c.lodB = k + 1;
         c.fadeB = t;
       }
-      if (k == levels - 1 &&
-          d > s.maxDistanceM * (1 - s.crossFade)) // the billboard fades out at the far end
-        c.fadeA = float((s.maxDistanceM - d) / (s.crossFade * s.maxDistanceM));
+      if (k == levels - 1 && d > far * (1 - s.crossFade)) // the billboard fades out at the far end
+        c.fadeA = float((far - d) / (s.crossFade * far));
       return c;
     }
   }

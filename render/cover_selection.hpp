@@ -13,8 +13,13 @@ struct CoverSettings {
   double grassFadeM = 35;      // the band before D over which billboards fade out (dithered)
   // High cover: LOD k is drawn out to lodDistance[k] x the plant's height; the
   // last is the billboard; nothing beyond maxDistanceM.
-  std::array<double, 3> lodDistance{{12.0, 40.0, 130.0}};
+  std::array<double, 3> lodDistance{{12.0, 40.0, 80.0}};
   double maxDistanceM = 3000;
+  // ... and nothing beyond this x its height: a 2 m shrub ends at 500 m (4 px
+  // at 1280 px over 60 degrees), a 12 m pine at 3 km. Past it the terrain's
+  // colour map, the image's own, shows the canopy: a thicket's hundreds of
+  // thousands of distant shrubs are not drawn one by one.
+  double billboardPerHeight = 250;
   double crossFade = 0.15; // the cross-fade band, a share of each LOD distance
 };
 

@@ -180,7 +180,7 @@ struct ScatterSettings {
   // (gardens, street trees); on water it keeps none. Applies in the coastal
   // band too, where the other class factors count as 1.
   double gardenShare = 0.1;
-  std::size_t maxPlants = 5'000'000;
+  std::size_t maxPlants = 20'000'000;
   std::vector<SpeciesSpec> species;
 };
 using ScatterOptions = ScatterSettings;

@@ -58,9 +58,15 @@ TEST(CoverSelection, lodFallsWithDistanceAndBothLodsDrawInTheCrossFadeBand) {
   CoverSettings s;
   int prev = 0, bands = 0;
   const double h = 5.0;
-  for (double d = 0; d < s.maxDistanceM + 100; d += 1.0) {
+  // The last a plant is drawn: 250 x its height, 3 km at most.
+  const double far = std::min(s.maxDistanceM, s.billboardPerHeight * h);
+  EXPECT_EQ(far, 1250.0);
+  EXPECT_EQ(chooseLod(2000, 20.0, 4, s).lodA, 3);  // a 20 m tree at 2 km
+  EXPECT_EQ(chooseLod(2000, 2.0, 4, s).lodA, -1);  // a 2 m shrub: gone past 500 m
+  EXPECT_EQ(chooseLod(3100, 20.0, 4, s).lodA, -1); // nothing past 3 km
+  for (double d = 0; d < far + 100; d += 1.0) {
     const LodChoice c = chooseLod(d, h, 4, s);
-    if (d > s.maxDistanceM) {
+    if (d > far) {
       EXPECT_EQ(c.lodA, -1);
       continue;
     }
