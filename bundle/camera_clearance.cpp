@@ -113,6 +113,24 @@ Clearance clearOfPlants(const SceneBundle& s, const glm::dvec3& eye, double marg
     p.x = to.x, p.y = to.y;
     p.z = s.surface().groundM(p.x, p.y) + agl + out.liftedM;
   }
+  // Out of a building: to the nearest side of its footprint, at the same
+  // height over the ground (a street, a yard).
+  for (const town::Building& b : s.buildings) {
+    if (!b.near(p.x, p.y, margin) || p.z > b.eavesM + b.ridgeM() + margin) continue;
+    const double c = std::cos(b.headingRad), sn = std::sin(b.headingRad);
+    const double u = c * (p.x - b.x) + sn * (p.y - b.y), v = -sn * (p.x - b.x) + c * (p.y - b.y);
+    const double hw = 0.5 * b.widthM + margin + 1e-3, hd = 0.5 * b.depthM + margin + 1e-3;
+    double nu = u, nv = v;
+    if (hw - std::abs(u) < hd - std::abs(v))
+      nu = u < 0 ? -hw : hw;
+    else
+      nv = v < 0 ? -hd : hd;
+    const glm::dvec2 to(b.x + c * nu - sn * nv, b.y + sn * nu + c * nv);
+    if (!s.grid.contains(to.x, to.y)) break;
+    if (what.empty()) what = "building";
+    p.x = to.x, p.y = to.y;
+    p.z = s.surface().groundM(p.x, p.y) + agl + out.liftedM;
+  }
   out.position = p;
   out.movedM = std::hypot(p.x - eye.x, p.y - eye.y);
   if (out.movedM > 0 || out.liftedM > 0) {

@@ -18,7 +18,8 @@ struct Clearance {
   std::string note;         // what was done, for the output; empty if nothing
 };
 
-// The eye pushed out of every plant that holds it, `marginM` clear: out of a
+// The eye pushed out of every plant that holds it, then out of any building
+// (to the nearest side of its footprint), `marginM` clear: out of a
 // bush by lifting it over the top when that is at most `maxLiftM` in all, else
 // (and out of trees) sideways, away from the plant's axis, keeping its height
 // above the ground. Reads the plants near the eye (the paged cover or the

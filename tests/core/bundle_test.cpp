@@ -149,3 +149,20 @@ TEST(CameraClearance, theEyeLeavesBushesAndCrownsAndSaysSo) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find("camera: kept out of a"), std::string::npos) << r.err;
 }
+
+// An eye inside a building steps out to the nearest side of its footprint
+// (a street or a yard), at the same height over the ground.
+TEST(CameraClearance, theEyeLeavesABuildingForTheStreet) {
+  const bundle::SceneBundle b = bundle::openBundle(test::sampleBundle());
+  ASSERT_GT(b.buildings.size(), 1000u);
+  const town::Building& h = b.buildings[b.buildings.size() / 2];
+  const double ground = b.surface().groundM(h.x, h.y);
+  const bundle::Clearance c = bundle::clearOfPlants(b, {h.x, h.y, ground + 1.7});
+  EXPECT_FALSE(h.near(c.position.x, c.position.y, 0.29)) << c.note;
+  EXPECT_LE(c.movedM, 0.5 * std::max(h.widthM, h.depthM) + 1.0);
+  EXPECT_GE(c.movedM, 0.5 * std::min(h.widthM, h.depthM));
+  EXPECT_NE(c.note.find("camera: kept out of a"), std::string::npos) << c.note;
+  // Above the roof it stays.
+  const glm::dvec3 over(h.x, h.y, h.eavesM + h.ridgeM() + 5);
+  EXPECT_EQ(bundle::clearOfPlants(b, over).position, over);
+}
