@@ -120,8 +120,9 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
 
 TEST(Walk, aWalkTowardsTheSeaStopsAtTheShore) {
   CameraRequest r;
-  r.lat = 32.80, r.lon = 34.9605, r.aglM = 1.7,
-  r.headingDeg = 270; // the coastal plain, facing the sea
+  // The coastal plain, facing the sea: 200 m of it clear of buildings (walls
+  // stop a walker, as the sea does; the town covers most of this coast).
+  r.lat = 32.80, r.lon = 34.958, r.aglM = 1.7, r.headingDeg = 270;
   CameraController c(sample(), resolveCamera(sample(), r));
   ASSERT_FALSE(c.inSea(c.pose().position.x, c.pose().position.y));
   c.setWalking(true);
