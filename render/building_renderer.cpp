@@ -3,6 +3,7 @@
 #include "geo/colour_space.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
+#include "town/building_meshes.hpp"
 
 #include <array>
 #include <cmath>
@@ -12,51 +13,13 @@
 namespace macchia::render {
 
 namespace {
-// Position, normal: 6 floats a vertex.
-void face(std::vector<float>& v, std::vector<std::uint32_t>& idx, const std::vector<glm::vec3>& pts,
-          const glm::vec3& inside) {
-  glm::vec3 n = glm::normalize(glm::cross(pts[1] - pts[0], pts[2] - pts[0]));
-  std::vector<glm::vec3> q = pts;
-  glm::vec3 centre(0);
-  for (const auto& p : q)
-    centre += p / float(q.size());
-  if (glm::dot(n, centre - inside) < 0) { // counter-clockwise from outside
-    std::reverse(q.begin(), q.end());
-    n = -n;
-  }
-  const auto base = std::uint32_t(v.size() / 6);
-  for (const auto& p : q)
-    v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
-  for (std::uint32_t k = 1; k + 1 < q.size(); ++k)
-    idx.insert(idx.end(), {base, base + k, base + k + 1});
-}
-
-// x, y from -0.5 to 0.5, z from 0 to 1.
-MeshGpu unitBox() {
+// Position and normal interleaved: 6 floats a vertex.
+MeshGpu upload(const town::UnitMesh& m) {
   std::vector<float> v;
-  std::vector<std::uint32_t> idx;
-  const glm::vec3 in(0, 0, 0.5f);
-  const float a = 0.5f;
-  face(v, idx, {{-a, -a, 1}, {a, -a, 1}, {a, a, 1}, {-a, a, 1}}, in);
-  face(v, idx, {{-a, -a, 0}, {a, -a, 0}, {a, a, 0}, {-a, a, 0}}, in);
-  face(v, idx, {{a, -a, 0}, {a, a, 0}, {a, a, 1}, {a, -a, 1}}, in);
-  face(v, idx, {{-a, -a, 0}, {-a, a, 0}, {-a, a, 1}, {-a, -a, 1}}, in);
-  face(v, idx, {{-a, a, 0}, {a, a, 0}, {a, a, 1}, {-a, a, 1}}, in);
-  face(v, idx, {{-a, -a, 0}, {a, -a, 0}, {a, -a, 1}, {-a, -a, 1}}, in);
-  return uploadMesh(v, idx, {3, 3});
-}
-
-// Eaves at z 0 round the unit footprint, the ridge at z 1 along x.
-MeshGpu unitHipRoof() {
-  std::vector<float> v;
-  std::vector<std::uint32_t> idx;
-  const glm::vec3 in(0, 0, 0.3f), e0(-0.5f, -0.5f, 0), e1(0.5f, -0.5f, 0), e2(0.5f, 0.5f, 0),
-      e3(-0.5f, 0.5f, 0), r0(-0.25f, 0, 1), r1(0.25f, 0, 1);
-  face(v, idx, {e0, e1, r1, r0}, in);
-  face(v, idx, {e2, e3, r0, r1}, in);
-  face(v, idx, {e1, e2, r1}, in);
-  face(v, idx, {e3, e0, r0}, in);
-  return uploadMesh(v, idx, {3, 3});
+  for (std::size_t k = 0; k < m.positions.size(); ++k)
+    v.insert(v.end(), {m.positions[k][0], m.positions[k][1], m.positions[k][2], m.normals[k][0],
+                       m.normals[k][1], m.normals[k][2]});
+  return uploadMesh(v, m.indices, {3, 3});
 }
 
 glm::vec3 linear(const std::array<std::uint8_t, 3>& c) {
@@ -76,8 +39,8 @@ BuildingRenderer::BuildingRenderer(const std::vector<town::Building>& buildings)
   const std::string head = std::string("#version 420 core\n") + shaders::kCommon;
   gpu_->prog = makeProgram("building", (head + shaders::kBuildingVert).c_str(),
                            (head + shaders::kBuildingFrag).c_str());
-  gpu_->box = unitBox();
-  gpu_->roof = unitHipRoof();
+  gpu_->box = upload(town::unitBox());
+  gpu_->roof = upload(town::unitHipRoof());
   gpu_->instances = makeBuffer();
   for (const MeshGpu* m : {&gpu_->box, &gpu_->roof}) {
     glBindVertexArray(m->vao.id());
@@ -117,7 +80,7 @@ BuildingStats BuildingRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp
     if (!visible) continue;
     const bool near = glm::length(c - cam) < kNearM;
     const glm::vec3& w = walls[b.wall];
-    const float look = float(b.storeys) + 0.01f * float(b.storeyDm) / 1.0f;
+    const float look = float(b.storeys) + 0.01f * float(b.storeyDm); // building.vert unpacks it
     const float inst[12] = {b.x,      b.y,      b.baseM,      b.eavesM,
                             b.widthM, b.depthM, b.headingRad, float(b.ridgeM()),
                             w.r,      w.g,      w.b,          look};

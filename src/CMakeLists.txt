@@ -66,6 +66,7 @@ add_library(macchia_core STATIC
   scatter/cover_files.cpp
   models/plant_models.cpp
   town/buildings.cpp
+  town/building_meshes.cpp
 )
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core

@@ -4,6 +4,7 @@
 #include "io/image_file.hpp"
 #include "mesh/glb_builder.hpp"
 #include "models/plant_models.hpp"
+#include "town/building_meshes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -77,59 +78,14 @@ json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vecto
            {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
 }
 
-// A unit box in glTF axes: x and z across (-0.5..0.5), y up (0..1); flat
-// faces, outward normals, counter-clockwise from outside.
-void unitBox(std::vector<std::array<float, 3>>& pos, std::vector<std::array<float, 3>>& nrm,
-             std::vector<std::uint32_t>& idx) {
-  for (int axis = 0; axis < 3; ++axis)
-    for (float sign : {1.0f, -1.0f}) {
-      std::array<float, 3> n{0, 0, 0};
-      n[std::size_t(axis)] = sign;
-      // Two axes across the face with t1 x t2 = n: corners counter-clockwise.
-      const std::array<float, 3> t1{n[1], n[2], n[0]};
-      const std::array<float, 3> t2{n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2],
-                                    n[0] * t1[1] - n[1] * t1[0]};
-      const auto base = std::uint32_t(pos.size());
-      for (const auto& [a, c] :
-           std::array<std::array<float, 2>, 4>{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}}) {
-        std::array<float, 3> p;
-        for (std::size_t k = 0; k < 3; ++k)
-          p[k] = 0.5f * (n[k] + a * t1[k] + c * t2[k]);
-        p[1] += 0.5f; // y from 0 to 1
-        pos.push_back(p);
-        nrm.push_back(n);
-      }
-      idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    }
-}
-
-// A unit hip roof over the unit box's top: eaves at y 0, the ridge at y 1
-// along x, from -0.25 to 0.25.
-void unitHipRoof(std::vector<std::array<float, 3>>& pos, std::vector<std::array<float, 3>>& nrm,
-                 std::vector<std::uint32_t>& idx) {
-  const std::array<float, 3> e0{-0.5f, 0, 0.5f}, e1{0.5f, 0, 0.5f}, e2{0.5f, 0, -0.5f},
-      e3{-0.5f, 0, -0.5f}, r0{-0.25f, 1, 0}, r1{0.25f, 1, 0};
-  auto face = [&](std::vector<std::array<float, 3>> pts) {
-    const auto& a = pts[0];
-    const auto& b = pts[1];
-    const auto& c = pts[2];
-    const std::array<float, 3> d1{b[0] - a[0], b[1] - a[1], b[2] - a[2]},
-        d2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    std::array<float, 3> n{d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2],
-                           d1[0] * d2[1] - d1[1] * d2[0]};
-    const float l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (auto& k : n)
-      k /= l;
-    const auto base = std::uint32_t(pos.size());
-    for (const auto& q : pts)
-      pos.push_back(q), nrm.push_back(n);
-    for (std::uint32_t k = 1; k + 1 < pts.size(); ++k)
-      idx.insert(idx.end(), {base, base + k, base + k + 1});
-  };
-  face({e0, e1, r1, r0}); // south slope (+z)
-  face({e2, e3, r0, r1}); // north slope
-  face({e1, e2, r1});     // east hip
-  face({e3, e0, r0});     // west hip
+// A unit building mesh in glTF axes (x east, y up, z south).
+void inGltfAxes(const town::UnitMesh& m, std::vector<std::array<float, 3>>& pos,
+                std::vector<std::array<float, 3>>& nrm, std::vector<std::uint32_t>& idx) {
+  for (std::size_t k = 0; k < m.positions.size(); ++k) {
+    pos.push_back(gl(m.positions[k][0], m.positions[k][1], m.positions[k][2]));
+    nrm.push_back(gl(m.normals[k][0], m.normals[k][1], m.normals[k][2]));
+  }
+  idx = m.indices;
 }
 
 } // namespace
@@ -317,8 +273,8 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     json townChildren = json::array();
     std::vector<std::array<float, 3>> boxPos, boxNrm, roofPos, roofNrm;
     std::vector<std::uint32_t> boxIdx, roofIdx;
-    unitBox(boxPos, boxNrm, boxIdx);
-    unitHipRoof(roofPos, roofNrm, roofIdx);
+    inGltfAxes(town::unitBox(), boxPos, boxNrm, boxIdx);
+    inGltfAxes(town::unitHipRoof(), roofPos, roofNrm, roofIdx);
     const auto linear = [](const std::array<std::uint8_t, 3>& c) {
       return json::array(
           {geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]), geo::srgb8ToLinear(c[2]), 1.0});

@@ -199,6 +199,7 @@ struct TownOptions {
   double storeyM = 3.1;
   double tiledRoofShare = 0.3; // terracotta hip roofs (more on low houses), else flat terraces
   double minOnBuilt = 0.9;     // a footprint's share that must lie on built pixels
+  std::size_t maxBuildings = 2'000'000; // refuse a layout that would hold more
 };
 
 // [mesh].

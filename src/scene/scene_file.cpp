@@ -510,6 +510,10 @@ void readTown(TomlTable& top, Scene& s) {
   t->requireRange("tiled_roof_share", o.tiledRoofShare, 0.0, 1.0);
   o.minOnBuilt = t->number("min_on_built", o.minOnBuilt);
   t->requireRange("min_on_built", o.minOnBuilt, 0.5, 1.0);
+  if (auto m = t->optInteger("max_buildings")) {
+    if (*m < 1 || *m > 50'000'000) t->fail("max_buildings", "expected 1..50000000");
+    o.maxBuildings = std::size_t(*m);
+  }
   t->finish();
 }
 

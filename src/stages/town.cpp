@@ -1,11 +1,13 @@
 #include "stages/town.hpp"
 
+#include "geo/error.hpp"
 #include "scatter/random.hpp"
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -91,7 +93,12 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
             dr = std::max(1, int(std::ceil(g.heightM() / o.districtM)));
   std::vector<std::vector<Candidate>> perDistrict(std::size_t(dc) * std::size_t(dr));
   std::vector<std::array<std::size_t, 2>> counts(perDistrict.size()); // blocks, lots
+  // Buildings laid out so far, over all districts: past town.max_buildings the
+  // layout stops (tiny lots over a whole island would fill the memory).
+  std::atomic<std::size_t> laidOut{0};
+  std::atomic<bool> tooMany{false};
   tbb::parallel_for(0, dc * dr, [&](int d) {
+    if (tooMany) return;
     const double x0 = g.xMinM + (d % dc) * o.districtM, y1 = g.yMaxM - (d / dc) * o.districtM;
     const double x1 = std::min(g.xMaxM(), x0 + o.districtM),
                  y0 = std::max(g.yMinM(), y1 - o.districtM);
@@ -191,6 +198,10 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
             const double tiled = std::min(1.0, o.tiledRoofShare * (storeys <= 2 ? 1.6 : 0.6));
             b.roof = rng.uniform() < tiled ? town::Roof::Tiled : town::Roof::Flat;
             b.wall = std::uint8_t(rng.next() % town::kWallColours.size());
+            if (++laidOut > o.maxBuildings) {
+              tooMany = true;
+              return;
+            }
             mine.push_back({b, onBuilt(b, 8)});
           }
         }
@@ -200,6 +211,10 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
     counts[std::size_t(d)] = {blocks, lots};
   });
 
+  if (tooMany)
+    throw InputError("town: the built land would hold more than town.max_buildings = " +
+                     std::to_string(o.maxBuildings) +
+                     " buildings; widen town.lot_width_m or town.block_m, or raise the limit");
   // Across district borders grids of different headings meet: the first
   // building placed keeps its ground (districts in order, so it is the same one
   // on any run).

@@ -110,7 +110,19 @@ TEST(Town, blocksOfBuildingsCoverAShareOfTheBuiltLandAndStayOnIt) {
                         t.buildings.size() * sizeof(town::Building)),
             0);
   o.seed = 8;
-  EXPECT_NE(layOutTown(o, land.dem, land.classes, land.sea).buildings.size(), 0u);
+  const Town other = layOutTown(o, land.dem, land.classes, land.sea);
+  ASSERT_GT(other.buildings.size(), 500u);
+  EXPECT_TRUE(other.buildings.size() != t.buildings.size() ||
+              std::memcmp(other.buildings.data(), t.buildings.data(),
+                          t.buildings.size() * sizeof(town::Building)) != 0);
+  // A layout past town.max_buildings is refused, naming the key.
+  o.maxBuildings = 100;
+  try {
+    layOutTown(o, land.dem, land.classes, land.sea);
+    ADD_FAILURE() << "no error past max_buildings";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("town.max_buildings"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Town, buildingsFileRoundTripsAndBrokenFilesAreClearErrors) {
@@ -187,4 +199,17 @@ TEST(SampleTown, buildingsCoverTheBuiltLandAndNoPlantStandsInOne) {
   EXPECT_EQ(wkbFlatten(f->GetGeometryRef()->getGeometryType()), wkbPolygon);
   EXPECT_GE(f->GetFieldAsInteger("storeys"), 1);
   GDALClose(ds);
+}
+
+TEST(Town, outOfRangeKeysAreClearErrors) {
+  for (const auto& [toml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"[town]\nmax_buildings = 0\n", "max_buildings"},
+           {"[town]\nstorey_weights = [0, 0, 0, 0, 0, 0]\n", "storey_weights"},
+           {"[town]\nblock_m = [5, 40]\n", "block_m"},
+           {"[town]\nlot_width_m = [20, 10]\n", "lot_width_m"},
+           {"[town]\nstreet_m = nan\n", "street_m"},
+           {"[town]\nroofs = 3\n", "roofs"}}) {
+    const std::string e = test::sceneErrorOnSampleDem(toml, "town_keys");
+    EXPECT_NE(e.find(key), std::string::npos) << toml << " -> " << e;
+  }
 }
