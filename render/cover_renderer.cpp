@@ -2,6 +2,7 @@
 
 #include "geo/noise.hpp"
 #include "models/plant_models.hpp"
+#include "models/plant_textures.hpp"
 #include "render/gl_util.hpp"
 #include "render/region_pager.hpp"
 #include "render/shader_sources.hpp"
@@ -21,7 +22,7 @@ std::string src(const char* body) {
 }
 std::string fragSrc(const char* body) {
   return std::string("#version 420 core\n") + shaders::kCommon + shaders::kCover_common +
-         shaders::kDither + body;
+         shaders::kDither + shaders::kLeaf_coverage + body;
 }
 constexpr int kImpostor = 128;
 
@@ -51,6 +52,11 @@ std::array<float, 2> plantScale(double heightM, double crownM, double modelHeigh
   const double scale = std::max(0.05, heightM / modelHeightM);
   const double wide = crownM > 0 ? std::clamp(crownM / modelCrownM / scale, 0.25, 4.0) : 1.0;
   return {float(scale), float(wide)};
+}
+
+// The model variant a plant is drawn with: from its rotation, as the exports pick it.
+int variantOf(const scatter::PlacedPlant& p) {
+  return models::variantOf(int(std::lround(p.rotationDeg * 256.0 / 360.0)));
 }
 
 // A vertex array with the unit quad as attribute 0, left bound (billboards and
@@ -85,17 +91,18 @@ struct CoverRenderer::Gpu {
   std::vector<int> grassLayerOf; // species index -> texture layer
   std::vector<glm::vec2> heightRange;
   double groundMin = 0, groundMax = 0;
-  // High cover: per species, per mesh LOD.
+  // High cover: per species, per variant, per mesh LOD.
   struct SpeciesGpu {
     int species = -1;
-    std::vector<MeshGpu> lods;
+    std::vector<std::array<MeshGpu, 3>> variants;
     glm::vec2 size{1, 1};
     double heightM = 1, crownM = 1; // the size the model is made at
     int layer = 0;
+    float textureLayer = 1; // its bark in plantTextures, its leaves the next
   };
   std::vector<SpeciesGpu> high;
   std::vector<int> highOf; // species index -> entry in `high`, -1 for grass
-  GlObject instanceBuffer, impostorVao, impostors;
+  GlObject instanceBuffer, impostorVao, impostors, plantTextures;
   GlObject shadowProg, shadowBuffer;
 };
 
@@ -180,34 +187,61 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
         false);
   }
 
-  // --- high cover: models at 3 LODs + an impostor baked from LOD 0 ---
+  // --- high cover: models in kVariants variants at 3 LODs + an impostor baked
+  // from the first variant's LOD 0; their bark and leaves in one texture array ---
   g.highOf.assign(scene.species.size(), -1);
-  std::vector<models::PlantModel> built;
+  std::vector<io::Image8> plantLayers;
+  io::Image8 white{models::kPlantTextureSize, models::kPlantTextureSize, 4,
+                   std::vector<std::uint8_t>(std::size_t(models::kPlantTextureSize) *
+                                                 models::kPlantTextureSize * 4,
+                                             255)};
+  plantLayers.push_back(white);
   for (std::size_t i = 0; i < scene.species.size(); ++i) {
     const auto& sp = scene.species[i];
     if (!sp.def.highCover()) continue;
-    const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
-                                              models::modelSeed(sp.def.name));
+    const auto archetype = models::archetypeOf(sp.model, sp.def);
     Gpu::SpeciesGpu s;
     s.species = int(i);
-    s.heightM = model.heightM;
-    s.crownM = model.radiusM;
-    s.size = {float(2.2 * model.radiusM), float(1.05 * model.heightM)};
     s.layer = int(g.high.size());
-    for (const auto& lod : model.lods) {
-      std::vector<float> v;
-      for (std::size_t k = 0; k < lod.positions.size(); ++k) {
-        const auto& p = lod.positions[k];
-        const auto& n = lod.normals[k];
-        const auto& c = lod.colours[k];
-        v.insert(v.end(),
-                 {p[0], p[1], p[2], n[0], n[1], n[2], c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
+    s.textureLayer = float(plantLayers.size());
+    auto tex = models::makePlantTextures(archetype, models::modelSeed(sp.def.name));
+    plantLayers.push_back(tex.bark.pixels.empty() ? white : std::move(tex.bark));
+    plantLayers.push_back(tex.leaves.pixels.empty() ? white : std::move(tex.leaves));
+    for (int variant = 0; variant < models::kVariants; ++variant) {
+      const auto model =
+          models::makePlantModel(sp.def, archetype, models::modelSeed(sp.def.name), variant);
+      s.heightM = model.heightM;
+      s.crownM = model.radiusM;
+      s.size = {float(2.2 * model.radiusM), float(1.05 * model.heightM)};
+      std::array<MeshGpu, 3> lods;
+      for (std::size_t l = 0; l < 3; ++l) {
+        const auto& lod = model.lods[l];
+        std::vector<float> v;
+        v.reserve(lod.positions.size() * 12);
+        for (std::size_t k = 0; k < lod.positions.size(); ++k) {
+          const auto& p = lod.positions[k];
+          const auto& n = lod.normals[k];
+          const auto& c = lod.colours[k];
+          const auto& t = lod.uvs[k];
+          v.insert(v.end(), {p[0], p[1], p[2], n[0], n[1], n[2], c[0] / 255.0f, c[1] / 255.0f,
+                             c[2] / 255.0f, t[0], t[1], float(lod.materials[k])});
+        }
+        // Position, normal, colour, then (u, v, material) at 5: 3 and 4 are the instance's.
+        lods[l] = uploadMesh(v, lod.indices, {3, 3, 3, 3}, {0, 1, 2, 5});
       }
-      s.lods.push_back(uploadMesh(v, lod.indices, {3, 3, 3})); // position, normal, colour
+      s.variants.push_back(std::move(lods));
     }
     g.highOf[i] = int(g.high.size());
     g.high.push_back(std::move(s));
-    built.push_back(model);
+  }
+  {
+    std::vector<const std::uint8_t*> layers;
+    for (const auto& t : plantLayers)
+      layers.push_back(t.pixels.data());
+    g.plantTextures =
+        textureArray(models::kPlantTextureSize, models::kPlantTextureSize, layers, 4, true);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
   }
   g.instanceBuffer = makeBuffer();
   // Instance attributes for every mesh VAO and the impostor VAO (set per draw offset).
@@ -220,7 +254,7 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
     glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1 + int(std::log2(kImpostor)), GL_SRGB8_ALPHA8, kImpostor,
                    kImpostor, GLsizei(g.high.size()));
     GlObject bake = makeProgram("impostor bake", src(shaders::kBakeVert).c_str(),
-                                src(shaders::kBakeFrag).c_str());
+                                fragSrc(shaders::kBakeFrag).c_str());
     GlObject fbo = makeFramebuffer(), depth = makeRenderbuffer();
     glBindRenderbuffer(GL_RENDERBUFFER, depth.id());
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, kImpostor, kImpostor);
@@ -232,6 +266,9 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
     glViewport(0, 0, kImpostor, kImpostor);
     glUseProgram(bake.id());
+    glActiveTexture(GL_TEXTURE6);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.plantTextures.id());
+    glUniform1i(uniform(bake.id(), "uPlantTextures"), 6);
     glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
     glEnable(GL_FRAMEBUFFER_SRGB);
     for (std::size_t s = 0; s < g.high.size(); ++s) {
@@ -244,9 +281,11 @@ CoverRenderer::CoverRenderer(const SceneBundle& scene, unsigned heightTexture,
       glDepthFunc(GL_LESS);
       glDisable(GL_CULL_FACE);
       glUniform2f(uniform(bake.id(), "uSize"), g.high[s].size.x, g.high[s].size.y);
-      glBindVertexArray(g.high[s].lods[0].vao.id());
-      glDrawElements(GL_TRIANGLES, g.high[s].lods[0].count, GL_UNSIGNED_INT, nullptr);
+      glUniform1f(uniform(bake.id(), "uLayerBase"), g.high[s].textureLayer);
+      glBindVertexArray(g.high[s].variants[0][0].vao.id());
+      glDrawElements(GL_TRIANGLES, g.high[s].variants[0][0].count, GL_UNSIGNED_INT, nullptr);
     }
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.impostors.id());
     glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -284,14 +323,19 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
   glActiveTexture(GL_TEXTURE5);
   glBindTexture(GL_TEXTURE_2D, g.height);
   glUniform1i(uniform(g.shadowProg.id(), "uHeight"), 5);
+  glActiveTexture(GL_TEXTURE6);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, g.plantTextures.id());
+  glUniform1i(uniform(g.shadowProg.id(), "uPlantTextures"), 6);
+  glUniform2f(uniform(g.shadowProg.id(), "uWind"), float(settings.windTimeS),
+              float(settings.windStrength));
   for (std::size_t ci = 0; ci < cascades.size(); ++ci) {
     const ShadowCascade& c = cascades[ci];
     glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depthArray, 0, GLint(ci));
     glClearDepth(1.0);
     glClear(GL_DEPTH_BUFFER_BIT);
-    // Per (species, mesh LOD): the instances, fade whole.
-    std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
-                                                      std::vector<std::vector<float>>(3));
+    // Per (species, variant, mesh LOD): the instances, fade whole.
+    const std::size_t K = models::kVariants;
+    std::vector<std::vector<float>> inst(g.high.size() * K * 3);
     for (const auto& [region, cover] : g.pager->resident())
       for (const scatter::PlacedPlant& p : cover->plants) {
         const int sp = p.species;
@@ -305,33 +349,40 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
         // 480 m): in a thicket they would be tens of thousands of casters.
         if (ch.lodA < 0 || ch.lodA > 1) continue;
         auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
-        auto& v = inst[std::size_t(gs.layer)][std::size_t(ch.lodA)];
+        auto& v = inst[(std::size_t(gs.layer) * K + std::size_t(variantOf(p))) * 3 +
+                       std::size_t(ch.lodA)];
         const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
         v.insert(v.end(),
                  {float(p.x), float(p.y), scale, float(p.rotationDeg * M_PI / 180.0), 1.0f, wide});
       }
     std::vector<float> all;
     std::vector<std::array<GLsizei, 2>> ranges;
-    for (std::size_t s = 0; s < g.high.size(); ++s)
-      for (int l = 0; l < 3; ++l) {
-        ranges.push_back({GLsizei(all.size() / kInstanceFloats),
-                          GLsizei(inst[s][std::size_t(l)].size() / kInstanceFloats)});
-        all.insert(all.end(), inst[s][std::size_t(l)].begin(), inst[s][std::size_t(l)].end());
-      }
+    for (const auto& v : inst) {
+      ranges.push_back(
+          {GLsizei(all.size() / kInstanceFloats), GLsizei(v.size() / kInstanceFloats)});
+      all.insert(all.end(), v.begin(), v.end());
+    }
     if (all.empty()) continue;
     const glm::mat4 vp(c.viewProj);
     glUniformMatrix4fv(uniform(g.shadowProg.id(), "uViewProj"), 1, GL_FALSE, glm::value_ptr(vp));
     glBindBuffer(GL_ARRAY_BUFFER, g.shadowBuffer.id());
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STREAM_DRAW);
-    for (std::size_t s = 0; s < g.high.size(); ++s)
-      for (int l = 0; l < 3; ++l) {
-        const auto [first, count] = ranges[s * 3 + std::size_t(l)];
-        if (!count) continue;
-        bindPlantInstances(g.high[s].lods[std::size_t(l)].vao.id(), g.shadowBuffer.id());
-        glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].lods[std::size_t(l)].count,
-                                            GL_UNSIGNED_INT, nullptr, count, GLuint(first));
-        drawn += std::size_t(count);
-      }
+    for (std::size_t s = 0; s < g.high.size(); ++s) {
+      glUniform1f(uniform(g.shadowProg.id(), "uModelHeight"), float(g.high[s].heightM));
+      glUniform1f(uniform(g.shadowProg.id(), "uLayerBase"), g.high[s].textureLayer);
+      for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t l = 0; l < 3; ++l) {
+          const auto [first, count] = ranges[(s * K + k) * 3 + l];
+          if (!count) continue;
+          // The coarsest mesh casts for every LOD: a shadow needs the
+          // crown's outline, not its twigs.
+          const MeshGpu& mesh = g.high[s].variants[k][2];
+          bindPlantInstances(mesh.vao.id(), g.shadowBuffer.id());
+          glDrawElementsInstancedBaseInstance(GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT, nullptr,
+                                              count, GLuint(first));
+          drawn += std::size_t(count);
+        }
+    }
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   glBindVertexArray(0);
@@ -387,10 +438,14 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
   if (!streaming_ || complete) g.pager->wait();
   const auto& resident = g.pager->resident();
 
-  // High cover: per plant its LOD(s), then one instanced draw per (species, LOD).
+  // High cover: per plant its LOD(s), then one instanced draw per (species,
+  // variant, LOD); the billboards per species.
   const int levels = 4; // three meshes and the impostor
-  std::vector<std::vector<std::vector<float>>> inst(g.high.size(),
-                                                    std::vector<std::vector<float>>(levels));
+  const std::size_t K = models::kVariants;
+  // Each with its distance: drawn nearest first, so the depth test spares
+  // the cards hidden behind the first crowns.
+  std::vector<std::vector<std::pair<float, std::array<float, kInstanceFloats>>>> inst(
+      g.high.size() * K * levels);
   st.instancesPerLod.assign(levels, 0);
   const glm::dmat4 m = glm::transpose(vp);
   const glm::dvec4 planes[5] = {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] - m[2]};
@@ -410,42 +465,53 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
       auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
       const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
       const float rot = float(p.rotationDeg * M_PI / 180.0);
-      if (ch.lodA >= 0 && ch.fadeA > 0) {
-        inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].insert(
-            inst[std::size_t(gs.layer)][std::size_t(ch.lodA)].end(),
-            {float(p.x), float(p.y), scale, rot, ch.fadeA, wide});
-        ++st.instancesPerLod[std::size_t(ch.lodA)];
-      }
-      if (ch.lodB >= 0 && ch.fadeB > 0) {
-        inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].insert(
-            inst[std::size_t(gs.layer)][std::size_t(ch.lodB)].end(),
-            {float(p.x), float(p.y), scale, rot, -ch.fadeB, wide});
-        ++st.instancesPerLod[std::size_t(ch.lodB)];
-      }
+      const std::size_t base = (std::size_t(gs.layer) * K + std::size_t(variantOf(p))) * levels;
+      auto add = [&](int lod, float fade) {
+        // The billboards are baked from the first variant: one list per species.
+        auto& v = inst[lod < 3 ? base + std::size_t(lod)
+                               : std::size_t(gs.layer) * K * levels + std::size_t(lod)];
+        v.push_back({float(d), {float(p.x), float(p.y), scale, rot, fade, wide}});
+        ++st.instancesPerLod[std::size_t(lod)];
+      };
+      if (ch.lodA >= 0 && ch.fadeA > 0) add(ch.lodA, ch.fadeA);
+      if (ch.lodB >= 0 && ch.fadeB > 0) add(ch.lodB, -ch.fadeB);
     }
   std::vector<float> all;
-  std::vector<std::vector<std::pair<GLuint, GLsizei>>> ranges(
-      g.high.size(), std::vector<std::pair<GLuint, GLsizei>>(levels));
-  for (std::size_t s = 0; s < g.high.size(); ++s)
-    for (int l = 0; l < levels; ++l) {
-      ranges[s][std::size_t(l)] = {GLuint(all.size() / kInstanceFloats),
-                                   GLsizei(inst[s][std::size_t(l)].size() / kInstanceFloats)};
-      all.insert(all.end(), inst[s][std::size_t(l)].begin(), inst[s][std::size_t(l)].end());
-    }
+  std::vector<std::pair<GLuint, GLsizei>> ranges;
+  for (auto& v : inst) {
+    std::stable_sort(v.begin(), v.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    ranges.emplace_back(GLuint(all.size() / kInstanceFloats), GLsizei(v.size()));
+    for (const auto& [d, f] : v)
+      all.insert(all.end(), f.begin(), f.end());
+  }
   if (!all.empty()) {
     glBindBuffer(GL_ARRAY_BUFFER, g.instanceBuffer.id());
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STREAM_DRAW);
     auto instanceAttribs = [&](GLuint vao) { bindPlantInstances(vao, g.instanceBuffer.id()); };
-    glEnable(GL_CULL_FACE);
-    bindHeight(g.plantProg.id());
-    for (std::size_t s = 0; s < g.high.size(); ++s)
-      for (int l = 0; l < 3; ++l) {
-        const auto [first, count] = ranges[s][std::size_t(l)];
-        if (!count) continue;
-        instanceAttribs(g.high[s].lods[std::size_t(l)].vao.id());
-        glDrawElementsInstancedBaseInstance(GL_TRIANGLES, g.high[s].lods[std::size_t(l)].count,
-                                            GL_UNSIGNED_INT, nullptr, count, first);
-      }
+    // Leaf cards are seen from both sides; their cut-outs go to coverage.
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+    const GLuint pp = g.plantProg.id();
+    bindHeight(pp);
+    glActiveTexture(GL_TEXTURE6);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, g.plantTextures.id());
+    glUniform1i(uniform(pp, "uPlantTextures"), 6);
+    glUniform2f(uniform(pp, "uWind"), float(settings.windTimeS), float(settings.windStrength));
+    for (std::size_t s = 0; s < g.high.size(); ++s) {
+      glUniform1f(uniform(pp, "uModelHeight"), float(g.high[s].heightM));
+      glUniform1f(uniform(pp, "uLayerBase"), g.high[s].textureLayer);
+      for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t l = 0; l < 3; ++l) {
+          const auto [first, count] = ranges[(s * K + k) * levels + l];
+          if (!count) continue;
+          const MeshGpu& mesh = g.high[s].variants[k][l];
+          instanceAttribs(mesh.vao.id());
+          glDrawElementsInstancedBaseInstance(GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT, nullptr,
+                                              count, first);
+        }
+    }
+    glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
     glDisable(GL_CULL_FACE);
     bindHeight(g.impostorProg.id());
     glActiveTexture(GL_TEXTURE6);
@@ -453,7 +519,7 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
     glUniform1i(uniform(g.impostorProg.id(), "uImpostors"), 6);
     instanceAttribs(g.impostorVao.id());
     for (std::size_t s = 0; s < g.high.size(); ++s) {
-      const auto [first, count] = ranges[s][3];
+      const auto [first, count] = ranges[s * K * levels + 3];
       if (!count) continue;
       glUniform2f(uniform(g.impostorProg.id(), "uSize"), g.high[s].size.x, g.high[s].size.y);
       glUniform1f(uniform(g.impostorProg.id(), "uLayer"), float(s));

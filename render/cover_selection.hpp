@@ -21,6 +21,11 @@ struct CoverSettings {
   // thousands of distant shrubs are not drawn one by one.
   double billboardPerHeight = 250;
   double crossFade = 0.15; // the cross-fade band, a share of each LOD distance
+  // Wind: the plants sway with this clock (seconds; offscreen renders hold it
+  // at 0, a still moment, so the same frame renders the same) and strength
+  // (0: still; 1: a Mediterranean breeze).
+  double windTimeS = 0;
+  double windStrength = 1;
 };
 
 // Grass visibility at a distance: 1 nearer than D - band, 0 from D on, falling in between.

@@ -157,7 +157,7 @@ std::vector<std::uint8_t> RenderTarget::readRgb() const {
 }
 
 MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices,
-                   std::initializer_list<int> sizes) {
+                   std::initializer_list<int> sizes, std::initializer_list<int> locations) {
   MeshGpu m;
   m.vao = makeVertexArray();
   m.vbo = makeBuffer();
@@ -174,7 +174,9 @@ MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::ui
     stride += s;
   int offset = 0;
   GLuint location = 0;
+  auto at = locations.begin();
   for (int s : sizes) {
+    if (at != locations.end()) location = GLuint(*at++);
     glEnableVertexAttribArray(location);
     glVertexAttribPointer(location, s, GL_FLOAT, GL_FALSE, GLsizei(stride * sizeof(float)),
                           reinterpret_cast<void*>(std::uintptr_t(offset) * sizeof(float)));

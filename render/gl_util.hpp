@@ -54,8 +54,10 @@ struct MeshGpu {
   GlObject vao, vbo, ibo;
   GLsizei count = 0; // indices
 };
+// Interleaved float attributes of `sizes` components at locations 0, 1, ...
+// or at `locations` where given.
 MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices,
-                   std::initializer_list<int> sizes);
+                   std::initializer_list<int> sizes, std::initializer_list<int> locations = {});
 
 // An RGBA8 (or sRGB8_A8) 2D texture array with mipmaps from `channels`-channel
 // layers of w x h; missing channels read 255. Trilinear, anisotropic where the

@@ -65,6 +65,9 @@ add_library(macchia_core STATIC
   scatter/plot.cpp
   scatter/cover_files.cpp
   models/plant_models.cpp
+  models/plant_textures.cpp
+  models/species_params.cpp
+  models/weber_penn.cpp
   town/buildings.cpp
   town/building_meshes.cpp
 )

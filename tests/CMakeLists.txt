@@ -134,6 +134,10 @@ macchia_add_test(scatter_tests
   SOURCES scatter/scatter_test.cpp
   LIBS macchia::pipeline TBB::tbb)
 
+macchia_add_test(models_tests
+  SOURCES models/plant_models_test.cpp
+  LIBS macchia::pipeline ${OpenCV_LIBS})
+
 find_package(TinyGLTF CONFIG REQUIRED)
 macchia_add_test(mesh_tests FIXTURE sample
   SOURCES mesh/mesh_test.cpp

@@ -57,6 +57,8 @@ WalkResult renderWalk(const SceneBundle& scene, const WalkPath& path, const std:
     if (path.start) // the sun follows the walk's clock
       renderer.setLighting(render::lightingAt(
           scene, {path.start->unixSeconds + std::int64_t(std::llround(double(f) / path.fps))}));
+    if (render::CoverSettings* cover = renderer.coverSettings()) // the wind on the walk's clock
+      cover->windTimeS = double(f) / path.fps;
     target.bind();
     renderer.draw(poses[f], path.width, path.height);
     std::vector<std::uint8_t> rgb = target.readRgb();

@@ -42,11 +42,11 @@ int normalsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& n) {
 }
 
 int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
-  std::uint32_t hi = 0;
+  std::uint32_t lo = idx.empty() ? 0 : idx[0], hi = 0;
   for (auto i : idx)
-    hi = std::max(hi, i);
+    lo = std::min(lo, i), hi = std::max(hi, i);
   return b.accessor(b.indexView(idx.data(), idx.size(), std::size_t(hi) + 1), kUint32, idx.size(),
-                    "SCALAR", {0}, {hi});
+                    "SCALAR", {lo}, {hi});
 }
 
 // Instance transforms: translation (glTF axes), rotation about +Y, scale
@@ -102,14 +102,17 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
   json meshes = json::array(), nodes = json::array(), scene0 = json::array(),
        materials = json::array(), images = json::array(), textures = json::array(),
        samplers = json::array();
+  // Sampler 0 clamps (the colour map, cut-outs), sampler 1 repeats (bark).
   samplers.push_back(
       {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
-  auto addImage = [&](const io::Image8& img, const std::string& name) {
+  samplers.push_back(
+      {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}});
+  auto addImage = [&](const io::Image8& img, const std::string& name, int sampler = 0) {
     const auto png = io::encodePng(img);
     images.push_back({{"bufferView", b.view(png.data(), png.size(), 0)},
                       {"mimeType", "image/png"},
                       {"name", name}});
-    textures.push_back({{"source", int(images.size() - 1)}, {"sampler", 0}});
+    textures.push_back({{"source", int(images.size() - 1)}, {"sampler", sampler}});
     return int(textures.size() - 1);
   };
 
@@ -151,60 +154,108 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
   nodes.push_back({{"name", "terrain"}, {"children", terrainChildren}});
   scene0.push_back(int(nodes.size() - 1));
 
-  // High cover: one node per species, its LOD 0 model instanced at every plant.
+  // High cover: per species its bark and leaf materials, and one node per
+  // model variant, its LOD 0 instanced at every plant drawn with it (the
+  // renderer's choice: models::variantOf the plant's rotation).
   const auto ground = [&](double x, double y) { return float(surface.terrainM(x, y)); };
   json coverChildren = json::array();
   for (std::size_t s = 0; s < scene.scatter.species.size(); ++s) {
     const auto& sp = scene.scatter.species[s];
     if (!sp.def.highCover()) continue;
-    std::vector<std::array<float, 3>> t;
-    std::vector<float> ang, sc, wide;
-    const auto model = models::makePlantModel(sp.def, models::archetypeOf(sp.model, sp.def),
-                                              models::modelSeed(sp.def.name));
+    const auto archetype = models::archetypeOf(sp.model, sp.def);
+    const std::uint64_t seed = models::modelSeed(sp.def.name);
     const auto n = std::size_t(std::count_if(cover.plants.begin(), cover.plants.end(),
                                              [&](const auto& p) { return p.species == s; }));
-    t.reserve(n);
-    ang.reserve(n);
-    sc.reserve(n);
-    wide.reserve(n);
-    for (const auto& p : cover.plants) {
-      if (p.species != s) continue;
-      t.push_back(gl(p.x, p.y, ground(p.x, p.y)));
-      ang.push_back(float(p.rotation * 2.0 * M_PI / 256.0));
-      sc.push_back(float(p.heightM * (p.radiusM / sp.def.radiusM) / model.heightM));
-      wide.push_back(float(scatter::crownRadiusM(sp.def, p) / model.radiusM));
+    if (n == 0) continue;
+    // Materials: plain (rocks: vertex colours alone), bark, leaves (cut out).
+    int plainMat = -1, barkMat = -1, leafMat = -1;
+    const auto tex = models::makePlantTextures(archetype, seed);
+    if (tex.bark.pixels.empty()) {
+      materials.push_back(
+          {{"name", sp.def.name},
+           {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
+      plainMat = int(materials.size() - 1);
+    } else {
+      materials.push_back(
+          {{"name", sp.def.name + " bark"},
+           {"pbrMetallicRoughness",
+            {{"baseColorTexture", {{"index", addImage(tex.bark, sp.def.name + " bark", 1)}}},
+             {"metallicFactor", 0.0},
+             {"roughnessFactor", 0.95}}}});
+      barkMat = int(materials.size() - 1);
+      materials.push_back(
+          {{"name", sp.def.name + " leaves"},
+           {"alphaMode", "MASK"},
+           {"alphaCutoff", 0.5},
+           {"doubleSided", true},
+           {"pbrMetallicRoughness",
+            {{"baseColorTexture", {{"index", addImage(tex.leaves, sp.def.name + " leaves", 0)}}},
+             {"metallicFactor", 0.0},
+             {"roughnessFactor", 0.8}}}});
+      leafMat = int(materials.size() - 1);
     }
-    if (t.empty()) continue;
-    const auto& lod = model.lods[0];
-    std::vector<std::array<float, 3>> pos, nrm;
-    std::vector<float> col;
-    for (std::size_t i = 0; i < lod.positions.size(); ++i) {
-      pos.push_back(gl(lod.positions[i][0], lod.positions[i][1], lod.positions[i][2]));
-      nrm.push_back(gl(lod.normals[i][0], lod.normals[i][1], lod.normals[i][2]));
-      for (int k = 0; k < 3; ++k)
-        col.push_back(float(geo::srgb8ToLinear(lod.colours[i][std::size_t(k)]))); // linear
+    for (int variant = 0; variant < models::kVariants; ++variant) {
+      std::vector<std::array<float, 3>> t;
+      std::vector<float> ang, sc, wide;
+      const auto model = models::makePlantModel(sp.def, archetype, seed, variant);
+      for (const auto& p : cover.plants) {
+        if (p.species != s || models::variantOf(p.rotation) != variant) continue;
+        t.push_back(gl(p.x, p.y, ground(p.x, p.y)));
+        ang.push_back(float(p.rotation * 2.0 * M_PI / 256.0));
+        sc.push_back(float(p.heightM * (p.radiusM / sp.def.radiusM) / model.heightM));
+        wide.push_back(float(scatter::crownRadiusM(sp.def, p) / model.radiusM));
+      }
+      if (t.empty()) continue;
+      const auto& lod = model.lods[0];
+      std::vector<std::array<float, 3>> pos, nrm;
+      std::vector<float> col, uv;
+      for (std::size_t i = 0; i < lod.positions.size(); ++i) {
+        pos.push_back(gl(lod.positions[i][0], lod.positions[i][1], lod.positions[i][2]));
+        nrm.push_back(gl(lod.normals[i][0], lod.normals[i][1], lod.normals[i][2]));
+        for (int k = 0; k < 3; ++k)
+          col.push_back(float(geo::srgb8ToLinear(lod.colours[i][std::size_t(k)]))); // linear
+        uv.insert(uv.end(), {lod.uvs[i][0], lod.uvs[i][1]});
+      }
+      json attributes = {
+          {"POSITION", positionsAccessor(b, pos)},
+          {"NORMAL", normalsAccessor(b, nrm)},
+          {"COLOR_0", b.accessor(b.attributeView(col.data(), col.size() / 3, 12, kArrayBuffer),
+                                 kFloat, pos.size(), "VEC3")}};
+      if (plainMat < 0)
+        attributes["TEXCOORD_0"] = b.accessor(
+            b.attributeView(uv.data(), uv.size() / 2, 8, kArrayBuffer), kFloat, pos.size(), "VEC2");
+      // One primitive per material: a triangle's vertices share theirs.
+      std::vector<std::uint32_t> solid, leaves;
+      for (std::size_t k = 0; k < lod.indices.size(); k += 3) {
+        auto& into = lod.materials[lod.indices[k]] == models::Material::Leaves ? leaves : solid;
+        into.insert(into.end(), lod.indices.begin() + std::ptrdiff_t(k),
+                    lod.indices.begin() + std::ptrdiff_t(k + 3));
+      }
+      json primitives = json::array();
+      if (!solid.empty())
+        primitives.push_back({{"attributes", attributes},
+                              {"indices", indicesAccessor(b, solid)},
+                              {"material", plainMat >= 0 ? plainMat : barkMat}});
+      if (!leaves.empty())
+        primitives.push_back({{"attributes", attributes},
+                              {"indices", indicesAccessor(b, leaves)},
+                              {"material", leafMat}});
+      const std::string name =
+          sp.def.name + (variant ? " (variant " + std::to_string(variant + 1) + ")" : "");
+      meshes.push_back({{"name", name}, {"primitives", primitives}});
+      const std::size_t instances = t.size();
+      nodes.push_back({{"name", name},
+                       {"mesh", int(meshes.size() - 1)},
+                       {"extensions", instancing(b, std::move(t), std::move(ang), std::move(sc),
+                                                 std::move(wide))},
+                       {"extras",
+                        {{"species", sp.def.name},
+                         {"model", models::archetypeName(archetype)},
+                         {"variant", variant + 1},
+                         {"instances", instances}}}});
+      coverChildren.push_back(int(nodes.size() - 1));
+      st.plantInstances += instances;
     }
-    materials.push_back(
-        {{"name", sp.def.name},
-         {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
-    const int ac = b.accessor(b.attributeView(col.data(), col.size() / 3, 12, kArrayBuffer), kFloat,
-                              pos.size(), "VEC3");
-    meshes.push_back({{"name", sp.def.name},
-                      {"primitives",
-                       {{{"attributes",
-                          {{"POSITION", positionsAccessor(b, pos)},
-                           {"NORMAL", normalsAccessor(b, nrm)},
-                           {"COLOR_0", ac}}},
-                         {"indices", indicesAccessor(b, lod.indices)},
-                         {"material", int(materials.size() - 1)}}}}});
-    const std::size_t instances = t.size();
-    nodes.push_back({{"name", sp.def.name},
-                     {"mesh", int(meshes.size() - 1)},
-                     {"extensions",
-                      instancing(b, std::move(t), std::move(ang), std::move(sc), std::move(wide))},
-                     {"extras", {{"species", sp.def.name}, {"instances", instances}}}});
-    coverChildren.push_back(int(nodes.size() - 1));
-    st.plantInstances += instances;
   }
 
   // Grass: a documented subset, as crossed textured quads.

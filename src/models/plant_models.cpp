@@ -1,6 +1,7 @@
 #include "models/plant_models.hpp"
 
 #include "geo/noise.hpp"
+#include "models/species_params.hpp"
 #include "scatter/random.hpp"
 
 #include <algorithm>
@@ -88,29 +89,9 @@ struct Builder {
     for (const auto& t : f)
       mesh.indices.insert(mesh.indices.end(), {base + t[0], base + t[1], base + t[2]});
   }
-  // A tapered cylinder from a to b (radii r0 -> r1) with `sides` sides.
-  void trunk(Vec a, Vec b, float r0, float r1, int sides, Col col) {
-    const Vec axis = norm(sub(b, a));
-    const Vec side =
-        norm(std::abs(axis[2]) < 0.9f ? cross(axis, Vec{0, 0, 1}) : cross(axis, Vec{1, 0, 0}));
-    const Vec other = cross(axis, side);
-    const auto base = std::uint32_t(mesh.positions.size());
-    for (int i = 0; i < sides; ++i) {
-      const float ang = 2.0f * float(M_PI) * float(i) / float(sides);
-      const Vec d = add(mul(side, std::cos(ang)), mul(other, std::sin(ang)));
-      mesh.positions.push_back(add(a, mul(d, r0)));
-      mesh.positions.push_back(add(b, mul(d, r1)));
-      mesh.colours.push_back(shade(col, 0.8 + 0.2 * std::cos(ang)));
-      mesh.colours.push_back(shade(col, 0.9 + 0.2 * std::cos(ang)));
-    }
-    for (int i = 0; i < sides; ++i) {
-      const std::uint32_t j = std::uint32_t((i + 1) % sides);
-      const std::uint32_t a0 = base + 2 * std::uint32_t(i), a1 = a0 + 1, b0 = base + 2 * j,
-                          b1 = b0 + 1;
-      mesh.indices.insert(mesh.indices.end(), {a0, b0, b1, a0, b1, a1});
-    }
-  }
   PlantMesh finish() {
+    mesh.uvs.assign(mesh.positions.size(), {0.0f, 0.0f});
+    mesh.materials.assign(mesh.positions.size(), Material::Plain);
     // Flat-ish normals per vertex from the faces around it (low-poly look, smooth enough).
     mesh.normals.assign(mesh.positions.size(), {0, 0, 0});
     for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
@@ -139,100 +120,43 @@ Col colourOf(const scatter::SpeciesDef& s, Col natural) {
   return out;
 }
 
-// One LOD: detail 2 (finest) .. 0 (coarsest mesh).
-PlantMesh build(Archetype a, const scatter::SpeciesDef& s, double h, double r, int detail,
-                std::uint64_t seed) {
+// A rock at one LOD, detail 2 (finest) .. 0: limestone, a flattened rough
+// polyhedron half in the ground.
+PlantMesh rock(const scatter::SpeciesDef& s, double h, double r, int detail, std::uint64_t seed) {
   Builder b;
-  const int sub = detail;           // icosphere level of crowns
-  const int sides = 3 + 2 * detail; // trunk sides
   const float H = float(h), R = float(r);
-  scatter::Pcg32 rng(seed, 7); // the same lobes at every LOD
-  const Col bark{92, 72, 54};
-  switch (a) {
-  case Archetype::Pine: { // Aleppo pine: a tall, slightly leaning trunk and an umbrella crown of
-                          // flat lobes
-    const Vec top{0.08f * R, 0.05f * R, 0.72f * H};
-    b.trunk({0, 0, 0}, top, 0.09f * R, 0.05f * R, sides, bark);
-    const Col c = colourOf(s, {44, 72, 40});
-    const int lobes = 3 + detail * 2;
-    for (int i = 0; i < lobes; ++i) {
-      const double ang = 2 * M_PI * (i + rng.uniform() * 0.5) / lobes,
-                   d = 0.55 * R * std::sqrt(rng.uniform());
-      // Drawn one statement at a time: argument order is unspecified, and the
-      // models must not depend on the compiler.
-      const double k = rng.uniform(0.85, 1.1), dz = rng.uniform(-0.04, 0.05);
-      b.blob({top[0] + float(d * std::cos(ang)), top[1] + float(d * std::sin(ang)),
-              0.80f * H + float(dz * H)},
-             {0.52f * R, 0.52f * R, 0.11f * H}, sub, shade(c, k), seed + std::uint64_t(i), 0.25f);
-    }
-    b.blob({top[0], top[1], 0.86f * H}, {0.62f * R, 0.62f * R, 0.12f * H}, sub, c, seed + 99, 0.2f);
-    break;
-  }
-  case Archetype::Oak: { // holm oak: a short trunk, a dense rounded crown
-    b.trunk({0, 0, 0}, {0, 0, 0.35f * H}, 0.10f * R, 0.07f * R, sides, bark);
-    const Col c = colourOf(s, {52, 76, 44});
-    b.blob({0, 0, 0.62f * H}, {0.95f * R, 0.95f * R, 0.40f * H}, sub + 1, c, seed, 0.22f);
-    if (detail > 0)
-      for (int i = 0; i < 2 + detail; ++i) {
-        const double ang = rng.uniform(0, 2 * M_PI);
-        const double k = rng.uniform(0.9, 1.1);
-        b.blob({float(0.45 * R * std::cos(ang)), float(0.45 * R * std::sin(ang)), float(0.55 * H)},
-               {0.5f * R, 0.5f * R, 0.28f * H}, sub, shade(c, k), seed + 10 + std::uint64_t(i),
-               0.25f);
-      }
-    break;
-  }
-  case Archetype::Olive: { // olive: a gnarled trunk, an open grey-green crown in lobes
-    b.trunk({0, 0, 0}, {0.10f * R, 0.0f, 0.22f * H}, 0.16f * R, 0.12f * R, sides, {110, 98, 82});
-    b.trunk({0.10f * R, 0.0f, 0.22f * H}, {-0.05f * R, 0.08f * R, 0.45f * H}, 0.12f * R, 0.07f * R,
-            sides, {110, 98, 82});
-    const Col c = colourOf(s, {128, 140, 104});
-    const int lobes = 2 + detail * 2;
-    for (int i = 0; i < lobes; ++i) {
-      const double ang = 2 * M_PI * (i + rng.uniform() * 0.6) / lobes;
-      const double k = rng.uniform(0.88, 1.1), dz = rng.uniform(-0.06, 0.08);
-      b.blob({float(0.45 * R * std::cos(ang)), float(0.45 * R * std::sin(ang)),
-              float((0.62 + dz) * H)},
-             {0.55f * R, 0.55f * R, 0.30f * H}, sub, shade(c, k), seed + std::uint64_t(i), 0.3f);
-    }
-    break;
-  }
-  case Archetype::Arbutus: { // strawberry tree: a tall shrub mound on short stems, lobed
-    b.trunk({0, 0, 0}, {0, 0, 0.3f * H}, 0.07f * R, 0.05f * R, sides, {120, 60, 44});
-    const Col c = colourOf(s, {58, 82, 42});
-    const int lobes = 2 + detail * 2;
-    for (int i = 0; i < lobes; ++i) {
-      const double ang = 2 * M_PI * (i + rng.uniform() * 0.5) / lobes;
-      const double k = rng.uniform(0.85, 1.1), dz = rng.uniform(0, 0.15);
-      b.blob({float(0.35 * R * std::cos(ang)), float(0.35 * R * std::sin(ang)),
-              float((0.55 + dz) * H)},
-             {0.62f * R, 0.62f * R, 0.38f * H}, sub, shade({62, 86, 44}, k),
-             seed + std::uint64_t(i), 0.3f);
-    }
-    b.blob({0, 0, 0.6f * H}, {0.8f * R, 0.8f * R, 0.42f * H}, sub, c, seed + 77, 0.28f);
-    break;
-  }
-  case Archetype::Shrub: { // maquis mound: a low dense dome sitting on the ground
-    const Col c = colourOf(s, {66, 84, 42});
-    b.blob({0, 0, 0.42f * H}, {1.0f * R, 1.0f * R, 0.58f * H}, sub + (detail > 0 ? 1 : 0), c, seed,
-           0.3f, true);
-    for (int i = 0; i < detail * 2; ++i) {
-      const double ang = rng.uniform(0, 2 * M_PI);
-      const double k = rng.uniform(0.85, 1.15);
-      b.blob({float(0.5 * R * std::cos(ang)), float(0.5 * R * std::sin(ang)), float(0.35 * H)},
-             {0.5f * R, 0.5f * R, 0.4f * H}, sub, shade(c, k), seed + 5 + std::uint64_t(i), 0.3f,
-             true);
-    }
-    break;
-  }
-  case Archetype::Rock: { // limestone: a flattened, rough polyhedron half in the ground
-    const Col c = colourOf(s, {168, 164, 152});
-    b.blob({0, 0, 0.35f * H}, {1.0f * R, 0.8f * R, 0.65f * H}, std::max(0, detail - 0) + 0, c, seed,
-           0.35f, true);
-    break;
-  }
-  }
+  b.blob({0, 0, 0.35f * H}, {1.0f * R, 0.8f * R, 0.65f * H}, detail, colourOf(s, {168, 164, 152}),
+         seed, 0.35f, true);
   return b.finish();
+}
+
+// Scales a grown plant to `heightM` tall with a crown of `crownM`: z to the
+// top, x and y so the outline seen from above has the area of a disc of the
+// crown's radius (what the canopy cover counts). The same factors for every
+// LOD, taken from the finest.
+struct Fit {
+  float xy = 1, z = 1;
+};
+Fit fitOf(const PlantMesh& finest, double heightM, double crownM) {
+  float top = 1e-6f;
+  std::vector<cv::Point2f> xy;
+  for (const auto& p : finest.positions) {
+    top = std::max(top, p[2]);
+    xy.emplace_back(p[0], p[1]);
+  }
+  std::vector<cv::Point2f> hull;
+  if (xy.size() >= 3) cv::convexHull(xy, hull);
+  const double area = hull.size() >= 3 ? cv::contourArea(hull) : 0.0;
+  Fit f;
+  f.z = float(heightM / top);
+  f.xy = area > 1e-12 ? float(std::sqrt(M_PI * crownM * crownM / area)) : f.z;
+  return f;
+}
+void apply(PlantMesh& m, Fit f) {
+  for (auto& p : m.positions)
+    p = {p[0] * f.xy, p[1] * f.xy, p[2] * f.z};
+  for (auto& n : m.normals) // normals take the inverse transpose
+    n = norm({n[0] / f.xy, n[1] / f.xy, n[2] / f.z});
 }
 
 bool contains(const std::string& s, const char* k) {
@@ -252,12 +176,13 @@ std::uint64_t modelSeed(const std::string& name) {
 }
 
 const char* archetypeName(Archetype a) {
-  static const char* kNames[] = {"pine", "oak", "olive", "arbutus", "shrub", "rock"};
+  static const char* kNames[kArchetypes] = {"pine", "oak",     "olive",  "arbutus", "shrub",
+                                            "rock", "cypress", "mastic", "myrtle",  "garrigue"};
   return kNames[int(a)];
 }
 
 bool archetypeFromName(const std::string& name, Archetype& out) {
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < kArchetypes; ++i)
     if (name == archetypeName(Archetype(i))) {
       out = Archetype(i);
       return true;
@@ -273,18 +198,44 @@ Archetype archetypeOf(const std::string& model, const scatter::SpeciesDef& s) {
   if (contains(s.name, "quercus") || contains(s.name, "oak")) return Archetype::Oak;
   if (contains(s.name, "olea") || contains(s.name, "olive")) return Archetype::Olive;
   if (contains(s.name, "arbutus")) return Archetype::Arbutus;
+  if (contains(s.name, "cupressus") || contains(s.name, "cypress")) return Archetype::Cypress;
+  if (contains(s.name, "pistacia") || contains(s.name, "mastic")) return Archetype::Mastic;
+  if (contains(s.name, "myrtus") || contains(s.name, "myrtle")) return Archetype::Myrtle;
+  for (const char* g : {"cistus", "thymus", "thymbra", "sarcopoterium", "phlomis", "salvia",
+                        "rosmarinus", "calicotome", "genista", "garrigue"})
+    if (contains(s.name, g)) return Archetype::Garrigue;
   return s.kind == scatter::SpeciesKind::Tree ? Archetype::Oak : Archetype::Shrub;
 }
 
-PlantModel makePlantModel(const scatter::SpeciesDef& s, Archetype a, std::uint64_t seed) {
+PlantModel makePlantModel(const scatter::SpeciesDef& s, Archetype a, std::uint64_t seed,
+                          int variant) {
   PlantModel m;
   m.species = s.name;
   m.archetype = a;
   m.heightM = 0.5 * (s.heightMinM + s.heightMaxM);
   m.radiusM = s.crownMean(); // drawn at the crown, not the collision disc
+  const std::uint64_t vseed = geo::mix64(seed + 0x9E3779B97F4A7C15ull * std::uint64_t(variant));
+  if (a == Archetype::Rock) {
+    for (int detail = 2; detail >= 0; --detail)
+      m.lods.push_back(rock(s, m.heightM, m.radiusM, detail, vseed));
+    return m;
+  }
+  const SpeciesLook look = speciesLook(a);
+  const std::array<std::uint8_t, 3> tint = s.colour == std::array<std::uint8_t, 3>{0, 0, 0}
+                                               ? std::array<std::uint8_t, 3>{255, 255, 255}
+                                               : s.colour;
   for (int detail = 2; detail >= 0; --detail)
-    m.lods.push_back(build(a, s, m.heightM, m.radiusM, detail, seed));
+    m.lods.push_back(growWeberPenn(look.tree, vseed, detail, tint));
+  const Fit fit = fitOf(m.lods[0], m.heightM, m.radiusM);
+  for (auto& lod : m.lods)
+    apply(lod, fit);
   return m;
+}
+
+PlantTextures makePlantTextures(Archetype a, std::uint64_t seed) {
+  if (a == Archetype::Rock) return {};
+  const SpeciesLook look = speciesLook(a);
+  return {makeBarkTexture(look.texture, seed), makeLeafTexture(look.texture, seed + 1)};
 }
 
 std::vector<std::array<float, 2>> crownOutline(const PlantModel& model) {

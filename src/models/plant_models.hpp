@@ -1,7 +1,9 @@
 #pragma once
-// Procedural low-poly plant and rock models, in the core (the renderer and the
-// glTF export both use them). Metres, z up, the base at the origin, sized for
-// the species' mean height; instances scale them.
+// Plant and rock models, in the core (the renderer and the glTF export both
+// use them): plants grown as branching skeletons with leaf cards after Weber &
+// Penn (models/weber_penn.hpp), rocks as rough polyhedra. Metres, z up, the
+// base at the origin, sized for the species' mean height and crown; instances
+// scale them.
 #include "io/image_file.hpp"
 #include "scatter/plants.hpp"
 
@@ -12,17 +14,28 @@
 
 namespace macchia::models {
 
-enum class Archetype { Pine, Oak, Olive, Arbutus, Shrub, Rock };
+// Aleppo pine, holm oak, olive, strawberry tree, a generic maquis shrub, rock,
+// Italian cypress, mastic, myrtle and a low garrigue shrub (models/species_params.cpp).
+enum class Archetype { Pine, Oak, Olive, Arbutus, Shrub, Rock, Cypress, Mastic, Myrtle, Garrigue };
+inline constexpr int kArchetypes = 10;
 
 // From the scene's `model` key, else from the species' name and kind.
 Archetype archetypeOf(const std::string& model, const scatter::SpeciesDef& s);
 const char* archetypeName(Archetype a);
 bool archetypeFromName(const std::string& name, Archetype& out);
 
+// What a vertex samples: nothing (its colour alone), the species' bark or its
+// leaf-card texture (alpha cut out). A triangle's vertices share one.
+enum class Material : std::uint8_t { Plain = 0, Bark = 1, Leaves = 2 };
+
 struct PlantMesh {
   std::vector<std::array<float, 3>> positions, normals;
-  std::vector<std::array<std::uint8_t, 3>> colours; // sRGB vertex colours
-  std::vector<std::uint32_t> indices;               // counter-clockwise from outside
+  // sRGB vertex colours: the colour of plain vertices, a multiplier of the
+  // texture for the others (shading baked in: darker inside the crown).
+  std::vector<std::array<std::uint8_t, 3>> colours;
+  std::vector<std::array<float, 2>> uvs; // texture v runs down the image (row 0 at v = 0)
+  std::vector<Material> materials;
+  std::vector<std::uint32_t> indices; // counter-clockwise from outside
   std::size_t triangles() const { return indices.size() / 3; }
 };
 
@@ -37,9 +50,23 @@ struct PlantModel {
 // renderer and the exports draw the same plant.
 std::uint64_t modelSeed(const std::string& speciesName);
 
-// Deterministic for a seed: the same species always looks the same.
+// Deterministic for a seed: the same species and variant always look the same;
+// another variant is another plant of the species (kVariants are drawn).
 PlantModel makePlantModel(const scatter::SpeciesDef& species, Archetype archetype,
-                          std::uint64_t seed);
+                          std::uint64_t seed, int variant = 0);
+inline constexpr int kVariants = 4;
+// A plant's variant from its rotation byte (0..255), so the renderer (which
+// reads plants.bin) and the exports (which hold the plants) pick the same one.
+inline int variantOf(int rotationByte) {
+  return ((rotationByte % 256) + 256) % 256 % kVariants;
+}
+
+// A species' bark and leaf-card textures (RGBA, 128 x 128, sRGB; leaves cut
+// out by alpha). Rocks and plain vertices use none.
+struct PlantTextures {
+  io::Image8 bark, leaves;
+};
+PlantTextures makePlantTextures(Archetype archetype, std::uint64_t seed);
 
 // The model's outline seen from above at a crown radius of 1: the convex hull
 // of its finest mesh, counter-clockwise (the canopy cover is measured with it).

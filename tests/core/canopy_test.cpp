@@ -94,10 +94,11 @@ TEST(Canopy, outlinesFromTheModelsSpanTheirCrown) {
       area += 0.5 * (a[0] * b[1] - b[0] * a[1]); // counter-clockwise: positive
       far = std::max(far, double(std::hypot(a[0], a[1])));
     }
-    // About a unit disc from above: the crown radius is what is drawn.
-    EXPECT_GT(area, 0.6 * M_PI) << name;
-    EXPECT_LT(area, 1.6 * M_PI) << name;
-    EXPECT_LT(far, 1.45) << name;
+    // The area of a unit disc from above (the models are fitted to it: the
+    // crown radius is what is drawn); a branching crown is not round, but no
+    // limb reaches past 1.7 radii.
+    EXPECT_NEAR(area, M_PI, 0.02 * M_PI) << name;
+    EXPECT_LT(far, 1.7) << name;
   }
 }
 

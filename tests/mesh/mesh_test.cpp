@@ -387,6 +387,7 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
 
   const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
   std::map<std::string, std::size_t> glbCount;
+  std::map<std::string, bool> firstFound;
   std::size_t grass = 0, buildings = 0;
   for (const auto& n : model.nodes) {
     const auto ext = n.extensions.find("EXT_mesh_gpu_instancing");
@@ -413,12 +414,14 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
     const auto* t = reinterpret_cast<const float*>(model.buffers[0].data.data() + v.byteOffset +
                                                    acc.byteOffset);
     const auto want = csvFirst.at(species);
-    bool found = false;
-    for (std::size_t k = 0; k < acc.count && !found; ++k)
-      found = std::abs(t[3 * k] - want[0]) < 0.01 && std::abs(-t[3 * k + 2] - want[1]) < 0.01 &&
-              std::abs(t[3 * k + 1] - want[2]) < 0.05;
-    EXPECT_TRUE(found) << species;
+    // (in one of the species' variant nodes)
+    for (std::size_t k = 0; k < acc.count && !firstFound[species]; ++k)
+      firstFound[species] = std::abs(t[3 * k] - want[0]) < 0.01 &&
+                            std::abs(-t[3 * k + 2] - want[1]) < 0.01 &&
+                            std::abs(t[3 * k + 1] - want[2]) < 0.05;
   }
+  for (const auto& [species, n] : csvCount)
+    EXPECT_TRUE(firstFound[species]) << species;
   EXPECT_EQ(glbCount, csvCount);
   // Every building of the town, once.
   EXPECT_EQ(buildings, j["buildings"]["count"].get<std::size_t>());

@@ -93,6 +93,8 @@ bool ViewerApp::frame(int width, int height) {
       lastError_ = e.what(); // keep drawing the bundle we have
     }
   }
+  // The plants sway on the viewer's clock; screenshots hold it still, as `render` does.
+  if (CoverSettings* cover = renderer_->coverSettings()) cover->windTimeS = now;
   stats_ = renderer_->draw(controller_->pose(), width, height);
   frameMs_ = stats_.frameMs;
   if (in.screenshot) {
@@ -134,7 +136,11 @@ void ViewerApp::screenshot(const std::string& png, int width, int height) {
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &prev);
   RenderTarget target(width, height, 4);
   target.bind();
+  CoverSettings* cover = renderer_->coverSettings();
+  const double windTime = cover ? cover->windTimeS : 0.0;
+  if (cover) cover->windTimeS = 0;
   renderer_->draw(pose, width, height, true); // complete, whatever is still streaming in
+  if (cover) cover->windTimeS = windTime;
   const std::vector<std::uint8_t> rgb = target.readRgb();
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
   io::writeImage(png, width, height, 3, rgb.data());
