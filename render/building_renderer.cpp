@@ -28,7 +28,7 @@ glm::vec3 linear(const std::array<std::uint8_t, 3>& c) {
 } // namespace
 
 struct BuildingRenderer::Gpu {
-  GlObject prog;
+  GlObject prog, shadowProg;
   MeshGpu box, roof;
   GlObject instances;
 };
@@ -39,6 +39,8 @@ BuildingRenderer::BuildingRenderer(const std::vector<town::Building>& buildings)
   const std::string head = std::string("#version 420 core\n") + shaders::kCommon;
   gpu_->prog = makeProgram("building", (head + shaders::kBuildingVert).c_str(),
                            (head + shaders::kBuildingFrag).c_str());
+  gpu_->shadowProg = makeProgram("building shadow", (head + shaders::kBuilding_shadowVert).c_str(),
+                                 (head + shaders::kBuilding_shadowFrag).c_str());
   gpu_->box = upload(town::unitBox());
   gpu_->roof = upload(town::unitHipRoof());
   gpu_->instances = makeBuffer();
@@ -56,6 +58,62 @@ BuildingRenderer::BuildingRenderer(const std::vector<town::Building>& buildings)
 }
 
 BuildingRenderer::~BuildingRenderer() = default;
+
+std::size_t BuildingRenderer::drawShadows(const std::array<ShadowCascade, 2>& cascades,
+                                          unsigned fbo, unsigned depthArray, int mapSize,
+                                          const std::function<void(unsigned)>& common) {
+  if (buildings_.empty()) return 0;
+  std::size_t drawn = 0;
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, mapSize, mapSize);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE); // closed boxes: either face casts
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 2.0f);
+  const GLuint p = gpu_->shadowProg.id();
+  glUseProgram(p);
+  common(p);
+  for (std::size_t ci = 0; ci < cascades.size(); ++ci) {
+    const ShadowCascade& c = cascades[ci];
+    // Boxes, then the tiled roofs over them: 12 floats each, as draw() lays them out.
+    std::vector<float> boxes, roofs;
+    for (const town::Building& b : buildings_) {
+      const glm::dvec3 at(b.x, b.y, 0.5 * (b.baseM + b.eavesM));
+      const double r =
+          0.5 * std::hypot(double(b.widthM), double(b.depthM), double(b.eavesM - b.baseM)) + 1;
+      if (glm::length(at - c.centre) > c.radiusM + r) continue;
+      const float inst[12] = {
+          b.x, b.y, b.baseM, b.eavesM, b.widthM, b.depthM, b.headingRad, float(b.ridgeM()),
+          0,   0,   0,       0};
+      boxes.insert(boxes.end(), inst, inst + 12);
+      if (b.roof == town::Roof::Tiled) roofs.insert(roofs.end(), inst, inst + 12);
+    }
+    const std::size_t nb = boxes.size() / 12, nr = roofs.size() / 12;
+    if (nb == 0) continue;
+    boxes.insert(boxes.end(), roofs.begin(), roofs.end());
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depthArray, 0, GLint(ci));
+    glUniformMatrix4fv(uniform(p, "uViewProj"), 1, GL_FALSE, glm::value_ptr(glm::mat4(c.viewProj)));
+    glBindBuffer(GL_ARRAY_BUFFER, gpu_->instances.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(boxes.size() * sizeof(float)), boxes.data(),
+                 GL_STREAM_DRAW);
+    glUniform1f(uniform(p, "uRoof"), 0.0f);
+    glBindVertexArray(gpu_->box.vao.id());
+    glDrawElementsInstancedBaseInstance(GL_TRIANGLES, gpu_->box.count, GL_UNSIGNED_INT, nullptr,
+                                        GLsizei(nb), 0);
+    if (nr) {
+      glUniform1f(uniform(p, "uRoof"), 1.0f);
+      glBindVertexArray(gpu_->roof.vao.id());
+      glDrawElementsInstancedBaseInstance(GL_TRIANGLES, gpu_->roof.count, GL_UNSIGNED_INT, nullptr,
+                                          GLsizei(nr), GLuint(nb));
+    }
+    drawn += nb;
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glBindVertexArray(0);
+  return drawn;
+}
 
 BuildingStats BuildingRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
                                      const std::function<void(unsigned)>& common,

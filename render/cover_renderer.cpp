@@ -331,8 +331,6 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
   for (std::size_t ci = 0; ci < cascades.size(); ++ci) {
     const ShadowCascade& c = cascades[ci];
     glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depthArray, 0, GLint(ci));
-    glClearDepth(1.0);
-    glClear(GL_DEPTH_BUFFER_BIT);
     // Per (species, variant, mesh LOD): the instances, fade whole.
     const std::size_t K = models::kVariants;
     std::vector<std::vector<float>> inst(g.high.size() * K * 3);
@@ -498,11 +496,12 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
     glBindTexture(GL_TEXTURE_2D_ARRAY, g.plantTextures.id());
     glUniform1i(uniform(pp, "uPlantTextures"), 6);
     glUniform2f(uniform(pp, "uWind"), float(settings.windTimeS), float(settings.windStrength));
-    for (std::size_t s = 0; s < g.high.size(); ++s) {
-      glUniform1f(uniform(pp, "uModelHeight"), float(g.high[s].heightM));
-      glUniform1f(uniform(pp, "uLayerBase"), g.high[s].textureLayer);
-      for (std::size_t k = 0; k < K; ++k)
-        for (std::size_t l = 0; l < 3; ++l) {
+    // The finest LOD of every species first: the nearest crowns hide the most.
+    for (std::size_t l = 0; l < 3; ++l)
+      for (std::size_t s = 0; s < g.high.size(); ++s) {
+        glUniform1f(uniform(pp, "uModelHeight"), float(g.high[s].heightM));
+        glUniform1f(uniform(pp, "uLayerBase"), g.high[s].textureLayer);
+        for (std::size_t k = 0; k < K; ++k) {
           const auto [first, count] = ranges[(s * K + k) * levels + l];
           if (!count) continue;
           const MeshGpu& mesh = g.high[s].variants[k][l];
@@ -510,7 +509,7 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
           glDrawElementsInstancedBaseInstance(GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT, nullptr,
                                               count, first);
         }
-    }
+      }
     glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
     glDisable(GL_CULL_FACE);
     bindHeight(g.impostorProg.id());

@@ -34,8 +34,8 @@ public:
   // `complete`: wait for every region within reach even when streaming.
   CoverStats draw(const glm::dvec3& camera, const glm::dmat4& viewProj,
                   const std::function<void(unsigned)>& common, bool complete = false);
-  // The plants' meshes into each cascade's layer of the bound framebuffer's
-  // depth texture array (`fbo`, `depthArray`), seen from the sun: every
+  // The plants' meshes into each cascade's layer of the framebuffer's depth
+  // texture array (`fbo`, `depthArray`; the caller clears it), seen from the sun: every
   // resident plant near a cascade's sphere, at the LOD its distance draws
   // (the billboard's at the finest mesh level). Returns the instances drawn.
   std::size_t drawShadows(const glm::dvec3& camera, const std::array<ShadowCascade, 2>& cascades,

@@ -417,7 +417,9 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
                            float(M_PI * texturing::kSunColour[1] / overhead[1]),
                            float(M_PI * texturing::kSunColour[2] / overhead[2]));
   const glm::vec3 camf(cam.position);
-  const bool shadows = lighting_.plantShadows && gpu_->cover && lighting_.sunElevationDeg > 1.0;
+  const bool plantCasters = lighting_.plantShadows && gpu_->cover;
+  const bool buildingCasters = lighting_.buildingShadows && gpu_->buildings;
+  const bool shadows = (plantCasters || buildingCasters) && lighting_.sunElevationDeg > 1.0;
   const std::array<ShadowCascade, 2> cascades =
       shadowCascades(scene_, cam, aspect, glm::dvec3(sun), kShadowMapSize);
   const glm::mat4 shadowVp[2] = {glm::mat4(cascades[0].viewProj), glm::mat4(cascades[1].viewProj)};
@@ -476,24 +478,54 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
       glDrawBuffer(GL_NONE);
       glReadBuffer(GL_NONE);
     }
-    st.shadowCasters =
-        gpu_->cover->drawShadows(cam.position, cascades, gpu_->shadowFbo.id(),
-                                 gpu_->shadowDepth.id(), kShadowMapSize, common, complete);
+    glBindFramebuffer(GL_FRAMEBUFFER, gpu_->shadowFbo.id());
+    for (std::size_t ci = 0; ci < cascades.size(); ++ci) {
+      glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, gpu_->shadowDepth.id(), 0,
+                                GLint(ci));
+      glClearDepth(1.0);
+      glClear(GL_DEPTH_BUFFER_BIT);
+    }
+    if (plantCasters)
+      st.shadowCasters =
+          gpu_->cover->drawShadows(cam.position, cascades, gpu_->shadowFbo.id(),
+                                   gpu_->shadowDepth.id(), kShadowMapSize, common, complete);
+    if (buildingCasters)
+      st.buildingShadowCasters = gpu_->buildings->drawShadows(
+          cascades, gpu_->shadowFbo.id(), gpu_->shadowDepth.id(), kShadowMapSize, common);
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
     glViewport(0, 0, width, height);
   }
   bindTexture(15, GL_TEXTURE_2D_ARRAY, shadows ? gpu_->shadowDepth : gpu_->shadowLit);
 
-  // Sky behind everything.
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  common(gpu_->sky.id());
-  glUniformMatrix4fv(uniform(gpu_->sky.id(), "uInvViewProj"), 1, GL_FALSE, glm::value_ptr(invVp));
-  glBindVertexArray(gpu_->emptyVao.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-
+  // Nearest first, so the depth test spares what they hide from shading: the
+  // cover and the town, then the terrain, the sea, and the sky where nothing is.
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER); // reversed depth
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+
+  // Terrain cover.
+  if (gpu_->cover) {
+    const CoverStats cs = gpu_->cover->draw(cam.position, vp, common, complete);
+    st.grassRegions = cs.grassRegions;
+    st.billboards = cs.billboards;
+    st.instancesPerLod = cs.instancesPerLod;
+    st.residentRegions = cs.residentRegions;
+    st.pendingRegions = cs.pendingRegions;
+    st.residentBytes = cs.residentBytes;
+    st.grassGpuBytes = cs.grassGpuBytes;
+  }
+
+  // The town.
+  glDisable(GL_CULL_FACE);
+  if (gpu_->buildings) {
+    const BuildingStats bs = gpu_->buildings->draw(cam.position, vp, common, gpu_->colourMap.id());
+    st.buildingsNear = bs.near;
+    st.buildingsFar = bs.far;
+  }
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);
   glDepthMask(GL_TRUE);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
@@ -575,26 +607,17 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glUniform1i(uniform(sp, "uShore"), 3);
   glBindVertexArray(gpu_->seaVao.id());
   glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
+
+  // The sky where nothing was drawn (its depth is the far plane's, 0).
+  glDepthFunc(GL_GEQUAL);
+  glDepthMask(GL_FALSE);
+  common(gpu_->sky.id());
+  glUniformMatrix4fv(uniform(gpu_->sky.id(), "uInvViewProj"), 1, GL_FALSE, glm::value_ptr(invVp));
+  glBindVertexArray(gpu_->emptyVao.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthFunc(GL_GREATER);
+  glDepthMask(GL_TRUE);
   glBindVertexArray(0);
-
-  // The town.
-  if (gpu_->buildings) {
-    const BuildingStats bs = gpu_->buildings->draw(cam.position, vp, common, gpu_->colourMap.id());
-    st.buildingsNear = bs.near;
-    st.buildingsFar = bs.far;
-  }
-
-  // Terrain cover.
-  if (gpu_->cover) {
-    const CoverStats cs = gpu_->cover->draw(cam.position, vp, common, complete);
-    st.grassRegions = cs.grassRegions;
-    st.billboards = cs.billboards;
-    st.instancesPerLod = cs.instancesPerLod;
-    st.residentRegions = cs.residentRegions;
-    st.pendingRegions = cs.pendingRegions;
-    st.residentBytes = cs.residentBytes;
-    st.grassGpuBytes = cs.grassGpuBytes;
-  }
   gpu_->timer.end();
   st.frameMs = gpu_->timer.lastMs(); // an earlier frame's: drawing never waits for the GPU
   st.cpuMs =

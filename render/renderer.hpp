@@ -21,9 +21,11 @@ struct Lighting {
   // The air between the camera and what it sees. Off: the ground as a
   // surface-reflectance product shows it (the sky is still drawn).
   bool aerialPerspective = true;
-  // The plants' cast shadows on the terrain, the grass and each other
-  // (render/shadow_cascades.hpp). Off: only the terrain's own shadows.
+  // The plants' and the buildings' cast shadows on the terrain, the grass,
+  // the town and each other (render/shadow_cascades.hpp). Both off: only the
+  // terrain's own shadows.
   bool plantShadows = true;
+  bool buildingShadows = true;
 };
 
 // The scene's own light: the sun of its moment (report.json light) when it
@@ -45,9 +47,10 @@ struct FrameStats {
   // the grass instance buffers on the GPU.
   int residentRegions = 0, pendingRegions = 0;
   std::size_t residentBytes = 0, grassGpuBytes = 0;
-  std::size_t terrainGpuBytes = 0; // tile LOD meshes on the GPU (the coarsest of every tile,
-                                   // the finer ones while drawn)
-  std::size_t shadowCasters = 0;   // plant instances drawn into the shadow cascades
+  std::size_t terrainGpuBytes = 0;       // tile LOD meshes on the GPU (the coarsest of every tile,
+                                         // the finer ones while drawn)
+  std::size_t shadowCasters = 0;         // plant instances drawn into the shadow cascades
+  std::size_t buildingShadowCasters = 0; // buildings drawn into them (per cascade)
   std::size_t buildingsNear = 0, buildingsFar = 0; // buildings drawn with and without detail
 };
 

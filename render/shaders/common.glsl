@@ -65,14 +65,26 @@ vec3 skyColour(vec3 dir) {
 
 // Aerial perspective: what gets through of a surface's light and what the
 // air adds between it and the camera.
-vec3 applyHaze(vec3 colour, vec3 world) {
-  if (uAirOn < 0.5) return colour;
+// The air between the camera and `world`: what it lets through and what it
+// scatters in. Small things (plants, grass) take it per vertex.
+void hazeTerms(vec3 world, out vec3 transmit, out vec3 inscatter) {
+  if (uAirOn < 0.5) {
+    transmit = vec3(1.0);
+    inscatter = vec3(0.0);
+    return;
+  }
   vec3 d = world - uCamera;
   float dist = length(d);
   vec3 dir = d / max(dist, 1e-3);
   float w = sqrt(clamp(dist / uAirMaxDist, 0.0, 1.0));
   vec3 at = (vec3(airUv(dir), w) * (uAirGrid - 1.0) + 0.5) / uAirGrid;
-  return colour * texture(uAirT, at).rgb + texture(uAirIn, at).rgb * uSunScale;
+  transmit = textureLod(uAirT, at, 0.0).rgb;
+  inscatter = textureLod(uAirIn, at, 0.0).rgb * uSunScale;
+}
+vec3 applyHaze(vec3 colour, vec3 world) {
+  vec3 t, i;
+  hazeTerms(world, t, i);
+  return colour * t + i;
 }
 
 // Filmic tone curve (Narkowicz's ACES fit): keeps bright sand and sky from clipping.

@@ -1,8 +1,8 @@
 in vec2 vUv;
 flat in float vLayer;
 in float vFade;
-in vec3 vWorld;
 in vec2 vSeen;
+in vec3 vAirT, vAirIn;
 uniform sampler2DArray uGrass;
 uniform vec3 uSkyAmbient;
 out vec4 oColour;
@@ -13,5 +13,5 @@ void main() {
   float light = 0.55 + 0.45 * max(uSunDir.z, 0.0);
   vec3 c = t.rgb * (uSunColour * light * 0.8 * vSeen.x + uSkyAmbient * vSeen.y) *
            mix(0.6, 1.0, 1.0 - vUv.y);
-  oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
+  oColour = vec4(toneMap(c * vAirT + vAirIn), 1.0);
 }

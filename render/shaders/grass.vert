@@ -10,6 +10,7 @@ flat out float vLayer;
 out float vFade;
 out vec3 vWorld;
 out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
+out vec3 vAirT, vAirIn; // the air to the camera, per vertex
 void main() {
   vec2 p = aInstance.xy;
   int layer = int(aInstance.w);
@@ -25,5 +26,6 @@ void main() {
   vFade = clamp((uDistance - length(world - uCamera)) / uFade, 0.0, 1.0);
   vWorld = world;
   vSeen = vec2(sunSeen(world) * plantShadow(world, vec3(0.0, 0.0, 1.0)), skySeen(world));
+  hazeTerms(world, vAirT, vAirIn);
   gl_Position = uViewProj * vec4(world, 1.0);
 }

@@ -1,7 +1,7 @@
 in vec2 vUv;
-in vec3 vWorld;
 in vec2 vSeen;
 in float vFade;
+in vec3 vAirT, vAirIn;
 uniform sampler2DArray uImpostors;
 uniform float uLayer;
 uniform vec3 uSkyAmbient;
@@ -11,5 +11,5 @@ void main() {
   if (t.a < 0.5 || !ditherKeep(vFade)) discard;
   vec3 c = t.rgb * (uSunColour * (0.35 + 0.5 * max(uSunDir.z, 0.0)) * vSeen.x +
                     uSkyAmbient * vSeen.y);
-  oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
+  oColour = vec4(toneMap(c * vAirT + vAirIn), 1.0);
 }

@@ -9,6 +9,7 @@ out vec2 vUv;
 out vec3 vWorld;
 out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
 out float vFade;
+out vec3 vAirT, vAirIn; // the air to the camera, per vertex
 void main() {
   vec2 p = aInstance.xy;
   vec2 toCam = uCamera.xy - p;
@@ -18,6 +19,7 @@ void main() {
   vUv = vec2(aCorner.x, 1.0 - aCorner.y);
   vWorld = world;
   vSeen = vec2(sunSeen(world), skySeen(world));
+  hazeTerms(world, vAirT, vAirIn);
   vFade = aFadeWide.x;
   gl_Position = uViewProj * vec4(world, 1.0);
 }

@@ -4,6 +4,7 @@ in vec3 vWorld;
 in vec2 vSeen;
 in float vFade;
 in vec2 vUv;
+in vec3 vAirT, vAirIn;
 flat in float vLayer;
 flat in float vLeaves;
 uniform vec3 uSkyAmbient;
@@ -27,8 +28,8 @@ void main() {
   // through from behind.
   float sun = clamp((dot(n, uSunDir) + 0.35) / 1.35, 0.0, 1.0) +
               vLeaves * 0.2 * max(dot(-n, uSunDir), 0.0);
-  vec3 albedo = srgbToLinear(vColour) * t.rgb * 0.8; // sRGB vertex colours; leaves absorb most light
+  vec3 albedo = vColour * t.rgb * 0.8; // leaves absorb most light
   float shade = plantShadow(vWorld, n);
   vec3 c = albedo * (uSunColour * sun * vSeen.x * shade + uSkyAmbient * (0.6 + 0.4 * n.z) * vSeen.y);
-  oColour = vec4(toneMap(applyHaze(c, vWorld)), clamp(alpha, 0.0, 1.0));
+  oColour = vec4(toneMap(c * vAirT + vAirIn), clamp(alpha, 0.0, 1.0));
 }

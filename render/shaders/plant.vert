@@ -14,6 +14,7 @@ out vec3 vWorld;
 out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
 out float vFade;
 out vec2 vUv;
+out vec3 vAirT, vAirIn; // the air to the camera, per vertex (a plant is small)
 flat out float vLayer;
 flat out float vLeaves;
 void main() {
@@ -23,9 +24,10 @@ void main() {
   vec3 world = vec3(aInstance.xy, groundAt(aInstance.xy) - 0.1 * aInstance.z) + local +
                windSway(aPosition, aInstance.xy, uModelHeight, aUvMaterial.z) * aInstance.z;
   vNormal = normalize(vec3(r * aNormal.xy / aFadeWide.y, aNormal.z));
-  vColour = aColour;
+  vColour = srgbToLinear(aColour); // sRGB vertex colours
   vWorld = world;
   vSeen = vec2(sunSeen(world), skySeen(world));
+  hazeTerms(world, vAirT, vAirIn);
   vFade = aFadeWide.x;
   vUv = aUvMaterial.xy;
   vLayer = aUvMaterial.z < 0.5 ? 0.0 : uLayerBase + aUvMaterial.z - 1.0;

@@ -47,7 +47,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                 "No air between the camera and the ground, as a surface-reflectance image "
                 "shows it (the sky is still drawn)");
   cmd->add_flag("--no-shadows", *noShadows,
-                "No plant shadows (the terrain still shades itself and casts its own)");
+                "No plant or building shadows (the terrain still shades itself and casts its own)");
   cmd->add_option("-o,--output", *out, "Output PNG");
   cmd->add_flag("--stats", *stats,
                 "Print frame time, triangles, tiles drawn and the cover paged in as JSON");
@@ -78,7 +78,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     if (*oEl) light.sunElevationDeg = *sunEl;
     if (*oVis) light.visibilityM = *visibilityKm * 1000;
     light.aerialPerspective = !*noAir;
-    light.plantShadows = !*noShadows;
+    light.plantShadows = light.buildingShadows = !*noShadows;
     const render::RenderedImage img = render::renderOffscreen(bundle, pose, w, h, light);
     const std::string tmp = *out + ".tmp.png";
     io::writeImage(tmp, img.width, img.height, 3, img.rgb.data());
@@ -102,6 +102,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                                   {"grass_gpu_bytes", img.stats.grassGpuBytes},
                                   {"terrain_gpu_bytes", img.stats.terrainGpuBytes},
                                   {"shadow_casters", img.stats.shadowCasters},
+                                  {"building_shadow_casters", img.stats.buildingShadowCasters},
                                   {"buildings_near", img.stats.buildingsNear},
                                   {"buildings_far", img.stats.buildingsFar},
                                   {"size", {w, h}}};

@@ -305,7 +305,7 @@ private:
       }
   }
 
-  // The cards at this detail: every one at 2, every 2nd (1.4 x) at 1, every
+  // The cards at this detail: every one at 2, every 3rd (1.7 x) at 1, every
   // 10th (3.2 x) at 0, so a coarse crown covers about what the fine one does.
   // Their normals point out of the crown (a crown lit as a volume, not as
   // flat cards), and cards deep inside are darker.
@@ -318,7 +318,7 @@ private:
     double far = 1e-9;
     for (const Card& c : cards_)
       far = std::max(far, std::sqrt(dot(c.base - centre, c.base - centre)));
-    const int every = detail_ >= 2 ? 1 : detail_ == 1 ? 2 : 10;
+    const int every = detail_ >= 2 ? 1 : detail_ == 1 ? 3 : 10;
     const double grow = std::sqrt(double(every));
     for (std::size_t i = 0; i < cards_.size(); i += std::size_t(every)) {
       const Card& c = cards_[i];

@@ -165,3 +165,38 @@ TEST(CoverRender, goldenImagesInTheMaquisAndOverAGrove) {
     EXPECT_TRUE(why.empty()) << why;
   }
 }
+
+// Wind: the plants sway with the clock and only with it; a frame at one
+// moment renders the same every time, and still air stands still.
+TEST(CoverRender, plantsSwayWithTheWindClockAndAFrameRepeatsAtOneMoment) {
+  OffscreenContext ctx;
+  Renderer renderer(sample());
+  RenderTarget target(320, 180, 4);
+  ASSERT_TRUE(renderer.coverSettings());
+  const CameraPose p = pose(32.8070, 34.9832, 1.7, 60, -4, 75);
+  auto frame = [&](double t, double strength) {
+    renderer.coverSettings()->windTimeS = t;
+    renderer.coverSettings()->windStrength = strength;
+    target.bind();
+    renderer.draw(p, 320, 180);
+    return target.readRgb();
+  };
+  auto changed = [](const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size(); i += 3)
+      n += std::abs(a[i] - b[i]) + std::abs(a[i + 1] - b[i + 1]) + std::abs(a[i + 2] - b[i + 2]) >
+           30;
+    return double(n) / double(a.size() / 3);
+  };
+  const auto still = frame(0, 1);
+  EXPECT_EQ(frame(0, 1), still);
+  const auto later = frame(1.7, 1);
+  // A breeze moves a visible share of the thicket's pixels, not the sky.
+  EXPECT_GT(changed(still, later), 0.02);
+  EXPECT_LT(changed(still, later), 0.6);
+  for (std::size_t y = 0; y < 10; ++y) // the top left corner: sky (rows run top down)
+    for (std::size_t i = y * 320 * 3; i < y * 320 * 3 + 80 * 3; ++i)
+      ASSERT_NEAR(int(later[i]), int(still[i]), 2) << "row " << y;
+  // Without wind the clock changes nothing.
+  EXPECT_EQ(frame(0, 0), frame(5, 0));
+}

@@ -31,6 +31,7 @@ TEST(PlantShadows, takeLightAwayOnTheSideAwayFromTheSun) {
   render::Lighting light = render::sceneLighting(sample());
   light.sunAzimuthDeg = 270, light.sunElevationDeg = 20;
   light.aerialPerspective = false;
+  light.buildingShadows = false; // a house west of the frame would shade a corner
   const int w = 320, h = 320;
   light.plantShadows = false;
   const auto off = render::renderOffscreen(sample(), pose, w, h, light);
@@ -103,4 +104,49 @@ TEST(PlantShadows, cascadesMoveInWholeTexels) {
   }
   EXPECT_LT(ca[0].farM, ca[1].farM);
   EXPECT_LT(ca[0].radiusM, ca[1].radiusM);
+}
+
+// The town casts too: looking straight down on a house standing alone (the
+// sample's, on the Carmel's slope above Haifa, 120 m from the next), its
+// shadow darkens the ground on the side away from the sun: east of it with
+// the sun in the west, west of it with the sun in the east.
+TEST(BuildingShadows, fallOnTheSideAwayFromTheSun) {
+  bundle::CameraRequest q;
+  q.lat = 32.8062272, q.lon = 34.9892637, q.aglM = 150, q.headingDeg = 0, q.pitchDeg = -89.9;
+  q.fovDeg = 30;
+  const bundle::CameraPose pose = bundle::resolveCamera(sample(), q);
+  const int w = 320, h = 320;
+  // The mean column of the pixels the buildings' shadows darken, sun at `azimuth`.
+  auto shadowColumn = [&](double azimuth) {
+    render::Lighting light = render::sceneLighting(sample());
+    light.sunAzimuthDeg = azimuth, light.sunElevationDeg = 40;
+    light.aerialPerspective = false;
+    light.plantShadows = false; // the buildings' alone
+    light.buildingShadows = false;
+    const auto off = render::renderOffscreen(sample(), pose, w, h, light);
+    light.buildingShadows = true;
+    const auto on = render::renderOffscreen(sample(), pose, w, h, light);
+    EXPECT_EQ(off.stats.buildingShadowCasters, 0u);
+    EXPECT_EQ(on.stats.shadowCasters, 0u);
+    EXPECT_GT(on.stats.buildingShadowCasters, 0u);
+    EXPECT_GT(on.stats.buildingsNear, 0u);
+    double sumX = 0;
+    std::size_t darker = 0, lighter = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = (std::size_t(y) * w + x) * 3;
+        const int d = int(off.rgb[i]) + off.rgb[i + 1] + off.rgb[i + 2] - on.rgb[i] -
+                      on.rgb[i + 1] - on.rgb[i + 2];
+        if (d > 30) sumX += x, ++darker;
+        if (d < -6) ++lighter;
+      }
+    EXPECT_GT(double(darker) / (w * h), 0.005) << azimuth;
+    EXPECT_LT(lighter, std::size_t(w * h / 500)) << "shadows brightened pixels";
+    return darker ? sumX / double(darker) : 0.0;
+  };
+  const double west = shadowColumn(270), east = shadowColumn(90);
+  // The camera heads north (east is right) over the house: its ~15 m shadow
+  // lies tens of pixels either side of the centre (about 4 px a metre here).
+  EXPECT_GT(west, 0.5 * w + 15) << west;
+  EXPECT_LT(east, 0.5 * w - 15) << east;
 }

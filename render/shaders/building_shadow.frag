@@ -1,0 +1,2 @@
+// Buildings into the sun's depth map: depth only.
+void main() {}
