@@ -1,6 +1,5 @@
 in vec3 vNormal;
 in vec3 vColour;
-in vec3 vWorld;
 in vec2 vSeen;
 in float vFade;
 in vec2 vUv;
@@ -29,7 +28,6 @@ void main() {
   float sun = clamp((dot(n, uSunDir) + 0.35) / 1.35, 0.0, 1.0) +
               vLeaves * 0.2 * max(dot(-n, uSunDir), 0.0);
   vec3 albedo = vColour * t.rgb * 0.8; // leaves absorb most light
-  float shade = plantShadow(vWorld, n);
-  vec3 c = albedo * (uSunColour * sun * vSeen.x * shade + uSkyAmbient * (0.6 + 0.4 * n.z) * vSeen.y);
+  vec3 c = albedo * (uSunColour * sun * vSeen.x + uSkyAmbient * (0.6 + 0.4 * n.z) * vSeen.y);
   oColour = vec4(toneMap(c * vAirT + vAirIn), clamp(alpha, 0.0, 1.0));
 }

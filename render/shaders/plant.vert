@@ -10,8 +10,7 @@ uniform float uModelHeight; // the model's height at scale 1
 uniform float uLayerBase;   // the species' bark layer in the plant textures (its leaves next)
 out vec3 vNormal;
 out vec3 vColour;
-out vec3 vWorld;
-out vec2 vSeen; // the terrain's sun and sky at the plant: per vertex, not per fragment
+out vec2 vSeen; // the sun (the terrain's and the plants' shadows) and the sky, per vertex
 out float vFade;
 out vec2 vUv;
 out vec3 vAirT, vAirIn; // the air to the camera, per vertex (a plant is small)
@@ -25,8 +24,9 @@ void main() {
                windSway(aPosition, aInstance.xy, uModelHeight, aUvMaterial.z) * aInstance.z;
   vNormal = normalize(vec3(r * aNormal.xy / aFadeWide.y, aNormal.z));
   vColour = srgbToLinear(aColour); // sRGB vertex colours
-  vWorld = world;
-  vSeen = vec2(sunSeen(world), skySeen(world));
+  // The plants' shadows per vertex too: a leaf card is a few centimetres to
+  // a few decimetres, and a thicket's cards cover the frame several deep.
+  vSeen = vec2(sunSeen(world) * plantShadow(world, vNormal), skySeen(world));
   hazeTerms(world, vAirT, vAirIn);
   vFade = aFadeWide.x;
   vUv = aUvMaterial.xy;

@@ -18,7 +18,7 @@ target_link_libraries(macchia_app
 macchia_target_settings(macchia_app)
 add_library(macchia::app ALIAS macchia_app)
 
-add_executable(macchia
+add_executable(macchia_program
   main.cpp
   cli_options.cpp
   cmd_info.cpp
@@ -31,11 +31,21 @@ add_executable(macchia
   cmd_test_island.cpp
   cmd_walk.cpp
 )
-target_link_libraries(macchia PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)
+target_link_libraries(macchia_program PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)
 # CLI11 is header-only and generates its inline code in every file that uses
 # it: the subcommands compile as one unit (and its headers are parsed once).
-set_target_properties(macchia PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
-target_precompile_headers(macchia PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string>)
+set_target_properties(macchia_program PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+target_precompile_headers(macchia_program PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string>)
+macchia_target_settings(macchia_program)
+set_target_properties(macchia_program PROPERTIES OUTPUT_NAME macchia-app
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# `macchia`: a launcher with no libraries of its own. It answers --version and
+# runs macchia-app beside it for everything else (launcher.cpp), so a
+# version query does not load the 270 shared objects the program needs.
+add_executable(macchia launcher.cpp)
+target_include_directories(macchia PRIVATE ${PROJECT_SOURCE_DIR}/src)
 macchia_target_settings(macchia)
+add_dependencies(macchia macchia_program)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

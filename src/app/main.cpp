@@ -1,6 +1,8 @@
-// The `macchia` command line. Bad input or data: one clear line, exit 2.
+// The `macchia` command line (`macchia-app`, run by the `macchia` launcher,
+// launcher.cpp). Bad input or data: one clear line, exit 2.
 #include "app/cli_options.hpp"
 #include "app/commands.hpp"
+#include "app/version.hpp"
 #include "geo/error.hpp"
 
 #include <CLI/CLI.hpp>
@@ -10,9 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace {
-constexpr const char* kVersion = "macchia 0.1.0";
-}
+using macchia::app::kVersion;
 
 int main(int argc, char** argv) {
   // --version answers after any subcommand too, before anything is parsed or loaded.

@@ -28,6 +28,29 @@ TEST(Cli, versionAnswersAfterAnySubcommand) {
   }
 }
 
+// Issue 22: `macchia` is a launcher: the version loads no library of the
+// program's (GDAL, OpenCV, GL: hundreds), a command runs the program beside it.
+TEST(Cli, theVersionLoadsNoneOfTheProgramsLibraries) {
+  auto inits = [](const std::string& err) {
+    std::size_t n = 0;
+    for (std::size_t at = err.find("calling init:"); at != std::string::npos;
+         at = err.find("calling init:", at + 1))
+      ++n;
+    return n;
+  };
+  const auto v = test::runMacchiaUnder("LD_DEBUG=libs ", {"--version"});
+  EXPECT_EQ(v.exitCode, 0);
+  EXPECT_EQ(v.out.rfind("macchia ", 0), 0u) << v.out;
+  EXPECT_LT(inits(v.err), 8u) << v.err.substr(0, 2000);
+  EXPECT_EQ(v.err.find("libgdal"), std::string::npos);
+  const auto h = test::runMacchiaUnder("LD_DEBUG=libs ", {"mesh", "--help"});
+  EXPECT_EQ(h.exitCode, 0);
+  EXPECT_NE(h.err.find("libgdal"), std::string::npos);
+  EXPECT_GT(inits(h.err), 50u);
+  // Usage and messages still name `macchia`.
+  EXPECT_NE(h.out.find("macchia mesh"), std::string::npos) << h.out.substr(0, 300);
+}
+
 TEST(Cli, helpShowsTheDefaults) {
   const auto r = test::runMacchia({"render", "--help"});
   EXPECT_EQ(r.exitCode, 0);
