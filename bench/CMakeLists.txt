@@ -23,3 +23,7 @@ target_link_libraries(render-bench PRIVATE macchia_gl)
 macchia_target_settings(render-bench)
 set_target_properties(render-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 macchia_add_bench(render_sample_bench SOURCES render_bench.cpp LIBS macchia::app)
+# Issue 22's anchor for `macchia classify`: plain OpenCV (bench/classify_vs_opencv runs both).
+add_executable(classify-anchor classify_anchor.cpp)
+target_link_libraries(classify-anchor PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+macchia_target_settings(classify-anchor)

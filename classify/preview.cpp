@@ -22,20 +22,25 @@ const cv::Scalar kInk(30, 30, 30), kPaper(245, 245, 240);
 
 geo::Grid<geo::Rgb8> classPreview(const geo::Grid<std::uint8_t>& classMap, const ClassSet& set,
                                   const std::vector<double>& fractions, int scale) {
-  cv::Mat map(classMap.height(), classMap.width(), CV_8UC3);
+  // Drawn straight into the grid it returns (an OpenCV header over its
+  // pixels): a large map is never copied, which on an 8192^2 image was a
+  // gigabyte of intermediate pictures.
+  static_assert(sizeof(geo::Rgb8) == 3);
+  const int W = classMap.width() * scale, H = classMap.height() * scale;
+  const int rowH = 22, legendW = 300;
+  const int h = std::max(H, int(set.classes.size()) * rowH + 40);
+  geo::Grid<geo::Rgb8> out(geo::GridSpec{W + legendW, h, 0, double(h), 1.0});
+  cv::Mat canvas(h, W + legendW, CV_8UC3, out.values().data());
+  canvas.setTo(kPaper);
   for (int r = 0; r < classMap.height(); ++r)
     for (int c = 0; c < classMap.width(); ++c) {
       const std::uint8_t k = classMap(c, r);
       const auto col = k == kNoClass ? std::array<std::uint8_t, 3>{0, 0, 0} : set.classes[k].colour;
-      map.at<cv::Vec3b>(r, c) = cv::Vec3b(col[0], col[1], col[2]);
+      for (int dy = 0; dy < scale; ++dy)
+        for (int dx = 0; dx < scale; ++dx)
+          canvas.at<cv::Vec3b>(r * scale + dy, c * scale + dx) = cv::Vec3b(col[0], col[1], col[2]);
     }
-  cv::Mat big;
-  cv::resize(map, big, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  const int rowH = 22, legendW = 300;
-  const int h = std::max(big.rows, int(set.classes.size()) * rowH + 40);
-  cv::Mat canvas(h, big.cols + legendW, CV_8UC3, kPaper);
-  big.copyTo(canvas(cv::Rect(0, 0, big.cols, big.rows)));
-  const int x0 = big.cols + 12;
+  const int x0 = W + 12;
   cv::putText(canvas, "class  (cover)  share", {x0, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
               cv::LINE_AA);
   for (std::size_t k = 0; k < set.classes.size(); ++k) {
@@ -50,7 +55,7 @@ geo::Grid<geo::Rgb8> classPreview(const geo::Grid<std::uint8_t>& classMap, const
     cv::putText(canvas, text, {x0 + 24, y + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kInk, 1,
                 cv::LINE_AA);
   }
-  return gridFromMat(canvas);
+  return out;
 }
 
 geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::string& leftCaption,

@@ -26,4 +26,9 @@ RgbImage toRgbImage(const std::vector<Grid<float>>& bands, double lo, double hi)
 // the grid's metres are the raster's pixels (cell 1, origin at the top left).
 std::vector<Grid<float>> readNativeBands(const RasterSource& source, const std::vector<int>& bands);
 
+// toRgbImage(readNativeBands(source, bands), lo, hi), read a band of rows at
+// a time: the float bands of a large image (12 bytes a pixel) never exist whole.
+RgbImage readNativeRgb(const RasterSource& source, const std::vector<int>& bands, double lo,
+                       double hi);
+
 } // namespace macchia::geo

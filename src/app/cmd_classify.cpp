@@ -68,8 +68,9 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
     const auto range = scene.georeference.image && scene.georeference.image->valueRange
                            ? *scene.georeference.image->valueRange
                            : std::array<double, 2>{0.0, 255.0};
-    const geo::RgbImage img = geo::toRgbImage(geo::readNativeBands(src, bands), range[0], range[1]);
+    const geo::RgbImage img = geo::readNativeRgb(src, bands, range[0], range[1]);
     ClassifyContext context;
+    context.weights = false; // nothing here outputs them
     std::vector<std::pair<std::string, geo::Grid<float>>> extra;
     if (settings.training) {
       // The native grid's units are pixels (readNativeBands): labels map

@@ -277,8 +277,11 @@ void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
 }
 
 void writeClassPreview(const std::string& path, const Classification& c) {
-  io::writeImage(path, toImage(classify::classPreview(c.classMap, c.classes, c.fractions,
-                                                      previewScale(c.classMap.spec()))));
+  // Straight from the grid's pixels (Rgb8 is packed RGB): no copy of a large map.
+  const auto g =
+      classify::classPreview(c.classMap, c.classes, c.fractions, previewScale(c.classMap.spec()));
+  io::writeImage(path, g.width(), g.height(), 3,
+                 reinterpret_cast<const std::uint8_t*>(g.values().data()));
 }
 
 void writeAccuracyPreview(const std::string& path, const Classification& c) {

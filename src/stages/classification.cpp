@@ -83,7 +83,7 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
     out.trainingPerClass.assign(labels->perClass.begin(), labels->perClass.end());
   }
   out.fractions = classify::classFractions(out.classMap, n);
-  out.weights = classify::classWeights(out.classMap, n, settings.smoothingM);
+  if (context.weights) out.weights = classify::classWeights(out.classMap, n, settings.smoothingM);
   return out;
 }
 

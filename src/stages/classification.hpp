@@ -36,6 +36,10 @@ struct ClassifyContext {
   const geo::Grid<float>* heightM = nullptr;
   const geo::Grid<float>* slopeDeg = nullptr;
   double terrainFloorM = -1e9; // classify::FeatureInputs::terrainFloorM
+  // The smoothed per-class weight maps (Classification::weights): the build's
+  // texturing and scatter read them; `macchia classify` writes none, and on a
+  // large image they were two thirds of its time.
+  bool weights = true;
 };
 
 // Classifies the georeferenced image; nullopt when the scene has none. The dark
