@@ -27,42 +27,51 @@ RgbImage toRgbImage(const std::vector<Grid<float>>& bands, double lo, double hi)
   return img;
 }
 
+namespace {
+// Rows r0 .. r0 + rows of a band as floats, NaN at its nodata value.
+Grid<float> readBandRows(const RasterSource& source, int band, int r0, int rows) {
+  auto* ds = static_cast<GDALDatasetH>(source.gdalHandle());
+  Grid<float> g(GridSpec{source.width(), rows, 0.0, double(rows), 1.0});
+  detail::check(GDALRasterIO(GDALGetRasterBand(ds, band), GF_Read, 0, r0, source.width(), rows,
+                             g.values().data(), source.width(), rows, GDT_Float32, 0, 0),
+                "read: " + source.paths()[0] + " band " + std::to_string(band));
+  const auto nd = source.nodata(band);
+  if (nd)
+    for (float& v : g.values())
+      if (double(v) == *nd) v = std::numeric_limits<float>::quiet_NaN();
+  return g;
+}
+
+// One unified mask: a pixel is nodata only where every band is (as in the warp).
+void unifyNodata(std::vector<Grid<float>>& bands) {
+  const std::size_t n = bands.empty() ? 0 : bands[0].values().size();
+  for (std::size_t i = 0; i < n; ++i) {
+    bool all = true, any = false;
+    for (const auto& g : bands) {
+      const bool isNan = std::isnan(g.values()[i]);
+      all = all && isNan;
+      any = any || isNan;
+    }
+    if (any && !all)
+      for (auto& g : bands)
+        if (std::isnan(g.values()[i])) g.values()[i] = 0.0f;
+  }
+}
+} // namespace
+
 RgbImage readNativeRgb(const RasterSource& source, const std::vector<int>& bands, double lo,
                        double hi) {
   if (bands.size() != 3) throw std::invalid_argument("readNativeRgb: three bands");
-  auto* ds = static_cast<GDALDatasetH>(source.gdalHandle());
   const GridSpec spec{source.width(), source.height(), 0.0, double(source.height()), 1.0};
   RgbImage img{Grid<Rgb8>(spec), Grid<std::uint8_t>(spec, 0), 0, {}};
   constexpr int kRows = 256;
   std::vector<Grid<float>> block;
   for (int r0 = 0; r0 < spec.height; r0 += kRows) {
     const int rows = std::min(kRows, spec.height - r0);
-    const GridSpec part{spec.width, rows, 0.0, double(rows), 1.0};
     block.clear();
-    for (int b : bands) {
-      Grid<float> g(part);
-      detail::check(GDALRasterIO(GDALGetRasterBand(ds, b), GF_Read, 0, r0, spec.width, rows,
-                                 g.values().data(), spec.width, rows, GDT_Float32, 0, 0),
-                    "read: " + source.paths()[0] + " band " + std::to_string(b));
-      const auto nd = source.nodata(b);
-      if (nd)
-        for (float& v : g.values())
-          if (double(v) == *nd) v = std::numeric_limits<float>::quiet_NaN();
-      block.push_back(std::move(g));
-    }
-    // As readNativeBands: nodata only where every band is; then to bytes.
-    const std::size_t n = part.cells();
-    for (std::size_t i = 0; i < n; ++i) {
-      bool all = true, any = false;
-      for (const auto& g : block) {
-        const bool isNan = std::isnan(g.values()[i]);
-        all = all && isNan;
-        any = any || isNan;
-      }
-      if (any && !all)
-        for (auto& g : block)
-          if (std::isnan(g.values()[i])) g.values()[i] = 0.0f;
-    }
+    for (int b : bands)
+      block.push_back(readBandRows(source, b, r0, rows));
+    unifyNodata(block);
     const RgbImage piece = toRgbImage(block, lo, hi);
     const std::size_t at = std::size_t(r0) * std::size_t(spec.width);
     std::copy(piece.rgb.values().begin(), piece.rgb.values().end(),
@@ -76,33 +85,10 @@ RgbImage readNativeRgb(const RasterSource& source, const std::vector<int>& bands
 
 std::vector<Grid<float>> readNativeBands(const RasterSource& source,
                                          const std::vector<int>& bands) {
-  auto* ds = static_cast<GDALDatasetH>(source.gdalHandle());
-  const GridSpec spec{source.width(), source.height(), 0.0, double(source.height()), 1.0};
   std::vector<Grid<float>> out;
-  for (int b : bands) {
-    Grid<float> g(spec);
-    detail::check(GDALRasterIO(GDALGetRasterBand(ds, b), GF_Read, 0, 0, spec.width, spec.height,
-                               g.values().data(), spec.width, spec.height, GDT_Float32, 0, 0),
-                  "read: " + source.paths()[0] + " band " + std::to_string(b));
-    const auto nd = source.nodata(b);
-    if (nd)
-      for (float& v : g.values())
-        if (double(v) == *nd) v = std::numeric_limits<float>::quiet_NaN();
-    out.push_back(std::move(g));
-  }
-  // One unified mask: a pixel is nodata only where every band is (as in the warp).
-  const std::size_t n = spec.cells();
-  for (std::size_t i = 0; i < n; ++i) {
-    bool all = true, any = false;
-    for (const auto& g : out) {
-      const bool isNan = std::isnan(g.values()[i]);
-      all = all && isNan;
-      any = any || isNan;
-    }
-    if (any && !all)
-      for (auto& g : out)
-        if (std::isnan(g.values()[i])) g.values()[i] = 0.0f;
-  }
+  for (int b : bands)
+    out.push_back(readBandRows(source, b, 0, source.height()));
+  unifyNodata(out);
   return out;
 }
 

@@ -64,14 +64,7 @@ std::size_t BuildingRenderer::drawShadows(const std::array<ShadowCascade, 2>& ca
                                           const std::function<void(unsigned)>& common) {
   if (buildings_.empty()) return 0;
   std::size_t drawn = 0;
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glViewport(0, 0, mapSize, mapSize);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE); // closed boxes: either face casts
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.5f, 2.0f);
+  beginShadowCasters(fbo, mapSize);
   const GLuint p = gpu_->shadowProg.id();
   glUseProgram(p);
   common(p);
@@ -110,7 +103,7 @@ std::size_t BuildingRenderer::drawShadows(const std::array<ShadowCascade, 2>& ca
     }
     drawn += nb;
   }
-  glDisable(GL_POLYGON_OFFSET_FILL);
+  endShadowCasters();
   glBindVertexArray(0);
   return drawn;
 }

@@ -309,14 +309,7 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
   if (!streaming_ || complete) g.pager->wait();
   const int levels = 4;
   std::size_t drawn = 0;
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glViewport(0, 0, mapSize, mapSize);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE); // leaves are open surfaces: both sides cast
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.5f, 2.0f);
+  beginShadowCasters(fbo, mapSize);
   glUseProgram(g.shadowProg.id());
   common(g.shadowProg.id());
   glUniform4fv(uniform(g.shadowProg.id(), "uRect"), 1, glm::value_ptr(g.rect));
@@ -382,7 +375,7 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
         }
     }
   }
-  glDisable(GL_POLYGON_OFFSET_FILL);
+  endShadowCasters();
   glBindVertexArray(0);
   return drawn;
 }

@@ -156,6 +156,21 @@ std::vector<std::uint8_t> RenderTarget::readRgb() const {
   return rgb;
 }
 
+void beginShadowCasters(unsigned fbo, int mapSize) {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, mapSize, mapSize);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE); // leaves are open surfaces, boxes closed: either face casts
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 2.0f);
+}
+
+void endShadowCasters() {
+  glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
 MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices,
                    std::initializer_list<int> sizes, std::initializer_list<int> locations) {
   MeshGpu m;

@@ -54,6 +54,12 @@ struct MeshGpu {
   GlObject vao, vbo, ibo;
   GLsizei count = 0; // indices
 };
+// Casters into the sun's depth map (`fbo`, a `mapSize` square): depth test
+// and writes on, both faces drawn, the casters' depth bias. endShadowCasters
+// takes the bias off.
+void beginShadowCasters(unsigned fbo, int mapSize);
+void endShadowCasters();
+
 // Interleaved float attributes of `sizes` components at locations 0, 1, ...
 // or at `locations` where given.
 MeshGpu uploadMesh(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices,

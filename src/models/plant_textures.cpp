@@ -185,8 +185,12 @@ io::Image8 makeLeafTexture(const TextureStyle& s, std::uint64_t seed) {
         const double t = 0.15 + 0.85 * (i + rng.uniform(0.0, 0.5)) / perStem;
         const double a = upAngle(st, t) + (i % 2 ? 1 : -1) * rng.uniform(0.55, 1.0) *
                                               (s.leaf == LeafStyle::Narrow ? 0.7 : 1.0);
-        leaf(m, along(st, t), a, L * rng.uniform(0.8, 1.15), W * rng.uniform(0.85, 1.15),
-             leafColour());
+        // One draw a statement: the order of a call's arguments is unspecified,
+        // and the textures must not depend on the compiler.
+        const double len = L * rng.uniform(0.8, 1.15);
+        const double wid = W * rng.uniform(0.85, 1.15);
+        const cv::Scalar colour = leafColour();
+        leaf(m, along(st, t), a, len, wid, colour);
       }
     break;
   }
