@@ -27,6 +27,7 @@ add_subdirectory(classify)
 add_subdirectory(src)
 add_subdirectory(bundle)
 add_subdirectory(render)
+add_subdirectory(tiles)
 add_subdirectory(src/app)
 
 # The renderer draws a bundle: its link closure holds no pipeline and no CGAL.

@@ -21,6 +21,7 @@ add_library(macchia_geo STATIC
   utc_time.cpp
   horizon.cpp
   atmosphere.cpp
+  globe.cpp
 )
 target_include_directories(macchia_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(macchia_geo

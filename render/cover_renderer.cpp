@@ -45,18 +45,9 @@ void bindPlantInstances(GLuint vao, GLuint buffer) {
   glVertexAttribDivisor(4, 1);
 }
 
-// The instance's scale and width for a plant of `heightM` and crown `crownM`
-// drawn with a model made at `modelHeightM` and `modelCrownM`.
-std::array<float, 2> plantScale(double heightM, double crownM, double modelHeightM,
-                                double modelCrownM) {
-  const double scale = std::max(0.05, heightM / modelHeightM);
-  const double wide = crownM > 0 ? std::clamp(crownM / modelCrownM / scale, 0.25, 4.0) : 1.0;
-  return {float(scale), float(wide)};
-}
-
-// The model variant a plant is drawn with: from its rotation, as the exports pick it.
+using models::instanceScale;
 int variantOf(const scatter::PlacedPlant& p) {
-  return models::variantOf(int(std::lround(p.rotationDeg * 256.0 / 360.0)));
+  return models::variantOfDeg(p.rotationDeg);
 }
 
 // A vertex array with the unit quad as attribute 0, left bound (billboards and
@@ -342,7 +333,7 @@ std::size_t CoverRenderer::drawShadows(const glm::dvec3& cam,
         auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
         auto& v = inst[(std::size_t(gs.layer) * K + std::size_t(variantOf(p))) * 3 +
                        std::size_t(ch.lodA)];
-        const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
+        const auto [scale, wide] = instanceScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
         v.insert(v.end(),
                  {float(p.x), float(p.y), scale, float(p.rotationDeg * M_PI / 180.0), 1.0f, wide});
       }
@@ -454,7 +445,7 @@ CoverStats CoverRenderer::draw(const glm::dvec3& cam, const glm::dmat4& vp,
       const double d = glm::length(c - cam);
       const LodChoice ch = chooseLod(d, p.heightM, levels, settings);
       auto& gs = g.high[std::size_t(g.highOf[std::size_t(sp)])];
-      const auto [scale, wide] = plantScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
+      const auto [scale, wide] = instanceScale(p.heightM, p.radiusM, gs.heightM, gs.crownM);
       const float rot = float(p.rotationDeg * M_PI / 180.0);
       const std::size_t base = (std::size_t(gs.layer) * K + std::size_t(variantOf(p))) * levels;
       auto add = [&](int lod, float fade) {

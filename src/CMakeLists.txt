@@ -106,6 +106,7 @@ add_library(macchia_pipeline STATIC
   stages/texturing.cpp
   stages/scattering.cpp
   stages/meshing.cpp
+  export/glb_parts.cpp
   export/scene_glb.cpp
   export/plant_inventory.cpp
   cache/stage_cache.cpp

@@ -30,8 +30,9 @@ add_executable(macchia_program
   cmd_compare.cpp
   cmd_test_island.cpp
   cmd_walk.cpp
+  cmd_export_tiles.cpp
 )
-target_link_libraries(macchia_program PRIVATE macchia::app CLI11::CLI11 GDAL::GDAL)
+target_link_libraries(macchia_program PRIVATE macchia::app macchia::tiles CLI11::CLI11 GDAL::GDAL)
 # CLI11 is header-only and generates its inline code in every file that uses
 # it: the subcommands compile as one unit (and its headers are parsed once).
 set_target_properties(macchia_program PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)

@@ -105,7 +105,12 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                                   {"building_shadow_casters", img.stats.buildingShadowCasters},
                                   {"buildings_near", img.stats.buildingsNear},
                                   {"buildings_far", img.stats.buildingsFar},
-                                  {"size", {w, h}}};
+                                  {"size", {w, h}},
+                                  // the pose as resolved: local metres (z above sea
+                                  // level), heading, pitch, horizontal fov (degrees)
+                                  {"camera",
+                                   {pose.position.x, pose.position.y, pose.position.z,
+                                    pose.headingDeg, pose.pitchDeg, pose.fovDeg}}};
       std::printf("%s\n", j.dump().c_str());
     }
     exitCode = 0;

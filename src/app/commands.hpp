@@ -13,5 +13,6 @@ void addViewCommand(CLI::App& app, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
 void addWalkCommand(CLI::App& app, int& exitCode);
 void addTestIslandCommand(CLI::App& app, int& exitCode);
+void addExportTilesCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   macchia::app::addCompareCommand(app, exitCode);
   macchia::app::addWalkCommand(app, exitCode);
   macchia::app::addTestIslandCommand(app, exitCode);
+  macchia::app::addExportTilesCommand(app, exitCode);
   // An unknown subcommand is named, with the closest one.
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> names;

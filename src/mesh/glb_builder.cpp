@@ -56,6 +56,8 @@ void GlbBuilder::write(const std::string& path, json& root) {
   root["accessors"] = accessors_;
   root["bufferViews"] = views_;
   root["buffers"] = {{{"byteLength", bin_.size()}}};
+  for (const auto& e : externalBuffers)
+    root["buffers"].push_back(e);
   if (fallbackBytes_) {
     // The decoded views' home: no data, only its size.
     root["buffers"].push_back(

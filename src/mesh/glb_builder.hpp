@@ -18,6 +18,9 @@ public:
   // bufferViews then live in a fallback buffer with no data (buffer 1), and the
   // extension is required: a viewer decodes them (three.js' MeshoptDecoder).
   bool meshopt = false;
+  // Buffers after the binary chunk (buffer 0), e.g. {"uri": ..., "byteLength": ...}
+  // shared by several files; not with `meshopt`.
+  json externalBuffers = json::array();
   // Appends bytes to the binary chunk (4-byte aligned) and returns a bufferView index.
   int view(const void* data, std::size_t bytes, int target) {
     while (bin_.size() % 4)

@@ -7,7 +7,9 @@
 #include "io/image_file.hpp"
 #include "scatter/plants.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -59,6 +61,19 @@ inline constexpr int kVariants = 4;
 // reads plants.bin) and the exports (which hold the plants) pick the same one.
 inline int variantOf(int rotationByte) {
   return ((rotationByte % 256) + 256) % 256 % kVariants;
+}
+// The same from a rotation in degrees (plants.bin).
+inline int variantOfDeg(double rotationDeg) {
+  return variantOf(int(std::lround(rotationDeg * 256.0 / 360.0)));
+}
+// The instance scale (up) and width (across, relative to the scale) of a plant
+// of `heightM` and crown `crownM` drawn with a model made at `modelHeightM`
+// and `modelCrownM`: what the renderer and the exports both draw.
+inline std::array<float, 2> instanceScale(double heightM, double crownM, double modelHeightM,
+                                          double modelCrownM) {
+  const double scale = std::max(0.05, heightM / modelHeightM);
+  const double wide = crownM > 0 ? std::clamp(crownM / modelCrownM / scale, 0.25, 4.0) : 1.0;
+  return {float(scale), float(wide)};
 }
 
 // A species' bark and leaf-card textures (RGBA, 128 x 128, sRGB; leaves cut

@@ -1,0 +1,196 @@
+#include "export/glb_parts.hpp"
+
+#include "geo/colour_space.hpp"
+#include "io/image_file.hpp"
+
+#include <cmath>
+
+namespace macchia::exporting {
+
+using mesh::GlbBuilder;
+using mesh::kArrayBuffer;
+using mesh::kFloat;
+using mesh::kUint32;
+
+GltfDoc::GltfDoc() {
+  samplers.push_back(
+      {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
+  samplers.push_back(
+      {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}});
+}
+
+int GltfDoc::addImage(const io::Image8& img, const std::string& name, int sampler) {
+  const auto png = io::encodePng(img);
+  images.push_back({{"bufferView", b.view(png.data(), png.size(), 0)},
+                    {"mimeType", "image/png"},
+                    {"name", name}});
+  textures.push_back({{"source", int(images.size() - 1)}, {"sampler", sampler}});
+  return int(textures.size() - 1);
+}
+
+void GltfDoc::write(const std::string& path, json& root) {
+  root["nodes"] = nodes;
+  root["meshes"] = meshes;
+  if (!materials.empty()) root["materials"] = materials;
+  if (!images.empty()) {
+    root["images"] = images;
+    root["samplers"] = samplers;
+    root["textures"] = textures;
+  }
+  b.write(path, root);
+}
+
+int positionsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& p) {
+  std::array<float, 3> lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  for (const auto& v : p)
+    for (std::size_t k = 0; k < 3; ++k)
+      lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+  return b.accessor(b.attributeView(p.data(), p.size(), 12, kArrayBuffer), kFloat, p.size(), "VEC3",
+                    {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]});
+}
+
+int normalsAccessor(GlbBuilder& b, const std::vector<std::array<float, 3>>& n) {
+  return b.accessor(b.attributeView(n.data(), n.size(), 12, kArrayBuffer), kFloat, n.size(),
+                    "VEC3");
+}
+
+int vec2Accessor(GlbBuilder& b, const std::vector<float>& uv) {
+  return b.accessor(b.attributeView(uv.data(), uv.size() / 2, 8, kArrayBuffer), kFloat,
+                    uv.size() / 2, "VEC2");
+}
+
+int indicesAccessor(GlbBuilder& b, const std::vector<std::uint32_t>& idx) {
+  std::uint32_t lo = idx.empty() ? 0 : idx[0], hi = 0;
+  for (auto i : idx)
+    lo = std::min(lo, i), hi = std::max(hi, i);
+  return b.accessor(b.indexView(idx.data(), idx.size(), std::size_t(hi) + 1), kUint32, idx.size(),
+                    "SCALAR", {lo}, {hi});
+}
+
+json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vector<float>&& angle,
+                std::vector<float>&& scale, std::vector<float>&& across,
+                std::vector<float>&& depth) {
+  const std::size_t n = t.size();
+  const int at = b.accessor(b.attributeView(t.data(), n, 12, 0), kFloat, n, "VEC3");
+  t = {};
+  std::vector<float> v;
+  v.reserve(4 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    v.insert(v.end(), {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)});
+  angle = {};
+  const int ar = b.accessor(b.attributeView(v.data(), n, 16, 0), kFloat, n, "VEC4");
+  v.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    v.insert(v.end(), {across.empty() ? scale[i] : across[i], scale[i],
+                       depth.empty() ? (across.empty() ? scale[i] : across[i]) : depth[i]});
+  scale = {};
+  across = {};
+  depth = {};
+  const int as = b.accessor(b.attributeView(v.data(), n, 12, 0), kFloat, n, "VEC3");
+  return {{"EXT_mesh_gpu_instancing",
+           {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
+}
+
+void inGltfAxes(const town::UnitMesh& m, std::vector<std::array<float, 3>>& pos,
+                std::vector<std::array<float, 3>>& nrm, std::vector<std::uint32_t>& idx) {
+  for (std::size_t k = 0; k < m.positions.size(); ++k) {
+    pos.push_back(gl(m.positions[k][0], m.positions[k][1], m.positions[k][2]));
+    nrm.push_back(gl(m.normals[k][0], m.normals[k][1], m.normals[k][2]));
+  }
+  idx = m.indices;
+}
+
+PlantMaterials addPlantMaterials(GltfDoc& d, const std::string& name, models::Archetype archetype,
+                                 std::uint64_t seed) {
+  PlantMaterials m;
+  const auto tex = models::makePlantTextures(archetype, seed);
+  if (tex.bark.pixels.empty()) {
+    d.materials.push_back(
+        {{"name", name},
+         {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
+    m.plain = int(d.materials.size() - 1);
+    return m;
+  }
+  d.materials.push_back(
+      {{"name", name + " bark"},
+       {"pbrMetallicRoughness",
+        {{"baseColorTexture", {{"index", d.addImage(tex.bark, name + " bark", 1)}}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 0.95}}}});
+  m.bark = int(d.materials.size() - 1);
+  d.materials.push_back(
+      {{"name", name + " leaves"},
+       {"alphaMode", "MASK"},
+       {"alphaCutoff", 0.5},
+       {"doubleSided", true},
+       {"pbrMetallicRoughness",
+        {{"baseColorTexture", {{"index", d.addImage(tex.leaves, name + " leaves", 0)}}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 0.8}}}});
+  m.leaves = int(d.materials.size() - 1);
+  return m;
+}
+
+int addPlantMesh(GltfDoc& d, const std::string& name, const models::PlantMesh& lod,
+                 const PlantMaterials& mats) {
+  std::vector<std::array<float, 3>> pos, nrm;
+  std::vector<float> col, uv;
+  for (std::size_t i = 0; i < lod.positions.size(); ++i) {
+    pos.push_back(gl(lod.positions[i][0], lod.positions[i][1], lod.positions[i][2]));
+    nrm.push_back(gl(lod.normals[i][0], lod.normals[i][1], lod.normals[i][2]));
+    for (std::size_t k = 0; k < 3; ++k)
+      col.push_back(float(geo::srgb8ToLinear(lod.colours[i][k]))); // linear
+    uv.insert(uv.end(), {lod.uvs[i][0], lod.uvs[i][1]});
+  }
+  json attributes = {
+      {"POSITION", positionsAccessor(d.b, pos)},
+      {"NORMAL", normalsAccessor(d.b, nrm)},
+      {"COLOR_0", d.b.accessor(d.b.attributeView(col.data(), col.size() / 3, 12, kArrayBuffer),
+                               kFloat, pos.size(), "VEC3")}};
+  if (mats.plain < 0) attributes["TEXCOORD_0"] = vec2Accessor(d.b, uv);
+  // One primitive per material: a triangle's vertices share theirs.
+  std::vector<std::uint32_t> solid, leaves;
+  for (std::size_t k = 0; k < lod.indices.size(); k += 3) {
+    auto& into = lod.materials[lod.indices[k]] == models::Material::Leaves ? leaves : solid;
+    into.insert(into.end(), lod.indices.begin() + std::ptrdiff_t(k),
+                lod.indices.begin() + std::ptrdiff_t(k + 3));
+  }
+  json primitives = json::array();
+  if (!solid.empty())
+    primitives.push_back({{"attributes", attributes},
+                          {"indices", indicesAccessor(d.b, solid)},
+                          {"material", mats.plain >= 0 ? mats.plain : mats.bark}});
+  if (!leaves.empty())
+    primitives.push_back({{"attributes", attributes},
+                          {"indices", indicesAccessor(d.b, leaves)},
+                          {"material", mats.leaves}});
+  d.meshes.push_back({{"name", name}, {"primitives", primitives}});
+  return int(d.meshes.size() - 1);
+}
+
+int addColourMaterial(GltfDoc& d, const std::string& name, const std::array<std::uint8_t, 3>& c,
+                      double roughness) {
+  d.materials.push_back(
+      {{"name", name},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor",
+          {geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]), geo::srgb8ToLinear(c[2]), 1.0}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", roughness}}}});
+  return int(d.materials.size() - 1);
+}
+
+int addPlainMesh(GltfDoc& d, const std::string& name, const std::vector<std::array<float, 3>>& pos,
+                 const std::vector<std::array<float, 3>>& nrm,
+                 const std::vector<std::uint32_t>& idx, int material) {
+  d.meshes.push_back(
+      {{"name", name},
+       {"primitives",
+        {{{"attributes",
+           {{"POSITION", positionsAccessor(d.b, pos)}, {"NORMAL", normalsAccessor(d.b, nrm)}}},
+          {"indices", indicesAccessor(d.b, idx)},
+          {"material", material}}}}});
+  return int(d.meshes.size() - 1);
+}
+
+} // namespace macchia::exporting
