@@ -11,6 +11,7 @@ set(LAYER_mesh mesh)
 set(LAYER_pipeline scene stages cache pipeline export)
 set(LAYER_bundle bundle)
 set(LAYER_gl render)
+set(LAYER_tiles tiles)
 set(LAYER_app app)
 # What each layer may include (itself included).
 set(ALLOWED_geo geo)
@@ -20,8 +21,10 @@ set(ALLOWED_mesh geo mesh)
 set(ALLOWED_pipeline geo classify core mesh pipeline)
 set(ALLOWED_bundle geo classify core bundle)
 set(ALLOWED_gl geo core bundle gl)
-set(ALLOWED_app geo classify core mesh pipeline bundle gl app)
-set(LAYERS geo classify core mesh pipeline bundle gl app)
+# 3D Tiles export: a bundle written for the web; no GL.
+set(ALLOWED_tiles geo classify core mesh pipeline bundle tiles)
+set(ALLOWED_app geo classify core mesh pipeline bundle gl tiles app)
+set(LAYERS geo classify core mesh pipeline bundle gl tiles app)
 
 function(layer_of_prefix prefix out)
   foreach(L ${LAYERS})
@@ -42,11 +45,13 @@ set(FORBIDDEN_mesh "CLI/;GLFW/;imgui;epoxy/;toml\\+\\+")
 set(FORBIDDEN_pipeline "CLI/;GLFW/;imgui;epoxy/")
 set(FORBIDDEN_bundle "CGAL/;CLI/;GLFW/;imgui;epoxy/")
 set(FORBIDDEN_gl "CGAL/;CLI/;GLFW/;imgui;toml\\+\\+")
+set(FORBIDDEN_tiles "CLI/;GLFW/;imgui;epoxy/")
 set(FORBIDDEN_app "")
 
 set(violations "")
 file(GLOB_RECURSE SOURCES RELATIVE "${ROOT}" "${ROOT}/geo/*.[ch]pp" "${ROOT}/classify/*.[ch]pp"
-     "${ROOT}/src/*.[ch]pp" "${ROOT}/bundle/*.[ch]pp" "${ROOT}/render/*.[ch]pp")
+     "${ROOT}/src/*.[ch]pp" "${ROOT}/bundle/*.[ch]pp" "${ROOT}/render/*.[ch]pp"
+     "${ROOT}/tiles/*.[ch]pp")
 foreach(F ${SOURCES})
   # The file's own layer: its first folder, or the one under src/.
   string(REGEX REPLACE "^src/" "" rel "${F}")

@@ -103,7 +103,7 @@ function(macchia_add_test name)
   # A fresh build folder has no timings yet: the slow suites (seconds measured on
   # the 2-core machine) start first, so none is left running alone at the end.
   foreach(slow StageCache:28 Build:20 Cli:18 Compare:20 HostileInput:15 Walk:17 Editor:15
-          RenderCommand:14 Render:13 Output:12 CoverRender:10 Viewer:9)
+          TilesBrowser:190 RenderCommand:14 Render:13 Output:12 CoverRender:10 Viewer:9)
     string(REPLACE ":" ";" slow "${slow}")
     list(GET slow 0 suite)
     list(GET slow 1 cost)
@@ -194,3 +194,10 @@ add_test(NAME Layers.theCheckFailsOnAnUpwardInclude
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/support/layer_violation
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
 set_tests_properties(Layers.theCheckFailsOnAnUpwardInclude PROPERTIES WILL_FAIL TRUE)
+
+# macchia export-tiles: the tileset, its glTF, and its page in headless Chromium.
+macchia_add_test(tiles_tests FIXTURE sample
+  SOURCES tiles/tiles_test.cpp tiles/browser_test.cpp tiles/tiles_support.cpp
+  LIBS macchia::app macchia::tiles ${OpenCV_LIBS} GDAL::GDAL
+  LABELS gl)
+

@@ -1,8 +1,10 @@
 #include "tiles/export_tiles.hpp"
 
 #include "bundle/walk_path.hpp"
+#include "geo/colour_space.hpp"
 #include "geo/error.hpp"
 #include "io/output_bundle.hpp"
+#include "models/plant_models.hpp"
 #include "tiles/terrain_tree.hpp"
 #include "tiles/tile_content.hpp"
 
@@ -134,7 +136,26 @@ ExportStats exportTiles(const ExportOptions& o) {
       if (bc >= 0 && bc < bcols && br >= 0 && br < brows)
         townOf[std::size_t(br) * bcols + bc].push_back(&b);
     }
-    std::vector<int> leafOf(tree.nodes.size(), -1);
+    // A grass point's colour: its species' blade texture, averaged where
+    // opaque (the species' own `colour` is for plots and legends).
+    std::vector<std::array<std::uint8_t, 3>> grassColour(scene.species.size());
+    for (std::size_t s = 0; s < scene.species.size(); ++s) {
+      if (scene.species[s].def.highCover()) continue;
+      const io::Image8 t = models::makeGrassTexture(scene.species[s].def,
+                                                    models::modelSeed(scene.species[s].def.name));
+      std::array<double, 3> sum{};
+      double n = 0;
+      for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x) {
+          const std::uint8_t* p = t.at(x, y);
+          if (t.channels == 4 && p[3] < 128) continue;
+          for (std::size_t k = 0; k < 3; ++k)
+            sum[k] += geo::srgb8ToLinear(p[k]);
+          ++n;
+        }
+      for (std::size_t k = 0; k < 3; ++k)
+        grassColour[s][k] = geo::linearToSrgb8(n > 0 ? sum[k] / n : 0.5);
+    }
     std::mutex lock;
     const geo::TerrainSurface& ground = scene.surface();
     tbb::parallel_for(0, bcols * brows, [&](int bi) {
@@ -160,7 +181,7 @@ ExportStats exportTiles(const ExportOptions& o) {
         if (s < 0) continue;
         const auto xy = field.position(region, gi);
         block.grass.push_back({float(xy[0]), float(xy[1]), float(ground.terrainM(xy[0], xy[1]))});
-        block.grassColour.push_back(scene.species[std::size_t(s)].def.colour);
+        block.grassColour.push_back(grassColour[std::size_t(s)]);
       }
       if (block.plants.empty() && block.grass.empty() && block.buildings.empty()) return;
       const double cx = rg.xMinM + (bc + 0.5) * blockM, cy = rg.yMaxM - (br + 0.5) * blockM;

@@ -23,7 +23,7 @@ struct ExportOptions {
   bool force = false;
   int maxTexturePx = 512;         // a terrain content's colour-map window, pixels a side (64..4096)
   double coverBlockM = 256;       // a cover block's side, metres (a multiple of the scatter region)
-  int grassPerBlock = 4000;       // grass points a block keeps at most (every k-th)
+  int grassPerBlock = 1500;       // grass points a block keeps at most (every k-th)
   int modelLod = 1;               // the plant models' LOD in the tiles (0 finest .. 2)
   std::vector<std::string> paths; // `macchia walk` path files to bake for the page's player
 };

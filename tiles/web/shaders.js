@@ -133,8 +133,11 @@ uniform float uLeaves, uTextured;
 #include <logdepthbuf_pars_fragment>
 void main() {
   #include <logdepthbuf_fragment>
-  vec4 t = uTextured > 0.5 ? texture(map, uLeaves > 0.5 ? clamp(vUv, 0.004, 0.996) : vUv) : vec4(1.0);
-  if (uLeaves > 0.5 && t.a < 0.5) discard;
+  vec2 uv = uLeaves > 0.5 ? clamp(vUv, 0.004, 0.996) : vUv;
+  vec4 t = uTextured > 0.5 ? texture(map, uv) : vec4(1.0);
+  // The cut-out tested on the full-size card: mipmaps average a card's alpha
+  // below the cut and a far crown would thin out to nothing.
+  if (uLeaves > 0.5 && textureLod(map, uv, 0.0).a < 0.5) discard;
   vec3 n = normalize(vNormal);
   if (!gl_FrontFacing) n = -n;
   float sun = clamp((dot(n, uSunDir) + 0.35) / 1.35, 0.0, 1.0) + uLeaves * 0.2 * max(dot(-n, uSunDir), 0.0);

@@ -5,6 +5,7 @@
 //   path=NAME                     play a baked camera path (macchia.json paths)
 //   mask=1                        white geometry on a black sky (skyline tests)
 //   ui=0                          no panel
+//   aa=0                          no multisampling (software WebGL: 4x fewer fragments)
 // window.macchia reports {ready, settled, frames, tilesLoaded, errors}.
 import * as THREE from 'three';
 import { TilesRenderer } from '3d-tiles-renderer';
@@ -43,7 +44,9 @@ function onGlobe(x, y, z) {
   return { p, up, east, north };
 }
 
-const renderer = new THREE.WebGLRenderer({ antialias: true, logarithmicDepthBuffer: true, preserveDrawingBuffer: true });
+// A plain depth buffer (near 1 m): a logarithmic one writes gl_FragDepth, which
+// turns off early depth tests, and a software renderer then shades every layer.
+const renderer = new THREE.WebGLRenderer({ antialias: params.get('aa') !== '0', preserveDrawingBuffer: true });
 if (!renderer.capabilities.isWebGL2) throw new Error('WebGL2 is required');
 renderer.setPixelRatio(1);
 renderer.setSize(window.innerWidth, window.innerHeight);
@@ -51,7 +54,7 @@ renderer.toneMapping = THREE.NoToneMapping;
 renderer.outputColorSpace = THREE.LinearSRGBColorSpace; // the shaders encode sRGB themselves
 document.body.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
-const camera = new THREE.PerspectiveCamera(60, window.innerWidth / window.innerHeight, 0.5, 400000);
+const camera = new THREE.PerspectiveCamera(60, window.innerWidth / window.innerHeight, 1, 300000);
 camera.up.set(0, 0, 1);
 
 // The light's tables and grids.
@@ -316,9 +319,12 @@ function frameLoop(now) {
   window.tilesStats = st;
   const busy = (st.queued || 0) + (st.downloading || 0) + (st.parsing || 0) + (st.loaded > 0 ? 0 : 1);
   quiet = busy === 0 && state.frames > 2 ? quiet + 1 : 0;
-  state.settled = quiet > 5;
+  state.settled = quiet > 2;
   state.tilesLoaded = tiles.stats ? tiles.stats.loaded ?? null : null;
   document.getElementById('status').textContent = state.settled ? '' : 'loading…';
+  // A still view (ui=0, no path) stops drawing once settled: a screenshot
+  // then takes the last frame instead of waiting for a software renderer's next.
+  if (state.settled && params.get('ui') === '0' && !player) return;
   requestAnimationFrame(frameLoop);
 }
 window.addEventListener('resize', () => {

@@ -33,10 +33,14 @@ await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
 const url = `http://127.0.0.1:${server.address().port}/index.html`;
 // Software WebGL2 (SwiftShader through ANGLE): no GPU, no display.
 const flags = ['--headless=new', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-               '--ignore-gpu-blocklist', '--disable-dev-shm-usage', `--window-size=${width},${height}`];
+               '--ignore-gpu-blocklist', '--disable-dev-shm-usage', '--disable-breakpad', '--disable-crash-reporter', `--window-size=${width},${height}`];
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: flags, headless: true,
-  userDataDir: join(out, 'chromium-profile'), defaultViewport: { width: Number(width), height: Number(height) },
+  protocolTimeout: 600000,
+  userDataDir: join(out, 'chromium-profile'),
+  // Chromium's own files (config, crash reports, caches) stay in OUT, never in $HOME.
+  env: { ...process.env, HOME: join(out, 'home'), XDG_CONFIG_HOME: join(out, 'home/.config'),
+         XDG_CACHE_HOME: join(out, 'home/.cache') }, defaultViewport: { width: Number(width), height: Number(height) },
 });
 let failure = null;
 async function shoot(extra, file, timeoutMs) {
@@ -64,10 +68,10 @@ async function shoot(extra, file, timeoutMs) {
 try {
   await mkdir(out, { recursive: true });
   const t0 = Date.now();
-  const page = await shoot('', 'page.png', 240000);
+  const page = await shoot('', 'page.png', 480000);
   const firstLoad = requests.slice();
   const seconds = (Date.now() - t0) / 1000;
-  await shoot('&mask=1', 'mask.png', 240000);
+  await shoot('&mask=1', 'mask.png', 480000);
   await writeFile(join(out, 'requests.json'), JSON.stringify({ flags, seconds, frames: page.state.frames, requests: firstLoad }));
 } catch (e) {
   failure = e;

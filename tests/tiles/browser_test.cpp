@@ -1,0 +1,130 @@
+// The page in headless Chromium against `macchia render` from the same camera:
+// the skyline (the page's mask against the render's depth buffer), the mean
+// colour difference, and which contents were fetched.
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
+#include "classify/sky.hpp"
+#include "io/image_file.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+#include "render/renderer.hpp"
+#include "support/test_support.hpp"
+#include "tiles/tiles_support.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using test::run;
+using test::sampleTiles;
+
+TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
+  const fs::path dir = sampleTiles();
+  const int w = 640, h = 360;
+  // macchia render's view and its resolved pose: over the town's west end
+  // towards the Carmel, so that the skyline is the land's (a sea horizon is
+  // not: the page's Earth curves and it dips 0.6 degrees from 70 m, the
+  // renderer's flat sea does not).
+  const fs::path scratch = test::freshDir("tiles-browser");
+  const auto r = test::runMacchia({"render", test::sampleBundle().string(), "-o",
+                                   (scratch / "render.png").string(), "--lat", "32.81", "--lon",
+                                   "34.96", "--agl", "40", "--heading", "110", "--pitch", "3",
+                                   "--size", "640x360", "--stats"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json stats = json::parse(r.out);
+  const auto c = stats.at("camera");
+  char query[512];
+  std::snprintf(query, sizeof query, "x=%.3f&y=%.3f&z=%.3f&heading=%.4f&pitch=%.4f&fov=%.4f",
+                c[0].get<double>(), c[1].get<double>(), c[2].get<double>(), c[3].get<double>(),
+                c[4].get<double>(), c[5].get<double>());
+  // Chromium: headless, software WebGL2 (flags in browser_check.mjs).
+  const std::string out =
+      run("node '" + (test::sourceDir() / "tools/web-viewer/browser_check.mjs").string() + "' '" +
+          dir.string() + "' '" + (scratch / "browser").string() + "' '" + query + "&aa=0' " +
+          std::to_string(w) + " " + std::to_string(h));
+  ASSERT_EQ(out.rfind("FAILED", 0), std::string::npos) << out.substr(0, 3000);
+  const io::Image8 page = io::readImage8((scratch / "browser/page.png").string());
+  const io::Image8 mask = io::readImage8((scratch / "browser/mask.png").string());
+  const io::Image8 ours = io::readImage8((scratch / "render.png").string());
+  ASSERT_EQ(page.width, w);
+  ASSERT_EQ(page.height, h);
+  ASSERT_EQ(ours.width, w);
+  // Not a uniform frame.
+  cv::Mat pm(h, w, CV_8UC(page.channels), const_cast<std::uint8_t*>(page.pixels.data()));
+  cv::Scalar mean, sd;
+  cv::meanStdDev(pm, mean, sd);
+  EXPECT_GT(sd[0] + sd[1] + sd[2], 15.0);
+  // Mean CIE76 colour difference.
+  auto lab = [&](const io::Image8& im) {
+    cv::Mat m(im.height, im.width, CV_8UC(im.channels),
+              const_cast<std::uint8_t*>(im.pixels.data())),
+        rgb, f, l;
+    if (im.channels == 4)
+      cv::cvtColor(m, rgb, cv::COLOR_RGBA2RGB);
+    else
+      rgb = m;
+    rgb.convertTo(f, CV_32F, 1.0 / 255);
+    cv::cvtColor(f, l, cv::COLOR_RGB2Lab);
+    return l;
+  };
+  const cv::Mat a = lab(page), b = lab(ours);
+  double de = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto p = a.at<cv::Vec3f>(y, x), q = b.at<cv::Vec3f>(y, x);
+      de += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                      (p[2] - q[2]) * (p[2] - q[2]));
+    }
+  de /= double(w) * h;
+  EXPECT_LE(de, 10.0) << "mean dE76";
+  // Skylines: the page's from its mask, ours from the depth buffer.
+  std::vector<int> pageSky(std::size_t(w), h);
+  for (int x = 0; x < w; ++x)
+    for (int y = 0; y < h; ++y)
+      if (mask.at(x, y)[0] > 127) {
+        pageSky[std::size_t(x)] = y;
+        break;
+      }
+  const bundle::SceneBundle scene = bundle::openBundle(test::sampleBundle());
+  bundle::CameraPose pose;
+  pose.position = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+  pose.headingDeg = c[3].get<double>();
+  pose.pitchDeg = c[4].get<double>();
+  pose.fovDeg = c[5].get<double>();
+  render::OffscreenContext ctx;
+  render::Renderer renderer(scene, render::sceneLighting(scene));
+  render::RenderTarget target(w, h, 4);
+  target.bind();
+  renderer.draw(pose, w, h);
+  const std::vector<int> ourSky =
+      classify::skylineFromDepth(target.readDepth(), w, h, render::kSkyDepth);
+  double sum = 0;
+  int cols = 0;
+  for (int x = 0; x < w; ++x)
+    if (ourSky[std::size_t(x)] > 0 && ourSky[std::size_t(x)] < h) {
+      sum += std::abs(pageSky[std::size_t(x)] - ourSky[std::size_t(x)]);
+      ++cols;
+    }
+  ASSERT_GT(cols, w / 2);
+  EXPECT_LE(sum / cols, 3.0) << "mean skyline difference, px";
+  // Streaming: the page fetched some contents, not all, and none wholly behind the camera.
+  const json req = json::parse(test::readFile(scratch / "browser/requests.json"));
+  int glbs = 0;
+  for (const auto& p : req["requests"])
+    glbs += p.get<std::string>().find(".glb") != std::string::npos;
+  int total = 0;
+  for (const auto& e : fs::directory_iterator(dir / "tiles"))
+    total += e.path().extension() == ".glb";
+  EXPECT_GT(glbs, 0);
+  EXPECT_LT(glbs, total / 2) << "fetched " << glbs << " of " << total;
+  std::fprintf(stderr,
+               "page vs render: mean dE76 %.2f, skyline %.2f px over %d columns, %d of %d contents "
+               "fetched\n",
+               de, sum / cols, cols, glbs, total);
+}

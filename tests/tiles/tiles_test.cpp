@@ -1,0 +1,195 @@
+// macchia export-tiles: the globe placement against PROJ, the tileset's
+// structure and glTF validity, and the page in a real browser against
+// `macchia render` from the same camera.
+#include "bundle/bundle.hpp"
+#include "bundle/camera.hpp"
+#include "bundle/tiny_gltf.hpp"
+#include "geo/globe.hpp"
+#include "support/test_support.hpp"
+#include "tiles/tiles_support.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <ogr_spatialref.h>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using test::run;
+using test::sampleTiles;
+
+namespace {
+
+// The true ECEF place of a local point, through PROJ alone: the frame's CRS
+// to WGS 84, then WGS 84 + EGM96 heights to geocentric.
+geo::Ecef projEcef(const geo::LocalFrame& frame, double x, double y, double z) {
+  OGRSpatialReference local, wgs, compound, ecef;
+  local.importFromWkt(frame.crsWkt().c_str());
+  wgs.importFromEPSG(4326);
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  compound.SetFromUserInput("EPSG:4326+5773");
+  compound.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  ecef.importFromEPSG(4978);
+  std::unique_ptr<OGRCoordinateTransformation> toLonLat(
+      OGRCreateCoordinateTransformation(&local, &wgs));
+  std::unique_ptr<OGRCoordinateTransformation> toEcef(
+      OGRCreateCoordinateTransformation(&compound, &ecef));
+  EXPECT_TRUE(toLonLat && toEcef);
+  double px = x + frame.crsOffsetX(), py = y + frame.crsOffsetY();
+  EXPECT_TRUE(toLonLat->Transform(1, &px, &py));
+  double pz = z;
+  EXPECT_TRUE(toEcef->Transform(1, &px, &py, &pz));
+  return {px, py, pz};
+}
+
+double dist(const geo::Ecef& a, const geo::Ecef& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+// A content's vertices in ECEF: its nodes' matrices, then 3D Tiles' y-up turn.
+std::vector<geo::Ecef> contentVertices(const fs::path& glb) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model m;
+  std::string err, warn;
+  // Positions only: the images stay undecoded.
+  loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                           const unsigned char*, int, void*) { return true; },
+                        nullptr);
+  EXPECT_TRUE(loader.LoadBinaryFromFile(&m, &err, &warn, glb.string())) << err;
+  std::vector<geo::Ecef> out;
+  for (const auto& node : m.nodes) {
+    if (node.mesh < 0 || node.matrix.size() != 16) continue;
+    const auto& M = node.matrix;
+    for (const auto& prim : m.meshes[std::size_t(node.mesh)].primitives) {
+      const auto& acc = m.accessors[std::size_t(prim.attributes.at("POSITION"))];
+      const auto& view = m.bufferViews[std::size_t(acc.bufferView)];
+      const float* p = reinterpret_cast<const float*>(
+          m.buffers[std::size_t(view.buffer)].data.data() + view.byteOffset + acc.byteOffset);
+      for (std::size_t i = 0; i < acc.count; ++i) {
+        const double x = p[3 * i], y = p[3 * i + 1], z = p[3 * i + 2];
+        const double gx = M[0] * x + M[4] * y + M[8] * z + M[12],
+                     gy = M[1] * x + M[5] * y + M[9] * z + M[13],
+                     gz = M[2] * x + M[6] * y + M[10] * z + M[14];
+        out.push_back({gx, -gz, gy}); // glTF y up -> 3D Tiles z up
+      }
+    }
+  }
+  return out;
+}
+
+void walkTiles(const json& t, const json* parent, const fs::path& dir, int& contents,
+               std::vector<std::string>& problems) {
+  const double e = t.at("geometricError").get<double>();
+  if (!(std::isfinite(e) && e >= 0)) problems.push_back("geometricError not finite, >= 0");
+  if (parent && e > parent->at("geometricError").get<double>())
+    problems.push_back("a child's geometricError exceeds its parent's");
+  const auto& box = t.at("boundingVolume").at("box");
+  if (box.size() != 12) problems.push_back("a box of other than 12 numbers");
+  for (const auto& v : box)
+    if (!std::isfinite(v.get<double>())) problems.push_back("a box number not finite");
+  if (t.contains("refine") && t["refine"] != "ADD" && t["refine"] != "REPLACE")
+    problems.push_back("refine neither ADD nor REPLACE");
+  if (t.contains("content")) {
+    ++contents;
+    if (!fs::is_regular_file(dir / t["content"]["uri"].get<std::string>()))
+      problems.push_back("missing content " + t["content"]["uri"].get<std::string>());
+  }
+  for (const auto& c : t.value("children", json::array()))
+    walkTiles(c, &t, dir, contents, problems);
+}
+
+} // namespace
+
+TEST(TilesGlobe, FrameCornersLandWithinHalfAMetreOfTheirTrueEcef) {
+  const bundle::SceneBundle scene = bundle::openBundle(test::sampleBundle());
+  const geo::GridSpec& g = scene.grid;
+  geo::LonLatBox box{34.9, 32.7, 35.1, 32.9};
+  const geo::Geoid geoid(box);
+  const geo::GlobePlacement globe(scene.frame, geoid);
+  // The geoid matters here (~20 m): a placement without it would fail.
+  EXPECT_GT(std::abs(globe.geoidM(0, 0)), 10.0);
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{g.xMinM, g.yMaxM},
+                                                                   {g.xMaxM(), g.yMaxM},
+                                                                   {g.xMinM, g.yMinM()},
+                                                                   {g.xMaxM(), g.yMinM()}}) {
+    const double z = 123.0;
+    EXPECT_LT(dist(globe.toEcef(x, y, z), projEcef(scene.frame, x, y, z)), 0.5) << x << " " << y;
+  }
+  // And in the exported tiles: the leaf vertex nearest each corner of the
+  // terrain, decoded from its content, where PROJ puts that vertex.
+  const fs::path tiles = sampleTiles();
+  int checked = 0;
+  for (const auto& t : scene.tiles) {
+    const auto& l = t.lods[0];
+    for (const auto& [cx, cy] : std::vector<std::pair<double, double>>{{g.xMinM, g.yMaxM},
+                                                                       {g.xMaxM(), g.yMaxM},
+                                                                       {g.xMinM, g.yMinM()},
+                                                                       {g.xMaxM(), g.yMinM()}}) {
+      if (!(cx >= t.boxMin[0] - 1 && cx <= t.boxMax[0] + 1 && cy >= t.boxMin[1] - 1 &&
+            cy <= t.boxMax[1] + 1))
+        continue;
+      std::size_t best = 0;
+      double bestD = 1e300;
+      for (std::size_t v = 0; v + 8 <= l.vertices.size(); v += 8) {
+        const double d = std::hypot(l.vertices[v] - cx, l.vertices[v + 1] - cy);
+        if (d < bestD) bestD = d, best = v;
+      }
+      const geo::Ecef truth =
+          projEcef(scene.frame, l.vertices[best], l.vertices[best + 1], l.vertices[best + 2]);
+      const int level = [&] {
+        int n = 1, lv = 0;
+        while (n < std::max(t.col, t.row) + 1 || (1 << lv) < 8)
+          n *= 2, ++lv;
+        return lv;
+      }();
+      (void)level;
+      // The leaf's file: the deepest level's t<level>_<col>_<row>.glb.
+      fs::path file;
+      for (const auto& e : fs::directory_iterator(tiles / "tiles")) {
+        const std::string name = e.path().filename().string();
+        if (name.size() > 1 && name[0] == 't' &&
+            name.find("_" + std::to_string(t.col) + "_" + std::to_string(t.row) + ".glb") !=
+                std::string::npos &&
+            (file.empty() || name > file.filename().string()))
+          file = e.path();
+      }
+      ASSERT_FALSE(file.empty());
+      double nearest = 1e300;
+      for (const auto& p : contentVertices(file))
+        nearest = std::min(nearest, dist(p, truth));
+      EXPECT_LT(nearest, 0.5) << file;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+TEST(TilesExport, TilesetIsWellFormedAndEveryContentValidates) {
+  const fs::path dir = sampleTiles();
+  const json ts = json::parse(test::readFile(dir / "tileset.json"));
+  EXPECT_EQ(ts.at("asset").at("version"), "1.1");
+  int contents = 0;
+  std::vector<std::string> problems;
+  walkTiles(ts.at("root"), nullptr, dir, contents, problems);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_GT(contents, 100);
+  EXPECT_GE(ts["geometricError"].get<double>(), ts["root"]["geometricError"].get<double>());
+  const std::string out =
+      run("node '" + (test::sourceDir() / "tools/gltf-validator/validate_tree.mjs").string() +
+          "' '" + dir.string() + "'");
+  ASSERT_EQ(out.rfind("FAILED", 0), std::string::npos) << out.substr(0, 2000);
+  const json r = json::parse(out);
+  EXPECT_EQ(r["errors"], 0);
+  EXPECT_EQ(r["files"].get<int>(), contents);
+  // The page and its renderer are there, and nothing names an outside server.
+  for (const char* f : {"index.html", "viewer.js", "lib/three/build/three.module.js",
+                        "lib/3d-tiles-renderer/build/index.three.js", "macchia.json"})
+    EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+  const std::string page = test::readFile(dir / "index.html") + test::readFile(dir / "viewer.js");
+  EXPECT_EQ(page.find("http://"), std::string::npos);
+  EXPECT_EQ(page.find("https://"), std::string::npos);
+}
