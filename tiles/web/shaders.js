@@ -112,7 +112,9 @@ void main() {
 #endif
   vec4 w = m * vec4(position, 1.0);
   vWorld = w.xyz;
-  vNormal = normalize(mat3(m) * normal);
+  // Instances scale unevenly (a crown's width, a building's storeys): normals
+  // take the inverse transpose.
+  vNormal = normalize(transpose(inverse(mat3(m))) * normal);
   vUv = uv;
 #ifdef USE_COLOR
   vColour = color.rgb;
