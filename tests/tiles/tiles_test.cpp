@@ -193,3 +193,44 @@ TEST(TilesExport, TilesetIsWellFormedAndEveryContentValidates) {
   EXPECT_EQ(page.find("http://"), std::string::npos);
   EXPECT_EQ(page.find("https://"), std::string::npos);
 }
+
+TEST(TilesExport, BakesWalkPathsForThePagesPlayer) {
+  const fs::path d = test::freshDir("tiles-path");
+  const auto r = test::runMacchia(
+      {"export-tiles", test::sampleBundle().string(), "-o", (d / "t").string(), "--path",
+       (test::sampleDir() / "walk_ridge.toml").string(), "--grass-per-block", "0"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json meta = json::parse(test::readFile(d / "t/macchia.json"));
+  ASSERT_EQ(meta["paths"].size(), 1u);
+  const auto& p = meta["paths"][0];
+  EXPECT_EQ(p["name"], "walk_ridge");
+  ASSERT_GT(p["poses"].size(), 10u);
+  // Poses are local metres over the terrain, inside the scene.
+  const auto& g = meta["frame"]["grid"];
+  for (const auto& pose : p["poses"]) {
+    EXPECT_GE(pose[0].get<double>(), g["x_min_m"].get<double>());
+    EXPECT_LE(pose[1].get<double>(), g["y_max_m"].get<double>());
+    EXPECT_GT(pose[2].get<double>(), 0.0);
+  }
+  EXPECT_EQ(json::parse(r.out)["grass_points"], 0);
+}
+
+TEST(TilesExport, BadOptionsAndInputsAreNamedAndLeaveNoOutput) {
+  const fs::path d = test::freshDir("tiles-bad");
+  struct Case {
+    std::vector<std::string> args;
+    const char* says;
+  };
+  const std::string bundle = test::sampleBundle().string(), out = (d / "t").string();
+  for (const Case& c : std::vector<Case>{
+           {{"export-tiles", bundle, "-o", out, "--texture-px", "10"}, "--texture-px"},
+           {{"export-tiles", bundle, "-o", out, "--cover-block-m", "nan"}, "--cover-block-m"},
+           {{"export-tiles", bundle, "-o", out, "--model-lod", "7"}, "--model-lod"},
+           {{"export-tiles", bundle, "-o", out, "--path", "/dev/null"}, "--path"},
+           {{"export-tiles", (d / "nothing").string(), "-o", out}, "nothing"}}) {
+    const auto r = test::runMacchia(c.args);
+    EXPECT_EQ(r.exitCode, 2) << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.says;
+  }
+}
