@@ -25,6 +25,16 @@ json boxJson(const Box& b) {
   return {{"box", b.json()}};
 }
 
+// A tile's box back from its JSON.
+Box boxOf(const json& tile) {
+  const std::array<double, 12> v = tile["boundingVolume"]["box"];
+  Box b;
+  b.centre = {v[0], v[1], v[2]};
+  for (std::size_t k = 0; k < 3; ++k)
+    b.halfAxes[k] = {v[3 + 3 * k], v[4 + 3 * k], v[5 + 3 * k]};
+  return b;
+}
+
 // A union of boxes, as a box in the first one's axes (a parent holds its children).
 Box enclose(const std::vector<Box>& boxes) {
   Box out = boxes.front();
@@ -118,8 +128,10 @@ ExportStats exportTiles(const ExportOptions& o) {
   st.terrainContents = tree.nodes.size();
 
   // Cover: blocks of whole scatter regions, each under the leaf it lies in.
-  std::map<int, std::vector<json>> coverOf; // leaf node -> its cover tiles
-  std::map<int, double> coverHeight;        // leaf node -> its tallest cover
+  // leaf node -> its cover tiles by block: made in parallel, written in block
+  // order (the same tileset.json on every run)
+  std::map<int, std::map<int, json>> coverOf;
+  std::map<int, double> coverHeight; // leaf node -> its tallest cover
   if (scene.cover && scene.cover->hasCover()) {
     const ModelLibrary lib = writeModelLibrary(scene, pathFor, o.modelLod);
     const scatter::RegionGrid& rg = scene.cover->regions();
@@ -206,13 +218,13 @@ ExportStats exportTiles(const ExportOptions& o) {
       std::lock_guard<std::mutex> l(lock);
       st.plants += counts.plants, st.grass += counts.grass, st.buildings += counts.buildings;
       ++st.coverContents;
-      coverOf[leaf].push_back({{"boundingVolume", boxJson(b)},
+      coverOf[leaf][bi] = json{{"boundingVolume", boxJson(b)},
                                {"geometricError", 0.0},
                                {"content", {{"uri", uri}}},
                                {"extras",
                                 {{"plants", counts.plants},
                                  {"grass_points", counts.grass},
-                                 {"buildings", counts.buildings}}}});
+                                 {"buildings", counts.buildings}}}};
       coverHeight[leaf] = std::max(coverHeight[leaf], tallest);
     });
   }
@@ -229,13 +241,8 @@ ExportStats exportTiles(const ExportOptions& o) {
       // error of its tallest plant or building.
       auto it = coverOf.find(int(i));
       if (it != coverOf.end()) {
-        for (auto& c : it->second) {
-          std::array<double, 12> v = c["boundingVolume"]["box"];
-          Box b;
-          b.centre = {v[0], v[1], v[2]};
-          for (std::size_t k = 0; k < 3; ++k)
-            b.halfAxes[k] = {v[3 + 3 * k], v[4 + 3 * k], v[5 + 3 * k]};
-          all.push_back(b);
+        for (auto& [block, c] : it->second) {
+          all.push_back(boxOf(c));
           children.push_back(std::move(c));
         }
         error = std::max(error, coverHeight[int(i)]);
@@ -243,12 +250,7 @@ ExportStats exportTiles(const ExportOptions& o) {
     } else {
       for (int c : n.children) {
         error = std::max(error, tiles[std::size_t(c)]["geometricError"].get<double>() + 1e-3);
-        std::array<double, 12> v = tiles[std::size_t(c)]["boundingVolume"]["box"];
-        Box b;
-        b.centre = {v[0], v[1], v[2]};
-        for (std::size_t k = 0; k < 3; ++k)
-          b.halfAxes[k] = {v[3 + 3 * k], v[4 + 3 * k], v[5 + 3 * k]};
-        all.push_back(b);
+        all.push_back(boxOf(tiles[std::size_t(c)]));
         children.push_back(std::move(tiles[std::size_t(c)]));
       }
     }

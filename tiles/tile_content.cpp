@@ -151,12 +151,10 @@ ModelLibrary writeModelLibrary(const bundle::SceneBundle& scene,
   GltfDoc d;
   // Images as files beside the buffer, shared by every content.
   std::vector<std::pair<std::string, io::Image8>> pngs;
-  auto imageFile = [&](const io::Image8& img, const std::string& name, int sampler) {
+  d.imageUri = [&](const io::Image8& img) {
     const std::string file = "img" + std::to_string(pngs.size()) + ".png";
     pngs.emplace_back(file, img);
-    d.images.push_back({{"uri", "../models/" + file}, {"mimeType", "image/png"}, {"name", name}});
-    d.textures.push_back({{"source", int(d.images.size() - 1)}, {"sampler", sampler}});
-    return int(d.textures.size() - 1);
+    return "../models/" + file;
   };
   for (std::size_t s = 0; s < scene.species.size(); ++s) {
     const auto& sp = scene.species[s];
@@ -165,32 +163,8 @@ ModelLibrary writeModelLibrary(const bundle::SceneBundle& scene,
     if (sp.def.highCover()) {
       const auto archetype = models::archetypeOf(sp.model, sp.def);
       const std::uint64_t seed = models::modelSeed(sp.def.name);
-      exporting::PlantMaterials mats;
-      const auto tex = models::makePlantTextures(archetype, seed);
-      if (tex.bark.pixels.empty()) {
-        d.materials.push_back(
-            {{"name", sp.def.name},
-             {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.9}}}});
-        mats.plain = int(d.materials.size() - 1);
-      } else {
-        d.materials.push_back(
-            {{"name", sp.def.name + " bark"},
-             {"pbrMetallicRoughness",
-              {{"baseColorTexture", {{"index", imageFile(tex.bark, sp.def.name + " bark", 1)}}},
-               {"metallicFactor", 0.0},
-               {"roughnessFactor", 0.95}}}});
-        mats.bark = int(d.materials.size() - 1);
-        d.materials.push_back(
-            {{"name", sp.def.name + " leaves"},
-             {"alphaMode", "MASK"},
-             {"alphaCutoff", 0.5},
-             {"doubleSided", true},
-             {"pbrMetallicRoughness",
-              {{"baseColorTexture", {{"index", imageFile(tex.leaves, sp.def.name + " leaves", 0)}}},
-               {"metallicFactor", 0.0},
-               {"roughnessFactor", 0.8}}}});
-        mats.leaves = int(d.materials.size() - 1);
-      }
+      const exporting::PlantMaterials mats =
+          exporting::addPlantMaterials(d, sp.def.name, archetype, seed);
       for (int v = 0; v < models::kVariants; ++v) {
         const auto model = models::makePlantModel(sp.def, archetype, seed, v);
         ids[std::size_t(v)] = exporting::addPlantMesh(

@@ -20,10 +20,14 @@ GltfDoc::GltfDoc() {
 }
 
 int GltfDoc::addImage(const io::Image8& img, const std::string& name, int sampler) {
-  const auto png = io::encodePng(img);
-  images.push_back({{"bufferView", b.view(png.data(), png.size(), 0)},
-                    {"mimeType", "image/png"},
-                    {"name", name}});
+  if (imageUri) {
+    images.push_back({{"uri", imageUri(img)}, {"mimeType", "image/png"}, {"name", name}});
+  } else {
+    const auto png = io::encodePng(img);
+    images.push_back({{"bufferView", b.view(png.data(), png.size(), 0)},
+                      {"mimeType", "image/png"},
+                      {"name", name}});
+  }
   textures.push_back({{"source", int(images.size() - 1)}, {"sampler", sampler}});
   return int(textures.size() - 1);
 }

@@ -8,6 +8,7 @@
 #include "town/building_meshes.hpp"
 
 #include <array>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct GltfDoc {
        images = json::array(), textures = json::array(), samplers = json::array();
   // Sampler 0 clamps (colour maps, cut-outs), sampler 1 repeats (bark).
   GltfDoc();
+  // Where set, images are files shared by several documents: it stores the
+  // PNG and returns its URI (relative to the document); else they are embedded.
+  std::function<std::string(const io::Image8&)> imageUri;
   // A PNG of `img` as a texture; returns the texture index.
   int addImage(const io::Image8& img, const std::string& name, int sampler = 0);
   // Sets the arrays on `root` (the empty ones left out) and writes the GLB.

@@ -140,13 +140,6 @@ TEST(TilesGlobe, FrameCornersLandWithinHalfAMetreOfTheirTrueEcef) {
       }
       const geo::Ecef truth =
           projEcef(scene.frame, l.vertices[best], l.vertices[best + 1], l.vertices[best + 2]);
-      const int level = [&] {
-        int n = 1, lv = 0;
-        while (n < std::max(t.col, t.row) + 1 || (1 << lv) < 8)
-          n *= 2, ++lv;
-        return lv;
-      }();
-      (void)level;
       // The leaf's file: the deepest level's t<level>_<col>_<row>.glb.
       fs::path file;
       for (const auto& e : fs::directory_iterator(tiles / "tiles")) {
@@ -233,4 +226,22 @@ TEST(TilesExport, BadOptionsAndInputsAreNamedAndLeaveNoOutput) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.says;
   }
+}
+
+TEST(TilesExport, TheSameBundleGivesTheSameBytes) {
+  // Contents are made in parallel; the tileset must not depend on their order.
+  const fs::path d = test::freshDir("tiles-again");
+  const auto r =
+      test::runMacchia({"export-tiles", test::sampleBundle().string(), "-o", (d / "t").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const fs::path first = sampleTiles();
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(first)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), first);
+    ASSERT_TRUE(fs::is_regular_file(d / "t" / rel)) << rel;
+    EXPECT_TRUE(test::readFile(e.path()) == test::readFile(d / "t" / rel)) << rel;
+    ++files;
+  }
+  EXPECT_GT(files, 600u);
 }
