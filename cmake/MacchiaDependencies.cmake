@@ -13,6 +13,8 @@ endif()
 find_package(GDAL CONFIG REQUIRED)
 # SQLite: the GeoPackage R-tree is bulk-loaded into the file GDAL wrote.
 find_package(SQLite3 REQUIRED)
+# libpng directly for macchia-mesh's heightmaps (src/io/png_heightmap.cpp).
+find_package(PNG REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(OpenImageIO CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)

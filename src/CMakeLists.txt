@@ -46,6 +46,7 @@ add_custom_command(
 add_library(macchia_core STATIC
   io/toml_table.cpp
   io/image_file.cpp
+  io/png_heightmap.cpp
   io/exif.cpp
   io/output_bundle.cpp
   weights/curve.cpp
@@ -74,7 +75,7 @@ add_library(macchia_core STATIC
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
   PUBLIC macchia::geo macchia::classify tomlplusplus::tomlplusplus
-  PRIVATE OpenImageIO::OpenImageIO opencv_core opencv_imgproc TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO PNG::PNG opencv_core opencv_imgproc TBB::tbb)
 macchia_target_settings(macchia_core)
 add_library(macchia::core ALIAS macchia_core)
 

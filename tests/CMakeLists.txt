@@ -141,7 +141,7 @@ macchia_add_test(models_tests
 find_package(TinyGLTF CONFIG REQUIRED)
 macchia_add_test(mesh_tests FIXTURE sample
   SOURCES mesh/mesh_test.cpp
-  LIBS macchia::pipeline macchia::bundle OpenImageIO::OpenImageIO)
+  LIBS macchia::pipeline macchia::bundle OpenImageIO::OpenImageIO PNG::PNG GDAL::GDAL)
 
 macchia_add_test(render_tests FIXTURE sample
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp

@@ -20,11 +20,13 @@ add_library(macchia::app ALIAS macchia_app)
 
 add_executable(macchia_program
   main.cpp
+  cli_run.cpp
   cli_options.cpp
   cmd_info.cpp
   cmd_build.cpp
   cmd_classify.cpp
   cmd_mesh.cpp
+  mesh_raster_input.cpp
   cmd_render.cpp
   cmd_view.cpp
   cmd_compare.cpp
@@ -41,12 +43,24 @@ macchia_target_settings(macchia_program)
 set_target_properties(macchia_program PROPERTIES OUTPUT_NAME macchia-app
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# `macchia mesh` as its own program (mesh_main.cpp): the mesher, TBB,
+# meshoptimizer and libpng only. --as-needed keeps the libraries the static
+# layers name but this program never calls (GDAL, OpenImageIO, OpenCV) out of
+# its dynamic section; a test checks they stay out.
+add_executable(macchia_mesh_program mesh_main.cpp cli_run.cpp cmd_mesh.cpp)
+target_link_libraries(macchia_mesh_program PRIVATE macchia::mesh macchia::core CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+target_link_options(macchia_mesh_program PRIVATE LINKER:--as-needed)
+macchia_target_settings(macchia_mesh_program)
+set_target_properties(macchia_mesh_program PROPERTIES OUTPUT_NAME macchia-mesh
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 # `macchia`: a launcher with no libraries of its own. It answers --version and
 # runs macchia-app beside it for everything else (launcher.cpp), so a
 # version query does not load the 270 shared objects the program needs.
 add_executable(macchia launcher.cpp)
 target_include_directories(macchia PRIVATE ${PROJECT_SOURCE_DIR}/src)
 macchia_target_settings(macchia)
-add_dependencies(macchia macchia_program)
+add_dependencies(macchia macchia_program macchia_mesh_program)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

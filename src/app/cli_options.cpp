@@ -112,27 +112,4 @@ std::optional<double> CameraOptions::pitchDeg() const {
   return given(oPitch_, pitch_, "--pitch", -89, 89);
 }
 
-std::optional<std::string> closestName(const std::string& word,
-                                       const std::vector<std::string>& names) {
-  std::optional<std::string> best;
-  std::size_t bestD = 3;
-  for (const std::string& n : names) {
-    // Levenshtein distance, one row at a time.
-    std::vector<std::size_t> row(n.size() + 1);
-    for (std::size_t j = 0; j <= n.size(); ++j)
-      row[j] = j;
-    for (std::size_t i = 1; i <= word.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= n.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == n[j - 1] ? 0 : 1)});
-        diag = up;
-      }
-    }
-    if (row[n.size()] < bestD) bestD = row[n.size()], best = n;
-  }
-  return best;
-}
-
 } // namespace macchia::app

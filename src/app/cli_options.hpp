@@ -47,8 +47,4 @@ private:
               *oHeading_ = nullptr, *oPitch_ = nullptr, *oFov_ = nullptr;
 };
 
-// The closest name within two edits, for "did you mean".
-std::optional<std::string> closestName(const std::string& word,
-                                       const std::vector<std::string>& names);
-
 } // namespace macchia::app

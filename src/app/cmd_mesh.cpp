@@ -1,11 +1,10 @@
 // `macchia mesh HEIGHTMAP --cell 10 --zmax 500 --error 1 -o out.glb`: mesh a
-// plain heightmap and print one JSON object (what the benchmark runs).
+// plain heightmap and print one JSON object (what the benchmark runs). PNGs
+// are read with libpng here; other rasters through the loader the program
+// gives (GDAL in macchia-app; macchia-mesh hands them to macchia-app).
 #include "app/commands.hpp"
 #include "geo/error.hpp"
-#include "geo/raster_source.hpp"
-#include "geo/rgb_image.hpp"
-#include "io/image_file.hpp"
-#include "io/output_bundle.hpp"
+#include "io/png_heightmap.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "mesh/mesher.hpp"
 
@@ -20,52 +19,23 @@ namespace {
 // At most 2^28 samples (1 GiB of floats): a header claiming more is refused
 // before anything is allocated.
 constexpr double kMaxSamples = double(1u << 28);
-// Heights beyond the deepest trench and the highest peak are not terrain.
-constexpr double kMaxAbsHeightM = 12000.0;
-
-void checkSize(const std::string& path, double width, double height) {
-  if (width * height > kMaxSamples)
-    throw InputError("mesh: " + path + " is " + shownNumber(width) + " x " + shownNumber(height) +
-                     " samples, over the limit of 2^28");
-}
-
-// A 16-bit PNG (value x zmax / 65535 is metres) or any GDAL raster in metres,
-// as a grid whose cell centres are the samples (pixel is point).
-geo::Grid<float> loadHeightmap(const std::string& path, double cellM, double zmax) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".png" || ext == ".PNG") {
-    const io::ImageSize size = io::imageSize(path);
-    checkSize(path, size.width, size.height);
-    const io::Image16 img = io::readImage16(path);
-    geo::Grid<float> g(
-        geo::GridSpec{img.width, img.height, -0.5 * cellM, (img.height - 0.5) * cellM, cellM});
-    for (std::size_t i = 0; i < g.values().size(); ++i)
-      g.values()[i] = float(img.pixels[i * std::size_t(img.channels)] * zmax / 65535.0);
-    return g;
-  }
-  geo::SourceOptions o;
-  o.what = "mesh";
-  o.boundsLonLat = geo::LonLatBox{0, 0, 1, 1}; // georeferencing is not needed
-  const geo::RasterSource src = geo::RasterSource::open(path, o);
-  checkSize(path, src.width(), src.height());
-  auto bands = geo::readNativeBands(src, {1});
-  const geo::GridSpec s{src.width(), src.height(), -0.5 * cellM, (src.height() - 0.5) * cellM,
-                        cellM};
-  geo::Grid<float> g(s);
-  std::copy(bands[0].values().begin(), bands[0].values().end(), g.values().begin());
-  std::size_t implausible = 0;
-  for (float v : g.values()) {
-    if (std::isnan(v)) throw InputError("mesh: " + path + " has nodata samples; fill them first");
-    implausible += !(std::abs(v) <= kMaxAbsHeightM);
-  }
-  if (implausible)
-    throw InputError("mesh: " + path + " has " + std::to_string(implausible) +
-                     " samples beyond +-12000 m (a nodata value read as a height?)");
-  return g;
-}
 } // namespace
 
-void addMeshCommand(CLI::App& app, int& exitCode) {
+// A 16-bit PNG (value x zmax / 65535 is metres) as a grid whose cell centres
+// are the samples (pixel is point); any other file through `other`.
+geo::Grid<float> loadHeightmap(const std::string& path, double cellM, double zmax,
+                               const HeightmapLoader& other) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".PNG") return other(path, cellM);
+  const io::PngHeightmap img = io::readPngHeightmap(path, kMaxSamples);
+  geo::Grid<float> g(
+      geo::GridSpec{img.width, img.height, -0.5 * cellM, (img.height - 0.5) * cellM, cellM});
+  for (std::size_t i = 0; i < g.values().size(); ++i)
+    g.values()[i] = float(img.values[i] * zmax / 65535.0);
+  return g;
+}
+
+void addMeshCommand(CLI::App& app, int& exitCode, HeightmapLoader loadOther) {
   auto* cmd =
       app.add_subcommand("mesh", "Mesh a plain heightmap to an error bound and write glTF; prints "
                                  "triangles, vertices, max/RMS error and seconds as JSON");
@@ -86,7 +56,7 @@ void addMeshCommand(CLI::App& app, int& exitCode) {
                   "Tile side in samples (default: 256, or 8 tiles across if smaller)");
   cmd->add_option("--lods", *lods, "Levels of detail (bounds doubling)")->check(CLI::Range(1, 8));
   cmd->add_option("-o,--output", *out, "Output .glb")->required();
-  cmd->callback([=, &exitCode] {
+  cmd->callback([=, &exitCode, loadOther = std::move(loadOther)] {
     // CLI11's PositiveNumber lets nan through: every number is checked here.
     auto within = [](const char* name, double v, double lo, double hi) {
       if (!(v >= lo && v <= hi))
@@ -99,7 +69,7 @@ void addMeshCommand(CLI::App& app, int& exitCode) {
     if (*tile != 0) within("--tile", *tile, 8, 4096);
     if (std::filesystem::is_directory(*out))
       throw InputError("mesh -o: " + *out + " is a folder; give the .glb's file name");
-    const geo::Grid<float> h = loadHeightmap(*in, *cell, *zmax);
+    const geo::Grid<float> h = loadHeightmap(*in, *cell, *zmax, loadOther);
     mesh::MeshSettings s;
     s.errorBoundM = *error;
     s.lods = *lods;
@@ -113,7 +83,7 @@ void addMeshCommand(CLI::App& app, int& exitCode) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string tmp = *out + ".tmp";
-    mesh::writeTerrainGlb(tmp, m, nullptr);
+    mesh::writeTerrainGlb(tmp, m);
     std::filesystem::rename(tmp, *out);
     nlohmann::ordered_json j = {{"triangles", m.triangles()}, {"vertices", m.vertices()},
                                 {"tiles", m.tiles.size()},    {"max_error_m", m.maxErrorM},

@@ -1,12 +1,14 @@
-// `macchia`: the command users run. It answers --version itself and runs
-// every command in `macchia-app` beside it, which links GDAL, OpenCV,
-// OpenImageIO, CGAL's and GL's libraries (270 shared objects, most of a
-// second in the dynamic loader before main): asking the version loads none.
+// `macchia`: the command users run. It answers --version itself, runs `mesh`
+// in `macchia-mesh` (the mesher and libpng only) and every other command in
+// `macchia-app` beside it, which links GDAL, OpenCV, OpenImageIO, CGAL's and
+// GL's libraries (270 shared objects, ~0.4 s in the dynamic loader before
+// main): asking the version loads none, meshing a PNG few.
 #include "app/version.hpp"
 
 #include <cerrno>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <unistd.h>
@@ -28,7 +30,16 @@ int main(int argc, char** argv) {
   }
   self[n] = '\0';
   std::string app(self);
-  app = app.substr(0, app.find_last_of('/') + 1) + "macchia-app";
+  const bool mesh = argc > 1 && std::strcmp(argv[1], "mesh") == 0;
+  app = app.substr(0, app.find_last_of('/') + 1) + (mesh ? "macchia-mesh" : "macchia-app");
+  // Large grids in transparent huge pages: glibc's malloc then madvises its
+  // big blocks, and a fresh 67 MP grid takes ~130 page faults instead of
+  // ~66,000 (each costly in a VM); outputs do not change. A tunable the user
+  // set is kept, and wins.
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  std::string value = "glibc.malloc.hugetlb=1";
+  if (tunables && *tunables) value += std::string(":") + tunables;
+  setenv("GLIBC_TUNABLES", value.c_str(), 1);
   execv(app.c_str(), argv); // argv[0] kept: usage and messages still say `macchia`
   std::fprintf(stderr, "macchia: cannot run %s: %s (install it beside macchia)\n", app.c_str(),
                std::strerror(errno));

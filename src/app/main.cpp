@@ -1,16 +1,11 @@
 // The `macchia` command line (`macchia-app`, run by the `macchia` launcher,
 // launcher.cpp). Bad input or data: one clear line, exit 2.
-#include "app/cli_options.hpp"
 #include "app/commands.hpp"
 #include "app/version.hpp"
-#include "geo/error.hpp"
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <string>
-#include <vector>
 
 using macchia::app::kVersion;
 
@@ -32,41 +27,12 @@ int main(int argc, char** argv) {
   macchia::app::addInfoCommand(app, exitCode);
   macchia::app::addBuildCommand(app, exitCode);
   macchia::app::addClassifyCommand(app, exitCode);
-  macchia::app::addMeshCommand(app, exitCode);
+  macchia::app::addMeshCommand(app, exitCode, macchia::app::loadRasterHeightmap);
   macchia::app::addRenderCommand(app, exitCode);
   macchia::app::addViewCommand(app, exitCode);
   macchia::app::addCompareCommand(app, exitCode);
   macchia::app::addWalkCommand(app, exitCode);
   macchia::app::addTestIslandCommand(app, exitCode);
   macchia::app::addExportTilesCommand(app, exitCode);
-  // An unknown subcommand is named, with the closest one.
-  if (argc > 1 && argv[1][0] != '-') {
-    std::vector<std::string> names;
-    for (const CLI::App* sub : app.get_subcommands({}))
-      names.push_back(sub->get_name());
-    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
-      const auto near = macchia::app::closestName(argv[1], names);
-      std::string list;
-      for (const auto& n : names)
-        list += (list.empty() ? "" : ", ") + n;
-      std::fprintf(stderr, "macchia: unknown command '%s'%s (commands: %s; see macchia --help)\n",
-                   argv[1], near ? (" (did you mean '" + *near + "'?)").c_str() : "", list.c_str());
-      return 2;
-    }
-  }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  } catch (const macchia::InputError& e) {
-    std::fprintf(stderr, "macchia: %s\n", e.what());
-    return 2;
-  } catch (const macchia::OutputError& e) {
-    std::fprintf(stderr, "macchia: %s\n", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "macchia: internal error: %s\n", e.what());
-    return 1;
-  }
-  return exitCode;
+  return macchia::app::runCommandLine(app, argc, argv, exitCode);
 }

@@ -21,6 +21,9 @@ public:
   // Buffers after the binary chunk (buffer 0), e.g. {"uri": ..., "byteLength": ...}
   // shared by several files; not with `meshopt`.
   json externalBuffers = json::array();
+  // Room for this many bytes of binary chunk, so large meshes are not copied
+  // again each time it grows.
+  void reserve(std::size_t bytes) { bin_.reserve(bytes); }
   // Appends bytes to the binary chunk (4-byte aligned) and returns a bufferView index.
   int view(const void* data, std::size_t bytes, int target) {
     while (bin_.size() % 4)

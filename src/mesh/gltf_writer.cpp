@@ -11,9 +11,13 @@ namespace macchia::mesh {
 
 using json = nlohmann::ordered_json;
 
-void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const geo::LocalFrame* frame,
-                     const GltfOptions& o) {
+void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const GltfOptions& o) {
   GlbBuilder b;
+  std::size_t binBytes = o.baseColourPng.size() + 4;
+  for (const Tile& tile : mesh.tiles)
+    for (const TileLod& lod : tile.lods)
+      binBytes += lod.positions.size() * 32 + lod.indices.size() * 4 + 16;
+  b.reserve(binBytes);
   json meshes = json::array(), nodes = json::array(), sceneNodes = json::array();
   int material = -1;
   json images = json::array(), textures = json::array(), materials = json::array(),
@@ -41,13 +45,12 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const geo
   // LOD 0 nodes first (indices 0..tiles-1), then the coarser ones.
   const std::size_t lods = mesh.tiles.empty() ? 0 : mesh.tiles[0].lods.size();
   std::vector<std::vector<int>> nodeOf(mesh.tiles.size(), std::vector<int>(lods, -1));
-  std::vector<json> pending(mesh.tiles.size() * lods);
+  std::vector<float> pos, nrm, uv; // one tile's attributes, reused
   for (std::size_t level = 0; level < lods; ++level)
     for (std::size_t t = 0; t < mesh.tiles.size(); ++t) {
       const TileLod& lod = mesh.tiles[t].lods[level];
       // glTF axes: X east, Y up, Z south.
-      std::vector<float> pos, nrm, uv;
-      pos.reserve(lod.positions.size() * 3);
+      pos.clear(), nrm.clear(), uv.clear();
       float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
                      std::numeric_limits<float>::max()};
       float hi[3] = {-lo[0], -lo[0], -lo[0]};
@@ -111,10 +114,10 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const geo
                  {"tiles", {mesh.cols, mesh.rows}},
                  {"tile_m", mesh.tileM},
                  {"lod_error_bounds_m", mesh.boundsM}};
-  if (frame) {
-    extras["origin_lat"] = frame->originLat();
-    extras["origin_lon"] = frame->originLon();
-    extras["crs"] = frame->crsName();
+  if (const auto& frame = o.frame) {
+    extras["origin_lat"] = frame->originLat;
+    extras["origin_lon"] = frame->originLon;
+    extras["crs"] = frame->crs;
   }
   asset["extras"] = extras;
   json root = {{"asset", asset}};

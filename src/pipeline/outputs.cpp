@@ -273,7 +273,8 @@ void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
   mesh::GltfOptions o;
   o.name = "terrain";
   if (texturing) o.baseColourPng = io::encodePng(toImage(texturing->splat.colourMap));
-  mesh::writeTerrainGlb(bundle.path("terrain.glb"), m.mesh, &geo.frame, o);
+  o.frame = mesh::GltfFrame{geo.frame.originLat(), geo.frame.originLon(), geo.frame.crsName()};
+  mesh::writeTerrainGlb(bundle.path("terrain.glb"), m.mesh, o);
 }
 
 void writeClassPreview(const std::string& path, const Classification& c) {

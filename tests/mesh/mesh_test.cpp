@@ -5,6 +5,7 @@
 #include "geo/error.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "io/image_file.hpp"
+#include "io/png_heightmap.hpp"
 #include "mesh/glb_builder.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "mesh/mesher.hpp"
@@ -18,9 +19,13 @@
 
 #include <OpenImageIO/imageio.h>
 #include <cmath>
+#include <csetjmp>
 #include <cstring>
+#include <fstream>
+#include <gdal_priv.h>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <png.h>
 #include <set>
 #include <sstream>
 
@@ -515,4 +520,179 @@ TEST(Gltf, meshoptCompressedViewsDecodeToTheUncompressedBytes) {
     EXPECT_EQ(r["errors"], 0) << f << ": " << r.dump();
   }
   EXPECT_THROW(mesh::decodeMeshoptGlb(std::vector<char>(10, 'x'), "junk.glb"), InputError);
+}
+
+namespace {
+// A PNG written with libpng itself, for the kinds OpenImageIO does not write:
+// palette, 4-bit grey, Adam7 interlacing, a gAMA chunk.
+void writeRawPng(const fs::path& path, int w, int h, int colourType, int depth, bool interlaced,
+                 const std::vector<std::uint8_t>& rowsBytes, std::size_t rowBytes) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  ASSERT_FALSE(setjmp(png_jmpbuf(png)));
+  png_init_io(png, f);
+  png_set_IHDR(png, info, w, h, depth, colourType,
+               interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  if (colourType == PNG_COLOR_TYPE_PALETTE) {
+    png_color pal[256];
+    for (int i = 0; i < 256; ++i)
+      pal[i] = {png_byte(255 - i), png_byte(i / 2), png_byte(i)};
+    png_set_PLTE(png, info, pal, 256);
+  }
+  png_set_gAMA(png, info, 1.0 / 2.2);
+  png_write_info(png, info);
+  std::vector<png_bytep> rows(h);
+  for (int y = 0; y < h; ++y)
+    rows[y] = const_cast<png_bytep>(rowsBytes.data() + std::size_t(y) * rowBytes);
+  png_write_image(png, rows.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(f);
+}
+
+std::string readBytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+} // namespace
+
+// macchia-mesh reads PNGs with libpng alone: the values must be OpenImageIO's
+// channel 0 for every kind of PNG, and hostile files a clear error.
+TEST(PngHeightmap, readsEveryKindOfPngAsOpenImageIoDoes) {
+  const fs::path dir = test::freshDir("png_heightmap");
+  const int w = 67, h = 41;
+  auto byteAt = [](int x, int y, int c) { return std::uint8_t((x * 7 + y * 13 + c * 61) & 255); };
+  std::vector<fs::path> files;
+  // Written with OpenImageIO: 8/16-bit, 1/3/4 channels.
+  for (auto [channels, type] : {std::pair{1, OIIO::TypeDesc(OIIO::TypeDesc::UINT16)},
+                                {1, OIIO::TypeDesc::UINT8},
+                                {3, OIIO::TypeDesc::UINT8},
+                                {4, OIIO::TypeDesc::UINT16}}) {
+    const fs::path p = dir / ("oiio_" + std::to_string(channels) + "_" + type.c_str() + ".png");
+    std::vector<std::uint16_t> px;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < channels; ++c)
+          px.push_back(std::uint16_t(byteAt(x, y, c) * 251 + x));
+    OIIO::ImageSpec spec(w, h, channels, type);
+    auto out = OIIO::ImageOutput::create(p.string());
+    ASSERT_TRUE(out->open(p.string(), spec));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, px.data()));
+    out->close();
+    files.push_back(p);
+  }
+  // Written with libpng: palette, 4-bit grey, interlaced 16-bit grey.
+  {
+    std::vector<std::uint8_t> pal, grey4, grey16;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x)
+        pal.push_back(byteAt(x, y, 0)), grey16.push_back(byteAt(x, y, 1)),
+            grey16.push_back(byteAt(x, y, 2));
+      for (int x = 0; x < (w + 1) / 2; ++x)
+        grey4.push_back(byteAt(x, y, 3));
+    }
+    writeRawPng(dir / "palette.png", w, h, PNG_COLOR_TYPE_PALETTE, 8, false, pal, w);
+    writeRawPng(dir / "grey4.png", w, h, PNG_COLOR_TYPE_GRAY, 4, false, grey4, (w + 1) / 2);
+    writeRawPng(dir / "grey16_adam7.png", w, h, PNG_COLOR_TYPE_GRAY, 16, true, grey16, w * 2);
+    for (const char* n : {"palette.png", "grey4.png", "grey16_adam7.png"})
+      files.push_back(dir / n);
+  }
+  for (const fs::path& p : files) {
+    SCOPED_TRACE(p.filename().string());
+    const io::Image16 ref = io::readImage16(p.string());
+    const io::PngHeightmap got = io::readPngHeightmap(p.string(), 1e9);
+    ASSERT_EQ(got.width, ref.width);
+    ASSERT_EQ(got.height, ref.height);
+    std::size_t differ = 0, distinct = 0;
+    std::set<std::uint16_t> seen;
+    for (std::size_t i = 0; i < got.values.size(); ++i) {
+      differ += got.values[i] != ref.pixels[i * std::size_t(ref.channels)];
+      seen.insert(got.values[i]);
+    }
+    distinct = seen.size();
+    EXPECT_EQ(differ, 0u);
+    EXPECT_GT(distinct, 10u); // a real picture, not a constant
+  }
+  // Hostile files: a clear error naming the file, never a crash.
+  const std::string good = readBytes(files[0]);
+  {
+    std::ofstream(dir / "truncated.png", std::ios::binary) << good.substr(0, good.size() / 2);
+    std::string flipped = good;
+    flipped[flipped.size() / 2] ^= 0x55;
+    std::ofstream(dir / "corrupt.png", std::ios::binary) << flipped;
+    std::ofstream(dir / "text.png") << "not a picture";
+  }
+  for (const char* n : {"truncated.png", "corrupt.png", "text.png"}) {
+    try {
+      io::readPngHeightmap((dir / n).string(), 1e9);
+      ADD_FAILURE() << n << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(io::readPngHeightmap(files[0].string(), 100.0), InputError); // over the limit
+  EXPECT_THROW(io::readPngHeightmap(dir.string(), 1e9), InputError);        // a folder
+}
+
+// `macchia mesh` runs in macchia-mesh, which must load none of the big
+// libraries, and writes what macchia-app writes; other rasters go to macchia-app.
+TEST(MeshCommand, leanProgramWritesWhatTheFullProgramWrites) {
+  const fs::path dir = test::freshDir("mesh_lean");
+  const fs::path bin = test::macchiaExe().parent_path();
+  {
+    FILE* p = ::popen(("readelf -d '" + (bin / "macchia-mesh").string() + "'").c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string dynamic;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p))
+      dynamic.append(buf, n);
+    ASSERT_EQ(::pclose(p), 0);
+    EXPECT_NE(dynamic.find("libpng16"), std::string::npos) << dynamic;
+    for (const char* heavy : {"libgdal", "libOpenImageIO", "libopencv", "libGL", "libglfw"})
+      EXPECT_EQ(dynamic.find(heavy), std::string::npos) << heavy << " in " << dynamic;
+  }
+  const auto z = fbmTerrain(161, 129, 10.0);
+  std::vector<std::uint16_t> px;
+  for (float v : z.values())
+    px.push_back(std::uint16_t(std::clamp((v + 20.0f) / 500.0f * 65535.0f, 0.0f, 65535.0f)));
+  OIIO::ImageSpec spec(161, 129, 1, OIIO::TypeDesc::UINT16);
+  auto out = OIIO::ImageOutput::create((dir / "h.png").string());
+  ASSERT_TRUE(out->open((dir / "h.png").string(), spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, px.data()));
+  out->close();
+  const std::vector<std::string> args = {"--cell",  "10",  "--zmax", "500",
+                                         "--error", "0.5", "--lods", "2"};
+  auto run = [&](const std::string& exe, const std::string& in, const std::string& glb) {
+    std::string cmd = "'" + (bin / exe).string() + "' mesh '" + in + "'";
+    for (const auto& a : args)
+      cmd += " " + a;
+    cmd += " -o '" + glb + "' > /dev/null 2>&1";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run("macchia", (dir / "h.png").string(), (dir / "lean.glb").string()), 0);
+  ASSERT_EQ(run("macchia-app", (dir / "h.png").string(), (dir / "full.glb").string()), 0);
+  EXPECT_EQ(readBytes(dir / "lean.glb"), readBytes(dir / "full.glb"));
+  // The same heights as a GeoTIFF in metres: handed to macchia-app, same mesh.
+  {
+    GDALAllRegister();
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+    ASSERT_NE(drv, nullptr);
+    GDALDataset* ds = drv->Create((dir / "h.tif").c_str(), 161, 129, 1, GDT_Float32, nullptr);
+    std::vector<float> metres;
+    for (std::uint16_t v : px)
+      metres.push_back(float(v * 500.0 / 65535.0));
+    ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, 161, 129, metres.data(), 161, 129,
+                                             GDT_Float32, 0, 0),
+              CE_None);
+    GDALClose(ds);
+  }
+  ASSERT_EQ(run("macchia", (dir / "h.tif").string(), (dir / "tif.glb").string()), 0);
+  EXPECT_EQ(readBytes(dir / "tif.glb"), readBytes(dir / "lean.glb"));
+  // Bad input through the lean program: exit 2, nothing written.
+  std::ofstream(dir / "bad.png") << "not a picture";
+  EXPECT_EQ(run("macchia", (dir / "bad.png").string(), (dir / "bad.glb").string()) >> 8, 2);
+  EXPECT_FALSE(fs::exists(dir / "bad.glb"));
 }
