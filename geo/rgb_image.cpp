@@ -4,6 +4,7 @@
 #include "geo/gdal_util.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <gdal.h>
 #include <stdexcept>
@@ -59,10 +60,61 @@ void unifyNodata(std::vector<Grid<float>>& bands) {
 }
 } // namespace
 
+namespace {
+// 8-bit bands taken as they are (0..255): GDAL writes them straight into the
+// packed RGB grid, and only the nodata rule of the float path is applied
+// (nodata where every band is; a band's own nodata reads 0 elsewhere). Equal
+// to toRgbImage over the floats (tested), at a fraction of the memory traffic.
+RgbImage readByteRgb(const RasterSource& source, const std::vector<int>& bands,
+                     const GridSpec& spec) {
+  std::array<int, 3> nd{-1, -1, -1}; // a byte's nodata value, or -1 (none any byte can equal)
+  bool anyNodata = false;
+  for (int k = 0; k < 3; ++k)
+    if (const auto v = source.nodata(bands[std::size_t(k)]);
+        v && *v >= 0 && *v <= 255 && double(int(*v)) == *v)
+      nd[std::size_t(k)] = int(*v), anyNodata = true;
+  RgbImage img{Grid<Rgb8>(spec), Grid<std::uint8_t>(spec, anyNodata ? 0 : 1), 0, {}};
+  auto* ds = static_cast<GDALDatasetH>(source.gdalHandle());
+  int bandMap[3] = {bands[0], bands[1], bands[2]};
+  const int w = spec.width;
+  constexpr int kRows = 256;
+  for (int r0 = 0; r0 < spec.height; r0 += kRows) {
+    const int rows = std::min(kRows, spec.height - r0);
+    Rgb8* at = img.rgb.row(r0);
+    detail::check(GDALDatasetRasterIO(ds, GF_Read, 0, r0, w, rows, at, w, rows, GDT_Byte, 3,
+                                      bandMap, 3, std::ptrdiff_t(3) * w, 1),
+                  "read: " + source.paths()[0] + " bands " + std::to_string(bands[0]) + "," +
+                      std::to_string(bands[1]) + "," + std::to_string(bands[2]));
+    if (!anyNodata) continue;
+    std::uint8_t* valid = img.valid.row(r0);
+    const std::size_t n = std::size_t(rows) * std::size_t(w);
+    for (std::size_t i = 0; i < n; ++i) {
+      Rgb8& p = at[i];
+      const bool r = p.r == nd[0], g = p.g == nd[1], b = p.b == nd[2];
+      if (r && g && b) {
+        p = {};
+        continue;
+      }
+      if (r) p.r = 0;
+      if (g) p.g = 0;
+      if (b) p.b = 0;
+      valid[i] = 1;
+    }
+  }
+  img.validPixels =
+      anyNodata ? std::size_t(std::count(img.valid.values().begin(), img.valid.values().end(), 1))
+                : spec.cells();
+  return img;
+}
+} // namespace
+
 RgbImage readNativeRgb(const RasterSource& source, const std::vector<int>& bands, double lo,
                        double hi) {
   if (bands.size() != 3) throw std::invalid_argument("readNativeRgb: three bands");
   const GridSpec spec{source.width(), source.height(), 0.0, double(source.height()), 1.0};
+  if (lo == 0.0 && hi == 255.0 && source.isByte(bands[0]) && source.isByte(bands[1]) &&
+      source.isByte(bands[2]))
+    return readByteRgb(source, bands, spec);
   RgbImage img{Grid<Rgb8>(spec), Grid<std::uint8_t>(spec, 0), 0, {}};
   constexpr int kRows = 256;
   std::vector<Grid<float>> block;

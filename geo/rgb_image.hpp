@@ -28,6 +28,7 @@ std::vector<Grid<float>> readNativeBands(const RasterSource& source, const std::
 
 // toRgbImage(readNativeBands(source, bands), lo, hi), read a band of rows at
 // a time: the float bands of a large image (12 bytes a pixel) never exist whole.
+// 8-bit bands over 0..255 are read straight into the RGB grid (no floats).
 RgbImage readNativeRgb(const RasterSource& source, const std::vector<int>& bands, double lo,
                        double hi);
 

@@ -124,3 +124,46 @@ TEST(ClassWeights, nodataNeitherDilutesNorCountsForAClass) {
   EXPECT_NEAR(w.coverage(5, 0), 1.0, 1e-4);
   EXPECT_NEAR(w.coverage(59, 0), 0.0, 1e-4);
 }
+
+// The speckle pass labels all classes in one sweep over runs: its patches must
+// be OpenCV's 8-connected components of each class, on a map with patches of
+// every size, diagonal contacts and nodata.
+TEST(Speckle, findsExactlyOpenCvsSmallComponentsOfEachClass) {
+  const int w = 331, h = 277, classes = 4, minArea = 23;
+  geo::Grid<std::uint8_t> m(geo::GridSpec{w, h, 0, double(h), 1.0}, 0);
+  std::uint32_t state = 12345;
+  auto next = [&state] { return state = state * 1664525u + 1013904223u; };
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      // Smooth bands of classes with noise: patches from 1 pixel to thousands.
+      const int base = ((c / 17 + r / 13) + (c * r / 97) % 3) % classes;
+      const std::uint32_t n = next() >> 24;
+      m(c, r) = std::uint8_t(n < 40 ? (base + 1 + n % 3) % classes : base);
+      if (n > 250) m(c, r) = kNoClass;
+    }
+  // The reference: OpenCV's components, class by class.
+  cv::Mat cls(h, w, CV_8U, m.values().data());
+  cv::Mat small(h, w, CV_8U, cv::Scalar(0)), labels, stats, centroids, mask;
+  std::size_t expected = 0;
+  for (int k = 0; k < classes; ++k) {
+    cv::compare(cls, cv::Scalar(k), mask, cv::CMP_EQ);
+    cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        const int l = labels.at<int>(r, c);
+        if (l > 0 && stats.at<int>(l, cv::CC_STAT_AREA) < minArea)
+          small.at<std::uint8_t>(r, c) = 1, ++expected;
+      }
+  }
+  ASSERT_GT(expected, 1000u);
+  const geo::Grid<std::uint8_t> before = m;
+  EXPECT_EQ(removeSpeckle(m, classes, minArea), expected);
+  std::size_t keptChanged = 0, nodataFilled = 0;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      if (!small.at<std::uint8_t>(r, c)) keptChanged += m(c, r) != before(c, r);
+      nodataFilled += before(c, r) != kNoClass && m(c, r) == kNoClass;
+    }
+  EXPECT_EQ(keptChanged, 0u);
+  EXPECT_EQ(nodataFilled, 0u);
+}

@@ -1,5 +1,6 @@
 #include "geo/error.hpp"
 #include "geo/raster_source.hpp"
+#include "geo/rgb_image.hpp"
 #include "support/test_support.hpp"
 
 #include <cpl_conv.h>
@@ -108,5 +109,53 @@ TEST(RasterSource, missingFileNamesTheFile) {
         std::string(e.what()).find("scene.toml dem: file not found: /nonexistent/N99E999.hgt"),
         std::string::npos)
         << e.what();
+  }
+}
+
+// 8-bit RGB is read straight into the packed grid: it must equal the float
+// path (toRgbImage over readNativeBands), nodata rule included, on a picture
+// with bands in any order, pixels nodata in all bands and in some.
+TEST(RasterSource, byteRgbReadEqualsTheFloatPath) {
+  initGdal();
+  const auto dir = test::freshDir("byte_rgb");
+  const int w = 301, h = 517; // more than two 256-row blocks
+  for (const bool withNodata : {false, true}) {
+    SCOPED_TRACE(withNodata ? "nodata" : "no nodata");
+    const std::string path = (dir / (withNodata ? "nd.tif" : "plain.tif")).string();
+    GDALDatasetH ds =
+        GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), w, h, 4, GDT_Byte, nullptr);
+    ASSERT_NE(ds, nullptr);
+    const int nd[4] = {7, 250, 0, 3};
+    for (int b = 1; b <= 4; ++b) {
+      std::vector<std::uint8_t> v(std::size_t(w) * h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          std::uint8_t& p = v[std::size_t(y) * w + x];
+          p = std::uint8_t((x * (b + 2) + y * (7 - b) + b * 40) & 255);
+          if ((x + y) % 29 == 0) p = std::uint8_t(nd[b - 1]);     // nodata in every band
+          if ((x * 3 + y) % 31 == b) p = std::uint8_t(nd[b - 1]); // in this band only
+        }
+      GDALRasterBandH band = GDALGetRasterBand(ds, b);
+      ASSERT_EQ(GDALRasterIO(band, GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Byte, 0, 0), CE_None);
+      if (withNodata) GDALSetRasterNoDataValue(band, nd[b - 1]);
+    }
+    GDALClose(ds);
+    SourceOptions o;
+    o.what = "test";
+    o.boundsLonLat = LonLatBox{0, 0, 1, 1};
+    const RasterSource src = RasterSource::open(path, o);
+    const std::vector<int> bands = {3, 1, 4};
+    const RgbImage fast = readNativeRgb(src, bands, 0, 255);
+    const RgbImage ref = toRgbImage(readNativeBands(src, bands), 0, 255);
+    EXPECT_EQ(fast.validPixels, ref.validPixels);
+    if (withNodata) {
+      EXPECT_LT(ref.validPixels, std::size_t(w) * h);
+    } else {
+      EXPECT_EQ(ref.validPixels, std::size_t(w) * h);
+    }
+    EXPECT_TRUE(std::equal(fast.valid.values().begin(), fast.valid.values().end(),
+                           ref.valid.values().begin()));
+    EXPECT_TRUE(
+        std::equal(fast.rgb.values().begin(), fast.rgb.values().end(), ref.rgb.values().begin()));
   }
 }
