@@ -9,6 +9,7 @@
 
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>
+#include <random>
 #include <tbb/global_control.h>
 
 namespace {
@@ -30,6 +31,25 @@ const cv::Mat& bigImage() {
   return img;
 }
 
+// The same size with every pixel an independent random colour (seeded): the
+// worst case for a colour table, no two neighbours alike.
+const cv::Mat& randomImage() {
+  static const cv::Mat img = [] {
+    cv::Mat m(kSize, kSize, CV_8UC3);
+    std::mt19937_64 rng(20261217);
+    auto* p = reinterpret_cast<std::uint64_t*>(m.data);
+    for (std::size_t i = 0; i < std::size_t(kSize) * kSize * 3 / 8; ++i)
+      p[i] = rng();
+    return m;
+  }();
+  return img;
+}
+
+// state.range(1): 0 the real texture, 1 random pixels.
+const cv::Mat& imageFor(const benchmark::State& state) {
+  return state.range(1) ? randomImage() : bigImage();
+}
+
 const macchia::Scene& sampleScene() {
   static const macchia::Scene s =
       macchia::loadScene(std::string(MACCHIA_SAMPLES) + "/haifa_carmel/scene.toml");
@@ -42,7 +62,7 @@ void setRate(benchmark::State& state) {
 }
 
 void opencvCvtColorAndInRange(benchmark::State& state) {
-  const cv::Mat& img = bigImage();
+  const cv::Mat& img = imageFor(state);
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   cv::setNumThreads(1);
   cv::Mat hsv, mask;
@@ -58,12 +78,15 @@ void opencvCvtColorAndInRange(benchmark::State& state) {
     benchmark::DoNotOptimize(mask.data);
   }
   setRate(state);
-  state.SetLabel(std::to_string(ranges) + " inRange");
+  state.SetLabel(std::to_string(ranges) + " inRange" + (state.range(1) ? ", random" : ""));
 }
-BENCHMARK(opencvCvtColorAndInRange)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(opencvCvtColorAndInRange)
+    ->ArgsProduct({{1, 3}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void macchiaHazeAndAllClasses(benchmark::State& state) {
-  const cv::Mat& img = bigImage();
+  const cv::Mat& img = imageFor(state);
   macchia::geo::Grid<macchia::geo::Rgb8> grid(
       macchia::geo::GridSpec{kSize, kSize, 0, double(kSize), 1});
   std::memcpy(grid.values().data(), img.data, std::size_t(kSize) * kSize * 3);
@@ -80,9 +103,13 @@ void macchiaHazeAndAllClasses(benchmark::State& state) {
   }
   setRate(state);
   state.SetLabel(std::to_string(scene.classify.classes.classes.size()) + " classes, " +
-                 std::to_string(state.range(0)) + " thread(s)");
+                 std::to_string(state.range(0)) + " thread(s)" +
+                 (state.range(1) ? ", random" : ""));
 }
-BENCHMARK(macchiaHazeAndAllClasses)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(macchiaHazeAndAllClasses)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The haze estimate (once per image, before classifying), timed apart.
 void macchiaHazeEstimate(benchmark::State& state) {

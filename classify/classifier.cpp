@@ -1,5 +1,6 @@
 #include "classify/classifier.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
@@ -14,8 +15,8 @@ bool HsvBox::contains(double h, double s, double v) const {
 }
 
 Classifier::Classifier(const ClassSet& classes)
-    : classes_(classes)
-    , lut_(std::size_t(1) << 24) {
+    : classes_(classes) {
+  std::vector<std::uint8_t> lut(std::size_t(1) << 24);
   // One row of 65536 colours per red value: 768 KB of floats at a time.
   tbb::parallel_for(0, 256, [&](int r) {
     cv::Mat rgb(1, 65536, CV_32FC3), hsv;
@@ -39,9 +40,28 @@ Classifier::Classifier(const ClassSet& classes)
           break;
         }
       }
-      lut_[index(std::uint32_t(r), std::uint32_t(i >> 8), std::uint32_t(i & 255))] = cls;
+      lut[index(std::uint32_t(r), std::uint32_t(i >> 8), std::uint32_t(i & 255))] = cls;
     }
   });
+  // One row per class for its uniform cubes, one per mixed cube.
+  constexpr std::size_t kRow = std::size_t(1) << kCubeBits, kCubes = (std::size_t(1) << 24) / kRow;
+  top_.resize(kCubes);
+  std::array<int, 256> classRow;
+  classRow.fill(-1);
+  for (std::size_t k = 0; k < kCubes; ++k) {
+    const std::uint8_t* cube = lut.data() + k * kRow;
+    const bool uniform =
+        std::all_of(cube + 1, cube + kRow, [&](std::uint8_t v) { return v == cube[0]; });
+    int& shared = classRow[cube[0]];
+    if (uniform && shared >= 0) {
+      top_[k] = std::uint16_t(shared);
+      continue;
+    }
+    const std::size_t row = leaves_.size() / kRow;
+    if (uniform) shared = int(row);
+    top_[k] = std::uint16_t(row);
+    leaves_.insert(leaves_.end(), cube, cube + kRow);
+  }
 }
 
 geo::Grid<std::uint8_t> Classifier::classify(const geo::Grid<geo::Rgb8>& rgb,
@@ -55,59 +75,58 @@ geo::Grid<std::uint8_t> Classifier::classify(const geo::Grid<geo::Rgb8>& rgb,
 void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<std::uint8_t>* valid,
                               const HazeCorrection* haze, geo::Grid<std::uint8_t>& out) const {
   assert(out.spec() == rgb.spec());
-  // The haze correction folded into the table index: red and green (adjacent
-  // bytes) index one 64 K table, blue a small one.
-  std::vector<std::uint32_t> rg(65536);
-  std::array<std::uint32_t, 256> bl;
-  auto t = [haze](int ch, int v) {
-    return haze ? std::uint32_t(haze->table[ch][v]) : std::uint32_t(v);
-  };
-  for (int g = 0; g < 256; ++g)
-    for (int r = 0; r < 256; ++r)
-      rg[std::size_t(g) << 8 | r] = spread(t(0, r)) << 2 | spread(t(1, g)) << 1;
-  for (int v = 0; v < 256; ++v)
-    bl[v] = spread(t(2, v));
+  // The haze correction folded into the table index: one 256-entry table per
+  // channel (3 KB, always in L1) gives each channel's spread bits.
+  std::array<std::uint32_t, 3 * 256> spreadOf;
+  for (int ch = 0; ch < 3; ++ch)
+    for (int v = 0; v < 256; ++v)
+      spreadOf[std::size_t(ch * 256 + v)] =
+          spread(haze ? std::uint32_t(haze->table[ch][v]) : std::uint32_t(v)) << (2 - ch);
+  const std::uint16_t* __restrict top = top_.data();
+  const std::uint8_t* __restrict leaves = leaves_.data();
+  const std::uint32_t* __restrict t = spreadOf.data();
   const int w = rgb.width();
-  const std::uint8_t* lut = lut_.data();
-  const std::uint32_t* rgt = rg.data();
-  tbb::parallel_for(tbb::blocked_range<int>(0, rgb.height(), 16),
-                    [&](const tbb::blocked_range<int>& rows) {
-                      for (int r = rows.begin(); r < rows.end(); ++r) {
-                        const auto* in = reinterpret_cast<const std::uint8_t*>(rgb.row(r));
-                        std::uint8_t* dst = out.row(r);
-                        int c = 0;
-                        // Eight pixels from three 64-bit loads (little endian), so each pixel
-                        // costs its three table lookups and little else.
-                        for (; c + 8 <= w; c += 8, in += 24) {
-                          std::uint64_t a, b, d;
-                          std::memcpy(&a, in, 8);
-                          std::memcpy(&b, in + 8, 8);
-                          std::memcpy(&d, in + 16, 8);
-                          auto px = [&](int k, std::uint32_t redGreen, std::uint32_t blue) {
-                            dst[c + k] = lut[rgt[redGreen] | bl[blue]];
-                          };
-                          px(0, std::uint32_t(a & 0xFFFF), std::uint32_t(a >> 16) & 0xFF);
-                          px(1, std::uint32_t(a >> 24) & 0xFFFF, std::uint32_t(a >> 40) & 0xFF);
-                          px(2, std::uint32_t(a >> 48), std::uint32_t(b) & 0xFF);
-                          px(3, std::uint32_t(b >> 8) & 0xFFFF, std::uint32_t(b >> 24) & 0xFF);
-                          px(4, std::uint32_t(b >> 32) & 0xFFFF, std::uint32_t(b >> 48) & 0xFF);
-                          px(5, std::uint32_t(b >> 56) | (std::uint32_t(d) & 0xFF) << 8,
-                             std::uint32_t(d >> 8) & 0xFF);
-                          px(6, std::uint32_t(d >> 16) & 0xFFFF, std::uint32_t(d >> 32) & 0xFF);
-                          px(7, std::uint32_t(d >> 40) & 0xFFFF, std::uint32_t(d >> 56));
-                        }
-                        for (; c < w; ++c, in += 3) {
-                          std::uint16_t redGreen;
-                          std::memcpy(&redGreen, in, 2); // little endian: red low, green high
-                          dst[c] = lut[rgt[redGreen] | bl[in[2]]];
-                        }
-                        if (valid) {
-                          const std::uint8_t* ok = valid->row(r);
-                          for (int k = 0; k < w; ++k)
-                            if (!ok[k]) dst[k] = kNoClass;
-                        }
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, rgb.height(), 16), [&](const tbb::blocked_range<int>& rows) {
+        // Locals, and eight classes stored at once: stores through a byte pointer
+        // would otherwise make the compiler reload every table pointer per pixel.
+        const std::uint16_t* __restrict tp = top;
+        const std::uint8_t* __restrict lv = leaves;
+        const std::uint32_t* __restrict ct = t;
+        auto find = [tp, lv, ct](std::uint32_t r, std::uint32_t g, std::uint32_t b) {
+          const std::uint32_t i = ct[r] | ct[256 + g] | ct[512 + b];
+          return lv[(std::uint32_t(tp[i >> kCubeBits]) << kCubeBits) | (i & kCubeMask)];
+        };
+        auto cls = [find](std::uint64_t v, int at) {
+          const auto byte = [v](int k) { return std::uint32_t(v >> (8 * k)) & 0xFF; };
+          return std::uint64_t(find(byte(at), byte(at + 1), byte(at + 2)));
+        };
+        for (int r = rows.begin(); r < rows.end(); ++r) {
+          const auto* in = reinterpret_cast<const std::uint8_t*>(rgb.row(r));
+          std::uint8_t* dst = out.row(r);
+          int c = 0;
+          // Eight pixels from three 64-bit loads (little endian): 24 bytes as
+          // a, b, d; pixels 2 and 5 straddle two words.
+          for (; c + 8 <= w; c += 8, in += 24) {
+            std::uint64_t a, b, d;
+            std::memcpy(&a, in, 8);
+            std::memcpy(&b, in + 8, 8);
+            std::memcpy(&d, in + 16, 8);
+            const std::uint64_t ab = a >> 48 | b << 16, bd = b >> 56 | d << 8;
+            const std::uint64_t eight = cls(a, 0) | cls(a, 3) << 8 | cls(ab, 0) << 16 |
+                                        cls(b, 1) << 24 | cls(b, 4) << 32 | cls(bd, 0) << 40 |
+                                        cls(d, 2) << 48 | cls(d, 5) << 56;
+            std::memcpy(dst + c, &eight, 8);
+          }
+          for (; c < w; ++c, in += 3)
+            dst[c] = find(in[0], in[1], in[2]);
+          if (valid) {
+            const std::uint8_t* ok = valid->row(r);
+            for (int k = 0; k < w; ++k)
+              if (!ok[k]) dst[k] = kNoClass;
+          }
+        }
+      });
 }
 
 std::vector<double> classFractions(const geo::Grid<std::uint8_t>& classMap, int classCount) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
+#include <random>
+#include <set>
 
 using namespace macchia;
 using namespace macchia::classify;
@@ -166,4 +168,60 @@ TEST(Speckle, findsExactlyOpenCvsSmallComponentsOfEachClass) {
     }
   EXPECT_EQ(keptChanged, 0u);
   EXPECT_EQ(nodataFilled, 0u);
+}
+
+// The two-level colour table must give every colour the class its HSV rules
+// give: checked against the rules evaluated directly (OpenCV's float HSV) on
+// random colours, the rules' edges and every grey, and the image path
+// against classOf on random pixels (every byte position of the 8-pixel loop).
+TEST(Classifier, twoLevelTableMatchesTheRulesForEveryKindOfColour) {
+  ClassSet set;
+  auto cls = [](const char* name, HsvBox box) {
+    ClassDef c;
+    c.name = name;
+    c.boxes = {box};
+    return c;
+  };
+  set.classes = {cls("water", {{170, 260}, {0.2, 1.0}, {0.0, 0.3}}),
+                 cls("shadow", {{0, 360}, {0.0, 1.0}, {0.0, 0.12}}),
+                 cls("red wrap", {{340, 20}, {0.3, 1.0}, {0.2, 1.0}}),
+                 cls("thin", {{38, 55}, {0.35, 0.55}, {0.82, 1.0}}),
+                 cls("pale", {{0, 360}, {0.0, 0.3}, {0.55, 1.0}}),
+                 cls("rest", {{0, 0}, {2, 2}, {2, 2}})}; // matches nothing: the fallback
+  set.fallback = 5;
+  const Classifier c(set);
+  auto direct = [&](std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    cv::Mat px(1, 1, CV_32FC3, cv::Scalar(r / 255.f, g / 255.f, b / 255.f)), hsv;
+    cv::cvtColor(px, hsv, cv::COLOR_RGB2HSV);
+    const auto v = hsv.at<cv::Vec3f>(0, 0);
+    for (std::size_t k = 0; k < set.classes.size(); ++k)
+      for (const HsvBox& box : set.classes[k].boxes)
+        if (box.contains(v[0], v[1], v[2])) return std::uint8_t(k);
+    return std::uint8_t(set.fallback);
+  };
+  std::mt19937 rng(7);
+  std::size_t wrong = 0, checked = 0;
+  auto check = [&](std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    wrong += c.classOf({r, g, b}) != direct(r, g, b);
+    ++checked;
+  };
+  for (int i = 0; i < 200000; ++i)
+    check(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng()));
+  for (int v = 0; v < 256; ++v) // greys, and a walk along one cube edge per channel
+    check(std::uint8_t(v), std::uint8_t(v), std::uint8_t(v)), check(std::uint8_t(v), 7, 200),
+        check(31, std::uint8_t(v), 96), check(250, 128, std::uint8_t(v));
+  EXPECT_EQ(wrong, 0u) << "of " << checked;
+  const int w = 1003, h = 37; // not a multiple of 8: the tail loop too
+  geo::Grid<geo::Rgb8> img(geo::GridSpec{w, h, 0, double(h), 1.0});
+  for (auto& p : img.values())
+    p = {std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng())};
+  const auto map = c.classify(img, nullptr, nullptr);
+  std::size_t differ = 0;
+  std::set<int> seen;
+  for (std::size_t i = 0; i < map.values().size(); ++i) {
+    differ += map.values()[i] != c.classOf(img.values()[i]);
+    seen.insert(map.values()[i]);
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(seen.size(), 6u); // every class and the fallback occur
 }
