@@ -1,7 +1,10 @@
 #include "classify/preview.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
 
 namespace macchia::classify {
 
@@ -31,15 +34,23 @@ geo::Grid<geo::Rgb8> classPreview(const geo::Grid<std::uint8_t>& classMap, const
   const int h = std::max(H, int(set.classes.size()) * rowH + 40);
   geo::Grid<geo::Rgb8> out(geo::GridSpec{W + legendW, h, 0, double(h), 1.0});
   cv::Mat canvas(h, W + legendW, CV_8UC3, out.values().data());
-  canvas.setTo(kPaper);
-  for (int r = 0; r < classMap.height(); ++r)
-    for (int c = 0; c < classMap.width(); ++c) {
-      const std::uint8_t k = classMap(c, r);
-      const auto col = k == kNoClass ? std::array<std::uint8_t, 3>{0, 0, 0} : set.classes[k].colour;
-      for (int dy = 0; dy < scale; ++dy)
-        for (int dx = 0; dx < scale; ++dx)
-          canvas.at<cv::Vec3b>(r * scale + dy, c * scale + dx) = cv::Vec3b(col[0], col[1], col[2]);
+  // Each class's colour by lookup, rows in parallel (the map can be 67 MP);
+  // the legend's paper only where the map does not reach.
+  std::array<geo::Rgb8, 256> colourOf{};
+  for (std::size_t k = 0; k < set.classes.size() && k < kNoClass; ++k)
+    colourOf[k] = {set.classes[k].colour[0], set.classes[k].colour[1], set.classes[k].colour[2]};
+  const geo::Rgb8 paper{std::uint8_t(kPaper[0]), std::uint8_t(kPaper[1]), std::uint8_t(kPaper[2])};
+  tbb::parallel_for(0, h, [&](int y) {
+    geo::Rgb8* row = out.row(y);
+    const int r = y / scale;
+    int x = 0;
+    if (r < classMap.height()) {
+      const std::uint8_t* cls = classMap.row(r);
+      for (; x < W; ++x)
+        row[x] = colourOf[cls[x / scale]];
     }
+    std::fill(row + x, row + W + legendW, paper);
+  });
   const int x0 = W + 12;
   cv::putText(canvas, "class  (cover)  share", {x0, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
               cv::LINE_AA);

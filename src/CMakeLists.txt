@@ -47,6 +47,7 @@ add_library(macchia_core STATIC
   io/toml_table.cpp
   io/image_file.cpp
   io/png_heightmap.cpp
+  io/png_file.cpp
   io/exif.cpp
   io/output_bundle.cpp
   weights/curve.cpp

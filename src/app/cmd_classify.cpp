@@ -70,7 +70,8 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
                            : std::array<double, 2>{0.0, 255.0};
     const geo::RgbImage img = geo::readNativeRgb(src, bands, range[0], range[1]);
     ClassifyContext context;
-    context.weights = false; // nothing here outputs them
+    context.weights = false;   // nothing here outputs them
+    context.corrected = false; // nor the corrected image
     std::vector<std::pair<std::string, geo::Grid<float>>> extra;
     if (settings.training) {
       // The native grid's units are pixels (readNativeBands): labels map

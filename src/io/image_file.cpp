@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 #include "geo/files.hpp"
+#include "io/png_file.hpp"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -14,10 +15,7 @@ void writeImage(const std::string& path, int width, int height, int channels,
   // PNGs are encoded in memory and written with every write() checked (a full
   // disk must not leave a truncated PNG behind a successful build).
   if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".png") == 0) {
-    Image8 img{width, height, channels,
-               std::vector<std::uint8_t>(pixels, pixels + std::size_t(width) * height * channels)};
-    const std::vector<std::uint8_t> bytes = encodePng(img);
-    geo::writeWholeFile(path, bytes.data(), bytes.size());
+    writePng(path, width, height, channels, pixels);
     return;
   }
   auto out = OIIO::ImageOutput::create(path);
@@ -36,15 +34,7 @@ void writeImage(const std::string& path, const Image8& image) {
 }
 
 std::vector<std::uint8_t> encodePng(const Image8& image) {
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput proxy(bytes);
-  auto out = OIIO::ImageOutput::create("png");
-  OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  if (!out || !out->set_ioproxy(&proxy) || !out->open("memory.png", spec) ||
-      !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close())
-    throw InputError("output: cannot encode a PNG in memory");
-  return {bytes.begin(), bytes.end()};
+  return encodePng(image.width, image.height, image.channels, image.pixels.data());
 }
 
 namespace {

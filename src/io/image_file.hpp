@@ -25,7 +25,8 @@ struct Image16 {
 void writeImage(const std::string& path, const Image8& image);
 void writeImage(const std::string& path, int width, int height, int channels,
                 const std::uint8_t* pixels);
-// Encodes 8-bit pixels as a PNG in memory (for embedding, e.g. in glTF).
+// Encodes 8-bit pixels as a PNG in memory (for embedding, e.g. in glTF);
+// io/png_file.hpp has the same for raw pixels.
 std::vector<std::uint8_t> encodePng(const Image8& image);
 struct ImageSize {
   int width = 0, height = 0;

@@ -47,11 +47,12 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
   Classification out;
   out.classes = settings.classes;
   out.haze = classify::estimateHaze(rgb, landMask ? landMask : &valid, settings.haze);
-  out.corrected = classify::applyHaze(rgb, out.haze);
+  const bool trained = settings.method == ClassifyMethod::Trained;
+  if (context.corrected || trained) out.corrected = classify::applyHaze(rgb, out.haze);
   const int n = int(settings.classes.classes.size());
   std::optional<classify::SampleSet> labels;
   if (settings.training) labels = readSamples(settings, valid, context);
-  if (settings.method == ClassifyMethod::Trained) {
+  if (trained) {
     classify::FeatureInputs in;
     in.rgb = &out.corrected;
     if (context.bands)
@@ -68,7 +69,8 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
         classify::crossValidate(features, labels->samples, n, settings.forest, settings.seed);
   } else {
     const classify::Classifier classifier(settings.classes);
-    out.classMap = classifier.classify(out.corrected, &valid, nullptr);
+    out.classMap = out.corrected.empty() ? classifier.classify(rgb, &valid, &out.haze)
+                                         : classifier.classify(out.corrected, &valid, nullptr);
   }
   out.speckleRemoved = classify::removeSpeckle(out.classMap, n, settings.minAreaPx);
   if (labels) {

@@ -40,6 +40,10 @@ struct ClassifyContext {
   // texturing and scatter read them; `macchia classify` writes none, and on a
   // large image they were two thirds of its time.
   bool weights = true;
+  // The haze-corrected image (Classification::corrected): the build's coast
+  // fusion and haze preview read it, and the trained forest's features; for
+  // HSV rules alone the correction is folded into the colour table instead.
+  bool corrected = true;
 };
 
 // Classifies the georeferenced image; nullopt when the scene has none. The dark

@@ -1,0 +1,81 @@
+// io::encodePng (libpng, filters chosen in parallel) must give exactly the
+// bytes OpenImageIO's PNG writer gives, which it replaced: every channel
+// count, noise and smooth pictures (all five filters win somewhere), single
+// rows and columns, and a real map from the sample bundle.
+#include "geo/error.hpp"
+#include "io/image_file.hpp"
+#include "io/png_file.hpp"
+#include "support/test_support.hpp"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace macchia;
+
+namespace {
+std::vector<std::uint8_t> oiioPng(int w, int h, int channels, const std::uint8_t* pixels) {
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create("png");
+  OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  EXPECT_TRUE(out && out->set_ioproxy(&proxy) && out->open("memory.png", spec) &&
+              out->write_image(OIIO::TypeDesc::UINT8, pixels) && out->close());
+  return {bytes.begin(), bytes.end()};
+}
+
+// Noise, ramps, flat patches and curved gradients: each filter wins somewhere.
+std::vector<std::uint8_t> picture(int w, int h, int channels, int kind, std::mt19937& rng) {
+  std::vector<std::uint8_t> p(std::size_t(w) * h * channels);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < channels; ++c) {
+        std::uint8_t& v = p[(std::size_t(y) * w + x) * channels + c];
+        switch (kind) {
+        case 0:
+          v = std::uint8_t(rng());
+          break; // noise
+        case 1:
+          v = std::uint8_t(x * 3 + y * 5 + c * 40);
+          break; // ramps
+        case 2:
+          v = std::uint8_t(((x / 7 + y / 5) % 3) * 90 + c);
+          break; // flat patches
+        default:
+          v = std::uint8_t((x * x + y * 3) / (c + 1) + (rng() % 3));
+          break;
+        }
+      }
+  return p;
+}
+} // namespace
+
+TEST(PngFile, encodesTheBytesOpenImageIoWrites) {
+  std::mt19937 rng(3);
+  int cases = 0;
+  for (int channels : {1, 2, 3, 4})
+    for (auto [w, h] : {std::pair{97, 61}, {1, 40}, {40, 1}, {1, 1}, {300, 9}})
+      for (int kind = 0; kind < 4; ++kind) {
+        SCOPED_TRACE(std::to_string(channels) + " ch " + std::to_string(w) + "x" +
+                     std::to_string(h) + " kind " + std::to_string(kind));
+        const auto p = picture(w, h, channels, kind, rng);
+        EXPECT_EQ(io::encodePng(w, h, channels, p.data()), oiioPng(w, h, channels, p.data()));
+        ++cases;
+      }
+  EXPECT_EQ(cases, 80);
+  // Real maps: the sample bundle's class map, colour map and a splat map.
+  for (const char* name : {"classes.png", "colormap.png", "splat_0.png", "hillshade.png"}) {
+    SCOPED_TRACE(name);
+    const io::Image8 img = io::readImage8((test::sampleBundle() / name).string());
+    EXPECT_EQ(io::encodePng(img.width, img.height, img.channels, img.pixels.data()),
+              oiioPng(img.width, img.height, img.channels, img.pixels.data()));
+  }
+}
+
+TEST(PngFile, refusesImpossibleSizes) {
+  const std::uint8_t px[4] = {};
+  EXPECT_THROW(io::encodePng(0, 1, 3, px), OutputError);
+  EXPECT_THROW(io::encodePng(1, 1, 5, px), OutputError);
+}
