@@ -55,6 +55,7 @@ add_library(macchia_core STATIC
   weights/parameters.cpp
   weights/weighting.cpp
   texturing/procedural_textures.cpp
+  texturing/procedural_names.cpp
   texturing/texture_io.cpp
   texturing/splat.cpp
   texturing/albedo.cpp
@@ -115,8 +116,10 @@ add_library(macchia_pipeline STATIC
   cache/stage_codec.cpp
   pipeline/stage_keys.cpp
   pipeline/previews.cpp
+  pipeline/class_previews.cpp
   pipeline/outputs.cpp
   pipeline/report.cpp
+  pipeline/accuracy_report.cpp
   pipeline/size_checks.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}

@@ -55,12 +55,22 @@ macchia_target_settings(macchia_mesh_program)
 set_target_properties(macchia_mesh_program PROPERTIES OUTPUT_NAME macchia-mesh
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# `macchia classify` as its own program (classify_main.cpp): GDAL, OpenCV
+# and libpng, no OpenImageIO, GL or CGAL (checked by a test, as for mesh).
+add_executable(macchia_classify_program classify_main.cpp cli_run.cpp cmd_classify.cpp)
+target_link_libraries(macchia_classify_program PRIVATE macchia::pipeline CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+target_link_options(macchia_classify_program PRIVATE LINKER:--as-needed)
+macchia_target_settings(macchia_classify_program)
+set_target_properties(macchia_classify_program PROPERTIES OUTPUT_NAME macchia-classify
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 # `macchia`: a launcher with no libraries of its own. It answers --version and
 # runs macchia-app beside it for everything else (launcher.cpp), so a
 # version query does not load the 270 shared objects the program needs.
 add_executable(macchia launcher.cpp)
 target_include_directories(macchia PRIVATE ${PROJECT_SOURCE_DIR}/src)
 macchia_target_settings(macchia)
-add_dependencies(macchia macchia_program macchia_mesh_program)
+add_dependencies(macchia macchia_program macchia_mesh_program macchia_classify_program)
 # build/macchia, as the README promises.
 set_target_properties(macchia PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,6 +1,7 @@
 // The part of main() that macchia-app and macchia-mesh share: an unknown
 // command named with the closest one, and every error as one line.
 #include "app/commands.hpp"
+#include "app/version.hpp"
 #include "geo/error.hpp"
 
 #include <algorithm>
@@ -66,6 +67,17 @@ int runCommandLine(CLI::App& app, int argc, char** argv, const int& exitCode) {
     return 1;
   }
   return exitCode;
+}
+
+int runSingleCommand(int argc, char** argv,
+                     const std::function<void(CLI::App&, int& exitCode)>& addCommand) {
+  CLI::App app{"Macchia: real Mediterranean landscapes from public geodata"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", kVersion);
+  app.option_defaults()->always_capture_default();
+  int exitCode = 0;
+  addCommand(app, exitCode);
+  return runCommandLine(app, argc, argv, exitCode);
 }
 
 } // namespace macchia::app

@@ -4,7 +4,7 @@
 #include "geo/error.hpp"
 #include "geo/raster_source.hpp"
 #include "geo/rgb_image.hpp"
-#include "pipeline/outputs.hpp"
+#include "pipeline/class_previews.hpp"
 #include "pipeline/report.hpp"
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
@@ -39,6 +39,15 @@ void addClassifyCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--accuracy-png", *accuracyPng,
                   "With labels: write the confusion matrices here (classes_accuracy.png)");
   cmd->callback([=, &exitCode] {
+    // Both pictures are PNG: another name would get PNG bytes.
+    auto png = [](const std::string& path, const char* option) {
+      const std::string ext = std::filesystem::path(path).extension().string();
+      if (ext != ".png" && ext != ".PNG")
+        throw InputError(std::string("classify ") + option + ": " + path +
+                         " must be a .png file name");
+    };
+    png(*out, "-o");
+    if (!accuracyPng->empty()) png(*accuracyPng, "--accuracy-png");
     const Scene scene = loadScene(*scenePath);
     if (scene.classify.classes.classes.empty())
       throw InputError(*scenePath + ": no [[classes]] to classify with");

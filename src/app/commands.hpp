@@ -19,6 +19,9 @@ geo::Grid<float> loadRasterHeightmap(const std::string& path, double cellM);
 // Runs a parsed command line: bad input or data is one clear line and exit 2,
 // a failed write exit 3.
 int runCommandLine(CLI::App& app, int argc, char** argv, const int& exitCode);
+// main() of a program that runs one command (macchia-mesh, macchia-classify).
+int runSingleCommand(int argc, char** argv,
+                     const std::function<void(CLI::App&, int& exitCode)>& addCommand);
 void addRenderCommand(CLI::App& app, int& exitCode);
 void addViewCommand(CLI::App& app, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);

@@ -1,5 +1,6 @@
 // `macchia`: the command users run. It answers --version itself, runs `mesh`
-// in `macchia-mesh` (the mesher and libpng only) and every other command in
+// in `macchia-mesh` (the mesher and libpng only), `classify` in
+// `macchia-classify` (no OpenImageIO, GL or CGAL) and every other command in
 // `macchia-app` beside it, which links GDAL, OpenCV, OpenImageIO, CGAL's and
 // GL's libraries (270 shared objects, ~0.4 s in the dynamic loader before
 // main): asking the version loads none, meshing a PNG few.
@@ -30,8 +31,11 @@ int main(int argc, char** argv) {
   }
   self[n] = '\0';
   std::string app(self);
-  const bool mesh = argc > 1 && std::strcmp(argv[1], "mesh") == 0;
-  app = app.substr(0, app.find_last_of('/') + 1) + (mesh ? "macchia-mesh" : "macchia-app");
+  // Commands with a small program of their own; the rest run in macchia-app.
+  std::string program = "macchia-app";
+  for (const char* own : {"mesh", "classify"})
+    if (argc > 1 && std::strcmp(argv[1], own) == 0) program = std::string("macchia-") + own;
+  app = app.substr(0, app.find_last_of('/') + 1) + program;
   // Large grids in transparent huge pages: glibc's malloc then madvises its
   // big blocks, and a fresh 67 MP grid takes ~130 page faults instead of
   // ~66,000 (each costly in a VM); outputs do not change. A tunable the user

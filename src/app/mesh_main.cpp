@@ -4,7 +4,6 @@
 // heightmap does not wait ~0.4 s for GDAL, OpenImageIO and GL to load. Any
 // other raster is handed to macchia-app, which reads it with GDAL.
 #include "app/commands.hpp"
-#include "app/version.hpp"
 #include "geo/error.hpp"
 
 #include <CLI/CLI.hpp>
@@ -34,11 +33,7 @@ char** gArgv = nullptr;
 
 int main(int argc, char** argv) {
   gArgv = argv;
-  CLI::App app{"Macchia: real Mediterranean landscapes from public geodata"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", macchia::app::kVersion);
-  app.option_defaults()->always_capture_default();
-  int exitCode = 0;
-  macchia::app::addMeshCommand(app, exitCode, runFullProgram);
-  return macchia::app::runCommandLine(app, argc, argv, exitCode);
+  return macchia::app::runSingleCommand(argc, argv, [](CLI::App& app, int& exitCode) {
+    macchia::app::addMeshCommand(app, exitCode, runFullProgram);
+  });
 }

@@ -10,6 +10,7 @@
 #include "io/image_file.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "models/plant_models.hpp"
+#include "pipeline/class_previews.hpp"
 #include "pipeline/previews.hpp"
 #include "scatter/cover_files.hpp"
 #include "scatter/plot.hpp"
@@ -30,10 +31,6 @@ io::Image8 toImage(const geo::Grid<geo::Rgb8>& g) {
   return rgbImage(g, nullptr);
 }
 
-// Previews of small scenes are scaled up so they can be read.
-int previewScale(const geo::GridSpec& s) {
-  return std::max(1, 600 / std::max(s.width, s.height));
-}
 } // namespace
 
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
@@ -275,18 +272,6 @@ void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
   if (texturing) o.baseColourPng = io::encodePng(toImage(texturing->splat.colourMap));
   o.frame = mesh::GltfFrame{geo.frame.originLat(), geo.frame.originLon(), geo.frame.crsName()};
   mesh::writeTerrainGlb(bundle.path("terrain.glb"), m.mesh, o);
-}
-
-void writeClassPreview(const std::string& path, const Classification& c) {
-  // Straight from the grid's pixels (Rgb8 is packed RGB): no copy of a large map.
-  const auto g =
-      classify::classPreview(c.classMap, c.classes, c.fractions, previewScale(c.classMap.spec()));
-  io::writeImage(path, g.width(), g.height(), 3,
-                 reinterpret_cast<const std::uint8_t*>(g.values().data()));
-}
-
-void writeAccuracyPreview(const std::string& path, const Classification& c) {
-  io::writeImage(path, toImage(classify::accuracyChart(c.accuracy, c.classes)));
 }
 
 void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,

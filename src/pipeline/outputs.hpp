@@ -51,9 +51,4 @@ void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,
                       const std::optional<Texturing>& texturing);
 
-// The class map PNG with its legend (also `macchia classify`).
-void writeClassPreview(const std::string& path, const Classification& c);
-// The confusion matrices of c.accuracy (classes_accuracy.png).
-void writeAccuracyPreview(const std::string& path, const Classification& c);
-
 } // namespace macchia

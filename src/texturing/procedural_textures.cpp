@@ -192,21 +192,6 @@ Rgb maquisLitter(std::uint64_t s, double u, double v) {
 
 } // namespace
 
-std::vector<std::string> proceduralNames() {
-  return {"limestone",  "terra_rossa", "dry_grass",    "green_grass",
-          "beach_sand", "pebbles",     "maquis_litter"};
-}
-
-bool proceduralFromName(const std::string& name, Procedural& out) {
-  const auto names = proceduralNames();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) {
-      out = Procedural(i);
-      return true;
-    }
-  return false;
-}
-
 Texture makeProcedural(Procedural kind, const std::string& name, int size, std::uint64_t seed) {
   Texture t;
   t.name = name;

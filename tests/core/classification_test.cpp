@@ -229,3 +229,36 @@ TEST(ClassRules, classifyCommandTrainsAndReportsTheAccuracy) {
   EXPECT_NE(bad.err.find("--accuracy-png needs labels"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir / "c2.png")); // refused before any output
 }
+
+// `macchia classify` runs in macchia-classify, which must load no OpenImageIO,
+// GL or CGAL and print and write exactly what macchia-app does, HSV rules and
+// the trained forest alike.
+TEST(ClassRules, classifyProgramIsSmallAndWritesWhatTheFullProgramWrites) {
+  const fs::path bin = test::macchiaExe().parent_path();
+  const std::string dynamic = test::neededLibraries(bin / "macchia-classify");
+  EXPECT_NE(dynamic.find("libgdal"), std::string::npos) << dynamic;
+  for (const char* heavy : {"libOpenImageIO", "libGL", "libEGL", "libglfw", "libepoxy", "libgmp"})
+    EXPECT_EQ(dynamic.find(heavy), std::string::npos) << heavy << " in " << dynamic;
+  const fs::path dir = test::freshDir("cls_lean");
+  const std::string image = (test::sampleDir() / "landsat8_rgb.tif").string();
+  for (const fs::path& scene : {test::sampleScene(), test::sampleDir() / "scene_trained.toml"}) {
+    SCOPED_TRACE(scene.filename().string());
+    std::string out[2], map[2];
+    const fs::path exes[2] = {test::macchiaExe(), bin / "macchia-app"};
+    for (int k = 0; k < 2; ++k) {
+      const fs::path png = dir / ("c" + std::to_string(k) + ".png");
+      const auto r = test::runProgram(
+          exes[k], {"classify", image, "--scene", scene.string(), "-o", png.string(), "--json"});
+      ASSERT_EQ(r.exitCode, 0) << r.err;
+      out[k] = r.out, map[k] = test::readFile(png);
+    }
+    EXPECT_EQ(out[0], out[1]);
+    EXPECT_EQ(map[0], map[1]);
+    EXPECT_GT(map[0].size(), 1000u);
+  }
+  const auto bad = test::runMacchia(
+      {"classify", image, "--scene", test::sampleScene().string(), "-o", (dir / "c.jpg").string()});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("must be a .png file name"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "c.jpg"));
+}

@@ -553,10 +553,6 @@ void writeRawPng(const fs::path& path, int w, int h, int colourType, int depth, 
   std::fclose(f);
 }
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
 } // namespace
 
 // macchia-mesh reads PNGs with libpng alone: the values must be OpenImageIO's
@@ -617,7 +613,7 @@ TEST(PngHeightmap, readsEveryKindOfPngAsOpenImageIoDoes) {
     EXPECT_GT(distinct, 10u); // a real picture, not a constant
   }
   // Hostile files: a clear error naming the file, never a crash.
-  const std::string good = readBytes(files[0]);
+  const std::string good = test::readFile(files[0]);
   {
     std::ofstream(dir / "truncated.png", std::ios::binary) << good.substr(0, good.size() / 2);
     std::string flipped = good;
@@ -642,18 +638,10 @@ TEST(PngHeightmap, readsEveryKindOfPngAsOpenImageIoDoes) {
 TEST(MeshCommand, leanProgramWritesWhatTheFullProgramWrites) {
   const fs::path dir = test::freshDir("mesh_lean");
   const fs::path bin = test::macchiaExe().parent_path();
-  {
-    FILE* p = ::popen(("readelf -d '" + (bin / "macchia-mesh").string() + "'").c_str(), "r");
-    ASSERT_NE(p, nullptr);
-    std::string dynamic;
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p))
-      dynamic.append(buf, n);
-    ASSERT_EQ(::pclose(p), 0);
-    EXPECT_NE(dynamic.find("libpng16"), std::string::npos) << dynamic;
-    for (const char* heavy : {"libgdal", "libOpenImageIO", "libopencv", "libGL", "libglfw"})
-      EXPECT_EQ(dynamic.find(heavy), std::string::npos) << heavy << " in " << dynamic;
-  }
+  const std::string dynamic = test::neededLibraries(bin / "macchia-mesh");
+  EXPECT_NE(dynamic.find("libpng16"), std::string::npos) << dynamic;
+  for (const char* heavy : {"libgdal", "libOpenImageIO", "libopencv", "libGL", "libglfw"})
+    EXPECT_EQ(dynamic.find(heavy), std::string::npos) << heavy << " in " << dynamic;
   const auto z = fbmTerrain(161, 129, 10.0);
   std::vector<std::uint16_t> px;
   for (float v : z.values())
@@ -674,7 +662,7 @@ TEST(MeshCommand, leanProgramWritesWhatTheFullProgramWrites) {
   };
   ASSERT_EQ(run("macchia", (dir / "h.png").string(), (dir / "lean.glb").string()), 0);
   ASSERT_EQ(run("macchia-app", (dir / "h.png").string(), (dir / "full.glb").string()), 0);
-  EXPECT_EQ(readBytes(dir / "lean.glb"), readBytes(dir / "full.glb"));
+  EXPECT_EQ(test::readFile(dir / "lean.glb"), test::readFile(dir / "full.glb"));
   // The same heights as a GeoTIFF in metres: handed to macchia-app, same mesh.
   {
     GDALAllRegister();
@@ -690,7 +678,7 @@ TEST(MeshCommand, leanProgramWritesWhatTheFullProgramWrites) {
     GDALClose(ds);
   }
   ASSERT_EQ(run("macchia", (dir / "h.tif").string(), (dir / "tif.glb").string()), 0);
-  EXPECT_EQ(readBytes(dir / "tif.glb"), readBytes(dir / "lean.glb"));
+  EXPECT_EQ(test::readFile(dir / "tif.glb"), test::readFile(dir / "lean.glb"));
   // Bad input through the lean program: exit 2, nothing written.
   std::ofstream(dir / "bad.png") << "not a picture";
   EXPECT_EQ(run("macchia", (dir / "bad.png").string(), (dir / "bad.glb").string()) >> 8, 2);

@@ -62,11 +62,16 @@ RunResult runMacchia(const std::vector<std::string>& args) {
 }
 
 RunResult runMacchiaUnder(const std::string& shellPrefix, const std::vector<std::string>& args) {
+  return runProgram(macchiaExe(), args, shellPrefix);
+}
+
+RunResult runProgram(const fs::path& exe, const std::vector<std::string>& args,
+                     const std::string& shellPrefix) {
   static int counter = 0;
   const fs::path errFile = fs::path(MACCHIA_TEST_TMP) / ("stderr-" + std::to_string(::getpid()) +
                                                          "-" + std::to_string(counter++) + ".txt");
   std::string cmd = shellPrefix;
-  cmd.append(quote(macchiaExe().string()));
+  cmd.append(quote(exe.string()));
   // Appended piece by piece: GCC 12 warns (-Wstringop-overflow, falsely) on " " + string.
   for (const auto& a : args)
     cmd.append(" ").append(quote(a));
@@ -83,6 +88,15 @@ RunResult runMacchiaUnder(const std::string& shellPrefix, const std::vector<std:
   r.err = readFile(errFile);
   fs::remove(errFile);
   return r;
+}
+
+std::string neededLibraries(const fs::path& exe) {
+  const RunResult r = runProgram("readelf", {"-d", exe.string()});
+  std::string needed;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("(NEEDED)") != std::string::npos) needed += line + "\n";
+  return needed;
 }
 
 std::string readFile(const fs::path& p) {

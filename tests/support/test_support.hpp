@@ -32,6 +32,11 @@ struct RunResult {
 RunResult runMacchia(const std::vector<std::string>& args);
 // The same after `shellPrefix` (sh syntax, e.g. "trap '' XFSZ; exec prlimit --fsize=N ").
 RunResult runMacchiaUnder(const std::string& shellPrefix, const std::vector<std::string>& args);
+// Any program (a path, or a name looked up on PATH) the same way.
+RunResult runProgram(const std::filesystem::path& exe, const std::vector<std::string>& args,
+                     const std::string& shellPrefix = "");
+// The shared libraries an executable names (readelf -d), one "(NEEDED)" line each.
+std::string neededLibraries(const std::filesystem::path& exe);
 
 std::string readFile(const std::filesystem::path& p);
 void writeFile(const std::filesystem::path& p, const std::string& contents);
