@@ -29,7 +29,8 @@ TEST(Cli, versionAnswersAfterAnySubcommand) {
 }
 
 // Issue 22: `macchia` is a launcher: the version loads no library of the
-// program's (GDAL, OpenCV, GL: hundreds), a command runs the program beside it.
+// program's (GDAL, OpenCV, GL: hundreds), a command runs the program beside it
+// (or its own small one).
 TEST(Cli, theVersionLoadsNoneOfTheProgramsLibraries) {
   auto inits = [](const std::string& err) {
     std::size_t n = 0;
@@ -43,12 +44,18 @@ TEST(Cli, theVersionLoadsNoneOfTheProgramsLibraries) {
   EXPECT_EQ(v.out.rfind("macchia ", 0), 0u) << v.out;
   EXPECT_LT(inits(v.err), 8u) << v.err.substr(0, 2000);
   EXPECT_EQ(v.err.find("libgdal"), std::string::npos);
-  const auto h = test::runMacchiaUnder("LD_DEBUG=libs ", {"mesh", "--help"});
+  const auto h = test::runMacchiaUnder("LD_DEBUG=libs ", {"info", "--help"});
   EXPECT_EQ(h.exitCode, 0);
   EXPECT_NE(h.err.find("libgdal"), std::string::npos);
   EXPECT_GT(inits(h.err), 50u);
   // Usage and messages still name `macchia`.
-  EXPECT_NE(h.out.find("macchia mesh"), std::string::npos) << h.out.substr(0, 300);
+  EXPECT_NE(h.out.find("macchia info"), std::string::npos) << h.out.substr(0, 300);
+  // `mesh` runs in its own small program: a few libraries, no GDAL.
+  const auto m = test::runMacchiaUnder("LD_DEBUG=libs ", {"mesh", "--help"});
+  EXPECT_EQ(m.exitCode, 0);
+  EXPECT_EQ(m.err.find("libgdal"), std::string::npos);
+  EXPECT_LT(inits(m.err), 20u) << m.err.substr(0, 2000);
+  EXPECT_NE(m.out.find("macchia mesh"), std::string::npos) << m.out.substr(0, 300);
 }
 
 TEST(Cli, helpShowsTheDefaults) {
