@@ -106,6 +106,7 @@ add_library(macchia_pipeline STATIC
   stages/town.cpp
   pipeline/test_island.cpp
   stages/coastline.cpp
+  stages/sky_view.cpp
   stages/texturing.cpp
   stages/scattering.cpp
   stages/meshing.cpp

@@ -151,6 +151,19 @@ Classification decodeClassification(const std::vector<char>& bytes,
   return c;
 }
 
+std::vector<char> encode(const SkyView& s) {
+  Writer w;
+  w.grid(s.open);
+  return std::move(w.buffer());
+}
+
+SkyView decodeSkyView(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  SkyView s;
+  s.open = r.grid<std::uint8_t>();
+  return s;
+}
+
 std::vector<char> encode(const classify::Coast& c) {
   Writer w;
   w.grid(c.sea);

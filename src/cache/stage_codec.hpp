@@ -6,6 +6,7 @@
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
+#include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
 
 #include <vector>
@@ -21,6 +22,9 @@ Classification decodeClassification(const std::vector<char>& bytes, const Classi
 
 std::vector<char> encode(const classify::Coast& c);
 classify::Coast decodeCoast(const std::vector<char>& bytes);
+
+std::vector<char> encode(const SkyView& s);
+SkyView decodeSkyView(const std::vector<char>& bytes);
 
 std::vector<char> encode(const Scattering& s);
 Scattering decodeScattering(const std::vector<char>& bytes);

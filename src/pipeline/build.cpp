@@ -15,6 +15,7 @@
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
+#include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
 #include "stages/town.hpp"
 
@@ -172,6 +173,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     result.stages.push_back({"dem", took, false, took, peakRssMb()});
   }
 
+  const SkyView sky = cachedStage<SkyView>(
+      "sky", keys.sky, cache, result.stages,
+      [&] { return shown("sky", [&] { return computeSkyView(geo); }); }, cache::decodeSkyView);
+
   const classify::Coast coast = cachedStage<classify::Coast>(
       "coast", keys.coast, cache, result.stages,
       [&] { return shown("coast", [&] { return reconstructCoastline(scene.sea, geo, classes); }); },
@@ -252,7 +257,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     }
     standOnGround(town.buildings, *drawn, scene.town.storeyM);
     lap("surface");
-    writeGeorefOutputs(bundle, scene, geo, coast);
+    writeGeorefOutputs(bundle, scene, geo, sky, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
     writeCoastOutputs(bundle, geo, coast, classes);
     lap("rasters");

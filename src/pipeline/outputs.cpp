@@ -6,7 +6,6 @@
 #include "geo/geojson.hpp"
 #include "geo/geotiff.hpp"
 #include "geo/hillshade.hpp"
-#include "geo/horizon.hpp"
 #include "io/image_file.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "models/plant_models.hpp"
@@ -34,7 +33,7 @@ io::Image8 toImage(const geo::Grid<geo::Rgb8>& g) {
 } // namespace
 
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                        const classify::Coast& coast) {
+                        const SkyView& sky, const classify::Coast& coast) {
   geo::GeoTiffOptions demOpts;
   demOpts.description = "Macchia DEM in the local frame, metres above sea level";
   geo::writeGeoTiff(bundle.path("dem_local.tif"), {&geo.elevationM}, geo.frame, demOpts);
@@ -49,8 +48,7 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
   geo::GeoTiffOptions skyOpts;
   skyOpts.description =
       "Macchia sky-view factor: share of the sky the terrain leaves open, 255 = 1";
-  const geo::Grid<std::uint8_t> sky = geo::skyView(geo.elevationM);
-  geo::writeGeoTiff(bundle.path("sky_view.tif"), {&sky}, geo.frame, skyOpts);
+  geo::writeGeoTiff(bundle.path("sky_view.tif"), {&sky.open}, geo.frame, skyOpts);
   if (geo.image) {
     geo::Grid<std::uint8_t> r(geo.image->rgb.spec()), g(r.spec()), b(r.spec()), a(r.spec());
     for (std::size_t i = 0; i < r.values().size(); ++i) {

@@ -8,6 +8,7 @@
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
+#include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
 
 #include <optional>
@@ -15,7 +16,7 @@
 namespace macchia {
 
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                        const classify::Coast& coast);
+                        const SkyView& sky, const classify::Coast& coast);
 void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Classification& c);
 void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
                        const classify::Coast& coast, const std::optional<Classification>& classes);

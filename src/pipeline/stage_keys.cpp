@@ -115,6 +115,8 @@ StageKeys stageKeys(const Scene& s) {
   // chains from the dem key (which holds the georeference and classify keys).
   k.dem = demKey(s.dem, k.georeference, k.classify);
   k.coast = coastKey(s.sea, k.dem, k.classify);
+  // The sky view reads the final DEM alone, and has no options.
+  k.sky = cache::Hasher().str("sky").u64(kFormat).u64(k.dem).digest();
   k.texture = textureKey(s.texturing, k.dem, k.classify, k.coast);
   k.scatter = scatterKey(s.scatter, k.dem, k.classify, k.coast);
   k.mesh = meshKey(s.mesh, k.dem, k.coast);

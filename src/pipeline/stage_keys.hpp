@@ -14,6 +14,7 @@ struct StageKeys {
   std::uint64_t classify = 0;
   std::uint64_t dem = 0; // not cached itself: the key later stages chain from
   std::uint64_t coast = 0;
+  std::uint64_t sky = 0;
   std::uint64_t texture = 0;
   std::uint64_t scatter = 0;
   std::uint64_t mesh = 0;

@@ -84,7 +84,7 @@ TEST(Build, sameSceneGivesByteIdenticalOutputsAndShowsEveryStage) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   std::size_t at = 0;
   for (const char* stage :
-       {"georeference", "classify", "coast", "texture", "scatter", "mesh", "write"}) {
+       {"georeference", "classify", "sky", "coast", "texture", "scatter", "mesh", "write"}) {
     const std::size_t p = r.err.find("  " + std::string(stage) + " ...\n", at);
     ASSERT_NE(p, std::string::npos) << stage << " in:\n" << r.err;
     at = p + 1;
