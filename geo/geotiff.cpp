@@ -35,6 +35,9 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
   char** opts = nullptr;
   opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
   opts = CSLSetNameValue(opts, "PREDICTOR", predictor);
+  // Strips compressed on every core; GDAL writes them in order, so the bytes
+  // are those of one thread (GDAL >= 3.0).
+  opts = CSLSetNameValue(opts, "NUM_THREADS", "ALL_CPUS");
   if (bands.size() >= 3 && type == GDT_Byte && o.colourTable.empty())
     opts = CSLSetNameValue(opts, "PHOTOMETRIC", "RGB");
   if (o.alpha && bands.size() == 4) opts = CSLSetNameValue(opts, "ALPHA", "YES");

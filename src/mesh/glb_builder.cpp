@@ -51,11 +51,17 @@ int GlbBuilder::indexView(const std::uint32_t* data, std::size_t count, std::siz
 }
 
 void GlbBuilder::write(const std::string& path, json& root) {
+  writeStreamed(path, root, nullptr);
+}
+
+void GlbBuilder::writeStreamed(const std::string& path, json& root,
+                               const std::function<void(std::ostream&)>& stream) {
   while (bin_.size() % 4)
     bin_.push_back(0);
-  root["accessors"] = accessors_;
-  root["bufferViews"] = views_;
-  root["buffers"] = {{{"byteLength", bin_.size()}}};
+  const std::size_t binBytes = bin_.size() + deferredBytes_;
+  root["accessors"] = std::move(accessors_); // written once: no copy of a large list
+  root["bufferViews"] = std::move(views_);
+  root["buffers"] = {{{"byteLength", binBytes}}};
   for (const auto& e : externalBuffers)
     root["buffers"].push_back(e);
   if (fallbackBytes_) {
@@ -71,7 +77,7 @@ void GlbBuilder::write(const std::string& path, json& root) {
   std::string text = root.dump();
   while (text.size() % 4)
     text.push_back(' ');
-  const std::uint32_t total = 12 + 8 + std::uint32_t(text.size()) + 8 + std::uint32_t(bin_.size());
+  const std::uint32_t total = 12 + 8 + std::uint32_t(text.size()) + 8 + std::uint32_t(binBytes);
   std::ofstream f(path, std::ios::binary);
   auto u32 = [&](std::uint32_t v) { f.write(reinterpret_cast<const char*>(&v), 4); };
   u32(0x46546C67); // "glTF"
@@ -80,9 +86,15 @@ void GlbBuilder::write(const std::string& path, json& root) {
   u32(std::uint32_t(text.size()));
   u32(0x4E4F534A); // "JSON"
   f.write(text.data(), std::streamsize(text.size()));
-  u32(std::uint32_t(bin_.size()));
+  text = std::string(); // the JSON's memory back before the mesh data
+  u32(std::uint32_t(binBytes));
   u32(0x004E4942); // "BIN\0"
   f.write(bin_.data(), std::streamsize(bin_.size()));
+  const std::streamoff start = f.tellp();
+  if (stream) stream(f);
+  if (f && std::size_t(f.tellp() - start) != deferredBytes_)
+    throw OutputError("output: " + path + ": streamed " + std::to_string(f.tellp() - start) +
+                      " bytes of mesh data, " + std::to_string(deferredBytes_) + " reserved");
   f.close(); // a full disk often shows only when the last buffer is flushed
   if (!f) throw OutputError("output: cannot write " + path + " (" + std::strerror(errno) + ")");
 }

@@ -1,7 +1,9 @@
 #pragma once
 // A small GLB (binary glTF 2.0) writer: one buffer, 4-byte aligned views.
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,17 @@ public:
     views_.push_back(v);
     return int(views_.size() - 1);
   }
+  // A view whose bytes are streamed at write time (writeStreamed), after
+  // every view() and in the order reserved: a large mesh is never held twice.
+  // `bytes` must be a multiple of 4 (so no padding falls between them).
+  int deferredView(std::size_t bytes, int target) {
+    const std::size_t offset = (bin_.size() + 3) / 4 * 4 + deferredBytes_;
+    deferredBytes_ += bytes;
+    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+    if (target) v["target"] = target;
+    views_.push_back(v);
+    return int(views_.size() - 1);
+  }
   // Like view(), for `count` elements of `stride` bytes (vertex or instance
   // attributes) or, with `indices`, uint32 triangle indices: compressed when
   // `meshopt` is set.
@@ -51,14 +64,20 @@ public:
   json& views() { return views_; }
   json& accessors() { return accessors_; }
   std::vector<char>& bin() { return bin_; }
-  // Sets buffers/bufferViews/accessors on root and writes the GLB file.
+  // Sets buffers/bufferViews/accessors on root (moved there: once per builder)
+  // and writes the GLB file.
   void write(const std::string& path, json& root);
+  // The same with deferred views: `stream` writes their bytes, in order, to
+  // the file after the stored ones (a count that differs is an OutputError).
+  void writeStreamed(const std::string& path, json& root,
+                     const std::function<void(std::ostream&)>& stream);
 
 private:
   int compressedView(const std::vector<unsigned char>& encoded, std::size_t bytes,
                      std::size_t stride, std::size_t count, const char* mode, int target);
   std::vector<char> bin_;
   std::size_t fallbackBytes_ = 0; // the uncompressed size of the compressed views
+  std::size_t deferredBytes_ = 0; // streamed after bin_ by writeStreamed
   json views_ = json::array(), accessors_ = json::array();
 };
 

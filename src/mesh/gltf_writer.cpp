@@ -13,11 +13,6 @@ using json = nlohmann::ordered_json;
 
 void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const GltfOptions& o) {
   GlbBuilder b;
-  std::size_t binBytes = o.baseColourPng.size() + 4;
-  for (const Tile& tile : mesh.tiles)
-    for (const TileLod& lod : tile.lods)
-      binBytes += lod.positions.size() * 32 + lod.indices.size() * 4 + 16;
-  b.reserve(binBytes);
   json meshes = json::array(), nodes = json::array(), sceneNodes = json::array();
   int material = -1;
   json images = json::array(), textures = json::array(), materials = json::array(),
@@ -45,38 +40,31 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
   // LOD 0 nodes first (indices 0..tiles-1), then the coarser ones.
   const std::size_t lods = mesh.tiles.empty() ? 0 : mesh.tiles[0].lods.size();
   std::vector<std::vector<int>> nodeOf(mesh.tiles.size(), std::vector<int>(lods, -1));
-  std::vector<float> pos, nrm, uv; // one tile's attributes, reused
+  // The mesh data is streamed into the file at the end, tile by tile, in
+  // the order its views are reserved here: it is never held a second time.
   for (std::size_t level = 0; level < lods; ++level)
     for (std::size_t t = 0; t < mesh.tiles.size(); ++t) {
       const TileLod& lod = mesh.tiles[t].lods[level];
       // glTF axes: X east, Y up, Z south.
-      pos.clear(), nrm.clear(), uv.clear();
       float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
                      std::numeric_limits<float>::max()};
       float hi[3] = {-lo[0], -lo[0], -lo[0]};
-      for (std::size_t i = 0; i < lod.positions.size(); ++i) {
-        const auto& p = lod.positions[i];
+      for (const auto& p : lod.positions) {
         const float q[3] = {p[0], p[2], -p[1]};
         for (int k = 0; k < 3; ++k) {
-          pos.push_back(q[k]);
           lo[k] = std::min(lo[k], q[k]);
           hi[k] = std::max(hi[k], q[k]);
         }
-        const auto& n = lod.normals[i];
-        nrm.insert(nrm.end(), {n[0], n[2], -n[1]});
-        uv.insert(uv.end(), {lod.uvs[i][0], lod.uvs[i][1]});
       }
       const std::size_t n = lod.positions.size();
-      const int ap = b.accessor(b.view(pos.data(), pos.size() * 4, kArrayBuffer), kFloat, n, "VEC3",
+      const int ap = b.accessor(b.deferredView(n * 12, kArrayBuffer), kFloat, n, "VEC3",
                                 {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]});
-      const int an =
-          b.accessor(b.view(nrm.data(), nrm.size() * 4, kArrayBuffer), kFloat, n, "VEC3");
-      const int at = b.accessor(b.view(uv.data(), uv.size() * 4, kArrayBuffer), kFloat, n, "VEC2");
+      const int an = b.accessor(b.deferredView(n * 12, kArrayBuffer), kFloat, n, "VEC3");
+      const int at = b.accessor(b.deferredView(n * 8, kArrayBuffer), kFloat, n, "VEC2");
       const std::uint32_t maxIndex =
           lod.indices.empty() ? 0 : *std::max_element(lod.indices.begin(), lod.indices.end());
-      const int ai =
-          b.accessor(b.view(lod.indices.data(), lod.indices.size() * 4, kElementArrayBuffer),
-                     kUint32, lod.indices.size(), "SCALAR", {0}, {maxIndex});
+      const int ai = b.accessor(b.deferredView(lod.indices.size() * 4, kElementArrayBuffer),
+                                kUint32, lod.indices.size(), "SCALAR", {0}, {maxIndex});
       const std::string name = o.name + "_" + std::to_string(mesh.tiles[t].col) + "_" +
                                std::to_string(mesh.tiles[t].row) + "_lod" + std::to_string(level);
       meshes.push_back({{"name", name},
@@ -124,15 +112,33 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
   if (lods > 1) root["extensionsUsed"] = {"MSFT_lod"};
   root["scene"] = 0;
   root["scenes"] = {{{"name", o.name}, {"nodes", sceneNodes}}};
-  root["nodes"] = nodes;
-  root["meshes"] = meshes;
-  root["materials"] = materials;
+  root["nodes"] = std::move(nodes);
+  root["meshes"] = std::move(meshes);
+  root["materials"] = std::move(materials);
   if (!images.empty()) {
-    root["images"] = images;
-    root["samplers"] = samplers;
-    root["textures"] = textures;
+    root["images"] = std::move(images);
+    root["samplers"] = std::move(samplers);
+    root["textures"] = std::move(textures);
   }
-  b.write(path, root);
+  b.writeStreamed(path, root, [&](std::ostream& out) {
+    std::vector<float> pos, nrm, uv; // one tile's attributes, reused
+    for (std::size_t level = 0; level < lods; ++level)
+      for (const Tile& tile : mesh.tiles) {
+        const TileLod& lod = tile.lods[level];
+        pos.clear(), nrm.clear(), uv.clear();
+        for (std::size_t i = 0; i < lod.positions.size(); ++i) {
+          const auto& p = lod.positions[i];
+          const auto& q = lod.normals[i];
+          pos.insert(pos.end(), {p[0], p[2], -p[1]});
+          nrm.insert(nrm.end(), {q[0], q[2], -q[1]});
+          uv.insert(uv.end(), {lod.uvs[i][0], lod.uvs[i][1]});
+        }
+        for (const std::vector<float>* v : {&pos, &nrm, &uv})
+          out.write(reinterpret_cast<const char*>(v->data()), std::streamsize(v->size() * 4));
+        out.write(reinterpret_cast<const char*>(lod.indices.data()),
+                  std::streamsize(lod.indices.size() * 4));
+      }
+  });
 }
 
 } // namespace macchia::mesh
