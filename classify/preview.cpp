@@ -87,8 +87,9 @@ geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::str
 
 geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const geo::GridSpec& spec,
                                    const std::vector<geo::RegionPolygon>& land, int scale) {
-  cv::Mat m;
-  cv::resize(toMat(picture, nullptr), m, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  // At scale 1 (large maps) the copy is the canvas: no second full-size copy.
+  cv::Mat m = toMat(picture, nullptr);
+  if (scale != 1) cv::resize(cv::Mat(m), m, cv::Size(), scale, scale, cv::INTER_NEAREST);
   const int shift = 4; // sub-pixel precision of cv::polylines
   auto px = [&](const geo::LocalXY& p) {
     return cv::Point(int(std::lround((p.x - spec.xMinM) / spec.cellM * scale * (1 << shift))),

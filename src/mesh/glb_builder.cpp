@@ -28,8 +28,7 @@ int GlbBuilder::compressedView(const std::vector<unsigned char>& encoded, std::s
                        {"mode", mode},
                        {"count", count}}}};
   fallbackBytes_ += (bytes + 3) / 4 * 4;
-  views_.push_back(v);
-  return int(views_.size() - 1);
+  return addView(v);
 }
 
 int GlbBuilder::attributeView(const void* data, std::size_t count, std::size_t stride, int target) {
@@ -50,6 +49,22 @@ int GlbBuilder::indexView(const std::uint32_t* data, std::size_t count, std::siz
   return compressedView(enc, count * 4, 4, count, "TRIANGLES", kElementArrayBuffer);
 }
 
+std::string joinedList(std::vector<std::string>& items) {
+  std::size_t bytes = 2;
+  for (const std::string& t : items)
+    bytes += t.size() + 1;
+  std::string out;
+  out.reserve(bytes);
+  out += '[';
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) out += ',';
+    out += items[i];
+    items[i] = std::string();
+  }
+  out += ']';
+  return out;
+}
+
 void GlbBuilder::write(const std::string& path, json& root) {
   writeStreamed(path, root, nullptr);
 }
@@ -59,8 +74,15 @@ void GlbBuilder::writeStreamed(const std::string& path, json& root,
   while (bin_.size() % 4)
     bin_.push_back(0);
   const std::size_t binBytes = bin_.size() + deferredBytes_;
-  root["accessors"] = std::move(accessors_); // written once: no copy of a large list
-  root["bufferViews"] = std::move(views_);
+  if (textLists) {
+    root["accessors"] = "@macchia:accessors@";
+    root["bufferViews"] = "@macchia:bufferViews@";
+    spliceList("@macchia:accessors@", joinedList(accessorText_));
+    spliceList("@macchia:bufferViews@", joinedList(viewText_));
+  } else {
+    root["accessors"] = std::move(accessors_); // written once: no copy of a large list
+    root["bufferViews"] = std::move(views_);
+  }
   root["buffers"] = {{{"byteLength", binBytes}}};
   for (const auto& e : externalBuffers)
     root["buffers"].push_back(e);
@@ -75,6 +97,13 @@ void GlbBuilder::writeStreamed(const std::string& path, json& root,
     }
   }
   std::string text = root.dump();
+  for (auto& [mark, list] : splices_) {
+    const std::string quoted = "\"" + mark + "\"";
+    const std::size_t at = text.find(quoted);
+    if (at == std::string::npos) throw OutputError("output: " + path + ": no list marked " + mark);
+    text.replace(at, quoted.size(), list);
+    list = std::string();
+  }
   while (text.size() % 4)
     text.push_back(' ');
   const std::uint32_t total = 12 + 8 + std::uint32_t(text.size()) + 8 + std::uint32_t(binBytes);

@@ -12,6 +12,9 @@ namespace macchia::mesh {
 inline constexpr int kFloat = 5126, kUint32 = 5125;
 inline constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
+// JSON texts as one JSON array (the texts are emptied on the way).
+std::string joinedList(std::vector<std::string>& items);
+
 class GlbBuilder {
 public:
   using json = nlohmann::ordered_json;
@@ -34,8 +37,7 @@ public:
     bin_.insert(bin_.end(), static_cast<const char*>(data), static_cast<const char*>(data) + bytes);
     json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
     if (target) v["target"] = target;
-    views_.push_back(v);
-    return int(views_.size() - 1);
+    return addView(v);
   }
   // A view whose bytes are streamed at write time (writeStreamed), after
   // every view() and in the order reserved: a large mesh is never held twice.
@@ -45,8 +47,7 @@ public:
     deferredBytes_ += bytes;
     json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
     if (target) v["target"] = target;
-    views_.push_back(v);
-    return int(views_.size() - 1);
+    return addView(v);
   }
   // Like view(), for `count` elements of `stride` bytes (vertex or instance
   // attributes) or, with `indices`, uint32 triangle indices: compressed when
@@ -58,8 +59,21 @@ public:
     json a = {
         {"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
     if (!min.is_null()) a["min"] = min, a["max"] = max;
+    if (textLists) {
+      accessorText_.push_back(a.dump());
+      return int(accessorText_.size() - 1);
+    }
     accessors_.push_back(a);
     return int(accessors_.size() - 1);
+  }
+  // Keep views and accessors as their JSON text, not as objects (a terrain
+  // of 80,000 meshes held ~0.5 GB of them); views() and accessors() are then
+  // empty. The file's bytes are the same.
+  bool textLists = false;
+  // A list of the root given as text: `root[key]` must hold the string
+  // `mark`, which the written JSON then shows as `text` (a JSON array).
+  void spliceList(std::string mark, std::string text) {
+    splices_.emplace_back(std::move(mark), std::move(text));
   }
   json& views() { return views_; }
   json& accessors() { return accessors_; }
@@ -78,6 +92,16 @@ private:
   std::vector<char> bin_;
   std::size_t fallbackBytes_ = 0; // the uncompressed size of the compressed views
   std::size_t deferredBytes_ = 0; // streamed after bin_ by writeStreamed
+  int addView(json& v) {
+    if (textLists) {
+      viewText_.push_back(v.dump());
+      return int(viewText_.size() - 1);
+    }
+    views_.push_back(std::move(v));
+    return int(views_.size() - 1);
+  }
+  std::vector<std::string> accessorText_, viewText_;
+  std::vector<std::pair<std::string, std::string>> splices_;
   json views_ = json::array(), accessors_ = json::array();
 };
 

@@ -13,7 +13,8 @@ using json = nlohmann::ordered_json;
 
 void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const GltfOptions& o) {
   GlbBuilder b;
-  json meshes = json::array(), nodes = json::array(), sceneNodes = json::array();
+  b.textLists = true; // views and accessors as text (see below), from the first one
+  json sceneNodes = json::array();
   int material = -1;
   json images = json::array(), textures = json::array(), materials = json::array(),
        samplers = json::array();
@@ -39,7 +40,10 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
 
   // LOD 0 nodes first (indices 0..tiles-1), then the coarser ones.
   const std::size_t lods = mesh.tiles.empty() ? 0 : mesh.tiles[0].lods.size();
-  std::vector<std::vector<int>> nodeOf(mesh.tiles.size(), std::vector<int>(lods, -1));
+  const std::size_t tileCount = mesh.tiles.size();
+  // Node and mesh k * tiles + t are tile t at LOD k. Every list of the JSON
+  // is kept as text (an island's 80,000 meshes made ~0.5 GB of objects).
+  std::vector<std::string> meshText;
   // The mesh data is streamed into the file at the end, tile by tile, in
   // the order its views are reserved here: it is never held a second time.
   for (std::size_t level = 0; level < lods; ++level)
@@ -67,34 +71,40 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
                                 kUint32, lod.indices.size(), "SCALAR", {0}, {maxIndex});
       const std::string name = o.name + "_" + std::to_string(mesh.tiles[t].col) + "_" +
                                std::to_string(mesh.tiles[t].row) + "_lod" + std::to_string(level);
-      meshes.push_back({{"name", name},
-                        {"primitives",
-                         {{{"attributes", {{"POSITION", ap}, {"NORMAL", an}, {"TEXCOORD_0", at}}},
-                           {"indices", ai},
-                           {"material", material},
-                           {"mode", 4}}}}});
-      nodes.push_back({{"name", name},
-                       {"mesh", int(meshes.size() - 1)},
-                       {"extras",
-                        {{"tile", {mesh.tiles[t].col, mesh.tiles[t].row}},
-                         {"lod", level},
-                         {"error_bound_m", lod.errorBoundM}}}});
-      nodeOf[t][level] = int(nodes.size() - 1);
+      meshText.push_back(
+          json({{"name", name},
+                {"primitives",
+                 {{{"attributes", {{"POSITION", ap}, {"NORMAL", an}, {"TEXCOORD_0", at}}},
+                   {"indices", ai},
+                   {"material", material},
+                   {"mode", 4}}}}})
+              .dump());
     }
-  for (std::size_t t = 0; t < mesh.tiles.size(); ++t) {
-    json& n0 = nodes[std::size_t(nodeOf[t][0])];
-    if (lods > 1) {
-      json ids = json::array(), cover = json::array();
-      for (std::size_t level = 1; level < lods; ++level)
-        ids.push_back(nodeOf[t][level]);
-      // Screen coverage at which each LOD takes over (LOD 0 above the first value).
-      for (std::size_t level = 0; level + 1 < lods; ++level)
-        cover.push_back(0.5 / double(1u << level));
-      n0["extensions"] = {{"MSFT_lod", {{"ids", ids}}}};
-      n0["extras"]["MSFT_screencoverage"] = cover;
+  std::vector<std::string> nodeText;
+  for (std::size_t level = 0; level < lods; ++level)
+    for (std::size_t t = 0; t < tileCount; ++t) {
+      const Tile& tile = mesh.tiles[t];
+      json node = {{"name", o.name + "_" + std::to_string(tile.col) + "_" +
+                                std::to_string(tile.row) + "_lod" + std::to_string(level)},
+                   {"mesh", int(level * tileCount + t)},
+                   {"extras",
+                    {{"tile", {tile.col, tile.row}},
+                     {"lod", level},
+                     {"error_bound_m", tile.lods[level].errorBoundM}}}};
+      if (level == 0 && lods > 1) {
+        json ids = json::array(), cover = json::array();
+        for (std::size_t k = 1; k < lods; ++k)
+          ids.push_back(int(k * tileCount + t));
+        // Screen coverage at which each LOD takes over (LOD 0 above the first value).
+        for (std::size_t k = 0; k + 1 < lods; ++k)
+          cover.push_back(0.5 / double(1u << k));
+        node["extensions"] = {{"MSFT_lod", {{"ids", ids}}}};
+        node["extras"]["MSFT_screencoverage"] = cover;
+      }
+      nodeText.push_back(node.dump());
     }
-    sceneNodes.push_back(nodeOf[t][0]);
-  }
+  for (std::size_t t = 0; t < tileCount; ++t)
+    sceneNodes.push_back(int(t));
 
   json asset = {{"version", "2.0"}, {"generator", "Macchia"}};
   json extras = {{"units", "metres"},
@@ -112,8 +122,10 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
   if (lods > 1) root["extensionsUsed"] = {"MSFT_lod"};
   root["scene"] = 0;
   root["scenes"] = {{{"name", o.name}, {"nodes", sceneNodes}}};
-  root["nodes"] = std::move(nodes);
-  root["meshes"] = std::move(meshes);
+  root["nodes"] = "@macchia:nodes@";
+  b.spliceList("@macchia:nodes@", joinedList(nodeText));
+  root["meshes"] = "@macchia:meshes@";
+  b.spliceList("@macchia:meshes@", joinedList(meshText));
   root["materials"] = std::move(materials);
   if (!images.empty()) {
     root["images"] = std::move(images);

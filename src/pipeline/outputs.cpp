@@ -7,6 +7,7 @@
 #include "geo/geotiff.hpp"
 #include "geo/hillshade.hpp"
 #include "io/image_file.hpp"
+#include "io/png_file.hpp"
 #include "mesh/gltf_writer.hpp"
 #include "models/plant_models.hpp"
 #include "pipeline/class_previews.hpp"
@@ -298,22 +299,28 @@ void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
 
 void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
                        const classify::Coast& coast, const std::optional<Classification>& classes) {
-  // The shoreline over the image (or the relief when there is none).
-  geo::Grid<geo::Rgb8> base;
-  geo::GridSpec baseSpec = geo.elevationM.spec();
-  if (geo.image) {
-    base = classes ? classes->corrected : geo.image->rgb;
-    baseSpec = base.spec();
-  } else {
-    const io::Image8 relief =
-        reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0, &coast.sea);
-    base = geo::Grid<geo::Rgb8>(baseSpec);
-    for (std::size_t i = 0; i < base.values().size(); ++i)
-      base.values()[i] = {relief.pixels[3 * i], relief.pixels[3 * i + 1], relief.pixels[3 * i + 2]};
+  // The shoreline over the image (or the relief when there is none); each
+  // full-size picture lives only as long as the next needs it.
+  {
+    geo::Grid<geo::Rgb8> drawn;
+    if (geo.image) {
+      const geo::Grid<geo::Rgb8>& base = classes ? classes->corrected : geo.image->rgb;
+      drawn = classify::drawShoreline(base, base.spec(), coast.land, previewScale(base.spec()));
+    } else {
+      const geo::GridSpec& spec = geo.elevationM.spec();
+      geo::Grid<geo::Rgb8> base(spec);
+      {
+        const io::Image8 relief =
+            reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0, &coast.sea);
+        for (std::size_t i = 0; i < base.values().size(); ++i)
+          base.values()[i] = {relief.pixels[3 * i], relief.pixels[3 * i + 1],
+                              relief.pixels[3 * i + 2]};
+      }
+      drawn = classify::drawShoreline(base, spec, coast.land, previewScale(spec));
+    }
+    io::writePng(bundle.path("coast.png"), drawn.width(), drawn.height(), 3,
+                 reinterpret_cast<const std::uint8_t*>(drawn.values().data()));
   }
-  io::writeImage(
-      bundle.path("coast.png"),
-      toImage(classify::drawShoreline(base, baseSpec, coast.land, previewScale(baseSpec))));
 
   geo::GeoTiffOptions o;
   o.description = "Macchia sea mask: 1 sea, 0 land";
