@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -49,22 +50,6 @@ int GlbBuilder::indexView(const std::uint32_t* data, std::size_t count, std::siz
   return compressedView(enc, count * 4, 4, count, "TRIANGLES", kElementArrayBuffer);
 }
 
-std::string joinedList(std::vector<std::string>& items) {
-  std::size_t bytes = 2;
-  for (const std::string& t : items)
-    bytes += t.size() + 1;
-  std::string out;
-  out.reserve(bytes);
-  out += '[';
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i) out += ',';
-    out += items[i];
-    items[i] = std::string();
-  }
-  out += ']';
-  return out;
-}
-
 void GlbBuilder::write(const std::string& path, json& root) {
   writeStreamed(path, root, nullptr);
 }
@@ -77,8 +62,8 @@ void GlbBuilder::writeStreamed(const std::string& path, json& root,
   if (textLists) {
     root["accessors"] = "@macchia:accessors@";
     root["bufferViews"] = "@macchia:bufferViews@";
-    spliceList("@macchia:accessors@", joinedList(accessorText_));
-    spliceList("@macchia:bufferViews@", joinedList(viewText_));
+    spliceList("@macchia:accessors@", accessorText_.take());
+    spliceList("@macchia:bufferViews@", viewText_.take());
   } else {
     root["accessors"] = std::move(accessors_); // written once: no copy of a large list
     root["bufferViews"] = std::move(views_);
@@ -96,26 +81,43 @@ void GlbBuilder::writeStreamed(const std::string& path, json& root,
       root[list].push_back("EXT_meshopt_compression");
     }
   }
-  std::string text = root.dump();
+  // The JSON chunk in pieces: the root's text around each marked list, and
+  // the lists' own texts (on a large terrain, tens of MB each).
+  const std::string text = root.dump();
+  struct Piece {
+    std::size_t at, length; // the quoted mark in `text`
+    std::string* list;
+  };
+  std::vector<Piece> pieces;
+  std::size_t jsonBytes = text.size();
   for (auto& [mark, list] : splices_) {
     const std::string quoted = "\"" + mark + "\"";
     const std::size_t at = text.find(quoted);
     if (at == std::string::npos) throw OutputError("output: " + path + ": no list marked " + mark);
-    text.replace(at, quoted.size(), list);
-    list = std::string();
+    pieces.push_back({at, quoted.size(), &list});
+    jsonBytes += list.size() - quoted.size();
   }
-  while (text.size() % 4)
-    text.push_back(' ');
-  const std::uint32_t total = 12 + 8 + std::uint32_t(text.size()) + 8 + std::uint32_t(binBytes);
+  std::sort(pieces.begin(), pieces.end(),
+            [](const Piece& a, const Piece& b) { return a.at < b.at; });
+  const std::size_t padding = (4 - jsonBytes % 4) % 4;
+  jsonBytes += padding;
+  const std::uint32_t total = 12 + 8 + std::uint32_t(jsonBytes) + 8 + std::uint32_t(binBytes);
   std::ofstream f(path, std::ios::binary);
   auto u32 = [&](std::uint32_t v) { f.write(reinterpret_cast<const char*>(&v), 4); };
   u32(0x46546C67); // "glTF"
   u32(2);
   u32(total);
-  u32(std::uint32_t(text.size()));
+  u32(std::uint32_t(jsonBytes));
   u32(0x4E4F534A); // "JSON"
-  f.write(text.data(), std::streamsize(text.size()));
-  text = std::string(); // the JSON's memory back before the mesh data
+  std::size_t from = 0;
+  for (const Piece& p : pieces) {
+    f.write(text.data() + from, std::streamsize(p.at - from));
+    f.write(p.list->data(), std::streamsize(p.list->size()));
+    *p.list = std::string();
+    from = p.at + p.length;
+  }
+  f.write(text.data() + from, std::streamsize(text.size() - from));
+  f.write("   ", std::streamsize(padding));
   u32(std::uint32_t(binBytes));
   u32(0x004E4942); // "BIN\0"
   f.write(bin_.data(), std::streamsize(bin_.size()));

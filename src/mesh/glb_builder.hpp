@@ -12,8 +12,30 @@ namespace macchia::mesh {
 inline constexpr int kFloat = 5126, kUint32 = 5125;
 inline constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
-// JSON texts as one JSON array (the texts are emptied on the way).
-std::string joinedList(std::vector<std::string>& items);
+// A JSON array built as text, one element at a time (no object kept).
+class JsonListText {
+public:
+  void add(const std::string& element) {
+    text_ += text_.size() > 1 ? "," : "";
+    text_ += element;
+  }
+  std::size_t size() const { return count_; }
+  // The array's text; the list is empty afterwards.
+  std::string take() {
+    std::string out = std::move(text_);
+    out += ']';
+    text_ = "[";
+    return out;
+  }
+  int push(const std::string& element) {
+    add(element);
+    return int(count_++);
+  }
+
+private:
+  std::string text_ = "[";
+  std::size_t count_ = 0;
+};
 
 class GlbBuilder {
 public:
@@ -59,10 +81,7 @@ public:
     json a = {
         {"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
     if (!min.is_null()) a["min"] = min, a["max"] = max;
-    if (textLists) {
-      accessorText_.push_back(a.dump());
-      return int(accessorText_.size() - 1);
-    }
+    if (textLists) return accessorText_.push(a.dump());
     accessors_.push_back(a);
     return int(accessors_.size() - 1);
   }
@@ -71,7 +90,8 @@ public:
   // empty. The file's bytes are the same.
   bool textLists = false;
   // A list of the root given as text: `root[key]` must hold the string
-  // `mark`, which the written JSON then shows as `text` (a JSON array).
+  // `mark`, which the written JSON then shows as `text` (a JSON array); the
+  // pieces are written one after the other, never joined into one string.
   void spliceList(std::string mark, std::string text) {
     splices_.emplace_back(std::move(mark), std::move(text));
   }
@@ -93,14 +113,11 @@ private:
   std::size_t fallbackBytes_ = 0; // the uncompressed size of the compressed views
   std::size_t deferredBytes_ = 0; // streamed after bin_ by writeStreamed
   int addView(json& v) {
-    if (textLists) {
-      viewText_.push_back(v.dump());
-      return int(viewText_.size() - 1);
-    }
+    if (textLists) return viewText_.push(v.dump());
     views_.push_back(std::move(v));
     return int(views_.size() - 1);
   }
-  std::vector<std::string> accessorText_, viewText_;
+  JsonListText accessorText_, viewText_;
   std::vector<std::pair<std::string, std::string>> splices_;
   json views_ = json::array(), accessors_ = json::array();
 };

@@ -43,7 +43,7 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
   const std::size_t tileCount = mesh.tiles.size();
   // Node and mesh k * tiles + t are tile t at LOD k. Every list of the JSON
   // is kept as text (an island's 80,000 meshes made ~0.5 GB of objects).
-  std::vector<std::string> meshText;
+  JsonListText meshText;
   // The mesh data is streamed into the file at the end, tile by tile, in
   // the order its views are reserved here: it is never held a second time.
   for (std::size_t level = 0; level < lods; ++level)
@@ -71,16 +71,15 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
                                 kUint32, lod.indices.size(), "SCALAR", {0}, {maxIndex});
       const std::string name = o.name + "_" + std::to_string(mesh.tiles[t].col) + "_" +
                                std::to_string(mesh.tiles[t].row) + "_lod" + std::to_string(level);
-      meshText.push_back(
-          json({{"name", name},
-                {"primitives",
-                 {{{"attributes", {{"POSITION", ap}, {"NORMAL", an}, {"TEXCOORD_0", at}}},
-                   {"indices", ai},
-                   {"material", material},
-                   {"mode", 4}}}}})
-              .dump());
+      meshText.add(json({{"name", name},
+                         {"primitives",
+                          {{{"attributes", {{"POSITION", ap}, {"NORMAL", an}, {"TEXCOORD_0", at}}},
+                            {"indices", ai},
+                            {"material", material},
+                            {"mode", 4}}}}})
+                       .dump());
     }
-  std::vector<std::string> nodeText;
+  JsonListText nodeText;
   for (std::size_t level = 0; level < lods; ++level)
     for (std::size_t t = 0; t < tileCount; ++t) {
       const Tile& tile = mesh.tiles[t];
@@ -101,7 +100,7 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
         node["extensions"] = {{"MSFT_lod", {{"ids", ids}}}};
         node["extras"]["MSFT_screencoverage"] = cover;
       }
-      nodeText.push_back(node.dump());
+      nodeText.add(node.dump());
     }
   for (std::size_t t = 0; t < tileCount; ++t)
     sceneNodes.push_back(int(t));
@@ -123,9 +122,9 @@ void writeTerrainGlb(const std::string& path, const TerrainMesh& mesh, const Glt
   root["scene"] = 0;
   root["scenes"] = {{{"name", o.name}, {"nodes", sceneNodes}}};
   root["nodes"] = "@macchia:nodes@";
-  b.spliceList("@macchia:nodes@", joinedList(nodeText));
+  b.spliceList("@macchia:nodes@", nodeText.take());
   root["meshes"] = "@macchia:meshes@";
-  b.spliceList("@macchia:meshes@", joinedList(meshText));
+  b.spliceList("@macchia:meshes@", meshText.take());
   root["materials"] = std::move(materials);
   if (!images.empty()) {
     root["images"] = std::move(images);
