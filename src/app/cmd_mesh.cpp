@@ -19,7 +19,6 @@ namespace {
 // At most 2^28 samples (1 GiB of floats): a header claiming more is refused
 // before anything is allocated.
 constexpr double kMaxSamples = double(1u << 28);
-} // namespace
 
 // A 16-bit PNG (value x zmax / 65535 is metres) as a grid whose cell centres
 // are the samples (pixel is point); any other file through `other`.
@@ -34,6 +33,7 @@ geo::Grid<float> loadHeightmap(const std::string& path, double cellM, double zma
     g.values()[i] = float(img.values[i] * zmax / 65535.0);
   return g;
 }
+} // namespace
 
 void addMeshCommand(CLI::App& app, int& exitCode, HeightmapLoader loadOther) {
   auto* cmd =

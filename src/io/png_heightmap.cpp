@@ -74,14 +74,6 @@ std::string failure(const Reader& r, const std::string& path) {
 }
 } // namespace
 
-PngSize pngHeightmapSize(const std::string& path) {
-  Reader r;
-  open(r, path);
-  png_uint_32 w = 0, h = 0;
-  if (!readHeader(r, w, h)) throw InputError(failure(r, path));
-  return {int(w), int(h)};
-}
-
 PngHeightmap readPngHeightmap(const std::string& path, double maxValues) {
   Reader r;
   open(r, path);

@@ -15,11 +15,6 @@ struct PngHeightmap {
   std::vector<std::uint16_t> values; // row-major, row 0 at the top
 };
 
-// The header's size without decoding (for the caller's limits).
-struct PngSize {
-  int width = 0, height = 0;
-};
-PngSize pngHeightmapSize(const std::string& path);
 // Throws InputError naming the file for anything that is not a readable PNG
 // of at most maxValues samples.
 PngHeightmap readPngHeightmap(const std::string& path, double maxValues);

@@ -19,7 +19,6 @@ public:
     text_ += text_.size() > 1 ? "," : "";
     text_ += element;
   }
-  std::size_t size() const { return count_; }
   // The array's text; the list is empty afterwards.
   std::string take() {
     std::string out = std::move(text_);
