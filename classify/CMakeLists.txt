@@ -3,6 +3,7 @@
 add_library(macchia_classify STATIC
   cover.cpp
   classifier.cpp
+  classifier_simd.cpp
   haze.cpp
   cleanup.cpp
   class_weights.cpp

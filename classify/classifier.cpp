@@ -1,9 +1,12 @@
 #include "classify/classifier.hpp"
 
+#include "classify/classifier_simd.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -40,7 +43,9 @@ Classifier::Classifier(const ClassSet& classes)
           break;
         }
       }
-      lut[index(std::uint32_t(r), std::uint32_t(i >> 8), std::uint32_t(i & 255))] = cls;
+      const std::uint32_t key = keyPart(0, std::uint32_t(r)) | keyPart(1, std::uint32_t(i >> 8)) |
+                                keyPart(2, std::uint32_t(i & 255));
+      lut[(key & 0xFFFF) << kCubeBits | key >> 16] = cls;
     }
   });
   // One row per class for its uniform cubes, one per mixed cube.
@@ -72,19 +77,45 @@ geo::Grid<std::uint8_t> Classifier::classify(const geo::Grid<geo::Rgb8>& rgb,
   return out;
 }
 
+namespace {
+
+// The per-channel amount a haze table subtracts, where it is a saturating
+// subtraction (table[v] = max(v - k, 0)): the form the AVX2 kernel applies.
+std::optional<std::array<std::uint8_t, 3>> saturatingSubtraction(const HazeCorrection* haze) {
+  std::array<std::uint8_t, 3> k{0, 0, 0};
+  if (!haze) return k;
+  for (int ch = 0; ch < 3; ++ch) {
+    const auto& t = haze->table[std::size_t(ch)];
+    k[std::size_t(ch)] = std::uint8_t(255 - t[255]);
+    for (int v = 0; v < 256; ++v)
+      if (t[std::size_t(v)] != std::max(v - k[std::size_t(ch)], 0)) return std::nullopt;
+  }
+  return k;
+}
+
+} // namespace
+
+bool Classifier::simdAvailable() {
+  return detail::avx2Supported();
+}
+
 void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<std::uint8_t>* valid,
-                              const HazeCorrection* haze, geo::Grid<std::uint8_t>& out) const {
+                              const HazeCorrection* haze, geo::Grid<std::uint8_t>& out,
+                              Kernel kernel) const {
   assert(out.spec() == rgb.spec());
-  // The haze correction folded into the table index: one 256-entry table per
-  // channel (3 KB, always in L1) gives each channel's spread bits.
-  std::array<std::uint32_t, 3 * 256> spreadOf;
+  // The haze correction folded into the key: one 256-entry table per channel
+  // (3 KB, always in L1) gives each channel's key part.
+  std::array<std::uint32_t, 3 * 256> partOf;
   for (int ch = 0; ch < 3; ++ch)
     for (int v = 0; v < 256; ++v)
-      spreadOf[std::size_t(ch * 256 + v)] =
-          spread(haze ? std::uint32_t(haze->table[ch][v]) : std::uint32_t(v)) << (2 - ch);
+      partOf[std::size_t(ch * 256 + v)] =
+          keyPart(ch, haze ? std::uint32_t(haze->table[ch][v]) : std::uint32_t(v));
+  const auto subtract = kernel == Kernel::best && detail::avx2Supported()
+                            ? saturatingSubtraction(haze)
+                            : std::nullopt;
   const std::uint16_t* __restrict top = top_.data();
   const std::uint8_t* __restrict leaves = leaves_.data();
-  const std::uint32_t* __restrict t = spreadOf.data();
+  const std::uint32_t* __restrict t = partOf.data();
   const int w = rgb.width();
   tbb::parallel_for(
       tbb::blocked_range<int>(0, rgb.height(), 16), [&](const tbb::blocked_range<int>& rows) {
@@ -94,8 +125,8 @@ void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<s
         const std::uint8_t* __restrict lv = leaves;
         const std::uint32_t* __restrict ct = t;
         auto find = [tp, lv, ct](std::uint32_t r, std::uint32_t g, std::uint32_t b) {
-          const std::uint32_t i = ct[r] | ct[256 + g] | ct[512 + b];
-          return lv[(std::uint32_t(tp[i >> kCubeBits]) << kCubeBits) | (i & kCubeMask)];
+          const std::uint32_t key = ct[r] | ct[256 + g] | ct[512 + b];
+          return lv[(std::uint32_t(tp[key & 0xFFFF]) << kCubeBits) | key >> 16];
         };
         auto cls = [find](std::uint64_t v, int at) {
           const auto byte = [v](int k) { return std::uint32_t(v >> (8 * k)) & 0xFF; };
@@ -104,7 +135,8 @@ void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<s
         for (int r = rows.begin(); r < rows.end(); ++r) {
           const auto* in = reinterpret_cast<const std::uint8_t*>(rgb.row(r));
           std::uint8_t* dst = out.row(r);
-          int c = 0;
+          int c = subtract ? detail::classifyRowAvx2(in, w, *subtract, tp, lv, dst) : 0;
+          in += 3 * c;
           // Eight pixels from three 64-bit loads (little endian): 24 bytes as
           // a, b, d; pixels 2 and 5 straddle two words.
           for (; c + 8 <= w; c += 8, in += 24) {

@@ -225,3 +225,41 @@ TEST(Classifier, twoLevelTableMatchesTheRulesForEveryKindOfColour) {
   EXPECT_EQ(differ, 0u);
   EXPECT_EQ(seen.size(), 6u); // every class and the fallback occur
 }
+
+// The AVX2 kernel (where the CPU has it) must give the portable kernel's
+// classes for every row width (its 8-pixel blocks and the tails after them)
+// and every haze table: saturating subtractions it applies itself, any other
+// table falls back to the portable path.
+TEST(Classifier, simdKernelGivesThePortableClassesForEveryWidthAndHaze) {
+  const Classifier c(testClasses());
+  std::mt19937 rng(11);
+  std::vector<HazeCorrection> hazes(4, identityHaze());
+  const std::array<std::array<int, 3>, 3> subtract{{{0, 0, 0}, {9, 17, 40}, {255, 1, 128}}};
+  for (int k = 0; k < 3; ++k)
+    for (int ch = 0; ch < 3; ++ch)
+      for (int v = 0; v < 256; ++v)
+        hazes[std::size_t(k)].table[std::size_t(ch)][std::size_t(v)] =
+            std::uint8_t(std::max(v - subtract[std::size_t(k)][std::size_t(ch)], 0));
+  for (int v = 0; v < 256; ++v) // a stretch, not a subtraction
+    for (auto& t : hazes[3].table)
+      t[std::size_t(v)] = std::uint8_t(std::min(255, v * 5 / 4));
+  std::size_t differ = 0, pixels = 0;
+  for (int w : {1, 2, 7, 8, 9, 10, 11, 17, 18, 19, 26, 33, 1003})
+    for (const HazeCorrection& haze : hazes) {
+      geo::Grid<geo::Rgb8> img(geo::GridSpec{w, 5, 0, 5.0, 1.0});
+      for (auto& p : img.values())
+        p = {std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng())};
+      geo::Grid<std::uint8_t> best(img.spec()), portable(img.spec());
+      c.classifyInto(img, nullptr, &haze, best, Classifier::Kernel::best);
+      c.classifyInto(img, nullptr, &haze, portable, Classifier::Kernel::portable);
+      for (std::size_t i = 0; i < img.values().size(); ++i) {
+        const geo::Rgb8 p = img.values()[i];
+        const std::uint8_t expected =
+            c.classOf({haze.table[0][p.r], haze.table[1][p.g], haze.table[2][p.b]});
+        differ += best.values()[i] != expected || portable.values()[i] != expected;
+        ++pixels;
+      }
+    }
+  EXPECT_EQ(differ, 0u) << "of " << pixels << " pixels; AVX2 kernel "
+                        << (Classifier::simdAvailable() ? "used" : "absent");
+}
