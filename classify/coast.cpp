@@ -26,15 +26,14 @@ void dropSmallAreas(cv::Mat& mask, std::uint8_t value, int minCells) {
   }
 }
 
-} // namespace
-
-Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
-                       const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
+// The sea before clean-up: each connected area at or below sea level is sea
+// when the image says it is water (where the image covers enough of it),
+// else when it touches the scene edge; `knownSea` cells make their area sea.
+// Its own function so that the labels (4 bytes a cell) are freed on return.
+cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
+                      const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
   const geo::GridSpec& g = z.spec();
   const int w = g.width, h = g.height;
-  Coast out;
-  out.sea = geo::Grid<std::uint8_t>(g, 0);
-
   cv::Mat low(h, w, CV_8U);
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
@@ -75,25 +74,44 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
       sea.at<std::uint8_t>(r, c) = isSea[labels.at<int>(r, c)];
+  return sea;
+}
+
+} // namespace
+
+Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
+                       const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
+  const geo::GridSpec& g = z.spec();
+  const int w = g.width, h = g.height;
+  Coast out;
+  out.sea = geo::Grid<std::uint8_t>(g, 0);
+
+  cv::Mat sea = seaOfLowAreas(z, image, s, knownSea);
   const int minCells = std::max(1, int(std::ceil(s.minAreaM2 / (g.cellM * g.cellM))));
   dropSmallAreas(sea, 1, minCells); // sea pockets
   dropSmallAreas(sea, 0, minCells); // islets
   std::copy(sea.datastart, sea.dataend, out.sea.values().begin());
 
-  // Signed distance to the shore (OpenCV's exact Euclidean transform).
-  cv::Mat land = (sea == 0) / 255, seaOnly = sea.clone(), dLand, dSea;
-  cv::distanceTransform(land, dLand, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  cv::distanceTransform(seaOnly, dSea, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  // Signed distance to the shore (OpenCV's exact Euclidean transform), one
+  // side at a time: each transform's float grid is dropped once copied.
+  // Half a cell: the shore runs between the last land and the first sea centre.
   out.distanceToShoreM = geo::Grid<float>(g);
+  for (const bool seaSide : {false, true}) {
+    cv::Mat dist;
+    cv::distanceTransform(seaSide ? sea : cv::Mat((sea == 0) / 255), dist, cv::DIST_L2,
+                          cv::DIST_MASK_PRECISE);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c)
+        if (bool(sea.at<std::uint8_t>(r, c)) == seaSide)
+          out.distanceToShoreM(c, r) = float(
+              (seaSide ? -(dist.at<float>(r, c) - 0.5) : (dist.at<float>(r, c) - 0.5)) * g.cellM);
+  }
   out.classInfluence = geo::Grid<float>(g);
   std::size_t seaCells = 0;
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
       const bool isSeaCell = sea.at<std::uint8_t>(r, c);
       seaCells += isSeaCell;
-      // Half a cell: the shore runs between the last land and the first sea centre.
-      out.distanceToShoreM(c, r) = float(
-          (isSeaCell ? -(dSea.at<float>(r, c) - 0.5) : (dLand.at<float>(r, c) - 0.5)) * g.cellM);
       double inf = 0.0;
       if (!isSeaCell) {
         // Below h_c class factors count as 1 exactly (influence 0); the ramp

@@ -230,8 +230,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       t = now;
     };
     showProgress("write", 0.0);
+    // The drawn surface (the finest LOD's triangles, indexed: 52 bytes a
+    // triangle) is what plants and buildings stand on; a build with neither
+    // never makes it.
+    const bool standsOnGround = scattered || !town.buildings.empty();
     const std::unique_ptr<geo::MeshSurface> drawn =
-        drawnSurface(geo, meshed, coast, scene.sea.seaLevelM);
+        standsOnGround ? drawnSurface(geo, meshed, coast, scene.sea.seaLevelM) : nullptr;
     // The plant inventory (a GeoPackage's index is built on one thread) is
     // written beside everything else.
     std::future<double> inventoryJob;
@@ -255,7 +259,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
       });
     }
-    standOnGround(town.buildings, *drawn, scene.town.storeyM);
+    if (!town.buildings.empty()) standOnGround(town.buildings, *drawn, scene.town.storeyM);
     lap("surface");
     writeGeorefOutputs(bundle, scene, geo, sky, coast);
     if (classes) writeClassOutputs(bundle, geo, *classes);
