@@ -188,7 +188,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         "texture", keys.texture, cache, result.stages,
         [&] {
           return shown("texture",
-                       [&] { return *textureTerrain(scene.texturing, geo, classes, coast); });
+                       [&] { return *textureTerrain(scene.texturing, geo, classes, coast, sky); });
         },
         cache::decodeTexturing);
 

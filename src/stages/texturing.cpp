@@ -40,7 +40,7 @@ geo::GridSpec splatGrid(std::optional<double> cellM, const geo::GridSpec& dem) {
 
 std::optional<Texturing> textureTerrain(const TextureOptions& options, const Georeferenced& geo,
                                         const std::optional<Classification>& classes,
-                                        const classify::Coast& coast) {
+                                        const classify::Coast& coast, const SkyView& sky) {
   const auto& defs = options.textures;
   if (defs.empty()) return std::nullopt;
   const geo::GridSpec grid = splatGrid(options.cellM, geo.elevationM.spec());
@@ -90,8 +90,8 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
         land(cc, r) = coast.sea(cc, r) == 0;
       }
     texturing::DeLitAlbedo d =
-        texturing::deLight(*colours, valid, geo.elevationM, land, sun.azimuthDeg, sun.elevationDeg,
-                           &classes->classMap);
+        texturing::deLight(*colours, valid, geo.elevationM, sky.open, land, sun.azimuthDeg,
+                           sun.elevationDeg, &classes->classMap);
     out.delit = Texturing::DeLit{sun.azimuthDeg,
                                  sun.elevationDeg,
                                  d.imageHillshadeR,

@@ -4,6 +4,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/sky_view.hpp"
 #include "texturing/splat.hpp"
 #include "texturing/texture.hpp"
 #include "weights/parameters.hpp"
@@ -37,6 +38,6 @@ geo::GridSpec splatGrid(std::optional<double> cellM, const geo::GridSpec& dem);
 // nullopt when the scene declares no textures.
 std::optional<Texturing> textureTerrain(const TextureOptions& options, const Georeferenced& geo,
                                         const std::optional<Classification>& classes,
-                                        const classify::Coast& coast);
+                                        const classify::Coast& coast, const SkyView& sky);
 
 } // namespace macchia

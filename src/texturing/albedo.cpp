@@ -28,21 +28,21 @@ double luma(const Rgb& c) {
 } // namespace
 
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
-                    const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& land,
-                    double sunAzimuthDeg, double sunElevationDeg,
-                    const geo::Grid<std::uint8_t>* classes) {
+                    const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& sky,
+                    const geo::Grid<std::uint8_t>& land, double sunAzimuthDeg,
+                    double sunElevationDeg, const geo::Grid<std::uint8_t>* classes) {
   const double az = sunAzimuthDeg * M_PI / 180, e = sunElevationDeg * M_PI / 180;
   const std::array<double, 3> sun{std::sin(az) * std::cos(e), std::cos(az) * std::cos(e),
                                   std::sin(e)};
   const geo::Grid<std::uint8_t> seen = geo::sunVisibility(z, sunAzimuthDeg, sunElevationDeg);
-  const geo::Grid<std::uint8_t> sky = geo::skyView(z);
   const SunAndSky light = lightAt(sunElevationDeg);
   const double exposure = exposureAt(sunElevationDeg);
   const geo::GridSpec& g = z.spec();
   if (image.width() != g.width || image.height() != g.height || land.width() != g.width ||
-      land.height() != g.height || imageValid.width() != g.width || imageValid.height() != g.height)
+      land.height() != g.height || imageValid.width() != g.width ||
+      imageValid.height() != g.height || sky.width() != g.width || sky.height() != g.height)
     throw std::invalid_argument(
-        "deLight: the image, its mask and the land are not on the DEM grid");
+        "deLight: the image, its mask, the sky view and the land are not on the DEM grid");
   DeLitAlbedo out;
   out.albedo = geo::Grid<geo::Rgb8>(g, geo::Rgb8{0, 0, 0});
   out.valid = geo::Grid<std::uint8_t>(g, 0);

@@ -27,10 +27,11 @@ struct DeLitAlbedo {
 
 // `image`: the haze-corrected image (sRGB) on `elevationM`'s grid; `land`:
 // where it counts (1); sun: towards the acquisition sun (azimuth, elevation);
-// its shadows and the sky's openness come from the DEM (geo/horizon.hpp).
+// its shadows come from the DEM (geo/horizon.hpp); `skyOpen` is the DEM's
+// sky-view factor (geo::skyView of elevationM: the build's `sky` stage).
 DeLitAlbedo deLight(const geo::Grid<geo::Rgb8>& image, const geo::Grid<std::uint8_t>& imageValid,
-                    const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& land,
-                    double sunAzimuthDeg, double sunElevationDeg,
-                    const geo::Grid<std::uint8_t>* classes = nullptr);
+                    const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& skyOpen,
+                    const geo::Grid<std::uint8_t>& land, double sunAzimuthDeg,
+                    double sunElevationDeg, const geo::Grid<std::uint8_t>* classes = nullptr);
 
 } // namespace macchia::texturing

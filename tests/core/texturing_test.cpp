@@ -264,12 +264,13 @@ TEST(SampleTexturing, tintMultipliesTheTexturesColoursInLinearLight) {
   const auto classes = classifyImage(scene.classify, geo);
   resolveDem(scene.dem, geo, classes);
   const auto coast = reconstructCoastline(scene.sea, geo, classes);
+  const SkyView sky = computeSkyView(geo);
   scene.texturing.textures.resize(2);
   for (auto& t : scene.texturing.textures)
     t.tint = {1.0, 1.0, 1.0};
-  const auto plain = textureTerrain(scene.texturing, geo, classes, coast);
+  const auto plain = textureTerrain(scene.texturing, geo, classes, coast, sky);
   scene.texturing.textures[0].tint = {0.5, 1.0, 0.25};
-  const auto tinted = textureTerrain(scene.texturing, geo, classes, coast);
+  const auto tinted = textureTerrain(scene.texturing, geo, classes, coast, sky);
   ASSERT_TRUE(plain && tinted);
   const auto& a = plain->textures[0];
   const auto& b = tinted->textures[0];
