@@ -1,6 +1,7 @@
 #include "classify/classifier.hpp"
 
 #include "classify/classifier_simd.hpp"
+#include "geo/cpu_features.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -96,7 +97,7 @@ std::optional<std::array<std::uint8_t, 3>> saturatingSubtraction(const HazeCorre
 } // namespace
 
 bool Classifier::simdAvailable() {
-  return detail::avx2Supported();
+  return geo::cpuHasAvx2();
 }
 
 void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<std::uint8_t>* valid,
@@ -110,9 +111,8 @@ void Classifier::classifyInto(const geo::Grid<geo::Rgb8>& rgb, const geo::Grid<s
     for (int v = 0; v < 256; ++v)
       partOf[std::size_t(ch * 256 + v)] =
           keyPart(ch, haze ? std::uint32_t(haze->table[ch][v]) : std::uint32_t(v));
-  const auto subtract = kernel == Kernel::best && detail::avx2Supported()
-                            ? saturatingSubtraction(haze)
-                            : std::nullopt;
+  const auto subtract =
+      kernel == Kernel::best && geo::cpuHasAvx2() ? saturatingSubtraction(haze) : std::nullopt;
   const std::uint16_t* __restrict top = top_.data();
   const std::uint8_t* __restrict leaves = leaves_.data();
   const std::uint32_t* __restrict t = partOf.data();

@@ -11,11 +11,6 @@ namespace macchia::classify::detail {
 
 #ifdef MACCHIA_HAS_AVX2_KERNEL
 
-bool avx2Supported() {
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-}
-
 // Eight pixels' keys in SIMD (the per-pixel shifts and masks were most of the
 // scalar loop's work); the two table loads per pixel stay scalar, as
 // vpgatherdd is slower than eight loads on the CPUs measured.
@@ -55,10 +50,6 @@ __attribute__((target("avx2"))) int classifyRowAvx2(const std::uint8_t* rgb, int
 }
 
 #else
-
-bool avx2Supported() {
-  return false;
-}
 
 int classifyRowAvx2(const std::uint8_t*, int, std::array<std::uint8_t, 3>, const std::uint16_t*,
                     const std::uint8_t*, std::uint8_t*) {

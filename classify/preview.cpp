@@ -85,11 +85,10 @@ geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::str
   return gridFromMat(canvas);
 }
 
-geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const geo::GridSpec& spec,
-                                   const std::vector<geo::RegionPolygon>& land, int scale) {
-  // At scale 1 (large maps) the copy is the canvas: no second full-size copy.
-  cv::Mat m = toMat(picture, nullptr);
-  if (scale != 1) cv::resize(cv::Mat(m), m, cv::Size(), scale, scale, cv::INTER_NEAREST);
+namespace {
+
+void drawRings(cv::Mat& m, const geo::GridSpec& spec, const std::vector<geo::RegionPolygon>& land,
+               int scale) {
   const int shift = 4; // sub-pixel precision of cv::polylines
   auto px = [&](const geo::LocalXY& p) {
     return cv::Point(int(std::lround((p.x - spec.xMinM) / spec.cellM * scale * (1 << shift))),
@@ -110,7 +109,31 @@ geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const ge
     for (const auto& h : p.holes)
       draw(h);
   }
+}
+
+geo::Grid<geo::Rgb8> drawShorelineScaled(cv::Mat m, const geo::GridSpec& spec,
+                                         const std::vector<geo::RegionPolygon>& land, int scale) {
+  cv::resize(cv::Mat(m), m, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  drawRings(m, spec, land, scale);
   return gridFromMat(m);
+}
+
+} // namespace
+
+geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const geo::GridSpec& spec,
+                                   const std::vector<geo::RegionPolygon>& land, int scale) {
+  if (scale != 1) return drawShorelineScaled(toMat(picture, nullptr), spec, land, scale);
+  geo::Grid<geo::Rgb8> canvas = picture;
+  return drawShoreline(std::move(canvas), spec, land, 1);
+}
+
+geo::Grid<geo::Rgb8> drawShoreline(geo::Grid<geo::Rgb8>&& picture, const geo::GridSpec& spec,
+                                   const std::vector<geo::RegionPolygon>& land, int scale) {
+  if (scale != 1) return drawShorelineScaled(toMat(picture, nullptr), spec, land, scale);
+  // An OpenCV header over the picture's own pixels (RGB, as toMat copies them).
+  cv::Mat m(picture.height(), picture.width(), CV_8UC3, picture.values().data());
+  drawRings(m, spec, land, 1);
+  return std::move(picture);
 }
 
 geo::Grid<geo::Rgb8> gridFromMat(const cv::Mat& m) {

@@ -30,5 +30,8 @@ geo::Grid<geo::Rgb8> sideBySide(const geo::Grid<geo::Rgb8>& left, const std::str
 // coast in `coast` colour, parts on the scene edge thin and grey.
 geo::Grid<geo::Rgb8> drawShoreline(const geo::Grid<geo::Rgb8>& picture, const geo::GridSpec& spec,
                                    const std::vector<geo::RegionPolygon>& land, int scale);
+// The same drawn on `picture` itself at scale 1 (no full-size copy).
+geo::Grid<geo::Rgb8> drawShoreline(geo::Grid<geo::Rgb8>&& picture, const geo::GridSpec& spec,
+                                   const std::vector<geo::RegionPolygon>& land, int scale);
 
 } // namespace macchia::classify

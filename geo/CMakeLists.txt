@@ -20,6 +20,8 @@ add_library(macchia_geo STATIC
   solar.cpp
   utc_time.cpp
   horizon.cpp
+  horizon_simd.cpp
+  cpu_features.cpp
   atmosphere.cpp
   globe.cpp
 )

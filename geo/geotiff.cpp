@@ -5,6 +5,7 @@
 #include "geo/gdal_util.hpp"
 #include "geo/raster_source.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gdal_priv.h>
 
@@ -76,10 +77,18 @@ void writeBands(const std::string& path, const std::vector<const Grid<T>*>& band
         CSLDestroy(names);
       }
     }
-    if (GDALRasterIO(band, GF_Write, 0, 0, s.width, s.height,
-                     const_cast<T*>(bands[b]->values().data()), s.width, s.height, type, 0,
-                     0) != CE_None)
-      throw InputError("output: write error in " + path + " (" + detail::lastGdalError() + ")");
+    // A single band goes in bands of rows, each flushed (compressed) before
+    // the next: GDAL's block cache would otherwise hold the whole raster
+    // until the file closes (93 MB for a 23 M-cell float grid). The strips
+    // still reach the file in order: the same bytes.
+    const int chunk = bands.size() == 1 ? 256 : s.height;
+    for (int r0 = 0; r0 < s.height; r0 += chunk) {
+      const int rows = std::min(chunk, s.height - r0);
+      if (GDALRasterIO(band, GF_Write, 0, r0, s.width, rows, const_cast<T*>(bands[b]->row(r0)),
+                       s.width, rows, type, 0, 0) != CE_None ||
+          (rows < s.height && GDALFlushRasterCache(band) != CE_None))
+        throw InputError("output: write error in " + path + " (" + detail::lastGdalError() + ")");
+    }
   }
   ds.reset(); // flush and close; errors surface here
   if (CPLGetLastErrorType() >= CE_Failure) {

@@ -1,7 +1,11 @@
 #include "geo/horizon.hpp"
 
+#include "geo/cpu_features.hpp"
+#include "geo/horizon_simd.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <vector>
 
@@ -82,14 +86,49 @@ Grid<std::uint8_t> skyView(const Grid<float>& z, int directions, double reachM) 
     const double a = 2 * M_PI * (i + 0.5) / directions;
     rays.push_back(makeRay(z.spec(), std::sin(a), std::cos(a), reachM));
   }
-  tbb::parallel_for(0, z.height(), [&](int r) {
-    for (int c = 0; c < z.width(); ++c) {
-      double hidden = 0;
+  const int w = z.width(), h = z.height();
+  const double maxC = w - 1, maxR = h - 1;
+  const int lastC = std::max(0, w - 2), lastR = std::max(0, h - 2);
+  const bool simd = w >= 2 && cpuHasAvx2();
+  // steepestRise for a whole row of cells at once, one ray step at a time:
+  // every cell of the row samples the same two DEM rows at a step, so each
+  // step sweeps those rows in order instead of each cell jumping between
+  // rows, and four cells go at once (geo/horizon_simd.cpp). The arithmetic
+  // is steepestRise's, operation for operation: the bytes are the same. A ray
+  // leaves the grid once and for all (its offsets grow with distance), so a
+  // cell out of range at a step is out at every later one, as at its break.
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    const auto n = std::size_t(w);
+    std::vector<double> best(n), hidden(n);
+    for (int r = rows.begin(); r < rows.end(); ++r) {
+      const float* zr = z.row(r);
+      std::fill(hidden.begin(), hidden.end(), 0.0);
       for (const Ray& ray : rays) {
-        const double rise = std::max(0.0, steepestRise(z, c, r, ray, 1e9));
-        hidden += rise * rise / (1.0 + rise * rise); // sin² of the horizon angle
+        std::fill(best.begin(), best.end(), -1e9);
+        for (std::size_t k = 0; k < ray.d.size(); ++k) {
+          const double fr = r + ray.rows[k];
+          if (fr < 0 || fr > maxR) break;
+          const int r0 = std::min(int(fr), lastR), r1 = std::min(r0 + 1, h - 1);
+          RiseStep step{z.row(r0), z.row(r1), zr, w, ray.cols[k], fr - r0, ray.d[k], lastC};
+          for (int c = simd ? steepestRiseStepAvx2(step, best.data()) : 0; c < w; ++c) {
+            const double fc = c + step.colOffset;
+            // A rise past steepestRise's `enough` (1e9) stopped its ray.
+            if (fc < 0 || fc > maxC || best[std::size_t(c)] > 1e9) continue;
+            const int c0 = std::min(int(fc), lastC), c1 = std::min(c0 + 1, w - 1);
+            const double tx = fc - c0, ty = step.ty;
+            const double top = double(step.row0[c0]) * (1 - tx) + double(step.row0[c1]) * tx;
+            const double bottom = double(step.row1[c0]) * (1 - tx) + double(step.row1[c1]) * tx;
+            const double rise = (top * (1 - ty) + bottom * ty - double(zr[c])) / step.d;
+            if (rise > best[std::size_t(c)]) best[std::size_t(c)] = rise;
+          }
+        }
+        for (int c = 0; c < w; ++c) {
+          const double rise = std::max(0.0, best[std::size_t(c)]);
+          hidden[std::size_t(c)] += rise * rise / (1.0 + rise * rise); // sin² of the horizon angle
+        }
       }
-      out(c, r) = std::uint8_t(std::lround(255.0 * (1.0 - hidden / directions)));
+      for (int c = 0; c < w; ++c)
+        out(c, r) = std::uint8_t(std::lround(255.0 * (1.0 - hidden[std::size_t(c)] / directions)));
     }
   });
   return out;

@@ -261,9 +261,14 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     }
     if (!town.buildings.empty()) standOnGround(town.buildings, *drawn, scene.town.storeyM);
     lap("surface");
-    writeGeorefOutputs(bundle, scene, geo, sky, coast);
-    if (classes) writeClassOutputs(bundle, geo, *classes);
-    writeCoastOutputs(bundle, geo, coast, classes);
+    {
+      ConcurrentWrites writes;
+      ReliefPictures relief(geo, coast);
+      writeGeorefOutputs(bundle, scene, geo, sky, writes, relief);
+      if (classes) writeClassOutputs(bundle, geo, *classes);
+      writeCoastOutputs(bundle, geo, coast, classes, writes, relief);
+      writes.wait();
+    }
     lap("rasters");
     showProgress("write", 0.2);
     if (textured) writeTexturingOutputs(bundle, geo, *textured);

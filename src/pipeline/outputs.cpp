@@ -33,41 +33,76 @@ io::Image8 toImage(const geo::Grid<geo::Rgb8>& g) {
 
 } // namespace
 
+ConcurrentWrites::~ConcurrentWrites() {
+  try {
+    jobs_.wait();
+  } catch (...) {
+    // Only reached while another error unwinds the build: that one is reported.
+  }
+}
+
+ReliefPictures::ReliefPictures(const Georeferenced& geo, const classify::Coast& coast)
+    : geo_(geo)
+    , coast_(coast) {}
+
+ReliefPictures::~ReliefPictures() = default;
+
+std::shared_ptr<const io::Image8> ReliefPictures::at(double seaLevelM) {
+  for (const auto& [level, picture] : made_)
+    if (level == seaLevelM) return picture;
+  if (!shade_) shade_ = std::make_unique<geo::Grid<std::uint8_t>>(geo::hillshade(geo_.elevationM));
+  auto picture = std::make_shared<const io::Image8>(
+      reliefPreview(geo_.elevationM, *shade_, seaLevelM, &coast_.sea));
+  made_.emplace_back(seaLevelM, picture);
+  return picture;
+}
+
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                        const SkyView& sky, const classify::Coast& coast) {
+                        const SkyView& sky, ConcurrentWrites& writes, ReliefPictures& relief) {
+  auto tiff = [&](const char* name, const geo::Grid<float>& band, geo::GeoTiffOptions o) {
+    writes.run([path = bundle.path(name), &band, &geo, o] {
+      geo::writeGeoTiff(path, {&band}, geo.frame, o);
+    });
+  };
   geo::GeoTiffOptions demOpts;
   demOpts.description = "Macchia DEM in the local frame, metres above sea level";
-  geo::writeGeoTiff(bundle.path("dem_local.tif"), {&geo.elevationM}, geo.frame, demOpts);
+  tiff("dem_local.tif", geo.elevationM, demOpts);
   geo::GeoTiffOptions slopeOpts;
   slopeOpts.description = "Macchia slope, degrees";
-  geo::writeGeoTiff(bundle.path("slope.tif"), {&geo.terrain.slopeDeg}, geo.frame, slopeOpts);
+  tiff("slope.tif", geo.terrain.slopeDeg, slopeOpts);
   geo::GeoTiffOptions aspectOpts;
   aspectOpts.description = "Macchia aspect, degrees clockwise from true north (NaN: flat)";
   aspectOpts.nodata = std::numeric_limits<double>::quiet_NaN();
-  geo::writeGeoTiff(bundle.path("aspect.tif"), {&geo.terrain.aspectDeg}, geo.frame, aspectOpts);
+  tiff("aspect.tif", geo.terrain.aspectDeg, aspectOpts);
   // Computed once here, not each time a renderer opens the bundle (a second on an island).
   geo::GeoTiffOptions skyOpts;
   skyOpts.description =
       "Macchia sky-view factor: share of the sky the terrain leaves open, 255 = 1";
-  geo::writeGeoTiff(bundle.path("sky_view.tif"), {&sky.open}, geo.frame, skyOpts);
+  writes.run([path = bundle.path("sky_view.tif"), &sky, &geo, skyOpts] {
+    geo::writeGeoTiff(path, {&sky.open}, geo.frame, skyOpts);
+  });
   if (geo.image) {
-    geo::Grid<std::uint8_t> r(geo.image->rgb.spec()), g(r.spec()), b(r.spec()), a(r.spec());
-    for (std::size_t i = 0; i < r.values().size(); ++i) {
-      const geo::Rgb8 v = geo.image->rgb.values()[i];
-      r.values()[i] = v.r, g.values()[i] = v.g, b.values()[i] = v.b;
-      a.values()[i] = geo.image->valid.values()[i] ? 255 : 0;
-    }
-    geo::GeoTiffOptions imgOpts;
-    imgOpts.alpha = true;
-    geo::writeGeoTiff(bundle.path("image_local.tif"), {&r, &g, &b, &a}, geo.frame, imgOpts);
-    io::writeImage(bundle.path("image_local.png"), rgbImage(geo.image->rgb, &geo.image->valid));
+    writes.run([path = bundle.path("image_local.tif"), &geo] {
+      geo::Grid<std::uint8_t> r(geo.image->rgb.spec()), g(r.spec()), b(r.spec()), a(r.spec());
+      for (std::size_t i = 0; i < r.values().size(); ++i) {
+        const geo::Rgb8 v = geo.image->rgb.values()[i];
+        r.values()[i] = v.r, g.values()[i] = v.g, b.values()[i] = v.b;
+        a.values()[i] = geo.image->valid.values()[i] ? 255 : 0;
+      }
+      geo::GeoTiffOptions imgOpts;
+      imgOpts.alpha = true;
+      geo::writeGeoTiff(path, {&r, &g, &b, &a}, geo.frame, imgOpts);
+    });
+    writes.run([path = bundle.path("image_local.png"), &geo] {
+      io::writeImage(path, rgbImage(geo.image->rgb, &geo.image->valid));
+    });
   }
   if (scene.output.hillshade) {
     // Sea in blue exactly where the one sea mask says so; land tinted by its
     // height above the sea.
-    io::writeImage(bundle.path("hillshade.png"),
-                   reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM),
-                                 scene.sea.seaLevelM, &coast.sea));
+    writes.run([path = bundle.path("hillshade.png"), picture = relief.at(scene.sea.seaLevelM)] {
+      io::writeImage(path, *picture);
+    });
   }
 }
 
@@ -298,66 +333,72 @@ void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
 }
 
 void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
-                       const classify::Coast& coast, const std::optional<Classification>& classes) {
-  // The shoreline over the image (or the relief when there is none); each
-  // full-size picture lives only as long as the next needs it.
-  {
-    geo::Grid<geo::Rgb8> drawn;
-    if (geo.image) {
+                       const classify::Coast& coast, const std::optional<Classification>& classes,
+                       ConcurrentWrites& writes, ReliefPictures& relief) {
+  // The shoreline over the image (or the relief when there is none).
+  if (geo.image) {
+    writes.run([path = bundle.path("coast.png"), &geo, &coast, &classes] {
       const geo::Grid<geo::Rgb8>& base = classes ? classes->corrected : geo.image->rgb;
-      drawn = classify::drawShoreline(base, base.spec(), coast.land, previewScale(base.spec()));
-    } else {
+      const geo::Grid<geo::Rgb8> drawn =
+          classify::drawShoreline(base, base.spec(), coast.land, previewScale(base.spec()));
+      io::writePng(path, drawn.width(), drawn.height(), 3,
+                   reinterpret_cast<const std::uint8_t*>(drawn.values().data()));
+    });
+  } else {
+    writes.run([path = bundle.path("coast.png"), picture = relief.at(0.0), &geo, &coast] {
       const geo::GridSpec& spec = geo.elevationM.spec();
       geo::Grid<geo::Rgb8> base(spec);
-      {
-        const io::Image8 relief =
-            reliefPreview(geo.elevationM, geo::hillshade(geo.elevationM), 0.0, &coast.sea);
-        for (std::size_t i = 0; i < base.values().size(); ++i)
-          base.values()[i] = {relief.pixels[3 * i], relief.pixels[3 * i + 1],
-                              relief.pixels[3 * i + 2]};
-      }
-      drawn = classify::drawShoreline(base, spec, coast.land, previewScale(spec));
-    }
-    io::writePng(bundle.path("coast.png"), drawn.width(), drawn.height(), 3,
-                 reinterpret_cast<const std::uint8_t*>(drawn.values().data()));
+      for (std::size_t i = 0; i < base.values().size(); ++i)
+        base.values()[i] = {picture->pixels[3 * i], picture->pixels[3 * i + 1],
+                            picture->pixels[3 * i + 2]};
+      const geo::Grid<geo::Rgb8> drawn =
+          classify::drawShoreline(std::move(base), spec, coast.land, previewScale(spec));
+      io::writePng(path, drawn.width(), drawn.height(), 3,
+                   reinterpret_cast<const std::uint8_t*>(drawn.values().data()));
+    });
   }
-
   geo::GeoTiffOptions o;
   o.description = "Macchia sea mask: 1 sea, 0 land";
-  geo::writeGeoTiff(bundle.path("sea_mask.tif"), {&coast.sea}, geo.frame, o);
+  writes.run([path = bundle.path("sea_mask.tif"), &coast, &geo, o] {
+    geo::writeGeoTiff(path, {&coast.sea}, geo.frame, o);
+  });
   geo::GeoTiffOptions d;
   d.description = "Macchia distance to the shoreline, metres: > 0 on land, < 0 at sea";
-  geo::writeGeoTiff(bundle.path("shore_distance.tif"), {&coast.distanceToShoreM}, geo.frame, d);
-  std::vector<geo::Feature> features;
-  const geo::GridSpec& g = geo.elevationM.spec();
-  for (std::size_t i = 0; i < coast.land.size(); ++i) {
-    const geo::RegionPolygon& p = coast.land[i];
-    geo::Feature f;
-    f.kind = geo::Feature::Kind::Polygon;
-    f.parts.push_back(p.outer.points);
-    double area = p.outer.areaM2();
-    for (const geo::Ring& h : p.holes) {
-      f.parts.push_back(h.points);
-      area -= h.areaM2();
+  writes.run([path = bundle.path("shore_distance.tif"), &coast, &geo, d] {
+    geo::writeGeoTiff(path, {&coast.distanceToShoreM}, geo.frame, d);
+  });
+  writes.run([path = bundle.path("coast.geojson"), &coast, &geo] {
+    std::vector<geo::Feature> features;
+    const geo::GridSpec& g = geo.elevationM.spec();
+    for (std::size_t i = 0; i < coast.land.size(); ++i) {
+      const geo::RegionPolygon& p = coast.land[i];
+      geo::Feature f;
+      f.kind = geo::Feature::Kind::Polygon;
+      f.parts.push_back(p.outer.points);
+      double area = p.outer.areaM2();
+      for (const geo::Ring& h : p.holes) {
+        f.parts.push_back(h.points);
+        area -= h.areaM2();
+      }
+      f.properties = {
+          {"kind", std::string("land")}, {"id", std::int64_t(i)}, {"area_km2", area / 1e6}};
+      features.push_back(std::move(f));
     }
-    f.properties = {
-        {"kind", std::string("land")}, {"id", std::int64_t(i)}, {"area_km2", area / 1e6}};
-    features.push_back(std::move(f));
-  }
-  geo::Feature line;
-  line.kind = geo::Feature::Kind::MultiLineString;
-  for (const geo::RegionPolygon& p : coast.land) {
-    for (auto& part : classify::coastParts(p.outer, g))
-      line.parts.push_back(std::move(part));
-    for (const geo::Ring& h : p.holes) {
-      auto pts = h.points;
-      pts.push_back(pts.front());
-      line.parts.push_back(std::move(pts));
+    geo::Feature line;
+    line.kind = geo::Feature::Kind::MultiLineString;
+    for (const geo::RegionPolygon& p : coast.land) {
+      for (auto& part : classify::coastParts(p.outer, g))
+        line.parts.push_back(std::move(part));
+      for (const geo::Ring& h : p.holes) {
+        auto pts = h.points;
+        pts.push_back(pts.front());
+        line.parts.push_back(std::move(pts));
+      }
     }
-  }
-  line.properties = {{"kind", std::string("coastline")}, {"length_km", coast.coastLengthM / 1e3}};
-  if (!line.parts.empty()) features.push_back(std::move(line));
-  geo::writeGeoJson(bundle.path("coast.geojson"), features, geo.frame, "coast");
+    line.properties = {{"kind", std::string("coastline")}, {"length_km", coast.coastLengthM / 1e3}};
+    if (!line.parts.empty()) features.push_back(std::move(line));
+    geo::writeGeoJson(path, features, geo.frame, "coast");
+  });
 }
 
 } // namespace macchia

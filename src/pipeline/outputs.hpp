@@ -2,6 +2,7 @@
 #include "stages/town.hpp"
 // The files each stage adds to the bundle (docs/report.md lists them).
 #include "classify/coast.hpp"
+#include "io/image_file.hpp"
 #include "io/output_bundle.hpp"
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
@@ -11,15 +12,55 @@
 #include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
 
+#include <memory>
 #include <optional>
+#include <tbb/task_group.h>
+#include <utility>
+#include <vector>
 
 namespace macchia {
 
+// Output files written side by side: a PNG is one zlib stream (one core) and
+// GDAL compresses one GeoTIFF's strips on 1.4 of 2 cores, so one file at a
+// time left a core idle. Writers claim their paths on the calling thread, in
+// order (the bundle's file list stays the same), then queue the writing;
+// wait() rethrows the first error. The destructor waits too: no job outlives
+// what it writes from.
+class ConcurrentWrites {
+public:
+  ConcurrentWrites() = default;
+  ConcurrentWrites(const ConcurrentWrites&) = delete;
+  ConcurrentWrites& operator=(const ConcurrentWrites&) = delete;
+  ~ConcurrentWrites();
+  template <class F> void run(F&& job) { jobs_.run(std::forward<F>(job)); }
+  void wait() { jobs_.wait(); }
+
+private:
+  tbb::task_group jobs_;
+};
+
+// The shaded relief over the sea mask (reliefPreview) that hillshade.png and,
+// without an image, coast.png are drawn on: the hillshade made once, the
+// picture once per sea level (the same one for both at the default 0 m).
+class ReliefPictures {
+public:
+  ReliefPictures(const Georeferenced& geo, const classify::Coast& coast);
+  ~ReliefPictures();
+  std::shared_ptr<const io::Image8> at(double seaLevelM);
+
+private:
+  const Georeferenced& geo_;
+  const classify::Coast& coast_;
+  std::unique_ptr<geo::Grid<std::uint8_t>> shade_;
+  std::vector<std::pair<double, std::shared_ptr<const io::Image8>>> made_;
+};
+
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                        const SkyView& sky, const classify::Coast& coast);
+                        const SkyView& sky, ConcurrentWrites& writes, ReliefPictures& relief);
 void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Classification& c);
 void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
-                       const classify::Coast& coast, const std::optional<Classification>& classes);
+                       const classify::Coast& coast, const std::optional<Classification>& classes,
+                       ConcurrentWrites& writes, ReliefPictures& relief);
 
 void writeTexturingOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Texturing& t);
 
