@@ -1,7 +1,7 @@
 #pragma once
 // The sky-view factor of the final DEM (sky_view.tif: the renderer's ambient
 // light), as a stage of its own: it is the costliest terrain analysis (16
-// horizons a cell; 47 s for the two SRTM tiles at 30 m), so it is cached and
+// horizons a cell; 9 s for the two SRTM tiles at 30 m on 2 cores), so it is cached and
 // timed apart from the writing.
 #include "stages/georeference.hpp"
 
