@@ -28,8 +28,17 @@ void dropSmallAreas(cv::Mat& mask, std::uint8_t value, int minCells) {
 
 // The sea before clean-up: each connected area at or below sea level is sea
 // when the image says it is water (where the image covers enough of it),
-// else when it touches the scene edge; `knownSea` cells make their area sea.
-// Its own function so that the labels (4 bytes a cell) are freed on return.
+// else when it touches the scene edge and lies at the sea's surface;
+// `knownSea` cells make their area sea. Its own function so that the labels
+// (4 bytes a cell) are freed on return.
+//
+// "At the sea's surface": elevation models made from the air (SRTM,
+// Copernicus GLO-30, ASTER) write open water as one flat level, so the real
+// sea is mostly cells within kSurfaceM below sea_level_m. A low area on the
+// scene edge that is not (the Jordan rift south of the Sea of Galilee, 200 m
+// down, in the sample's two SRTM tiles) is a dry depression that runs on past
+// the edge. Only when the DEM shows no flat sea at all, as a topo-bathymetric
+// model's sloping sea floor does, is every low area on the edge sea.
 cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
                       const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
   const geo::GridSpec& g = z.spec();
@@ -41,8 +50,14 @@ cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(low, labels, stats, centroids, 8, CV_32S);
 
-  // Per low area: cells, cells with image data, water cells among them.
-  std::vector<std::size_t> imaged(std::size_t(n), 0), water(std::size_t(n), 0);
+  // Per low area: cells at the sea's surface, cells with image data, water
+  // cells among them.
+  constexpr double kSurfaceM = 1.0;
+  std::vector<std::size_t> surface(std::size_t(n), 0), imaged(std::size_t(n), 0),
+      water(std::size_t(n), 0);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      surface[std::size_t(labels.at<int>(r, c))] += z(c, r) >= s.seaLevelM - kSurfaceM;
   if (image && image->classMap) {
     const geo::Grid<std::uint8_t>& cm = *image->classMap;
     for (int r = 0; r < h; ++r)
@@ -55,16 +70,22 @@ cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>
         if (k < image->isWater.size() && image->isWater[k]) ++water[lab];
       }
   }
+  std::vector<std::uint8_t> onEdge(std::size_t(n), 0), flat(std::size_t(n), 0);
+  bool flatSea = false;
+  for (int i = 1; i < n; ++i) {
+    const int x0 = stats.at<int>(i, cv::CC_STAT_LEFT), y0 = stats.at<int>(i, cv::CC_STAT_TOP);
+    onEdge[i] = x0 == 0 || y0 == 0 || x0 + stats.at<int>(i, cv::CC_STAT_WIDTH) == w ||
+                y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT) == h;
+    flat[i] = 2 * surface[i] >= std::size_t(stats.at<int>(i, cv::CC_STAT_AREA));
+    flatSea = flatSea || (onEdge[i] && flat[i]);
+  }
   std::vector<std::uint8_t> isSea(std::size_t(n), 0);
   for (int i = 1; i < n; ++i) {
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    const int x0 = stats.at<int>(i, cv::CC_STAT_LEFT), y0 = stats.at<int>(i, cv::CC_STAT_TOP);
-    const bool edge = x0 == 0 || y0 == 0 || x0 + stats.at<int>(i, cv::CC_STAT_WIDTH) == w ||
-                      y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT) == h;
     if (imaged[i] >= s.minImageShare * area)
       isSea[i] = water[i] >= s.waterShare * double(imaged[i]);
     else
-      isSea[i] = edge;
+      isSea[i] = onEdge[i] && (flat[i] || !flatSea);
   }
   if (knownSea && knownSea->spec() == g)
     for (int r = 0; r < h; ++r)

@@ -66,6 +66,32 @@ TEST(Coast, inlandDepressionIsLandUnlessTheImageSaysWater) {
   EXPECT_EQ(reclaimed.sea(0, 0), 0);
 }
 
+// A rift below sea level that runs off the scene edge (the Jordan valley in
+// the sample's SRTM tiles) is land when the DEM's sea is flat at sea level,
+// as SRTM's is; on a topo-bathymetric DEM, with no flat sea anywhere, a low
+// area on the edge is still sea.
+TEST(Coast, aDryRiftOnTheEdgeIsLandBesideAFlatSeaButSeaFloorStaysSea) {
+  geo::Grid<float> z = slopeToSea();
+  for (int r = 12; r < 30; ++r) // reaches the south edge
+    for (int c = 25; c < 35; ++c)
+      z(c, r) = float(-150.0 - 10.0 * (r - 12));
+  SeaSettings s;
+  s.minAreaM2 = 0;
+  const Coast rift = reconstructCoast(z, std::nullopt, s);
+  EXPECT_EQ(rift.sea(30, 29), 0);
+  EXPECT_EQ(rift.sea(30, 15), 0);
+  EXPECT_EQ(rift.sea(0, 0), 1);
+  EXPECT_NEAR(rift.seaFraction, 15.0 / 40.0, 1e-9);
+
+  geo::Grid<float> bathy = z; // the sea floor falls away from the shore
+  for (int r = 0; r < 30; ++r)
+    for (int c = 0; c < 15; ++c)
+      bathy(c, r) = float(-3.0 * (15 - c));
+  const Coast floor = reconstructCoast(bathy, std::nullopt, s);
+  EXPECT_EQ(floor.sea(0, 0), 1);
+  EXPECT_EQ(floor.sea(30, 29), 1); // no flat sea to tell the rift from sea floor
+}
+
 TEST(Coast, smallIsletsAndPocketsMergeIntoTheirSurroundings) {
   geo::Grid<float> z = slopeToSea();
   z(5, 5) = 3.0f; // one-cell islet (100 m²)
