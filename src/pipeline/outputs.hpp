@@ -41,7 +41,9 @@ private:
 
 // The shaded relief over the sea mask (reliefPreview) that hillshade.png and,
 // without an image, coast.png are drawn on: the hillshade made once, the
-// picture once per sea level (the same one for both at the default 0 m).
+// picture once per sea level it is tinted from (hillshade.png's is
+// sea_level_m, coast.png's 0 m: one picture for both only when those agree).
+// Called on the writers' thread; the pictures are shared read-only by jobs.
 class ReliefPictures {
 public:
   ReliefPictures(const Georeferenced& geo, const classify::Coast& coast);
