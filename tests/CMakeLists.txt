@@ -16,7 +16,8 @@ set(MACCHIA_TEST_ENV
   MESA_SHADER_CACHE_DIR=${MACCHIA_TEST_ROOT}/mesa-shader-cache TMPDIR=${MACCHIA_TEST_TMP}/system
   MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache GDAL_PAM_ENABLED=NO)
 
-add_library(macchia_test_support STATIC support/test_support.cpp support/gltf_check.cpp support/image_compare.cpp)
+add_library(macchia_test_support STATIC support/test_support.cpp support/gltf_check.cpp support/image_compare.cpp
+  support/dem_edit.cpp)
 target_include_directories(macchia_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"
@@ -25,7 +26,8 @@ target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_TEST_TMP="${MACCHIA_TEST_TMP}"
   MACCHIA_SAMPLE_BUNDLE="${MACCHIA_SAMPLE_BUNDLE}"
   MACCHIA_EXE="$<TARGET_FILE:macchia>")
-target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::pipeline)
+target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::pipeline
+  PRIVATE GDAL::GDAL)
 add_dependencies(macchia_test_support macchia)
 macchia_target_settings(macchia_test_support)
 # Test code is glue around the libraries (built -O3): -O1 halves its code
@@ -180,7 +182,7 @@ set_tests_properties(GeoPackage.sampleInventoryPassesGdalsValidator PROPERTIES
   FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
 macchia_add_test(core_tests FIXTURE sample
-  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp core/output_test.cpp core/hostile_input_test.cpp core/dem_nodata_test.cpp core/fuzz_regressions_test.cpp core/trained_classification_test.cpp core/coast_fusion_test.cpp core/test_island_test.cpp
+  SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp core/output_test.cpp core/hostile_input_test.cpp core/dem_nodata_test.cpp core/sea_nodata_cases_test.cpp core/fuzz_regressions_test.cpp core/trained_classification_test.cpp core/coast_fusion_test.cpp core/test_island_test.cpp
           core/bad_input_test.cpp core/canopy_test.cpp core/town_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
           core/png_file_test.cpp
   LIBS macchia::pipeline macchia::bundle GDAL::GDAL OpenImageIO::OpenImageIO)

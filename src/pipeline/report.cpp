@@ -16,6 +16,9 @@ double r9(double v) {
 double r3(double v) {
   return std::round(v * 1e3) / 1e3;
 }
+double r6(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
 } // namespace
 
 nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo) {
@@ -60,6 +63,25 @@ nlohmann::ordered_json georefReport(const Scene& scene, const Georeferenced& geo
               {"outside_cells", geo.dem.outsideCells},
               {"implausible_cells", geo.dem.implausibleCells},
               {"sources", geo.dem.sources}};
+  // The holes as the nodata rule saw them, largest first (docs/report.md).
+  nlohmann::ordered_json holes = nlohmann::ordered_json::array();
+  for (const HoleVerdict& h : geo.dem.holes)
+    holes.push_back({{"cells", h.cells},
+                     {"area_km2", r6(h.areaKm2)},
+                     {"lon", r6(h.centre.lon)},
+                     {"lat", r6(h.centre.lat)},
+                     {"edges", h.edges},
+                     {"verdict", h.sea ? "sea" : "filled"},
+                     {"sure", h.sure},
+                     {"reason", h.reason},
+                     {"grid_share", r6(h.gridShare)},
+                     {"frame_share", r6(h.frameShare)},
+                     {"rim_cells", h.rimCells},
+                     {"rim_low_share", r6(h.lowRimShare)},
+                     {"rim_low_m", r3(h.rimLowM)},
+                     {"below_rim_share", r6(h.belowRimShare)},
+                     {"rises_share", r6(h.risesShare)}});
+  j["dem"]["holes"] = std::move(holes);
   if (geo.image) {
     const auto& s = geo.image->rgb.spec();
     j["image"] = {{"source", scene.georeference.image->pathsAsWritten[0]},

@@ -3,6 +3,7 @@
 #include "geo/terrain_params.hpp"
 #include "geo/warp.hpp"
 #include "stages/coast_fusion.hpp"
+#include "stages/dem_holes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,48 +14,45 @@ namespace macchia {
 
 namespace {
 
-// Per hole (8-connected component of non-data cells).
-struct Hole {
-  bool edge = false;               // touches the scene edge
-  std::size_t rim = 0, lowRim = 0; // valid neighbours, and those at or below h_c
-  std::size_t seaRim = 0;          // valid neighbours in the open sea
-  std::size_t cells = 0, imaged = 0, water = 0;
-  bool sea = false;
-};
-
 constexpr int kDc[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
 constexpr int kDr[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
 
 // Image water per hole: the class map sampled at each hole cell's centre.
-void countImageWater(const cv::Mat& labels, const geo::GridSpec& g, const Classification& c,
-                     std::vector<Hole>& holes) {
+HoleImageCounts countImageWater(const std::vector<std::int32_t>& labels, int count,
+                                const geo::GridSpec& g, const Classification& c) {
   const geo::Grid<std::uint8_t>& cm = c.classMap;
   std::vector<bool> isWater;
   for (const auto& k : c.classes.classes)
     isWater.push_back(k.cover == classify::Cover::Water);
+  HoleImageCounts out;
+  out.imaged.assign(std::size_t(count) + 1, 0);
+  out.water.assign(std::size_t(count) + 1, 0);
   for (int r = 0; r < g.height; ++r)
     for (int col = 0; col < g.width; ++col) {
-      const int lab = labels.at<int>(r, col);
+      const std::int32_t lab = labels[std::size_t(r) * std::size_t(g.width) + std::size_t(col)];
       if (lab == 0) continue;
       const std::uint8_t k = classify::classAtCell(cm, g, col, r);
       if (k == classify::kNoClass) continue;
-      ++holes[lab].imaged;
-      if (k < isWater.size() && isWater[k]) ++holes[lab].water;
+      ++out.imaged[std::size_t(lab)];
+      if (k < isWater.size() && isWater[k]) ++out.water[std::size_t(lab)];
     }
+  return out;
 }
 
 // The open sea so far: valid cells at or below sea level and holes already
 // made sea, 8-connected, in areas that touch the scene edge or hold sea holes.
 // Cells beyond the DEM count as open: they run off the map.
 cv::Mat openSea(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demCells,
-                const cv::Mat& labels, const std::vector<Hole>& holes, double seaLevelM) {
+                const std::vector<std::int32_t>& labels, const std::vector<HoleVerdict>& holes,
+                double seaLevelM) {
   const int w = z.width(), h = z.height();
+  auto lab = [&](int c, int r) { return labels[std::size_t(r) * std::size_t(w) + std::size_t(c)]; };
   cv::Mat low(h, w, CV_8U);
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
-      const int lab = labels.at<int>(r, c);
+      const int l = lab(c, r);
       const bool isLow =
-          lab ? holes[lab].sea : demCells(c, r) == kDemOutside || z(c, r) <= seaLevelM;
+          l ? holes[std::size_t(l)].sea : demCells(c, r) == kDemOutside || z(c, r) <= seaLevelM;
       low.at<std::uint8_t>(r, c) = isLow ? 255 : 0;
     }
   cv::Mat areas, stats, centroids;
@@ -62,18 +60,18 @@ cv::Mat openSea(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demCel
   std::vector<std::uint8_t> open(std::size_t(n), 0);
   for (int i = 1; i < n; ++i) {
     const int x0 = stats.at<int>(i, cv::CC_STAT_LEFT), y0 = stats.at<int>(i, cv::CC_STAT_TOP);
-    open[i] = x0 == 0 || y0 == 0 || x0 + stats.at<int>(i, cv::CC_STAT_WIDTH) == w ||
-              y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT) == h;
+    open[std::size_t(i)] = x0 == 0 || y0 == 0 || x0 + stats.at<int>(i, cv::CC_STAT_WIDTH) == w ||
+                           y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT) == h;
   }
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
-      const int lab = labels.at<int>(r, c);
-      if (lab && holes[lab].sea) open[areas.at<int>(r, c)] = 1;
+      const int l = lab(c, r);
+      if (l && holes[std::size_t(l)].sea) open[std::size_t(areas.at<int>(r, c))] = 1;
     }
   cv::Mat out(h, w, CV_8U);
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
-      out.at<std::uint8_t>(r, c) = open[areas.at<int>(r, c)];
+      out.at<std::uint8_t>(r, c) = open[std::size_t(areas.at<int>(r, c))];
   return out;
 }
 
@@ -94,6 +92,7 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
   geo.demSea = geo::Grid<std::uint8_t>(g, 0);
   DemSummary& d = geo.dem;
   d.nodataSeaCells = d.nodataFilled = 0;
+  d.holes.clear();
   std::vector<std::string> warnings;
 
   // Holes are the DEM's own nodata. Cells beyond its rectangle are no hole:
@@ -105,64 +104,43 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
       holeMask.at<std::uint8_t>(r, c) = std::isnan(z(c, r)) && !outside(c, r) ? 255 : 0;
-  cv::Mat labels;
-  std::vector<Hole> holes;
+  // The labels live in a vector of ours (OpenCV writes into it: same size and type).
+  std::vector<std::int32_t> labels;
+  std::vector<HoleVerdict> holes;
   if (cv::countNonZero(holeMask) > 0) {
-    cv::Mat stats, centroids;
-    const int n = cv::connectedComponentsWithStats(holeMask, labels, stats, centroids, 8, CV_32S);
-    holes.resize(static_cast<std::size_t>(n));
-    for (int r = 0; r < h; ++r)
-      for (int c = 0; c < w; ++c) {
-        const int lab = labels.at<int>(r, c);
-        if (lab == 0) continue;
-        Hole& hole = holes[lab];
-        ++hole.cells;
-        if (c == 0 || r == 0 || c == w - 1 || r == h - 1) hole.edge = true;
-        for (int k = 0; k < 8; ++k) {
-          const int cc = c + kDc[k], rr = r + kDr[k];
-          if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
-          if (outside(cc, rr)) hole.edge = true;
-          if (std::isnan(z(cc, rr))) continue;
-          ++hole.rim;
-          hole.lowRim += z(cc, rr) <= o.coastHeightM;
-        }
-      }
-    if (classes) countImageWater(labels, g, *classes, holes);
-
-    auto imageSaysWater = [&](const Hole& hole) {
-      return hole.imaged > 0 && double(hole.imaged) >= o.minImageShare * double(hole.cells) &&
-             double(hole.water) >= o.waterShare * double(hole.imaged);
-    };
-    for (int i = 1; i < n; ++i) {
-      Hole& hole = holes[i];
-      switch (o.nodataIs) {
-      case NodataIs::Sea:
-        hole.sea = true;
-        break;
-      case NodataIs::Fill:
-        break;
-      case NodataIs::Auto:
-        hole.sea = hole.edge && hole.rim > 0 && 2 * hole.lowRim >= hole.rim;
-        if (hole.edge && imageSaysWater(hole)) hole.sea = true;
-        break;
-      }
-    }
+    labels.assign(g.cells(), 0);
+    cv::Mat labelMat(h, w, CV_32S, labels.data());
+    const int n = cv::connectedComponents(holeMask, labelMat, 8, CV_32S) - 1;
+    holeMask.release();
+    std::optional<HoleImageCounts> image;
+    if (classes) image = countImageWater(labels, n, g, *classes);
+    holes = decideHoles(z, geo.demCells, labels, n, geo.frame, o, image);
     if (o.nodataIs == NodataIs::Auto && classes) {
       // Interior holes the image calls water join the sea they touch.
       const cv::Mat open = openSea(z, geo.demCells, labels, holes, o.seaLevelM);
+      std::vector<std::size_t> seaRim(holes.size(), 0);
       for (int r = 0; r < h; ++r)
         for (int c = 0; c < w; ++c) {
-          const int lab = labels.at<int>(r, c);
-          if (lab == 0 || holes[lab].sea) continue;
+          const std::int32_t lab = labels[std::size_t(r) * std::size_t(w) + std::size_t(c)];
+          if (lab == 0 || holes[std::size_t(lab)].sea) continue;
           for (int k = 0; k < 8; ++k) {
             const int cc = c + kDc[k], rr = r + kDr[k];
             if (cc < 0 || rr < 0 || cc >= w || rr >= h || std::isnan(z(cc, rr))) continue;
-            holes[lab].seaRim += open.at<std::uint8_t>(rr, cc);
+            seaRim[std::size_t(lab)] += open.at<std::uint8_t>(rr, cc);
           }
         }
-      for (int i = 1; i < n; ++i)
-        if (!holes[i].sea && holes[i].seaRim > 0 && imageSaysWater(holes[i])) holes[i].sea = true;
+      for (std::size_t i = 1; i < holes.size(); ++i)
+        if (!holes[i].sea && seaRim[i] > 0 && holes[i].imageWaterShare >= o.waterShare) {
+          holes[i].sea = true;
+          holes[i].reason = "the image calls it water, beside the sea";
+        }
     }
+    for (std::size_t i = 1; i < holes.size(); ++i)
+      if (!holes[i].sure) warnings.push_back(unsureHoleWarning(holes[i]));
+    d.holes.assign(holes.begin() + 1, holes.end());
+    std::stable_sort(d.holes.begin(), d.holes.end(),
+                     [](const HoleVerdict& a, const HoleVerdict& b) { return a.cells > b.cells; });
+    if (d.holes.size() > kReportedHoles) d.holes.resize(kReportedHoles);
   }
 
   const float floor = float(o.seaLevelM - kNodataSeaDepthM);
@@ -174,7 +152,7 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
         anyFill = true;
         continue;
       }
-      if (holes[labels.at<int>(r, c)].sea) {
+      if (holes[std::size_t(labels[std::size_t(r) * std::size_t(w) + std::size_t(c)])].sea) {
         z(c, r) = floor;
         geo.demSea(c, r) = 1;
         ++d.nodataSeaCells;

@@ -6,6 +6,7 @@
 #include "geo/rgb_image.hpp"
 #include "geo/terrain_params.hpp"
 #include "scene/scene.hpp"
+#include "stages/hole_verdict.hpp"
 
 #include <cstddef>
 #include <map>
@@ -37,6 +38,8 @@ struct DemSummary {
   std::size_t nodataSeaCells = 0, nodataFilled = 0;
   // Set by resolveDem's coast fusion (stages/coast_fusion.hpp).
   std::size_t fusedRaised = 0, fusedLowered = 0, fusedEdge = 0;
+  // Set by resolveDem: the holes, largest first (at most kReportedHoles).
+  std::vector<HoleVerdict> holes;
   std::vector<std::string> sources; // as written in the scene, or "synthetic fBm"
 };
 

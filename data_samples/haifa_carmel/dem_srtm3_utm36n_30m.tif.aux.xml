@@ -1,0 +1,11 @@
+<PAMDataset>
+  <PAMRasterBand band="1">
+    <Metadata>
+      <MDI key="STATISTICS_MAXIMUM">354.56774902344</MDI>
+      <MDI key="STATISTICS_MEAN">68.732487878745</MDI>
+      <MDI key="STATISTICS_MINIMUM">-2.7921216487885</MDI>
+      <MDI key="STATISTICS_STDDEV">95.525354144315</MDI>
+      <MDI key="STATISTICS_VALID_PERCENT">100</MDI>
+    </Metadata>
+  </PAMRasterBand>
+</PAMDataset>
