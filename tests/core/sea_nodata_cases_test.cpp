@@ -248,6 +248,7 @@ TEST(SeaAsNodata, aHoleTheRuleCannotDecideIsNamedInTheWarnings) {
   ASSERT_GT(d.at(d.w - 1, cr), 60.0f); // the Carmel
   for (int r = cr - radius - 12; r <= cr + radius + 12; ++r)
     for (int c = d.w - radius - 12; c < d.w; ++c) {
+      if (!d.inside(c, r)) continue;
       const double dist = std::hypot(c - (d.w - 1), r - cr);
       if (dist < radius)
         d.at(c, r) = test::kEditNodata;
