@@ -8,6 +8,7 @@ add_library(macchia_bundle STATIC
   camera_clearance.cpp
   walk_path.cpp
   photo_camera.cpp
+  water_surfaces.cpp
   tiny_gltf_impl.cpp
 )
 target_include_directories(macchia_bundle PUBLIC ${PROJECT_SOURCE_DIR})

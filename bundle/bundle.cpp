@@ -202,6 +202,25 @@ BundleReader::BundleReader(const fs::path& dir)
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
   if (fs::exists(dir / "buildings.bin"))
     b.buildings = town::readBuildingsFile((dir / "buildings.bin").string());
+  if (fs::is_regular_file(dir / "water_mask.tif") && report.contains("water")) {
+    std::vector<double> levels;
+    try {
+      for (const auto& l : report["water"].at("lakes").at("items")) {
+        const double v = l.at("level_m").get<double>();
+        if (!(v >= -12000 && v <= 12000))
+          throw InputError("render: " + (dir / "report.json").string() +
+                           " water.lakes: level_m -12000..12000 expected");
+        levels.push_back(v);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("render: " + (dir / "report.json").string() + " water.lakes: " + e.what());
+    }
+    const geo::Grid<float> mask = geo::readLocalGeoTiff((dir / "water_mask.tif").string(), b.frame);
+    if (!(mask.spec() == b.elevationM.spec()))
+      throw InputError("render: " + (dir / "water_mask.tif").string() +
+                       " is not on dem_local.tif's grid");
+    b.lakes = lakeSurfaces(mask, levels);
+  }
   if (fs::is_regular_file(dir / "sky_view.tif")) {
     const geo::Grid<float> sky = geo::readLocalGeoTiff((dir / "sky_view.tif").string(), b.frame);
     if (sky.spec() == b.elevationM.spec()) { // else the renderer computes its own

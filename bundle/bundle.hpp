@@ -1,6 +1,7 @@
 #pragma once
 // The built scene as the renderer needs it, read from a DIR bundle: the
 // renderer draws what the pipeline produced and computes none of it.
+#include "bundle/water_surfaces.hpp"
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
 #include "geo/solar.hpp"
@@ -63,7 +64,9 @@ struct SceneBundle {
   io::Image8 colourMap;              // RGB
   geo::Grid<float> elevationM;       // the DEM grid
   geo::Grid<float> shoreDistanceM;   // > 0 on land, < 0 at sea
-  geo::Grid<std::uint8_t> skyView;   // sky_view.tif (255 = the whole sky); empty in older bundles
+  // Inland water (water_mask.tif and report.json water.lakes; none in older bundles).
+  std::vector<WaterSurface> lakes;
+  geo::Grid<std::uint8_t> skyView; // sky_view.tif (255 = the whole sky); empty in older bundles
   // Terrain cover, when the scene has species.
   std::vector<SpeciesInfo> species;
   scatter::GrassField grass;

@@ -40,13 +40,16 @@ void dropSmallAreas(cv::Mat& mask, std::uint8_t value, int minCells) {
 // the edge. Only when the DEM shows no flat sea at all, as a topo-bathymetric
 // model's sloping sea floor does, is every low area on the edge sea.
 cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
-                      const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
+                      const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea,
+                      const LakeCells& lakes) {
   const geo::GridSpec& g = z.spec();
   const int w = g.width, h = g.height;
+  const bool hasLakes = lakes.ids && lakes.ids->spec() == g;
   cv::Mat low(h, w, CV_8U);
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
-      low.at<std::uint8_t>(r, c) = z(c, r) <= s.seaLevelM ? 255 : 0;
+      low.at<std::uint8_t>(r, c) =
+          z(c, r) <= s.seaLevelM && !(hasLakes && (*lakes.ids)(c, r)) ? 255 : 0;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(low, labels, stats, centroids, 8, CV_32S);
 
@@ -98,19 +101,71 @@ cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>
   return sea;
 }
 
+// Each lake's shore: the level of its water on the DEM, lake cells kept just
+// below it and the rest just above (as the sea's), traced on the lake's
+// bounding box and a cell round it. Also the lake ids and the water mask.
+void traceLakes(const geo::Grid<float>& z, const LakeCells& lakes, Coast& out) {
+  const geo::GridSpec& g = z.spec();
+  const int w = g.width, h = g.height;
+  out.lakeIds = *lakes.ids;
+  out.water = out.sea;
+  const std::size_t n = lakes.levelsM.size();
+  std::vector<int> c0(n, w), c1(n, -1), r0(n, h), r1(n, -1);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      if (const std::uint16_t id = out.lakeIds(c, r); id && id <= n) {
+        out.water(c, r) = 1;
+        const std::size_t k = id - 1u;
+        c0[k] = std::min(c0[k], c), c1[k] = std::max(c1[k], c);
+        r0[k] = std::min(r0[k], r), r1[k] = std::max(r1[k], r);
+      }
+  out.lakes.resize(n);
+  const float eps = 1e-3f;
+  for (std::size_t k = 0; k < n; ++k) {
+    LakeShore& lake = out.lakes[k];
+    lake.levelM = lakes.levelsM[k];
+    if (c1[k] < 0) continue;
+    const int x0 = std::max(0, c0[k] - 1), y0 = std::max(0, r0[k] - 1);
+    const int x1 = std::min(w - 1, c1[k] + 1), y1 = std::min(h - 1, r1[k] + 1);
+    const geo::GridSpec sub{x1 - x0 + 1, y1 - y0 + 1, g.xMinM + x0 * g.cellM,
+                            g.yMaxM - y0 * g.cellM, g.cellM};
+    // Above the level is water here: the field is the depth under the lake's
+    // surface, negative on land.
+    geo::Grid<float> field(sub);
+    for (int r = 0; r < sub.height; ++r)
+      for (int c = 0; c < sub.width; ++c) {
+        const float depth = float(lake.levelM) - z(x0 + c, y0 + r);
+        field(c, r) =
+            out.lakeIds(x0 + c, y0 + r) == k + 1 ? std::max(depth, eps) : std::min(depth, -eps);
+      }
+    lake.water = geo::regionsAtOrAbove(field, 0.0);
+    for (const geo::RegionPolygon& p : lake.water) {
+      lake.areaM2 += p.outer.areaM2();
+      for (const geo::Ring& hole : p.holes)
+        lake.areaM2 -= hole.areaM2();
+    }
+  }
+}
+
 } // namespace
 
 Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater>& image,
-                       const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea) {
+                       const SeaSettings& s, const geo::Grid<std::uint8_t>* knownSea,
+                       const LakeCells& lakes) {
   const geo::GridSpec& g = z.spec();
   const int w = g.width, h = g.height;
   Coast out;
   out.sea = geo::Grid<std::uint8_t>(g, 0);
 
-  cv::Mat sea = seaOfLowAreas(z, image, s, knownSea);
+  cv::Mat sea = seaOfLowAreas(z, image, s, knownSea, lakes);
   const int minCells = std::max(1, int(std::ceil(s.minAreaM2 / (g.cellM * g.cellM))));
   dropSmallAreas(sea, 1, minCells); // sea pockets
   dropSmallAreas(sea, 0, minCells); // islets
+  const bool hasLakes = lakes.ids && lakes.ids->spec() == g && !lakes.levelsM.empty();
+  if (hasLakes) // an islet flipped to sea never takes a lake with it
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c)
+        if ((*lakes.ids)(c, r)) sea.at<std::uint8_t>(r, c) = 0;
   std::copy(sea.datastart, sea.dataend, out.sea.values().begin());
 
   // Signed distance to the shore (OpenCV's exact Euclidean transform), one
@@ -168,6 +223,7 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
       out.coastLengthM += hole.lengthM(); // holes are inside the grid: all coast
     }
   }
+  if (hasLakes) traceLakes(z, lakes, out);
   return out;
 }
 

@@ -36,6 +36,20 @@ inline std::uint8_t classAtCell(const geo::Grid<std::uint8_t>& classMap, const g
   return classMap(ic, ir);
 }
 
+// Inland water the DEM stage found (src/stages/lakes.hpp): lake k + 1 per
+// cell, each at its own level; never sea.
+struct LakeCells {
+  const geo::Grid<std::uint16_t>* ids = nullptr; // 0: none; k + 1: levelsM[k]
+  std::vector<double> levelsM;
+};
+
+// A lake's surface: its level and its shore, traced like the sea's on the DEM.
+struct LakeShore {
+  double levelM = 0.0;
+  std::vector<geo::RegionPolygon> water; // rings round the water (holes: islands)
+  double areaM2 = 0.0;
+};
+
 // One sea definition for every later stage.
 //
 // The rule: the low land is every DEM cell at or below sea_level_m, split into
@@ -45,7 +59,7 @@ inline std::uint8_t classAtCell(const geo::Grid<std::uint8_t>& classMap, const g
 // edge (open sea runs off the map). An area holding `knownSea` cells (DEM
 // nodata resolved as sea) is sea whatever the image says. The image never turns
 // DEM land into sea: the water surface sits at sea_level_m and must meet the
-// terrain there.
+// terrain there. Lake cells are never sea.
 struct Coast {
   geo::Grid<std::uint8_t> sea;          // DEM grid: 1 sea, 0 land
   geo::Grid<float> distanceToShoreM;    // > 0 on land, < 0 at sea
@@ -55,11 +69,19 @@ struct Coast {
   double landAreaM2 = 0.0;              // area inside the rings
   double seaFraction = 0.0;             // sea cells / all cells
   std::size_t rings = 0;
+  // Inland water: lake k + 1 per cell (empty when there is none), each lake's
+  // shore, and every water cell (sea or lake; empty when there is no lake).
+  geo::Grid<std::uint16_t> lakeIds;
+  std::vector<LakeShore> lakes;
+  geo::Grid<std::uint8_t> water;
+  // Where nothing stands or grows: the sea, and the lakes.
+  const geo::Grid<std::uint8_t>& wet() const { return water.empty() ? sea : water; }
 };
 
 Coast reconstructCoast(const geo::Grid<float>& elevationM, const std::optional<ImageWater>& image,
                        const SeaSettings& settings,
-                       const geo::Grid<std::uint8_t>* knownSea = nullptr);
+                       const geo::Grid<std::uint8_t>* knownSea = nullptr,
+                       const LakeCells& lakes = {});
 
 // The coast parts of a ring: runs of segments that are not on the scene edge.
 std::vector<std::vector<geo::LocalXY>> coastParts(const geo::Ring& ring, const geo::GridSpec& grid);

@@ -106,6 +106,11 @@ void writeGeoTiff(const std::string& path, const std::vector<const Grid<float>*>
   writeBands(path, bands, frame, o, GDT_Float32, "3");
 }
 
+void writeGeoTiff(const std::string& path, const std::vector<const Grid<std::uint16_t>*>& bands,
+                  const LocalFrame& frame, const GeoTiffOptions& o) {
+  writeBands(path, bands, frame, o, GDT_UInt16, "2");
+}
+
 void writeGeoTiff(const std::string& path, const std::vector<const Grid<std::uint8_t>*>& bands,
                   const LocalFrame& frame, const GeoTiffOptions& o) {
   writeBands(path, bands, frame, o, GDT_Byte, "2");

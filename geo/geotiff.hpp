@@ -26,6 +26,8 @@ void writeGeoTiff(const std::string& path, const std::vector<const Grid<float>*>
                   const LocalFrame& frame, const GeoTiffOptions& options = {});
 void writeGeoTiff(const std::string& path, const std::vector<const Grid<std::uint8_t>*>& bands,
                   const LocalFrame& frame, const GeoTiffOptions& options = {});
+void writeGeoTiff(const std::string& path, const std::vector<const Grid<std::uint16_t>*>& bands,
+                  const LocalFrame& frame, const GeoTiffOptions& options = {});
 
 // Reads a single-band GeoTIFF that we wrote back into a grid of the frame
 // (the stage cache and the tests use it). Throws InputError when the file's

@@ -106,6 +106,13 @@ struct Renderer::Gpu {
   std::uint64_t frame = 0;
   std::size_t terrainBytes = 0; // tile meshes on the GPU
   GlObject splat, ground, colourMap, shore, emptyVao, seaVao, seaVbo;
+  // Each lake's surface at its level.
+  struct Lake {
+    GlObject vao, vbo;
+    GLsizei count = 0;
+    float levelM = 0;
+  };
+  std::vector<Lake> lakes;
   // The terrain's shadow for the sun it was computed for, and its sky view.
   GlObject sunSeen, skySeen;
   double seenAzimuthDeg = NAN, seenElevationDeg = NAN;
@@ -263,6 +270,21 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
   glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+  for (const auto& l : scene.lakes) {
+    if (l.xy.empty()) continue;
+    Gpu::Lake g;
+    g.vao = makeVertexArray();
+    g.vbo = makeBuffer();
+    glBindVertexArray(g.vao.id());
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(l.xy.size() * sizeof(float)), l.xy.data(),
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8, nullptr);
+    g.count = GLsizei(l.xy.size() / 2);
+    g.levelM = float(l.levelM);
+    gpu_->lakes.push_back(std::move(g));
+  }
   gpu_->emptyVao = makeVertexArray();
   glBindVertexArray(0);
 
@@ -605,8 +627,16 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
   glUniform4f(uniform(sp, "uGridRect"), float(g.xMinM), float(g.yMaxM), float(g.widthM()),
               float(g.heightM()));
   glUniform1i(uniform(sp, "uShore"), 3);
+  glUniform1i(uniform(sp, "uLake"), 0);
   glBindVertexArray(gpu_->seaVao.id());
   glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
+  // The lakes: the same water, still, each at its level over its own cells.
+  glUniform1i(uniform(sp, "uLake"), 1);
+  for (const Gpu::Lake& l : gpu_->lakes) {
+    glUniform1f(uniform(sp, "uSeaLevel"), l.levelM);
+    glBindVertexArray(l.vao.id());
+    glDrawArrays(GL_TRIANGLES, 0, l.count);
+  }
 
   // The sky where nothing was drawn (its depth is the far plane's, 0).
   glDepthFunc(GL_GEQUAL);

@@ -101,6 +101,7 @@ add_library(macchia_pipeline STATIC
   stages/classification.cpp
   stages/dem_nodata.cpp
   stages/dem_holes.cpp
+  stages/lakes.cpp
   stages/coast_fusion.cpp
   pipeline/shoreline_check.cpp
   pipeline/canopy_check.cpp

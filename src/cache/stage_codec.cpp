@@ -180,6 +180,20 @@ std::vector<char> encode(const classify::Coast& c) {
   w.pod(c.landAreaM2);
   w.pod(c.seaFraction);
   w.pod(std::uint64_t(c.rings));
+  w.grid(c.lakeIds);
+  w.pod(std::uint64_t(c.lakes.size()));
+  for (const auto& l : c.lakes) {
+    w.pod(l.levelM);
+    w.pod(l.areaM2);
+    w.pod(std::uint64_t(l.water.size()));
+    for (const auto& p : l.water) {
+      putRing(w, p.outer);
+      w.pod(std::uint64_t(p.holes.size()));
+      for (const auto& h : p.holes)
+        putRing(w, h);
+    }
+  }
+  w.grid(c.water);
   return std::move(w.buffer());
 }
 
@@ -200,6 +214,20 @@ classify::Coast decodeCoast(const std::vector<char>& bytes) {
   c.landAreaM2 = r.pod<double>();
   c.seaFraction = r.pod<double>();
   c.rings = r.pod<std::uint64_t>();
+  c.lakeIds = r.grid<std::uint16_t>();
+  c.lakes.resize(r.count(16));
+  for (auto& l : c.lakes) {
+    l.levelM = r.pod<double>();
+    l.areaM2 = r.pod<double>();
+    l.water.resize(r.count(8));
+    for (auto& p : l.water) {
+      p.outer = getRing(r);
+      p.holes.resize(r.count(8));
+      for (auto& h : p.holes)
+        h = getRing(r);
+    }
+  }
+  c.water = r.grid<std::uint8_t>();
   return c;
 }
 

@@ -209,7 +209,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (classes && scene.town.enabled) {
     const auto start = std::chrono::steady_clock::now();
     town =
-        shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.sea); });
+        shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.wet()); });
     if (scattered) cleared = clearBuildingsOfCover(*scattered, town.buildings);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -308,6 +308,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["classify"] = classifyReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);
+  report["water"] = waterReport(geo, coast);
   report["light"] = lightReport(scene, geo);
   report["coast"]["fused_raised_cells"] = geo.dem.fusedRaised;
   report["coast"]["fused_lowered_cells"] = geo.dem.fusedLowered;

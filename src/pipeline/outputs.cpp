@@ -52,7 +52,7 @@ std::shared_ptr<const io::Image8> ReliefPictures::at(double seaLevelM) {
     if (level == seaLevelM) return picture;
   if (!shade_) shade_ = std::make_unique<geo::Grid<std::uint8_t>>(geo::hillshade(geo_.elevationM));
   auto picture = std::make_shared<const io::Image8>(
-      reliefPreview(geo_.elevationM, *shade_, seaLevelM, &coast_.sea));
+      reliefPreview(geo_.elevationM, *shade_, seaLevelM, &coast_.wet()));
   made_.emplace_back(seaLevelM, picture);
   return picture;
 }
@@ -243,14 +243,14 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
     w.y1 = cy + 0.5 * w.sizeM;
   }
   io::writeImage(bundle.path("scatter_grid.png"),
-                 toImage(scatter::plotGrass(w, sc.grass, scene.scatter.grassCellM, defs, coast.sea,
-                                            "grass: jittered grid, roulette wheel")));
+                 toImage(scatter::plotGrass(w, sc.grass, scene.scatter.grassCellM, defs,
+                                            coast.wet(), "grass: jittered grid, roulette wheel")));
   io::writeImage(bundle.path("scatter_collision.png"),
-                 toImage(scatter::plotPlants(w, sc.collisionOnly, defs, coast.sea,
+                 toImage(scatter::plotPlants(w, sc.collisionOnly, defs, coast.wet(),
                                              "high cover: random placement with collisions")));
   io::writeImage(
       bundle.path("scatter_survival.png"),
-      toImage(scatter::plotPlants(w, sc.plants, defs, coast.sea,
+      toImage(scatter::plotPlants(w, sc.plants, defs, coast.wet(),
                                   scene.scatter.survival ? "high cover: survival simulation"
                                                          : "high cover (survival off)")));
 }
@@ -362,6 +362,18 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
   writes.run([path = bundle.path("sea_mask.tif"), &coast, &geo, o] {
     geo::writeGeoTiff(path, {&coast.sea}, geo.frame, o);
   });
+  // Every water cell: the sea, and each lake by number (report.json water.lakes).
+  geo::GeoTiffOptions wm;
+  wm.description = "Macchia water: 0 land, 1 sea, k + 1 lake k (report.json water.lakes)";
+  writes.run([path = bundle.path("water_mask.tif"), &coast, &geo, wm] {
+    geo::Grid<std::uint16_t> water(coast.sea.spec(), 0);
+    for (std::size_t i = 0; i < water.values().size(); ++i)
+      water.values()[i] = coast.sea.values()[i] ? 1
+                          : coast.lakeIds.empty() || !coast.lakeIds.values()[i]
+                              ? 0
+                              : std::uint16_t(coast.lakeIds.values()[i] + 1);
+    geo::writeGeoTiff(path, {&water}, geo.frame, wm);
+  });
   geo::GeoTiffOptions d;
   d.description = "Macchia distance to the shoreline, metres: > 0 on land, < 0 at sea";
   writes.run([path = bundle.path("shore_distance.tif"), &coast, &geo, d] {
@@ -397,6 +409,25 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
     }
     line.properties = {{"kind", std::string("coastline")}, {"length_km", coast.coastLengthM / 1e3}};
     if (!line.parts.empty()) features.push_back(std::move(line));
+    // Each lake's water, at its level.
+    for (std::size_t k = 0; k < coast.lakes.size(); ++k) {
+      const classify::LakeShore& l = coast.lakes[k];
+      for (const geo::RegionPolygon& p : l.water) {
+        geo::Feature f;
+        f.kind = geo::Feature::Kind::Polygon;
+        f.parts.push_back(p.outer.points);
+        for (const geo::Ring& h : p.holes)
+          f.parts.push_back(h.points);
+        f.properties = {{"kind", std::string("water")},
+                        {"water", std::string("lake")},
+                        {"lake", std::int64_t(k + 1)},
+                        {"level_m", l.levelM},
+                        {"area_km2", l.areaM2 / 1e6}};
+        if (k < geo.lakes.lakes.size())
+          f.properties.push_back({"source", geo.lakes.lakes[k].source});
+        features.push_back(std::move(f));
+      }
+    }
     geo::writeGeoJson(path, features, geo.frame, "coast");
   });
 }

@@ -130,6 +130,25 @@ nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& co
           {"sea_fraction", r9(coast.seaFraction)}};
 }
 
+nlohmann::ordered_json waterReport(const Georeferenced& geo, const classify::Coast& coast) {
+  nlohmann::ordered_json items = nlohmann::ordered_json::array();
+  double area = 0;
+  for (std::size_t k = 0; k < geo.lakes.lakes.size(); ++k) {
+    const Lake& l = geo.lakes.lakes[k];
+    const double areaKm2 = k < coast.lakes.size() ? coast.lakes[k].areaM2 / 1e6 : l.areaKm2;
+    area += areaKm2;
+    items.push_back({{"id", k + 1},
+                     {"level_m", r3(l.levelM)},
+                     {"area_km2", r6(areaKm2)},
+                     {"cells", l.cells},
+                     {"lon", r6(l.centre.lon)},
+                     {"lat", r6(l.centre.lat)},
+                     {"source", l.source}});
+  }
+  return {
+      {"lakes", {{"count", items.size()}, {"area_km2", r6(area)}, {"items", std::move(items)}}}};
+}
+
 nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
   nlohmann::ordered_json j;
   j["cell_m"] = t.splat.grid.cellM;

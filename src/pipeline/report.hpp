@@ -25,6 +25,8 @@ nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
                                       const classify::ClassSet& classes);
 // "coast": sea_level_m, coast_height_m, rings, length_m, land_area_km2, sea_fraction.
 nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
+// Inland water: the lakes, their levels and areas (docs/report.md water).
+nlohmann::ordered_json waterReport(const Georeferenced& geo, const classify::Coast& coast);
 // The sun of the scene's moment at the grid's centre ("source": "default" when
 // the scene names no moment: the renderer's fixed sun).
 nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo);

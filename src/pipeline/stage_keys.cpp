@@ -18,7 +18,7 @@ using cache::Hasher;
 
 // Bump when the cached format changes. Algorithm changes need no bump: every
 // key chains from the georeference key, which holds codeHash().
-constexpr std::uint64_t kFormat = 9;
+constexpr std::uint64_t kFormat = 10;
 
 template <class T> struct IsOptional : std::false_type {};
 template <class T> struct IsOptional<std::optional<T>> : std::true_type {};

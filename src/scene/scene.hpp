@@ -98,6 +98,12 @@ struct DemOptions {
   double waterShare = 0.5;    // copy of sea.water_share
   bool fuseImage = true;      // copy of sea.fuse_image: the coast follows the image's water edge
   double minAreaM2 = 20000.0; // copy of sea.min_area_m2: smaller image islets are not raised
+  // [water]: inland water at its own level (stages/lakes.hpp).
+  bool lakes = true;
+  double lakeMinAreaM2 =
+      1e6;                // a DEM flat; integer DEMs make plateaus of up to ~1 km² on level land
+  bool imageLakes = true; // the image's water on flat ground is a lake too
+  double imageLakeMinAreaM2 = 50000.0;
 };
 
 // [[classes]], [classify].

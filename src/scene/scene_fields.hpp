@@ -191,6 +191,10 @@ template <class V> void fields(V& v, DemOptions& d) {
   v.copy("sea.water_share", d.waterShare);
   v.copy("sea.fuse_image", d.fuseImage);
   v.copy("sea.min_area_m2", d.minAreaM2);
+  v.leaf("water.lakes", d.lakes);
+  v.leaf("water.lake_min_area_m2", d.lakeMinAreaM2);
+  v.leaf("water.image_lakes", d.imageLakes);
+  v.leaf("water.image_lake_min_area_m2", d.imageLakeMinAreaM2);
 }
 
 // ---- Classes ------------------------------------------------------------------

@@ -254,6 +254,17 @@ void readSea(TomlTable& t, Scene& s) {
   t.finish();
 }
 
+void readWater(TomlTable& t, Scene& s) {
+  auto& d = s.dem;
+  d.lakes = t.boolean("lakes", d.lakes);
+  d.lakeMinAreaM2 = t.number("lake_min_area_m2", d.lakeMinAreaM2);
+  t.requireRange("lake_min_area_m2", d.lakeMinAreaM2, 0.0, 1e12);
+  d.imageLakes = t.boolean("image_lakes", d.imageLakes);
+  d.imageLakeMinAreaM2 = t.number("image_lake_min_area_m2", d.imageLakeMinAreaM2);
+  t.requireRange("image_lake_min_area_m2", d.imageLakeMinAreaM2, 0.0, 1e12);
+  t.finish();
+}
+
 void readRasters(TomlTable& top, Scene& s) {
   for (TomlTable& t : top.tables("rasters")) {
     CustomRaster r;
@@ -642,6 +653,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
                      "rules (the Mediterranean set in "
                      "data_samples/haifa_carmel/scene.toml is a start)");
   if (auto t = top.optTable("sea")) readSea(*t, s);
+  if (auto t = top.optTable("water")) readWater(*t, s);
 
   readRasters(top, s);
   readTexturing(top, s);

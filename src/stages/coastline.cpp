@@ -12,8 +12,14 @@ classify::Coast reconstructCoastline(const CoastOptions& options, const Georefer
       w.isWater.push_back(c.cover == classify::Cover::Water);
     water = w;
   }
+  classify::LakeCells lakes;
+  if (!geo.lakes.ids.empty()) {
+    lakes.ids = &geo.lakes.ids;
+    for (const Lake& l : geo.lakes.lakes)
+      lakes.levelsM.push_back(l.levelM);
+  }
   return classify::reconstructCoast(geo.elevationM, water, options,
-                                    geo.demSea.empty() ? nullptr : &geo.demSea);
+                                    geo.demSea.empty() ? nullptr : &geo.demSea, lakes);
 }
 
 } // namespace macchia

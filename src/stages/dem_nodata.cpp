@@ -4,6 +4,7 @@
 #include "geo/warp.hpp"
 #include "stages/coast_fusion.hpp"
 #include "stages/dem_holes.hpp"
+#include "stages/lakes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -173,6 +174,8 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
     const CoastFusion f = fuseImageCoast(o, geo, *classes);
     d.fusedRaised = f.raised, d.fusedLowered = f.lowered, d.fusedEdge = f.edge;
   }
+  geo.lakes = findLakes(z, geo.demSea, o, classes, geo.frame);
+  carveLakeBeds(z, geo.lakes);
   d.minM = std::numeric_limits<double>::max();
   d.maxM = std::numeric_limits<double>::lowest();
   for (float v : z.values()) {

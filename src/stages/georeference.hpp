@@ -7,6 +7,7 @@
 #include "geo/terrain_params.hpp"
 #include "scene/scene.hpp"
 #include "stages/hole_verdict.hpp"
+#include "stages/lake.hpp"
 
 #include <cstddef>
 #include <map>
@@ -50,6 +51,7 @@ struct Georeferenced {
   geo::Grid<float> elevationM;
   geo::Grid<std::uint8_t> demCells; // DemCell per DEM grid cell
   geo::Grid<std::uint8_t> demSea;   // after resolveDem: 1 where a hole became sea
+  Lakes lakes;                      // after resolveDem: inland water at its own level
   geo::TerrainParams terrain;       // after resolveDem
   std::optional<ImageLayer> image;
   DemSummary dem;

@@ -32,6 +32,15 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
         for (const geo::LocalXY& q : h.points)
           forced.push_back({q.x, q.y, options.seaLevelM});
     }
+    // Each lake's shore, at its level.
+    for (const classify::LakeShore& l : coast.lakes)
+      for (const geo::RegionPolygon& p : l.water) {
+        for (const geo::LocalXY& q : p.outer.points)
+          forced.push_back({q.x, q.y, l.levelM});
+        for (const geo::Ring& h : p.holes)
+          for (const geo::LocalXY& q : h.points)
+            forced.push_back({q.x, q.y, l.levelM});
+      }
     // A coast run can repeat its first point at the end.
     std::sort(forced.begin(), forced.end(),
               [](const auto& a, const auto& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });

@@ -91,7 +91,7 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   std::vector<scatter::WeightGrid> w = speciesWeights(options, geo, classes, coast);
   scatter::CoverField field;
   field.extent = geo.elevationM.spec();
-  field.sea = &coast.sea;
+  field.sea = &coast.wet(); // nothing grows in the sea or a lake
   const geo::DemSurface surface(geo.elevationM, options.seaLevelM, &coast.distanceToShoreM);
   field.surface = &surface;
   for (const auto& g : w)

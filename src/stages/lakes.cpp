@@ -1,0 +1,209 @@
+#include "stages/lakes.hpp"
+
+#include "classify/coast.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace macchia {
+
+namespace {
+
+constexpr int kDc[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+constexpr int kDr[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+
+// One height to the centimetre: an aerial DEM's water (after bilinear
+// resampling, a flat stays exact inside).
+constexpr float kFlatM = 0.01f;
+// A basin: this share of the cells around the flat stand higher.
+constexpr double kBasinShare = 0.85;
+// The sea's surface: flats this close under sea_level_m (or below it and
+// touching the scene edge) belong to the sea rule.
+constexpr double kSurfaceM = 1.0;
+// Image lakes lie on flat ground: their median slope at most this.
+constexpr double kImageLakeSlopeDeg = 3.0;
+
+struct Candidate {
+  std::vector<std::size_t> cells;
+  double levelM = 0.0;
+  std::string source;
+};
+
+bool debugLakes() {
+  static const bool on = std::getenv("MACCHIA_DEBUG_LAKES") != nullptr;
+  return on;
+}
+
+} // namespace
+
+Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea,
+                const DemOptions& o, const std::optional<Classification>& classes,
+                const geo::LocalFrame& frame) {
+  Lakes out;
+  if (!o.lakes) return out;
+  const geo::GridSpec& g = z.spec();
+  const int w = g.width, h = g.height;
+  const double cellAreaM2 = g.cellM * g.cellM;
+  auto cellsOf = [&](double m2) {
+    return std::max<std::size_t>(4, std::size_t(std::ceil(m2 / cellAreaM2)));
+  };
+  const std::size_t minCells = cellsOf(o.lakeMinAreaM2);
+  auto isSea = [&](std::size_t i) { return !demSea.empty() && demSea.values()[i] != 0; };
+  auto onEdge = [&](int c, int r) { return c == 0 || r == 0 || c == w - 1 || r == h - 1; };
+
+  std::vector<Candidate> found;
+  // 0 unseen, 1 seen, 2 in the flat being measured.
+  std::vector<std::uint8_t> mark(g.cells(), 0);
+  std::vector<std::size_t> stack, flat;
+  for (std::size_t seed = 0; seed < g.cells(); ++seed) {
+    if (mark[seed] || isSea(seed)) continue;
+    const float level = z.values()[seed];
+    flat.clear();
+    stack.assign(1, seed);
+    mark[seed] = 2;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      flat.push_back(i);
+      const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
+      for (int k = 0; k < 8; ++k) {
+        const int cc = c + kDc[k], rr = r + kDr[k];
+        if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
+        const std::size_t j = std::size_t(rr) * std::size_t(w) + std::size_t(cc);
+        if (mark[j] || isSea(j) || std::abs(z.values()[j] - level) > kFlatM) continue;
+        mark[j] = 2;
+        stack.push_back(j);
+      }
+    }
+    bool keep = false;
+    if (flat.size() >= minCells) {
+      std::size_t rim = 0, higher = 0;
+      std::vector<float> excess;
+      bool edge = false;
+      for (const std::size_t i : flat) {
+        const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
+        edge = edge || onEdge(c, r);
+        for (int k = 0; k < 8; ++k) {
+          const int cc = c + kDc[k], rr = r + kDr[k];
+          if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
+          const std::size_t j = std::size_t(rr) * std::size_t(w) + std::size_t(cc);
+          if (mark[j] == 2) continue;
+          ++rim;
+          higher += !isSea(j) && z.values()[j] > level + kFlatM;
+          excess.push_back(z.values()[j] - level);
+        }
+      }
+      const double basin = rim ? double(higher) / double(rim) : 0.0;
+      const bool seaSurface = level <= o.seaLevelM && (edge || level > o.seaLevelM - kSurfaceM);
+      const bool lowEdge = edge && level <= o.seaLevelM + o.coastHeightM;
+      keep = basin >= kBasinShare && !seaSurface && !lowEdge;
+      if (debugLakes()) {
+        std::sort(excess.begin(), excess.end());
+        std::fprintf(stderr,
+                     "lakes: flat %zu cells at %.2f m, basin %.3f, edge %d, rim excess p25 %.2f "
+                     "p50 %.2f p75 %.2f -> %s\n",
+                     flat.size(), double(level), basin, int(edge), excess[excess.size() / 4],
+                     excess[excess.size() / 2], excess[3 * excess.size() / 4],
+                     keep ? "lake" : "no");
+      }
+    }
+    for (const std::size_t i : flat)
+      mark[i] = 1;
+    if (keep) found.push_back({flat, double(level), "dem"});
+  }
+
+  // The image's water on flat ground, well above the sea (lower water is the
+  // sea rule's), where the DEM wrote no flat.
+  if (classes && o.imageLakes) {
+    std::vector<bool> isWater;
+    for (const auto& k : classes->classes.classes)
+      isWater.push_back(k.cover == classify::Cover::Water);
+    std::vector<std::uint8_t> wet(g.cells(), 0);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        const std::size_t i = std::size_t(r) * std::size_t(w) + std::size_t(c);
+        const std::uint8_t k = classify::classAtCell(classes->classMap, g, c, r);
+        wet[i] = k != classify::kNoClass && k < isWater.size() && isWater[k] && !isSea(i);
+      }
+    for (const Candidate& f : found)
+      for (const std::size_t i : f.cells)
+        wet[i] = 0;
+    std::fill(mark.begin(), mark.end(), 0);
+    for (std::size_t seed = 0; seed < g.cells(); ++seed) {
+      if (!wet[seed] || mark[seed]) continue;
+      flat.clear();
+      stack.assign(1, seed);
+      mark[seed] = 1;
+      while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        flat.push_back(i);
+        const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
+        for (int k = 0; k < 8; ++k) {
+          const int cc = c + kDc[k], rr = r + kDr[k];
+          if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
+          const std::size_t j = std::size_t(rr) * std::size_t(w) + std::size_t(cc);
+          if (mark[j] || !wet[j]) continue;
+          mark[j] = 1;
+          stack.push_back(j);
+        }
+      }
+      if (flat.size() < cellsOf(o.imageLakeMinAreaM2)) continue;
+      std::vector<float> heights, slopes;
+      bool edge = false;
+      for (const std::size_t i : flat) {
+        const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
+        edge = edge || onEdge(c, r);
+        heights.push_back(z.values()[i]);
+        const double gx = (z.clamped(c + 1, r) - z.clamped(c - 1, r)) / (2 * g.cellM);
+        const double gy = (z.clamped(c, r + 1) - z.clamped(c, r - 1)) / (2 * g.cellM);
+        slopes.push_back(float(std::atan(std::hypot(gx, gy)) * 180.0 / M_PI));
+      }
+      auto median = [](std::vector<float>& v) {
+        std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+        return double(v[v.size() / 2]);
+      };
+      const double level = median(heights), slope = median(slopes);
+      const bool keep = slope <= kImageLakeSlopeDeg && level > o.seaLevelM + o.coastHeightM;
+      if (debugLakes())
+        std::fprintf(stderr, "lakes: image water %zu cells at %.2f m, slope %.1f, edge %d -> %s\n",
+                     flat.size(), level, slope, int(edge), keep ? "lake" : "no");
+      if (keep) found.push_back({flat, level, "image"});
+    }
+  }
+
+  if (found.empty()) return out;
+  std::stable_sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+    return a.cells.size() > b.cells.size();
+  });
+  if (found.size() > kMaxLakes) found.resize(kMaxLakes);
+  out.ids = geo::Grid<std::uint16_t>(g, 0);
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    const Candidate& f = found[k];
+    Lake l;
+    l.levelM = f.levelM;
+    l.cells = f.cells.size();
+    l.areaKm2 = double(l.cells) * cellAreaM2 / 1e6;
+    l.source = f.source;
+    double sc = 0, sr = 0;
+    for (const std::size_t i : f.cells) {
+      out.ids.values()[i] = std::uint16_t(k + 1);
+      sc += double(i % std::size_t(w)), sr += double(i / std::size_t(w));
+    }
+    l.centre = frame.toLonLat(g.centreX(int(std::lround(sc / double(l.cells)))),
+                              g.centreY(int(std::lround(sr / double(l.cells)))));
+    out.lakes.push_back(l);
+  }
+  return out;
+}
+
+void carveLakeBeds(geo::Grid<float>& z, const Lakes& lakes) {
+  if (lakes.ids.empty()) return;
+  for (std::size_t i = 0; i < z.values().size(); ++i)
+    if (const std::uint16_t id = lakes.ids.values()[i])
+      z.values()[i] = std::min(z.values()[i], float(lakes.lakes[id - 1u].levelM - kLakeBedDepthM));
+}
+
+} // namespace macchia
