@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 namespace macchia::classify {
@@ -99,6 +100,52 @@ cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>
     for (int c = 0; c < w; ++c)
       sea.at<std::uint8_t>(r, c) = isSea[labels.at<int>(r, c)];
   return sea;
+}
+
+// Near the shore (within kExactCells) the signed distance is to the traced
+// shoreline itself, not to the cells of the other side: the water's edge the
+// renderer draws (this grid's bilinear zero) then follows the sub-pixel coast
+// instead of the cells' staircase. The sign stays the sea mask's. Segments
+// along the scene edge are no shore.
+constexpr int kExactCells = 3;
+
+void exactShoreDistance(const std::vector<geo::RegionPolygon>& land, const cv::Mat& sea,
+                        geo::Grid<float>& dist) {
+  const geo::GridSpec& g = dist.spec();
+  const int w = g.width, h = g.height;
+  std::vector<float> best(g.cells(), std::numeric_limits<float>::infinity());
+  const double reach = kExactCells * g.cellM;
+  auto segment = [&](const geo::LocalXY& a, const geo::LocalXY& b) {
+    if (geo::onGridEdge(g, a, b)) return;
+    const int c0 = std::max(0, int(std::floor(g.colOf(std::min(a.x, b.x) - reach)))),
+              c1 = std::min(w - 1, int(std::ceil(g.colOf(std::max(a.x, b.x) + reach))));
+    const int r0 = std::max(0, int(std::floor(g.rowOf(std::max(a.y, b.y) + reach)))),
+              r1 = std::min(h - 1, int(std::ceil(g.rowOf(std::min(a.y, b.y) - reach))));
+    const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+    for (int r = r0; r <= r1; ++r)
+      for (int c = c0; c <= c1; ++c) {
+        const double px = g.centreX(c) - a.x, py = g.centreY(r) - a.y;
+        const double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
+        const float d = float(std::hypot(px - t * dx, py - t * dy));
+        float& m = best[std::size_t(r) * std::size_t(w) + std::size_t(c)];
+        m = std::min(m, d);
+      }
+  };
+  auto ring = [&](const geo::Ring& ring) {
+    const std::size_t n = ring.points.size();
+    for (std::size_t i = 0; i < n; ++i)
+      segment(ring.points[i], ring.points[(i + 1) % n]);
+  };
+  for (const geo::RegionPolygon& p : land) {
+    ring(p.outer);
+    for (const geo::Ring& hole : p.holes)
+      ring(hole);
+  }
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const float d = best[std::size_t(r) * std::size_t(w) + std::size_t(c)];
+      if (d <= reach) dist(c, r) = sea.at<std::uint8_t>(r, c) ? -d : d;
+    }
 }
 
 // Each lake's shore: the level of its water on the DEM, lake cells kept just
@@ -212,6 +259,7 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
       field(c, r) = sea.at<std::uint8_t>(r, c) ? std::min(f, -eps) : std::max(f, eps);
     }
   out.land = geo::regionsAtOrAbove(field, 0.0);
+  exactShoreDistance(out.land, sea, out.distanceToShoreM);
   for (const geo::RegionPolygon& p : out.land) {
     out.landAreaM2 += p.outer.areaM2();
     out.rings += 1 + p.holes.size();

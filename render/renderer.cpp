@@ -628,6 +628,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
               float(g.heightM()));
   glUniform1i(uniform(sp, "uShore"), 3);
   glUniform1i(uniform(sp, "uLake"), 0);
+  glUniform1i(uniform(sp, "uMarkWater"), markWater ? 1 : 0);
   glBindVertexArray(gpu_->seaVao.id());
   glDrawArrays(GL_TRIANGLE_FAN, 0, 4);
   // The lakes: the same water, still, each at its level over its own cells.

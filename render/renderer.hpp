@@ -76,7 +76,10 @@ public:
   FrameStats draw(const CameraPose& camera, int width, int height, bool complete = false);
   // The LOD each tile would take (-1: culled), for tests and stats.
   std::vector<int> chooseLods(const CameraPose& camera, int width, int height) const;
-  double pixelError = 1.5;
+  double pixelError = 1.5; // 0: every tile at LOD 0
+  // Water (the sea's and the lakes' passes) is drawn with alpha 0 and all else
+  // with alpha 1: the frame's alpha is the water pass's own mask (tests).
+  bool markWater = false;
   CoverSettings* coverSettings(); // null without cover
   // The GPU time of the last drawn frame; `wait` blocks until it is known.
   double gpuFrameMs(bool wait = false);

@@ -148,7 +148,8 @@ macchia_add_test(mesh_tests FIXTURE sample
 macchia_add_test(render_tests FIXTURE sample
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
           render/region_pager_test.cpp render/nadir_colour_test.cpp render/shadow_test.cpp
-  LIBS macchia::app ${OpenCV_LIBS}
+          render/water_render_test.cpp
+  LIBS macchia::app ${OpenCV_LIBS} GDAL::GDAL
   LABELS gl)
 
 macchia_add_test(viewer_tests FIXTURE sample

@@ -1,7 +1,8 @@
 in vec3 vWorld;
 uniform sampler2D uShore;   // signed distance to the shore over the grid
 uniform vec4 uGridRect;     // xMin, yMax, width, height (metres)
-uniform int uLake;          // 1: a lake's surface (its mesh is its extent): still water, no foam
+uniform int uLake;
+uniform int uMarkWater;     // 1: alpha 0 where water is drawn (the water pass's own mask, for tests)          // 1: a lake's surface (its mesh is its extent): still water, no foam
 out vec4 oColour;
 
 float hash(vec2 p) { return fract(sin(dot(p, vec2(127.1, 311.7))) * 43758.5453); }
@@ -16,7 +17,7 @@ void main() {
   bool inside = all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
   float shore = inside ? texture(uShore, uv).r : -1e4; // beyond the grid: open sea
   if (uLake == 1) shore = -60.0;                       // shallow, fresh water
-  else if (shore > 1.0) discard;                       // land (low ground is not sea)
+  else if (shore > 0.0) discard;                       // land (low ground is not sea)
   float depth = clamp(-shore / 500.0, 0.0, 1.0);
   vec3 shallow = vec3(0.05, 0.36, 0.42), deep = vec3(0.008, 0.06, 0.17);
   vec3 water = mix(shallow, deep, sqrt(depth));
@@ -34,5 +35,5 @@ void main() {
   float band = uLake == 1 ? 0.0 : 1.0 - smoothstep(0.0, 16.0, -shore);
   float foam = band * smoothstep(0.35, 0.75, noise(w * 0.35) * 0.6 + noise(w * 1.3) * 0.4 + 0.25 * band);
   colour = mix(colour, vec3(0.92, 0.94, 0.93), foam * 0.85);
-  oColour = vec4(toneMap(applyHaze(colour, vWorld)), 1.0);
+  oColour = vec4(toneMap(applyHaze(colour, vWorld)), uMarkWater == 1 ? 0.0 : 1.0);
 }

@@ -8,7 +8,9 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
+#include <stdexcept>
 #include <tbb/parallel_for.h>
 
 namespace macchia::mesh {
@@ -26,11 +28,30 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using DT = CGAL::Delaunay_triangulation_2<K, Tds>;
 using Point = K::Point_2;
 
+// The surface standing above a sample's ceiling: an error beyond any LOD's bound.
+constexpr float kNoCeiling = std::numeric_limits<float>::infinity();
+constexpr double kOverCeiling = 1e7;
+constexpr double kCeilingTolM = 1e-4;
+
 // Heights on the sample lattice (u = column, v = row, both continuous).
 struct Lattice {
   const geo::Grid<float>& g;
   int w, h;
+  const geo::Grid<float>* ceiling = nullptr; // MeshSettings::ceilingM, NaN made +inf
   float at(int u, int v) const { return g(u, v); }
+  float ceilingAt(int u, int v) const { return ceiling ? (*ceiling)(u, v) : kNoCeiling; }
+  // At a point between samples (a tile border's): the lowest ceiling of the
+  // samples round it, but never under the point's own height.
+  double ceilingNear(double u, double v) const {
+    if (!ceiling) return kNoCeiling;
+    const int u0 = std::clamp(int(std::floor(u)), 0, w - 1),
+              u1 = std::clamp(int(std::ceil(u)), 0, w - 1);
+    const int v0 = std::clamp(int(std::floor(v)), 0, h - 1),
+              v1 = std::clamp(int(std::ceil(v)), 0, h - 1);
+    const double c =
+        std::min({ceilingAt(u0, v0), ceilingAt(u1, v0), ceilingAt(u0, v1), ceilingAt(u1, v1)});
+    return std::max(c, height(u, v));
+  }
   // Bilinear with the border extended outwards (points beyond the outer samples).
   double height(double u, double v) const {
     u = std::clamp(u, 0.0, double(w - 1));
@@ -50,8 +71,8 @@ struct Pt {
 
 // Douglas-Peucker on a polyline parameterised by `t` (u or v along a border),
 // keeping `keep` points; vertical error only.
-void simplify(const std::vector<Pt>& pts, const std::vector<char>& keep, double bound, bool alongU,
-              std::vector<Pt>& out) {
+void simplify(const std::vector<Pt>& pts, const std::vector<char>& keep,
+              const std::vector<double>& ceiling, double bound, bool alongU, std::vector<Pt>& out) {
   std::vector<char> take(pts.size(), 0);
   take.front() = take.back() = 1;
   for (std::size_t i = 0; i < pts.size(); ++i)
@@ -69,7 +90,8 @@ void simplify(const std::vector<Pt>& pts, const std::vector<char>& keep, double 
     for (std::size_t i = a + 1; i < b; ++i) {
       const double t = alongU ? pts[i].u : pts[i].v;
       const double z = pts[a].z + (pts[b].z - pts[a].z) * (t - ta) / (tb - ta);
-      const double e = std::abs(pts[i].z - z);
+      const double e =
+          z > ceiling[i] + kCeilingTolM ? kOverCeiling + z - ceiling[i] : std::abs(pts[i].z - z);
       if (e > worst) worst = e, at = i;
     }
     if (at) {
@@ -158,6 +180,18 @@ ScanResult scanTriangle(const Lattice& L, const Window& win, const Pt& a, const 
     if (u1 < u0) continue;
     const float* row = L.g.row(v);
     const double z0 = A * u0 + B * v + C;
+    if (!kStats && L.ceiling) {
+      const float* top = L.ceiling->row(v);
+      for (int u = u0; u <= u1; ++u) {
+        const double p = z0 + A * (u - u0);
+        // (A sample already a vertex meets its ceiling: the tolerance keeps
+        // the plane's rounding from picking it again.)
+        const double e =
+            p > top[u] + kCeilingTolM ? kOverCeiling + p - top[u] : std::abs(double(row[u]) - p);
+        if (e > r.maxError) r.maxError = e, r.u = u, r.v = v;
+      }
+      continue;
+    }
     if constexpr (kStats) {
       for (int u = u0; u <= u1; ++u) {
         const double e = std::abs(double(row[u]) - (z0 + A * (u - u0)));
@@ -296,7 +330,19 @@ std::size_t TerrainMesh::vertices(int lod) const {
 TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings& s,
                              const std::vector<ForcedPoint>& forced) {
   const geo::GridSpec& g = heights.spec();
-  const Lattice L{heights, g.width, g.height};
+  // Ceilings with NaN read as no limit, so the scans compare plainly.
+  geo::Grid<float> ceiling;
+  if (s.ceilingM) {
+    if (!(s.ceilingM->spec() == g))
+      throw std::logic_error("buildTerrainMesh: ceiling grid differs");
+    ceiling = *s.ceilingM;
+    // Never under the sample itself: once inserted, a sample is within its ceiling.
+    for (std::size_t i = 0; i < ceiling.values().size(); ++i) {
+      float& c = ceiling.values()[i];
+      c = std::isnan(c) ? kNoCeiling : std::max(c, heights.values()[i]);
+    }
+  }
+  const Lattice L{heights, g.width, g.height, s.ceilingM ? &ceiling : nullptr};
   const double U0 = s.pixelIsArea ? -0.5 : 0.0, U1 = s.pixelIsArea ? g.width - 0.5 : g.width - 1.0;
   const double V0 = s.pixelIsArea ? -0.5 : 0.0,
                V1 = s.pixelIsArea ? g.height - 0.5 : g.height - 1.0;
@@ -319,9 +365,11 @@ TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings
   auto border = [&](bool vertical, double fixed, double a, double b) {
     std::vector<Pt> pts;
     std::vector<char> keep;
+    std::vector<double> ceiling;
     auto add = [&](double t, double z, bool k) {
       pts.push_back(vertical ? Pt{fixed, t, z} : Pt{t, fixed, z});
       keep.push_back(k ? 1 : 0);
+      ceiling.push_back(std::max(z, vertical ? L.ceilingNear(fixed, t) : L.ceilingNear(t, fixed)));
     };
     auto h = [&](double t) { return vertical ? L.height(fixed, t) : L.height(t, fixed); };
     std::vector<std::pair<double, double>> extra; // forced points on this border
@@ -342,7 +390,7 @@ TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings
       add(extra[e].first, extra[e].second, true), ++e;
     add(b, h(b), true);
     std::vector<Pt> out;
-    simplify(pts, keep, s.errorBoundM, !vertical, out);
+    simplify(pts, keep, ceiling, s.errorBoundM, !vertical, out);
     return out;
   };
   // vert[i][j]: the vertical line u = uAt(i) between rows j and j+1; horiz[j][i] likewise.

@@ -18,6 +18,11 @@ struct MeshSettings {
   // the whole grid extent (half a cell beyond the outer samples, heights
   // clamped); plain heightmaps mesh from the first to the last sample.
   bool pixelIsArea = true;
+  // Per sample of the heightmap (same grid), the highest the surface of any
+  // LOD may stand there: just under the water's surface on water, +inf (or
+  // NaN) on land. Coarse LODs then keep thin land or drop it under the water,
+  // never span a triangle over water from one breakwater to the next.
+  const geo::Grid<float>* ceilingM = nullptr;
 };
 
 // Greedy insertion (Garland & Heckbert): per tile, start from the tile's
@@ -26,8 +31,9 @@ struct MeshSettings {
 // triangulation by CGAL. Tiles share their border vertices (each tile border is
 // simplified once, at LOD 0's bound, and used by every LOD of both tiles), so
 // any mix of neighbour LODs is crack-free. LODs are snapshots of the same
-// insertion sequence as its error falls below each level's bound. Tiles run in
-// parallel.
+// insertion sequence as its error falls below each level's bound. A sample
+// the surface covers above its ceiling counts as an error beyond every bound,
+// so it is inserted before the coarsest snapshot. Tiles run in parallel.
 TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings& settings,
                              const std::vector<ForcedPoint>& forced = {});
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace macchia {
 
@@ -50,6 +51,21 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
                              }),
                  forced.end());
   }
+  // Water samples: every LOD stays under the water there (kWaterClearanceM),
+  // so that far away a port's basins never turn to land.
+  geo::Grid<float> ceiling(geo.elevationM.spec(), std::numeric_limits<float>::infinity());
+  bool anyWater = false;
+  for (std::size_t i = 0; i < ceiling.values().size(); ++i) {
+    double level = NAN;
+    if (coast.sea.values()[i])
+      level = options.seaLevelM;
+    else if (!coast.lakeIds.empty() && coast.lakeIds.values()[i])
+      level = coast.lakes[coast.lakeIds.values()[i] - 1u].levelM;
+    if (std::isnan(level)) continue;
+    ceiling.values()[i] = float(level - kWaterClearanceM);
+    anyWater = true;
+  }
+  if (anyWater) s.ceilingM = &ceiling;
   Meshing out;
   out.mesh = mesh::buildTerrainMesh(geo.elevationM, s, forced);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -20,6 +20,10 @@ struct Meshing {
 std::unique_ptr<geo::MeshSurface> drawnSurface(const Georeferenced& geo, const Meshing& m,
                                                const classify::Coast& coast, double seaLevelM);
 
+// Every LOD of the terrain stays this far under the water's surface over
+// water cells (sea and lakes): thin land is kept or drops under the water.
+constexpr double kWaterClearanceM = 0.1;
+
 Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
                     const classify::Coast& coast);
 
