@@ -209,7 +209,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (classes && scene.town.enabled) {
     const auto start = std::chrono::steady_clock::now();
     town =
-        shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.wet()); });
+        shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast); });
     if (scattered) cleared = clearBuildingsOfCover(*scattered, town.buildings);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace macchia {
 
@@ -66,8 +67,16 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
     anyWater = true;
   }
   if (anyWater) s.ceilingM = &ceiling;
+  // Water cells standing above their water (islets under sea.min_area_m2
+  // merged into the sea) are drawn under it too, not as land afloat.
+  std::optional<geo::Grid<float>> clamped;
+  for (std::size_t i = 0; anyWater && !clamped && i < ceiling.values().size(); ++i)
+    if (geo.elevationM.values()[i] > ceiling.values()[i]) clamped = geo.elevationM;
+  if (clamped)
+    for (std::size_t i = 0; i < ceiling.values().size(); ++i)
+      clamped->values()[i] = std::min(clamped->values()[i], ceiling.values()[i]);
   Meshing out;
-  out.mesh = mesh::buildTerrainMesh(geo.elevationM, s, forced);
+  out.mesh = mesh::buildTerrainMesh(clamped ? *clamped : geo.elevationM, s, forced);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <tbb/parallel_for.h>
 
 namespace macchia {
@@ -27,9 +28,92 @@ Polygon polygonOf(const town::Building& b) {
   return p;
 }
 
+// The distance to the shoreline's segments (not along the scene edge), exact,
+// up to `reach`: segments bucketed on a grid of `reach`-sized squares.
+class ShoreReach {
+public:
+  ShoreReach(const std::vector<geo::RegionPolygon>& land, const geo::GridSpec& g, double reach)
+      : g_(g)
+      , reach_(reach)
+      , bucketM_(std::max(reach, 256.0)) // an island's grid of reach-sized buckets is large
+      , cols_(std::max(1, int(std::ceil(g.widthM() / bucketM_))))
+      , rows_(std::max(1, int(std::ceil(g.heightM() / bucketM_))))
+      , buckets_(std::size_t(cols_) * std::size_t(rows_)) {
+    auto ring = [&](const geo::Ring& r) {
+      for (std::size_t i = 0; i < r.points.size(); ++i) {
+        const geo::LocalXY a = r.points[i], b = r.points[(i + 1) % r.points.size()];
+        if (geo::onGridEdge(g_, a, b)) continue;
+        const std::uint32_t k = std::uint32_t(segments_.size());
+        segments_.push_back({a, b});
+        const int c0 = col(std::min(a.x, b.x)), c1 = col(std::max(a.x, b.x));
+        const int r0 = row(std::max(a.y, b.y)), r1 = row(std::min(a.y, b.y));
+        for (int rr = r0; rr <= r1; ++rr)
+          for (int cc = c0; cc <= c1; ++cc)
+            buckets_[std::size_t(rr) * std::size_t(cols_) + std::size_t(cc)].push_back(k);
+      }
+    };
+    for (const geo::RegionPolygon& p : land) {
+      ring(p.outer);
+      for (const geo::Ring& h : p.holes)
+        ring(h);
+    }
+  }
+  double operator()(double x, double y) const {
+    double best = reach_;
+    const int c = col(x), r = row(y);
+    for (int rr = std::max(0, r - 1); rr <= std::min(rows_ - 1, r + 1); ++rr)
+      for (int cc = std::max(0, c - 1); cc <= std::min(cols_ - 1, c + 1); ++cc)
+        for (const std::uint32_t k :
+             buckets_[std::size_t(rr) * std::size_t(cols_) + std::size_t(cc)]) {
+          const auto& [a, b] = segments_[k];
+          const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+          const double t =
+              l2 > 0 ? std::clamp(((x - a.x) * dx + (y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+          best = std::min(best, std::hypot(x - a.x - t * dx, y - a.y - t * dy));
+        }
+    return best;
+  }
+
+private:
+  int col(double x) const { return std::clamp(int((x - g_.xMinM) / bucketM_), 0, cols_ - 1); }
+  int row(double y) const { return std::clamp(int((g_.yMaxM - y) / bucketM_), 0, rows_ - 1); }
+  geo::GridSpec g_;
+  double reach_, bucketM_;
+  int cols_, rows_;
+  std::vector<std::array<geo::LocalXY, 2>> segments_;
+  std::vector<std::vector<std::uint32_t>> buckets_;
+};
+
+// Whether (x, y) lies on land at least `widthM` wide: some disc of half that
+// width within that distance of it lies on land (the morphological opening of
+// the land by the disc), its centre tried on rings round the point.
+bool onWideLand(const ShoreReach& shore, const geo::Grid<float>& shoreDistanceM, double widthM,
+                double x, double y) {
+  const double radius = 0.5 * widthM;
+  auto centreFits = [&](double cx, double cy) {
+    return geo::sampleBilinear(shoreDistanceM, cx, cy) > 0 && shore(cx, cy) >= radius - 1e-6;
+  };
+  if (centreFits(x, y)) return true;
+  for (int ring = 1; ring <= 4; ++ring) {
+    const double rr = radius * ring / 4.0;
+    const int n = 8 * ring;
+    for (int k = 0; k < n; ++k)
+      if (centreFits(x + rr * std::cos(2 * M_PI * k / n), y + rr * std::sin(2 * M_PI * k / n)))
+        return true;
+  }
+  return false;
+}
+
 // Built land on the class map's grid: a built class on a pixel whose centre
-// is not sea.
-cv::Mat builtMask(const Classification& classes, const geo::Grid<std::uint8_t>& sea) {
+// is not sea (nor, with the coast, on a strip narrower than kMinTownLandWidthM).
+cv::Mat builtMask(const Classification& classes, const geo::Grid<std::uint8_t>& sea,
+                  const classify::Coast* coast) {
+  // The traced coast places each side of a strip to within half a DEM cell
+  // (SRTM's 30 m cells show a 40 m breakwater 65-85 m wide, image-fused): a
+  // strip must measure a cell more to be surely kMinTownLandWidthM wide.
+  const double widthM = kMinTownLandWidthM + (coast ? coast->sea.spec().cellM : 0.0);
+  std::optional<ShoreReach> shore;
+  if (coast) shore.emplace(coast->land, coast->sea.spec(), 0.5 * widthM + 1.0);
   const geo::GridSpec& g = classes.classMap.spec();
   const geo::GridSpec& s = sea.spec();
   cv::Mat m(g.height, g.width, CV_8U, cv::Scalar(0));
@@ -42,6 +126,8 @@ cv::Mat builtMask(const Classification& classes, const geo::Grid<std::uint8_t>& 
       const int sc = int(std::floor(s.colOf(g.centreX(c)) + 0.5)),
                 sr = int(std::floor(s.rowOf(g.centreY(r)) + 0.5));
       if (sc < 0 || sr < 0 || sc >= s.width || sr >= s.height || sea(sc, sr)) continue;
+      if (shore && !onWideLand(*shore, coast->distanceToShoreM, widthM, g.centreX(c), g.centreY(r)))
+        continue;
       m.at<std::uint8_t>(r, c) = 1;
     }
   return m;
@@ -54,12 +140,13 @@ struct Candidate {
 } // namespace
 
 Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
-                const Classification& classes, const geo::Grid<std::uint8_t>& sea) {
+                const Classification& classes, const geo::Grid<std::uint8_t>& sea,
+                const classify::Coast* coast) {
   const auto t0 = std::chrono::steady_clock::now();
   Town out;
   if (!o.enabled || classes.classMap.empty()) return out;
   const geo::GridSpec& g = classes.classMap.spec();
-  const cv::Mat built = builtMask(classes, sea);
+  const cv::Mat built = builtMask(classes, sea, coast);
   const int builtPixels = cv::countNonZero(built);
   out.builtAreaM2 = double(builtPixels) * g.cellM * g.cellM;
   if (builtPixels == 0) return out;

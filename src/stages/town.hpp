@@ -35,9 +35,17 @@ struct Town {
 // (CGAL on the footprints, across district borders). Storeys are drawn from
 // town.storey_weights leaning taller deeper inside the built area (OpenCV's
 // distance transform); roofs tiled by town.tiled_roof_share (more on low
-// houses). Deterministic for the scene's seed; districts run in parallel.
+// houses). Built land on strips narrower than kMinTownLandWidthM (breakwaters,
+// piers, moles: built land in the class map, but no block belongs there) is
+// left empty when `coast` is given: a point is on wide land when a disc of
+// half that width (plus half a DEM cell: the traced shore's own uncertainty on
+// each side) within that distance of it fits on land, measured to the traced
+// shoreline itself. Deterministic for the scene's seed; districts
+// run in parallel.
+constexpr double kMinTownLandWidthM = 60.0;
 Town layOutTown(const TownOptions& options, const geo::Grid<float>& elevationM,
-                const Classification& classes, const geo::Grid<std::uint8_t>& sea);
+                const Classification& classes, const geo::Grid<std::uint8_t>& sea,
+                const classify::Coast* coast = nullptr);
 
 // Sets each building's base (the lowest drawn ground under its footprint) and
 // eaves (its storeys over the highest), on `ground`.

@@ -213,3 +213,49 @@ TEST(Town, outOfRangeKeysAreClearErrors) {
     EXPECT_NE(e.find(key), std::string::npos) << toml << " -> " << e;
   }
 }
+
+// Breakwaters and piers are built land in a class map, but no block belongs
+// there: land narrower than kMinTownLandWidthM (measured to the traced
+// shoreline, a DEM cell's uncertainty added) gets no generated building; a
+// wide pier and the mainland do.
+TEST(Town, noGeneratedBuildingStandsOnABreakwaterOrANarrowPier) {
+  const geo::GridSpec grid{300, 150, 0, 1500, 10};
+  geo::Grid<float> dem(grid, -1.0f);
+  Classification classes;
+  classes.classes.classes = {{"town", classify::Cover::Built, {}, {}, false},
+                             {"water", classify::Cover::Water, {}, {}, false}};
+  classes.classMap = geo::Grid<std::uint8_t>(grid, 1);
+  // The mainland south of y = 600 m; two piers 600 m long running north from
+  // it: 40 m wide at x 500..540 m, 100 m wide at x 1500..1600 m.
+  auto land = [](double x, double y) {
+    return y < 600 || (y < 1200 && ((x >= 500 && x < 540) || (x >= 1500 && x < 1600)));
+  };
+  for (int r = 0; r < grid.height; ++r)
+    for (int c = 0; c < grid.width; ++c)
+      if (land(grid.centreX(c), grid.centreY(r))) {
+        dem(c, r) = 3.0f;
+        classes.classMap(c, r) = 0;
+      }
+  classify::SeaSettings sea;
+  const classify::Coast coast = classify::reconstructCoast(dem, std::nullopt, sea);
+  TownOptions o;
+  o.seed = 3;
+  std::size_t narrow = 0, wide = 0, mainland = 0;
+  auto count = [&](const Town& t) {
+    narrow = wide = mainland = 0;
+    for (const auto& b : t.buildings) {
+      if (b.y < 600)
+        ++mainland;
+      else if (b.x < 1000)
+        ++narrow;
+      else
+        ++wide;
+    }
+  };
+  count(layOutTown(o, dem, classes, coast.sea));
+  EXPECT_GT(narrow, 0u) << "without the coast, the narrow pier is built on (the test's premise)";
+  count(layOutTown(o, dem, classes, coast.sea, &coast));
+  EXPECT_EQ(narrow, 0u);
+  EXPECT_GT(wide, 5u);
+  EXPECT_GT(mainland, 100u);
+}
