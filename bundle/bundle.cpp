@@ -202,15 +202,15 @@ BundleReader::BundleReader(const fs::path& dir)
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
   if (fs::exists(dir / "buildings.bin"))
     b.buildings = town::readBuildingsFile((dir / "buildings.bin").string());
+  b.waterMask = geo::Grid<std::uint16_t>(b.shoreDistanceM.spec(), 0);
   if (fs::is_regular_file(dir / "water_mask.tif") && report.contains("water")) {
-    std::vector<double> levels;
     try {
       for (const auto& l : report["water"].at("lakes").at("items")) {
         const double v = l.at("level_m").get<double>();
         if (!(v >= -12000 && v <= 12000))
           throw InputError("render: " + (dir / "report.json").string() +
                            " water.lakes: level_m -12000..12000 expected");
-        levels.push_back(v);
+        b.lakeLevelsM.push_back(v);
       }
     } catch (const nlohmann::json::exception& e) {
       throw InputError("render: " + (dir / "report.json").string() + " water.lakes: " + e.what());
@@ -219,7 +219,17 @@ BundleReader::BundleReader(const fs::path& dir)
     if (!(mask.spec() == b.elevationM.spec()))
       throw InputError("render: " + (dir / "water_mask.tif").string() +
                        " is not on dem_local.tif's grid");
-    b.lakes = lakeSurfaces(mask, levels);
+    for (std::size_t i = 0; i < mask.values().size(); ++i) {
+      const float v = mask.values()[i];
+      if (!(v >= 0 && v < float(b.lakeLevelsM.size() + 2)))
+        throw InputError("render: " + (dir / "water_mask.tif").string() + " holds " +
+                         std::to_string(v) + ", which report.json water.lakes does not list");
+      b.waterMask.values()[i] = std::uint16_t(v);
+    }
+    b.lakes = lakeSurfaces(b.waterMask, b.lakeLevelsM);
+  } else {
+    for (std::size_t i = 0; i < b.waterMask.values().size(); ++i)
+      b.waterMask.values()[i] = b.shoreDistanceM.values()[i] < 0 ? 1 : 0;
   }
   if (fs::is_regular_file(dir / "sky_view.tif")) {
     const geo::Grid<float> sky = geo::readLocalGeoTiff((dir / "sky_view.tif").string(), b.frame);

@@ -64,7 +64,11 @@ struct SceneBundle {
   io::Image8 colourMap;              // RGB
   geo::Grid<float> elevationM;       // the DEM grid
   geo::Grid<float> shoreDistanceM;   // > 0 on land, < 0 at sea
-  // Inland water (water_mask.tif and report.json water.lakes; none in older bundles).
+  // Water on the DEM grid: 0 land, 1 sea, k + 2 lake k (water_mask.tif; in
+  // older bundles, the sea from the shore distance), each lake's level
+  // (report.json water.lakes) and surface.
+  geo::Grid<std::uint16_t> waterMask;
+  std::vector<double> lakeLevelsM;
   std::vector<WaterSurface> lakes;
   geo::Grid<std::uint8_t> skyView; // sky_view.tif (255 = the whole sky); empty in older bundles
   // Terrain cover, when the scene has species.

@@ -5,7 +5,7 @@
 
 namespace macchia::bundle {
 
-std::vector<WaterSurface> lakeSurfaces(const geo::Grid<float>& mask,
+std::vector<WaterSurface> lakeSurfaces(const geo::Grid<std::uint16_t>& mask,
                                        const std::vector<double>& levelsM) {
   const geo::GridSpec& g = mask.spec();
   std::vector<WaterSurface> out(levelsM.size());
@@ -15,8 +15,8 @@ std::vector<WaterSurface> lakeSurfaces(const geo::Grid<float>& mask,
   const int w = g.width, h = g.height;
   auto lakeAt = [&](int c, int r) -> int {
     if (c < 0 || r < 0 || c >= w || r >= h) return -1;
-    const float v = mask(c, r);
-    return v >= 2 && v < float(levelsM.size() + 2) ? int(v) - 2 : -1;
+    const int v = mask(c, r);
+    return v >= 2 && v < int(levelsM.size()) + 2 ? v - 2 : -1;
   };
   // Lake k covers its own cells and their neighbours (the first lake met wins
   // a cell between two).

@@ -17,7 +17,7 @@ struct WaterSurface {
 // One surface per lake: its cells and a cell round them (so the water meets
 // the terrain rising from the bed), as a quad per run of cells along a row.
 // `waterMask` holds 0 land, 1 sea, k + 1 lake k; `levelsM[k]` lake k's level.
-std::vector<WaterSurface> lakeSurfaces(const geo::Grid<float>& waterMask,
+std::vector<WaterSurface> lakeSurfaces(const geo::Grid<std::uint16_t>& waterMask,
                                        const std::vector<double>& levelsM);
 
 } // namespace macchia::bundle

@@ -110,7 +110,7 @@ void addSkirt(NodeMesh& m, float depthM) {
 } // namespace
 
 NodeMesh nodeMesh(const std::vector<bundle::TileData>& tiles, const TerrainTree& tree, int index,
-                  double& errorM) {
+                  double& errorM, const WaterLevel& waterLevel) {
   const TerrainNode& node = tree.nodes[std::size_t(index)];
   NodeMesh m;
   for (const auto& t : tiles) {
@@ -150,6 +150,15 @@ NodeMesh nodeMesh(const std::vector<bundle::TileData>& tiles, const TerrainTree&
   }
   w.indices.resize(m.indices.size());
   meshopt_remapIndexBuffer(w.indices.data(), m.indices.data(), m.indices.size(), remap.data());
+  std::vector<WaterAt> level;
+  auto underWater = [&](std::size_t v) {
+    return v < level.size() && w.positions[v][2] < level[v].levelM;
+  };
+  if (waterLevel) {
+    level.resize(w.positions.size());
+    for (std::size_t v = 0; v < level.size(); ++v)
+      level[v] = waterLevel(w.positions[v][0], w.positions[v][1]);
+  }
   if (node.simplified) {
     // Twice the level below's error, per level above the coarsest LOD; the
     // error meshoptimizer reports (relative to the mesh's extent) is added
@@ -157,16 +166,62 @@ NodeMesh nodeMesh(const std::vector<bundle::TileData>& tiles, const TerrainTree&
     const double scale =
         meshopt_simplifyScale(&w.positions[0][0], w.positions.size(), sizeof(w.positions[0]));
     const double target = node.errorM - errorM;
-    std::vector<std::uint32_t> out(w.indices.size());
-    float reached = 0;
-    out.resize(meshopt_simplify(out.data(), w.indices.data(), w.indices.size(), &w.positions[0][0],
-                                w.positions.size(), sizeof(w.positions[0]), 0,
-                                float(std::max(0.0, target) / scale), meshopt_SimplifyLockBorder,
-                                &reached));
-    if (!out.empty()) {
-      w.indices = std::move(out);
-      errorM += double(reached) * scale;
+    // The water's triangles and the land's, apart: a vertex on their shared
+    // shore gets a twin for the water's, so that each part's shore is its
+    // border, which the simplification keeps; the twins are welded back after.
+    const std::size_t original = w.positions.size();
+    std::vector<std::uint32_t> land, water;
+    std::vector<std::uint32_t> twin;
+    if (waterLevel) {
+      std::vector<char> wet(original), onLand(original, 0);
+      for (std::size_t v = 0; v < original; ++v)
+        wet[v] = underWater(v);
+      std::vector<char> wetTri(w.indices.size() / 3);
+      for (std::size_t t = 0; t < wetTri.size(); ++t) {
+        wetTri[t] = wet[w.indices[3 * t]] && wet[w.indices[3 * t + 1]] && wet[w.indices[3 * t + 2]];
+        if (!wetTri[t])
+          for (int k = 0; k < 3; ++k)
+            onLand[w.indices[3 * t + std::size_t(k)]] = 1;
+      }
+      std::vector<std::uint32_t> twinOf(original, ~0u);
+      for (std::size_t t = 0; t < wetTri.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+          std::uint32_t i = w.indices[3 * t + std::size_t(k)];
+          if (wetTri[t] && onLand[i]) {
+            if (twinOf[i] == ~0u) {
+              twinOf[i] = std::uint32_t(w.positions.size());
+              twin.push_back(i);
+              w.positions.push_back(w.positions[i]);
+              w.normals.push_back(w.normals[i]);
+              w.uvs.push_back(w.uvs[i]);
+              level.push_back(level[i]);
+            }
+            i = twinOf[i];
+          }
+          (wetTri[t] ? water : land).push_back(i);
+        }
+    } else {
+      land = w.indices;
     }
+    float reached = 0;
+    auto simplify = [&](std::vector<std::uint32_t>& part) {
+      if (part.empty()) return;
+      std::vector<std::uint32_t> out(part.size());
+      float r = 0;
+      out.resize(meshopt_simplify(out.data(), part.data(), part.size(), &w.positions[0][0],
+                                  w.positions.size(), sizeof(w.positions[0]), 0,
+                                  float(std::max(0.0, target) / scale), meshopt_SimplifyLockBorder,
+                                  &r));
+      if (!out.empty()) part = std::move(out);
+      reached = std::max(reached, r);
+    };
+    simplify(land);
+    simplify(water);
+    w.indices = std::move(land);
+    w.indices.insert(w.indices.end(), water.begin(), water.end());
+    for (auto& i : w.indices)
+      if (i >= original) i = twin[i - original]; // the shore's twins welded back
+    errorM += double(reached) * scale;
     // Drop the vertices no triangle uses any more.
     std::vector<unsigned int> keep(w.positions.size());
     const std::size_t n = meshopt_optimizeVertexFetchRemap(keep.data(), w.indices.data(),
@@ -179,11 +234,21 @@ NodeMesh nodeMesh(const std::vector<bundle::TileData>& tiles, const TerrainTree&
       if (keep[v] != ~0u)
         c.positions[keep[v]] = w.positions[v], c.normals[keep[v]] = w.normals[v],
         c.uvs[keep[v]] = w.uvs[v];
+    std::vector<WaterAt> keptLevel(level.empty() ? 0 : n);
+    for (std::size_t v = 0; v < keep.size(); ++v)
+      if (keep[v] != ~0u && !level.empty()) keptLevel[keep[v]] = level[v];
+    level = std::move(keptLevel);
     for (auto& i : w.indices)
       i = keep[i];
     c.indices = std::move(w.indices);
     w = std::move(c);
   }
+  // The bed away from the shore sinks (the shore's own vertices stay, so the
+  // water still meets the land where it does).
+  for (std::size_t v = 0; v < level.size(); ++v)
+    if (underWater(v))
+      w.positions[v][2] = std::min(
+          w.positions[v][2], float(level[v].levelM - std::min(level[v].sinkM, kTileWaterDepthM)));
   addSkirt(w, float(2 * errorM + 1));
   return w;
 }

@@ -10,7 +10,9 @@
 #include "bundle/bundle.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace macchia::tiles {
@@ -43,10 +45,24 @@ struct TerrainTree {
 // is known once its mesh is made). Throws InputError when there are none.
 TerrainTree terrainTree(const std::vector<bundle::TileData>& tiles);
 
+// The water over a point (local x, y): its level (NaN where there is none)
+// and how far its bed may sink there (0 at the shore).
+struct WaterAt {
+  double levelM = NAN, sinkM = 0;
+};
+using WaterLevel = std::function<WaterAt(float x, float y)>;
+
 // The mesh of one node (merged, simplified, skirted), made on demand so that
 // an island's tree never holds every level's meshes at once; `errorM` is set
-// to its error bound.
+// to its error bound. With `waterLevel`, a simplified node keeps what lies
+// under water and what does not apart: the triangles wholly under water and
+// the rest are simplified each with their shared shore locked, so that no
+// coarse triangle spans from one breakwater to the next over the water; and
+// the bed away from the shore sinks (WaterAt::sinkM, up to kTileWaterDepthM
+// under the water), so that a client's depth buffer tells the water's surface
+// (tile_content.hpp) from it even from afar.
+constexpr double kTileWaterDepthM = 5.0;
 NodeMesh nodeMesh(const std::vector<bundle::TileData>& tiles, const TerrainTree& tree, int node,
-                  double& errorM);
+                  double& errorM, const WaterLevel& waterLevel = {});
 
 } // namespace macchia::tiles

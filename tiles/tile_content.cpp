@@ -71,8 +71,71 @@ Box EnuFrame::box() const {
   return b;
 }
 
+NodeWater nodeWater(const bundle::SceneBundle& scene, double x0, double y0, double x1, double y1,
+                    int blockCells) {
+  NodeWater out;
+  const geo::GridSpec& g = scene.waterMask.spec();
+  if (scene.waterMask.empty()) return out;
+  const int b = std::max(1, blockCells);
+  const int c0 = std::max(0, int(std::floor((x0 - g.xMinM) / g.cellM))),
+            c1 = std::min(g.width, int(std::ceil((x1 - g.xMinM) / g.cellM)));
+  const int r0 = std::max(0, int(std::floor((g.yMaxM - y1) / g.cellM))),
+            r1 = std::min(g.height, int(std::ceil((g.yMaxM - y0) / g.cellM)));
+  if (c1 <= c0 || r1 <= r0) return out;
+  const int bw = (c1 - c0 + b - 1) / b, bh = (r1 - r0 + b - 1) / b;
+  // Per block: the water it holds (-1 none, 0 sea, k + 1 lake k), the sea
+  // first; then grown by a block where there is none.
+  std::vector<int> block(std::size_t(bw) * std::size_t(bh), -1);
+  for (int r = r0; r < r1; ++r)
+    for (int c = c0; c < c1; ++c) {
+      const int v = scene.waterMask(c, r);
+      if (v == 0) continue;
+      int& k = block[std::size_t((r - r0) / b) * std::size_t(bw) + std::size_t((c - c0) / b)];
+      const int w = v == 1 ? 0 : v - 1;
+      if (k < 0 || w < k) k = w;
+    }
+  std::vector<int> grown = block;
+  for (int j = 0; j < bh; ++j)
+    for (int i = 0; i < bw; ++i) {
+      int& k = grown[std::size_t(j) * std::size_t(bw) + std::size_t(i)];
+      if (k >= 0) continue;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ii = i + di, jj = j + dj;
+          if (ii < 0 || jj < 0 || ii >= bw || jj >= bh) continue;
+          const int n = block[std::size_t(jj) * std::size_t(bw) + std::size_t(ii)];
+          if (n >= 0 && (k < 0 || n < k)) k = n;
+        }
+    }
+  // A quad per run of blocks of one water along a row, clipped to the node.
+  for (int j = 0; j < bh; ++j)
+    for (int i = 0; i < bw;) {
+      const int k = grown[std::size_t(j) * std::size_t(bw) + std::size_t(i)];
+      int e = i + 1;
+      while (e < bw && grown[std::size_t(j) * std::size_t(bw) + std::size_t(e)] == k)
+        ++e;
+      if (k >= 0 && (k == 0 || std::size_t(k - 1) < scene.lakeLevelsM.size())) {
+        const float z = float(k == 0 ? scene.seaLevelM : scene.lakeLevelsM[std::size_t(k - 1)]);
+        const float qx0 = float(std::max(x0, g.xMinM + (c0 + i * b) * g.cellM));
+        const float qx1 = float(std::min(x1, g.xMinM + std::min(c1, c0 + e * b) * g.cellM));
+        const float qy1 = float(std::min(y1, g.yMaxM - (r0 + j * b) * g.cellM));
+        const float qy0 = float(std::max(y0, g.yMaxM - std::min(r1, r0 + (j + 1) * b) * g.cellM));
+        auto& t = k == 0 ? out.sea : out.lakes;
+        t.insert(t.end(), {{qx0, qy0, z},
+                           {qx1, qy0, z},
+                           {qx1, qy1, z},
+                           {qx0, qy0, z},
+                           {qx1, qy1, z},
+                           {qx0, qy1, z}});
+      }
+      i = e;
+    }
+  return out;
+}
+
 Box writeTerrainContent(const std::string& path, const NodeMesh& m, const io::Image8& colourMap,
-                        const geo::GlobePlacement& globe, int maxTexturePx) {
+                        const geo::GlobePlacement& globe, int maxTexturePx,
+                        const NodeWater& water) {
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300, z0 = 1e300;
   float u0 = 1, v0 = 1, u1 = 0, v1 = 0;
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
@@ -135,6 +198,33 @@ Box writeTerrainContent(const std::string& path, const NodeMesh& m, const io::Im
                            {"TEXCOORD_0", exporting::vec2Accessor(d.b, uv)}}},
                          {"indices", exporting::indicesAccessor(d.b, m.indices)},
                          {"material", 0}}}}});
+  // The water, in the node's frame: plain materials any client draws (the
+  // tileset's page shades them itself, tiles/web/viewer.js).
+  auto addWater = [&](const std::vector<std::array<float, 3>>& tri, const char* name,
+                      std::array<double, 4> colour, double roughness) {
+    if (tri.empty()) return;
+    std::vector<std::array<float, 3>> wp, wn;
+    std::vector<std::uint32_t> wi;
+    for (const auto& p : tri) {
+      const geo::Ecef e = globe.toEcef(p[0], p[1], p[2]);
+      f.include(e);
+      wp.push_back(f.gltf(e));
+      wn.push_back(f.gltfDir(globe.enuAt(p[0], p[1]).up));
+      wi.push_back(std::uint32_t(wi.size()));
+    }
+    const int material = int(d.materials.size());
+    d.materials.push_back(
+        {{"name", name},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", colour}, {"metallicFactor", 0.0}, {"roughnessFactor", roughness}}}});
+    d.meshes[0]["primitives"].push_back({{"attributes",
+                                          {{"POSITION", exporting::positionsAccessor(d.b, wp)},
+                                           {"NORMAL", exporting::normalsAccessor(d.b, wn)}}},
+                                         {"indices", exporting::indicesAccessor(d.b, wi)},
+                                         {"material", material}});
+  };
+  addWater(water.sea, "sea", {0.02, 0.16, 0.32, 1.0}, 0.25);
+  addWater(water.lakes, "lake", {0.03, 0.2, 0.26, 1.0}, 0.15);
   const auto mat = f.matrix();
   d.nodes.push_back({{"name", "terrain"}, {"mesh", 0}, {"matrix", mat}});
   json root = {{"asset", {{"version", "2.0"}, {"generator", "Macchia export-tiles"}}},

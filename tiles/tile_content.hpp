@@ -42,10 +42,23 @@ private:
   std::array<double, 3> lo_{1e300, 1e300, 1e300}, hi_{-1e300, -1e300, -1e300};
 };
 
+// The water over a node, so that any 3D Tiles client draws the sea and the
+// lakes with the terrain (a plain glTF material each): quads at each water's
+// level over its cells, in blocks of `blockCells` a side for coarse nodes, and
+// a block round them so that the water meets the terrain rising from its bed.
+// Triangles, local metres (x, y, z).
+struct NodeWater {
+  std::vector<std::array<float, 3>> sea, lakes;
+};
+NodeWater nodeWater(const bundle::SceneBundle& scene, double x0, double y0, double x1, double y1,
+                    int blockCells);
+
 // The terrain of one node: its mesh, the colour map's window over it (at
-// most maxTexturePx a side) as its texture. Returns its box.
+// most maxTexturePx a side) as its texture, and its water (materials "sea"
+// and "lake"). Returns its box.
 Box writeTerrainContent(const std::string& path, const NodeMesh& mesh, const io::Image8& colourMap,
-                        const geo::GlobePlacement& globe, int maxTexturePx);
+                        const geo::GlobePlacement& globe, int maxTexturePx,
+                        const NodeWater& water = {});
 
 // The plant models and the town's unit meshes, once for the tileset: a
 // buffer file and PNGs that every cover content refers to (models/).

@@ -128,3 +128,65 @@ TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
                "fetched\n",
                de, sum / cols, cols, glbs, total);
 }
+
+// The tileset alone in a generic 3D Tiles client (CesiumJS, no globe, no
+// imagery): the tiles load without failure and the sea is drawn from the
+// tileset's own water, where `macchia render` draws water from the same camera
+// (12 km straight above the frame origin).
+TEST(TilesBrowser, CesiumDrawsTheSeaFromTheTilesetAlone) {
+  const fs::path dir = sampleTiles();
+  const fs::path scratch = test::freshDir("tiles-cesium");
+  const bundle::SceneBundle scene = bundle::openBundle(test::sampleBundle());
+  const int n = 400;
+  char args[256];
+  std::snprintf(args, sizeof args, "%.9f %.9f 12000 30 %d %d", scene.frame.originLon(),
+                scene.frame.originLat(), n, n);
+  const std::string out =
+      run("node '" + (test::sourceDir() / "tools/web-viewer/cesium_check.mjs").string() + "' '" +
+          dir.string() + "' '" + (scratch / "cesium").string() + "' " + args);
+  ASSERT_EQ(out.rfind("FAILED", 0), std::string::npos) << out.substr(0, 3000);
+  const json report = json::parse(test::readFile(scratch / "cesium/cesium.json"));
+  EXPECT_EQ(report["failed"], 0) << report.dump();
+  EXPECT_GE(report["loaded"].get<int>(), 1);
+  const io::Image8 cesium = io::readImage8((scratch / "cesium/cesium.png").string());
+  ASSERT_EQ(cesium.width, n);
+  ASSERT_EQ(cesium.height, n);
+  // Ours: where the water pass draws, from the same camera.
+  bundle::CameraPose pose;
+  pose.position = {0.0, 0.0, 12000.0};
+  pose.headingDeg = 0;
+  pose.pitchDeg = -90;
+  pose.fovDeg = 30;
+  render::OffscreenContext ctx;
+  render::Renderer renderer(scene);
+  renderer.markWater = true;
+  render::RenderTarget target(n, n, 4);
+  target.bind();
+  renderer.draw(pose, n, n);
+  const std::string rgba = target.readPixels();
+  auto water = [&](int x, int y) {
+    return std::uint8_t(rgba[4 * (std::size_t(y) * n + x) + 3]) < 128;
+  };
+  // Away from the shore (3 pixels), Cesium's pixel is water-coloured where ours is water.
+  std::size_t wet = 0, wetBlue = 0, dry = 0, dryBlue = 0;
+  for (int y = 3; y < n - 3; ++y)
+    for (int x = 3; x < n - 3; ++x) {
+      const bool w = water(x, y);
+      bool same = true;
+      for (int dy = -3; dy <= 3 && same; ++dy)
+        for (int dx = -3; dx <= 3 && same; ++dx)
+          same = water(x + dx, y + dy) == w;
+      if (!same) continue;
+      const std::uint8_t* p = cesium.at(x, y);
+      const bool blue = p[2] > p[0] + 20 && p[2] >= p[1];
+      (w ? wet : dry) += 1;
+      (w ? wetBlue : dryBlue) += blue;
+    }
+  ASSERT_GT(wet, std::size_t(n * n / 10));
+  ASSERT_GT(dry, std::size_t(n * n / 10));
+  EXPECT_GE(double(wetBlue) / double(wet), 0.95) << "cesium.png: water not drawn as water";
+  EXPECT_LE(double(dryBlue) / double(dry), 0.1) << "cesium.png: land drawn as water";
+  std::fprintf(stderr, "cesium: %d tiles, water-coloured on %.1f %% of water, %.1f %% of land\n",
+               report["loaded"].get<int>(), 100.0 * double(wetBlue) / double(wet),
+               100.0 * double(dryBlue) / double(dry));
+}

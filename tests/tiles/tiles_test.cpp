@@ -6,6 +6,7 @@
 #include "bundle/tiny_gltf.hpp"
 #include "geo/globe.hpp"
 #include "support/test_support.hpp"
+#include "tiles/terrain_tree.hpp"
 #include "tiles/tiles_support.hpp"
 
 #include <cmath>
@@ -151,9 +152,23 @@ TEST(TilesGlobe, FrameCornersLandWithinHalfAMetreOfTheirTrueEcef) {
           file = e.path();
       }
       ASSERT_FALSE(file.empty());
+      // Under water the bed may sink (tiles/terrain_tree.hpp kTileWaterDepthM):
+      // the vertex's place along the plumb line is then free down to that.
+      const geo::Ecef up =
+          projEcef(scene.frame, l.vertices[best], l.vertices[best + 1], l.vertices[best + 2] + 1.0);
+      const double ux = up[0] - truth[0], uy = up[1] - truth[1], uz = up[2] - truth[2];
+      const geo::GridSpec& wg = scene.waterMask.spec();
+      const bool wet =
+          scene.waterMask.clamped(int(std::floor(wg.colOf(l.vertices[best]) + 0.5)),
+                                  int(std::floor(wg.rowOf(l.vertices[best + 1]) + 0.5))) != 0;
       double nearest = 1e300;
-      for (const auto& p : contentVertices(file))
-        nearest = std::min(nearest, dist(p, truth));
+      for (const auto& p : contentVertices(file)) {
+        const double dx = p[0] - truth[0], dy = p[1] - truth[1], dz = p[2] - truth[2];
+        const double along = dx * ux + dy * uy + dz * uz;
+        const double across = std::sqrt(std::max(0.0, dx * dx + dy * dy + dz * dz - along * along));
+        const double sunk = wet ? std::clamp(along, -tiles::kTileWaterDepthM, 0.0) : 0.0;
+        nearest = std::min(nearest, std::hypot(across, along - sunk));
+      }
       EXPECT_LT(nearest, 0.5) << file;
       ++checked;
     }

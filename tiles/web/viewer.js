@@ -131,13 +131,20 @@ function terrainMaterial(map) {
   if (!terrainMaterials.has(map)) terrainMaterials.set(map, material(S.terrainVert, S.terrainFrag, { map: { value: map } }));
   return terrainMaterials.get(map);
 }
-// Materials by their glTF names (tiles/tile_content.cpp): terrain, "<species>
-// bark|leaves", walls_N, tiled_roofs, grass.
+// Materials by their glTF names (tiles/tile_content.cpp): terrain, sea, lake,
+// "<species> bark|leaves", walls_N, tiled_roofs, grass. The tileset's water is
+// for other clients: the page draws its own sea (below) and shades the lakes.
+let lakeMaterial = null;
 function relight(obj) {
   obj.traverse((o) => {
     if (!o.isMesh && !o.isPoints) return;
     const m = o.material, name = m.name || '';
-    if (o.isPoints) {
+    if (name === 'sea') {
+      o.visible = false;
+    } else if (name === 'lake') {
+      if (!lakeMaterial) lakeMaterial = material(S.seaVert, S.seaFrag, { uLake: { value: 1 } }, { side: THREE.DoubleSide });
+      o.material = lakeMaterial;
+    } else if (o.isPoints) {
       o.material = material(S.grassVert, S.grassFrag, {}, { vertexColors: true });
     } else if (name === 'terrain') {
       o.material = terrainMaterial(m.map);
@@ -197,7 +204,7 @@ scene.add(tiles.group);
   geo.setAttribute('normal', new THREE.Float32BufferAttribute(new Float32Array(pos.length).map((_, i) => (i % 3 === 2 ? 1 : 0)), 3));
   geo.setAttribute('uv', new THREE.Float32BufferAttribute(new Float32Array((pos.length / 3) * 2), 2));
   geo.setIndex(idx);
-  const sea = new THREE.Mesh(geo, material(S.seaVert, S.seaFrag, {}, { side: THREE.DoubleSide }));
+  const sea = new THREE.Mesh(geo, material(S.seaVert, S.seaFrag, { uLake: { value: 0 } }, { side: THREE.DoubleSide }));
   sea.frustumCulled = false;
   scene.add(sea);
 }
