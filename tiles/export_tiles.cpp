@@ -119,31 +119,7 @@ ExportStats exportTiles(const ExportOptions& o) {
     return "tiles/t" + std::to_string(n.level) + "_" + std::to_string(n.col) + "_" +
            std::to_string(n.row) + ".glb";
   };
-  // The water over a terrain vertex: its cell's (the sea's or a lake's
-  // level); its bed sinks from a cell off the shore to three (the sea's shore
-  // distance; a lake's cells with a lake cell all round).
-  const WaterLevel waterLevel = [&](float x, float y) {
-    const geo::GridSpec& wg = scene.waterMask.spec();
-    const int c = int(std::floor(wg.colOf(x) + 0.5)), r = int(std::floor(wg.rowOf(y) + 0.5));
-    WaterAt at;
-    if (scene.waterMask.empty() || c < 0 || r < 0 || c >= wg.width || r >= wg.height) return at;
-    const int v = scene.waterMask(c, r);
-    if (v == 0 || (v >= 2 && std::size_t(v - 2) >= scene.lakeLevelsM.size())) return at;
-    if (v == 1) {
-      at.levelM = scene.seaLevelM;
-      const double t = std::clamp(
-          (-geo::sampleBilinear(scene.shoreDistanceM, x, y) - wg.cellM) / (2 * wg.cellM), 0.0, 1.0);
-      at.sinkM = kTileWaterDepthM * t * t * (3 - 2 * t);
-    } else {
-      at.levelM = scene.lakeLevelsM[std::size_t(v - 2)];
-      bool inside = true;
-      for (int dr = -1; dr <= 1; ++dr)
-        for (int dc = -1; dc <= 1; ++dc)
-          inside = inside && scene.waterMask.clamped(c + dc, r + dr) == v;
-      at.sinkM = inside ? kTileWaterDepthM : 0.0;
-    }
-    return at;
-  };
+  const WaterLevel waterLevel = waterLevelOf(scene);
   tbb::parallel_for(std::size_t(0), tree.nodes.size(), [&](std::size_t i) {
     double e = 0;
     const NodeMesh m = nodeMesh(scene.tiles, tree, int(i), e, waterLevel);

@@ -133,6 +133,31 @@ NodeWater nodeWater(const bundle::SceneBundle& scene, double x0, double y0, doub
   return out;
 }
 
+WaterLevel waterLevelOf(const bundle::SceneBundle& scene) {
+  return [&scene](float x, float y) {
+    const geo::GridSpec& wg = scene.waterMask.spec();
+    const int c = int(std::floor(wg.colOf(x) + 0.5)), r = int(std::floor(wg.rowOf(y) + 0.5));
+    WaterAt at;
+    if (scene.waterMask.empty() || c < 0 || r < 0 || c >= wg.width || r >= wg.height) return at;
+    const int v = scene.waterMask(c, r);
+    if (v == 0 || (v >= 2 && std::size_t(v - 2) >= scene.lakeLevelsM.size())) return at;
+    if (v == 1) {
+      at.levelM = scene.seaLevelM;
+      const double t = std::clamp(
+          (-geo::sampleBilinear(scene.shoreDistanceM, x, y) - wg.cellM) / (2 * wg.cellM), 0.0, 1.0);
+      at.sinkM = kTileWaterDepthM * t * t * (3 - 2 * t);
+    } else {
+      at.levelM = scene.lakeLevelsM[std::size_t(v - 2)];
+      bool inside = true;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc)
+          inside = inside && scene.waterMask.clamped(c + dc, r + dr) == v;
+      at.sinkM = inside ? kTileWaterDepthM : 0.0;
+    }
+    return at;
+  };
+}
+
 Box writeTerrainContent(const std::string& path, const NodeMesh& m, const io::Image8& colourMap,
                         const geo::GlobePlacement& globe, int maxTexturePx,
                         const NodeWater& water) {

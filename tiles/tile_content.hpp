@@ -53,6 +53,11 @@ struct NodeWater {
 NodeWater nodeWater(const bundle::SceneBundle& scene, double x0, double y0, double x1, double y1,
                     int blockCells);
 
+// The water over a terrain vertex: its cell's (the sea's or a lake's level);
+// its bed sinks from a cell off the shore to three (the sea's shore distance; a
+// lake's cells with a lake cell all round). Holds a reference to `scene`.
+WaterLevel waterLevelOf(const bundle::SceneBundle& scene);
+
 // The terrain of one node: its mesh, the colour map's window over it (at
 // most maxTexturePx a side) as its texture, and its water (materials "sea"
 // and "lake"). Returns its box.

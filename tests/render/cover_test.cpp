@@ -189,14 +189,26 @@ TEST(CoverRender, plantsSwayWithTheWindClockAndAFrameRepeatsAtOneMoment) {
     return double(n) / double(a.size() / 3);
   };
   const auto still = frame(0, 1);
+  const std::vector<float> depth = target.readDepth(); // where nothing was drawn: the sky
   EXPECT_EQ(frame(0, 1), still);
   const auto later = frame(1.7, 1);
   // A breeze moves a visible share of the thicket's pixels, not the sky.
   EXPECT_GT(changed(still, later), 0.02);
   EXPECT_LT(changed(still, later), 0.6);
-  for (std::size_t y = 0; y < 10; ++y) // the top left corner: sky (rows run top down)
-    for (std::size_t i = y * 320 * 3; i < y * 320 * 3 + 80 * 3; ++i)
-      ASSERT_NEAR(int(later[i]), int(still[i]), 2) << "row " << y;
+  // Sky pixels away from any plant's edge (multisampled: an edge pixel mixes both).
+  std::size_t sky = 0;
+  for (std::size_t p = 0; p < depth.size(); ++p) {
+    const int x = int(p % 320), y = int(p / 320);
+    bool open = x > 1 && y > 1 && x < 318 && y < 178;
+    for (int dy = -2; dy <= 2 && open; ++dy)
+      for (int dx = -2; dx <= 2 && open; ++dx)
+        open = depth[std::size_t((y + dy) * 320 + x + dx)] == kSkyDepth;
+    if (!open) continue;
+    ++sky;
+    for (std::size_t k = 0; k < 3; ++k)
+      ASSERT_NEAR(int(later[3 * p + k]), int(still[3 * p + k]), 2) << "pixel " << p;
+  }
+  EXPECT_GT(sky, 320u * 10u); // the view shows some sky (the sway test needs it)
   // Without wind the clock changes nothing.
   EXPECT_EQ(frame(0, 0), frame(5, 0));
 }

@@ -7,6 +7,7 @@
 #include "geo/globe.hpp"
 #include "support/test_support.hpp"
 #include "tiles/terrain_tree.hpp"
+#include "tiles/tile_content.hpp"
 #include "tiles/tiles_support.hpp"
 
 #include <cmath>
@@ -259,4 +260,58 @@ TEST(TilesExport, TheSameBundleGivesTheSameBytes) {
     ++files;
   }
   EXPECT_GT(files, 600u);
+}
+
+// Every node of the tree keeps thin land or drops it under the water, never
+// covers water: at each sea cell with sea all round (the shore's own cells
+// aside), the node's surface lies under the sea. On the light sample (the
+// port's breakwaters) meshed with one LOD, so that every node above the
+// leaves is simplified by meshoptimizer.
+TEST(TilesTree, NoNodeCoversWater) {
+  const fs::path dir = test::freshDir("tiles-tree-water");
+  const fs::path sceneFile = test::writeSampleScene(dir, true);
+  test::writeFile(sceneFile, test::readFile(sceneFile) + "\n[mesh]\nlods = 1\ntile_m = 512\n");
+  const auto r = test::runMacchia(
+      {"build", sceneFile.string(), "-o", (dir / "out").string(), "--no-cache", "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const bundle::SceneBundle scene = bundle::openBundle(dir / "out");
+  const tiles::TerrainTree tree = tiles::terrainTree(scene.tiles);
+  const tiles::WaterLevel water = tiles::waterLevelOf(scene);
+  const geo::GridSpec& g = scene.waterMask.spec();
+  std::size_t checked = 0, covered = 0, simplifiedNodes = 0;
+  for (std::size_t n = 0; n < tree.nodes.size(); ++n) {
+    double e = 0;
+    const tiles::NodeMesh m = tiles::nodeMesh(scene.tiles, tree, int(n), e, water);
+    simplifiedNodes += tree.nodes[n].simplified;
+    // Each triangle's cell centres, the height there by barycentric weights.
+    for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      const auto& a = m.positions[m.indices[t]];
+      const auto& b = m.positions[m.indices[t + 1]];
+      const auto& c = m.positions[m.indices[t + 2]];
+      const double d = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+      if (std::abs(d) < 1e-6) continue; // a skirt's wall
+      const int c0 = std::max(0, int(std::floor(g.colOf(std::min({a[0], b[0], c[0]}))))),
+                c1 = std::min(g.width - 1, int(std::ceil(g.colOf(std::max({a[0], b[0], c[0]})))));
+      const int r0 = std::max(0, int(std::floor(g.rowOf(std::max({a[1], b[1], c[1]}))))),
+                r1 = std::min(g.height - 1, int(std::ceil(g.rowOf(std::min({a[1], b[1], c[1]})))));
+      for (int r = std::max(1, r0); r <= std::min(g.height - 2, r1); ++r)
+        for (int col = std::max(1, c0); col <= std::min(g.width - 2, c1); ++col) {
+          bool sea = true;
+          for (int dr = -1; dr <= 1; ++dr)
+            for (int dc = -1; dc <= 1; ++dc)
+              sea = sea && scene.waterMask(col + dc, r + dr) == 1;
+          if (!sea) continue;
+          const double x = g.centreX(col), y = g.centreY(r);
+          const double wa = ((b[0] - x) * (c[1] - y) - (c[0] - x) * (b[1] - y)) / d,
+                       wb = ((c[0] - x) * (a[1] - y) - (a[0] - x) * (c[1] - y)) / d;
+          const double wc = 1 - wa - wb;
+          if (wa < -1e-6 || wb < -1e-6 || wc < -1e-6) continue;
+          ++checked;
+          covered += wa * a[2] + wb * b[2] + wc * c[2] >= scene.seaLevelM;
+        }
+    }
+  }
+  EXPECT_GT(simplifiedNodes, 0u);
+  EXPECT_GT(checked, 10000u);
+  EXPECT_EQ(covered, 0u) << "of " << checked << " sea cell centres under the nodes' triangles";
 }
