@@ -671,4 +671,27 @@ RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera
   return img;
 }
 
+RenderedImage renderWater(const SceneBundle& scene, const CameraPose& camera, int width, int height,
+                          double pixelError) {
+  OffscreenContext ctx;
+  Renderer renderer(scene);
+  renderer.markWater = true;
+  renderer.pixelError = pixelError;
+  RenderTarget target(width, height, 4);
+  target.bind();
+  RenderedImage img;
+  img.stats = renderer.draw(camera, width, height);
+  img.width = width;
+  img.height = height;
+  const std::string rgba = target.readPixels();
+  img.rgb.resize(std::size_t(width) * std::size_t(height) * 3);
+  img.water.resize(std::size_t(width) * std::size_t(height));
+  for (std::size_t i = 0; i < img.water.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k)
+      img.rgb[3 * i + k] = std::uint8_t(rgba[4 * i + k]);
+    img.water[i] = 1.0f - float(std::uint8_t(rgba[4 * i + 3])) / 255.0f;
+  }
+  return img;
+}
+
 } // namespace macchia::render

@@ -99,11 +99,16 @@ private:
 struct RenderedImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb; // top row first
+  std::vector<float> water; // renderWater: the share of each pixel's samples the water pass drew
   FrameStats stats;
 };
 
 // One offscreen frame (EGL, no window): context, renderer, 4x MSAA target.
 RenderedImage renderOffscreen(const SceneBundle& scene, const CameraPose& camera, int width,
                               int height, std::optional<Lighting> lighting = std::nullopt);
+// The same with Renderer::markWater, `water` filled: where the frame shows the
+// sea or a lake (tests), every tile at its LOD for `pixelError` (0: LOD 0).
+RenderedImage renderWater(const SceneBundle& scene, const CameraPose& camera, int width, int height,
+                          double pixelError = 1.5);
 
 } // namespace macchia::render

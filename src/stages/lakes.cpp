@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace macchia {
 
@@ -31,9 +29,28 @@ struct Candidate {
   std::string source;
 };
 
-bool debugLakes() {
-  static const bool on = std::getenv("MACCHIA_DEBUG_LAKES") != nullptr;
-  return on;
+// The 8-connected cells from `seed` that `joins` accepts, marked `value` in
+// `mark` (a cell already marked is never taken), into `cells`.
+template <class Joins>
+void flood(std::size_t seed, int w, int h, std::vector<std::uint8_t>& mark, std::uint8_t value,
+           Joins joins, std::vector<std::size_t>& stack, std::vector<std::size_t>& cells) {
+  cells.clear();
+  stack.assign(1, seed);
+  mark[seed] = value;
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    cells.push_back(i);
+    const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
+    for (int k = 0; k < 8; ++k) {
+      const int cc = c + kDc[k], rr = r + kDr[k];
+      if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
+      const std::size_t j = std::size_t(rr) * std::size_t(w) + std::size_t(cc);
+      if (mark[j] || !joins(j)) continue;
+      mark[j] = value;
+      stack.push_back(j);
+    }
+  }
 }
 
 } // namespace
@@ -60,27 +77,13 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
   for (std::size_t seed = 0; seed < g.cells(); ++seed) {
     if (mark[seed] || isSea(seed)) continue;
     const float level = z.values()[seed];
-    flat.clear();
-    stack.assign(1, seed);
-    mark[seed] = 2;
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      flat.push_back(i);
-      const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
-      for (int k = 0; k < 8; ++k) {
-        const int cc = c + kDc[k], rr = r + kDr[k];
-        if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
-        const std::size_t j = std::size_t(rr) * std::size_t(w) + std::size_t(cc);
-        if (mark[j] || isSea(j) || std::abs(z.values()[j] - level) > kFlatM) continue;
-        mark[j] = 2;
-        stack.push_back(j);
-      }
-    }
+    flood(
+        seed, w, h, mark, 2,
+        [&](std::size_t j) { return !isSea(j) && std::abs(z.values()[j] - level) <= kFlatM; },
+        stack, flat);
     bool keep = false;
     if (flat.size() >= minCells) {
       std::size_t rim = 0, higher = 0;
-      std::vector<float> excess;
       bool edge = false;
       for (const std::size_t i : flat) {
         const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
@@ -92,22 +95,12 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
           if (mark[j] == 2) continue;
           ++rim;
           higher += !isSea(j) && z.values()[j] > level + kFlatM;
-          excess.push_back(z.values()[j] - level);
         }
       }
       const double basin = rim ? double(higher) / double(rim) : 0.0;
       const bool seaSurface = level <= o.seaLevelM && (edge || level > o.seaLevelM - kSurfaceM);
       const bool lowEdge = edge && level <= o.seaLevelM + o.coastHeightM;
       keep = basin >= kBasinShare && !seaSurface && !lowEdge;
-      if (debugLakes()) {
-        std::sort(excess.begin(), excess.end());
-        std::fprintf(stderr,
-                     "lakes: flat %zu cells at %.2f m, basin %.3f, edge %d, rim excess p25 %.2f "
-                     "p50 %.2f p75 %.2f -> %s\n",
-                     flat.size(), double(level), basin, int(edge), excess[excess.size() / 4],
-                     excess[excess.size() / 2], excess[3 * excess.size() / 4],
-                     keep ? "lake" : "no");
-      }
     }
     for (const std::size_t i : flat)
       mark[i] = 1;
@@ -133,29 +126,12 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
     std::fill(mark.begin(), mark.end(), 0);
     for (std::size_t seed = 0; seed < g.cells(); ++seed) {
       if (!wet[seed] || mark[seed]) continue;
-      flat.clear();
-      stack.assign(1, seed);
-      mark[seed] = 1;
-      while (!stack.empty()) {
-        const std::size_t i = stack.back();
-        stack.pop_back();
-        flat.push_back(i);
-        const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
-        for (int k = 0; k < 8; ++k) {
-          const int cc = c + kDc[k], rr = r + kDr[k];
-          if (cc < 0 || rr < 0 || cc >= w || rr >= h) continue;
-          const std::size_t j = std::size_t(rr) * std::size_t(w) + std::size_t(cc);
-          if (mark[j] || !wet[j]) continue;
-          mark[j] = 1;
-          stack.push_back(j);
-        }
-      }
+      flood(
+          seed, w, h, mark, 1, [&](std::size_t j) { return wet[j] != 0; }, stack, flat);
       if (flat.size() < cellsOf(o.imageLakeMinAreaM2)) continue;
       std::vector<float> heights, slopes;
-      bool edge = false;
       for (const std::size_t i : flat) {
         const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
-        edge = edge || onEdge(c, r);
         heights.push_back(z.values()[i]);
         const double gx = (z.clamped(c + 1, r) - z.clamped(c - 1, r)) / (2 * g.cellM);
         const double gy = (z.clamped(c, r + 1) - z.clamped(c, r - 1)) / (2 * g.cellM);
@@ -167,9 +143,6 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
       };
       const double level = median(heights), slope = median(slopes);
       const bool keep = slope <= kImageLakeSlopeDeg && level > o.seaLevelM + o.coastHeightM;
-      if (debugLakes())
-        std::fprintf(stderr, "lakes: image water %zu cells at %.2f m, slope %.1f, edge %d -> %s\n",
-                     flat.size(), level, slope, int(edge), keep ? "lake" : "no");
       if (keep) found.push_back({flat, level, "image"});
     }
   }

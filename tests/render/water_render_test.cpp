@@ -24,35 +24,16 @@ const bundle::SceneBundle& sample() {
   return b;
 }
 
-struct Frame {
-  int w = 0, h = 0;
-  std::vector<std::uint8_t> rgb;
-  std::vector<float> water; // 0..1 per pixel: the share of its samples the water pass drew
-};
+using Frame = render::RenderedImage;
 
 Frame draw(const bundle::SceneBundle& s, const bundle::CameraPose& pose, int w, int h,
            double pixelError) {
-  render::OffscreenContext ctx;
-  render::Renderer r(s);
-  r.markWater = true;
-  r.pixelError = pixelError;
-  render::RenderTarget target(w, h, 4);
-  target.bind();
-  r.draw(pose, w, h);
-  const std::string rgba = target.readPixels();
-  Frame f;
-  f.w = w, f.h = h;
-  for (std::size_t i = 0; i < std::size_t(w) * h; ++i) {
-    for (int k = 0; k < 3; ++k)
-      f.rgb.push_back(std::uint8_t(rgba[4 * i + std::size_t(k)]));
-    f.water.push_back(1.0f - float(std::uint8_t(rgba[4 * i + 3])) / 255.0f);
-  }
-  return f;
+  return render::renderWater(s, pose, w, h, pixelError);
 }
 
 void save(const Frame& f, const std::string& name) {
   io::writeImage((test::freshDir("water_render_" + name) / (name + ".png")).string(),
-                 io::Image8{f.w, f.h, 3, f.rgb});
+                 io::Image8{f.width, f.height, 3, f.rgb});
 }
 
 bundle::CameraPose nadirOver(double x, double y, double z, double fovDeg) {

@@ -157,16 +157,8 @@ TEST(TilesBrowser, CesiumDrawsTheSeaFromTheTilesetAlone) {
   pose.headingDeg = 0;
   pose.pitchDeg = -90;
   pose.fovDeg = 30;
-  render::OffscreenContext ctx;
-  render::Renderer renderer(scene);
-  renderer.markWater = true;
-  render::RenderTarget target(n, n, 4);
-  target.bind();
-  renderer.draw(pose, n, n);
-  const std::string rgba = target.readPixels();
-  auto water = [&](int x, int y) {
-    return std::uint8_t(rgba[4 * (std::size_t(y) * n + x) + 3]) < 128;
-  };
+  const render::RenderedImage ours = render::renderWater(scene, pose, n, n);
+  auto water = [&](int x, int y) { return ours.water[std::size_t(y) * n + x] >= 0.5f; };
   // Away from the shore (3 pixels), Cesium's pixel is water-coloured where ours is water.
   std::size_t wet = 0, wetBlue = 0, dry = 0, dryBlue = 0;
   for (int y = 3; y < n - 3; ++y)

@@ -5,43 +5,15 @@
 // in order). Exits non-zero, saying why, when no WebGL2 context comes up, the
 // page reports an error or the tiles never settle.
 //   node browser_check.mjs TILESET_DIR OUT_DIR "x=..&y=..&z=..&heading=..&pitch=..&fov=.." WIDTH HEIGHT
-import { createServer } from 'node:http';
-import { readFile, writeFile, mkdir, stat } from 'node:fs/promises';
-import { join, normalize, extname } from 'node:path';
-import puppeteer from 'puppeteer-core';
+import { writeFile, mkdir } from 'node:fs/promises';
+import { join } from 'node:path';
+import { chromiumFlags, launchChromium, serve } from './chromium.mjs';
 
 const [dir, out, query, width = '640', height = '360'] = process.argv.slice(2);
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.json': 'application/json',
-                '.glb': 'model/gltf-binary', '.png': 'image/png', '.bin': 'application/octet-stream' };
-const requests = [], missing = [];
-const server = createServer(async (req, res) => {
-  // The path alone ('//a' is a path here, not a host: 3d-tiles-renderer asks for '//content/...').
-  const path = normalize('/' + decodeURIComponent(req.url.split('?')[0]).replace(/^\/+/, ''));
-  requests.push(path);
-  try {
-    const file = join(dir, path);
-    if (!(await stat(file)).isFile()) throw new Error('not a file');
-    res.writeHead(200, { 'Content-Type': types[extname(file)] || 'application/octet-stream' });
-    res.end(await readFile(file));
-  } catch {
-    missing.push(path);
-    res.writeHead(404);
-    res.end();
-  }
-});
-await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
-const url = `http://127.0.0.1:${server.address().port}/index.html`;
-// Software WebGL2 (SwiftShader through ANGLE): no GPU, no display.
-const flags = ['--headless=new', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-               '--ignore-gpu-blocklist', '--disable-dev-shm-usage', '--disable-breakpad', '--disable-crash-reporter', `--window-size=${width},${height}`];
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: flags, headless: true,
-  protocolTimeout: 600000,
-  userDataDir: join(out, 'chromium-profile'),
-  // Chromium's own files (config, crash reports, caches) stay in OUT, never in $HOME.
-  env: { ...process.env, HOME: join(out, 'home'), XDG_CONFIG_HOME: join(out, 'home/.config'),
-         XDG_CACHE_HOME: join(out, 'home/.cache') }, defaultViewport: { width: Number(width), height: Number(height) },
-});
+const { server, requests, missing, origin } = await serve((path) => join(dir, path));
+const url = `${origin}/index.html`;
+const flags = chromiumFlags(width, height);
+const browser = await launchChromium(out, width, height);
 let failure = null;
 async function shoot(extra, file, timeoutMs) {
   const page = await browser.newPage();

@@ -5,17 +5,13 @@
 // ({loaded, failed, errors, seconds}). Exits non-zero, saying why, when no
 // WebGL context comes up, Cesium reports an error or the tiles never load.
 //   node cesium_check.mjs TILESET_DIR OUT_DIR LON LAT HEIGHT_M FOV_DEG WIDTH HEIGHT
-import { createServer } from 'node:http';
-import { readFile, writeFile, mkdir, stat } from 'node:fs/promises';
-import { join, normalize, extname, dirname } from 'node:path';
+import { writeFile, mkdir } from 'node:fs/promises';
+import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import puppeteer from 'puppeteer-core';
+import { launchChromium, serve } from './chromium.mjs';
 
 const [dir, out, lon, lat, heightM, fovDeg, width = '400', height = '400'] = process.argv.slice(2);
 const cesium = join(dirname(fileURLToPath(import.meta.url)), 'node_modules/cesium/Build/Cesium');
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.json': 'application/json', '.css': 'text/css',
-                '.glb': 'model/gltf-binary', '.png': 'image/png', '.bin': 'application/octet-stream',
-                '.wasm': 'application/wasm' };
 const page = `<!doctype html><html><head><meta charset="utf-8">
 <script src="/cesium/Cesium.js"></script>
 <link rel="stylesheet" href="/cesium/Widgets/widgets.css">
@@ -58,39 +54,12 @@ window.addEventListener('error', (e) => check.errors.push(String(e.message)));
   }
 })();
 </script></body></html>`;
-const missing = [];
-const server = createServer(async (req, res) => {
-  const path = normalize('/' + decodeURIComponent(req.url.split('?')[0]).replace(/^\/+/, ''));
-  try {
-    if (path === '/check.html') {
-      res.writeHead(200, { 'Content-Type': 'text/html' });
-      res.end(page);
-      return;
-    }
-    let file = null;
-    if (path.startsWith('/cesium/')) file = join(cesium, path.slice('/cesium/'.length));
-    else if (path.startsWith('/tileset/')) file = join(dir, path.slice('/tileset/'.length));
-    if (!file || !(await stat(file)).isFile()) throw new Error('not a file');
-    res.writeHead(200, { 'Content-Type': types[extname(file)] || 'application/octet-stream' });
-    res.end(await readFile(file));
-  } catch {
-    missing.push(path);
-    res.writeHead(404);
-    res.end();
-  }
-});
-await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
-const flags = ['--headless=new', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-               '--ignore-gpu-blocklist', '--disable-dev-shm-usage', '--disable-breakpad', '--disable-crash-reporter',
-               '--disable-background-networking', '--disable-component-update', `--window-size=${width},${height}`];
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: flags, headless: true,
-  protocolTimeout: 600000,
-  userDataDir: join(out, 'chromium-profile'),
-  env: { ...process.env, HOME: join(out, 'home'), XDG_CONFIG_HOME: join(out, 'home/.config'),
-         XDG_CACHE_HOME: join(out, 'home/.cache') },
-  defaultViewport: { width: Number(width), height: Number(height) },
-});
+const { server, missing, origin } = await serve((path) =>
+  path === '/check.html' ? { html: page }
+  : path.startsWith('/cesium/') ? join(cesium, path.slice('/cesium/'.length))
+  : path.startsWith('/tileset/') ? join(dir, path.slice('/tileset/'.length))
+  : null);
+const browser = await launchChromium(out, width, height);
 let failure = null;
 try {
   await mkdir(out, { recursive: true });
@@ -99,7 +68,7 @@ try {
   const logs = [];
   tab.on('console', (m) => logs.push(m.text()));
   tab.on('pageerror', (e) => logs.push('pageerror: ' + e.message));
-  await tab.goto(`http://127.0.0.1:${server.address().port}/check.html`);
+  await tab.goto(`${origin}/check.html`);
   try {
     await tab.waitForFunction(() => window.check && window.check.done, { timeout: 300000, polling: 250 });
   } catch {
