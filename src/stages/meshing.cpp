@@ -10,6 +10,28 @@
 
 namespace macchia {
 
+geo::Grid<float> waterCeiling(const classify::Coast& coast, double seaLevelM) {
+  geo::Grid<float> ceiling(coast.sea.spec(), std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < ceiling.values().size(); ++i) {
+    double level = NAN;
+    if (coast.sea.values()[i])
+      level = seaLevelM;
+    else if (!coast.lakeIds.empty() && coast.lakeIds.values()[i])
+      level = coast.lakes[coast.lakeIds.values()[i] - 1u].levelM;
+    if (!std::isnan(level)) ceiling.values()[i] = float(level - kWaterClearanceM);
+  }
+  return ceiling;
+}
+
+geo::Grid<float> meshedHeights(const Georeferenced& geo, const classify::Coast& coast,
+                               double seaLevelM) {
+  geo::Grid<float> z = geo.elevationM;
+  const geo::Grid<float> ceiling = waterCeiling(coast, seaLevelM);
+  for (std::size_t i = 0; i < z.values().size(); ++i)
+    z.values()[i] = std::min(z.values()[i], ceiling.values()[i]);
+  return z;
+}
+
 Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
                     const classify::Coast& coast) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -54,27 +76,18 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
   }
   // Water samples: every LOD stays under the water there (kWaterClearanceM),
   // so that far away a port's basins never turn to land.
-  geo::Grid<float> ceiling(geo.elevationM.spec(), std::numeric_limits<float>::infinity());
-  bool anyWater = false;
-  for (std::size_t i = 0; i < ceiling.values().size(); ++i) {
-    double level = NAN;
-    if (coast.sea.values()[i])
-      level = options.seaLevelM;
-    else if (!coast.lakeIds.empty() && coast.lakeIds.values()[i])
-      level = coast.lakes[coast.lakeIds.values()[i] - 1u].levelM;
-    if (std::isnan(level)) continue;
-    ceiling.values()[i] = float(level - kWaterClearanceM);
-    anyWater = true;
-  }
+  const geo::Grid<float> ceiling = waterCeiling(coast, options.seaLevelM);
+  bool anyWater = false, above = false;
+  for (std::size_t i = 0; i < ceiling.values().size(); ++i)
+    if (std::isfinite(ceiling.values()[i])) {
+      anyWater = true;
+      above = above || geo.elevationM.values()[i] > ceiling.values()[i];
+    }
   if (anyWater) s.ceilingM = &ceiling;
   // Water cells standing above their water (islets under sea.min_area_m2
   // merged into the sea) are drawn under it too, not as land afloat.
   std::optional<geo::Grid<float>> clamped;
-  for (std::size_t i = 0; anyWater && !clamped && i < ceiling.values().size(); ++i)
-    if (geo.elevationM.values()[i] > ceiling.values()[i]) clamped = geo.elevationM;
-  if (clamped)
-    for (std::size_t i = 0; i < ceiling.values().size(); ++i)
-      clamped->values()[i] = std::min(clamped->values()[i], ceiling.values()[i]);
+  if (above) clamped = meshedHeights(geo, coast, options.seaLevelM);
   Meshing out;
   out.mesh = mesh::buildTerrainMesh(clamped ? *clamped : geo.elevationM, s, forced);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -219,7 +219,9 @@ TEST(SampleMesh, keepsTheShorelineAndTheBoundOnTheRealDem) {
   const auto coast = reconstructCoastline(scene.sea, geo, classes);
   const Meshing m = meshTerrain(scene.mesh, geo, coast);
   std::size_t uncovered = 0;
-  EXPECT_LE(trueMaxError(geo.elevationM, m.mesh, 0, &uncovered), scene.mesh.errorM + 1e-4);
+  // Against the heights as meshed: the DEM, water cells under their water.
+  const geo::Grid<float> meshed = meshedHeights(geo, coast, scene.sea.seaLevelM);
+  EXPECT_LE(trueMaxError(meshed, m.mesh, 0, &uncovered), scene.mesh.errorM + 1e-4);
   EXPECT_EQ(uncovered, 0u);
   // Every coast point is a vertex at sea level (float positions: within a centimetre).
   std::vector<std::array<float, 3>> seaLevel;
