@@ -37,13 +37,25 @@ constexpr double kCeilingTolM = 1e-4;
 struct Lattice {
   const geo::Grid<float>& g;
   int w, h;
-  const geo::Grid<float>* ceiling = nullptr; // MeshSettings::ceilingM, NaN made +inf
-  float at(int u, int v) const { return g(u, v); }
-  float ceilingAt(int u, int v) const { return ceiling ? (*ceiling)(u, v) : kNoCeiling; }
+  // MeshSettings' water.
+  const geo::Grid<std::uint8_t>* sea = nullptr;
+  float seaCeiling = kNoCeiling;
+  const geo::Grid<std::uint16_t>* lakes = nullptr;
+  const std::vector<float>* lakeCeilings = nullptr;
+  bool water() const { return sea || lakes; }
+  float ceilingAt(int u, int v) const {
+    if (sea && (*sea)(u, v)) return seaCeiling;
+    if (lakes)
+      if (const std::uint16_t id = (*lakes)(u, v); id && id <= lakeCeilings->size())
+        return (*lakeCeilings)[id - 1u];
+    return kNoCeiling;
+  }
+  // The height meshed: a water sample no higher than its ceiling.
+  float at(int u, int v) const { return water() ? std::min(g(u, v), ceilingAt(u, v)) : g(u, v); }
   // At a point between samples (a tile border's): the lowest ceiling of the
   // samples round it, but never under the point's own height.
   double ceilingNear(double u, double v) const {
-    if (!ceiling) return kNoCeiling;
+    if (!water()) return kNoCeiling;
     const int u0 = std::clamp(int(std::floor(u)), 0, w - 1),
               u1 = std::clamp(int(std::ceil(u)), 0, w - 1);
     const int v0 = std::clamp(int(std::floor(v)), 0, h - 1),
@@ -60,8 +72,8 @@ struct Lattice {
               v0 = std::min(int(v), h - 2 < 0 ? 0 : h - 2);
     const int u1 = std::min(u0 + 1, w - 1), v1 = std::min(v0 + 1, h - 1);
     const double tu = u - u0, tv = v - v0;
-    return (g(u0, v0) * (1 - tu) + g(u1, v0) * tu) * (1 - tv) +
-           (g(u0, v1) * (1 - tu) + g(u1, v1) * tu) * tv;
+    return (at(u0, v0) * (1 - tu) + at(u1, v0) * tu) * (1 - tv) +
+           (at(u0, v1) * (1 - tu) + at(u1, v1) * tu) * tv;
   }
 };
 
@@ -180,14 +192,22 @@ ScanResult scanTriangle(const Lattice& L, const Window& win, const Pt& a, const 
     if (u1 < u0) continue;
     const float* row = L.g.row(v);
     const double z0 = A * u0 + B * v + C;
-    if (!kStats && L.ceiling) {
-      const float* top = L.ceiling->row(v);
+    if (L.water()) {
+      // The meshed height (water under its ceiling); a surface above a
+      // sample's ceiling is an error beyond every bound (not in the stats:
+      // they measure the surface against the heights). A sample already a
+      // vertex meets its ceiling: the tolerance keeps the plane's rounding
+      // from picking it again.
       for (int u = u0; u <= u1; ++u) {
         const double p = z0 + A * (u - u0);
-        // (A sample already a vertex meets its ceiling: the tolerance keeps
-        // the plane's rounding from picking it again.)
-        const double e =
-            p > top[u] + kCeilingTolM ? kOverCeiling + p - top[u] : std::abs(double(row[u]) - p);
+        const double top = L.ceilingAt(u, v), z = std::min(double(row[u]), top);
+        double e = std::abs(z - p);
+        if constexpr (kStats) {
+          r.sumSq += e * e;
+          ++r.count;
+        } else if (p > top + kCeilingTolM) {
+          e = kOverCeiling + p - top;
+        }
         if (e > r.maxError) r.maxError = e, r.u = u, r.v = v;
       }
       continue;
@@ -330,19 +350,10 @@ std::size_t TerrainMesh::vertices(int lod) const {
 TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings& s,
                              const std::vector<ForcedPoint>& forced) {
   const geo::GridSpec& g = heights.spec();
-  // Ceilings with NaN read as no limit, so the scans compare plainly.
-  geo::Grid<float> ceiling;
-  if (s.ceilingM) {
-    if (!(s.ceilingM->spec() == g))
-      throw std::logic_error("buildTerrainMesh: ceiling grid differs");
-    ceiling = *s.ceilingM;
-    // Never under the sample itself: once inserted, a sample is within its ceiling.
-    for (std::size_t i = 0; i < ceiling.values().size(); ++i) {
-      float& c = ceiling.values()[i];
-      c = std::isnan(c) ? kNoCeiling : std::max(c, heights.values()[i]);
-    }
-  }
-  const Lattice L{heights, g.width, g.height, s.ceilingM ? &ceiling : nullptr};
+  if ((s.sea && !(s.sea->spec() == g)) || (s.lakeIds && !(s.lakeIds->spec() == g)))
+    throw std::logic_error("buildTerrainMesh: water grids differ from the heights'");
+  const Lattice L{heights,   g.width,         g.height, s.sea, s.sea ? s.seaCeilingM : kNoCeiling,
+                  s.lakeIds, &s.lakeCeilingsM};
   const double U0 = s.pixelIsArea ? -0.5 : 0.0, U1 = s.pixelIsArea ? g.width - 0.5 : g.width - 1.0;
   const double V0 = s.pixelIsArea ? -0.5 : 0.0,
                V1 = s.pixelIsArea ? g.height - 0.5 : g.height - 1.0;

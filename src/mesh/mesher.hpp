@@ -2,6 +2,7 @@
 #include "geo/grid.hpp"
 #include "mesh/terrain_mesh.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace macchia::mesh {
@@ -18,11 +19,15 @@ struct MeshSettings {
   // the whole grid extent (half a cell beyond the outer samples, heights
   // clamped); plain heightmaps mesh from the first to the last sample.
   bool pixelIsArea = true;
-  // Per sample of the heightmap (same grid), the highest the surface of any
-  // LOD may stand there: just under the water's surface on water, +inf (or
-  // NaN) on land. Coarse LODs then keep thin land or drop it under the water,
-  // never span a triangle over water from one breakwater to the next.
-  const geo::Grid<float>* ceilingM = nullptr;
+  // Water over the heightmap's samples (same grid): where `sea` is nonzero,
+  // the surface of every LOD stays under seaCeilingM; where `lakeIds` holds
+  // k + 1, under lakeCeilingsM[k]. A water sample above its ceiling is meshed
+  // at it. Coarse LODs then keep thin land or drop it under the water, never
+  // span a triangle over water from one breakwater to the next.
+  const geo::Grid<std::uint8_t>* sea = nullptr;
+  float seaCeilingM = 0;
+  const geo::Grid<std::uint16_t>* lakeIds = nullptr;
+  std::vector<float> lakeCeilingsM;
 };
 
 // Greedy insertion (Garland & Heckbert): per tile, start from the tile's

@@ -5,30 +5,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
-#include <optional>
 
 namespace macchia {
-
-geo::Grid<float> waterCeiling(const classify::Coast& coast, double seaLevelM) {
-  geo::Grid<float> ceiling(coast.sea.spec(), std::numeric_limits<float>::infinity());
-  for (std::size_t i = 0; i < ceiling.values().size(); ++i) {
-    double level = NAN;
-    if (coast.sea.values()[i])
-      level = seaLevelM;
-    else if (!coast.lakeIds.empty() && coast.lakeIds.values()[i])
-      level = coast.lakes[coast.lakeIds.values()[i] - 1u].levelM;
-    if (!std::isnan(level)) ceiling.values()[i] = float(level - kWaterClearanceM);
-  }
-  return ceiling;
-}
 
 geo::Grid<float> meshedHeights(const Georeferenced& geo, const classify::Coast& coast,
                                double seaLevelM) {
   geo::Grid<float> z = geo.elevationM;
-  const geo::Grid<float> ceiling = waterCeiling(coast, seaLevelM);
-  for (std::size_t i = 0; i < z.values().size(); ++i)
-    z.values()[i] = std::min(z.values()[i], ceiling.values()[i]);
+  for (std::size_t i = 0; i < z.values().size(); ++i) {
+    if (coast.sea.values()[i])
+      z.values()[i] = std::min(z.values()[i], float(seaLevelM - kWaterClearanceM));
+    else if (!coast.lakeIds.empty() && coast.lakeIds.values()[i])
+      z.values()[i] =
+          std::min(z.values()[i],
+                   float(coast.lakes[coast.lakeIds.values()[i] - 1u].levelM - kWaterClearanceM));
+  }
   return z;
 }
 
@@ -75,21 +65,18 @@ Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
                  forced.end());
   }
   // Water samples: every LOD stays under the water there (kWaterClearanceM),
-  // so that far away a port's basins never turn to land.
-  const geo::Grid<float> ceiling = waterCeiling(coast, options.seaLevelM);
-  bool anyWater = false, above = false;
-  for (std::size_t i = 0; i < ceiling.values().size(); ++i)
-    if (std::isfinite(ceiling.values()[i])) {
-      anyWater = true;
-      above = above || geo.elevationM.values()[i] > ceiling.values()[i];
-    }
-  if (anyWater) s.ceilingM = &ceiling;
-  // Water cells standing above their water (islets under sea.min_area_m2
-  // merged into the sea) are drawn under it too, not as land afloat.
-  std::optional<geo::Grid<float>> clamped;
-  if (above) clamped = meshedHeights(geo, coast, options.seaLevelM);
+  // so that far away a port's basins never turn to land; a water cell above
+  // its water (an islet under sea.min_area_m2 merged into the sea) is meshed
+  // under it, not left afloat.
+  s.sea = &coast.sea;
+  s.seaCeilingM = float(options.seaLevelM - kWaterClearanceM);
+  if (!coast.lakeIds.empty()) {
+    s.lakeIds = &coast.lakeIds;
+    for (const classify::LakeShore& l : coast.lakes)
+      s.lakeCeilingsM.push_back(float(l.levelM - kWaterClearanceM));
+  }
   Meshing out;
-  out.mesh = mesh::buildTerrainMesh(clamped ? *clamped : geo.elevationM, s, forced);
+  out.mesh = mesh::buildTerrainMesh(geo.elevationM, s, forced);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -24,12 +24,9 @@ std::unique_ptr<geo::MeshSurface> drawnSurface(const Georeferenced& geo, const M
 // water cells (sea and lakes): thin land is kept or drops under the water.
 constexpr double kWaterClearanceM = 0.1;
 
-// Per DEM cell, the highest the terrain may be drawn: kWaterClearanceM under
-// its water's surface on water (the sea, a lake), +inf on land.
-geo::Grid<float> waterCeiling(const classify::Coast& coast, double seaLevelM);
 // The heights the mesher meshes (and its errors are measured against): the
-// DEM, with water cells that stand above their water (islets under
-// sea.min_area_m2 merged into the sea) under it.
+// DEM, with water cells no higher than kWaterClearanceM under their water (an
+// islet under sea.min_area_m2 merged into the sea is not drawn afloat).
 geo::Grid<float> meshedHeights(const Georeferenced& geo, const classify::Coast& coast,
                                double seaLevelM);
 
