@@ -109,12 +109,17 @@ cv::Mat seaOfLowAreas(const geo::Grid<float>& z, const std::optional<ImageWater>
 // along the scene edge are no shore.
 constexpr int kExactCells = 3;
 
-void exactShoreDistance(const std::vector<geo::RegionPolygon>& land, const cv::Mat& sea,
-                        geo::Grid<float>& dist) {
+void exactShoreDistance(const std::vector<geo::RegionPolygon>& land, geo::Grid<float>& dist) {
   const geo::GridSpec& g = dist.spec();
   const int w = g.width, h = g.height;
-  std::vector<float> best(g.cells(), std::numeric_limits<float>::infinity());
   const double reach = kExactCells * g.cellM;
+  // The band's cells (no farther from the other side's cells than a segment
+  // can reach) carry their distance transform plus kUntouched until a segment
+  // gives them an exact distance: no second grid.
+  constexpr float kUntouched = 1e7f;
+  const float band = float(reach + 1.5 * g.cellM);
+  for (float& d : dist.values())
+    if (std::abs(d) <= band) d = d < 0 ? d - kUntouched : d + kUntouched;
   auto segment = [&](const geo::LocalXY& a, const geo::LocalXY& b) {
     if (geo::onGridEdge(g, a, b)) return;
     const int c0 = std::max(0, int(std::floor(g.colOf(std::min(a.x, b.x) - reach)))),
@@ -124,11 +129,15 @@ void exactShoreDistance(const std::vector<geo::RegionPolygon>& land, const cv::M
     const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
     for (int r = r0; r <= r1; ++r)
       for (int c = c0; c <= c1; ++c) {
+        float& v = dist(c, r);
+        const float m = std::abs(v);
+        if (m < kUntouched && m > reach) continue; // outside the band
         const double px = g.centreX(c) - a.x, py = g.centreY(r) - a.y;
         const double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
         const float d = float(std::hypot(px - t * dx, py - t * dy));
-        float& m = best[std::size_t(r) * std::size_t(w) + std::size_t(c)];
-        m = std::min(m, d);
+        if (d > reach) continue;
+        const float now = m >= kUntouched ? std::numeric_limits<float>::infinity() : m;
+        if (d < now) v = v < 0 ? -d : d;
       }
   };
   auto ring = [&](const geo::Ring& ring) {
@@ -141,11 +150,8 @@ void exactShoreDistance(const std::vector<geo::RegionPolygon>& land, const cv::M
     for (const geo::Ring& hole : p.holes)
       ring(hole);
   }
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) {
-      const float d = best[std::size_t(r) * std::size_t(w) + std::size_t(c)];
-      if (d <= reach) dist(c, r) = sea.at<std::uint8_t>(r, c) ? -d : d;
-    }
+  for (float& d : dist.values()) // no segment came near: the transform's distance again
+    if (std::abs(d) >= kUntouched) d = d < 0 ? d + kUntouched : d - kUntouched;
 }
 
 // Each lake's shore: the level of its water on the DEM, lake cells kept just
@@ -259,7 +265,7 @@ Coast reconstructCoast(const geo::Grid<float>& z, const std::optional<ImageWater
       field(c, r) = sea.at<std::uint8_t>(r, c) ? std::min(f, -eps) : std::max(f, eps);
     }
   out.land = geo::regionsAtOrAbove(field, 0.0);
-  exactShoreDistance(out.land, sea, out.distanceToShoreM);
+  exactShoreDistance(out.land, out.distanceToShoreM);
   for (const geo::RegionPolygon& p : out.land) {
     out.landAreaM2 += p.outer.areaM2();
     out.rings += 1 + p.holes.size();

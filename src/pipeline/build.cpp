@@ -181,6 +181,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       "coast", keys.coast, cache, result.stages,
       [&] { return shown("coast", [&] { return reconstructCoastline(scene.sea, geo, classes); }); },
       cache::decodeCoast);
+  geo.lakes.ids = {}; // the coast holds the lakes' cells from here on
 
   std::optional<Texturing> textured;
   if (!scene.texturing.textures.empty())

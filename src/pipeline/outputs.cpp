@@ -362,17 +362,27 @@ void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
   writes.run([path = bundle.path("sea_mask.tif"), &coast, &geo, o] {
     geo::writeGeoTiff(path, {&coast.sea}, geo.frame, o);
   });
-  // Every water cell: the sea, and each lake by number (report.json water.lakes).
+  // Every water cell: the sea, and each lake by number (report.json water.lakes);
+  // bytes unless there are more lakes than a byte numbers.
   geo::GeoTiffOptions wm;
   wm.description = "Macchia water: 0 land, 1 sea, k + 1 lake k (report.json water.lakes)";
   writes.run([path = bundle.path("water_mask.tif"), &coast, &geo, wm] {
-    geo::Grid<std::uint16_t> water(coast.sea.spec(), 0);
-    for (std::size_t i = 0; i < water.values().size(); ++i)
-      water.values()[i] = coast.sea.values()[i] ? 1
-                          : coast.lakeIds.empty() || !coast.lakeIds.values()[i]
-                              ? 0
-                              : std::uint16_t(coast.lakeIds.values()[i] + 1);
-    geo::writeGeoTiff(path, {&water}, geo.frame, wm);
+    auto waterOf = [&](std::size_t i) -> unsigned {
+      return coast.sea.values()[i]                                 ? 1u
+             : coast.lakeIds.empty() || !coast.lakeIds.values()[i] ? 0u
+                                                                   : coast.lakeIds.values()[i] + 1u;
+    };
+    if (coast.lakes.size() <= 253) {
+      geo::Grid<std::uint8_t> water(coast.sea.spec(), 0);
+      for (std::size_t i = 0; i < water.values().size(); ++i)
+        water.values()[i] = std::uint8_t(waterOf(i));
+      geo::writeGeoTiff(path, {&water}, geo.frame, wm);
+    } else {
+      geo::Grid<std::uint16_t> water(coast.sea.spec(), 0);
+      for (std::size_t i = 0; i < water.values().size(); ++i)
+        water.values()[i] = std::uint16_t(waterOf(i));
+      geo::writeGeoTiff(path, {&water}, geo.frame, wm);
+    }
   });
   geo::GeoTiffOptions d;
   d.description = "Macchia distance to the shoreline, metres: > 0 on land, < 0 at sea";

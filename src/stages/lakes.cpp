@@ -77,6 +77,9 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
   for (std::size_t seed = 0; seed < g.cells(); ++seed) {
     if (mark[seed] || isSea(seed)) continue;
     const float level = z.values()[seed];
+    // A flat at the sea's surface is the sea rule's whatever its size (SRTM's
+    // sea, millions of cells at 0 m): never filled.
+    if (level <= o.seaLevelM && level > o.seaLevelM - kSurfaceM) continue;
     flood(
         seed, w, h, mark, 2,
         [&](std::size_t j) { return !isSea(j) && std::abs(z.values()[j] - level) <= kFlatM; },
@@ -98,9 +101,9 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
         }
       }
       const double basin = rim ? double(higher) / double(rim) : 0.0;
-      const bool seaSurface = level <= o.seaLevelM && (edge || level > o.seaLevelM - kSurfaceM);
+      // Low on the scene edge: the sea rule's (a lagoon open to the sea).
       const bool lowEdge = edge && level <= o.seaLevelM + o.coastHeightM;
-      keep = basin >= kBasinShare && !seaSurface && !lowEdge;
+      keep = basin >= kBasinShare && !lowEdge;
     }
     for (const std::size_t i : flat)
       mark[i] = 1;
