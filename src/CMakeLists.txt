@@ -94,8 +94,21 @@ target_link_libraries(macchia_mesh
 macchia_target_settings(macchia_mesh)
 add_library(macchia::mesh ALIAS macchia_mesh)
 
+# The presets are data files (scene/presets/*.toml), compiled in.
+set(PRESET_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/scene/preset_mediterranean.cpp)
+add_custom_command(
+  OUTPUT ${PRESET_CPP}
+  COMMAND ${CMAKE_COMMAND} -DIN_FILE=${CMAKE_CURRENT_SOURCE_DIR}/scene/presets/mediterranean.toml
+          -DOUT_FILE=${PRESET_CPP} -DNAMESPACE=macchia::scene -DNAME=mediterraneanPresetText
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/presets/mediterranean.toml
+          ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Compiling in the mediterranean preset")
+
 add_library(macchia_pipeline STATIC
   scene/scene_file.cpp
+  scene/preset.cpp
+  ${PRESET_CPP}
   scene/weights_reader.cpp
   stages/georeference.cpp
   stages/classification.cpp

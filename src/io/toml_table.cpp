@@ -51,13 +51,20 @@ TomlTable::TomlTable(const toml::table& table, std::string keyPath,
     , file_(std::move(file)) {}
 
 std::string TomlTable::lineOf(const toml::source_region& r) const {
-  return *file_ + (r.begin.line ? ":" + std::to_string(r.begin.line) : std::string());
+  // A key from a preset says so ("preset mediterranean:12"); the file's own say its name.
+  const std::string& f = r.path && !r.path->empty() ? *r.path : *file_;
+  return f + (r.begin.line ? ":" + std::to_string(r.begin.line) : std::string());
 }
 
 std::string TomlTable::where(std::string_view key) const {
   const toml::node* n = table_->get(key);
   const std::string full = path_.empty() ? std::string(key) : path_ + "." + std::string(key);
   return lineOf(n ? n->source() : table_->source()) + " " + full;
+}
+
+std::string TomlTable::sourceOf(std::string_view key) const {
+  const toml::node* n = table_->get(key);
+  return n && n->source().path ? *n->source().path : std::string();
 }
 
 std::string TomlTable::whereTable() const {

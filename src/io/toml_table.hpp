@@ -20,6 +20,9 @@ public:
   const std::string& keyPath() const { return path_; }
   std::string where(std::string_view key) const; // "scene.toml:14 frame.cell_m"
   std::string whereTable() const;
+  // The source a key's value was parsed from: the scene file's path, or a
+  // preset's ("preset mediterranean"); empty when the key is absent.
+  std::string sourceOf(std::string_view key) const;
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
 
   std::optional<double> optNumber(std::string_view key);

@@ -242,6 +242,7 @@ struct Scene {
   std::filesystem::path file; // the scene file, as given
   std::filesystem::path dir;  // its folder: relative paths start here
   std::string name;
+  std::string preset = "mediterranean"; // [scene] preset (scene/preset.hpp)
   std::uint64_t seed = 1;
   GeoreferenceOptions georeference;
   ClassifyOptions classify;

@@ -2,6 +2,7 @@
 #include "geo/noise.hpp"
 #include "models/plant_models.hpp"
 #include "scene/scene.hpp"
+#include "scene/preset.hpp"
 #include "scene/scene_table.hpp"
 #include "scene/weights_reader.hpp"
 
@@ -201,8 +202,10 @@ void readClassifySettings(TomlTable& t, Scene& s) {
     int idx = -1;
     for (std::size_t i = 0; i < c.classes.classes.size(); ++i)
       if (c.classes.classes[i].name == *f) idx = int(i);
-    if (idx < 0) t.fail("fallback", "no class is named \"" + *f + "\"");
-    c.classes.fallback = idx;
+    // A preset's fallback the scene's own classes lack: the default (the last).
+    if (idx < 0 && !scene::isPresetSource(t.sourceOf("fallback")))
+      t.fail("fallback", "no class is named \"" + *f + "\"");
+    if (idx >= 0) c.classes.fallback = idx;
   }
   c.minAreaPx = int(t.integer("min_area_px", c.minAreaPx));
   if (c.minAreaPx < 0) t.fail("min_area_px", "expected an integer >= 0");
@@ -281,6 +284,7 @@ void readTexturing(TomlTable& top, Scene& s) {
   auto& tx = s.texturing;
   std::optional<std::string> fallbackName;
   std::string fallbackWhere;
+  bool fallbackFromPreset = false;
   if (auto t = top.optTable("texturing")) {
     if (auto c = t->optNumber("cell_m")) {
       t->requireRange("cell_m", *c, 0.01, 100000.0);
@@ -296,6 +300,7 @@ void readTexturing(TomlTable& top, Scene& s) {
     t->requireRange("detail_tint", tx.detailTint, 0.0, 1.0);
     fallbackName = t->optString("fallback");
     fallbackWhere = t->where("fallback");
+    fallbackFromPreset = scene::isPresetSource(t->sourceOf("fallback"));
     t->finish();
   }
   for (TomlTable& t : top.tables("textures")) {
@@ -348,9 +353,10 @@ void readTexturing(TomlTable& top, Scene& s) {
     int idx = -1;
     for (std::size_t i = 0; i < tx.textures.size(); ++i)
       if (tx.textures[i].name == *fallbackName) idx = int(i);
-    if (idx < 0)
+    // A preset's fallback the scene's own textures lack: the default.
+    if (idx < 0 && !fallbackFromPreset)
       throw InputError(fallbackWhere + ": no texture is named \"" + *fallbackName + "\"");
-    tx.fallback = idx;
+    if (idx >= 0) tx.fallback = idx;
   }
 }
 
@@ -564,7 +570,8 @@ std::uint64_t objectSeed(std::uint64_t sceneSeed, const std::string& name, std::
 }
 
 Scene loadScene(const std::filesystem::path& file) {
-  return loadSceneTable(scene::parseTomlFile(file.string()), file);
+  return loadSceneTable(scene::resolvePreset(scene::parseTomlFile(file.string()), file.string()),
+                        file);
 }
 
 Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file) {
@@ -575,6 +582,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
 
   if (auto t = top.optTable("scene")) {
     s.name = t->string("name", file.stem().string());
+    s.preset = t->choice("preset", scene::presetNames(), scene::kDefaultPreset);
     if (auto seed = t->optInteger("seed")) {
       if (*seed < 0) t->fail("seed", "expected a non-negative integer");
       s.seed = std::uint64_t(*seed);

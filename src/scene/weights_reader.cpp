@@ -1,6 +1,7 @@
 #include "scene/weights_reader.hpp"
 
 #include "geo/error.hpp"
+#include "scene/preset.hpp"
 
 #include <cstdio>
 
@@ -94,6 +95,16 @@ Factor readFactor(TomlTable& t, const Scene& s, const std::string& object, std::
         int idx = -1;
         for (std::size_t k = 0; k < classes.size(); ++k)
           if (classes[k].name == n) idx = int(k);
+        if (idx < 0 && scene::isPresetSource(t.sourceOf("classes"))) {
+          // A preset's class the scene replaced: its cover's classes instead.
+          if (const auto cover = classify::coverFromName(scene::presetClassCover(s.preset, n)))
+            for (std::size_t k = 0; k < classes.size(); ++k)
+              if (classes[k].cover == *cover &&
+                  std::find(f.param.classes.begin(), f.param.classes.end(), int(k)) ==
+                      f.param.classes.end())
+                f.param.classes.push_back(int(k));
+          continue;
+        }
         if (idx < 0) t.fail("classes", "no class is named \"" + n + "\"");
         f.param.classes.push_back(idx);
       }

@@ -180,7 +180,10 @@ TEST(ClassRules, badRulesAreClearErrorsNamingTheKey) {
                        "[classify]\nfallback = \"b\"\n")
                 .find("classify.fallback: no class is named \"b\""),
             std::string::npos);
-  EXPECT_NE(sceneError("[image]\npath = \"x.tif\"\n").find("no [[classes]]"), std::string::npos);
+  // The preset brings classes; a scene without one and an image needs its own.
+  EXPECT_NE(sceneError("[scene]\npreset = \"none\"\n[image]\npath = \"x.tif\"\n").find("no [[classes]]"),
+            std::string::npos);
+  EXPECT_EQ(sceneError("[image]\npath = \"x.tif\"\n"), "");
 }
 
 TEST(ClassRules, classifyCommandRejectsAnImageWithTheWrongBandCount) {

@@ -204,12 +204,9 @@ TEST(SampleScatter, inventoryFormatsFollowTheFlag) {
 TEST(SampleScatter, highCoverKeepsOffBuiltLandButForGardens) {
   const fs::path dir = test::freshDir("garden_share");
   const fs::path scene = test::writeSampleScene(dir / "scene", true);
-  std::string text = test::readFile(scene);
-  const auto at = text.find("[scatter]\n");
-  ASSERT_NE(at, std::string::npos);
+  const std::string text = test::readFile(scene);
   auto build = [&](const std::string& name, const std::string& share) {
-    std::string t = text;
-    t.insert(at + 10, "garden_share = " + share + "\n");
+    const std::string t = text + "\n[scatter]\ngarden_share = " + share + "\n";
     const fs::path s = dir / "scene" / (name + ".toml");
     test::writeFile(s, t);
     const auto r =

@@ -25,7 +25,8 @@ struct Built {
 Built build(const fs::path& dem, const fs::path& dir, const std::string& demExtra = "") {
   fs::create_directories(dir);
   test::writeFile(dir / "scene.toml",
-                  "[dem]\npath = \"" + dem.string() + "\"\n" + demExtra + "\n[mesh]\n");
+                  "[scene]\npreset = \"none\"\n[dem]\npath = \"" + dem.string() + "\"\n" +
+                      demExtra + "\n[mesh]\n");
   const Scene scene = loadScene(dir / "scene.toml");
   Built b;
   b.geo = Georeferencer(scene.georeference).run();

@@ -37,14 +37,18 @@ std::string sceneError(const std::string& textures) {
 
 // The light sample (test_support.hpp) with one texture parameter changed.
 fs::path editedSample(const fs::path& dir) {
-  std::string s = test::sampleSceneText(true);
+  // The preset's textures, limestone's slope factor changed (a list replaces
+  // the preset's whole).
+  std::string textures = test::presetList("[[textures]]");
   const std::string from =
       "{ param = \"slope\", min = 20, max = 90, curve = \"trapezoid\", ramp = [0.2, 0.0] }";
-  const auto at = s.find(from);
+  const auto at = textures.find(from);
   EXPECT_NE(at, std::string::npos);
-  s.replace(at, from.size(),
-            "{ param = \"slope\", min = 12, max = 90, curve = \"trapezoid\", ramp = [0.3, 0.0] }");
-  test::writeFile(dir / "edited.toml", s);
+  if (at != std::string::npos)
+    textures.replace(
+        at, from.size(),
+        "{ param = \"slope\", min = 12, max = 90, curve = \"trapezoid\", ramp = [0.3, 0.0] }");
+  test::writeFile(dir / "edited.toml", test::sampleSceneText(true) + "\n" + textures);
   return dir / "edited.toml";
 }
 } // namespace
@@ -227,8 +231,14 @@ TEST(TextureRules, badTexturesAreClearErrorsNamingTheKey) {
       sceneError(head + "weights = [{ param = \"custom\", raster = \"wind\", min = 0, max = 1 }]\n")
           .find("no [[rasters]] entry is named \"wind\""),
       std::string::npos);
-  EXPECT_NE(sceneError(head + "weights = [{ param = \"class\", classes = [\"maquis\"] }]\n")
+  // The scene's own class factor naming no class of the scene (the preset's
+  // classes apart: the scene has none of its own here).
+  EXPECT_NE(sceneError("[scene]\npreset = \"none\"\n" + head +
+                       "weights = [{ param = \"class\", classes = [\"maquis\"] }]\n")
                 .find("no class is named \"maquis\""),
+            std::string::npos);
+  EXPECT_NE(sceneError(head + "weights = [{ param = \"class\", classes = [\"machia\"] }]\n")
+                .find("no class is named \"machia\""),
             std::string::npos);
 }
 

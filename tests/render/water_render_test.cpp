@@ -158,7 +158,7 @@ TEST(WaterRender, theSeasEdgeFollowsTheSubPixelCoast) {
 TEST(WaterRender, aLakeIsDrawnAtItsOwnLevel) {
   const fs::path dir = test::freshDir("water_render_lake");
   const fs::path t = test::sampleDir() / "srtm3_tiles";
-  test::writeFile(dir / "scene.toml", "[dem]\npaths = [\"" + (t / "N32E035.hgt").string() +
+  test::writeFile(dir / "scene.toml", "[scene]\npreset = \"none\"\n[dem]\npaths = [\"" + (t / "N32E035.hgt").string() +
                                           "\"]\n[frame]\ncell_m = 90\nextent_lonlat = [35.45, "
                                           "32.65, 35.75, 32.95]\n");
   const auto r = test::runMacchia(

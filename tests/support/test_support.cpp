@@ -133,9 +133,31 @@ std::string sampleSceneText(bool light) {
       if (pos != std::string::npos) s.replace(pos, from.size(), to);
     };
     replace("[frame]\n", "[frame]\nextent_lonlat = [34.94, 32.80, 34.975, 32.83]\n");
-    replace("texture_size = 512", "texture_size = 128");
+    s += "\n[texturing]\ntexture_size = 128\n"; // over the preset's 512
   }
   return s;
+}
+
+std::string presetList(const std::string& header) {
+  const std::string text = readFile(sourceDir() / "src/scene/presets/mediterranean.toml");
+  std::string out;
+  std::size_t at = 0;
+  while ((at = text.find("\n" + header + "\n", at)) != std::string::npos) {
+    ++at;
+    // To the next table header of another kind (a comment line before it stays out).
+    std::size_t end = at + header.size();
+    for (;;) {
+      end = text.find("\n[", end);
+      if (end == std::string::npos || text.compare(end + 1, header.size(), header) != 0) break;
+      ++end;
+    }
+    const std::size_t stop = end == std::string::npos ? text.size() : end + 1;
+    out += text.substr(at, stop - at);
+    if (end == std::string::npos) break;
+    at = stop;
+  }
+  EXPECT_FALSE(out.empty()) << header;
+  return out;
 }
 
 fs::path writeSampleScene(const fs::path& dir, bool light) {

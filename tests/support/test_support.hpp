@@ -48,6 +48,10 @@ bool dirIsEmptyOrMissing(const std::filesystem::path& p);
 // class, species and stage) with 128-pixel procedural textures; it builds in a
 // quarter of the time, for tests that build a scene several times.
 std::string sampleSceneText(bool light);
+// The mediterranean preset's entries of one list, as its file writes them (every
+// "[[textures]]" block, say): a scene that changes one entry gives the whole
+// list (a list replaces the preset's).
+std::string presetList(const std::string& header);
 // Writes it as `dir`/scene.toml and returns that path.
 std::filesystem::path writeSampleScene(const std::filesystem::path& dir, bool light);
 

@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 #include "io/output_bundle.hpp"
+#include "scene/preset.hpp"
 #include "scene/scene_fields.hpp"
 #include "scene/scene_table.hpp"
 
@@ -11,8 +12,15 @@
 
 namespace macchia::editor {
 
+// The scene file's own table: what the editor changes and "Save scene" writes
+// (only the overrides of its preset). The scene itself is read from it laid
+// over its preset.
 struct SceneEditor::Table {
   toml::table root;
+  toml::table resolved(const std::filesystem::path& file) const {
+    toml::table copy = root;
+    return scene::resolvePreset(std::move(copy), file.string());
+  }
 };
 
 namespace {
@@ -39,7 +47,7 @@ SceneEditor::SceneEditor(const std::filesystem::path& file)
     : file_(file)
     , table_(std::make_unique<Table>()) {
   table_->root = scene::parseTomlFile(file.string());
-  scene_ = std::make_unique<Scene>(loadSceneTable(table_->root, file_));
+  scene_ = std::make_unique<Scene>(loadSceneTable(table_->resolved(file_), file_));
 }
 
 SceneEditor::~SceneEditor() {
@@ -86,7 +94,8 @@ private:
 std::vector<EditableParam> SceneEditor::params() const {
   std::vector<EditableParam> out;
   Scene s = *scene_; // the walk takes fields by reference
-  OfferWalker w(table_->root, out);
+  toml::table resolved = table_->resolved(file_); // keys the preset gives are offered too
+  OfferWalker w(resolved, out);
   fields(w, s.sea);
   fields(w, s.classify);
   fields(w, s.texturing);
@@ -96,15 +105,24 @@ std::vector<EditableParam> SceneEditor::params() const {
 }
 
 void SceneEditor::set(const std::vector<std::string>& path, double value) {
+  if (path.empty()) throw InputError("editor: no such scene key");
   toml::table backup = table_->root;
-  toml::node* n = find(table_->root, path);
+  toml::table& root = table_->root;
+  if (!find(root, path)) {
+    // A key of the preset's: the file takes over a list whole (a list
+    // replaces the preset's), a table's key by key.
+    const toml::table resolved = table_->resolved(file_);
+    const toml::node* top = resolved.get(path[0]);
+    if (top && top->is_array() && !root.get(path[0])) root.insert(path[0], *top->as_array());
+  }
+  toml::node* n = find(root, path);
   if (n) {
     if (n->is_integer() && value == double(std::int64_t(value)))
       *n->as_integer() = std::int64_t(value);
     else if (n->is_integer() || n->is_floating_point()) {
       // Replace in its parent: an integer key may become a float.
       std::vector<std::string> parentPath(path.begin(), path.end() - 1);
-      toml::node* parent = parentPath.empty() ? &table_->root : find(table_->root, parentPath);
+      toml::node* parent = parentPath.empty() ? &root : find(root, parentPath);
       if (auto* t = parent->as_table())
         t->insert_or_assign(path.back(), value);
       else if (auto* a = parent->as_array())
@@ -112,18 +130,18 @@ void SceneEditor::set(const std::vector<std::string>& path, double value) {
     } else {
       throw InputError("editor: " + path.back() + " is not a number");
     }
-  } else if (path.size() == 2) { // a missing key of a top-level table (e.g. [sea])
-    auto* t = table_->root.get(path[0]) ? table_->root.get(path[0])->as_table() : nullptr;
-    if (!t) {
-      table_->root.insert(path[0], toml::table{});
-      t = table_->root.get(path[0])->as_table();
-    }
-    t->insert_or_assign(path[1], value);
   } else {
-    throw InputError("editor: no such scene key");
+    // A missing key of a table (e.g. [sea], [classify.haze]): made, with its tables.
+    toml::table* t = &root;
+    for (std::size_t i = 0; i + 1 < path.size() && t; ++i) {
+      if (!t->get(path[i])) t->insert(path[i], toml::table{});
+      t = t->get(path[i])->as_table();
+    }
+    if (!t) throw InputError("editor: no such scene key");
+    t->insert_or_assign(path.back(), value);
   }
   try {
-    auto next = std::make_unique<Scene>(loadSceneTable(table_->root, file_));
+    auto next = std::make_unique<Scene>(loadSceneTable(table_->resolved(file_), file_));
     scene_ = std::move(next);
   } catch (...) {
     table_->root = std::move(backup);
@@ -133,6 +151,7 @@ void SceneEditor::set(const std::vector<std::string>& path, double value) {
 
 std::string SceneEditor::toml() const {
   std::ostringstream s;
+  // Only what differs from the preset: the file's own keys, edited.
   s << "# Edited in the Macchia viewer.\n" << table_->root << "\n";
   return s.str();
 }

@@ -1,0 +1,63 @@
+#include "scene/preset.hpp"
+
+#include "geo/error.hpp"
+
+namespace macchia::scene {
+
+std::string_view mediterraneanPresetText(); // generated from presets/mediterranean.toml
+
+std::vector<std::string> presetNames() { return {"none", "mediterranean"}; }
+
+toml::table presetTable(const std::string& name, const std::string& where) {
+  if (name == "none") return {};
+  if (name == "mediterranean")
+    return toml::parse(mediterraneanPresetText(), std::string_view("preset mediterranean"));
+  std::string known;
+  for (const std::string& n : presetNames())
+    known += (known.empty() ? "" : ", ") + ("\"" + n + "\"");
+  throw InputError(where + " scene.preset: expected one of " + known + ", got \"" +
+                   name.substr(0, 64) + "\"");
+}
+
+bool isPresetSource(const std::string& source) { return source.rfind("preset ", 0) == 0; }
+
+std::string presetClassCover(const std::string& preset, const std::string& name) {
+  const toml::table t = presetTable(preset, "preset");
+  if (const toml::array* classes = t["classes"].as_array())
+    for (const toml::node& c : *classes)
+      if (const toml::table* ct = c.as_table(); ct && (*ct)["name"].value<std::string>() == name)
+        return (*ct)["cover"].value_or(std::string());
+  return {};
+}
+
+std::string presetOf(const toml::table& file, const std::string& path) {
+  const toml::node* scene = file.get("scene");
+  const toml::node* p = scene && scene->is_table() ? scene->as_table()->get("preset") : nullptr;
+  if (!p) return kDefaultPreset;
+  if (!p->is_string())
+    throw InputError(path + ":" + std::to_string(p->source().begin.line) +
+                     " scene.preset: expected a string (\"mediterranean\" or \"none\")");
+  return std::string(p->as_string()->get());
+}
+
+toml::table layOver(toml::table&& base, toml::table&& over) {
+  toml::table out = std::move(base);
+  for (auto&& [key, node] : over) {
+    toml::node* mine = out.get(key);
+    if (mine && mine->is_table() && node.is_table()) {
+      toml::table merged = layOver(std::move(*mine->as_table()), std::move(*node.as_table()));
+      out.insert_or_assign(key, std::move(merged));
+    } else {
+      node.visit([&out, &key](auto&& n) { out.insert_or_assign(key, std::move(n)); });
+    }
+  }
+  return out;
+}
+
+toml::table resolvePreset(toml::table&& file, const std::string& path) {
+  const std::string name = presetOf(file, path);
+  if (name == "none") return std::move(file);
+  return layOver(presetTable(name, path), std::move(file));
+}
+
+} // namespace macchia::scene
