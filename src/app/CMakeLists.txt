@@ -23,6 +23,7 @@ add_executable(macchia_program
   cli_run.cpp
   cli_options.cpp
   cmd_info.cpp
+  cmd_scene.cpp
   cmd_build.cpp
   cmd_classify.cpp
   cmd_mesh.cpp

@@ -28,5 +28,6 @@ void addCompareCommand(CLI::App& app, int& exitCode);
 void addWalkCommand(CLI::App& app, int& exitCode);
 void addTestIslandCommand(CLI::App& app, int& exitCode);
 void addExportTilesCommand(CLI::App& app, int& exitCode);
+void addSceneCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app

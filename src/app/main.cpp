@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   macchia::app::addCompareCommand(app, exitCode);
   macchia::app::addWalkCommand(app, exitCode);
   macchia::app::addTestIslandCommand(app, exitCode);
+  macchia::app::addSceneCommand(app, exitCode);
   macchia::app::addExportTilesCommand(app, exitCode);
   return macchia::app::runCommandLine(app, argc, argv, exitCode);
 }

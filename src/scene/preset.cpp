@@ -2,6 +2,8 @@
 
 #include "geo/error.hpp"
 
+#include <algorithm>
+
 namespace macchia::scene {
 
 std::string_view mediterraneanPresetText(); // generated from presets/mediterranean.toml
@@ -34,10 +36,14 @@ std::string presetOf(const toml::table& file, const std::string& path) {
   const toml::node* scene = file.get("scene");
   const toml::node* p = scene && scene->is_table() ? scene->as_table()->get("preset") : nullptr;
   if (!p) return kDefaultPreset;
+  const std::string where = path + ":" + std::to_string(p->source().begin.line);
   if (!p->is_string())
-    throw InputError(path + ":" + std::to_string(p->source().begin.line) +
-                     " scene.preset: expected a string (\"mediterranean\" or \"none\")");
-  return std::string(p->as_string()->get());
+    throw InputError(where + " scene.preset: expected a string (\"mediterranean\" or \"none\")");
+  const std::string name(p->as_string()->get());
+  const auto names = presetNames();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    presetTable(name, where); // refuses it, naming the presets there are
+  return name;
 }
 
 toml::table layOver(toml::table&& base, toml::table&& over) {

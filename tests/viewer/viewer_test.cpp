@@ -232,6 +232,14 @@ TEST(Editor, aSavedEditedSceneBuildsToTheEditedResultByteForByte) {
   ASSERT_TRUE(done);
   ASSERT_TRUE(done->error.empty()) << done->error;
   ed.save(dir / "edited.toml");
+  // Only the overrides of the preset: the edited species list (a list replaces
+  // the preset's whole) and the sea's key; not the preset's classes or textures.
+  const std::string saved = test::readFile(dir / "edited.toml");
+  EXPECT_NE(saved.find("[[species]]"), std::string::npos);
+  EXPECT_NE(saved.find("coast_height_m = 7"), std::string::npos) << saved;
+  EXPECT_EQ(saved.find("[[textures]]"), std::string::npos);
+  EXPECT_EQ(saved.find("[[classes]]"), std::string::npos);
+  EXPECT_EQ(saved.find("sea_level_m"), std::string::npos);
   const auto r = test::runMacchia({"build", (dir / "edited.toml").string(), "-o",
                                    (dir / "saved").string(), "-q", "--no-cache"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
