@@ -137,6 +137,7 @@ add_library(macchia_pipeline STATIC
   pipeline/report.cpp
   pipeline/accuracy_report.cpp
   pipeline/size_checks.cpp
+  pipeline/build_estimate.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}
 )

@@ -60,7 +60,7 @@ std::vector<std::pair<std::string_view, const toml::node*>> inLineOrder(const to
   for (const auto& [k, v] : t)
     keys.push_back({k.str(), &v});
   std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
-    const auto& sa = a.second->source(), &sb = b.second->source();
+    const auto &sa = a.second->source(), &sb = b.second->source();
     const std::string pa = sa.path ? *sa.path : "", pb = sb.path ? *sb.path : "";
     return pa != pb ? pa < pb : sa.begin.line < sb.begin.line;
   });

@@ -7,7 +7,7 @@
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
 #include "pipeline/shoreline_check.hpp"
-#include "pipeline/size_checks.hpp"
+#include "pipeline/build_estimate.hpp"
 #include "pipeline/stage_keys.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
@@ -124,7 +124,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
 
   // Validation before any work: inputs open, overlap, limits.
   Georeferencer georeferencer(scene.georeference);
-  checkSizes(scene, georeferencer.plan());
+  checkBuildLimits(scene, georeferencer.plan());
   refuseOutputHoldingInputs(scene, dir);
   io::OutputBundle bundle(dir, "bundle", options.force);
 

@@ -37,18 +37,8 @@ std::size_t physicalMemoryBytes() {
   return std::size_t(pages) * std::size_t(size);
 }
 
-void checkSizes(const Scene& scene, const GeorefPlan& plan, std::size_t budgetBytes) {
-  if (budgetBytes == 0) budgetBytes = physicalMemoryBytes();
-  if (budgetBytes == 0) return;
-  const double budget = double(budgetBytes);
-  const std::string file = scene.file.filename().string();
-
-  struct Part {
-    const char* key;
-    double bytes;
-    std::string what;
-  };
-  std::vector<Part> parts;
+std::vector<MemoryPart> memoryParts(const Scene& scene, const GeorefPlan& plan) {
+  std::vector<MemoryPart> parts;
   const geo::GridSpec& g = plan.demGrid;
   parts.push_back(
       {"frame.cell_m", double(g.cells()) * kPerDemCell,
@@ -76,12 +66,29 @@ void checkSizes(const Scene& scene, const GeorefPlan& plan, std::size_t budgetBy
     parts.push_back({"scatter.grass_cell_m", cells * kPerGrassCandidate,
                      "a grass grid of " + shownNumber(cells) + " candidates"});
   }
+  return parts;
+}
+
+double gridBytes(const Scene& scene, const GeorefPlan& plan) {
   double total = 0;
-  for (const Part& p : parts)
+  for (const MemoryPart& p : memoryParts(scene, plan))
+    total += p.bytes;
+  return total;
+}
+
+void checkSizes(const Scene& scene, const GeorefPlan& plan, std::size_t budgetBytes) {
+  if (budgetBytes == 0) budgetBytes = physicalMemoryBytes();
+  if (budgetBytes == 0) return;
+  const double budget = double(budgetBytes);
+  const std::string file = scene.file.filename().string();
+  const std::vector<MemoryPart> parts = memoryParts(scene, plan);
+  double total = 0;
+  for (const MemoryPart& p : parts)
     total += p.bytes;
   if (total <= budget) return;
-  const Part& worst = *std::max_element(
-      parts.begin(), parts.end(), [](const Part& a, const Part& b) { return a.bytes < b.bytes; });
+  const MemoryPart& worst =
+      *std::max_element(parts.begin(), parts.end(),
+                        [](const MemoryPart& a, const MemoryPart& b) { return a.bytes < b.bytes; });
   throw InputError(file + " " + worst.key + ": the build would need about " + gib(total) +
                    " of memory (" + worst.what + " alone needs " + gib(worst.bytes) +
                    "), more than this machine's " + gib(budget) + "; raise " + worst.key +

@@ -8,7 +8,9 @@ namespace macchia::scene {
 
 std::string_view mediterraneanPresetText(); // generated from presets/mediterranean.toml
 
-std::vector<std::string> presetNames() { return {"none", "mediterranean"}; }
+std::vector<std::string> presetNames() {
+  return {"none", "mediterranean"};
+}
 
 toml::table presetTable(const std::string& name, const std::string& where) {
   if (name == "none") return {};
@@ -21,7 +23,9 @@ toml::table presetTable(const std::string& name, const std::string& where) {
                    name.substr(0, 64) + "\"");
 }
 
-bool isPresetSource(const std::string& source) { return source.rfind("preset ", 0) == 0; }
+bool isPresetSource(const std::string& source) {
+  return source.rfind("preset ", 0) == 0;
+}
 
 std::string presetClassCover(const std::string& preset, const std::string& name) {
   const toml::table t = presetTable(preset, "preset");

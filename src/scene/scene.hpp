@@ -46,6 +46,9 @@ struct FrameSettings {
   geo::Projection projection = geo::Projection::Enu;
   std::optional<double> cellM;
   std::optional<geo::LonLatBox> extent;
+  // Not a scene key: the image resampled onto the DEM grid instead of kept at
+  // its own resolution (a build's estimate looks at a coarse copy of the scene).
+  bool imageOnDemGrid = false;
 };
 
 struct Limits {

@@ -176,6 +176,7 @@ template <class V> void fields(V& v, GeoreferenceOptions& g) {
   v.optional("image", g.image);
   v.leaf("frame.projection", g.frame.projection);
   v.leaf("frame.cell_m", g.frame.cellM);
+  v.leaf("frame.image_on_dem_grid", g.frame.imageOnDemGrid);
   v.optional("frame.extent_lonlat", g.frame.extent);
   v.list("rasters", g.rasters, [](const CustomRaster& r) { return r.name; });
   v.leaf("limits.max_cells", g.limits.maxCells);

@@ -208,7 +208,7 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
   if (sources_->image) {
     // The image keeps its own resolution, snapped to a whole ratio of the DEM
     // cell so both grids share the same extent and origin.
-    const double res = finerSpacing(*sources_->image);
+    const double res = scene.frame.imageOnDemGrid ? g.cellM : finerSpacing(*sources_->image);
     geo::GridSpec ig = g;
     if (res <= g.cellM) {
       const int k = std::max(1, int(std::lround(g.cellM / res)));

@@ -38,7 +38,8 @@ void expectSameBundles(const fs::path& a, const fs::path& b) {
         std::function<void(nlohmann::json&)> drop = [&](nlohmann::json& x) {
           if (!x.is_object()) return;
           x.erase("seconds");
-          for (auto& [k, v] : x.items()) drop(v);
+          for (auto& [k, v] : x.items())
+            drop(v);
         };
         drop(j);
         return j;
@@ -88,7 +89,7 @@ TEST(Preset, aListReplacesThePresetsWholeAndATablesKeysOverrideOneByOne) {
   EXPECT_EQ(s.scatter.species[0].def.name, "Only one");
   EXPECT_DOUBLE_EQ(s.sea.coastHeightM, 7.0);
   EXPECT_DOUBLE_EQ(s.sea.coastBlendM, 2.0);
-  EXPECT_EQ(s.texturing.textures.size(), 8u);     // the preset's
+  EXPECT_EQ(s.texturing.textures.size(), 8u); // the preset's
   EXPECT_EQ(s.classify.classes.classes.size(), 10u);
   test::writeFile(dir / "n.toml", "[scene]\npreset = \"none\"\n" + dem);
   const Scene n = loadScene(dir / "n.toml");
@@ -141,7 +142,8 @@ TEST(Preset, sceneCommandNamesEachKeysOrigin) {
   // A preset = "none" scene's keys are all its own.
   const fs::path dir = test::freshDir("preset_scene_cmd");
   test::writeFile(dir / "n.toml", "[scene]\npreset = \"none\"\n[dem]\npath = \"" +
-                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() + "\"\n");
+                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+                                      "\"\n");
   const auto n = test::runMacchia({"scene", (dir / "n.toml").string()});
   ASSERT_EQ(n.exitCode, 0) << n.err;
   EXPECT_EQ(n.out.find("preset mediterranean"), std::string::npos) << n.out;

@@ -93,7 +93,7 @@ private:
 
 std::vector<EditableParam> SceneEditor::params() const {
   std::vector<EditableParam> out;
-  Scene s = *scene_; // the walk takes fields by reference
+  Scene s = *scene_;                              // the walk takes fields by reference
   toml::table resolved = table_->resolved(file_); // keys the preset gives are offered too
   OfferWalker w(resolved, out);
   fields(w, s.sea);
