@@ -99,6 +99,10 @@ BundleReader::BundleReader(const fs::path& dir)
   nlohmann::json report;
   try {
     report = nlohmann::json::parse(std::ifstream(need(dir, "report.json")));
+    if (report.contains("partial"))
+      throw InputError("render: " + dir.string() + " is a partial bundle (macchia build --until " +
+                       report["partial"].value("until", std::string("?")) +
+                       "): it has no terrain to draw; build the scene whole");
     const auto& f = report.at("frame");
     const double lat = f.at("origin_lat"), lon = f.at("origin_lon");
     b.frame = f.at("projection") == "utm" ? geo::LocalFrame::utm(lat, lon)

@@ -32,11 +32,18 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
                   "none; default both when the scene has at most 500,000 plants")
       ->delimiter(',')
       ->check(CLI::IsMember({"csv", "geojson", "none"}));
+  auto until = std::make_shared<std::string>();
+  cmd->add_option("--until", *until,
+                  "Stop after a stage and write what there is, a partial bundle marked as such "
+                  "in report.json (partial): coast (the DEM, classes, sea, lakes, coast: a "
+                  "whole island's previews in seconds), texture, scatter, town, mesh")
+      ->check(CLI::IsMember({"coast", "texture", "scatter", "town", "mesh"}));
   cmd->callback([=, &exitCode] {
     const Scene scene = loadScene(*scenePath);
     ProgressLine line;
     BuildOptions options;
     options.force = *force;
+    if (!until->empty()) options.until = *buildUntilNamed(*until);
     if (!inventory->empty()) options.inventory = *inventory;
     if (!*noCache)
       options.cache =

@@ -103,6 +103,31 @@ void refuseOutputHoldingInputs(const Scene& scene, const std::filesystem::path& 
 
 } // namespace
 
+std::optional<BuildUntil> buildUntilNamed(const std::string& name) {
+  for (BuildUntil u : {BuildUntil::Coast, BuildUntil::Texture, BuildUntil::Scatter,
+                       BuildUntil::Town, BuildUntil::Mesh})
+    if (name == buildUntilName(u)) return u;
+  return std::nullopt;
+}
+
+const char* buildUntilName(BuildUntil until) {
+  switch (until) {
+  case BuildUntil::Coast:
+    return "coast";
+  case BuildUntil::Texture:
+    return "texture";
+  case BuildUntil::Scatter:
+    return "scatter";
+  case BuildUntil::Town:
+    return "town";
+  case BuildUntil::Mesh:
+    return "mesh";
+  case BuildUntil::Everything:
+    break;
+  }
+  return "everything";
+}
+
 BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
                        const BuildOptions& options) {
   BuildResult result;
@@ -173,9 +198,17 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     result.stages.push_back({"dem", took, false, took, peakRssMb()});
   }
 
-  const SkyView sky = cachedStage<SkyView>(
-      "sky", keys.sky, cache, result.stages,
-      [&] { return shown("sky", [&] { return computeSkyView(geo); }); }, cache::decodeSkyView);
+  // Stages after `until` do not run: a partial bundle of what there is.
+  auto runs = [&](BuildUntil stage) {
+    return options.until == BuildUntil::Everything || int(stage) <= int(options.until);
+  };
+  // The sky view serves the textures, the renderer and sky_view.tif: a build
+  // stopped at the coast has none.
+  std::optional<SkyView> sky;
+  if (runs(BuildUntil::Texture))
+    sky = cachedStage<SkyView>(
+        "sky", keys.sky, cache, result.stages,
+        [&] { return shown("sky", [&] { return computeSkyView(geo); }); }, cache::decodeSkyView);
 
   const classify::Coast coast = cachedStage<classify::Coast>(
       "coast", keys.coast, cache, result.stages,
@@ -184,17 +217,17 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   geo.lakes.ids = {}; // the coast holds the lakes' cells from here on
 
   std::optional<Texturing> textured;
-  if (!scene.texturing.textures.empty())
+  if (!scene.texturing.textures.empty() && runs(BuildUntil::Texture))
     textured = cachedStage<Texturing>(
         "texture", keys.texture, cache, result.stages,
         [&] {
           return shown("texture",
-                       [&] { return *textureTerrain(scene.texturing, geo, classes, coast, sky); });
+                       [&] { return *textureTerrain(scene.texturing, geo, classes, coast, *sky); });
         },
         cache::decodeTexturing);
 
   std::optional<Scattering> scattered;
-  if (!scene.scatter.species.empty())
+  if (!scene.scatter.species.empty() && runs(BuildUntil::Scatter))
     scattered = cachedStage<Scattering>(
         "scatter", keys.scatter, cache, result.stages,
         [&] {
@@ -207,7 +240,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   // plant stands inside a building.
   Town town;
   CoverCleared cleared;
-  if (classes && scene.town.enabled) {
+  if (classes && scene.town.enabled && runs(BuildUntil::Town)) {
     const auto start = std::chrono::steady_clock::now();
     town =
         shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast); });
@@ -217,10 +250,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     result.stages.push_back({"town", took, false, took, peakRssMb()});
   }
 
-  const Meshing meshed = cachedStage<Meshing>(
-      "mesh", keys.mesh, cache, result.stages,
-      [&] { return shown("mesh", [&] { return meshTerrain(scene.mesh, geo, coast); }); },
-      cache::decodeMeshing);
+  std::optional<Meshing> meshed;
+  if (runs(BuildUntil::Mesh))
+    meshed = cachedStage<Meshing>(
+        "mesh", keys.mesh, cache, result.stages,
+        [&] { return shown("mesh", [&] { return meshTerrain(scene.mesh, geo, coast); }); },
+        cache::decodeMeshing);
 
   nlohmann::ordered_json exported, inventory, writeSeconds = nlohmann::ordered_json::object();
   {
@@ -234,13 +269,13 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     // The drawn surface (the finest LOD's triangles, indexed: 52 bytes a
     // triangle) is what plants and buildings stand on; a build with neither
     // never makes it.
-    const bool standsOnGround = scattered || !town.buildings.empty();
+    const bool standsOnGround = meshed && (scattered || !town.buildings.empty());
     const std::unique_ptr<geo::MeshSurface> drawn =
-        standsOnGround ? drawnSurface(geo, meshed, coast, scene.sea.seaLevelM) : nullptr;
+        standsOnGround ? drawnSurface(geo, *meshed, coast, scene.sea.seaLevelM) : nullptr;
     // The plant inventory (a GeoPackage's index is built on one thread) is
     // written beside everything else.
     std::future<double> inventoryJob;
-    if (scattered) {
+    if (scattered && drawn) {
       InventoryFormats formats;
       if (options.inventory) {
         const auto& l = *options.inventory;
@@ -260,12 +295,13 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
       });
     }
-    if (!town.buildings.empty()) standOnGround(town.buildings, *drawn, scene.town.storeyM);
+    if (!town.buildings.empty() && drawn)
+      standOnGround(town.buildings, *drawn, scene.town.storeyM);
     lap("surface");
     {
       ConcurrentWrites writes;
       ReliefPictures relief(geo, coast);
-      writeGeorefOutputs(bundle, scene, geo, sky, writes, relief);
+      writeGeorefOutputs(bundle, scene, geo, sky ? &*sky : nullptr, writes, relief);
       if (classes) writeClassOutputs(bundle, geo, *classes);
       writeCoastOutputs(bundle, geo, coast, classes, writes, relief);
       writes.wait();
@@ -275,15 +311,18 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     if (textured) writeTexturingOutputs(bundle, geo, *textured);
     lap("textures");
     showProgress("write", 0.4);
-    if (scattered) writeScatterOutputs(bundle, scene, geo, coast, *scattered, *drawn);
-    if (classes && scene.town.enabled) writeTownOutputs(bundle, geo, town, scene.town.storeyM);
+    // Plants and buildings stand on the drawn terrain: a build stopped before
+    // the mesh writes neither.
+    if (scattered && drawn) writeScatterOutputs(bundle, scene, geo, coast, *scattered, *drawn);
+    if (classes && scene.town.enabled && meshed)
+      writeTownOutputs(bundle, geo, town, scene.town.storeyM);
     lap("cover");
     showProgress("write", 0.6);
-    writeMeshOutputs(bundle, geo, meshed, textured);
+    if (meshed) writeMeshOutputs(bundle, geo, *meshed, textured);
     lap("terrain.glb");
     showProgress("write", 0.7);
-    if (scattered) {
-      const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, meshed,
+    if (scattered && drawn) {
+      const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, *meshed,
                                                *scattered, textured, *drawn, town.buildings);
       exported = {{"plant_instances", st.plantInstances},
                   {"building_instances", st.buildingInstances},
@@ -327,9 +366,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
                                               {"dem_only_p90_distance_m", r3(demOnly->p90M)}};
   }
   if (textured) report["splat"] = splatReport(scene, *textured);
-  report["mesh"] = meshReport(meshed);
+  if (meshed) report["mesh"] = meshReport(*meshed);
   if (!exported.is_null()) report["export"] = exported;
-  if (scattered) {
+  if (scattered && meshed) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);
     if (classes) {
@@ -338,7 +377,15 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     }
     report["inventory"] = {{"formats", inventory}};
   }
-  if (classes && scene.town.enabled) report["buildings"] = townReport(scene, town, cleared);
+  if (classes && scene.town.enabled && meshed)
+    report["buildings"] = townReport(scene, town, cleared);
+  if (options.until != BuildUntil::Everything) {
+    // A partial bundle says so: GIS reads it, the renderers refuse it.
+    nlohmann::ordered_json ran = nlohmann::ordered_json::array();
+    for (const StageRun& st : result.stages)
+      ran.push_back(st.name);
+    report["partial"] = {{"until", buildUntilName(options.until)}, {"stages", std::move(ran)}};
+  }
   report["stages"] = stagesReport(result.stages);
   report["stages"]["write"]["parts"] = writeSeconds;
   // One list every stage appends to; empty when all went as expected.

@@ -19,6 +19,12 @@ struct StageRun {
   double peakRssMb = 0.0;       // the process's peak resident memory at the stage's end
 };
 
+// Where a build may stop (--until): after this stage, writing what it has.
+enum class BuildUntil { Everything, Coast, Texture, Scatter, Town, Mesh };
+// "coast", "texture", ...; nullopt for an unknown name.
+std::optional<BuildUntil> buildUntilNamed(const std::string& name);
+const char* buildUntilName(BuildUntil until);
+
 struct BuildOptions {
   // Progress of the named stage in [0, 1]; empty: silent.
   std::function<void(const std::string& stage, double fraction)> progress;
@@ -30,6 +36,9 @@ struct BuildOptions {
   // the scene has at most kInventoryAutoPlants high-cover plants, else none.
   std::optional<std::vector<std::string>> inventory;
   static constexpr std::size_t kInventoryAutoPlants = 500'000;
+  // Stop after a stage: a partial bundle (report.json "partial"), which GIS
+  // reads and the renderers refuse, naming what it lacks.
+  BuildUntil until = BuildUntil::Everything;
 };
 
 struct BuildResult {

@@ -58,7 +58,7 @@ std::shared_ptr<const io::Image8> ReliefPictures::at(double seaLevelM) {
 }
 
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                        const SkyView& sky, ConcurrentWrites& writes, ReliefPictures& relief) {
+                        const SkyView* sky, ConcurrentWrites& writes, ReliefPictures& relief) {
   auto tiff = [&](const char* name, const geo::Grid<float>& band, geo::GeoTiffOptions o) {
     writes.run([path = bundle.path(name), &band, &geo, o] {
       geo::writeGeoTiff(path, {&band}, geo.frame, o);
@@ -78,9 +78,10 @@ void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Geor
   geo::GeoTiffOptions skyOpts;
   skyOpts.description =
       "Macchia sky-view factor: share of the sky the terrain leaves open, 255 = 1";
-  writes.run([path = bundle.path("sky_view.tif"), &sky, &geo, skyOpts] {
-    geo::writeGeoTiff(path, {&sky.open}, geo.frame, skyOpts);
-  });
+  if (sky) // a build stopped at the coast has none
+    writes.run([path = bundle.path("sky_view.tif"), sky, &geo, skyOpts] {
+      geo::writeGeoTiff(path, {&sky->open}, geo.frame, skyOpts);
+    });
   if (geo.image) {
     writes.run([path = bundle.path("image_local.tif"), &geo] {
       geo::Grid<std::uint8_t> r(geo.image->rgb.spec()), g(r.spec()), b(r.spec()), a(r.spec());

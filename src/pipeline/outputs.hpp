@@ -58,7 +58,7 @@ private:
 };
 
 void writeGeorefOutputs(io::OutputBundle& bundle, const Scene& scene, const Georeferenced& geo,
-                        const SkyView& sky, ConcurrentWrites& writes, ReliefPictures& relief);
+                        const SkyView* sky, ConcurrentWrites& writes, ReliefPictures& relief);
 void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Classification& c);
 void writeCoastOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
                        const classify::Coast& coast, const std::optional<Classification>& classes,
