@@ -14,6 +14,7 @@ add_library(macchia_classify STATIC
   forest.cpp
   accuracy.cpp
   training_samples.cpp
+  landcover.cpp
   accuracy_chart.cpp
 )
 target_include_directories(macchia_classify PUBLIC ${PROJECT_SOURCE_DIR})

@@ -72,6 +72,8 @@ GDALResampleAlg toGdal(Resampling r) {
     return GRA_NearestNeighbour;
   case Resampling::Cubic:
     return GRA_Cubic;
+  case Resampling::Mode:
+    return GRA_Mode;
   case Resampling::Bilinear:
     break;
   }
@@ -192,7 +194,7 @@ std::vector<Grid<float>> warpToLocal(const RasterSource& source, const std::vect
   // pixel or two wide cannot be made coarser (it recursed without end).
   const auto px = source.pixelSizeMeters();
   const double factor = std::floor(target.cellM / std::min(px[0], px[1]) / 2.0);
-  if (factor >= 2 && std::isfinite(factor)) {
+  if (factor >= 2 && std::isfinite(factor) && resampling != Resampling::Mode) {
     int win[4];
     const SourceMapping map(source, frame, target);
     const int pad = int(std::min(4.0 * factor, 1e6));

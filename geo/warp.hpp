@@ -10,7 +10,9 @@
 
 namespace macchia::geo {
 
-enum class Resampling { Nearest, Bilinear, Cubic };
+// Mode: the most frequent source value under a target cell (class maps when
+// decimating); read at the source's resolution.
+enum class Resampling { Nearest, Bilinear, Cubic, Mode };
 
 // Resamples bands of `source` onto `target` (a grid of `frame`) with GDAL's
 // warper. The pixel mapping is ours: target cell -> local metres -> lon/lat

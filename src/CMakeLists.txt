@@ -94,16 +94,24 @@ target_link_libraries(macchia_mesh
 macchia_target_settings(macchia_mesh)
 add_library(macchia::mesh ALIAS macchia_mesh)
 
-# The presets are data files (scene/presets/*.toml), compiled in.
-set(PRESET_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/scene/preset_mediterranean.cpp)
-add_custom_command(
-  OUTPUT ${PRESET_CPP}
-  COMMAND ${CMAKE_COMMAND} -DIN_FILE=${CMAKE_CURRENT_SOURCE_DIR}/scene/presets/mediterranean.toml
-          -DOUT_FILE=${PRESET_CPP} -DNAMESPACE=macchia::scene -DNAME=mediterraneanPresetText
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/presets/mediterranean.toml
-          ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  COMMENT "Compiling in the mediterranean preset")
+# The presets and the land-cover code tables are data files (scene/presets/),
+# compiled in.
+set(PRESET_CPP "")
+foreach(data mediterranean:mediterraneanPresetText landcover_codes:landcoverCodesText)
+  string(REPLACE ":" ";" data "${data}")
+  list(GET data 0 stem)
+  list(GET data 1 fn)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/scene/${stem}.cpp)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DIN_FILE=${CMAKE_CURRENT_SOURCE_DIR}/scene/presets/${stem}.toml
+            -DOUT_FILE=${out} -DNAMESPACE=macchia::scene -DNAME=${fn}
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/presets/${stem}.toml
+            ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+    COMMENT "Compiling in scene/presets/${stem}.toml")
+  list(APPEND PRESET_CPP ${out})
+endforeach()
 
 add_library(macchia_pipeline STATIC
   scene/scene_file.cpp

@@ -48,6 +48,8 @@ std::vector<char> encode(const Georeferenced& g) {
       w.grid(band);
     }
   }
+  w.pod(std::uint8_t(g.landcover ? 1 : 0));
+  if (g.landcover) w.grid(*g.landcover), w.pod(g.landcoverCellM);
   w.pod(g.dem.minM);
   w.pod(g.dem.maxM);
   w.pod(std::uint64_t(g.dem.nodataCells));
@@ -88,6 +90,7 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
     }
     g.image = std::move(img);
   }
+  if (r.pod<std::uint8_t>()) g.landcover = r.grid<float>(), g.landcoverCellM = r.pod<double>();
   g.dem.minM = r.pod<double>();
   g.dem.maxM = r.pod<double>();
   g.dem.nodataCells = r.pod<std::uint64_t>();
@@ -121,6 +124,7 @@ std::vector<char> encode(const Classification& c) {
   w.vec(a.confusion);
   w.pod(a.samplesOutside);
   w.vec(c.trainingPerClass);
+  w.pod(c.landcoverInterior);
   return std::move(w.buffer());
 }
 
@@ -148,6 +152,7 @@ Classification decodeClassification(const std::vector<char>& bytes,
   a.classCount = int(n);
   a.samplesOutside = r.pod<std::int64_t>();
   c.trainingPerClass = r.vec<std::uint64_t>();
+  c.landcoverInterior = r.pod<std::uint64_t>();
   return c;
 }
 

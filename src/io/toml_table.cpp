@@ -79,6 +79,11 @@ bool TomlTable::has(std::string_view key) const {
   return table_->contains(key);
 }
 
+bool TomlTable::isTable(std::string_view key) const {
+  const toml::node* n = table_->get(key);
+  return n && n->is_table();
+}
+
 const toml::node* TomlTable::get(std::string_view key) {
   used_.insert(std::string(key));
   return table_->get(key);

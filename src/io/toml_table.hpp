@@ -17,6 +17,7 @@ public:
   TomlTable(const toml::table& table, std::string keyPath, std::shared_ptr<const std::string> file);
 
   bool has(std::string_view key) const;
+  bool isTable(std::string_view key) const; // present and a table
   const std::string& keyPath() const { return path_; }
   std::string where(std::string_view key) const; // "scene.toml:14 frame.cell_m"
   std::string whereTable() const;

@@ -163,7 +163,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scene.georeference.dem) geo.dem.sources = scene.georeference.dem->pathsAsWritten;
 
   std::optional<Classification> classes;
-  if (geo.image)
+  if (geo.image || (geo.landcover && scene.classify.method == ClassifyMethod::Landcover))
     classes = cachedStage<Classification>(
         "classify", keys.classify, cache, result.stages,
         [&] { return shown("classify", [&] { return *classifyImage(scene.classify, geo); }); },
@@ -344,7 +344,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   nlohmann::ordered_json report = georefReport(scene, geo);
   if (classes) {
     report["classes"] = classesReport(*classes);
-    report["haze"] = hazeReport(scene, *classes);
+    if (geo.image) report["haze"] = hazeReport(scene, *classes);
     report["classify"] = classifyReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);

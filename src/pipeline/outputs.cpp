@@ -324,6 +324,7 @@ void writeClassOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
   bundle.path("classes.tif.aux.xml"); // GDAL wrote the class names there (PAM)
   writeClassPreview(bundle.path("classes.png"), c);
   if (c.accuracy.present()) writeAccuracyPreview(bundle.path("classes_accuracy.png"), c);
+  if (!geo.image) return; // a land-cover map's classes alone: no haze to show
   char before[96], after[160];
   std::snprintf(before, sizeof before, "before: image as read");
   std::snprintf(after, sizeof after, "after: haze removed (R %.0f, G %.0f, B %.0f)", c.haze.haze[0],

@@ -102,8 +102,22 @@ nlohmann::ordered_json classesReport(const Classification& c) {
 
 nlohmann::ordered_json classifyReport(const Scene& scene, const Classification& c) {
   const auto& s = scene.classify;
-  nlohmann::ordered_json j = {{"method", s.method == ClassifyMethod::Trained ? "trained" : "hsv"}};
-  if (s.training) {
+  nlohmann::ordered_json j = {{"method", s.method == ClassifyMethod::Trained     ? "trained"
+                                         : s.method == ClassifyMethod::Landcover ? "landcover"
+                                                                                 : "hsv"}};
+  if (s.landcover) {
+    j["landcover"] = {{"path", scene.georeference.landcover->pathsAsWritten[0]},
+                      {"codes", s.landcover->codes},
+                      {"codes_mapped", s.landcover->classOf.size()}};
+  }
+  if (s.method == ClassifyMethod::Trained && s.trainingFrom == TrainingFrom::Landcover) {
+    j["training_from"] = "landcover";
+    j["landcover_interior_pixels"] = c.landcoverInterior;
+    nlohmann::ordered_json per = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < c.trainingPerClass.size(); ++k)
+      per[c.classes.classes[k].name] = c.trainingPerClass[k];
+    j["training_pixels"] = per;
+  } else if (s.training) {
     j["training"] = s.trainingAsWritten;
     nlohmann::ordered_json per = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < c.trainingPerClass.size(); ++k)

@@ -7,6 +7,11 @@
 namespace macchia::scene {
 
 std::string_view mediterraneanPresetText(); // generated from presets/mediterranean.toml
+std::string_view landcoverCodesText();      // generated from presets/landcover_codes.toml
+
+toml::table landcoverCodeTables() {
+  return toml::parse(landcoverCodesText(), std::string_view("landcover codes"));
+}
 
 std::vector<std::string> presetNames() {
   return {"none", "mediterranean"};

@@ -33,6 +33,9 @@ std::string presetOf(const toml::table& file, const std::string& path);
 bool isPresetSource(const std::string& source);
 std::string presetClassCover(const std::string& preset, const std::string& name);
 
+// The built-in land-cover code tables (scene/presets/landcover_codes.toml).
+toml::table landcoverCodeTables();
+
 // `over` laid over `base` (see above). Both are moved from: toml++ keeps a
 // node's source (file and line, for messages) when it moves, not when it copies.
 toml::table layOver(toml::table&& base, toml::table&& over);

@@ -80,6 +80,7 @@ struct GeoreferenceOptions {
   std::optional<RasterInput> dem;
   std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic
   std::optional<RasterInput> image;
+  std::optional<RasterInput> landcover; // [landcover]: read onto the DEM grid by class
   FrameSettings frame;
   std::vector<CustomRaster> rasters;
   Limits limits;
@@ -111,11 +112,25 @@ struct DemOptions {
 
 // [[classes]], [classify].
 // [classify] method: the paper's HSV boxes, or a random forest trained on labels.
-enum class ClassifyMethod { Hsv, Trained };
+enum class ClassifyMethod { Hsv, Trained, Landcover };
+// [classify] training_from: the forest's labels from a file of points or
+// polygons, or sampled from the land-cover map's interior.
+enum class TrainingFrom { Labels, Landcover };
+
+// [landcover]: a land-cover map's codes to the scene's classes (built-in
+// tables, scene/presets/landcover_codes.toml, or the scene's own).
+struct LandcoverSettings {
+  std::string codes = "corine"; // "corine", "corine-index", "worldcover", "table"
+  // Source value -> class index of the scene's classes, sorted by value;
+  // any other value is no data.
+  std::vector<std::pair<double, int>> classOf;
+};
 
 struct ClassifySettings {
   ClassifyMethod method = ClassifyMethod::Hsv;
   classify::ClassSet classes; // empty: no classification (no image)
+  TrainingFrom trainingFrom = TrainingFrom::Labels;
+  std::optional<LandcoverSettings> landcover;
   // [classify] training: labelled points / polygons (GeoJSON, GeoPackage);
   // required by "trained", optional with "hsv" (then only measured against).
   std::optional<std::filesystem::path> training;

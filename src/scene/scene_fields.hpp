@@ -174,6 +174,7 @@ template <class V> void fields(V& v, GeoreferenceOptions& g) {
   v.optional("dem", g.dem);
   v.optional("synthetic", g.synthetic);
   v.optional("image", g.image);
+  v.optional("landcover", g.landcover);
   v.leaf("frame.projection", g.frame.projection);
   v.leaf("frame.cell_m", g.frame.cellM);
   v.leaf("frame.image_on_dem_grid", g.frame.imageOnDemGrid);
@@ -233,8 +234,20 @@ template <class V> void fields(V& v, classify::ClassDef& c) {
   v.leaf("own_box", c.ownBox);
 }
 
+template <class V> void fields(V& v, LandcoverSettings& l) {
+  v.leaf("codes", l.codes);
+  std::vector<double> codes;
+  std::vector<int> classes;
+  for (const auto& [code, k] : l.classOf)
+    codes.push_back(code), classes.push_back(k);
+  v.leaf("class_of.codes", codes);
+  v.leaf("class_of.classes", classes);
+}
+
 template <class V> void fields(V& v, ClassifyOptions& c) {
   v.leaf("classify.method", c.method);
+  v.leaf("classify.training_from", c.trainingFrom);
+  v.optional("landcover", c.landcover);
   v.list("classes", c.classes.classes, [](const classify::ClassDef& d) { return d.name; });
   v.optional("classify.training", c.training);
   v.leaf("classify.forest.trees", c.forest.trees);

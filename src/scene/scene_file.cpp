@@ -1,8 +1,8 @@
 #include "geo/error.hpp"
 #include "geo/noise.hpp"
 #include "models/plant_models.hpp"
-#include "scene/scene.hpp"
 #include "scene/preset.hpp"
+#include "scene/scene.hpp"
 #include "scene/scene_table.hpp"
 #include "scene/weights_reader.hpp"
 
@@ -185,18 +185,92 @@ void readForest(TomlTable& t, classify::ForestSettings& f) {
   t.finish();
 }
 
+// [landcover]: the map and its codes, each to a class of the scene's.
+void readLandcover(TomlTable& t, Scene& s) {
+  s.georeference.landcover = readRaster(t, s, "landcover", 1);
+  LandcoverSettings lc;
+  const auto& classes = s.classify.classes.classes;
+  auto classNamed = [&](const std::string& n) {
+    for (std::size_t k = 0; k < classes.size(); ++k)
+      if (classes[k].name == n) return int(k);
+    return -1;
+  };
+  if (auto own = t.isTable("codes") ? t.optTable("codes") : std::nullopt) {
+    // The scene's own table: code = "class name".
+    lc.codes = "table";
+    for (const std::string& key : own->keys()) {
+      char* end = nullptr;
+      const double code = std::strtod(key.c_str(), &end);
+      if (key.empty() || *end || !std::isfinite(code))
+        own->fail(key, "expected a numeric code as the key (e.g. 323 = \"maquis\")");
+      const std::string name = own->string(key);
+      const int k = classNamed(name);
+      if (k < 0) own->fail(key, "no class is named \"" + name + "\"");
+      lc.classOf.push_back({code, k});
+    }
+    own->finish();
+  } else {
+    lc.codes = t.choice("codes", {"corine", "corine-index", "worldcover"}, "corine");
+    const toml::table tables = scene::landcoverCodeTables();
+    const std::string family = lc.codes == "worldcover" ? "worldcover" : "corine";
+    const toml::table& table = *tables[family].as_table();
+    // A code's class: the scene's class of that name, else its first of that
+    // cover; none: the code is no data (the sea comes from the DEM anyway).
+    auto classOfCode = [&](double code) -> int {
+      char key[32];
+      std::snprintf(key, sizeof key, "%.0f", code);
+      const toml::array* entry = table[key].as_array();
+      if (!entry || entry->size() != 2) return -1;
+      const std::string name = entry->get(0)->value_or(std::string());
+      const auto cover = classify::coverFromName(entry->get(1)->value_or(std::string()));
+      if (const int k = classNamed(name); k >= 0) return k;
+      for (std::size_t k = 0; cover && k < classes.size(); ++k)
+        if (classes[k].cover == *cover) return int(k);
+      return -1;
+    };
+    if (lc.codes == "corine-index") {
+      const toml::array& codes = *tables["corine-index"]["codes"].as_array();
+      for (std::size_t i = 0; i < codes.size(); ++i)
+        if (const int k = classOfCode(codes.get(i)->value_or(0.0)); k >= 0)
+          lc.classOf.push_back({double(i + 1), k});
+    } else {
+      for (const auto& [key, v] : table) {
+        const double code = std::strtod(std::string(key.str()).c_str(), nullptr);
+        if (const int k = classOfCode(code); k >= 0) lc.classOf.push_back({code, k});
+      }
+    }
+  }
+  std::sort(lc.classOf.begin(), lc.classOf.end());
+  if (lc.classOf.empty())
+    t.fail("codes", "no code of the table maps to a class of the scene's [[classes]]");
+  s.classify.landcover = std::move(lc);
+  t.finish();
+}
+
 void readClassifySettings(TomlTable& t, Scene& s) {
   auto& c = s.classify;
-  c.method = t.choice("method", {"hsv", "trained"}, "hsv") == "trained" ? ClassifyMethod::Trained
-                                                                        : ClassifyMethod::Hsv;
+  // A scene with a land-cover map uses it unless it says otherwise.
+  const std::string method =
+      t.choice("method", {"hsv", "trained", "landcover"}, c.landcover ? "landcover" : "hsv");
+  c.method = method == "trained"     ? ClassifyMethod::Trained
+             : method == "landcover" ? ClassifyMethod::Landcover
+                                     : ClassifyMethod::Hsv;
+  c.trainingFrom = t.choice("training_from", {"labels", "landcover"}, "labels") == "landcover"
+                       ? TrainingFrom::Landcover
+                       : TrainingFrom::Labels;
   if (auto p = t.optString("training")) {
     const std::filesystem::path fp(*p);
     c.training = fp.is_absolute() ? fp : s.dir / fp;
     c.trainingAsWritten = *p;
   }
-  if (c.method == ClassifyMethod::Trained && !c.training)
+  if (c.method == ClassifyMethod::Landcover && !c.landcover)
+    t.fail("method", "method = \"landcover\" needs a [landcover] map (path, codes)");
+  if (c.trainingFrom == TrainingFrom::Landcover && !c.landcover)
+    t.fail("training_from", "training_from = \"landcover\" needs a [landcover] map (path, codes)");
+  if (c.method == ClassifyMethod::Trained && !c.training && c.trainingFrom == TrainingFrom::Labels)
     t.fail("method", "method = \"trained\" needs classify.training (a GeoJSON or GeoPackage of "
-                     "points or polygons with a 'class' property)");
+                     "points or polygons with a 'class' property) or training_from = "
+                     "\"landcover\"");
   if (auto f = t.optTable("forest")) readForest(*f, c.forest);
   if (auto f = t.optString("fallback")) {
     int idx = -1;
@@ -646,7 +720,11 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   readClasses(top, s);
   if (!s.classify.classes.classes.empty())
     s.classify.classes.fallback = int(s.classify.classes.classes.size()) - 1; // the catch-all
-  if (auto t = top.optTable("classify")) readClassifySettings(*t, s);
+  if (auto t = top.optTable("landcover")) readLandcover(*t, s);
+  if (auto t = top.optTable("classify"))
+    readClassifySettings(*t, s);
+  else if (s.classify.landcover)
+    s.classify.method = ClassifyMethod::Landcover;
   // A trained classifier learns the classes from labels: no HSV boxes needed.
   for (std::size_t i = 0; i < s.classify.classes.classes.size(); ++i)
     if (s.classify.method == ClassifyMethod::Hsv && s.classify.classes.classes[i].boxes.empty() &&

@@ -4,6 +4,7 @@
 #include "classify/cleanup.hpp"
 #include "classify/features.hpp"
 #include "classify/forest.hpp"
+#include "classify/landcover.hpp"
 #include "classify/training_samples.hpp"
 #include "geo/error.hpp"
 #include "geo/labelled_shapes.hpp"
@@ -38,7 +39,46 @@ classify::SampleSet readSamples(const ClassifySettings& settings,
   return set;
 }
 
+// Map pixels per class the forest trains on: enough for its trees, few
+// enough that the largest cover does not drown the rest.
+constexpr std::size_t kLandcoverSamplesPerClass = 4000;
+
+classify::SampleSet landcoverLabels(const ClassifySettings& settings,
+                                    const geo::Grid<std::uint8_t>& valid,
+                                    const ClassifyContext& context, std::uint64_t& interior) {
+  const geo::GridSpec& g = valid.spec();
+  const int n = int(settings.classes.classes.size());
+  const geo::Grid<std::uint8_t> map =
+      classify::landcoverClassMap(*context.landcover, settings.landcover->classOf);
+  // One map cell from any other class: within it the map's edge could be anywhere.
+  const int edgePx = std::max(1, int(std::lround(context.landcoverCellM / g.cellM)));
+  classify::LandcoverSamples s = classify::landcoverSamples(
+      map, valid, n, edgePx, settings.forest.blockM, kLandcoverSamplesPerClass, settings.seed);
+  if (s.samples.empty())
+    throw InputError("classify.training_from = \"landcover\": the land-cover map has no pixel "
+                     "of a mapped class at least " +
+                     std::to_string(edgePx) +
+                     " image pixels from its class edges on the image's data");
+  interior = s.interior;
+  classify::SampleSet set;
+  set.samples = std::move(s.samples);
+  set.perClass = std::move(s.perClass);
+  return set;
+}
+
 } // namespace
+
+Classification classifyLandcover(const ClassifySettings& settings, const geo::Grid<float>& codes,
+                                 const ClassifyContext& context) {
+  Classification out;
+  out.classes = settings.classes;
+  const int n = int(settings.classes.classes.size());
+  out.classMap = classify::landcoverClassMap(codes, settings.landcover->classOf);
+  out.speckleRemoved = classify::removeSpeckle(out.classMap, n, settings.minAreaPx);
+  out.fractions = classify::classFractions(out.classMap, n);
+  if (context.weights) out.weights = classify::classWeights(out.classMap, n, settings.smoothingM);
+  return out;
+}
 
 Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo::Rgb8>& rgb,
                            const geo::Grid<std::uint8_t>& valid,
@@ -51,8 +91,17 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
   if (context.corrected || trained) out.corrected = classify::applyHaze(rgb, out.haze);
   const int n = int(settings.classes.classes.size());
   std::optional<classify::SampleSet> labels;
-  if (settings.training) labels = readSamples(settings, valid, context);
-  if (trained) {
+  if (settings.training && settings.trainingFrom == TrainingFrom::Labels)
+    labels = readSamples(settings, valid, context);
+  if (trained && settings.trainingFrom == TrainingFrom::Landcover)
+    labels = landcoverLabels(settings, valid, context, out.landcoverInterior);
+  if (settings.method == ClassifyMethod::Landcover) {
+    // The map is the class map; the image still gives the coast its colours.
+    Classification map = classifyLandcover(settings, *context.landcover, context);
+    for (std::size_t i = 0; i < map.classMap.values().size(); ++i)
+      if (!valid.values()[i]) map.classMap.values()[i] = classify::kNoClass;
+    out.classMap = std::move(map.classMap);
+  } else if (trained) {
     classify::FeatureInputs in;
     in.rgb = &out.corrected;
     if (context.bands)
@@ -74,7 +123,7 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
   }
   out.speckleRemoved = classify::removeSpeckle(out.classMap, n, settings.minAreaPx);
   if (labels) {
-    if (settings.method == ClassifyMethod::Hsv) {
+    if (settings.method != ClassifyMethod::Trained) {
       std::vector<classify::LabelledPixel> px;
       for (const auto& s : labels->samples)
         px.push_back({s.pixel, s.cls});
@@ -91,7 +140,15 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
 
 std::optional<Classification> classifyImage(const ClassifyOptions& options,
                                             const Georeferenced& geo) {
-  if (!geo.image) return std::nullopt;
+  ClassifyContext context;
+  if (geo.landcover) {
+    context.landcover = &*geo.landcover;
+    context.landcoverCellM = geo.landcoverCellM;
+  }
+  if (!geo.image) {
+    if (options.method != ClassifyMethod::Landcover || !geo.landcover) return std::nullopt;
+    return classifyLandcover(options, *geo.landcover, context);
+  }
   const ImageLayer& img = *geo.image;
   // Land pixels: image data over DEM cells above the coastal height.
   geo::Grid<std::uint8_t> land(img.rgb.spec(), 0);
@@ -105,7 +162,6 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
     }
   // Too little land to find a dark object on: use the whole image.
   const bool useLand = landCount >= 1000;
-  ClassifyContext context;
   context.toGrid = [&geo](const geo::LonLat& p) { return geo.frame.toLocal(p.lat, p.lon); };
   context.bands = &img.extra;
   context.heightM = &geo.elevationM;

@@ -26,6 +26,7 @@ struct Classification {
   // or plain agreement (HSV); absent without labels.
   classify::Accuracy accuracy;
   std::vector<std::uint64_t> trainingPerClass; // labelled pixels per class
+  std::uint64_t landcoverInterior = 0; // training_from = "landcover": interior pixels there were
 };
 
 // What classification may use besides the image: where lon/lat falls on the
@@ -44,13 +45,22 @@ struct ClassifyContext {
   // fusion and haze preview read it, and the trained forest's features; for
   // HSV rules alone the correction is folded into the colour table instead.
   bool corrected = true;
+  // [landcover]: the map's codes on the image's grid and its own spacing (the
+  // class map of method "landcover", the labels of training_from "landcover").
+  const geo::Grid<float>* landcover = nullptr;
+  double landcoverCellM = 0.0;
 };
 
-// Classifies the georeferenced image; nullopt when the scene has none. The dark
+// Classifies the georeferenced image, or takes the land-cover map's classes
+// (method "landcover", image or not); nullopt when the scene has neither. The dark
 // object for haze correction is searched on land (DEM above options.landAboveM),
 // where shadowed and densely vegetated ground are the darkest objects.
 std::optional<Classification> classifyImage(const ClassifyOptions& options,
                                             const Georeferenced& geo);
+
+// The land-cover map's codes as the class map (method "landcover").
+Classification classifyLandcover(const ClassifySettings& settings, const geo::Grid<float>& codes,
+                                 const ClassifyContext& context = {});
 
 // The same on any image (`macchia classify`): `landMask` may be null.
 Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo::Rgb8>& rgb,

@@ -73,6 +73,7 @@ double roundCell(double c) {
 struct Georeferencer::Sources {
   std::optional<geo::RasterSource> dem;
   std::optional<geo::RasterSource> image;
+  std::optional<geo::RasterSource> landcover;
   std::vector<geo::RasterSource> custom; // in scene.rasters order
 };
 
@@ -120,6 +121,17 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
                          scene.image->pathsAsWritten[0] + " has " + std::to_string(have));
   }
 
+  if (scene.landcover) {
+    std::vector<std::string> paths;
+    for (const auto& p : scene.landcover->paths)
+      paths.push_back(p.string());
+    sources_->landcover = geo::RasterSource::mosaic(paths, scene.landcover->options);
+    if (scene.landcover->bands[0] > sources_->landcover->bandCount())
+      throw InputError(sceneName + " landcover.bands: band " +
+                       std::to_string(scene.landcover->bands[0]) + " asked, but the map has " +
+                       std::to_string(sources_->landcover->bandCount()));
+  }
+
   for (const CustomRaster& r : scene.rasters) {
     std::vector<std::string> paths;
     for (const auto& p : r.input.paths)
@@ -159,6 +171,16 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
         throw InputError(sceneName + ": the DEM and the image do not overlap: DEM " +
                          boxText(demBox) + "; image " + boxText(imgBox));
     }
+    if (sources_->landcover) {
+      // The map's ground, where it has the classes (a DEM-only scene's extent).
+      const geo::LonLatBox lcBox = sources_->landcover->boundsLonLat();
+      const geo::LonLatBox both = extent.intersect(lcBox);
+      if (!both.valid())
+        throw InputError(sceneName + " landcover: " + scene.landcover->pathsAsWritten[0] +
+                         " does not overlap the " + (sources_->image ? "DEM and image " : "DEM ") +
+                         boxText(extent) + ": it covers " + boxText(lcBox));
+      extent = both;
+    }
     if (scene.frame.extent) {
       const geo::LonLatBox given = *scene.frame.extent;
       const geo::LonLatBox inside = given.intersect(demBox);
@@ -172,6 +194,10 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
                          " does not overlap the image " + boxText(sources_->image->boundsLonLat()));
       extent = given;
     }
+    if (sources_->landcover && !extent.intersect(sources_->landcover->boundsLonLat()).valid())
+      throw InputError(sceneName + " frame.extent_lonlat: " + boxText(extent) +
+                       " does not overlap the landcover map " +
+                       boxText(sources_->landcover->boundsLonLat()));
     plan_.extent = extent;
     const geo::LonLat c = extent.centre();
     plan_.frame = scene.frame.projection == geo::Projection::Utm
@@ -320,6 +346,22 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
       }
     }
     out.image = std::move(img);
+  }
+
+  if (sources_->landcover) {
+    // Classes, never blended: the most frequent under a cell where the map is
+    // finer than the grid, the nearest where it is coarser.
+    // On the image's grid when there is one (the class map's grid), else the DEM's.
+    const geo::GridSpec& grid = plan_.imageGrid ? *plan_.imageGrid : plan_.demGrid;
+    const double res = finerSpacing(*sources_->landcover);
+    const geo::Resampling how =
+        res < 0.75 * grid.cellM ? geo::Resampling::Mode : geo::Resampling::Nearest;
+    auto bands = geo::warpToLocal(*sources_->landcover, {scene_.landcover->bands[0]}, plan_.frame,
+                                  grid, how);
+    for (float& v : bands[0].values())
+      if (!std::isfinite(v) || std::abs(v) > 1e15f) v = std::numeric_limits<float>::quiet_NaN();
+    out.landcover = std::move(bands[0]);
+    out.landcoverCellM = res;
   }
 
   for (std::size_t i = 0; i < scene_.rasters.size(); ++i) {

@@ -54,6 +54,11 @@ struct Georeferenced {
   Lakes lakes;                      // after resolveDem: inland water at its own level
   geo::TerrainParams terrain;       // after resolveDem
   std::optional<ImageLayer> image;
+  // [landcover]: the map's values on the image's grid, else the DEM's (the
+  // most frequent under a cell when the map is finer, the nearest else); NaN
+  // where it has none.
+  std::optional<geo::Grid<float>> landcover;
+  double landcoverCellM = 0.0; // the map's own spacing
   DemSummary dem;
   // The scene's [[rasters]] on the DEM grid, holes filled (name -> grid).
   std::map<std::string, geo::Grid<float>> custom;

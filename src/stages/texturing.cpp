@@ -74,10 +74,12 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   const geo::GridSpec& dem = geo.elevationM.spec();
   // The image's own colours when it is surface reflectance (the air already
   // out of it); else the haze-corrected ones.
-  const geo::Grid<geo::Rgb8>* colours = classes ? &classes->corrected : nullptr;
-  if (classes && options.imageSurfaceReflectance && geo.image && geo.image->rgb.spec() == dem)
+  // A land-cover map's classes without an image have no colours to lean on.
+  const bool imageColours = classes && geo.image && !classes->corrected.empty();
+  const geo::Grid<geo::Rgb8>* colours = imageColours ? &classes->corrected : nullptr;
+  if (imageColours && options.imageSurfaceReflectance && geo.image && geo.image->rgb.spec() == dem)
     colours = &geo.image->rgb;
-  if (classes && options.delight && options.imageAcquiredS && colours->spec() == dem &&
+  if (imageColours && options.delight && options.imageAcquiredS && colours->spec() == dem &&
       coast.sea.spec() == dem) {
     const geo::LonLat c =
         geo.frame.toLonLat(0.5 * (dem.xMinM + dem.xMaxM()), 0.5 * (dem.yMinM() + dem.yMaxM));
@@ -99,7 +101,7 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
                                  d.albedoHillshadeRWithinClass,
                                  std::move(d.albedo)};
   }
-  if (classes && options.imageBlend > 0) {
+  if (imageColours && options.imageBlend > 0) {
     const auto lin = geo::srgb8ToLinear;
     const auto srgb = geo::linearToSrgb8;
     const auto& img = out.delit ? out.delit->albedo : *colours;
