@@ -15,6 +15,7 @@ add_library(macchia_classify STATIC
   accuracy.cpp
   training_samples.cpp
   landcover.cpp
+  terrain_classes.cpp
   accuracy_chart.cpp
 )
 target_include_directories(macchia_classify PUBLIC ${PROJECT_SOURCE_DIR})

@@ -289,6 +289,10 @@ int RasterSource::bandCount() const {
 std::string RasterSource::dataType(int band) const {
   return GDALGetDataTypeName(GDALGetRasterDataType(GDALGetRasterBand(impl_->h(), band)));
 }
+std::string RasterSource::bandDescription(int band) const {
+  const char* d = GDALGetDescription(GDALGetRasterBand(impl_->h(), band));
+  return d ? d : "";
+}
 bool RasterSource::isByte(int band) const {
   return GDALGetRasterDataType(GDALGetRasterBand(impl_->h(), band)) == GDT_Byte;
 }
@@ -482,6 +486,42 @@ RasterSource RasterSource::decimatedWindow(int x0, int y0, int w, int h, int out
   impl->ds = std::move(mem);
   impl->finish();
   return RasterSource(std::move(impl));
+}
+
+std::pair<std::vector<float>, int> RasterSource::look(int band, int maxSide) const {
+  const int w = width(), h = height();
+  const double scale = std::min(1.0, double(maxSide) / std::max(w, h));
+  const int outW = std::max(1, int(std::lround(w * scale)));
+  const int outH = std::max(1, int(std::lround(h * scale)));
+  std::vector<float> v(std::size_t(outW) * std::size_t(outH));
+  GDALRasterIOExtraArg extra;
+  INIT_RASTERIO_EXTRA_ARG(extra);
+  extra.eResampleAlg = GRIORA_NearestNeighbour;
+  GDALRasterBand* src = GDALDataset::FromHandle(impl_->h())->GetRasterBand(band);
+  CPLErrorReset();
+  detail::check(src->RasterIO(GF_Read, 0, 0, w, h, v.data(), outW, outH, GDT_Float32, 0, 0, &extra),
+                impl_->what + ": read error in " + impl_->paths[0]);
+  const auto nd = nodata(band);
+  for (float& x : v)
+    if (!std::isfinite(x) || (nd && double(x) == float(*nd)) || std::abs(x) > 1e15f)
+      x = std::numeric_limits<float>::quiet_NaN();
+  return {std::move(v), outW};
+}
+
+std::vector<std::pair<std::string, std::string>> RasterSource::metadata() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  auto add = [&](char** md) {
+    for (char** p = md; p && *p; ++p) {
+      const std::string kv = *p;
+      const auto eq = kv.find('=');
+      if (eq != std::string::npos) out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+  };
+  GDALDatasetH ds = impl_->h();
+  add(GDALGetMetadata(ds, nullptr));
+  add(GDALGetMetadata(ds, "IMAGERY"));
+  if (bandCount() > 0) add(GDALGetMetadata(GDALGetRasterBand(ds, 1), nullptr));
+  return out;
 }
 
 std::optional<double> RasterSource::valueAt(double lon, double lat, int band) const {

@@ -51,6 +51,7 @@ public:
   int bandCount() const;
   std::string dataType(int band = 1) const; // GDAL name: Byte, Int16, Float32, ...
   bool isByte(int band = 1) const;
+  std::string bandDescription(int band) const; // "" when the file names none
   std::string crsName() const;
   std::optional<int> epsg() const;
   std::string crsWkt() const;
@@ -82,6 +83,14 @@ public:
   // size, not the file's. Byte bands stay Byte, others become Float32.
   RasterSource decimatedWindow(int x0, int y0, int w, int h, int outW, int outH,
                                const std::vector<int>& bands, bool nearest) const;
+
+  // The whole band read at most `maxSide` pixels a side (nearest: the
+  // values as they are), NaN at nodata: a cheap look at a raster's values.
+  // Returns the values row by row and their width.
+  std::pair<std::vector<float>, int> look(int band, int maxSide) const;
+  // The dataset's metadata (the default domain and IMAGERY's), then band 1's,
+  // as KEY=VALUE pairs in GDAL's order.
+  std::vector<std::pair<std::string, std::string>> metadata() const;
 
   // For the warper: the GDALDatasetH behind this source.
   void* gdalHandle() const;

@@ -146,6 +146,7 @@ add_library(macchia_pipeline STATIC
   pipeline/accuracy_report.cpp
   pipeline/size_checks.cpp
   pipeline/build_estimate.cpp
+  pipeline/init_scene.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}
 )

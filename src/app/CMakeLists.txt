@@ -24,6 +24,7 @@ add_executable(macchia_program
   cli_options.cpp
   cmd_info.cpp
   cmd_scene.cpp
+  cmd_init.cpp
   cmd_build.cpp
   cmd_classify.cpp
   cmd_mesh.cpp

@@ -29,5 +29,6 @@ void addWalkCommand(CLI::App& app, int& exitCode);
 void addTestIslandCommand(CLI::App& app, int& exitCode);
 void addExportTilesCommand(CLI::App& app, int& exitCode);
 void addSceneCommand(CLI::App& app, int& exitCode);
+void addInitCommand(CLI::App& app, int& exitCode);
 
 } // namespace macchia::app

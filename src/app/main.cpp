@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   macchia::app::addWalkCommand(app, exitCode);
   macchia::app::addTestIslandCommand(app, exitCode);
   macchia::app::addSceneCommand(app, exitCode);
+  macchia::app::addInitCommand(app, exitCode);
   macchia::app::addExportTilesCommand(app, exitCode);
   return macchia::app::runCommandLine(app, argc, argv, exitCode);
 }

@@ -125,6 +125,7 @@ std::vector<char> encode(const Classification& c) {
   w.pod(a.samplesOutside);
   w.vec(c.trainingPerClass);
   w.pod(c.landcoverInterior);
+  w.pod(std::uint8_t(c.fromTerrain));
   return std::move(w.buffer());
 }
 
@@ -153,6 +154,7 @@ Classification decodeClassification(const std::vector<char>& bytes,
   a.samplesOutside = r.pod<std::int64_t>();
   c.trainingPerClass = r.vec<std::uint64_t>();
   c.landcoverInterior = r.pod<std::uint64_t>();
+  c.fromTerrain = r.pod<std::uint8_t>() != 0;
   return c;
 }
 

@@ -4,10 +4,10 @@
 #include "export/scene_glb.hpp"
 #include "geo/error.hpp"
 #include "io/output_bundle.hpp"
+#include "pipeline/build_estimate.hpp"
 #include "pipeline/outputs.hpp"
 #include "pipeline/report.hpp"
 #include "pipeline/shoreline_check.hpp"
-#include "pipeline/build_estimate.hpp"
 #include "pipeline/stage_keys.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
@@ -149,7 +149,17 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
 
   // Validation before any work: inputs open, overlap, limits.
   Georeferencer georeferencer(scene.georeference);
-  checkBuildLimits(scene, georeferencer.plan());
+  {
+    // Only the stages that will run count: --until coast on a whole island
+    // needs no memory for its plants.
+    Scene runs = scene;
+    const auto before = [&](BuildUntil stage) {
+      return options.until != BuildUntil::Everything && int(options.until) < int(stage);
+    };
+    if (before(BuildUntil::Texture)) runs.texturing.textures.clear();
+    if (before(BuildUntil::Scatter)) runs.scatter.species.clear();
+    checkBuildLimits(runs, georeferencer.plan());
+  }
   refuseOutputHoldingInputs(scene, dir);
   io::OutputBundle bundle(dir, "bundle", options.force);
 
@@ -163,7 +173,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scene.georeference.dem) geo.dem.sources = scene.georeference.dem->pathsAsWritten;
 
   std::optional<Classification> classes;
-  if (geo.image || (geo.landcover && scene.classify.method == ClassifyMethod::Landcover))
+  if (classifies(scene.classify, geo))
     classes = cachedStage<Classification>(
         "classify", keys.classify, cache, result.stages,
         [&] { return shown("classify", [&] { return *classifyImage(scene.classify, geo); }); },
@@ -242,8 +252,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   CoverCleared cleared;
   if (classes && scene.town.enabled && runs(BuildUntil::Town)) {
     const auto start = std::chrono::steady_clock::now();
-    town =
-        shown("town", [&] { return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast); });
+    town = shown("town", [&] {
+      return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast);
+    });
     if (scattered) cleared = clearBuildingsOfCover(*scattered, town.buildings);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -295,8 +306,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
       });
     }
-    if (!town.buildings.empty() && drawn)
-      standOnGround(town.buildings, *drawn, scene.town.storeyM);
+    if (!town.buildings.empty() && drawn) standOnGround(town.buildings, *drawn, scene.town.storeyM);
     lap("surface");
     {
       ConcurrentWrites writes;

@@ -5,6 +5,7 @@
 #include "classify/forest.hpp"
 #include "classify/haze.hpp"
 #include "classify/hsv_classes.hpp"
+#include "classify/terrain_classes.hpp"
 #include "geo/local_frame.hpp"
 #include "geo/raster_source.hpp"
 #include "geo/synthetic_terrain.hpp"
@@ -131,6 +132,9 @@ struct ClassifySettings {
   classify::ClassSet classes; // empty: no classification (no image)
   TrainingFrom trainingFrom = TrainingFrom::Labels;
   std::optional<LandcoverSettings> landcover;
+  // [classify.terrain]: the classes of a scene with neither an image nor a
+  // land-cover map, from slope, aspect and height (the preset gives them).
+  std::optional<classify::TerrainClassRules> terrain;
   // [classify] training: labelled points / polygons (GeoJSON, GeoPackage);
   // required by "trained", optional with "hsv" (then only measured against).
   std::optional<std::filesystem::path> training;

@@ -244,10 +244,27 @@ template <class V> void fields(V& v, LandcoverSettings& l) {
   v.leaf("class_of.classes", classes);
 }
 
+template <class V> void fields(V& v, classify::TerrainClassRules& r) {
+  v.leaf("flat", r.flat);
+  v.leaf("gentle", r.gentle);
+  v.leaf("steep", r.steep);
+  v.leaf("cliff", r.cliff);
+  v.leaf("high", r.high);
+  v.leaf("summit", r.summit);
+  v.leaf("gentle_deg", r.gentleDeg);
+  v.leaf("steep_deg", r.steepDeg);
+  v.leaf("cliff_deg", r.cliffDeg);
+  v.leaf("woodland_above_m", r.woodlandAboveM);
+  v.leaf("shaded_woodland_deg", r.shadedWoodlandDeg);
+  v.leaf("treeline_m", r.treelineM);
+  v.leaf("bare_above_m", r.bareAboveM);
+}
+
 template <class V> void fields(V& v, ClassifyOptions& c) {
   v.leaf("classify.method", c.method);
   v.leaf("classify.training_from", c.trainingFrom);
   v.optional("landcover", c.landcover);
+  v.optional("classify.terrain", c.terrain);
   v.list("classes", c.classes.classes, [](const classify::ClassDef& d) { return d.name; });
   v.optional("classify.training", c.training);
   v.leaf("classify.forest.trees", c.forest.trees);

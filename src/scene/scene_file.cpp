@@ -247,6 +247,51 @@ void readLandcover(TomlTable& t, Scene& s) {
   t.finish();
 }
 
+// [classify.terrain]: each rule's class by name; a preset's class the scene
+// replaced is its first class of that cover.
+void readTerrainRules(TomlTable& t, Scene& s) {
+  classify::TerrainClassRules r;
+  const auto& classes = s.classify.classes.classes;
+  auto classOf = [&](const char* key) {
+    const std::string name = t.string(key);
+    for (std::size_t k = 0; k < classes.size(); ++k)
+      if (classes[k].name == name) return int(k);
+    if (scene::isPresetSource(t.sourceOf(key))) {
+      if (const auto cover = classify::coverFromName(scene::presetClassCover(s.preset, name)))
+        for (std::size_t k = 0; k < classes.size(); ++k)
+          if (classes[k].cover == *cover) return int(k);
+      return -1; // none of that cover: no class there
+    }
+    t.fail(key, "no class is named \"" + name + "\"");
+  };
+  r.flat = classOf("flat");
+  r.gentle = classOf("gentle");
+  r.steep = classOf("steep");
+  r.cliff = classOf("cliff");
+  r.high = classOf("high");
+  r.summit = classOf("summit");
+  auto deg = [&](const char* key, double& v) {
+    v = t.number(key, v);
+    t.requireRange(key, v, 0.0, 90.0);
+  };
+  deg("gentle_deg", r.gentleDeg);
+  deg("steep_deg", r.steepDeg);
+  deg("cliff_deg", r.cliffDeg);
+  deg("shaded_woodland_deg", r.shadedWoodlandDeg);
+  if (!(r.gentleDeg <= r.steepDeg && r.steepDeg <= r.cliffDeg))
+    t.fail("steep_deg", "expected gentle_deg <= steep_deg <= cliff_deg");
+  auto height = [&](const char* key, double& v) {
+    v = t.number(key, v);
+    t.requireRange(key, v, -500.0, 9000.0);
+  };
+  height("woodland_above_m", r.woodlandAboveM);
+  height("treeline_m", r.treelineM);
+  height("bare_above_m", r.bareAboveM);
+  if (r.treelineM > r.bareAboveM) t.fail("treeline_m", "expected treeline_m <= bare_above_m");
+  s.classify.terrain = r;
+  t.finish();
+}
+
 void readClassifySettings(TomlTable& t, Scene& s) {
   auto& c = s.classify;
   // A scene with a land-cover map uses it unless it says otherwise.
@@ -272,6 +317,7 @@ void readClassifySettings(TomlTable& t, Scene& s) {
                      "points or polygons with a 'class' property) or training_from = "
                      "\"landcover\"");
   if (auto f = t.optTable("forest")) readForest(*f, c.forest);
+  if (auto f = t.optTable("terrain")) readTerrainRules(*f, s);
   if (auto f = t.optString("fallback")) {
     int idx = -1;
     for (std::size_t i = 0; i < c.classes.classes.size(); ++i)

@@ -146,8 +146,23 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
     context.landcoverCellM = geo.landcoverCellM;
   }
   if (!geo.image) {
-    if (options.method != ClassifyMethod::Landcover || !geo.landcover) return std::nullopt;
-    return classifyLandcover(options, *geo.landcover, context);
+    if (options.method == ClassifyMethod::Landcover && geo.landcover)
+      return classifyLandcover(options, *geo.landcover, context);
+    if (!options.terrain || options.classes.classes.empty()) return std::nullopt;
+    // Neither image nor map: the terrain's zonation. The DEM's holes are NaN
+    // here, so no class.
+    const geo::TerrainParams t = geo::computeTerrainParams(geo.elevationM);
+    Classification out;
+    out.classes = options.classes;
+    out.fromTerrain = true;
+    const int n = int(options.classes.classes.size());
+    classify::TerrainClassRules rules = *options.terrain;
+    rules.landAboveM = options.landAboveM;
+    out.classMap = classify::terrainClassMap(geo.elevationM, t.slopeDeg, t.aspectDeg, rules);
+    out.speckleRemoved = classify::removeSpeckle(out.classMap, n, options.minAreaPx);
+    out.fractions = classify::classFractions(out.classMap, n);
+    out.weights = classify::classWeights(out.classMap, n, options.smoothingM);
+    return out;
   }
   const ImageLayer& img = *geo.image;
   // Land pixels: image data over DEM cells above the coastal height.
@@ -173,6 +188,12 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
     context.terrainFloorM = options.landAboveM; // sea.coast_height_m
   }
   return classifyRgb(options, img.rgb, img.valid, useLand ? &land : nullptr, context);
+}
+
+bool classifies(const ClassifyOptions& options, const Georeferenced& geo) {
+  if (geo.image) return true;
+  if (options.method == ClassifyMethod::Landcover && geo.landcover) return true;
+  return options.terrain && !options.classes.classes.empty();
 }
 
 std::vector<std::string> classificationWarnings(const ClassifySettings& settings,

@@ -26,6 +26,8 @@ struct Classification {
   // or plain agreement (HSV); absent without labels.
   classify::Accuracy accuracy;
   std::vector<std::uint64_t> trainingPerClass; // labelled pixels per class
+  // From [classify.terrain] (no image, no map): no evidence of where water is.
+  bool fromTerrain = false;
   std::uint64_t landcoverInterior = 0; // training_from = "landcover": interior pixels there were
 };
 
@@ -52,11 +54,15 @@ struct ClassifyContext {
 };
 
 // Classifies the georeferenced image, or takes the land-cover map's classes
-// (method "landcover", image or not); nullopt when the scene has neither. The dark
+// (method "landcover", image or not), or with neither the terrain's
+// ([classify.terrain]); nullopt when there is none of these. The dark
 // object for haze correction is searched on land (DEM above options.landAboveM),
 // where shadowed and densely vegetated ground are the darkest objects.
 std::optional<Classification> classifyImage(const ClassifyOptions& options,
                                             const Georeferenced& geo);
+// Whether classifyImage gives classes: an image, a land-cover map it takes,
+// or [classify.terrain] rules for a scene with neither.
+bool classifies(const ClassifyOptions& options, const Georeferenced& geo);
 
 // The land-cover map's codes as the class map (method "landcover").
 Classification classifyLandcover(const ClassifySettings& settings, const geo::Grid<float>& codes,

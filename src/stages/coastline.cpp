@@ -5,7 +5,9 @@ namespace macchia {
 classify::Coast reconstructCoastline(const CoastOptions& options, const Georeferenced& geo,
                                      const std::optional<Classification>& classes) {
   std::optional<classify::ImageWater> water;
-  if (classes) {
+  // Classes seen on the ground (an image, a land-cover map) say where water
+  // is; the terrain's own zonation cannot.
+  if (classes && !classes->fromTerrain) {
     classify::ImageWater w;
     w.classMap = &classes->classMap;
     for (const auto& c : classes->classes.classes)

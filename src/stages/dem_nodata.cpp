@@ -85,7 +85,10 @@ std::string percent(double share) {
 } // namespace
 
 std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
-                                    const std::optional<Classification>& classes) {
+                                    const std::optional<Classification>& given) {
+  // Classes from the terrain itself are no evidence of water: as if none.
+  static const std::optional<Classification> none;
+  const std::optional<Classification>& classes = given && given->fromTerrain ? none : given;
   geo::Grid<float>& z = geo.elevationM;
   const geo::GridSpec& g = z.spec();
   const int w = g.width, h = g.height;

@@ -53,6 +53,8 @@ geo::GridSpec gridOver(const geo::LocalFrame& f, const geo::LonLatBox& b, double
   return g;
 }
 
+} // namespace
+
 // The default cell: the finer pixel spacing, but never under a quarter of the
 // coarser one: near a pole a lon/lat raster's east-west spacing shrinks to
 // centimetres, and a grid that fine would only invent detail (and take hours).
@@ -67,8 +69,6 @@ double roundCell(double c) {
   const double mag = std::pow(10.0, std::floor(std::log10(c)) - 2);
   return std::round(c / mag) * mag;
 }
-
-} // namespace
 
 struct Georeferencer::Sources {
   std::optional<geo::RasterSource> dem;

@@ -90,4 +90,12 @@ private:
   GeorefPlan plan_;
 };
 
+namespace geo {
+class RasterSource;
+}
+// The default cell of a raster: its finer pixel spacing in metres, never
+// under a quarter of the coarser; and that rounded to 3 significant digits.
+double finerSpacing(const geo::RasterSource& s);
+double roundCell(double cellM);
+
 } // namespace macchia
