@@ -143,24 +143,53 @@ TEST(SampleCoast, geoJsonOpensInGdalWithItsCrs) {
   GDALClose(cls);
 }
 
-TEST(Classification, syntheticTerrainWithoutImageSkipsClassificationButHasACoast) {
+// Without an image or a map: the preset's classes from the terrain
+// ([classify.terrain]), which say nothing of the water (the coast is the
+// DEM's alone); a scene of preset "none" has no classification at all.
+TEST(Classification, syntheticTerrainWithoutImageHasTheTerrainsClassesAndTheDemsCoast) {
   const fs::path dir = test::freshDir("cls_synth");
-  test::writeFile(dir / "s.toml", "[synthetic]\norigin_lat = 43.0\norigin_lon = 16.0\nwidth = 96\n"
-                                  "height = 96\ncell_m = 20\nisland_falloff = 0.4\n");
+  const std::string synthetic = "[synthetic]\norigin_lat = 43.0\norigin_lon = 16.0\nwidth = 96\n"
+                                "height = 96\ncell_m = 20\nisland_falloff = 0.4\n";
+  test::writeFile(dir / "s.toml", synthetic);
   const Scene scene = loadScene(dir / "s.toml");
   Georeferenced g = Georeferencer(scene.georeference).run();
   const auto c = classifyImage(scene.classify, g);
-  EXPECT_FALSE(c);
+  ASSERT_TRUE(c);
+  EXPECT_TRUE(c->fromTerrain);
+  // Land above coast_height_m has a class; the sea and the coastal band none.
+  std::size_t classed = 0, land = 0;
+  for (std::size_t i = 0; i < g.elevationM.values().size(); ++i) {
+    const float z = g.elevationM.values()[i];
+    land += z > scene.sea.coastHeightM;
+    classed += c->classMap.values()[i] != classify::kNoClass;
+    if (z <= scene.sea.coastHeightM) EXPECT_EQ(c->classMap.values()[i], classify::kNoClass);
+  }
+  EXPECT_GT(land, 0u);
+  EXPECT_EQ(classed, land);
+  Georeferenced plain = g;
   resolveDem(scene.dem, g, c);
+  resolveDem(scene.dem, plain, std::nullopt);
   const classify::Coast coast = reconstructCoastline(scene.sea, g, c);
+  const classify::Coast demOnly = reconstructCoastline(scene.sea, plain, std::nullopt);
   EXPECT_GT(coast.seaFraction, 0.1);
   EXPECT_LT(coast.seaFraction, 0.9);
+  EXPECT_DOUBLE_EQ(coast.seaFraction, demOnly.seaFraction);
   EXPECT_GE(coast.land.size(), 1u);
-  const auto r =
+  auto r =
       test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "coast.geojson"));
-  EXPECT_FALSE(fs::exists(dir / "out" / "classes.tif"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "classes.tif"));
+
+  test::writeFile(dir / "none.toml", "[scene]\npreset = \"none\"\n" + synthetic);
+  const Scene none = loadScene(dir / "none.toml");
+  Georeferenced gn = Georeferencer(none.georeference).run();
+  EXPECT_FALSE(classifyImage(none.classify, gn));
+  r = test::runMacchia(
+      {"build", (dir / "none.toml").string(), "-o", (dir / "out_none").string(), "-q"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "out_none" / "coast.geojson"));
+  EXPECT_FALSE(fs::exists(dir / "out_none" / "classes.tif"));
 }
 
 TEST(ClassRules, badRulesAreClearErrorsNamingTheKey) {
@@ -181,8 +210,9 @@ TEST(ClassRules, badRulesAreClearErrorsNamingTheKey) {
                 .find("classify.fallback: no class is named \"b\""),
             std::string::npos);
   // The preset brings classes; a scene without one and an image needs its own.
-  EXPECT_NE(sceneError("[scene]\npreset = \"none\"\n[image]\npath = \"x.tif\"\n").find("no [[classes]]"),
-            std::string::npos);
+  EXPECT_NE(
+      sceneError("[scene]\npreset = \"none\"\n[image]\npath = \"x.tif\"\n").find("no [[classes]]"),
+      std::string::npos);
   EXPECT_EQ(sceneError("[image]\npath = \"x.tif\"\n"), "");
 }
 

@@ -299,3 +299,31 @@ TEST(Init, aLandcoverMapIsTakenWithItsCodes) {
   EXPECT_NEAR(j["classes"]["maquis"].get<double>(), 300195.0 / 2684729.0, 0.02);
   EXPECT_NEAR(j["classes"]["dry_grass"].get<double>(), 464904.0 / 2684729.0, 0.02);
 }
+
+// The sample's other real rasters: the DEM in WGS 84 and in UTM 36N, the
+// image as Float32 surface reflectance (its range from its values).
+TEST(Init, theSamplesOtherRastersMakeScenesThatBuildTheirLand) {
+  const fs::path s = test::sampleDir();
+  struct Case {
+    const char* name;
+    fs::path dem, image;
+  };
+  for (const Case& c : {Case{"wgs84_rgb", s / "dem_srtm3_wgs84.tif", s / "landsat8_rgb.tif"},
+                        Case{"utm_reflectance", s / "dem_srtm3_utm36n_30m.tif",
+                             s / "landsat8_sr_reflectance.tif"}}) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = test::freshDir(std::string("init_") + c.name);
+    const Built b =
+        initAndBuild(dir, {"--dem", c.dem.string(), "--image", c.image.string()}, "coast");
+    std::printf("%s", b.sceneText.c_str());
+    EXPECT_LE(keyLines(b.sceneText), 30);
+    if (std::string(c.name) == "utm_reflectance") {
+      EXPECT_NE(b.sceneText.find("value_range = [0.0"), std::string::npos);
+      EXPECT_NE(b.sceneText.find("Float32: its 0.1 and 99.9 percentiles"), std::string::npos);
+    }
+    const double land = b.report["coast"]["land_area_km2"].get<double>();
+    const double truth = demLandKm2(dir / "out", 0.5);
+    std::printf("land %.2f km², the DEM's %.2f km²\n", land, truth);
+    EXPECT_NEAR(land, truth, 0.03 * truth);
+  }
+}
