@@ -121,7 +121,7 @@ endfunction()
 macchia_add_test(geo_tests
   SOURCES geo/local_frame_test.cpp geo/raster_source_test.cpp geo/terrain_params_test.cpp
           geo/synthetic_terrain_test.cpp geo/terrain_surface_test.cpp geo/solar_test.cpp
-          geo/horizon_test.cpp geo/atmosphere_test.cpp geo/gpkg_rtree_test.cpp
+          geo/horizon_test.cpp geo/atmosphere_test.cpp geo/gpkg_rtree_test.cpp geo/osm_extract_test.cpp
   LIBS macchia::geo GDAL::GDAL GeographicLib::GeographicLib)
 
 macchia_add_test(classify_tests

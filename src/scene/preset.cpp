@@ -63,7 +63,8 @@ toml::table layOver(toml::table&& base, toml::table&& over) {
       toml::table merged = layOver(std::move(*mine->as_table()), std::move(*node.as_table()));
       out.insert_or_assign(key, std::move(merged));
     } else {
-      node.visit([&out, &key](auto&& n) { out.insert_or_assign(key, std::move(n)); });
+      const toml::key& k = key; // clang 14 cannot capture a structured binding
+      node.visit([&out, &k](auto&& n) { out.insert_or_assign(k, std::move(n)); });
     }
   }
   return out;
