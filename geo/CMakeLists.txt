@@ -25,6 +25,7 @@ add_library(macchia_geo STATIC
   atmosphere.cpp
   globe.cpp
   osm_extract.cpp
+  rasterize.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/geo/osmconf.cpp
 )
 # GDAL's OSM driver reads our configuration (geo/osmconf.ini), compiled in.

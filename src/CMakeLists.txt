@@ -97,7 +97,8 @@ add_library(macchia::mesh ALIAS macchia_mesh)
 # The presets and the land-cover code tables are data files (scene/presets/),
 # compiled in.
 set(PRESET_CPP "")
-foreach(data mediterranean:mediterraneanPresetText landcover_codes:landcoverCodesText)
+foreach(data mediterranean:mediterraneanPresetText landcover_codes:landcoverCodesText
+             osm_landuse:osmLanduseText)
   string(REPLACE ":" ";" data "${data}")
   list(GET data 0 stem)
   list(GET data 1 fn)

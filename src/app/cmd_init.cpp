@@ -33,7 +33,7 @@ std::string thousands(std::size_t n) {
 BuildEstimate estimateOf(const std::string& text, const fs::path& file, Scene& scene) {
   toml::table parsed;
   try {
-    parsed = toml::parse(text, file.string());
+    parsed = toml::parse(std::string_view(text), std::string_view(file.string()));
   } catch (const toml::parse_error& e) {
     throw std::logic_error(std::string("init wrote a scene it cannot read: ") + e.what());
   }

@@ -50,6 +50,20 @@ std::vector<char> encode(const Georeferenced& g) {
   }
   w.pod(std::uint8_t(g.landcover ? 1 : 0));
   if (g.landcover) w.grid(*g.landcover), w.pod(g.landcoverCellM);
+  w.pod(std::uint8_t(g.osm ? 1 : 0));
+  if (g.osm) {
+    const OsmLayer& o = *g.osm;
+    w.grid(o.landuse);
+    w.pod(std::uint64_t(o.tags.size()));
+    for (const auto& t : o.tags)
+      w.str(t);
+    w.pod(std::uint64_t(o.coastline.size()));
+    for (const auto& l : o.coastline)
+      w.vec(l);
+    for (const std::size_t n : {o.areas, o.lines, o.nodes, o.landuseAreas, o.coastlineWays})
+      w.pod(std::uint64_t(n));
+    w.pod(o.bounds);
+  }
   w.pod(g.dem.minM);
   w.pod(g.dem.maxM);
   w.pod(std::uint64_t(g.dem.nodataCells));
@@ -91,6 +105,20 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
     g.image = std::move(img);
   }
   if (r.pod<std::uint8_t>()) g.landcover = r.grid<float>(), g.landcoverCellM = r.pod<double>();
+  if (r.pod<std::uint8_t>()) {
+    OsmLayer o;
+    o.landuse = r.grid<float>();
+    o.tags.resize(r.count(8));
+    for (auto& t : o.tags)
+      t = r.str();
+    o.coastline.resize(r.count(8));
+    for (auto& l : o.coastline)
+      l = r.vec<geo::LocalXY>();
+    for (std::size_t* n : {&o.areas, &o.lines, &o.nodes, &o.landuseAreas, &o.coastlineWays})
+      *n = r.pod<std::uint64_t>();
+    o.bounds = r.pod<geo::LonLatBox>();
+    g.osm = std::move(o);
+  }
   g.dem.minM = r.pod<double>();
   g.dem.maxM = r.pod<double>();
   g.dem.nodataCells = r.pod<std::uint64_t>();

@@ -92,6 +92,7 @@ void refuseOutputHoldingInputs(const Scene& scene, const std::filesystem::path& 
     if (!t.procedural) inputs.push_back(t.path);
   if (scene.classify.training) inputs.push_back(*scene.classify.training);
   if (scene.referenceShoreline) inputs.push_back(*scene.referenceShoreline);
+  if (g.osm) inputs.push_back(g.osm->path);
   for (const fs::path& in : inputs) {
     const fs::path p = fs::weakly_canonical(fs::absolute(in), ec);
     const auto [a, b] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
@@ -188,8 +189,11 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   // comparison only (the DEM's own threshold line).
   std::optional<ShorelineDistance> demOnly;
   std::vector<std::vector<geo::LocalXY>> reference;
-  if (scene.referenceShoreline) {
-    reference = readReferenceShoreline(scene.referenceShoreline->string(), geo.frame);
+  // The extract's coastline ways are the reference where no file is given.
+  const bool osmShore = !scene.referenceShoreline && geo.osm && !geo.osm->coastline.empty();
+  if (scene.referenceShoreline || osmShore) {
+    reference = osmShore ? geo.osm->coastline
+                         : readReferenceShoreline(scene.referenceShoreline->string(), geo.frame);
     Georeferenced plain = geo;
     DemOptions noFusion = scene.dem;
     noFusion.fuseImage = false;
@@ -358,22 +362,26 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["classify"] = classifyReport(scene, *classes);
   }
   report["coast"] = coastReport(scene, coast);
+  if (geo.osm) report["osm"] = osmReport(scene, geo);
   report["water"] = waterReport(geo, coast);
   report["light"] = lightReport(scene, geo);
   report["coast"]["fused_raised_cells"] = geo.dem.fusedRaised;
   report["coast"]["fused_lowered_cells"] = geo.dem.fusedLowered;
   report["coast"]["fused_edge_cells"] = geo.dem.fusedEdge;
-  if (scene.referenceShoreline) {
+  if (scene.referenceShoreline || osmShore) {
     const ShorelineDistance fused = shorelineDistance(reference, coast, geo.elevationM.spec());
     auto r3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
-    report["coast"]["reference_shoreline"] = {{"file", scene.referenceShorelineAsWritten},
-                                              {"length_m", r3(fused.referenceLengthM)},
-                                              {"mean_distance_m", r3(fused.meanM)},
-                                              {"median_distance_m", r3(fused.medianM)},
-                                              {"p90_distance_m", r3(fused.p90M)},
-                                              {"dem_only_mean_distance_m", r3(demOnly->meanM)},
-                                              {"dem_only_median_distance_m", r3(demOnly->medianM)},
-                                              {"dem_only_p90_distance_m", r3(demOnly->p90M)}};
+    report["coast"]["reference_shoreline"] = {
+        {"file",
+         osmShore ? scene.georeference.osm->pathAsWritten : scene.referenceShorelineAsWritten},
+        {"source", osmShore ? "osm natural=coastline" : "file"},
+        {"length_m", r3(fused.referenceLengthM)},
+        {"mean_distance_m", r3(fused.meanM)},
+        {"median_distance_m", r3(fused.medianM)},
+        {"p90_distance_m", r3(fused.p90M)},
+        {"dem_only_mean_distance_m", r3(demOnly->meanM)},
+        {"dem_only_median_distance_m", r3(demOnly->medianM)},
+        {"dem_only_p90_distance_m", r3(demOnly->p90M)}};
   }
   if (textured) report["splat"] = splatReport(scene, *textured);
   if (meshed) report["mesh"] = meshReport(*meshed);

@@ -104,14 +104,15 @@ nlohmann::ordered_json classifyReport(const Scene& scene, const Classification& 
   const auto& s = scene.classify;
   nlohmann::ordered_json j = {{"method", s.method == ClassifyMethod::Trained     ? "trained"
                                          : s.method == ClassifyMethod::Landcover ? "landcover"
+                                         : s.method == ClassifyMethod::Osm       ? "osm"
                                                                                  : "hsv"}};
   if (s.landcover) {
     j["landcover"] = {{"path", scene.georeference.landcover->pathsAsWritten[0]},
                       {"codes", s.landcover->codes},
                       {"codes_mapped", s.landcover->classOf.size()}};
   }
-  if (s.method == ClassifyMethod::Trained && s.trainingFrom == TrainingFrom::Landcover) {
-    j["training_from"] = "landcover";
+  if (s.method == ClassifyMethod::Trained && s.trainingFrom != TrainingFrom::Labels) {
+    j["training_from"] = s.trainingFrom == TrainingFrom::Osm ? "osm" : "landcover";
     j["landcover_interior_pixels"] = c.landcoverInterior;
     nlohmann::ordered_json per = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < c.trainingPerClass.size(); ++k)
@@ -142,6 +143,25 @@ nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& co
           {"length_m", r3(coast.coastLengthM)},
           {"land_area_km2", r9(coast.landAreaM2 / 1e6)},
           {"sea_fraction", r9(coast.seaFraction)}};
+}
+
+nlohmann::ordered_json osmReport(const Scene& scene, const Georeferenced& geo) {
+  const OsmLayer& o = *geo.osm;
+  std::size_t tagged = 0;
+  for (float v : o.landuse.values())
+    tagged += std::isfinite(v);
+  return {{"path", scene.georeference.osm->pathAsWritten},
+          {"bounds_lonlat", {o.bounds.west, o.bounds.south, o.bounds.east, o.bounds.north}},
+          {"extent", "the overlap of the DEM, the image (when given) and the extract's bounds"},
+          {"areas", o.areas},
+          {"lines", o.lines},
+          {"nodes", o.nodes},
+          {"landuse_areas", o.landuseAreas},
+          {"landuse_tags", o.tags.size()},
+          {"landuse_cell_share", o.landuse.values().empty()
+                                     ? 0.0
+                                     : r9(double(tagged) / double(o.landuse.values().size()))},
+          {"coastline_ways", o.coastlineWays}};
 }
 
 nlohmann::ordered_json waterReport(const Georeferenced& geo, const classify::Coast& coast) {

@@ -27,6 +27,7 @@ nlohmann::ordered_json accuracyReport(const classify::Accuracy& a,
 nlohmann::ordered_json coastReport(const Scene& scene, const classify::Coast& coast);
 // Inland water: the lakes, their levels and areas (docs/report.md water).
 nlohmann::ordered_json waterReport(const Georeferenced& geo, const classify::Coast& coast);
+nlohmann::ordered_json osmReport(const Scene& scene, const Georeferenced& geo);
 // The sun of the scene's moment at the grid's centre ("source": "default" when
 // the scene names no moment: the renderer's fixed sun).
 nlohmann::ordered_json lightReport(const Scene& scene, const Georeferenced& geo);

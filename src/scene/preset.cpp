@@ -8,6 +8,11 @@ namespace macchia::scene {
 
 std::string_view mediterraneanPresetText(); // generated from presets/mediterranean.toml
 std::string_view landcoverCodesText();      // generated from presets/landcover_codes.toml
+std::string_view osmLanduseText();          // generated from presets/osm_landuse.toml
+
+toml::table osmLanduseTable() {
+  return toml::parse(osmLanduseText(), std::string_view("osm land use"));
+}
 
 toml::table landcoverCodeTables() {
   return toml::parse(landcoverCodesText(), std::string_view("landcover codes"));

@@ -35,6 +35,8 @@ std::string presetClassCover(const std::string& preset, const std::string& name)
 
 // The built-in land-cover code tables (scene/presets/landcover_codes.toml).
 toml::table landcoverCodeTables();
+// The built-in OpenStreetMap land-use table (scene/presets/osm_landuse.toml).
+toml::table osmLanduseTable();
 
 // `over` laid over `base` (see above). Both are moved from: toml++ keeps a
 // node's source (file and line, for messages) when it moves, not when it copies.

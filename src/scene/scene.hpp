@@ -36,6 +36,12 @@ struct RasterInput {
   std::vector<int> extraBands;
 };
 
+// [osm] path: an OpenStreetMap extract (.osm.pbf, .osm, .osm.gz).
+struct OsmInput {
+  std::filesystem::path path;
+  std::string pathAsWritten;
+};
+
 struct SyntheticInput {
   double originLat = 0.0, originLon = 0.0;
   int width = 0, height = 0; // cells
@@ -81,7 +87,8 @@ struct GeoreferenceOptions {
   std::optional<RasterInput> dem;
   std::optional<SyntheticInput> synthetic; // exactly one of dem / synthetic
   std::optional<RasterInput> image;
-  std::optional<RasterInput> landcover; // [landcover]: read onto the DEM grid by class
+  std::optional<RasterInput> landcover; // [landcover]: read onto the class grid by class
+  std::optional<OsmInput> osm;          // [osm]: an OpenStreetMap extract
   FrameSettings frame;
   std::vector<CustomRaster> rasters;
   Limits limits;
@@ -113,10 +120,10 @@ struct DemOptions {
 
 // [[classes]], [classify].
 // [classify] method: the paper's HSV boxes, or a random forest trained on labels.
-enum class ClassifyMethod { Hsv, Trained, Landcover };
+enum class ClassifyMethod { Hsv, Trained, Landcover, Osm };
 // [classify] training_from: the forest's labels from a file of points or
 // polygons, or sampled from the land-cover map's interior.
-enum class TrainingFrom { Labels, Landcover };
+enum class TrainingFrom { Labels, Landcover, Osm };
 
 // [landcover]: a land-cover map's codes to the scene's classes (built-in
 // tables, scene/presets/landcover_codes.toml, or the scene's own).
@@ -127,11 +134,20 @@ struct LandcoverSettings {
   std::vector<std::pair<double, int>> classOf;
 };
 
+// [osm] land use as classes: each area tag ("landuse=forest", "building") to a
+// class index of the scene's (built-in, scene/presets/osm_landuse.toml, or
+// the scene's [osm.classes]); sorted by tag.
+struct OsmClassSettings {
+  std::vector<std::pair<std::string, int>> classOfTag;
+  bool overrideImage = false; // [osm] override: tagged areas win over the image's classes
+};
+
 struct ClassifySettings {
   ClassifyMethod method = ClassifyMethod::Hsv;
   classify::ClassSet classes; // empty: no classification (no image)
   TrainingFrom trainingFrom = TrainingFrom::Labels;
   std::optional<LandcoverSettings> landcover;
+  std::optional<OsmClassSettings> osm;
   // [classify.terrain]: the classes of a scene with neither an image nor a
   // land-cover map, from slope, aspect and height (the preset gives them).
   std::optional<classify::TerrainClassRules> terrain;

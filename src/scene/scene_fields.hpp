@@ -175,6 +175,7 @@ template <class V> void fields(V& v, GeoreferenceOptions& g) {
   v.optional("synthetic", g.synthetic);
   v.optional("image", g.image);
   v.optional("landcover", g.landcover);
+  v.optional("osm", g.osm);
   v.leaf("frame.projection", g.frame.projection);
   v.leaf("frame.cell_m", g.frame.cellM);
   v.leaf("frame.image_on_dem_grid", g.frame.imageOnDemGrid);
@@ -244,6 +245,20 @@ template <class V> void fields(V& v, LandcoverSettings& l) {
   v.leaf("class_of.classes", classes);
 }
 
+template <class V> void fields(V& v, OsmInput& o) {
+  v.file("path", o.path);
+}
+
+template <class V> void fields(V& v, OsmClassSettings& o) {
+  std::string tags;
+  std::vector<int> classes;
+  for (const auto& [tag, k] : o.classOfTag)
+    tags += tag + "\n", classes.push_back(k);
+  v.leaf("class_of.tags", tags);
+  v.leaf("class_of.classes", classes);
+  v.leaf("override", o.overrideImage);
+}
+
 template <class V> void fields(V& v, classify::TerrainClassRules& r) {
   v.leaf("flat", r.flat);
   v.leaf("gentle", r.gentle);
@@ -265,6 +280,7 @@ template <class V> void fields(V& v, ClassifyOptions& c) {
   v.leaf("classify.training_from", c.trainingFrom);
   v.optional("landcover", c.landcover);
   v.optional("classify.terrain", c.terrain);
+  v.optional("osm", c.osm);
   v.list("classes", c.classes.classes, [](const classify::ClassDef& d) { return d.name; });
   v.optional("classify.training", c.training);
   v.leaf("classify.forest.trees", c.forest.trees);

@@ -292,17 +292,73 @@ void readTerrainRules(TomlTable& t, Scene& s) {
   t.finish();
 }
 
+// The classification a scene gets unless it says: its land-cover map's, else
+// (with no image) its extract's land use, else the HSV rules.
+std::string defaultMethod(const Scene& s) {
+  if (s.classify.landcover) return "landcover";
+  if (s.classify.osm && !s.georeference.image) return "osm";
+  return "hsv";
+}
+
+// [osm]: the extract, and its area tags to the scene's classes.
+void readOsm(TomlTable& t, Scene& s) {
+  OsmInput in;
+  in.pathAsWritten = t.string("path");
+  const std::filesystem::path fp(in.pathAsWritten);
+  in.path = fp.is_absolute() ? fp : s.dir / fp;
+  s.georeference.osm = std::move(in);
+  OsmClassSettings o;
+  o.overrideImage = t.boolean("override", false);
+  const auto& classes = s.classify.classes.classes;
+  auto classNamed = [&](const std::string& n) {
+    for (std::size_t k = 0; k < classes.size(); ++k)
+      if (classes[k].name == n) return int(k);
+    return -1;
+  };
+  if (auto own = t.isTable("classes") ? t.optTable("classes") : std::nullopt) {
+    for (const std::string& key : own->keys()) {
+      const std::string name = own->string(key);
+      const int k = classNamed(name);
+      if (k < 0) own->fail(key, "no class is named \"" + name + "\"");
+      o.classOfTag.push_back({key, k});
+    }
+    own->finish();
+  } else {
+    // The built-in table: a class of that name, else the scene's first of that cover.
+    const toml::table table = scene::osmLanduseTable();
+    for (const auto& [key, v] : *table["tags"].as_table()) {
+      const toml::array* entry = v.as_array();
+      if (!entry || entry->size() != 2) continue;
+      int k = classNamed(entry->get(0)->value_or(std::string()));
+      const auto cover = classify::coverFromName(entry->get(1)->value_or(std::string()));
+      for (std::size_t i = 0; k < 0 && cover && i < classes.size(); ++i)
+        if (classes[i].cover == *cover) k = int(i);
+      if (k >= 0) o.classOfTag.push_back({std::string(key.str()), k});
+    }
+  }
+  std::sort(o.classOfTag.begin(), o.classOfTag.end());
+  s.classify.osm = std::move(o);
+  t.finish();
+}
+
 void readClassifySettings(TomlTable& t, Scene& s) {
   auto& c = s.classify;
-  // A scene with a land-cover map uses it unless it says otherwise.
+  // A scene with a land-cover map uses it unless it says otherwise; one with
+  // an OpenStreetMap extract and no image, its land use.
   const std::string method =
-      t.choice("method", {"hsv", "trained", "landcover"}, c.landcover ? "landcover" : "hsv");
+      t.choice("method", {"hsv", "trained", "landcover", "osm"}, defaultMethod(s));
   c.method = method == "trained"     ? ClassifyMethod::Trained
              : method == "landcover" ? ClassifyMethod::Landcover
+             : method == "osm"       ? ClassifyMethod::Osm
                                      : ClassifyMethod::Hsv;
-  c.trainingFrom = t.choice("training_from", {"labels", "landcover"}, "labels") == "landcover"
-                       ? TrainingFrom::Landcover
-                       : TrainingFrom::Labels;
+  const std::string from = t.choice("training_from", {"labels", "landcover", "osm"}, "labels");
+  c.trainingFrom = from == "landcover" ? TrainingFrom::Landcover
+                   : from == "osm"     ? TrainingFrom::Osm
+                                       : TrainingFrom::Labels;
+  if (c.method == ClassifyMethod::Osm && !c.osm)
+    t.fail("method", "method = \"osm\" needs an [osm] extract (path)");
+  if (c.trainingFrom == TrainingFrom::Osm && !c.osm)
+    t.fail("training_from", "training_from = \"osm\" needs an [osm] extract (path)");
   if (auto p = t.optString("training")) {
     const std::filesystem::path fp(*p);
     c.training = fp.is_absolute() ? fp : s.dir / fp;
@@ -767,10 +823,11 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   if (!s.classify.classes.classes.empty())
     s.classify.classes.fallback = int(s.classify.classes.classes.size()) - 1; // the catch-all
   if (auto t = top.optTable("landcover")) readLandcover(*t, s);
+  if (auto t = top.optTable("osm")) readOsm(*t, s);
   if (auto t = top.optTable("classify"))
     readClassifySettings(*t, s);
-  else if (s.classify.landcover)
-    s.classify.method = ClassifyMethod::Landcover;
+  else if (const std::string m = defaultMethod(s); m != "hsv")
+    s.classify.method = m == "landcover" ? ClassifyMethod::Landcover : ClassifyMethod::Osm;
   // A trained classifier learns the classes from labels: no HSV boxes needed.
   for (std::size_t i = 0; i < s.classify.classes.classes.size(); ++i)
     if (s.classify.method == ClassifyMethod::Hsv && s.classify.classes.classes[i].boxes.empty() &&

@@ -66,6 +66,35 @@ classify::SampleSet landcoverLabels(const ClassifySettings& settings,
   return set;
 }
 
+// The extract's land use as classes, kNoClass where no mapped tag is.
+geo::Grid<std::uint8_t> osmClassMap(const ClassifySettings& settings, const OsmLayer& osm) {
+  std::vector<std::pair<double, int>> classOf;
+  for (std::size_t k = 0; k < osm.tags.size(); ++k) {
+    const auto& table = settings.osm->classOfTag;
+    const auto it =
+        std::lower_bound(table.begin(), table.end(), std::pair<std::string, int>{osm.tags[k], -1});
+    if (it != table.end() && it->first == osm.tags[k])
+      classOf.push_back({double(k + 1), it->second});
+  }
+  return classify::landcoverClassMap(osm.landuse, classOf);
+}
+
+// Tagged areas over a class map (grids alike): they win where they are.
+void overlay(geo::Grid<std::uint8_t>& map, const geo::Grid<std::uint8_t>& top) {
+  for (std::size_t i = 0; i < map.values().size(); ++i)
+    if (top.values()[i] != classify::kNoClass) map.values()[i] = top.values()[i];
+}
+
+// The terrain's zonation ([classify.terrain]) on the DEM grid; none without rules.
+std::optional<geo::Grid<std::uint8_t>> terrainClasses(const ClassifySettings& options,
+                                                      const geo::Grid<float>& elevationM) {
+  if (!options.terrain || options.classes.classes.empty()) return std::nullopt;
+  const geo::TerrainParams t = geo::computeTerrainParams(elevationM);
+  classify::TerrainClassRules rules = *options.terrain;
+  rules.landAboveM = options.landAboveM;
+  return classify::terrainClassMap(elevationM, t.slopeDeg, t.aspectDeg, rules);
+}
+
 } // namespace
 
 Classification classifyLandcover(const ClassifySettings& settings, const geo::Grid<float>& codes,
@@ -95,6 +124,17 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
     labels = readSamples(settings, valid, context);
   if (trained && settings.trainingFrom == TrainingFrom::Landcover)
     labels = landcoverLabels(settings, valid, context, out.landcoverInterior);
+  if (trained && settings.trainingFrom == TrainingFrom::Osm) {
+    // The tagged areas' interior: one pixel from their edges (OSM's are exact).
+    const geo::Grid<std::uint8_t> map = osmClassMap(settings, *context.osm);
+    classify::LandcoverSamples s = classify::landcoverSamples(
+        map, valid, n, 1, settings.forest.blockM, kLandcoverSamplesPerClass, settings.seed);
+    if (s.samples.empty())
+      throw InputError("classify.training_from = \"osm\": no tagged area of a mapped class "
+                       "holds a pixel of the image's data away from its edges");
+    out.landcoverInterior = s.interior;
+    labels = classify::SampleSet{std::move(s.samples), 0, std::move(s.perClass)};
+  }
   if (settings.method == ClassifyMethod::Landcover) {
     // The map is the class map; the image still gives the coast its colours.
     Classification map = classifyLandcover(settings, *context.landcover, context);
@@ -122,6 +162,16 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
                                          : classifier.classify(out.corrected, &valid, nullptr);
   }
   out.speckleRemoved = classify::removeSpeckle(out.classMap, n, settings.minAreaPx);
+  if (context.osm && settings.osm &&
+      (settings.method == ClassifyMethod::Osm || settings.osm->overrideImage)) {
+    // The extract's tagged areas over the image's classes ([osm] override, or
+    // method "osm" with an image: the image's classes where OSM has none).
+    const geo::Grid<std::uint8_t> top = osmClassMap(settings, *context.osm);
+    geo::Grid<std::uint8_t> masked = top;
+    for (std::size_t i = 0; i < masked.values().size(); ++i)
+      if (!valid.values()[i]) masked.values()[i] = classify::kNoClass;
+    overlay(out.classMap, masked);
+  }
   if (labels) {
     if (settings.method != ClassifyMethod::Trained) {
       std::vector<classify::LabelledPixel> px;
@@ -145,21 +195,23 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
     context.landcover = &*geo.landcover;
     context.landcoverCellM = geo.landcoverCellM;
   }
+  if (geo.osm) context.osm = &*geo.osm;
   if (!geo.image) {
     if (options.method == ClassifyMethod::Landcover && geo.landcover)
       return classifyLandcover(options, *geo.landcover, context);
-    if (!options.terrain || options.classes.classes.empty()) return std::nullopt;
-    // Neither image nor map: the terrain's zonation. The DEM's holes are NaN
-    // here, so no class.
-    const geo::TerrainParams t = geo::computeTerrainParams(geo.elevationM);
+    // Neither image nor map: the terrain's zonation (the DEM's holes are NaN
+    // here, so no class), and the extract's land use over it.
+    std::optional<geo::Grid<std::uint8_t>> base = terrainClasses(options, geo.elevationM);
+    const bool osm = options.method == ClassifyMethod::Osm && geo.osm && options.osm;
+    if (!base && !osm) return std::nullopt;
     Classification out;
     out.classes = options.classes;
-    out.fromTerrain = true;
+    out.fromTerrain = !osm; // tagged water is water
     const int n = int(options.classes.classes.size());
-    classify::TerrainClassRules rules = *options.terrain;
-    rules.landAboveM = options.landAboveM;
-    out.classMap = classify::terrainClassMap(geo.elevationM, t.slopeDeg, t.aspectDeg, rules);
+    out.classMap = base ? std::move(*base)
+                        : geo::Grid<std::uint8_t>(geo.elevationM.spec(), classify::kNoClass);
     out.speckleRemoved = classify::removeSpeckle(out.classMap, n, options.minAreaPx);
+    if (osm) overlay(out.classMap, osmClassMap(options, *geo.osm));
     out.fractions = classify::classFractions(out.classMap, n);
     out.weights = classify::classWeights(out.classMap, n, options.smoothingM);
     return out;
@@ -193,6 +245,7 @@ std::optional<Classification> classifyImage(const ClassifyOptions& options,
 bool classifies(const ClassifyOptions& options, const Georeferenced& geo) {
   if (geo.image) return true;
   if (options.method == ClassifyMethod::Landcover && geo.landcover) return true;
+  if (options.method == ClassifyMethod::Osm && geo.osm && options.osm) return true;
   return options.terrain && !options.classes.classes.empty();
 }
 

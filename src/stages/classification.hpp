@@ -51,6 +51,8 @@ struct ClassifyContext {
   // class map of method "landcover", the labels of training_from "landcover").
   const geo::Grid<float>* landcover = nullptr;
   double landcoverCellM = 0.0;
+  // [osm]: the land use's codes on the image's grid and each code's tag.
+  const OsmLayer* osm = nullptr;
 };
 
 // Classifies the georeferenced image, or takes the land-cover map's classes

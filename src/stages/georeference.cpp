@@ -2,7 +2,9 @@
 
 #include "geo/error.hpp"
 #include "geo/noise.hpp"
+#include "geo/osm_extract.hpp"
 #include "geo/raster_source.hpp"
+#include "geo/rasterize.hpp"
 #include "geo/synthetic_terrain.hpp"
 #include "geo/warp.hpp"
 
@@ -70,10 +72,71 @@ double roundCell(double c) {
   return std::round(c / mag) * mag;
 }
 
+namespace {
+
+// An area's land-use tag: its natural, landuse, leisure or water value, else
+// "building" for a building; "" for none of these.
+std::string landuseTag(const geo::OsmTags& t) {
+  for (const char* key : {"natural", "landuse", "leisure", "water"})
+    if (const std::string* v = t.get(key)) return std::string(key) + "=" + *v;
+  if (t.get("building") || t.get("building:part")) return "building";
+  return "";
+}
+
+OsmLayer osmLayer(const geo::OsmExtract& x, const geo::LocalFrame& frame,
+                  const geo::GridSpec& grid) {
+  OsmLayer out;
+  out.areas = x.areas.size(), out.lines = x.lines.size(), out.nodes = x.nodes.size();
+  out.bounds = x.bounds;
+  auto local = [&](const geo::LonLat& p) { return frame.toLocal(p.lat, p.lon); };
+  std::vector<std::pair<double, geo::LocalPolygon>> polys;
+  std::map<std::string, int> codes;
+  for (const geo::OsmArea& a : x.areas) {
+    const std::string tag = landuseTag(a.tags);
+    if (tag.empty()) continue;
+    auto [it, added] = codes.emplace(tag, int(codes.size()));
+    ++out.landuseAreas;
+    for (const auto& rings : a.polygons) {
+      geo::LocalPolygon p;
+      for (const auto& r : rings) {
+        geo::LocalRing lr;
+        for (const geo::LonLat& q : r)
+          lr.push_back(local(q));
+        p.rings.push_back(std::move(lr));
+      }
+      polys.push_back({geo::polygonAreaM2(p), std::move(p)});
+      polys.back().second.value = float(it->second + 1);
+    }
+  }
+  // Larger first, so that the smaller area burnt after it wins (a park in a
+  // residential district, a pool in a garden); ties in file order.
+  std::stable_sort(polys.begin(), polys.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<geo::LocalPolygon> ordered;
+  for (auto& [area, p] : polys)
+    ordered.push_back(std::move(p));
+  out.landuse = geo::rasterizePolygons(grid, ordered, std::numeric_limits<float>::quiet_NaN());
+  out.tags.assign(codes.size(), "");
+  for (const auto& [tag, k] : codes)
+    out.tags[std::size_t(k)] = tag;
+  for (const geo::OsmLine& l : x.lines)
+    if (const std::string* n = l.tags.get("natural"); n && *n == "coastline") {
+      std::vector<geo::LocalXY> line;
+      for (const geo::LonLat& q : l.points)
+        line.push_back(local(q));
+      out.coastline.push_back(std::move(line));
+      ++out.coastlineWays;
+    }
+  return out;
+}
+
+} // namespace
+
 struct Georeferencer::Sources {
   std::optional<geo::RasterSource> dem;
   std::optional<geo::RasterSource> image;
   std::optional<geo::RasterSource> landcover;
+  std::optional<geo::OsmExtract> osm;
   std::vector<geo::RasterSource> custom; // in scene.rasters order
 };
 
@@ -132,6 +195,9 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
                        std::to_string(sources_->landcover->bandCount()));
   }
 
+  if (scene.osm)
+    sources_->osm = geo::readOsmExtract(scene.osm->path.string(), sceneName + " osm.path");
+
   for (const CustomRaster& r : scene.rasters) {
     std::vector<std::string> paths;
     for (const auto& p : r.input.paths)
@@ -179,6 +245,15 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
         throw InputError(sceneName + " landcover: " + scene.landcover->pathsAsWritten[0] +
                          " does not overlap the " + (sources_->image ? "DEM and image " : "DEM ") +
                          boxText(extent) + ": it covers " + boxText(lcBox));
+      extent = both;
+    }
+    if (sources_->osm) {
+      // The ground the extract covers: beyond its bounds OSM says nothing.
+      const geo::LonLatBox both = extent.intersect(sources_->osm->bounds);
+      if (!both.valid())
+        throw InputError(sceneName + " osm.path: " + scene.osm->pathAsWritten +
+                         " does not overlap the DEM" + (sources_->image ? " and image " : " ") +
+                         boxText(extent) + ": it covers " + boxText(sources_->osm->bounds));
       extent = both;
     }
     if (scene.frame.extent) {
@@ -363,6 +438,10 @@ Georeferenced Georeferencer::run(const ProgressFn& progress) const {
     out.landcover = std::move(bands[0]);
     out.landcoverCellM = res;
   }
+
+  if (sources_->osm)
+    out.osm =
+        osmLayer(*sources_->osm, plan_.frame, plan_.imageGrid ? *plan_.imageGrid : plan_.demGrid);
 
   for (std::size_t i = 0; i < scene_.rasters.size(); ++i) {
     const CustomRaster& r = scene_.rasters[i];

@@ -44,6 +44,17 @@ struct DemSummary {
   std::vector<std::string> sources; // as written in the scene, or "synthetic fBm"
 };
 
+// [osm]: what of the extract the stages read, in the frame. Land use is a
+// code grid on the class grid (as a land-cover map): code k + 1 is tags[k],
+// the smaller area winning where areas overlap.
+struct OsmLayer {
+  geo::Grid<float> landuse;      // NaN where no tagged area holds a cell's centre
+  std::vector<std::string> tags; // "landuse=forest", "natural=scrub", "building", ...
+  std::vector<std::vector<geo::LocalXY>> coastline; // natural=coastline ways
+  std::size_t areas = 0, lines = 0, nodes = 0, landuseAreas = 0, coastlineWays = 0;
+  geo::LonLatBox bounds; // the extract's
+};
+
 struct Georeferenced {
   geo::LocalFrame frame = geo::LocalFrame::enu(0, 0);
   geo::LonLatBox extent;
@@ -59,6 +70,7 @@ struct Georeferenced {
   // where it has none.
   std::optional<geo::Grid<float>> landcover;
   double landcoverCellM = 0.0; // the map's own spacing
+  std::optional<OsmLayer> osm;
   DemSummary dem;
   // The scene's [[rasters]] on the DEM grid, holes filled (name -> grid).
   std::map<std::string, geo::Grid<float>> custom;

@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     rq.dir = macchia::fuzz::scratch();
     const macchia::InitPlan plan = macchia::planInit(rq);
     // What init writes is TOML (a parse error here is a bug, not bad input).
-    (void)toml::parse(plan.sceneText, "fuzz scene.toml");
+    (void)toml::parse(std::string_view(plan.sceneText), std::string_view("fuzz scene.toml"));
   });
   VSIUnlink(path.c_str());
   return 0;

@@ -1,0 +1,208 @@
+// OpenStreetMap in the scene (issue 37), checked against the extract read
+// apart (OGR straight from the file, GDAL's own configuration): Monaco's land
+// use as the class map, the frame as the overlap of the DEM and the
+// extract, the coastline ways as the reference shoreline; on the sample, a
+// fixture's areas as the forest's training labels.
+#include "scene/preset.hpp"
+#include "support/test_support.hpp"
+
+#include <cmath>
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ogrsf_frmts.h>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path monacoDir() {
+  return test::sourceDir() / "data_samples/monaco_osm";
+}
+
+struct ClassGrid {
+  int w = 0, h = 0;
+  double gt[6]{};
+  std::vector<std::uint8_t> v;
+  std::vector<std::string> names;
+  OGRSpatialReference srs;
+};
+
+ClassGrid readClasses(const fs::path& tif) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!ds) throw std::runtime_error("cannot open " + tif.string());
+  ClassGrid g;
+  g.w = ds->GetRasterXSize(), g.h = ds->GetRasterYSize();
+  ds->GetGeoTransform(g.gt);
+  g.v.resize(std::size_t(g.w) * g.h);
+  if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, g.w, g.h, g.v.data(), g.w, g.h, GDT_Byte, 0,
+                                     0) != CE_None)
+    throw std::runtime_error("cannot read " + tif.string());
+  for (char** c = ds->GetRasterBand(1)->GetCategoryNames(); c && *c; ++c)
+    g.names.emplace_back(*c);
+  g.srs = *ds->GetSpatialRef();
+  g.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return g;
+}
+
+} // namespace
+
+// Every cell's class is the class of the smallest tagged area holding its
+// centre (the built-in table's), on >= 95 % of the tagged areas' cells.
+TEST(Osm, monacosLandUseIsTheClassMapAndTheFrameItsOverlap) {
+  const fs::path dir = test::freshDir("osm_monaco");
+  test::writeFile(dir / "s.toml",
+                  "[scene]\nname = \"Monaco\"\n[dem]\npath = \"" +
+                      (monacoDir() / "dem_srtm3_monaco.tif").string() + "\"\n[osm]\npath = \"" +
+                      (monacoDir() / "monaco.osm.pbf").string() + "\"\n[frame]\ncell_m = 30\n");
+  const auto r = test::runMacchia(
+      {"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q", "--until", "coast"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::ordered_json::parse(test::readFile(dir / "out/report.json"));
+  EXPECT_EQ(j["classify"]["method"], "osm");
+  // The frame: inside the extract's bounds (the DEM reaches beyond them).
+  const auto& e = j["frame"]["extent_lonlat"];
+  EXPECT_NEAR(e[0].get<double>(), 7.349, 1e-3);
+  EXPECT_NEAR(e[2].get<double>(), 7.491, 1e-3);
+  EXPECT_NEAR(e[3].get<double>(), 43.770, 1e-3);
+  EXPECT_GE(j["osm"]["landuse_areas"].get<int>(), 23000);
+  EXPECT_EQ(j["coast"]["reference_shoreline"]["source"], "osm natural=coastline");
+
+  const ClassGrid g = readClasses(dir / "out/classes.tif");
+  // The class names in index order (report.json classes; the tests run with
+  // GDAL's .aux.xml files off).
+  std::map<std::string, int> classIndex;
+  for (const auto& [name, share] : j["classes"].items())
+    classIndex[name] = int(classIndex.size());
+  const toml::table table = scene::osmLanduseTable();
+  auto classOfTag = [&](const std::string& tag) -> int {
+    const toml::array* a = table["tags"][tag].as_array();
+    if (!a) return -1;
+    const auto it = classIndex.find(a->get(0)->value_or(std::string()));
+    return it == classIndex.end() ? -1 : it->second;
+  };
+
+  // The extract apart, with GDAL's own osmconf.ini (quiet: the extract's edge
+  // leaves rings GDAL warns of).
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open((monacoDir() / "monaco.osm.pbf").c_str(),
+                                                    GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  ASSERT_TRUE(ds);
+  OGRSpatialReference ll;
+  ll.importFromEPSG(4326);
+  ll.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> toGrid(
+      OGRCreateCoordinateTransformation(&ll, &g.srs));
+  ASSERT_TRUE(toGrid);
+  std::vector<double> bestArea(g.v.size(), 1e300);
+  std::vector<int> expected(g.v.size(), -1);
+  OGRLayer* layer = ds->GetLayerByName("multipolygons");
+  std::size_t failed = 0, transformed = 0;
+  for (auto& f : *layer) {
+    std::string tag;
+    for (const char* key : {"natural", "landuse", "leisure"}) {
+      const int i = f->GetFieldIndex(key);
+      if (i >= 0 && f->IsFieldSetAndNotNull(i)) {
+        tag = std::string(key) + "=" + f->GetFieldAsString(i);
+        break;
+      }
+    }
+    if (tag.empty()) {
+      const int b = f->GetFieldIndex("building");
+      if (b >= 0 && f->IsFieldSetAndNotNull(b)) tag = "building";
+    }
+    const int cls = tag.empty() ? -1 : classOfTag(tag);
+    // An area whose tag has no class still hides larger areas' cells.
+    if (tag.empty() || !f->GetGeometryRef()) continue;
+    std::unique_ptr<OGRGeometry> geom(f->GetGeometryRef()->clone());
+    if (geom->transform(toGrid.get()) != OGRERR_NONE) {
+      ++failed;
+      continue;
+    }
+    const double area = geom->toMultiPolygon()->get_Area();
+    ++transformed;
+    if (area <= 0) continue;
+    OGREnvelope env;
+    geom->getEnvelope(&env);
+
+    const int c0 = std::max(0, int(std::floor((env.MinX - g.gt[0]) / g.gt[1])));
+    const int c1 = std::min(g.w - 1, int(std::ceil((env.MaxX - g.gt[0]) / g.gt[1])));
+    const int r0 = std::max(0, int(std::floor((env.MaxY - g.gt[3]) / g.gt[5])));
+    const int r1 = std::min(g.h - 1, int(std::ceil((env.MinY - g.gt[3]) / g.gt[5])));
+    for (int rr = r0; rr <= r1; ++rr)
+      for (int cc = c0; cc <= c1; ++cc) {
+        const std::size_t i = std::size_t(rr) * g.w + cc;
+        if (area >= bestArea[i]) continue;
+        OGRPoint p(g.gt[0] + (cc + 0.5) * g.gt[1], g.gt[3] + (rr + 0.5) * g.gt[5]);
+        if (!geom->Contains(&p)) continue;
+        bestArea[i] = area;
+        expected[i] = cls;
+      }
+  }
+  CPLPopErrorHandler();
+  std::size_t cells = 0, held = 0;
+  for (std::size_t i = 0; i < g.v.size(); ++i)
+    if (expected[i] >= 0) ++cells, held += g.v[i] == expected[i];
+  std::printf("areas transformed %zu, failed %zu\n", transformed, failed);
+  std::printf("tagged cells %zu, holding their area's class %zu (%.2f %%)\n", cells, held,
+              100.0 * double(held) / double(cells));
+  EXPECT_GT(cells, 10000u);
+  EXPECT_GE(double(held), 0.95 * double(cells));
+}
+
+// The sample with a fixture of tagged areas: the forest trained on them
+// (training_from = "osm"), its agreement with them under spatial folds in the
+// report, and the fixture's coastline way as the reference shoreline.
+TEST(Osm, trainingFromOsmTrainsTheForestOnTaggedAreas) {
+  const fs::path dir = test::freshDir("osm_training");
+  const fs::path s = test::sampleDir();
+  test::writeFile(
+      dir / "s.toml",
+      "[scene]\nseed = 5\n[dem]\npaths = [\"" + (s / "srtm3_tiles/N32E034.hgt").string() +
+          "\", \"" + (s / "srtm3_tiles/N32E035.hgt").string() + "\"]\n[image]\npath = \"" +
+          (s / "landsat8_rgb.tif").string() + "\"\n[osm]\npath = \"" +
+          (test::sourceDir() / "tests/data/osm/haifa_landuse.osm").string() +
+          "\"\n[classify]\nmethod = \"trained\"\ntraining_from = \"osm\"\n[frame]\ncell_m = 30\n");
+  const auto r = test::runMacchia(
+      {"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q", "--until", "coast"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  const auto& c = j["classify"];
+  EXPECT_EQ(c["training_from"], "osm");
+  EXPECT_GT(c["training_pixels"]["pine_oak_woodland"].get<int>(), 100);
+  EXPECT_GT(c["training_pixels"]["built_up"].get<int>(), 100);
+  EXPECT_GT(c["training_pixels"]["green_grass"].get<int>(), 10); // the park, inside the district
+  EXPECT_EQ(c["accuracy"]["method"], "spatial_cv");
+  std::printf("spatial CV agreement with the tagged areas: %.3f\n",
+              c["accuracy"]["overall"].get<double>());
+  EXPECT_GT(c["accuracy"]["overall"].get<double>(), 0.5);
+  EXPECT_EQ(j["osm"]["coastline_ways"], 1);
+  EXPECT_EQ(j["coast"]["reference_shoreline"]["source"], "osm natural=coastline");
+}
+
+TEST(Osm, badOsmInputIsNamed) {
+  EXPECT_NE(test::sceneErrorOnSampleDem("[classify]\nmethod = \"osm\"\n", "osm_none")
+                .find("needs an [osm] extract"),
+            std::string::npos);
+  EXPECT_NE(test::sceneErrorOnSampleDem("[osm]\npath = \"" +
+                                            (monacoDir() / "monaco.osm.pbf").string() +
+                                            "\"\n[osm.classes]\n\"landuse=forest\" = \"nope\"\n",
+                                        "osm_bad_class")
+                .find("no class is named \"nope\""),
+            std::string::npos);
+  // Monaco's extract does not overlap Haifa.
+  const fs::path dir = test::freshDir("osm_apart");
+  const fs::path s = test::sampleDir();
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" + (s / "dem_srtm3_wgs84.tif").string() +
+                                      "\"\n[osm]\npath = \"" +
+                                      (monacoDir() / "monaco.osm.pbf").string() + "\"\n");
+  const auto r =
+      test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("osm.path"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("does not overlap"), std::string::npos) << r.err;
+}
