@@ -6,6 +6,7 @@
 
 #include <GeographicLib/Geodesic.hpp>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -138,7 +139,12 @@ Opened openChecked(const std::string& path, const SourceOptions& o) {
   double gt[6];
   const bool hasGt = GDALGetGeoTransform(ds.get(), gt) == CE_None;
   const bool hasCrs = GDALGetSpatialRef(ds.get()) != nullptr;
-  const bool needsCopy = o.boundsLonLat || o.crs || o.nodata;
+  if (o.crs && hasCrs && !o.boundsLonLat)
+    throw InputError(o.what + ".crs: " + path + " has a CRS of its own (" +
+                     std::string(OSRGetName(GDALGetSpatialRef(ds.get())) ?: "unnamed") +
+                     "); crs is for a file with none; assign_crs = \"" + *o.crs +
+                     "\" replaces the file's");
+  const bool needsCopy = o.boundsLonLat || o.crs || o.assignCrs || o.nodata;
   if (!needsCopy) {
     if (!hasGt)
       throw InputError(o.what + ": " + path +
@@ -175,6 +181,11 @@ Opened openChecked(const std::string& path, const SourceOptions& o) {
     OGRSpatialReference s;
     if (s.SetFromUserInput(o.crs->c_str()) != OGRERR_NONE)
       throw InputError(o.what + ".crs: GDAL does not know the CRS \"" + *o.crs + "\"");
+    v->SetSpatialRef(&s);
+  } else if (o.assignCrs) {
+    OGRSpatialReference s;
+    if (s.SetFromUserInput(o.assignCrs->c_str()) != OGRERR_NONE)
+      throw InputError(o.what + ".assign_crs: GDAL does not know the CRS \"" + *o.assignCrs + "\"");
     v->SetSpatialRef(&s);
   } else if (!hasCrs && !o.boundsLonLat) {
     throw InputError(o.what + ": " + path +
@@ -289,6 +300,21 @@ int RasterSource::bandCount() const {
 std::string RasterSource::dataType(int band) const {
   return GDALGetDataTypeName(GDALGetRasterDataType(GDALGetRasterBand(impl_->h(), band)));
 }
+std::string RasterSource::datumName() const {
+  const char* d = impl_->srs.GetAttrValue("DATUM");
+  return d ? d : "";
+}
+
+bool RasterSource::crsLacksDatum() const {
+  std::string d = datumName();
+  for (char& c : d)
+    c = char(std::tolower(std::uint8_t(c)));
+  return d.empty() || d.find("unknown") != std::string::npos ||
+         d.find("not specified") != std::string::npos ||
+         d.find("not_specified") != std::string::npos || d.find("unnamed") != std::string::npos ||
+         d.find("based on") != std::string::npos || d.find("based_on") != std::string::npos;
+}
+
 std::string RasterSource::bandDescription(int band) const {
   const char* d = GDALGetDescription(GDALGetRasterBand(impl_->h(), band));
   return d ? d : "";

@@ -13,7 +13,8 @@ namespace macchia::geo {
 // (the scene's `crs` / `bounds_lonlat` keys). `what` names the scene key for
 // error messages, e.g. "scene.toml dem".
 struct SourceOptions {
-  std::optional<std::string> crs;        // e.g. "EPSG:32636", for world files
+  std::optional<std::string> crs;        // e.g. "EPSG:32636", for a file with none (world files)
+  std::optional<std::string> assignCrs;  // replaces the file's own CRS (a wrong or datum-less one)
   std::optional<LonLatBox> boundsLonLat; // plain image: its outer corners
   std::optional<double> nodata;          // overrides the file's nodata value
   std::string what = "raster";
@@ -56,6 +57,11 @@ public:
   std::optional<int> epsg() const;
   std::string crsWkt() const;
   bool crsIsGeographic() const;
+  // The CRS names no datum (only an ellipsoid, or "unknown"): PROJ can then
+  // apply no datum shift to WGS 84, and WGS 84 data laid over it is off by
+  // the datum's shift (tens to hundreds of metres).
+  bool crsLacksDatum() const;
+  std::string datumName() const;
   // GDAL geotransform (corner convention): x = gt0 + col*gt1 + row*gt2, ...
   std::array<double, 6> geoTransform() const;
   // Bounds in WGS 84 lon/lat (GDAL's TransformBounds over a densified edge).

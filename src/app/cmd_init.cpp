@@ -1,4 +1,4 @@
-// `macchia init DIR --dem FILE... [--image FILE] [--landcover FILE] [--name N]`:
+// `macchia init DIR --dem FILE... [--image FILE] [--landcover FILE] [--osm FILE] [--name N]`:
 // a first scene of a new place from its inputs. It looks at them
 // (pipeline/init_scene.hpp), estimates the build it would start, writes
 // DIR/scene.toml with only the keys the inputs decide, and says each decision
@@ -55,6 +55,7 @@ void addInitCommand(CLI::App& app, int& exitCode) {
   auto dems = std::make_shared<std::vector<std::string>>();
   auto image = std::make_shared<std::string>();
   auto landcover = std::make_shared<std::string>();
+  auto osm = std::make_shared<std::string>();
   auto name = std::make_shared<std::string>();
   auto force = std::make_shared<bool>(false);
   cmd->add_option("DIR", *dir, "Folder for scene.toml (made if missing)")->required();
@@ -62,6 +63,7 @@ void addInitCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--image", *image, "A georeferenced satellite or aerial image (RGB)");
   cmd->add_option("--landcover", *landcover,
                   "A land-cover map (CORINE, its EEA index raster, or ESA WorldCover)");
+  cmd->add_option("--osm", *osm, "An OpenStreetMap extract (.osm.pbf, .osm, .osm.gz)");
   cmd->add_option("--name", *name, "The place's name (scene.name)");
   cmd->add_flag("--force", *force, "Replace an existing DIR/scene.toml");
   cmd->callback([=, &exitCode] {
@@ -80,6 +82,7 @@ void addInitCommand(CLI::App& app, int& exitCode) {
       rq.dems.emplace_back(d);
     if (!image->empty()) rq.image = fs::path(*image);
     if (!landcover->empty()) rq.landcover = fs::path(*landcover);
+    if (!osm->empty()) rq.osm = fs::path(*osm);
     rq.name = *name;
     rq.dir = folder;
     const bool made = !fs::exists(folder, ec);

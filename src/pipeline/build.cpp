@@ -150,6 +150,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
 
   // Validation before any work: inputs open, overlap, limits.
   Georeferencer georeferencer(scene.georeference);
+  for (const std::string& w : georeferencer.plan().warnings)
+    result.warnings.push_back(w);
   {
     // Only the stages that will run count: --until coast on a whole island
     // needs no memory for its plants.

@@ -1,6 +1,7 @@
 #include "pipeline/init_scene.hpp"
 
 #include "geo/error.hpp"
+#include "geo/osm_extract.hpp"
 #include "geo/raster_source.hpp"
 #include "stages/georeference.hpp"
 
@@ -370,6 +371,27 @@ InitPlan planInit(const InitRequest& rq) {
     plan.extent = both;
     plan.landcover = std::move(l);
   }
+  std::size_t osmAreas = 0;
+  if (rq.osm) {
+    const geo::OsmExtract x = geo::readOsmExtract(rq.osm->string(), "--osm");
+    osmAreas = x.areas.size();
+    const geo::LonLatBox both = plan.extent.intersect(x.bounds);
+    if (!both.valid())
+      throw InputError("init: the OpenStreetMap extract does not overlap the other inputs: they "
+                       "cover " +
+                       boxText(plan.extent) + ", the extract " + boxText(x.bounds));
+    plan.extent = both;
+    // OSM is WGS 84: a raster CRS with no datum gets no shift to it.
+    auto datum = [&](const geo::RasterSource& r, const char* what) {
+      if (r.crsLacksDatum())
+        plan.warnings.push_back(std::string(what) + "'s CRS (" + r.crsName() +
+                                ") names no datum: the OpenStreetMap extract will lie apart from "
+                                "it by that datum's shift (typically 50-300 m); give its real CRS "
+                                "as assign_crs in the scene");
+    };
+    datum(dem, "the DEM");
+    if (image) datum(*image, "the image");
+  }
   plan.cellM = roundCell(cell);
   {
     // The DEM's values over the scene's extent only: its other ground (a
@@ -524,6 +546,12 @@ InitPlan planInit(const InitRequest& rq) {
     line("codes = " + quoted(l.codes), l.codesWhy);
   }
 
+  if (rq.osm) {
+    t += "\n[osm]\n";
+    line("path = " + scenePath(*rq.osm, rq.dir),
+         fmt("%zu tagged areas; the frame is its overlap with the rasters", osmAreas));
+  }
+
   // The classification.
   const bool trainFromMap =
       plan.image && plan.landcover &&
@@ -544,6 +572,9 @@ InitPlan planInit(const InitRequest& rq) {
                                    "the terrain and finds the coast)."
                                  : "."));
     }
+  } else if (rq.osm && !plan.image) {
+    say("The classes come from the extract's land use (method \"osm\"), over the terrain's "
+        "zonation by slope, aspect and height where no area is tagged.");
   } else if (plan.image) {
     say("The classes come from the preset's HSV colour rules.");
     plan.warnings.push_back(

@@ -19,6 +19,7 @@ struct InitRequest {
   std::vector<std::filesystem::path> dems; // one file, or tiles of one mosaic
   std::optional<std::filesystem::path> image;
   std::optional<std::filesystem::path> landcover;
+  std::optional<std::filesystem::path> osm; // an OpenStreetMap extract
   std::string name;
   std::filesystem::path dir; // where scene.toml goes: its paths start there
 };

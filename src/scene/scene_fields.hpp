@@ -140,6 +140,7 @@ template <class V> void fields(V& v, RasterInput& r) {
   for (std::size_t i = 0; i < r.paths.size(); ++i)
     v.file("paths." + std::to_string(i), r.paths[i]);
   v.leaf("crs", r.options.crs);
+  v.leaf("assign_crs", r.options.assignCrs);
   v.optional("bounds_lonlat", r.options.boundsLonLat);
   v.leaf("nodata", r.options.nodata);
   v.leaf("bands", r.bands);

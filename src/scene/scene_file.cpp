@@ -57,6 +57,9 @@ RasterInput readRaster(TomlTable& t, const Scene& s, const std::string& what, in
   }
   in.options.what = s.file.filename().string() + " " + what;
   in.options.crs = t.optString("crs");
+  in.options.assignCrs = t.optString("assign_crs");
+  if (in.options.crs && in.options.assignCrs)
+    t.fail("assign_crs", "give crs (a file with none) or assign_crs (replacing the file's), not both");
   if (t.has("bounds_lonlat")) in.options.boundsLonLat = readLonLatBox(t, "bounds_lonlat");
   in.options.nodata = t.optNumber("nodata");
   if (auto b = t.optNumbers("bands", std::size_t(bandCount))) {

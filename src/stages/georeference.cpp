@@ -195,8 +195,24 @@ Georeferencer::Georeferencer(const GeoreferenceOptions& scene)
                        std::to_string(sources_->landcover->bandCount()));
   }
 
-  if (scene.osm)
+  if (scene.osm) {
     sources_->osm = geo::readOsmExtract(scene.osm->path.string(), sceneName + " osm.path");
+    // OSM is WGS 84: over a raster whose CRS names only an ellipsoid, no
+    // datum shift is applied and the two lie apart by the datum's shift.
+    auto check = [&](const std::optional<geo::RasterSource>& r, const char* key,
+                     const RasterInput& in) {
+      if (!r || !r->crsLacksDatum()) return;
+      plan_.warnings.push_back(
+          sceneName + " " + key + ": " + in.pathsAsWritten[0] + "'s CRS (" + r->crsName() +
+          ") names no datum (\"" + r->datumName() +
+          "\"), so no datum shift to WGS 84 is applied: the OpenStreetMap extract (WGS 84) will "
+          "lie apart from it by that datum's shift, typically 50-300 m (89 m median on a real "
+          "national DTM on the International 1924 ellipsoid). Give its real CRS as " +
+          key + ".assign_crs (e.g. \"EPSG:23033\", ED50 / UTM 33N)");
+    };
+    if (scene.dem) check(sources_->dem, "dem", *scene.dem);
+    if (scene.image) check(sources_->image, "image", *scene.image);
+  }
 
   for (const CustomRaster& r : scene.rasters) {
     std::vector<std::string> paths;

@@ -83,6 +83,9 @@ struct GeorefPlan {
   geo::LonLatBox extent;
   geo::GridSpec demGrid;
   std::optional<geo::GridSpec> imageGrid;
+  // What a user should know about the inputs together (report.json warnings):
+  // WGS 84 data over a raster whose CRS names no datum.
+  std::vector<std::string> warnings;
 };
 
 class Georeferencer {

@@ -206,3 +206,65 @@ TEST(Osm, badOsmInputIsNamed) {
   EXPECT_NE(r.err.find("osm.path"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("does not overlap"), std::string::npos) << r.err;
 }
+
+// The second sample, data_samples/monaco_osm/scene.toml (written by `macchia
+// init` with --osm): the whole landscape, its town on OSM's built land.
+TEST(Osm, theMonacoSampleBuildsItsWholeLandscape) {
+  const fs::path dir = test::freshDir("osm_monaco_sample");
+  const auto r =
+      test::runMacchia({"build", (monacoDir() / "scene.toml").string(), "-o",
+                        (dir / "out").string(), "-q", "--cache-dir", (dir / "cache").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  EXPECT_EQ(j["classify"]["method"], "osm");
+  EXPECT_GT(j["classes"]["built_up"].get<double>(), 0.1);
+  EXPECT_GT(j["classes"]["pine_oak_woodland"].get<double>(), 0.1);
+  EXPECT_GT(j["buildings"]["count"].get<double>(), 1000);
+  EXPECT_GT(j["scatter"]["density"]["Pinus halepensis"]["placed"].get<double>(), 1000);
+  EXPECT_NEAR(j["coast"]["land_area_km2"].get<double>(), 45.4, 2.0);
+  for (const char* f : {"scene.glb", "terrain.glb", "classes.tif", "buildings.geojson"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+}
+
+// A DEM whose CRS names only an ellipsoid, under a WGS 84 extract: a warning
+// naming the datum and assign_crs; assign_crs replaces it (no warning); crs on
+// a file with a CRS is refused.
+TEST(Osm, aRasterWithNoDatumUnderOsmIsWarnedOfAndAssignCrsReplacesIt) {
+  const fs::path dir = test::freshDir("osm_datum");
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> src(GDALDataset::Open((monacoDir() / "dem_srtm3_monaco.tif").c_str(),
+                                                     GDAL_OF_RASTER | GDAL_OF_READONLY));
+  ASSERT_TRUE(src);
+  std::unique_ptr<GDALDataset> dst(GetGDALDriverManager()->GetDriverByName("GTiff")->CreateCopy(
+      (dir / "nodatum.tif").c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
+  OGRSpatialReference intl;
+  ASSERT_EQ(intl.importFromProj4("+proj=longlat +ellps=intl +no_defs"), OGRERR_NONE);
+  dst->SetSpatialRef(&intl);
+  dst.reset();
+  const std::string osm = "[osm]\npath = \"" + (monacoDir() / "monaco.osm.pbf").string() + "\"\n";
+  auto build = [&](const std::string& demExtra) {
+    test::writeFile(dir / "s.toml", "[dem]\npath = \"nodatum.tif\"\n" + demExtra + osm);
+    return test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q",
+                             "--until", "coast", "--force"});
+  };
+  auto r = build("");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("names no datum"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dem.assign_crs"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  bool warned = false;
+  for (const auto& w : j["warnings"])
+    warned = warned || w.get<std::string>().find("names no datum") != std::string::npos;
+  EXPECT_TRUE(warned);
+  r = build("assign_crs = \"EPSG:4230\"\n");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.err.find("names no datum"), std::string::npos) << r.err;
+  r = build("crs = \"EPSG:4230\"\n");
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("has a CRS of its own"), std::string::npos) << r.err;
+  // init says the same.
+  r = test::runMacchia({"init", (dir / "init").string(), "--dem", (dir / "nodatum.tif").string(),
+                        "--osm", (monacoDir() / "monaco.osm.pbf").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("names no datum"), std::string::npos) << r.out;
+}
