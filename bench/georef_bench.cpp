@@ -1,5 +1,6 @@
 // Georeferencing: load + mosaic + resample the full two-tile SRTM DEM
 // (2401 x 1201 source cells, ~190 x 110 km) onto the local frame, then slope/aspect.
+#include "geo/osm_extract.hpp"
 #include "geo/raster_source.hpp"
 #include "geo/terrain_params.hpp"
 #include "scene/scene.hpp"
@@ -109,3 +110,41 @@ BENCHMARK(slopeAspectOnly)->Unit(benchmark::kMillisecond);
 } // namespace
 
 BENCHMARK_MAIN();
+
+// OpenStreetMap (issue 37): Monaco's extract (1.7 MB .osm.pbf, 23,281
+// buildings) read, then the whole georeference stage with it (the extract
+// read again, the DEM warped, the land use burnt into the 30 m class grid).
+void osmReadMonaco(benchmark::State& state) {
+  const std::string pbf = std::string(MACCHIA_SAMPLES) + "/monaco_osm/monaco.osm.pbf";
+  std::size_t areas = 0;
+  for (auto _ : state) {
+    const macchia::geo::OsmExtract x = macchia::geo::readOsmExtract(pbf, "bench osm");
+    areas = x.areas.size();
+    benchmark::DoNotOptimize(x.lines.data());
+  }
+  state.counters["areas"] = double(areas);
+}
+BENCHMARK(osmReadMonaco)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void osmGeoreferenceMonaco(benchmark::State& state) {
+  macchia::Scene s;
+  s.dir = std::string(MACCHIA_SAMPLES) + "/monaco_osm";
+  s.file = s.dir / "bench.toml";
+  macchia::RasterInput dem;
+  dem.paths = {s.dir / "dem_srtm3_monaco.tif"};
+  dem.pathsAsWritten = {"dem_srtm3_monaco.tif"};
+  dem.bands = {1};
+  dem.options.what = "bench dem";
+  s.georeference.dem = dem;
+  s.georeference.frame.cellM = 30.0;
+  s.georeference.osm = macchia::OsmInput{s.dir / "monaco.osm.pbf", "monaco.osm.pbf"};
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    macchia::Georeferencer g(s.georeference);
+    macchia::Georeferenced out = g.run();
+    cells = out.osm->landuse.values().size();
+    benchmark::DoNotOptimize(out.osm->landuse.values().data());
+  }
+  state.counters["class_cells"] = double(cells);
+}
+BENCHMARK(osmGeoreferenceMonaco)->Unit(benchmark::kMillisecond)->MinTime(2.0);
