@@ -177,7 +177,7 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
     const CoastFusion f = fuseImageCoast(o, geo, *classes);
     d.fusedRaised = f.raised, d.fusedLowered = f.lowered, d.fusedEdge = f.edge;
   }
-  geo.lakes = findLakes(z, geo.demSea, o, classes, geo.frame);
+  geo.lakes = findLakes(z, geo.demSea, o, classes, geo.frame, geo.osm ? &*geo.osm : nullptr);
   carveLakeBeds(z, geo.lakes);
   d.minM = std::numeric_limits<double>::max();
   d.maxM = std::numeric_limits<double>::lowest();

@@ -57,7 +57,7 @@ void flood(std::size_t seed, int w, int h, std::vector<std::uint8_t>& mark, std:
 
 Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea,
                 const DemOptions& o, const std::optional<Classification>& classes,
-                const geo::LocalFrame& frame) {
+                const geo::LocalFrame& frame, const OsmLayer* osm) {
   Lakes out;
   if (!o.lakes) return out;
   const geo::GridSpec& g = z.spec();
@@ -108,6 +108,45 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
     for (const std::size_t i : flat)
       mark[i] = 1;
     if (keep) found.push_back({flat, double(level), "dem"});
+  }
+
+  // The extract's tagged water where the DEM wrote no flat of it: each
+  // connected patch of it a lake, at the DEM's median height under it (its
+  // banks inside the outline are the water's too).
+  if (osm && !osm->landuse.empty()) {
+    std::vector<bool> waterTag;
+    for (const std::string& t : osm->tags)
+      waterTag.push_back(t == "natural=water" || t == "landuse=reservoir" || t == "landuse=basin" ||
+                         t == "leisure=swimming_pool" || t.rfind("water=", 0) == 0);
+    const geo::GridSpec& og = osm->landuse.spec();
+    std::vector<std::uint8_t> wet(g.cells(), 0);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        const std::size_t i = std::size_t(r) * std::size_t(w) + std::size_t(c);
+        const int oc = int(std::floor((g.centreX(c) - og.xMinM) / og.cellM));
+        const int orow = int(std::floor((og.yMaxM - g.centreY(r)) / og.cellM));
+        if (oc < 0 || orow < 0 || oc >= og.width || orow >= og.height) continue;
+        const float code = osm->landuse(oc, orow);
+        const int k = std::isfinite(code) ? int(code) - 1 : -1;
+        wet[i] = k >= 0 && std::size_t(k) < waterTag.size() && waterTag[std::size_t(k)] &&
+                 !isSea(i) && std::isfinite(z.values()[i]);
+      }
+    for (const Candidate& f : found)
+      for (const std::size_t i : f.cells)
+        wet[i] = 0;
+    std::fill(mark.begin(), mark.end(), 0);
+    for (std::size_t seed = 0; seed < g.cells(); ++seed) {
+      if (!wet[seed] || mark[seed]) continue;
+      flood(
+          seed, w, h, mark, 1, [&](std::size_t j) { return wet[j] != 0; }, stack, flat);
+      std::vector<float> heights;
+      for (const std::size_t i : flat)
+        heights.push_back(z.values()[i]);
+      std::nth_element(heights.begin(), heights.begin() + std::ptrdiff_t(heights.size() / 2),
+                       heights.end());
+      const double level = heights[heights.size() / 2];
+      if (level > o.seaLevelM) found.push_back({flat, level, "osm"});
+    }
   }
 
   // The image's water on flat ground, well above the sea (lower water is the

@@ -15,6 +15,7 @@
 #include "geo/local_frame.hpp"
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
+#include "stages/georeference.hpp"
 #include "stages/lake.hpp"
 
 #include <cstdint>
@@ -29,9 +30,12 @@ constexpr std::size_t kMaxLakes = 65000;
 
 // Finds the lakes of the final DEM (holes resolved). `demSea`: cells already
 // made sea (nodata sea), never a lake.
+// `osm`: an extract's tagged water (natural=water, reservoirs, basins,
+// pools) is a lake at the median height of the DEM under it, wherever the
+// DEM did not find the water itself.
 Lakes findLakes(const geo::Grid<float>& elevationM, const geo::Grid<std::uint8_t>& demSea,
                 const DemOptions& options, const std::optional<Classification>& classes,
-                const geo::LocalFrame& frame);
+                const geo::LocalFrame& frame, const OsmLayer* osm = nullptr);
 
 // Lowers each lake's cells kLakeBedDepthM under its level, so that its surface
 // covers them as the sea's covers nodata sea.

@@ -268,3 +268,30 @@ TEST(Osm, aRasterWithNoDatumUnderOsmIsWarnedOfAndAssignCrsReplacesIt) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("names no datum"), std::string::npos) << r.out;
 }
+
+// Tagged water where the DEM has no flat: a lake at the DEM's median height
+// under it, its bed carved, in water_mask.tif and report.json water.lakes.
+TEST(Osm, taggedWaterIsALakeAtItsLevel) {
+  const fs::path dir = test::freshDir("osm_water");
+  const fs::path s = test::sampleDir();
+  test::writeFile(dir / "s.toml",
+                  "[dem]\npath = \"" + (s / "dem_srtm3_wgs84.tif").string() +
+                      "\"\n[osm]\npath = \"" +
+                      (test::sourceDir() / "tests/data/osm/haifa_reservoir.osm").string() +
+                      "\"\n[frame]\ncell_m = 30\n");
+  const auto r = test::runMacchia(
+      {"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q", "--until", "coast"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  const nlohmann::json* lake = nullptr;
+  for (const auto& l : j["water"]["lakes"]["items"])
+    if (l["source"] == "osm") lake = &l;
+  ASSERT_TRUE(lake) << j["water"].dump();
+  // The outline: 0.003° of latitude by 0.004° of longitude at 32.8° N.
+  const double outlineKm2 = 0.003 * 111.0 * 0.004 * 111.3 * std::cos(32.7965 * M_PI / 180.0);
+  std::printf("lake %s; the outline %.3f km²\n", lake->dump().c_str(), outlineKm2);
+  EXPECT_NEAR((*lake)["area_km2"].get<double>(), outlineKm2, 0.25 * outlineKm2);
+  EXPECT_GT((*lake)["level_m"].get<double>(), 50.0); // on the Carmel, far above the sea
+  EXPECT_NEAR((*lake)["lon"].get<double>(), 34.997, 0.001);
+  EXPECT_NEAR((*lake)["lat"].get<double>(), 32.7965, 0.001);
+}
