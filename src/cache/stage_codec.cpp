@@ -62,6 +62,9 @@ std::vector<char> encode(const Georeferenced& g) {
       w.vec(l);
     for (const std::size_t n : {o.areas, o.lines, o.nodes, o.landuseAreas, o.coastlineWays})
       w.pod(std::uint64_t(n));
+    w.pod(std::uint64_t(o.trees.size()));
+    for (const OsmTree& t : o.trees)
+      w.pod(t.at), w.str(t.genus), w.str(t.species), w.str(t.leafType);
     w.pod(o.bounds);
   }
   w.pod(g.dem.minM);
@@ -116,6 +119,11 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
       l = r.vec<geo::LocalXY>();
     for (std::size_t* n : {&o.areas, &o.lines, &o.nodes, &o.landuseAreas, &o.coastlineWays})
       *n = r.pod<std::uint64_t>();
+    o.trees.resize(r.count(20));
+    for (OsmTree& t : o.trees) {
+      t.at = r.pod<geo::LocalXY>();
+      t.genus = r.str(), t.species = r.str(), t.leafType = r.str();
+    }
     o.bounds = r.pod<geo::LonLatBox>();
     g.osm = std::move(o);
   }
@@ -285,6 +293,7 @@ std::vector<char> encode(const Scattering& s) {
   w.pod(s.survivalStats);
   w.vec(s.expectedPerSpecies);
   w.vec(s.placedPerSpecies);
+  w.pod(s.osmTrees);
   w.pod(s.gridSeconds);
   w.pod(s.collisionSeconds);
   w.pod(s.survivalSeconds);
@@ -306,6 +315,7 @@ Scattering decodeScattering(const std::vector<char>& bytes) {
   s.survivalStats = r.pod<scatter::SurvivalStats>();
   s.expectedPerSpecies = r.vec<std::size_t>();
   s.placedPerSpecies = r.vec<std::size_t>();
+  s.osmTrees = r.pod<OsmTreeStats>();
   s.gridSeconds = r.pod<double>();
   s.collisionSeconds = r.pod<double>();
   s.survivalSeconds = r.pod<double>();

@@ -391,6 +391,13 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scattered && meshed) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);
+    if (geo.osm) {
+      const OsmTreeStats& t = scattered->osmTrees;
+      report["scatter"]["osm_trees"] = {{"tagged", t.tagged},
+                                        {"placed", t.placed},
+                                        {"by_species_tag", t.bySpeciesTag},
+                                        {"plants_cleared", t.plantsCleared}};
+    }
     if (classes) {
       report["scatter"]["built_and_water"] = builtCoverReport(scene, *scattered, *classes);
       report["cover"] = coverReport(scene, *scattered, *classes, coast);

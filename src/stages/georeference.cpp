@@ -119,6 +119,39 @@ OsmLayer osmLayer(const geo::OsmExtract& x, const geo::LocalFrame& frame,
   out.tags.assign(codes.size(), "");
   for (const auto& [tag, k] : codes)
     out.tags[std::size_t(k)] = tag;
+  auto tagOf = [](const geo::OsmTags& t, const char* k) {
+    const std::string* v = t.get(k);
+    return v ? *v : std::string();
+  };
+  const geo::GridSpec& dem = grid;
+  for (const geo::OsmNode& n : x.nodes)
+    if (const std::string* v = n.tags.get("natural"); v && *v == "tree") {
+      const geo::LocalXY p = local(n.at);
+      if (dem.contains(p.x, p.y))
+        out.trees.push_back(
+            {p, tagOf(n.tags, "genus"), tagOf(n.tags, "species"), tagOf(n.tags, "leaf_type")});
+    }
+  // A tree row: a tree at each vertex and every 8 m between them (a street's
+  // plane trees, a windbreak's cypresses).
+  constexpr double kRowSpacingM = 8.0;
+  for (const geo::OsmLine& l : x.lines)
+    if (const std::string* v = l.tags.get("natural"); v && *v == "tree_row") {
+      const OsmTree like{
+          {}, tagOf(l.tags, "genus"), tagOf(l.tags, "species"), tagOf(l.tags, "leaf_type")};
+      for (std::size_t i = 0; i + 1 < l.points.size(); ++i) {
+        const geo::LocalXY a = local(l.points[i]), b = local(l.points[i + 1]);
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        const int steps = std::max(1, int(std::ceil(len / kRowSpacingM)));
+        for (int k = 0; k < steps + (i + 2 == l.points.size() ? 1 : 0); ++k) {
+          const double f = double(k) / steps;
+          const geo::LocalXY p{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+          if (!dem.contains(p.x, p.y)) continue;
+          OsmTree t = like;
+          t.at = p;
+          out.trees.push_back(std::move(t));
+        }
+      }
+    }
   for (const geo::OsmLine& l : x.lines)
     if (const std::string* n = l.tags.get("natural"); n && *n == "coastline") {
       std::vector<geo::LocalXY> line;

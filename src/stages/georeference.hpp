@@ -47,10 +47,17 @@ struct DemSummary {
 // [osm]: what of the extract the stages read, in the frame. Land use is a
 // code grid on the class grid (as a land-cover map): code k + 1 is tags[k],
 // the smaller area winning where areas overlap.
+// A tagged tree (natural=tree, or one of a tree_row) in the frame.
+struct OsmTree {
+  geo::LocalXY at;
+  std::string genus, species, leafType; // as tagged ("" when not)
+};
+
 struct OsmLayer {
   geo::Grid<float> landuse;      // NaN where no tagged area holds a cell's centre
   std::vector<std::string> tags; // "landuse=forest", "natural=scrub", "building", ...
   std::vector<std::vector<geo::LocalXY>> coastline; // natural=coastline ways
+  std::vector<OsmTree> trees;                       // natural=tree nodes, tree_row lines
   std::size_t areas = 0, lines = 0, nodes = 0, landuseAreas = 0, coastlineWays = 0;
   geo::LonLatBox bounds; // the extract's
 };

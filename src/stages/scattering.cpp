@@ -5,8 +5,10 @@
 #include "weights/weighting.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <tbb/parallel_for.h>
+#include <unordered_map>
 
 namespace macchia {
 
@@ -84,6 +86,101 @@ std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
   return out;
 }
 
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s)
+    c = char(std::tolower(std::uint8_t(c)));
+  return s;
+}
+
+// Conifers by genus: how a leaf_type=needleleaved tag picks a species.
+bool needleleaved(const std::string& speciesName) {
+  const std::string g = lower(speciesName.substr(0, speciesName.find(' ')));
+  for (const char* n : {"pinus", "cupressus", "cedrus", "abies", "juniperus", "taxus", "picea"})
+    if (g == n) return true;
+  return false;
+}
+
+// The scene species a tagged tree is: its species tag, else its genus, else
+// its leaf type, else the scene's first tree species; -1 with none.
+int speciesOfTree(const OsmTree& t, const std::vector<scatter::SpeciesDef>& defs, bool& byTag) {
+  byTag = false;
+  int first = -1, needle = -1, broad = -1;
+  for (std::size_t k = 0; k < defs.size(); ++k) {
+    if (defs[k].kind != scatter::SpeciesKind::Tree) continue;
+    const std::string name = lower(defs[k].name);
+    if (!t.species.empty() && name == lower(t.species)) return byTag = true, int(k);
+    if (first < 0) first = int(k);
+    int& slot = needleleaved(defs[k].name) ? needle : broad;
+    if (slot < 0) slot = int(k);
+  }
+  if (!t.genus.empty())
+    for (std::size_t k = 0; k < defs.size(); ++k)
+      if (defs[k].kind == scatter::SpeciesKind::Tree &&
+          lower(defs[k].name.substr(0, defs[k].name.find(' '))) == lower(t.genus))
+        return byTag = true, int(k);
+  if (t.leafType == "needleleaved" && needle >= 0) return needle;
+  if (t.leafType == "broadleaved" && broad >= 0) return broad;
+  return first;
+}
+
+// The tagged trees stand as they are, full-grown; plants whose stems they
+// would overlap are cleared (the others grew round them).
+void placeOsmTrees(std::vector<scatter::Plant>& plants, const std::vector<OsmTree>& trees,
+                   const std::vector<scatter::SpeciesDef>& defs, const classify::Coast& coast,
+                   const geo::GridSpec& grid, std::uint64_t seed, OsmTreeStats& stats) {
+  stats.tagged = trees.size();
+  std::vector<scatter::Plant> placed;
+  for (const OsmTree& t : trees) {
+    const int col = int(std::floor((t.at.x - grid.xMinM) / grid.cellM));
+    const int row = int(std::floor((grid.yMaxM - t.at.y) / grid.cellM));
+    if (col < 0 || row < 0 || col >= grid.width || row >= grid.height) continue;
+    if (coast.wet()(col, row)) continue; // a tree in the sea is a mapping slip
+    bool byTag = false;
+    const int k = speciesOfTree(t, defs, byTag);
+    if (k < 0) continue;
+    const auto bits = std::uint32_t(
+        geo::mix64(seed ^ std::uint64_t(std::llround(t.at.x * 100)) * 0x9e3779b97f4a7c15ull ^
+                   std::uint64_t(std::llround(t.at.y * 100))));
+    scatter::Plant p = scatter::makePlant(defs[std::size_t(k)], k, t.at.x, t.at.y,
+                                          defs[std::size_t(k)].radiusM, bits);
+    p.age = std::uint8_t(std::min(255, defs[std::size_t(k)].maturityAge * 2));
+    placed.push_back(p);
+    stats.bySpeciesTag += byTag;
+  }
+  stats.placed = placed.size();
+  if (placed.empty()) return;
+  // Clear by a grid of buckets as wide as the largest reach.
+  double reach = 0;
+  for (const auto& d : defs)
+    reach = std::max(reach, d.radiusM);
+  const double cell = std::max(1.0, 2 * reach);
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> buckets;
+  auto key = [&](double x, double y) {
+    return std::int64_t(std::floor(x / cell)) * 4'000'037 + std::int64_t(std::floor(y / cell));
+  };
+  for (std::size_t i = 0; i < placed.size(); ++i)
+    buckets[key(placed[i].x, placed[i].y)].push_back(i);
+  const std::size_t before = plants.size();
+  std::erase_if(plants, [&](const scatter::Plant& p) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = buckets.find(key(p.x + dx * cell, p.y + dy * cell));
+        if (it == buckets.end()) continue;
+        for (const std::size_t i : it->second) {
+          const double d = std::hypot(double(p.x) - placed[i].x, double(p.y) - placed[i].y);
+          if (d < double(p.radiusM) + placed[i].radiusM) return true;
+        }
+      }
+    return false;
+  });
+  stats.plantsCleared = before - plants.size();
+  plants.insert(plants.end(), placed.begin(), placed.end());
+}
+
+} // namespace
+
 std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,
                                        const std::optional<Classification>& classes,
                                        const classify::Coast& coast) {
@@ -148,6 +245,8 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     out.plants = scatter::simulateSurvival(field, defs, std::move(start), regions, capacity,
                                            {sc.survivalIterations}, geo::mix64(seed + 2),
                                            &out.survivalStats);
+    if (geo.osm && !geo.osm->trees.empty())
+      placeOsmTrees(out.plants, geo.osm->trees, defs, coast, field.extent, seed, out.osmTrees);
     // Region order, as the collision scatter gives it: the files keep
     // neighbours together and the renderer reads a region in one piece.
     out.plants = byRegion(std::move(out.plants), regions);
@@ -161,6 +260,10 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   out.collisionSeconds = since(t);
   if (!sc.survival) {
     out.plants = out.collisionOnly;
+    if (geo.osm && !geo.osm->trees.empty()) {
+      placeOsmTrees(out.plants, geo.osm->trees, defs, coast, field.extent, seed, out.osmTrees);
+      out.plants = byRegion(std::move(out.plants), regions);
+    }
     out.expectedPerSpecies =
         scatter::speciesTargets(field, defs, high, regions, cs).speciesTotals();
   }

@@ -13,6 +13,15 @@
 
 namespace macchia {
 
+// The extract's tagged trees in the scatter ([osm]): placed as the scene's
+// species their tags name, the other plants cleared from round them.
+struct OsmTreeStats {
+  std::uint64_t tagged = 0;       // in the frame
+  std::uint64_t placed = 0;       // on land, as a species of the scene
+  std::uint64_t bySpeciesTag = 0; // species or genus tag matched a scene species
+  std::uint64_t plantsCleared = 0;
+};
+
 struct Scattering {
   scatter::GrassField grass;          // details, per region
   std::vector<scatter::Plant> plants; // high cover: the final result
@@ -26,6 +35,7 @@ struct Scattering {
   // What stood at the end of the scatter, per scene species (before buildings
   // took their ground: report buildings.plants_removed).
   std::vector<std::size_t> placedPerSpecies;
+  OsmTreeStats osmTrees;
   double gridSeconds = 0, collisionSeconds = 0, survivalSeconds = 0;
 };
 

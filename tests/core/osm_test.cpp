@@ -12,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ogrsf_frmts.h>
+#include <sstream>
 
 using namespace macchia;
 namespace fs = std::filesystem;
@@ -207,25 +208,6 @@ TEST(Osm, badOsmInputIsNamed) {
   EXPECT_NE(r.err.find("does not overlap"), std::string::npos) << r.err;
 }
 
-// The second sample, data_samples/monaco_osm/scene.toml (written by `macchia
-// init` with --osm): the whole landscape, its town on OSM's built land.
-TEST(Osm, theMonacoSampleBuildsItsWholeLandscape) {
-  const fs::path dir = test::freshDir("osm_monaco_sample");
-  const auto r =
-      test::runMacchia({"build", (monacoDir() / "scene.toml").string(), "-o",
-                        (dir / "out").string(), "-q", "--cache-dir", (dir / "cache").string()});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
-  EXPECT_EQ(j["classify"]["method"], "osm");
-  EXPECT_GT(j["classes"]["built_up"].get<double>(), 0.1);
-  EXPECT_GT(j["classes"]["pine_oak_woodland"].get<double>(), 0.1);
-  EXPECT_GT(j["buildings"]["count"].get<double>(), 1000);
-  EXPECT_GT(j["scatter"]["density"]["Pinus halepensis"]["placed"].get<double>(), 1000);
-  EXPECT_NEAR(j["coast"]["land_area_km2"].get<double>(), 45.4, 2.0);
-  for (const char* f : {"scene.glb", "terrain.glb", "classes.tif", "buildings.geojson"})
-    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
-}
-
 // A DEM whose CRS names only an ellipsoid, under a WGS 84 extract: a warning
 // naming the datum and assign_crs; assign_crs replaces it (no warning); crs on
 // a file with a CRS is refused.
@@ -294,4 +276,116 @@ TEST(Osm, taggedWaterIsALakeAtItsLevel) {
   EXPECT_GT((*lake)["level_m"].get<double>(), 50.0); // on the Carmel, far above the sea
   EXPECT_NEAR((*lake)["lon"].get<double>(), 34.997, 0.001);
   EXPECT_NEAR((*lake)["lat"].get<double>(), 32.7965, 0.001);
+}
+
+namespace {
+
+struct InventoryPlant {
+  std::string species, kind;
+  double lon = 0, lat = 0;
+};
+
+std::vector<InventoryPlant> readPlantsCsv(const fs::path& csv) {
+  std::istringstream in(test::readFile(csv));
+  std::string line;
+  std::getline(in, line); // header: species,kind,x_m,y_m,z_m,lon,lat,...
+  std::vector<InventoryPlant> out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');)
+      f.push_back(cell);
+    if (f.size() < 7) continue;
+    out.push_back({f[0], f[1], std::stod(f[5]), std::stod(f[6])});
+  }
+  return out;
+}
+
+// The plant nearest a lon/lat and its distance in metres.
+std::pair<const InventoryPlant*, double> nearest(const std::vector<InventoryPlant>& plants,
+                                                 double lon, double lat) {
+  const InventoryPlant* best = nullptr;
+  double d = 1e300;
+  for (const auto& p : plants) {
+    const double e = (p.lon - lon) * 111320.0 * std::cos(lat * M_PI / 180.0);
+    const double n = (p.lat - lat) * 110540.0;
+    if (const double h = std::hypot(e, n); h < d) d = h, best = &p;
+  }
+  return {best, d};
+}
+
+} // namespace
+
+// The second sample, data_samples/monaco_osm/scene.toml (written by `macchia
+// init` with --osm), built whole: its town on OSM's built land, and Monaco's
+// 212 natural=tree nodes (read apart with OGR) standing as trees where they
+// are (but those a generated building took), the other plants round them.
+TEST(Osm, theMonacoSampleBuildsWithItsTaggedTreesWhereTheyAre) {
+  const fs::path dir = test::freshDir("osm_trees_monaco");
+  const auto r = test::runMacchia({"build", (monacoDir() / "scene.toml").string(), "-o",
+                                   (dir / "out").string(), "-q", "--inventory", "csv",
+                                   "--cache-dir", (dir / "cache").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  EXPECT_EQ(j["classify"]["method"], "osm");
+  EXPECT_GT(j["classes"]["built_up"].get<double>(), 0.1);
+  EXPECT_GT(j["classes"]["pine_oak_woodland"].get<double>(), 0.1);
+  EXPECT_GT(j["buildings"]["count"].get<double>(), 1000);
+  EXPECT_GT(j["scatter"]["density"]["Pinus halepensis"]["placed"].get<double>(), 1000);
+  EXPECT_NEAR(j["coast"]["land_area_km2"].get<double>(), 45.4, 2.0);
+  for (const char* f : {"scene.glb", "terrain.glb", "classes.tif", "buildings.geojson"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  EXPECT_EQ(j["scatter"]["osm_trees"]["tagged"], 212);
+  EXPECT_EQ(j["scatter"]["osm_trees"]["placed"], 212);
+  std::vector<InventoryPlant> trees;
+  for (auto& p : readPlantsCsv(dir / "out/plants.csv"))
+    if (p.kind == "tree") trees.push_back(std::move(p));
+  GDALAllRegister();
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open((monacoDir() / "monaco.osm.pbf").c_str(),
+                                                    GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  ASSERT_TRUE(ds);
+  std::size_t tagged = 0, standing = 0;
+  for (auto& f : *ds->GetLayerByName("points")) {
+    const int k = f->GetFieldIndex("other_tags");
+    if (k < 0 || !f->IsFieldSetAndNotNull(k) ||
+        std::string(f->GetFieldAsString(k)).find("\"natural\"=>\"tree\"") == std::string::npos)
+      continue;
+    const OGRPoint* p = f->GetGeometryRef()->toPoint();
+    ++tagged;
+    standing += nearest(trees, p->getX(), p->getY()).second < 0.5;
+  }
+  CPLPopErrorHandler();
+  std::printf("tagged trees %zu, a tree within 0.5 m of %zu\n", tagged, standing);
+  EXPECT_EQ(tagged, 212u);
+  EXPECT_GE(double(standing), 0.95 * double(tagged));
+}
+
+// A fixture's trees: the species its tags name (species, genus, leaf type),
+// a tree row every 8 m.
+TEST(Osm, taggedTreesAreTheSpeciesTheirTagsName) {
+  const fs::path dir = test::freshDir("osm_trees_fixture");
+  const fs::path s = test::sampleDir();
+  test::writeFile(dir / "s.toml",
+                  "[dem]\npath = \"" + (s / "dem_srtm3_wgs84.tif").string() +
+                      "\"\n[osm]\npath = \"" +
+                      (test::sourceDir() / "tests/data/osm/haifa_trees.osm").string() +
+                      "\"\n[frame]\ncell_m = 30\n");
+  const auto r = test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(),
+                                   "-q", "--inventory", "csv"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto plants = readPlantsCsv(dir / "out/plants.csv");
+  auto at = [&](double lon, double lat) {
+    const auto [p, d] = nearest(plants, lon, lat);
+    EXPECT_LT(d, 0.5) << lon << " " << lat;
+    return p ? p->species : std::string();
+  };
+  EXPECT_EQ(at(34.9950, 32.7940), "Pinus halepensis");
+  EXPECT_EQ(at(34.9960, 32.7945), "Quercus ilex");
+  // The row: 0.0008° of longitude (75 m) at 8 m: 11 trees, conifers.
+  for (int i = 0; i <= 10; ++i)
+    EXPECT_EQ(at(34.9930 + 0.0008 * i / 10.0, 32.7930), "Pinus halepensis") << i;
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  EXPECT_EQ(j["scatter"]["osm_trees"]["tagged"], 13);
+  EXPECT_EQ(j["scatter"]["osm_trees"]["by_species_tag"], 2);
 }
