@@ -80,4 +80,35 @@ Grid<float> rasterizePolygons(const GridSpec& g, const std::vector<LocalPolygon>
   return out;
 }
 
+Grid<std::uint8_t> rasterizeLines(const GridSpec& g,
+                                  const std::vector<std::vector<LocalXY>>& lines) {
+  initGdal();
+  Grid<std::uint8_t> out(g, 0);
+  if (lines.empty() || g.cells() == 0) return out;
+  std::unique_ptr<GDALDataset> mem(GetGDALDriverManager()->GetDriverByName("MEM")->Create(
+      "", g.width, g.height, 1, GDT_Byte, nullptr));
+  if (!mem) throw std::runtime_error("rasterize: cannot allocate a grid");
+  double gt[6] = {g.xMinM, g.cellM, 0.0, g.yMaxM, 0.0, -g.cellM};
+  mem->SetGeoTransform(gt);
+  std::vector<OGRLineString> geoms(lines.size());
+  std::vector<OGRGeometryH> handles;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    for (const LocalXY& q : lines[i])
+      geoms[i].addPoint(q.x, q.y);
+    handles.push_back(OGRGeometry::ToHandle(&geoms[i]));
+  }
+  std::vector<double> burn(handles.size(), 1.0);
+  int bands[] = {1};
+  const char* options[] = {"ALL_TOUCHED=TRUE", nullptr};
+  CPLErrorReset();
+  if (GDALRasterizeGeometries(GDALDataset::ToHandle(mem.get()), 1, bands, int(handles.size()),
+                              handles.data(), nullptr, nullptr, burn.data(),
+                              const_cast<char**>(options), nullptr, nullptr) != CE_None)
+    throw std::runtime_error("rasterize: " + detail::lastGdalError());
+  if (mem->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, g.width, g.height, out.values().data(),
+                                      g.width, g.height, GDT_Byte, 0, 0) != CE_None)
+    throw std::runtime_error("rasterize: cannot read the grid back");
+  return out;
+}
+
 } // namespace macchia::geo

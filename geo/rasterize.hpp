@@ -4,6 +4,7 @@
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace macchia::geo {
@@ -17,6 +18,11 @@ struct LocalPolygon {
 // `fill` where no polygon holds a cell's centre.
 Grid<float> rasterizePolygons(const GridSpec& grid, const std::vector<LocalPolygon>& polygons,
                               float fill);
+
+// 1 on every cell a polyline passes through (GDAL's ALL_TOUCHED): a barrier
+// no 4-connected walk crosses.
+Grid<std::uint8_t> rasterizeLines(const GridSpec& grid,
+                                  const std::vector<std::vector<LocalXY>>& lines);
 
 // A polygon's area in m² (outer ring less its holes).
 double polygonAreaM2(const LocalPolygon& p);

@@ -124,6 +124,7 @@ add_library(macchia_pipeline STATIC
   stages/dem_nodata.cpp
   stages/dem_holes.cpp
   stages/lakes.cpp
+  stages/osm_shore.cpp
   stages/coast_fusion.cpp
   pipeline/shoreline_check.cpp
   pipeline/canopy_check.cpp

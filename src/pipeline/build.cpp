@@ -199,6 +199,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     Georeferenced plain = geo;
     DemOptions noFusion = scene.dem;
     noFusion.fuseImage = false;
+    noFusion.seaFromOsm = false; // the DEM's own threshold line
     resolveDem(noFusion, plain, classes);
     demOnly = shorelineDistance(reference, reconstructCoastline(scene.sea, plain, classes),
                                 plain.elevationM.spec());
@@ -370,6 +371,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   report["coast"]["fused_raised_cells"] = geo.dem.fusedRaised;
   report["coast"]["fused_lowered_cells"] = geo.dem.fusedLowered;
   report["coast"]["fused_edge_cells"] = geo.dem.fusedEdge;
+  report["coast"]["from"] = geo.dem.osmShore ? "osm" : "dem";
+  if (geo.dem.osmShore)
+    report["coast"]["osm_shore"] = {{"sea_cells", geo.dem.osmSeaCells},
+                                    {"land_cells", geo.dem.osmLandCells},
+                                    {"lowered_cells", geo.dem.osmLowered},
+                                    {"raised_cells", geo.dem.osmRaised}};
   if (scene.referenceShoreline || osmShore) {
     const ShorelineDistance fused = shorelineDistance(reference, coast, geo.elevationM.spec());
     auto r3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };

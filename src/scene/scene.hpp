@@ -116,6 +116,9 @@ struct DemOptions {
       1e6;                // a DEM flat; integer DEMs make plateaus of up to ~1 km² on level land
   bool imageLakes = true; // the image's water on flat ground is a lake too
   double imageLakeMinAreaM2 = 50000.0;
+  // copy of sea.from: "osm" lets an [osm] extract's coastline ways decide
+  // the sea where they cover the coast.
+  bool seaFromOsm = false;
 };
 
 // [[classes]], [classify].

@@ -194,6 +194,7 @@ template <class V> void fields(V& v, DemOptions& d) {
   v.copy("sea.min_image_share", d.minImageShare);
   v.copy("sea.water_share", d.waterShare);
   v.copy("sea.fuse_image", d.fuseImage);
+  v.copy("sea.from", d.seaFromOsm);
   v.copy("sea.min_area_m2", d.minAreaM2);
   v.leaf("water.lakes", d.lakes);
   v.leaf("water.lake_min_area_m2", d.lakeMinAreaM2);

@@ -428,6 +428,9 @@ void readSea(TomlTable& t, Scene& s) {
   z.waterShare = t.number("water_share", z.waterShare);
   t.requireRange("water_share", z.waterShare, 0.0, 1.0);
   s.dem.fuseImage = t.boolean("fuse_image", s.dem.fuseImage);
+  s.dem.seaFromOsm = t.choice("from", {"dem", "osm"}, "dem") == "osm";
+  if (s.dem.seaFromOsm && !s.georeference.osm)
+    t.fail("from", "from = \"osm\" needs an [osm] extract (path) with natural=coastline ways");
   if (auto p = t.optString("reference_shoreline")) {
     const std::filesystem::path fp(*p);
     s.referenceShoreline = fp.is_absolute() ? fp : s.dir / fp;

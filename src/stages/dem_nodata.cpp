@@ -1,4 +1,5 @@
 #include "stages/dem_nodata.hpp"
+#include "stages/osm_shore.hpp"
 
 #include "geo/terrain_params.hpp"
 #include "geo/warp.hpp"
@@ -177,6 +178,7 @@ std::vector<std::string> resolveDem(const DemOptions& o, Georeferenced& geo,
     const CoastFusion f = fuseImageCoast(o, geo, *classes);
     d.fusedRaised = f.raised, d.fusedLowered = f.lowered, d.fusedEdge = f.edge;
   }
+  applyOsmShore(o, geo); // the extract's coastline over the DEM's and the image's
   geo.lakes = findLakes(z, geo.demSea, o, classes, geo.frame, geo.osm ? &*geo.osm : nullptr);
   carveLakeBeds(z, geo.lakes);
   d.minM = std::numeric_limits<double>::max();

@@ -39,6 +39,9 @@ struct DemSummary {
   std::size_t nodataSeaCells = 0, nodataFilled = 0;
   // Set by resolveDem's coast fusion (stages/coast_fusion.hpp).
   std::size_t fusedRaised = 0, fusedLowered = 0, fusedEdge = 0;
+  // Set by resolveDem with [sea] from = "osm" (stages/osm_shore.hpp).
+  bool osmShore = false;
+  std::size_t osmSeaCells = 0, osmLandCells = 0, osmLowered = 0, osmRaised = 0;
   // Set by resolveDem: the holes, largest first (at most kReportedHoles).
   std::vector<HoleVerdict> holes;
   std::vector<std::string> sources; // as written in the scene, or "synthetic fBm"

@@ -389,3 +389,57 @@ TEST(Osm, taggedTreesAreTheSpeciesTheirTagsName) {
   EXPECT_EQ(j["scatter"]["osm_trees"]["tagged"], 13);
   EXPECT_EQ(j["scatter"]["osm_trees"]["by_species_tag"], 2);
 }
+
+// [sea] from = "osm": the coastline ways decide the sea. On Monaco the coast
+// then follows them (the DEM's own lies a median 89 m off); on Monaco edited
+// so that its sea stands 3 m above sea level (a DEM with no clear sea), the
+// same land comes out.
+TEST(Osm, theCoastlineWaysDecideTheSea) {
+  const fs::path dir = test::freshDir("osm_shore");
+  auto build = [&](const fs::path& dem, const std::string& name) {
+    test::writeFile(dir / (name + ".toml"),
+                    "[dem]\npath = \"" + dem.string() + "\"\n[osm]\npath = \"" +
+                        (monacoDir() / "monaco.osm.pbf").string() +
+                        "\"\n[sea]\nfrom = \"osm\"\n[frame]\ncell_m = 30\n");
+    const auto r = test::runMacchia({"build", (dir / (name + ".toml")).string(), "-o",
+                                     (dir / name).string(), "-q", "--until", "coast"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return nlohmann::json::parse(test::readFile(dir / name / "report.json"));
+  };
+  const auto j = build(monacoDir() / "dem_srtm3_monaco.tif", "real");
+  const auto& ref = j["coast"]["reference_shoreline"];
+  std::printf("coast to the coastline ways: median %.1f m, p90 %.1f m (the DEM's own: %.1f, %.1f); "
+              "land %.2f km²\n",
+              ref["median_distance_m"].get<double>(), ref["p90_distance_m"].get<double>(),
+              ref["dem_only_median_distance_m"].get<double>(),
+              ref["dem_only_p90_distance_m"].get<double>(),
+              j["coast"]["land_area_km2"].get<double>());
+  EXPECT_EQ(j["coast"]["from"], "osm");
+  EXPECT_LT(ref["median_distance_m"].get<double>(), 20.0); // two thirds of a 30 m cell
+  EXPECT_LT(ref["median_distance_m"].get<double>(),
+            0.25 * ref["dem_only_median_distance_m"].get<double>());
+
+  // The sea raised to 3 m: the DEM alone sees no sea at all.
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> src(GDALDataset::Open((monacoDir() / "dem_srtm3_monaco.tif").c_str(),
+                                                     GDAL_OF_RASTER | GDAL_OF_READONLY));
+  ASSERT_TRUE(src);
+  const fs::path raised = dir / "monaco_sea_at_3m.tif";
+  std::unique_ptr<GDALDataset> dst(GetGDALDriverManager()->GetDriverByName("GTiff")->CreateCopy(
+      raised.c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
+  const int w = dst->GetRasterXSize(), h = dst->GetRasterYSize();
+  std::vector<std::int16_t> v(std::size_t(w) * h);
+  ASSERT_EQ(dst->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, v.data(), w, h, GDT_Int16, 0, 0),
+            CE_None);
+  for (auto& z : v)
+    if (z <= 0 && z != -32768) z = 3;
+  ASSERT_EQ(dst->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Int16, 0, 0),
+            CE_None);
+  dst.reset();
+  const auto k = build(raised, "raised");
+  const double land = k["coast"]["land_area_km2"].get<double>();
+  const double truth = j["coast"]["land_area_km2"].get<double>();
+  std::printf("sea at 3 m: land %.2f km² (the real DEM's with the ways: %.2f)\n", land, truth);
+  EXPECT_NEAR(land, truth, 0.03 * truth);
+  EXPECT_GT(k["coast"]["sea_fraction"].get<double>(), 0.3);
+}
