@@ -110,6 +110,21 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
     if (keep) found.push_back({flat, double(level), "dem"});
   }
 
+  // Each connected patch of `wet` cells outside the lakes found so far, in
+  // `flat` for `each`.
+  auto eachPatch = [&](std::vector<std::uint8_t>& wet, auto&& each) {
+    for (const Candidate& f : found)
+      for (const std::size_t i : f.cells)
+        wet[i] = 0;
+    std::fill(mark.begin(), mark.end(), 0);
+    for (std::size_t seed = 0; seed < g.cells(); ++seed) {
+      if (!wet[seed] || mark[seed]) continue;
+      flood(
+          seed, w, h, mark, 1, [&](std::size_t j) { return wet[j] != 0; }, stack, flat);
+      each();
+    }
+  };
+
   // The extract's tagged water where the DEM wrote no flat of it: each
   // connected patch of it a lake, at the DEM's median height under it (its
   // banks inside the outline are the water's too).
@@ -131,14 +146,7 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
         wet[i] = k >= 0 && std::size_t(k) < waterTag.size() && waterTag[std::size_t(k)] &&
                  !isSea(i) && std::isfinite(z.values()[i]);
       }
-    for (const Candidate& f : found)
-      for (const std::size_t i : f.cells)
-        wet[i] = 0;
-    std::fill(mark.begin(), mark.end(), 0);
-    for (std::size_t seed = 0; seed < g.cells(); ++seed) {
-      if (!wet[seed] || mark[seed]) continue;
-      flood(
-          seed, w, h, mark, 1, [&](std::size_t j) { return wet[j] != 0; }, stack, flat);
+    eachPatch(wet, [&] {
       std::vector<float> heights;
       for (const std::size_t i : flat)
         heights.push_back(z.values()[i]);
@@ -146,7 +154,7 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
                        heights.end());
       const double level = heights[heights.size() / 2];
       if (level > o.seaLevelM) found.push_back({flat, level, "osm"});
-    }
+    });
   }
 
   // The image's water on flat ground, well above the sea (lower water is the
@@ -162,15 +170,8 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
         const std::uint8_t k = classify::classAtCell(classes->classMap, g, c, r);
         wet[i] = k != classify::kNoClass && k < isWater.size() && isWater[k] && !isSea(i);
       }
-    for (const Candidate& f : found)
-      for (const std::size_t i : f.cells)
-        wet[i] = 0;
-    std::fill(mark.begin(), mark.end(), 0);
-    for (std::size_t seed = 0; seed < g.cells(); ++seed) {
-      if (!wet[seed] || mark[seed]) continue;
-      flood(
-          seed, w, h, mark, 1, [&](std::size_t j) { return wet[j] != 0; }, stack, flat);
-      if (flat.size() < cellsOf(o.imageLakeMinAreaM2)) continue;
+    eachPatch(wet, [&] {
+      if (flat.size() < cellsOf(o.imageLakeMinAreaM2)) return;
       std::vector<float> heights, slopes;
       for (const std::size_t i : flat) {
         const int c = int(i % std::size_t(w)), r = int(i / std::size_t(w));
@@ -186,7 +187,7 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
       const double level = median(heights), slope = median(slopes);
       const bool keep = slope <= kImageLakeSlopeDeg && level > o.seaLevelM + o.coastHeightM;
       if (keep) found.push_back({flat, level, "image"});
-    }
+    });
   }
 
   if (found.empty()) return out;

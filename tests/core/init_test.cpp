@@ -4,6 +4,7 @@
 // voids), and Monaco edited so that its sea is nodata. The land each builds
 // is the DEM's own land within 3 %.
 #include "pipeline/init_scene.hpp"
+#include "support/dem_edit.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -135,22 +136,9 @@ TEST(Init, monacosDemMakesASceneThatBuildsItsLand) {
 // says so and sets nodata_is; the land is the original DEM's.
 TEST(Init, aDemWithTheSeaAsNodataIsToldAndBuildsTheSameLand) {
   const fs::path dir = test::freshDir("init_monaco_nodata");
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> src(
-      GDALDataset::Open(monacoDem().c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-  ASSERT_TRUE(src);
-  const fs::path edited = dir / "monaco_sea_nodata.tif";
-  std::unique_ptr<GDALDataset> dst(GetGDALDriverManager()->GetDriverByName("GTiff")->CreateCopy(
-      edited.c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
-  ASSERT_TRUE(dst);
-  const int w = dst->GetRasterXSize(), h = dst->GetRasterYSize();
-  std::vector<std::int16_t> v(std::size_t(w) * h);
-  GDALRasterBand* band = dst->GetRasterBand(1);
-  ASSERT_EQ(band->RasterIO(GF_Read, 0, 0, w, h, v.data(), w, h, GDT_Int16, 0, 0), CE_None);
-  for (auto& z : v)
-    if (z <= 0) z = -32768;
-  ASSERT_EQ(band->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Int16, 0, 0), CE_None);
-  dst.reset();
+  test::EditableDem d = test::readDem(monacoDem());
+  test::cutSea(d, 0.0f);
+  const fs::path edited = test::writeDem(d, dir / "monaco_sea_nodata.tif");
 
   const Built b = initAndBuild(dir, {"--dem", edited.string()}, "coast");
   std::printf("%s\n%s", b.initOut.c_str(), b.sceneText.c_str());

@@ -4,6 +4,7 @@
 // extract, the coastline ways as the reference shoreline; on the sample, a
 // fixture's areas as the forest's training labels.
 #include "scene/preset.hpp"
+#include "support/dem_edit.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -213,16 +214,14 @@ TEST(Osm, badOsmInputIsNamed) {
 // a file with a CRS is refused.
 TEST(Osm, aRasterWithNoDatumUnderOsmIsWarnedOfAndAssignCrsReplacesIt) {
   const fs::path dir = test::freshDir("osm_datum");
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> src(GDALDataset::Open((monacoDir() / "dem_srtm3_monaco.tif").c_str(),
-                                                     GDAL_OF_RASTER | GDAL_OF_READONLY));
-  ASSERT_TRUE(src);
-  std::unique_ptr<GDALDataset> dst(GetGDALDriverManager()->GetDriverByName("GTiff")->CreateCopy(
-      (dir / "nodatum.tif").c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
+  test::EditableDem d = test::readDem(monacoDir() / "dem_srtm3_monaco.tif");
   OGRSpatialReference intl;
   ASSERT_EQ(intl.importFromProj4("+proj=longlat +ellps=intl +no_defs"), OGRERR_NONE);
-  dst->SetSpatialRef(&intl);
-  dst.reset();
+  char* wkt = nullptr;
+  ASSERT_EQ(intl.exportToWkt(&wkt), OGRERR_NONE);
+  d.wkt = wkt;
+  CPLFree(wkt);
+  test::writeDem(d, dir / "nodatum.tif");
   const std::string osm = "[osm]\npath = \"" + (monacoDir() / "monaco.osm.pbf").string() + "\"\n";
   auto build = [&](const std::string& demExtra) {
     test::writeFile(dir / "s.toml", "[dem]\npath = \"nodatum.tif\"\n" + demExtra + osm);
@@ -420,22 +419,10 @@ TEST(Osm, theCoastlineWaysDecideTheSea) {
             0.25 * ref["dem_only_median_distance_m"].get<double>());
 
   // The sea raised to 3 m: the DEM alone sees no sea at all.
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> src(GDALDataset::Open((monacoDir() / "dem_srtm3_monaco.tif").c_str(),
-                                                     GDAL_OF_RASTER | GDAL_OF_READONLY));
-  ASSERT_TRUE(src);
-  const fs::path raised = dir / "monaco_sea_at_3m.tif";
-  std::unique_ptr<GDALDataset> dst(GetGDALDriverManager()->GetDriverByName("GTiff")->CreateCopy(
-      raised.c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
-  const int w = dst->GetRasterXSize(), h = dst->GetRasterYSize();
-  std::vector<std::int16_t> v(std::size_t(w) * h);
-  ASSERT_EQ(dst->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, v.data(), w, h, GDT_Int16, 0, 0),
-            CE_None);
-  for (auto& z : v)
-    if (z <= 0 && z != -32768) z = 3;
-  ASSERT_EQ(dst->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Int16, 0, 0),
-            CE_None);
-  dst.reset();
+  test::EditableDem d = test::readDem(monacoDir() / "dem_srtm3_monaco.tif");
+  for (float& z : d.z)
+    if (z <= 0.0f && z != test::kEditNodata) z = 3.0f;
+  const fs::path raised = test::writeDem(d, dir / "monaco_sea_at_3m.tif");
   const auto k = build(raised, "raised");
   const double land = k["coast"]["land_area_km2"].get<double>();
   const double truth = j["coast"]["land_area_km2"].get<double>();
