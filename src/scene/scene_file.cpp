@@ -59,7 +59,8 @@ RasterInput readRaster(TomlTable& t, const Scene& s, const std::string& what, in
   in.options.crs = t.optString("crs");
   in.options.assignCrs = t.optString("assign_crs");
   if (in.options.crs && in.options.assignCrs)
-    t.fail("assign_crs", "give crs (a file with none) or assign_crs (replacing the file's), not both");
+    t.fail("assign_crs",
+           "give crs (a file with none) or assign_crs (replacing the file's), not both");
   if (t.has("bounds_lonlat")) in.options.boundsLonLat = readLonLatBox(t, "bounds_lonlat");
   in.options.nodata = t.optNumber("nodata");
   if (auto b = t.optNumbers("bands", std::size_t(bandCount))) {
@@ -188,16 +189,29 @@ void readForest(TomlTable& t, classify::ForestSettings& f) {
   t.finish();
 }
 
+// The index of the scene's class `name`; -1 when it has none.
+int classNamed(const std::vector<classify::ClassDef>& classes, const std::string& name) {
+  for (std::size_t k = 0; k < classes.size(); ++k)
+    if (classes[k].name == name) return int(k);
+  return -1;
+}
+
+// A built-in table's class (land-cover codes, OSM tags): the scene's class of
+// that name, else its first of that cover; -1 with neither.
+int classOrCover(const std::vector<classify::ClassDef>& classes, const std::string& name,
+                 const std::string& coverName) {
+  if (const int k = classNamed(classes, name); k >= 0) return k;
+  const auto cover = classify::coverFromName(coverName);
+  for (std::size_t k = 0; cover && k < classes.size(); ++k)
+    if (classes[k].cover == *cover) return int(k);
+  return -1;
+}
+
 // [landcover]: the map and its codes, each to a class of the scene's.
 void readLandcover(TomlTable& t, Scene& s) {
   s.georeference.landcover = readRaster(t, s, "landcover", 1);
   LandcoverSettings lc;
   const auto& classes = s.classify.classes.classes;
-  auto classNamed = [&](const std::string& n) {
-    for (std::size_t k = 0; k < classes.size(); ++k)
-      if (classes[k].name == n) return int(k);
-    return -1;
-  };
   if (auto own = t.isTable("codes") ? t.optTable("codes") : std::nullopt) {
     // The scene's own table: code = "class name".
     lc.codes = "table";
@@ -207,7 +221,7 @@ void readLandcover(TomlTable& t, Scene& s) {
       if (key.empty() || *end || !std::isfinite(code))
         own->fail(key, "expected a numeric code as the key (e.g. 323 = \"maquis\")");
       const std::string name = own->string(key);
-      const int k = classNamed(name);
+      const int k = classNamed(classes, name);
       if (k < 0) own->fail(key, "no class is named \"" + name + "\"");
       lc.classOf.push_back({code, k});
     }
@@ -224,12 +238,8 @@ void readLandcover(TomlTable& t, Scene& s) {
       std::snprintf(key, sizeof key, "%.0f", code);
       const toml::array* entry = table[key].as_array();
       if (!entry || entry->size() != 2) return -1;
-      const std::string name = entry->get(0)->value_or(std::string());
-      const auto cover = classify::coverFromName(entry->get(1)->value_or(std::string()));
-      if (const int k = classNamed(name); k >= 0) return k;
-      for (std::size_t k = 0; cover && k < classes.size(); ++k)
-        if (classes[k].cover == *cover) return int(k);
-      return -1;
+      return classOrCover(classes, entry->get(0)->value_or(std::string()),
+                          entry->get(1)->value_or(std::string()));
     };
     if (lc.codes == "corine-index") {
       const toml::array& codes = *tables["corine-index"]["codes"].as_array();
@@ -257,14 +267,10 @@ void readTerrainRules(TomlTable& t, Scene& s) {
   const auto& classes = s.classify.classes.classes;
   auto classOf = [&](const char* key) {
     const std::string name = t.string(key);
-    for (std::size_t k = 0; k < classes.size(); ++k)
-      if (classes[k].name == name) return int(k);
-    if (scene::isPresetSource(t.sourceOf(key))) {
-      if (const auto cover = classify::coverFromName(scene::presetClassCover(s.preset, name)))
-        for (std::size_t k = 0; k < classes.size(); ++k)
-          if (classes[k].cover == *cover) return int(k);
-      return -1; // none of that cover: no class there
-    }
+    if (const int k = classNamed(classes, name); k >= 0) return k;
+    // A preset's class the scene replaced: its first of that cover, or none.
+    if (scene::isPresetSource(t.sourceOf(key)))
+      return classOrCover(classes, name, scene::presetClassCover(s.preset, name));
     t.fail(key, "no class is named \"" + name + "\"");
   };
   r.flat = classOf("flat");
@@ -313,15 +319,10 @@ void readOsm(TomlTable& t, Scene& s) {
   OsmClassSettings o;
   o.overrideImage = t.boolean("override", false);
   const auto& classes = s.classify.classes.classes;
-  auto classNamed = [&](const std::string& n) {
-    for (std::size_t k = 0; k < classes.size(); ++k)
-      if (classes[k].name == n) return int(k);
-    return -1;
-  };
   if (auto own = t.isTable("classes") ? t.optTable("classes") : std::nullopt) {
     for (const std::string& key : own->keys()) {
       const std::string name = own->string(key);
-      const int k = classNamed(name);
+      const int k = classNamed(classes, name);
       if (k < 0) own->fail(key, "no class is named \"" + name + "\"");
       o.classOfTag.push_back({key, k});
     }
@@ -332,10 +333,8 @@ void readOsm(TomlTable& t, Scene& s) {
     for (const auto& [key, v] : *table["tags"].as_table()) {
       const toml::array* entry = v.as_array();
       if (!entry || entry->size() != 2) continue;
-      int k = classNamed(entry->get(0)->value_or(std::string()));
-      const auto cover = classify::coverFromName(entry->get(1)->value_or(std::string()));
-      for (std::size_t i = 0; k < 0 && cover && i < classes.size(); ++i)
-        if (classes[i].cover == *cover) k = int(i);
+      const int k = classOrCover(classes, entry->get(0)->value_or(std::string()),
+                                 entry->get(1)->value_or(std::string()));
       if (k >= 0) o.classOfTag.push_back({std::string(key.str()), k});
     }
   }
