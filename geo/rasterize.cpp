@@ -26,6 +26,16 @@ OGRPolygon toOgr(const LocalPolygon& p) {
   return out;
 }
 
+// An in-memory raster over the grid, in the frame's metres.
+std::unique_ptr<GDALDataset> memoryGrid(const GridSpec& g, GDALDataType type) {
+  std::unique_ptr<GDALDataset> mem(GetGDALDriverManager()->GetDriverByName("MEM")->Create(
+      "", g.width, g.height, 1, type, nullptr));
+  if (!mem) throw std::runtime_error("rasterize: cannot allocate a grid");
+  double gt[6] = {g.xMinM, g.cellM, 0.0, g.yMaxM, 0.0, -g.cellM};
+  mem->SetGeoTransform(gt);
+  return mem;
+}
+
 } // namespace
 
 double polygonAreaM2(const LocalPolygon& p) {
@@ -48,11 +58,7 @@ Grid<float> rasterizePolygons(const GridSpec& g, const std::vector<LocalPolygon>
   initGdal();
   Grid<float> out(g, fill);
   if (polygons.empty() || g.cells() == 0) return out;
-  std::unique_ptr<GDALDataset> mem(GetGDALDriverManager()->GetDriverByName("MEM")->Create(
-      "", g.width, g.height, 1, GDT_Float32, nullptr));
-  if (!mem) throw std::runtime_error("rasterize: cannot allocate a grid");
-  double gt[6] = {g.xMinM, g.cellM, 0.0, g.yMaxM, 0.0, -g.cellM};
-  mem->SetGeoTransform(gt);
+  const std::unique_ptr<GDALDataset> mem = memoryGrid(g, GDT_Float32);
   GDALRasterBand* band = mem->GetRasterBand(1);
   if (band->RasterIO(GF_Write, 0, 0, g.width, g.height, out.values().data(), g.width, g.height,
                      GDT_Float32, 0, 0) != CE_None)
@@ -85,11 +91,7 @@ Grid<std::uint8_t> rasterizeLines(const GridSpec& g,
   initGdal();
   Grid<std::uint8_t> out(g, 0);
   if (lines.empty() || g.cells() == 0) return out;
-  std::unique_ptr<GDALDataset> mem(GetGDALDriverManager()->GetDriverByName("MEM")->Create(
-      "", g.width, g.height, 1, GDT_Byte, nullptr));
-  if (!mem) throw std::runtime_error("rasterize: cannot allocate a grid");
-  double gt[6] = {g.xMinM, g.cellM, 0.0, g.yMaxM, 0.0, -g.cellM};
-  mem->SetGeoTransform(gt);
+  const std::unique_ptr<GDALDataset> mem = memoryGrid(g, GDT_Byte);
   std::vector<OGRLineString> geoms(lines.size());
   std::vector<OGRGeometryH> handles;
   for (std::size_t i = 0; i < lines.size(); ++i) {

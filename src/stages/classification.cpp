@@ -43,27 +43,20 @@ classify::SampleSet readSamples(const ClassifySettings& settings,
 // enough that the largest cover does not drown the rest.
 constexpr std::size_t kLandcoverSamplesPerClass = 4000;
 
-classify::SampleSet landcoverLabels(const ClassifySettings& settings,
-                                    const geo::Grid<std::uint8_t>& valid,
-                                    const ClassifyContext& context, std::uint64_t& interior) {
-  const geo::GridSpec& g = valid.spec();
+// Training labels from a class map (a land-cover map's, OSM's tagged
+// areas'): its pixels at least edgePx from another class, thinned per class.
+classify::SampleSet mapLabels(const ClassifySettings& settings, const geo::Grid<std::uint8_t>& map,
+                              const geo::Grid<std::uint8_t>& valid, int edgePx,
+                              const std::string& from, std::uint64_t& interior) {
   const int n = int(settings.classes.classes.size());
-  const geo::Grid<std::uint8_t> map =
-      classify::landcoverClassMap(*context.landcover, settings.landcover->classOf);
-  // One map cell from any other class: within it the map's edge could be anywhere.
-  const int edgePx = std::max(1, int(std::lround(context.landcoverCellM / g.cellM)));
   classify::LandcoverSamples s = classify::landcoverSamples(
       map, valid, n, edgePx, settings.forest.blockM, kLandcoverSamplesPerClass, settings.seed);
   if (s.samples.empty())
-    throw InputError("classify.training_from = \"landcover\": the land-cover map has no pixel "
-                     "of a mapped class at least " +
-                     std::to_string(edgePx) +
-                     " image pixels from its class edges on the image's data");
+    throw InputError("classify.training_from = \"" + from + "\": no pixel of a mapped class " +
+                     "at least " + std::to_string(edgePx) +
+                     " image pixel(s) from its class edges lies on the image's data");
   interior = s.interior;
-  classify::SampleSet set;
-  set.samples = std::move(s.samples);
-  set.perClass = std::move(s.perClass);
-  return set;
+  return classify::SampleSet{std::move(s.samples), 0, std::move(s.perClass)};
 }
 
 // The extract's land use as classes, kNoClass where no mapped tag is.
@@ -122,25 +115,21 @@ Classification classifyRgb(const ClassifySettings& settings, const geo::Grid<geo
   std::optional<classify::SampleSet> labels;
   if (settings.training && settings.trainingFrom == TrainingFrom::Labels)
     labels = readSamples(settings, valid, context);
-  if (trained && settings.trainingFrom == TrainingFrom::Landcover)
-    labels = landcoverLabels(settings, valid, context, out.landcoverInterior);
-  if (trained && settings.trainingFrom == TrainingFrom::Osm) {
-    // The tagged areas' interior: one pixel from their edges (OSM's are exact).
-    const geo::Grid<std::uint8_t> map = osmClassMap(settings, *context.osm);
-    classify::LandcoverSamples s = classify::landcoverSamples(
-        map, valid, n, 1, settings.forest.blockM, kLandcoverSamplesPerClass, settings.seed);
-    if (s.samples.empty())
-      throw InputError("classify.training_from = \"osm\": no tagged area of a mapped class "
-                       "holds a pixel of the image's data away from its edges");
-    out.landcoverInterior = s.interior;
-    labels = classify::SampleSet{std::move(s.samples), 0, std::move(s.perClass)};
+  if (trained && settings.trainingFrom == TrainingFrom::Landcover) {
+    // One map cell from any other class: within it the map's edge could be anywhere.
+    const int edgePx = std::max(1, int(std::lround(context.landcoverCellM / valid.spec().cellM)));
+    labels = mapLabels(settings,
+                       classify::landcoverClassMap(*context.landcover, settings.landcover->classOf),
+                       valid, edgePx, "landcover", out.landcoverInterior);
   }
+  if (trained && settings.trainingFrom == TrainingFrom::Osm) // one pixel: OSM's edges are exact
+    labels = mapLabels(settings, osmClassMap(settings, *context.osm), valid, 1, "osm",
+                       out.landcoverInterior);
   if (settings.method == ClassifyMethod::Landcover) {
     // The map is the class map; the image still gives the coast its colours.
-    Classification map = classifyLandcover(settings, *context.landcover, context);
-    for (std::size_t i = 0; i < map.classMap.values().size(); ++i)
-      if (!valid.values()[i]) map.classMap.values()[i] = classify::kNoClass;
-    out.classMap = std::move(map.classMap);
+    out.classMap = classify::landcoverClassMap(*context.landcover, settings.landcover->classOf);
+    for (std::size_t i = 0; i < out.classMap.values().size(); ++i)
+      if (!valid.values()[i]) out.classMap.values()[i] = classify::kNoClass;
   } else if (trained) {
     classify::FeatureInputs in;
     in.rgb = &out.corrected;

@@ -126,7 +126,7 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
   };
 
   // The extract's tagged water where the DEM wrote no flat of it: each
-  // connected patch of it a lake, at the DEM's median height under it (its
+  // connected patch of it of at least 4 cells a lake, at the DEM's median height under it (its
   // banks inside the outline are the water's too).
   if (osm && !osm->landuse.empty()) {
     std::vector<bool> waterTag;
@@ -147,6 +147,9 @@ Lakes findLakes(const geo::Grid<float>& z, const geo::Grid<std::uint8_t>& demSea
                  !isSea(i) && std::isfinite(z.values()[i]);
       }
     eachPatch(wet, [&] {
+      // A patch of a cell or three is a garden pond that a cell centre fell
+      // in: as a lake it would be the cell's whole square, ten times the pond.
+      if (flat.size() < cellsOf(0.0)) return;
       std::vector<float> heights;
       for (const std::size_t i : flat)
         heights.push_back(z.values()[i]);

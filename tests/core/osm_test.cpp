@@ -24,6 +24,15 @@ fs::path monacoDir() {
   return test::sourceDir() / "data_samples/monaco_osm";
 }
 
+// dir/s.toml: the sample's DEM at 30 m with a fixture of tests/data/osm.
+void writeSampleDemScene(const fs::path& dir, const std::string& fixture) {
+  test::writeFile(dir / "s.toml", "[dem]\npath = \"" +
+                                      (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+                                      "\"\n[osm]\npath = \"" +
+                                      (test::sourceDir() / "tests/data/osm" / fixture).string() +
+                                      "\"\n[frame]\ncell_m = 30\n");
+}
+
 struct ClassGrid {
   int w = 0, h = 0;
   double gt[6]{};
@@ -254,12 +263,7 @@ TEST(Osm, aRasterWithNoDatumUnderOsmIsWarnedOfAndAssignCrsReplacesIt) {
 // under it, its bed carved, in water_mask.tif and report.json water.lakes.
 TEST(Osm, taggedWaterIsALakeAtItsLevel) {
   const fs::path dir = test::freshDir("osm_water");
-  const fs::path s = test::sampleDir();
-  test::writeFile(dir / "s.toml",
-                  "[dem]\npath = \"" + (s / "dem_srtm3_wgs84.tif").string() +
-                      "\"\n[osm]\npath = \"" +
-                      (test::sourceDir() / "tests/data/osm/haifa_reservoir.osm").string() +
-                      "\"\n[frame]\ncell_m = 30\n");
+  writeSampleDemScene(dir, "haifa_reservoir.osm");
   const auto r = test::runMacchia(
       {"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q", "--until", "coast"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -334,6 +338,9 @@ TEST(Osm, theMonacoSampleBuildsWithItsTaggedTreesWhereTheyAre) {
   EXPECT_NEAR(j["coast"]["land_area_km2"].get<double>(), 45.4, 2.0);
   for (const char* f : {"scene.glb", "terrain.glb", "classes.tif", "buildings.geojson"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  // Monaco's tagged water is garden ponds and pools of at most 0.08 ha: no lake.
+  for (const auto& l : j["water"]["lakes"]["items"])
+    EXPECT_NE(l["source"], "osm") << l.dump();
   EXPECT_EQ(j["scatter"]["osm_trees"]["tagged"], 212);
   EXPECT_EQ(j["scatter"]["osm_trees"]["placed"], 212);
   std::vector<InventoryPlant> trees;
@@ -364,12 +371,7 @@ TEST(Osm, theMonacoSampleBuildsWithItsTaggedTreesWhereTheyAre) {
 // a tree row every 8 m.
 TEST(Osm, taggedTreesAreTheSpeciesTheirTagsName) {
   const fs::path dir = test::freshDir("osm_trees_fixture");
-  const fs::path s = test::sampleDir();
-  test::writeFile(dir / "s.toml",
-                  "[dem]\npath = \"" + (s / "dem_srtm3_wgs84.tif").string() +
-                      "\"\n[osm]\npath = \"" +
-                      (test::sourceDir() / "tests/data/osm/haifa_trees.osm").string() +
-                      "\"\n[frame]\ncell_m = 30\n");
+  writeSampleDemScene(dir, "haifa_trees.osm");
   const auto r = test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(),
                                    "-q", "--inventory", "csv"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
