@@ -206,6 +206,8 @@ BundleReader::BundleReader(const fs::path& dir)
   b.shoreDistanceM = geo::readLocalGeoTiff(need(dir, "shore_distance.tif").string(), b.frame);
   if (fs::exists(dir / "buildings.bin"))
     b.buildings = town::readBuildingsFile((dir / "buildings.bin").string());
+  if (fs::exists(dir / "footprints.bin"))
+    b.footprints = town::readFootprintsFile((dir / "footprints.bin").string());
   b.waterMask = geo::Grid<std::uint16_t>(b.shoreDistanceM.spec(), 0);
   if (fs::is_regular_file(dir / "water_mask.tif") && report.contains("water")) {
     try {

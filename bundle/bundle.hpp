@@ -10,6 +10,7 @@
 #include "scatter/cover_files.hpp"
 #include "scatter/plants.hpp"
 #include "town/buildings.hpp"
+#include "town/footprints.hpp"
 
 #include <array>
 #include <filesystem>
@@ -80,6 +81,8 @@ struct SceneBundle {
   std::shared_ptr<const BundleReader> cover;
   // The town, when the scene has one (buildings.bin; older bundles have none).
   std::vector<town::Building> buildings;
+  // OpenStreetMap's buildings with their meshes (footprints.bin), when the scene has an extract.
+  std::vector<town::Footprint> footprints;
   std::size_t triangles(int lod) const;
   // The drawn terrain (LOD 0 of the tiles, over the DEM where no tile is), with
   // the shore distance as its sea test: what cameras and walks stand on. Built

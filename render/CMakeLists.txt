@@ -22,6 +22,7 @@ add_library(macchia_render STATIC
   cover_selection.cpp
   cover_renderer.cpp
   building_renderer.cpp
+  footprint_renderer.cpp
   region_pager.cpp
   shadow_cascades.cpp
   ${SHADER_HEADER}

@@ -4,6 +4,7 @@
 #include "geo/colour_space.hpp"
 #include "geo/horizon.hpp"
 #include "render/building_renderer.hpp"
+#include "render/footprint_renderer.hpp"
 #include "render/cover_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
@@ -102,6 +103,7 @@ struct Renderer::Gpu {
   GlObject terrain, sky, sea, heightProg, heightTex, heightFbo;
   std::unique_ptr<CoverRenderer> cover;
   std::unique_ptr<BuildingRenderer> buildings;
+  std::unique_ptr<FootprintRenderer> footprints;
   std::vector<TileGpu> tiles;
   std::uint64_t frame = 0;
   std::size_t terrainBytes = 0; // tile meshes on the GPU
@@ -334,6 +336,8 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
   }
   if (!scene.buildings.empty())
     gpu_->buildings = std::make_unique<BuildingRenderer>(scene.buildings);
+  if (!scene.footprints.empty())
+    gpu_->footprints = std::make_unique<FootprintRenderer>(scene.footprints);
   const float lit[2] = {1.0f, 1.0f};
   gpu_->shadowLit = shadowArray(1, lit);
 }
@@ -440,7 +444,8 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
                            float(M_PI * texturing::kSunColour[2] / overhead[2]));
   const glm::vec3 camf(cam.position);
   const bool plantCasters = lighting_.plantShadows && gpu_->cover;
-  const bool buildingCasters = lighting_.buildingShadows && gpu_->buildings;
+  const bool buildingCasters =
+      lighting_.buildingShadows && (gpu_->buildings || gpu_->footprints);
   const bool shadows = (plantCasters || buildingCasters) && lighting_.sunElevationDeg > 1.0;
   const std::array<ShadowCascade, 2> cascades =
       shadowCascades(scene_, cam, aspect, glm::dvec3(sun), kShadowMapSize);
@@ -511,8 +516,11 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
       st.shadowCasters =
           gpu_->cover->drawShadows(cam.position, cascades, gpu_->shadowFbo.id(),
                                    gpu_->shadowDepth.id(), kShadowMapSize, common, complete);
-    if (buildingCasters)
+    if (buildingCasters && gpu_->buildings)
       st.buildingShadowCasters = gpu_->buildings->drawShadows(
+          cascades, gpu_->shadowFbo.id(), gpu_->shadowDepth.id(), kShadowMapSize, common);
+    if (buildingCasters && gpu_->footprints)
+      st.buildingShadowCasters += gpu_->footprints->drawShadows(
           cascades, gpu_->shadowFbo.id(), gpu_->shadowDepth.id(), kShadowMapSize, common);
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
     glViewport(0, 0, width, height);
@@ -544,6 +552,12 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
     const BuildingStats bs = gpu_->buildings->draw(cam.position, vp, common, gpu_->colourMap.id());
     st.buildingsNear = bs.near;
     st.buildingsFar = bs.far;
+  }
+  if (gpu_->footprints) {
+    const FootprintStats fs =
+        gpu_->footprints->draw(cam.position, vp, common, gpu_->colourMap.id());
+    st.buildingsNear += fs.near;
+    st.buildingsFar += fs.far;
   }
 
   glEnable(GL_DEPTH_TEST);

@@ -73,6 +73,7 @@ add_library(macchia_core STATIC
   models/weber_penn.cpp
   town/buildings.cpp
   town/building_meshes.cpp
+  town/footprints.cpp
 )
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
@@ -86,11 +87,12 @@ add_library(macchia_mesh STATIC
   mesh/gltf_writer.cpp
   mesh/glb_builder.cpp
   mesh/meshopt_glb.cpp
+  town/footprint_mesh.cpp
 )
 target_include_directories(macchia_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_mesh
   PUBLIC macchia::geo
-  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb meshoptimizer::meshoptimizer)
+  PRIVATE macchia::core nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb meshoptimizer::meshoptimizer)
 macchia_target_settings(macchia_mesh)
 add_library(macchia::mesh ALIAS macchia_mesh)
 
@@ -129,6 +131,7 @@ add_library(macchia_pipeline STATIC
   pipeline/shoreline_check.cpp
   pipeline/canopy_check.cpp
   stages/town.cpp
+  stages/osm_buildings.cpp
   pipeline/test_island.cpp
   stages/coastline.cpp
   stages/sky_view.cpp

@@ -27,6 +27,19 @@ template <class T> std::vector<geo::Grid<T>> getGrids(Reader& r) {
   return gs;
 }
 
+void putTags(Writer& w, const geo::OsmTags& t) {
+  w.pod(std::uint64_t(t.kv.size()));
+  for (const auto& [k, v] : t.kv)
+    w.str(k), w.str(v);
+}
+geo::OsmTags getTags(Reader& r) {
+  geo::OsmTags t;
+  t.kv.resize(r.count(16));
+  for (auto& [k, v] : t.kv)
+    k = r.str(), v = r.str();
+  return t;
+}
+
 } // namespace
 
 std::vector<char> encode(const Georeferenced& g) {
@@ -66,6 +79,20 @@ std::vector<char> encode(const Georeferenced& g) {
     for (const OsmTree& t : o.trees)
       w.pod(t.at), w.str(t.genus), w.str(t.species), w.str(t.leafType);
     w.pod(o.bounds);
+    w.pod(std::uint64_t(o.buildings.size()));
+    for (const OsmBuildingShape& b : o.buildings) {
+      w.pod(b.id), w.pod(std::uint8_t(b.relation)), w.pod(std::uint8_t(b.part));
+      putTags(w, b.tags);
+      w.pod(std::uint64_t(b.rings.size()));
+      for (const auto& r : b.rings)
+        w.vec(r);
+    }
+    w.pod(std::uint64_t(o.highways.size()));
+    for (const OsmWay& h : o.highways) {
+      w.pod(h.id);
+      putTags(w, h.tags);
+      w.vec(h.points);
+    }
   }
   w.pod(g.dem.minM);
   w.pod(g.dem.maxM);
@@ -125,6 +152,21 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
       t.genus = r.str(), t.species = r.str(), t.leafType = r.str();
     }
     o.bounds = r.pod<geo::LonLatBox>();
+    o.buildings.resize(r.count(8 + 2 + 16));
+    for (OsmBuildingShape& b : o.buildings) {
+      b.id = r.pod<std::int64_t>();
+      b.relation = r.pod<std::uint8_t>() != 0, b.part = r.pod<std::uint8_t>() != 0;
+      b.tags = getTags(r);
+      b.rings.resize(r.count(8));
+      for (auto& ring : b.rings)
+        ring = r.vec<geo::LocalXY>();
+    }
+    o.highways.resize(r.count(8 + 16));
+    for (OsmWay& h : o.highways) {
+      h.id = r.pod<std::int64_t>();
+      h.tags = getTags(r);
+      h.points = r.vec<geo::LocalXY>();
+    }
     g.osm = std::move(o);
   }
   g.dem.minM = r.pod<double>();

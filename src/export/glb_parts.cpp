@@ -197,4 +197,40 @@ int addPlainMesh(GltfDoc& d, const std::string& name, const std::vector<std::arr
   return int(d.meshes.size() - 1);
 }
 
+int addFootprintMesh(GltfDoc& d, const std::string& name,
+                     const std::vector<const town::Footprint*>& footprints) {
+  std::vector<std::array<float, 3>> pos, nrm, col;
+  std::vector<std::uint32_t> idx;
+  for (const town::Footprint* f : footprints) {
+    if (!f->drawn || f->indices.empty()) continue;
+    const auto lin = [](const std::array<std::uint8_t, 3>& c) {
+      return std::array<float, 3>{geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]),
+                                  geo::srgb8ToLinear(c[2])};
+    };
+    const auto wall = lin(f->wall), roof = lin(f->roofColour);
+    const auto base = std::uint32_t(pos.size());
+    for (const town::FootprintVertex& v : f->vertices) {
+      pos.push_back(gl(v.x, v.y, v.z));
+      nrm.push_back(gl(v.nx, v.ny, v.nz));
+      col.push_back(v.kind == town::FaceKind::Wall ? wall : roof);
+    }
+    for (std::uint32_t k : f->indices)
+      idx.push_back(base + k);
+  }
+  if (idx.empty()) return -1;
+  const int material = addColourMaterial(d, name, {255, 255, 255}, 0.85);
+  const int colours = d.b.accessor(
+      d.b.attributeView(col.data(), col.size(), 12, mesh::kArrayBuffer), mesh::kFloat, col.size(),
+      "VEC3");
+  d.meshes.push_back({{"name", name},
+                      {"primitives",
+                       {{{"attributes",
+                          {{"POSITION", positionsAccessor(d.b, pos)},
+                           {"NORMAL", normalsAccessor(d.b, nrm)},
+                           {"COLOR_0", colours}}},
+                         {"indices", indicesAccessor(d.b, idx)},
+                         {"material", material}}}}});
+  return int(d.meshes.size() - 1);
+}
+
 } // namespace macchia::exporting

@@ -6,6 +6,7 @@
 #include "mesh/glb_builder.hpp"
 #include "models/plant_models.hpp"
 #include "town/building_meshes.hpp"
+#include "town/footprints.hpp"
 
 #include <array>
 #include <functional>
@@ -76,5 +77,11 @@ int addColourMaterial(GltfDoc& d, const std::string& name, const std::array<std:
 int addPlainMesh(GltfDoc& d, const std::string& name, const std::vector<std::array<float, 3>>& pos,
                  const std::vector<std::array<float, 3>>& nrm,
                  const std::vector<std::uint32_t>& idx, int material);
+
+// Footprint buildings (OSM's) as one mesh of one primitive: their own
+// triangles in glTF axes, walls and roofs in their colours (COLOR_0, linear)
+// under a white material. -1 when none is drawn.
+int addFootprintMesh(GltfDoc& d, const std::string& name,
+                     const std::vector<const town::Footprint*>& footprints);
 
 } // namespace macchia::exporting

@@ -19,7 +19,8 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                             const Meshing& m, const Scattering& cover,
                             const std::optional<Texturing>& texturing,
                             const geo::TerrainSurface& surface,
-                            const std::vector<town::Building>& buildings, std::size_t maxGrass,
+                            const std::vector<town::Building>& buildings,
+                            const std::vector<town::Footprint>& footprints, std::size_t maxGrass,
                             bool meshopt) {
   SceneGlbStats st;
   GltfDoc d;
@@ -215,6 +216,24 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
     addInstanced("tiled_roofs", town::kTerracotta, roofPos, roofNrm, roofIdx, true, 0);
     nodes.push_back({{"name", "town"}, {"children", townChildren}});
     scene0.push_back(int(nodes.size() - 1));
+  }
+
+  // OpenStreetMap's buildings: their own triangles, in their colours.
+  {
+    std::vector<const town::Footprint*> all;
+    for (const town::Footprint& f : footprints)
+      all.push_back(&f);
+    const int mesh = addFootprintMesh(d, "osm_buildings", all);
+    if (mesh >= 0) {
+      std::size_t drawn = 0;
+      for (const town::Footprint* f : all)
+        drawn += f->drawn && !f->indices.empty();
+      nodes.push_back({{"name", "osm_buildings"},
+                       {"mesh", mesh},
+                       {"extras", {{"buildings", drawn}, {"source", "OpenStreetMap"}}}});
+      scene0.push_back(int(nodes.size() - 1));
+      st.footprintBuildings = drawn;
+    }
   }
 
   json root = {{"asset",

@@ -10,6 +10,7 @@
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
 #include "town/buildings.hpp"
+#include "town/footprints.hpp"
 
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@ namespace macchia::exporting {
 
 struct SceneGlbStats {
   std::size_t plantInstances = 0, grassInstances = 0, grassTotal = 0, buildingInstances = 0;
+  std::size_t footprintBuildings = 0; // OSM's, one mesh
 };
 
 // Grass: every k-th instance, k the smallest that keeps at most `maxGrass`
@@ -29,6 +31,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                             const std::optional<Texturing>& texturing,
                             const geo::TerrainSurface& ground,
                             const std::vector<town::Building>& buildings,
+                            const std::vector<town::Footprint>& footprints,
                             std::size_t maxGrass = 100000, bool meshopt = true);
 
 } // namespace macchia::exporting

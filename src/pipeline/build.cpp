@@ -17,6 +17,7 @@
 #include "stages/scattering.hpp"
 #include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
+#include "stages/osm_buildings.hpp"
 #include "stages/town.hpp"
 
 #include <algorithm>
@@ -255,12 +256,25 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
 
   // Built land as a town: not cached (it takes a fraction of a second); no
   // plant stands inside a building.
+  // OpenStreetMap's buildings first: the generated town fills what they leave.
   Town town;
-  CoverCleared cleared;
-  if (classes && scene.town.enabled && runs(BuildUntil::Town)) {
+  CoverCleared cleared, osmCleared;
+  std::optional<OsmBuildings> osmBuilt;
+  if (geo.osm && !geo.osm->buildings.empty() && scene.classify.osm &&
+      scene.classify.osm->buildings && runs(BuildUntil::Town)) {
+    const auto start = std::chrono::steady_clock::now();
+    osmBuilt = shown("osm buildings", [&] { return osmBuildings(*geo.osm, scene.town); });
+    if (scattered) osmCleared = clearFootprintsOfCover(*scattered, osmBuilt->footprints);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.stages.push_back({"osm_buildings", took, false, took, peakRssMb()});
+  }
+  const bool townRuns = classes && scene.town.enabled && runs(BuildUntil::Town);
+  if (townRuns) {
     const auto start = std::chrono::steady_clock::now();
     town = shown("town", [&] {
-      return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast);
+      return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast,
+                        osmBuilt ? &osmBuilt->footprints : nullptr);
     });
     if (scattered) cleared = clearBuildingsOfCover(*scattered, town.buildings);
     const double took =
@@ -287,7 +301,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     // The drawn surface (the finest LOD's triangles, indexed: 52 bytes a
     // triangle) is what plants and buildings stand on; a build with neither
     // never makes it.
-    const bool standsOnGround = meshed && (scattered || !town.buildings.empty());
+    const bool standsOnGround = meshed && (scattered || !town.buildings.empty() || osmBuilt);
     const std::unique_ptr<geo::MeshSurface> drawn =
         standsOnGround ? drawnSurface(geo, *meshed, coast, scene.sea.seaLevelM) : nullptr;
     // The plant inventory (a GeoPackage's index is built on one thread) is
@@ -314,6 +328,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       });
     }
     if (!town.buildings.empty() && drawn) standOnGround(town.buildings, *drawn, scene.town.storeyM);
+    if (osmBuilt && drawn) standFootprintsOnGround(*osmBuilt, *drawn);
     lap("surface");
     {
       ConcurrentWrites writes;
@@ -331,8 +346,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     // Plants and buildings stand on the drawn terrain: a build stopped before
     // the mesh writes neither.
     if (scattered && drawn) writeScatterOutputs(bundle, scene, geo, coast, *scattered, *drawn);
-    if (classes && scene.town.enabled && meshed)
-      writeTownOutputs(bundle, geo, town, scene.town.storeyM);
+    if ((townRuns || osmBuilt) && meshed)
+      writeTownOutputs(bundle, geo, town, scene.town.storeyM,
+                       osmBuilt ? &osmBuilt->footprints : nullptr);
     lap("cover");
     showProgress("write", 0.6);
     if (meshed) writeMeshOutputs(bundle, geo, *meshed, textured);
@@ -340,9 +356,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     showProgress("write", 0.7);
     if (scattered && drawn) {
       const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, *meshed,
-                                               *scattered, textured, *drawn, town.buildings);
+                                               *scattered, textured, *drawn, town.buildings,
+                                               osmBuilt ? osmBuilt->footprints
+                                                        : std::vector<town::Footprint>{});
       exported = {{"plant_instances", st.plantInstances},
                   {"building_instances", st.buildingInstances},
+                  {"osm_buildings", st.footprintBuildings},
                   {"grass_instances", st.grassInstances},
                   {"grass_total", st.grassTotal}};
     }
@@ -411,8 +430,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     }
     report["inventory"] = {{"formats", inventory}};
   }
-  if (classes && scene.town.enabled && meshed)
-    report["buildings"] = townReport(scene, town, cleared);
+  if ((townRuns || osmBuilt) && meshed)
+    report["buildings"] =
+        townReport(scene, town, cleared, osmBuilt ? &*osmBuilt : nullptr, osmCleared);
   if (options.until != BuildUntil::Everything) {
     // A partial bundle says so: GIS reads it, the renderers refuse it.
     nlohmann::ordered_json ran = nlohmann::ordered_json::array();

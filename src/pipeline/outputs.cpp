@@ -257,26 +257,57 @@ void writeScatterOutputs(io::OutputBundle& bundle, const Scene& scene, const Geo
 }
 
 void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Town& town,
-                      double storeyM) {
+                      double storeyM, const std::vector<town::Footprint>* osm) {
   town::writeBuildingsFile(bundle.path("buildings.bin"), town.buildings);
+  if (osm) town::writeFootprintsFile(bundle.path("footprints.bin"), *osm);
   std::vector<geo::Feature> features;
-  features.reserve(town.buildings.size());
+  features.reserve(town.buildings.size() + (osm ? osm->size() : 0));
+  const auto r2 = [](double v) { return std::round(v * 100.0) / 100.0; };
+  const auto hex = [](const std::array<std::uint8_t, 3>& c) {
+    char h[8];
+    std::snprintf(h, sizeof h, "#%02x%02x%02x", c[0], c[1], c[2]);
+    return std::string(h);
+  };
   for (const town::Building& b : town.buildings) {
     geo::Feature f;
     f.kind = geo::Feature::Kind::Polygon;
     f.parts.emplace_back();
     for (const auto& c : b.corners())
       f.parts[0].push_back({c[0], c[1]});
-    const auto& w = town::kWallColours[b.wall];
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", w[0], w[1], w[2]);
-    const auto r2 = [](double v) { return std::round(v * 100.0) / 100.0; };
-    f.properties = {{"storeys", std::int64_t(b.storeys)},
+    f.properties = {{"source", std::string("generated")},
+                    {"storeys", std::int64_t(b.storeys)},
                     {"height_m", r2(b.storeys * storeyM + b.ridgeM())},
                     {"base_m", r2(b.baseM)},
                     {"eaves_m", r2(b.eavesM)},
                     {"roof", std::string(b.roof == town::Roof::Tiled ? "tiled" : "flat")},
-                    {"wall", std::string(hex)},
+                    {"wall", hex(town::kWallColours[b.wall])},
+                    {"area_m2", r2(b.areaM2())}};
+    features.push_back(std::move(f));
+  }
+  for (const town::Footprint& b : osm ? *osm : std::vector<town::Footprint>{}) {
+    geo::Feature f;
+    f.kind = geo::Feature::Kind::Polygon;
+    for (const town::Ring2& r : b.rings) {
+      f.parts.emplace_back();
+      for (const auto& p : r)
+        f.parts.back().push_back({p[0], p[1]});
+    }
+    f.properties = {{"source", std::string("osm")},
+                    {"osm_id", b.osmId},
+                    {"osm_type", std::string(b.relation ? "relation" : "way")},
+                    {"part", std::int64_t(b.part)},
+                    {"drawn", std::int64_t(b.drawn)},
+                    {"storeys", std::int64_t(b.storeys)},
+                    {"height_m", r2(b.topM - (b.baseM + 0.3))},
+                    {"base_m", r2(b.baseM)},
+                    {"bottom_m", r2(b.bottomM)},
+                    {"eaves_m", r2(b.eavesM)},
+                    {"top_m", r2(b.topM)},
+                    {"roof", std::string(town::roofShapeName(b.roof))},
+                    {"wall", hex(b.wall)},
+                    {"roof_colour", hex(b.roofColour)},
+                    {"height_tagged", std::int64_t(b.heightTagged)},
+                    {"levels_tagged", std::int64_t(b.levelsTagged)},
                     {"area_m2", r2(b.areaM2())}};
     features.push_back(std::move(f));
   }

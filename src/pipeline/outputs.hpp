@@ -88,10 +88,12 @@ void writePlantInventory(const InventoryPaths& paths, const Scene& scene, const 
                          const Scattering& sc, const geo::TerrainSurface& ground);
 
 // terrain.glb, textured with the colour map when there is one.
-// buildings.bin (the renderer's) and buildings.geojson (footprints in lon/lat,
-// with storeys, heights, roof and wall colour, for GIS).
+// buildings.bin (the generated town's, for the renderer), footprints.bin
+// (OSM's buildings with their meshes, when there are any) and
+// buildings.geojson (both, in lon/lat, with storeys, heights, roof and
+// colours, and each OSM building's id, for GIS).
 void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Town& town,
-                      double storeyM);
+                      double storeyM, const std::vector<town::Footprint>* osm);
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,
                       const std::optional<Texturing>& texturing);
 

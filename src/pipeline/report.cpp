@@ -304,7 +304,8 @@ nlohmann::ordered_json coverReport(const Scene& scene, const Scattering& s,
   return {{"canopy", canopy}, {"canopy_land_ha", area}, {"canopy_raster_m", 0.5}};
 }
 
-nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const CoverCleared& cleared) {
+nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const CoverCleared& cleared,
+                                  const OsmBuildings* osm, const CoverCleared& osmCleared) {
   nlohmann::ordered_json storeys = nlohmann::ordered_json::object();
   double sum = 0;
   for (std::size_t k = 0; k < t.storeys.size(); ++k) {
@@ -313,7 +314,40 @@ nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const Cover
   }
   const double n = double(t.buildings.size());
   const auto r4 = [](double v) { return std::round(v * 1e4) / 1e4; };
-  return {{"count", t.buildings.size()},
+  const auto ha = [](double m2) { return std::round(m2 / 1e4 * 100) / 100; };
+  std::size_t osmDrawn = 0;
+  nlohmann::ordered_json o;
+  if (osm) {
+    const OsmBuildingStats& s = osm->stats;
+    for (const town::Footprint& f : osm->footprints)
+      osmDrawn += f.drawn;
+    o = {{"count", osmDrawn},
+         {"polygons", s.shapes},
+         {"parts", s.parts},
+         {"outlines_with_parts", s.outlinesHidden},
+         {"no_area", s.noArea},
+         {"footprint_ha", ha(s.footprintM2)},
+         {"height_tagged", s.heightTagged},
+         {"levels_tagged", s.levelsTagged},
+         {"roof_tagged", s.roofTagged},
+         {"colour_tagged", s.colourTagged},
+         {"bad_tags", s.badTags},
+         {"heights_clipped", s.heightsClipped},
+         {"max_height_m", kMaxOsmBuildingM},
+         {"roofs",
+          {{"flat", s.roofs[0]}, {"hipped", s.roofs[1]}, {"gabled", s.roofs[2]}}},
+         {"hipped_drawn_flat", s.skeletonFallbacks},
+         {"plants_removed", osmCleared.plants},
+         {"grass_removed", osmCleared.grass},
+         {"seconds", r3(s.seconds)}};
+  }
+  return {{"count", t.buildings.size() + osmDrawn},
+          {"osm", osm ? o : nlohmann::ordered_json(nullptr)},
+          {"generated",
+           {{"count", t.buildings.size()},
+            {"footprint_ha", ha(t.footprintM2)},
+            {"districts_left_to_osm", t.osmDistricts},
+            {"dropped_on_osm", t.onOsm}}},
           {"built_ha", std::round(t.builtAreaM2 / 1e4 * 100) / 100},
           {"footprint_ha", std::round(t.footprintM2 / 1e4 * 100) / 100},
           {"footprint_fraction", t.builtAreaM2 > 0 ? r4(t.footprintM2 / t.builtAreaM2) : 0.0},

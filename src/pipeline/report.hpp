@@ -7,6 +7,7 @@
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
+#include "stages/osm_buildings.hpp"
 #include "stages/town.hpp"
 
 #include <nlohmann/json.hpp>
@@ -46,7 +47,8 @@ nlohmann::ordered_json coverReport(const Scene& scene, const Scattering& s,
                                    const Classification& classes, const classify::Coast& coast);
 // "buildings": the town on built land (stages/town.hpp).
 nlohmann::ordered_json townReport(const Scene& scene, const Town& town,
-                                  const CoverCleared& cleared);
+                                  const CoverCleared& cleared, const OsmBuildings* osm,
+                                  const CoverCleared& osmCleared);
 // "mesh": triangles, vertices, tiles, lods, error_bound_m, max_error_m, rms_error_m, seconds.
 nlohmann::ordered_json meshReport(const Meshing& m);
 // "stages": per stage its seconds — the only place timings are written.

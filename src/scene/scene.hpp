@@ -143,6 +143,7 @@ struct LandcoverSettings {
 struct OsmClassSettings {
   std::vector<std::pair<std::string, int>> classOfTag;
   bool overrideImage = false; // [osm] override: tagged areas win over the image's classes
+  bool buildings = true;       // [osm] buildings: the extract's buildings stand in the scene
 };
 
 struct ClassifySettings {

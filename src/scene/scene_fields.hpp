@@ -259,6 +259,7 @@ template <class V> void fields(V& v, OsmClassSettings& o) {
   v.leaf("class_of.tags", tags);
   v.leaf("class_of.classes", classes);
   v.leaf("override", o.overrideImage);
+  v.leaf("buildings", o.buildings);
 }
 
 template <class V> void fields(V& v, classify::TerrainClassRules& r) {

@@ -152,6 +152,34 @@ OsmLayer osmLayer(const geo::OsmExtract& x, const geo::LocalFrame& frame,
         }
       }
     }
+  for (const geo::OsmArea& a : x.areas) {
+    const bool part = a.tags.get("building:part") != nullptr;
+    if (!part && !a.tags.get("building")) continue;
+    for (const auto& rings : a.polygons) {
+      OsmBuildingShape b{a.id, a.relation, part, a.tags, {}};
+      for (const auto& r : rings) {
+        std::vector<geo::LocalXY> lr;
+        for (const geo::LonLat& q : r)
+          lr.push_back(local(q));
+        b.rings.push_back(std::move(lr));
+      }
+      if (b.rings.empty() || b.rings[0].size() < 3) continue;
+      double cx = 0, cy = 0;
+      for (const geo::LocalXY& p : b.rings[0])
+        cx += p.x / double(b.rings[0].size()), cy += p.y / double(b.rings[0].size());
+      if (dem.contains(cx, cy)) out.buildings.push_back(std::move(b));
+    }
+  }
+  for (const geo::OsmLine& l : x.lines)
+    if (l.tags.get("highway")) {
+      OsmWay w{l.id, l.tags, {}};
+      bool in = false;
+      for (const geo::LonLat& q : l.points) {
+        w.points.push_back(local(q));
+        in = in || dem.contains(w.points.back().x, w.points.back().y);
+      }
+      if (in) out.highways.push_back(std::move(w));
+    }
   for (const geo::OsmLine& l : x.lines)
     if (const std::string* n = l.tags.get("natural"); n && *n == "coastline") {
       std::vector<geo::LocalXY> line;

@@ -2,6 +2,7 @@
 // Stage 1: DEM and image into one local metric frame (PIPELINE.md §1).
 #include "geo/grid.hpp"
 #include "geo/local_frame.hpp"
+#include "geo/osm_extract.hpp"
 #include "geo/progress.hpp"
 #include "geo/rgb_image.hpp"
 #include "geo/terrain_params.hpp"
@@ -56,11 +57,28 @@ struct OsmTree {
   std::string genus, species, leafType; // as tagged ("" when not)
 };
 
+// A building or building:part polygon whose outer ring's centre lies in the
+// frame, with its building keys.
+struct OsmBuildingShape {
+  std::int64_t id = 0;
+  bool relation = false, part = false;
+  geo::OsmTags tags;
+  std::vector<std::vector<geo::LocalXY>> rings; // outer, then holes
+};
+// A highway line reaching into the frame.
+struct OsmWay {
+  std::int64_t id = 0;
+  geo::OsmTags tags;
+  std::vector<geo::LocalXY> points;
+};
+
 struct OsmLayer {
   geo::Grid<float> landuse;      // NaN where no tagged area holds a cell's centre
   std::vector<std::string> tags; // "landuse=forest", "natural=scrub", "building", ...
   std::vector<std::vector<geo::LocalXY>> coastline; // natural=coastline ways
   std::vector<OsmTree> trees;                       // natural=tree nodes, tree_row lines
+  std::vector<OsmBuildingShape> buildings;
+  std::vector<OsmWay> highways;
   std::size_t areas = 0, lines = 0, nodes = 0, landuseAreas = 0, coastlineWays = 0;
   geo::LonLatBox bounds; // the extract's
 };

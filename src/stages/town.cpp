@@ -141,7 +141,7 @@ struct Candidate {
 
 Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
                 const Classification& classes, const geo::Grid<std::uint8_t>& sea,
-                const classify::Coast* coast) {
+                const classify::Coast* coast, const std::vector<town::Footprint>* osm) {
   const auto t0 = std::chrono::steady_clock::now();
   Town out;
   if (!o.enabled || classes.classMap.empty()) return out;
@@ -184,8 +184,24 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
   // layout stops (tiny lots over a whole island would fill the memory).
   std::atomic<std::size_t> laidOut{0};
   std::atomic<bool> tooMany{false};
+  // Districts where OSM has buildings are OSM's.
+  std::vector<char> osmDistrict(std::size_t(dc) * std::size_t(dr), 0);
+  constexpr double kCell = 32.0;
+  std::map<std::pair<int, int>, std::vector<std::size_t>> osmCells;
+  if (osm)
+    for (std::size_t i = 0; i < osm->size(); ++i) {
+      const auto b = (*osm)[i].bounds();
+      const int c = int(std::floor((0.5 * (b[0] + b[2]) - g.xMinM) / o.districtM)),
+                r = int(std::floor((g.yMaxM - 0.5 * (b[1] + b[3])) / o.districtM));
+      if (c >= 0 && r >= 0 && c < dc && r < dr) osmDistrict[std::size_t(r * dc + c)] = 1;
+      for (int cr = int(std::floor(b[1] / kCell)); cr <= int(std::floor(b[3] / kCell)); ++cr)
+        for (int cc = int(std::floor(b[0] / kCell)); cc <= int(std::floor(b[2] / kCell)); ++cc)
+          osmCells[{cc, cr}].push_back(i);
+    }
+  for (char k : osmDistrict)
+    out.osmDistricts += std::size_t(k);
   tbb::parallel_for(0, dc * dr, [&](int d) {
-    if (tooMany) return;
+    if (tooMany || osmDistrict[std::size_t(d)]) return;
     const double x0 = g.xMinM + (d % dc) * o.districtM, y1 = g.yMaxM - (d / dc) * o.districtM;
     const double x1 = std::min(g.xMaxM(), x0 + o.districtM),
                  y0 = std::max(g.yMinM(), y1 - o.districtM);
@@ -305,7 +321,6 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
   // Across district borders grids of different headings meet: the first
   // building placed keeps its ground (districts in order, so it is the same one
   // on any run).
-  constexpr double kCell = 32.0;
   std::map<std::pair<int, int>, std::vector<std::size_t>> cells;
   for (std::size_t d = 0; d < perDistrict.size(); ++d) {
     out.blocks += counts[d][0];
@@ -322,6 +337,28 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
                 r0 = int(std::floor(ylo / kCell)), r1 = int(std::floor(yhi / kCell));
       const Polygon mine = polygonOf(b);
       bool clash = false;
+      // An OSM building: a corner or the centre inside it, or one of its points inside this one.
+      for (int r = r0; r <= r1 && !clash && osm; ++r)
+        for (int c = c0; c <= c1 && !clash; ++c) {
+          const auto it = osmCells.find({c, r});
+          if (it == osmCells.end()) continue;
+          for (std::size_t k : it->second) {
+            const town::Footprint& f = (*osm)[k];
+            bool touch = town::footprintNear(f, b.x, b.y, 0);
+            for (const auto& q : corners)
+              touch = touch || town::footprintNear(f, q[0], q[1], 0);
+            for (const auto& q : f.rings[0])
+              touch = touch || b.near(q[0], q[1], 0);
+            if (touch) {
+              clash = true;
+              break;
+            }
+          }
+        }
+      if (clash) {
+        ++out.onOsm;
+        continue;
+      }
       for (int r = r0; r <= r1 && !clash; ++r)
         for (int c = c0; c <= c1 && !clash; ++c) {
           const auto it = cells.find({c, r});
@@ -367,18 +404,32 @@ void standOnGround(std::vector<town::Building>& buildings, const geo::TerrainSur
 
 CoverCleared clearBuildingsOfCover(Scattering& cover,
                                    const std::vector<town::Building>& buildings) {
+  return clearCover(
+      cover, buildings.size(),
+      [&](std::size_t i) {
+        std::array<double, 4> b{1e30, 1e30, -1e30, -1e30};
+        for (const auto& k : buildings[i].corners())
+          b = {std::min(b[0], k[0]), std::min(b[1], k[1]), std::max(b[2], k[0]),
+               std::max(b[3], k[1])};
+        return b;
+      },
+      [&](std::size_t i, double x, double y, double margin) {
+        return buildings[i].near(x, y, margin);
+      });
+}
+
+CoverCleared clearCover(Scattering& cover, std::size_t count,
+                        const std::function<std::array<double, 4>(std::size_t)>& bounds,
+                        const std::function<bool(std::size_t, double, double, double)>& near) {
   CoverCleared out;
-  if (buildings.empty()) return out;
+  if (count == 0) return out;
   const scatter::RegionGrid& rg = cover.grass.regions;
   std::vector<std::vector<std::uint32_t>> inRegion(std::size_t(rg.count()));
   double reach = 0; // the widest collision disc
   for (const auto& p : cover.plants)
     reach = std::max(reach, double(p.radiusM));
-  for (std::size_t i = 0; i < buildings.size(); ++i) {
-    double xlo = 1e30, xhi = -1e30, ylo = 1e30, yhi = -1e30;
-    for (const auto& k : buildings[i].corners())
-      xlo = std::min(xlo, k[0]), xhi = std::max(xhi, k[0]), ylo = std::min(ylo, k[1]),
-      yhi = std::max(yhi, k[1]);
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto [xlo, ylo, xhi, yhi] = bounds(i);
     const int c0 = std::clamp(int(std::floor((xlo - reach - rg.xMinM) / rg.regionM)), 0,
                               rg.cols - 1),
               c1 = std::clamp(int(std::floor((xhi + reach - rg.xMinM) / rg.regionM)), 0,
@@ -393,7 +444,7 @@ CoverCleared clearBuildingsOfCover(Scattering& cover,
   }
   const auto hit = [&](int region, double x, double y, double margin) {
     for (std::uint32_t k : inRegion[std::size_t(region)])
-      if (buildings[k].near(x, y, margin)) return true;
+      if (near(k, x, y, margin)) return true;
     return false;
   };
   const std::size_t before = cover.plants.size();

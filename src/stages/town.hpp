@@ -8,8 +8,10 @@
 #include "stages/classification.hpp"
 #include "stages/scattering.hpp"
 #include "town/buildings.hpp"
+#include "town/footprints.hpp"
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace macchia {
@@ -21,6 +23,8 @@ struct Town {
   double onBuiltM2 = 0;                  // of them, on built pixels (sampled 8 x 8 each)
   std::array<std::size_t, 6> storeys{};  // buildings of 1..6 storeys
   std::size_t tiled = 0, districts = 0, blocks = 0, lots = 0, overlapping = 0;
+  std::size_t osmDistricts = 0; // districts left to OSM's buildings (they hold one)
+  std::size_t onOsm = 0;        // generated buildings dropped for touching an OSM one
   double seconds = 0;
 };
 
@@ -40,12 +44,14 @@ struct Town {
 // left empty when `coast` is given: a point is on wide land when a disc of
 // half that width (plus half a DEM cell: the traced shore's own uncertainty on
 // each side) within that distance of it fits on land, measured to the traced
-// shoreline itself. Deterministic for the scene's seed; districts
-// run in parallel.
+// shoreline itself. With `osm` (OpenStreetMap's buildings), a district that
+// holds one's centre is left to OSM, and no generated building touches one.
+// Deterministic for the scene's seed; districts run in parallel.
 constexpr double kMinTownLandWidthM = 60.0;
 Town layOutTown(const TownOptions& options, const geo::Grid<float>& elevationM,
                 const Classification& classes, const geo::Grid<std::uint8_t>& sea,
-                const classify::Coast* coast = nullptr);
+                const classify::Coast* coast = nullptr,
+                const std::vector<town::Footprint>* osm = nullptr);
 
 // Sets each building's base (the lowest drawn ground under its footprint) and
 // eaves (its storeys over the highest), on `ground`.
@@ -58,5 +64,10 @@ struct CoverCleared {
   std::size_t plants = 0, grass = 0;
 };
 CoverCleared clearBuildingsOfCover(Scattering& cover, const std::vector<town::Building>& buildings);
+// The same for `count` shapes of any kind: their bounds (x0, y0, x1, y1) and
+// whether a point lies within a margin of shape i.
+CoverCleared clearCover(Scattering& cover, std::size_t count,
+                        const std::function<std::array<double, 4>(std::size_t)>& bounds,
+                        const std::function<bool(std::size_t, double, double, double)>& near);
 
 } // namespace macchia
