@@ -4,8 +4,8 @@
 #include "geo/colour_space.hpp"
 #include "geo/horizon.hpp"
 #include "render/building_renderer.hpp"
-#include "render/footprint_renderer.hpp"
 #include "render/cover_renderer.hpp"
+#include "render/footprint_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/shader_sources.hpp"
@@ -444,8 +444,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
                            float(M_PI * texturing::kSunColour[2] / overhead[2]));
   const glm::vec3 camf(cam.position);
   const bool plantCasters = lighting_.plantShadows && gpu_->cover;
-  const bool buildingCasters =
-      lighting_.buildingShadows && (gpu_->buildings || gpu_->footprints);
+  const bool buildingCasters = lighting_.buildingShadows && (gpu_->buildings || gpu_->footprints);
   const bool shadows = (plantCasters || buildingCasters) && lighting_.sunElevationDeg > 1.0;
   const std::array<ShadowCascade, 2> cascades =
       shadowCascades(scene_, cam, aspect, glm::dvec3(sun), kShadowMapSize);

@@ -8,6 +8,8 @@ set(MACCHIA_TEST_HOME ${MACCHIA_TEST_ROOT}/home)
 # The sample built once per test run (the fixture below), read by every test
 # that only looks at it.
 set(MACCHIA_SAMPLE_BUNDLE ${MACCHIA_TEST_ROOT}/sample-bundle/haifa)
+# The Monaco sample (OpenStreetMap's town over SRTM), built once the same way.
+set(MACCHIA_MONACO_BUNDLE ${MACCHIA_TEST_ROOT}/sample-bundle/monaco)
 file(MAKE_DIRECTORY ${MACCHIA_TEST_TMP} ${MACCHIA_TEST_TMP}/system)
 # Tests run with HOME, caches and TMPDIR here (support/test_env.cpp); plain
 # ctest tests (not GoogleTest binaries) get the same through this environment.
@@ -25,6 +27,7 @@ target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_TEST_ROOT="${MACCHIA_TEST_ROOT}"
   MACCHIA_TEST_TMP="${MACCHIA_TEST_TMP}"
   MACCHIA_SAMPLE_BUNDLE="${MACCHIA_SAMPLE_BUNDLE}"
+  MACCHIA_MONACO_BUNDLE="${MACCHIA_MONACO_BUNDLE}"
   MACCHIA_EXE="$<TARGET_FILE:macchia>")
 target_link_libraries(macchia_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json macchia::pipeline
   PRIVATE GDAL::GDAL)
@@ -55,7 +58,13 @@ add_test(NAME Fixture.sampleBundle
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:macchia>
           -DSCENE=${PROJECT_SOURCE_DIR}/data_samples/haifa_carmel/scene.toml
           -DBUNDLE=${MACCHIA_SAMPLE_BUNDLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_setup.cmake)
-foreach(f home sample)
+add_test(NAME Fixture.monacoBundle
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:macchia>
+          -DSCENE=${PROJECT_SOURCE_DIR}/data_samples/monaco_osm/scene.toml
+          -DBUNDLE=${MACCHIA_MONACO_BUNDLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_setup.cmake)
+set_tests_properties(Fixture.monacoBundle PROPERTIES FIXTURES_SETUP monaco FIXTURES_REQUIRED home
+  ENVIRONMENT "${MACCHIA_TEST_ENV}" COST 30)
+foreach(f home sample monaco)
   add_test(NAME Fixture.homeStayedEmptyAfter_${f}
     COMMAND ${CMAKE_COMMAND} -DHOME_DIR=${MACCHIA_TEST_HOME}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/support/fixture_cleanup.cmake)
@@ -66,9 +75,10 @@ set_tests_properties(Fixture.sampleBundle PROPERTIES FIXTURES_SETUP sample FIXTU
   ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
 # macchia_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
-# FIXTURE: home (the default) or sample (the test reads the sample bundle).
+# FIXTURE: home (the default), or the bundles the tests read: sample, monaco
+# (a list: "sample;monaco").
 function(macchia_add_test name)
-  cmake_parse_arguments(T "" "FIXTURE" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "FIXTURE;SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_FIXTURE)
     set(T_FIXTURE home)
   endif()
@@ -101,7 +111,7 @@ function(macchia_add_test name)
   list(JOIN rest ":" rest)
   add_test(NAME ${name}.unlisted COMMAND ${name} --gtest_filter=-${rest})
   list(APPEND added ${name}.unlisted)
-  set_tests_properties(${added} PROPERTIES FIXTURES_REQUIRED ${T_FIXTURE} TIMEOUT 900)
+  set_tests_properties(${added} PROPERTIES FIXTURES_REQUIRED "${T_FIXTURE}" TIMEOUT 900)
   # A fresh build folder has no timings yet: the slow suites (seconds measured on
   # the 2-core machine) start first, so none is left running alone at the end.
   foreach(slow StageCache:28 Build:20 Cli:18 Compare:20 HostileInput:15 Walk:17 Editor:15
@@ -145,10 +155,10 @@ macchia_add_test(mesh_tests FIXTURE sample
   SOURCES mesh/mesh_test.cpp
   LIBS macchia::pipeline macchia::bundle OpenImageIO::OpenImageIO PNG::PNG GDAL::GDAL)
 
-macchia_add_test(render_tests FIXTURE sample
+macchia_add_test(render_tests FIXTURE sample monaco
   SOURCES render/render_test.cpp render/cover_test.cpp render/compare_test.cpp
           render/region_pager_test.cpp render/nadir_colour_test.cpp render/shadow_test.cpp
-          render/water_render_test.cpp
+          render/water_render_test.cpp render/osm_render_test.cpp
   LIBS macchia::app ${OpenCV_LIBS} GDAL::GDAL
   LABELS gl)
 
@@ -182,10 +192,10 @@ add_test(NAME GeoPackage.sampleInventoryPassesGdalsValidator
 set_tests_properties(GeoPackage.sampleInventoryPassesGdalsValidator PROPERTIES
   FIXTURES_REQUIRED sample ENVIRONMENT "${MACCHIA_TEST_ENV}")
 
-macchia_add_test(core_tests FIXTURE sample
+macchia_add_test(core_tests FIXTURE sample monaco
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp core/output_test.cpp core/hostile_input_test.cpp core/dem_nodata_test.cpp core/sea_nodata_cases_test.cpp core/lakes_test.cpp core/preset_test.cpp core/build_estimate_test.cpp core/fuzz_regressions_test.cpp core/trained_classification_test.cpp core/coast_fusion_test.cpp core/test_island_test.cpp
           core/bad_input_test.cpp core/canopy_test.cpp core/town_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
-          core/png_file_test.cpp core/landcover_test.cpp core/init_test.cpp core/osm_test.cpp
+          core/png_file_test.cpp core/landcover_test.cpp core/init_test.cpp core/osm_test.cpp core/osm_buildings_test.cpp
   LIBS macchia::pipeline macchia::bundle GDAL::GDAL OpenImageIO::OpenImageIO)
 # The stage cache test runs cmake/CodeHash.cmake itself.
 target_compile_definitions(core_tests PRIVATE MACCHIA_CMAKE="${CMAKE_COMMAND}")
@@ -200,7 +210,7 @@ add_test(NAME Layers.theCheckFailsOnAnUpwardInclude
 set_tests_properties(Layers.theCheckFailsOnAnUpwardInclude PROPERTIES WILL_FAIL TRUE)
 
 # macchia export-tiles: the tileset, its glTF, and its page in headless Chromium.
-macchia_add_test(tiles_tests FIXTURE sample
+macchia_add_test(tiles_tests FIXTURE sample monaco
   SOURCES tiles/tiles_test.cpp tiles/browser_test.cpp tiles/tiles_support.cpp
   LIBS macchia::app macchia::tiles ${OpenCV_LIBS} GDAL::GDAL
   LABELS gl)

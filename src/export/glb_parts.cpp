@@ -219,9 +219,9 @@ int addFootprintMesh(GltfDoc& d, const std::string& name,
   }
   if (idx.empty()) return -1;
   const int material = addColourMaterial(d, name, {255, 255, 255}, 0.85);
-  const int colours = d.b.accessor(
-      d.b.attributeView(col.data(), col.size(), 12, mesh::kArrayBuffer), mesh::kFloat, col.size(),
-      "VEC3");
+  const int colours =
+      d.b.accessor(d.b.attributeView(col.data(), col.size(), 12, mesh::kArrayBuffer), mesh::kFloat,
+                   col.size(), "VEC3");
   d.meshes.push_back({{"name", name},
                       {"primitives",
                        {{{"attributes",

@@ -15,13 +15,11 @@ namespace macchia::exporting {
 using mesh::kArrayBuffer;
 using mesh::kFloat;
 
-SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
-                            const Meshing& m, const Scattering& cover,
-                            const std::optional<Texturing>& texturing,
-                            const geo::TerrainSurface& surface,
-                            const std::vector<town::Building>& buildings,
-                            const std::vector<town::Footprint>& footprints, std::size_t maxGrass,
-                            bool meshopt) {
+SceneGlbStats
+writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
+              const Meshing& m, const Scattering& cover, const std::optional<Texturing>& texturing,
+              const geo::TerrainSurface& surface, const std::vector<town::Building>& buildings,
+              const std::vector<town::Footprint>& footprints, std::size_t maxGrass, bool meshopt) {
   SceneGlbStats st;
   GltfDoc d;
   d.b.meshopt = meshopt;

@@ -14,10 +14,10 @@
 #include "stages/dem_nodata.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
+#include "stages/osm_buildings.hpp"
 #include "stages/scattering.hpp"
 #include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
-#include "stages/osm_buildings.hpp"
 #include "stages/town.hpp"
 
 #include <algorithm>
@@ -355,10 +355,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     lap("terrain.glb");
     showProgress("write", 0.7);
     if (scattered && drawn) {
-      const auto st = exporting::writeSceneGlb(bundle.path("scene.glb"), scene, geo, *meshed,
-                                               *scattered, textured, *drawn, town.buildings,
-                                               osmBuilt ? osmBuilt->footprints
-                                                        : std::vector<town::Footprint>{});
+      const auto st = exporting::writeSceneGlb(
+          bundle.path("scene.glb"), scene, geo, *meshed, *scattered, textured, *drawn,
+          town.buildings, osmBuilt ? osmBuilt->footprints : std::vector<town::Footprint>{});
       exported = {{"plant_instances", st.plantInstances},
                   {"building_instances", st.buildingInstances},
                   {"osm_buildings", st.footprintBuildings},

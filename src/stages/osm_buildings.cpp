@@ -65,16 +65,21 @@ std::optional<double> levels(const std::string& s) {
 // CSS colour names OSM's colour tags use most, and #rgb / #rrggbb.
 std::optional<Rgb> colour(const std::string& value) {
   static const std::map<std::string, Rgb> named{
-      {"white", {245, 245, 240}},  {"black", {40, 40, 40}},      {"grey", {150, 150, 150}},
-      {"gray", {150, 150, 150}},   {"lightgrey", {211, 211, 211}}, {"lightgray", {211, 211, 211}},
-      {"darkgrey", {110, 110, 110}}, {"darkgray", {110, 110, 110}}, {"silver", {192, 192, 192}},
-      {"red", {178, 60, 50}},      {"darkred", {120, 30, 30}},   {"maroon", {128, 40, 30}},
-      {"brown", {130, 82, 50}},    {"tan", {210, 180, 140}},     {"beige", {232, 220, 190}},
-      {"cream", {240, 230, 200}},  {"ivory", {245, 240, 220}},   {"yellow", {230, 200, 80}},
-      {"orange", {220, 130, 60}},  {"pink", {230, 170, 170}},    {"salmon", {240, 150, 120}},
-      {"green", {90, 130, 80}},    {"darkgreen", {50, 90, 50}},  {"olive", {128, 128, 60}},
-      {"blue", {70, 100, 170}},    {"lightblue", {170, 200, 225}}, {"navy", {40, 50, 100}},
-      {"terracotta", {168, 84, 56}}, {"sandybrown", {230, 165, 100}}, {"khaki", {220, 210, 150}}};
+      {"white", {245, 245, 240}},      {"black", {40, 40, 40}},
+      {"grey", {150, 150, 150}},       {"gray", {150, 150, 150}},
+      {"lightgrey", {211, 211, 211}},  {"lightgray", {211, 211, 211}},
+      {"darkgrey", {110, 110, 110}},   {"darkgray", {110, 110, 110}},
+      {"silver", {192, 192, 192}},     {"red", {178, 60, 50}},
+      {"darkred", {120, 30, 30}},      {"maroon", {128, 40, 30}},
+      {"brown", {130, 82, 50}},        {"tan", {210, 180, 140}},
+      {"beige", {232, 220, 190}},      {"cream", {240, 230, 200}},
+      {"ivory", {245, 240, 220}},      {"yellow", {230, 200, 80}},
+      {"orange", {220, 130, 60}},      {"pink", {230, 170, 170}},
+      {"salmon", {240, 150, 120}},     {"green", {90, 130, 80}},
+      {"darkgreen", {50, 90, 50}},     {"olive", {128, 128, 60}},
+      {"blue", {70, 100, 170}},        {"lightblue", {170, 200, 225}},
+      {"navy", {40, 50, 100}},         {"terracotta", {168, 84, 56}},
+      {"sandybrown", {230, 165, 100}}, {"khaki", {220, 210, 150}}};
   std::string v = lower(trim(value));
   if (const auto it = named.find(v); it != named.end()) return it->second;
   if (!v.empty() && v[0] == '#' && (v.size() == 4 || v.size() == 7)) {
@@ -97,19 +102,19 @@ std::optional<Rgb> colour(const std::string& value) {
 
 std::optional<Rgb> wallMaterial(const std::string& m) {
   static const std::map<std::string, Rgb> table{
-      {"brick", {160, 82, 60}},     {"stone", {214, 202, 178}},   {"limestone", {222, 210, 182}},
+      {"brick", {160, 82, 60}},       {"stone", {214, 202, 178}},    {"limestone", {222, 210, 182}},
       {"sandstone", {212, 180, 130}}, {"concrete", {190, 188, 182}}, {"plaster", {236, 232, 222}},
-      {"wood", {150, 110, 70}},     {"glass", {120, 150, 165}},   {"metal", {170, 172, 175}},
-      {"steel", {170, 172, 175}},   {"marble", {235, 232, 226}}};
+      {"wood", {150, 110, 70}},       {"glass", {120, 150, 165}},    {"metal", {170, 172, 175}},
+      {"steel", {170, 172, 175}},     {"marble", {235, 232, 226}}};
   const auto it = table.find(lower(trim(m)));
   return it == table.end() ? std::nullopt : std::optional(it->second);
 }
 
 std::optional<Rgb> roofMaterial(const std::string& m) {
   static const std::map<std::string, Rgb> table{
-      {"roof_tiles", {168, 84, 56}}, {"tile", {168, 84, 56}},      {"slate", {80, 84, 90}},
+      {"roof_tiles", {168, 84, 56}}, {"tile", {168, 84, 56}},       {"slate", {80, 84, 90}},
       {"metal", {160, 164, 168}},    {"concrete", {200, 196, 188}}, {"tar_paper", {70, 70, 72}},
-      {"glass", {130, 160, 175}},    {"stone", {180, 170, 150}},   {"copper", {110, 160, 130}},
+      {"glass", {130, 160, 175}},    {"stone", {180, 170, 150}},    {"copper", {110, 160, 130}},
       {"gravel", {180, 176, 168}},   {"grass", {110, 140, 80}}};
   const auto it = table.find(lower(trim(m)));
   return it == table.end() ? std::nullopt : std::optional(it->second);
@@ -155,8 +160,8 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
       ++st.noArea;
       continue;
     }
-    scatter::Pcg32 rng(scatter::streamOf(o.seed, 0x4f534d42 /* OSMB */, std::uint64_t(s.id),
-                                         s.relation ? 1 : 0));
+    scatter::Pcg32 rng(
+        scatter::streamOf(o.seed, 0x4f534d42 /* OSMB */, std::uint64_t(s.id), s.relation ? 1 : 0));
     auto tag = [&](const char* k) { return s.tags.get(k); };
     bool bad = false;
     auto read = [&](const char* k, auto parse) {
@@ -203,8 +208,8 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
       f.roofTagged = true;
     } else {
       const double tiled = std::min(1.0, o.tiledRoofShare * (storeys <= 2 ? 1.6 : 0.6));
-      f.roof = rng.uniform() < tiled && area <= 400 ? town::RoofShape::Hipped
-                                                    : town::RoofShape::Flat;
+      f.roof =
+          rng.uniform() < tiled && area <= 400 ? town::RoofShape::Hipped : town::RoofShape::Flat;
     }
     double roofM = 0;
     if (f.roof != town::RoofShape::Flat) {
@@ -231,8 +236,8 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
     f.wall = wallColour ? *wallColour
              : wallMat  ? *wallMat
                         : palette[std::size_t(rng.next() % palette.size())];
-    f.roofColour = roofColourTag ? *roofColourTag
-                   : roofMat     ? *roofMat
+    f.roofColour = roofColourTag                     ? *roofColourTag
+                   : roofMat                         ? *roofMat
                    : f.roof == town::RoofShape::Flat ? town::kTerrace
                                                      : town::kTerracotta;
     f.colourTagged = wallColour || roofColourTag || wallMat || roofMat;
@@ -255,8 +260,7 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
       const auto b = f.bounds();
       bool has = false;
       for (int r = int(std::floor(b[1] / kCell)); r <= int(std::floor(b[3] / kCell)) && !has; ++r)
-        for (int c = int(std::floor(b[0] / kCell)); c <= int(std::floor(b[2] / kCell)) && !has;
-             ++c)
+        for (int c = int(std::floor(b[0] / kCell)); c <= int(std::floor(b[2] / kCell)) && !has; ++c)
           if (const auto it = parts.find({c, r}); it != parts.end())
             for (std::size_t k : it->second) {
               const auto pb = out.footprints[k].bounds();
@@ -281,9 +285,9 @@ void standFootprintsOnGround(OsmBuildings& b, const geo::TerrainSurface& ground)
       const double h = ground.terrainM(p[0], p[1]);
       lo = std::min(lo, h), hi = std::max(hi, h);
     }
-    // The walls' height over the highest ground for drawn heights; a tagged
-    // height counts from the lowest, but the walls still clear the highest.
-    const double from = f.heightTagged ? std::max(lo, hi - (f.eavesM - f.bottomM) + 1.0) : hi;
+    // A tagged height counts from the lowest ground (OSM's definition); drawn
+    // ones from the highest, as the generated town's, so every wall shows.
+    const double from = f.heightTagged ? lo : hi;
     f.baseM = float(lo - 0.3); // into the ground a little: no gap under a wall
     const float bottom = f.bottomM, eaves = f.eavesM, top = f.topM;
     f.bottomM = f.bottomM > 0 ? float(from + bottom) : f.baseM;

@@ -29,9 +29,9 @@ struct OsmBuildingStats {
   std::size_t outlinesHidden = 0; // outlines whose parts are drawn instead
   std::size_t noArea = 0;         // polygons too small or broken to draw
   std::size_t heightTagged = 0, levelsTagged = 0, roofTagged = 0, colourTagged = 0;
-  std::size_t badTags = 0;        // values that are not a number, colour or shape
-  std::size_t heightsClipped = 0; // tags above kMaxOsmBuildingM
-  std::size_t skeletonFallbacks = 0; // hipped roofs drawn flat (the skeleton failed)
+  std::size_t badTags = 0;            // values that are not a number, colour or shape
+  std::size_t heightsClipped = 0;     // tags above kMaxOsmBuildingM
+  std::size_t skeletonFallbacks = 0;  // hipped roofs drawn flat (the skeleton failed)
   std::array<std::size_t, 3> roofs{}; // flat, hipped, gabled (drawn)
   double footprintM2 = 0;             // drawn footprints
   double seconds = 0;

@@ -7,7 +7,7 @@
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/create_straight_skeleton_from_polygon_with_holes_2.h>
 #include <CGAL/min_quadrilateral_2.h>
-
+#include <algorithm>
 #include <cmath>
 #include <list>
 #include <optional>
@@ -199,8 +199,8 @@ bool hipped(Footprint& f, const std::vector<Ring2>& rings) {
       return t;
     };
     for (const auto& t : triangulate({ring}))
-      m.roofTriangle(t, [&](double x, double y) { return f.eavesM + rise * timeAt(x, y); },
-                     FaceKind::Roof);
+      m.roofTriangle(
+          t, [&](double x, double y) { return f.eavesM + rise * timeAt(x, y); }, FaceKind::Roof);
   }
   if (f.indices.size() == keepIdx) {
     f.vertices.resize(keep);
@@ -312,11 +312,26 @@ bool meshFootprint(Footprint& f) {
         }
         split.push_back(std::move(s));
       }
-      const double reach = r->halfLong + 10.0;
-      const std::array<P2, 2> ridge{P2(r->cx - reach * r->ux, r->cy - reach * r->uy),
-                                    P2(r->cx + reach * r->ux, r->cy + reach * r->uy)};
+      // The ridge inside the footprint: between consecutive crossings (ring
+      // points already) whose middle is inside, so no new point is made.
+      std::vector<std::pair<double, P2>> crossings;
+      for (const Ring2& ring : split)
+        for (const auto& q : ring)
+          if (std::abs((q[0] - r->cx) * r->vx + (q[1] - r->cy) * r->vy) < 1e-4)
+            crossings.push_back({(q[0] - r->cx) * r->ux + (q[1] - r->cy) * r->uy, P2(q[0], q[1])});
+      std::sort(crossings.begin(), crossings.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });
+      Footprint probe;
+      probe.rings = split;
+      std::vector<std::array<P2, 2>> ridge;
+      for (std::size_t k = 0; k + 1 < crossings.size(); ++k) {
+        const P2 a = crossings[k].second, b = crossings[k + 1].second;
+        if (crossings[k + 1].first - crossings[k].first < 1e-3) continue;
+        const P2 mid = CGAL::midpoint(a, b);
+        if (footprintNear(probe, mid.x(), mid.y(), 0)) ridge.push_back({a, b});
+      }
       m.walls(split, z);
-      for (const auto& t : triangulate(split, {ridge}))
+      for (const auto& t : triangulate(split, ridge))
         m.roofTriangle(t, z, FaceKind::Roof);
       return !f.indices.empty();
     }
@@ -327,7 +342,8 @@ bool meshFootprint(Footprint& f) {
     f.roof = RoofShape::Flat;
     f.topM = f.eavesM;
     for (const auto& t : triangulate(rings))
-      m.roofTriangle(t, [&](double, double) { return eaves; }, FaceKind::Terrace);
+      m.roofTriangle(
+          t, [&](double, double) { return eaves; }, FaceKind::Terrace);
   }
   return !f.indices.empty();
 }

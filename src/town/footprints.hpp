@@ -33,11 +33,11 @@ using Ring2 = std::vector<std::array<float, 2>>;
 
 struct Footprint {
   std::int64_t osmId = 0;
-  bool relation = false; // a multipolygon relation's id, else a way's
-  bool part = false;     // building:part
-  bool drawn = true;     // false for an outline whose building:parts are drawn instead
+  bool relation = false;    // a multipolygon relation's id, else a way's
+  bool part = false;        // building:part
+  bool drawn = true;        // false for an outline whose building:parts are drawn instead
   std::vector<Ring2> rings; // the outer ring counter-clockwise, then the holes clockwise
-  float baseM = 0;   // the lowest drawn ground under it (metres, absolute)
+  float baseM = 0;          // the lowest drawn ground under it (metres, absolute)
   float bottomM = 0; // the walls' foot: the base, or over it by min_height (a part on columns)
   float eavesM = 0;  // the walls' top
   float topM = 0;    // the roof's top (the eaves for a flat roof)
@@ -48,8 +48,8 @@ struct Footprint {
   // Which of the heights, the roof and the colours came from tags.
   bool heightTagged = false, levelsTagged = false, roofTagged = false, colourTagged = false;
   std::vector<FootprintVertex> vertices;
-  std::vector<std::uint32_t> indices; // triangles, counter-clockwise from outside
-  double areaM2() const;              // the footprint's, holes taken out
+  std::vector<std::uint32_t> indices;  // triangles, counter-clockwise from outside
+  double areaM2() const;               // the footprint's, holes taken out
   std::array<float, 4> bounds() const; // x0, y0, x1, y1 of the outer ring
 };
 

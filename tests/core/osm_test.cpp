@@ -324,12 +324,8 @@ std::pair<const InventoryPlant*, double> nearest(const std::vector<InventoryPlan
 // 212 natural=tree nodes (read apart with OGR) standing as trees where they
 // are (but those a generated building took), the other plants round them.
 TEST(Osm, theMonacoSampleBuildsWithItsTaggedTreesWhereTheyAre) {
-  const fs::path dir = test::freshDir("osm_trees_monaco");
-  const auto r = test::runMacchia({"build", (monacoDir() / "scene.toml").string(), "-o",
-                                   (dir / "out").string(), "-q", "--inventory", "csv",
-                                   "--cache-dir", (dir / "cache").string()});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  const fs::path out = test::monacoBundle();
+  const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
   EXPECT_EQ(j["classify"]["method"], "osm");
   EXPECT_GT(j["classes"]["built_up"].get<double>(), 0.1);
   EXPECT_GT(j["classes"]["pine_oak_woodland"].get<double>(), 0.1);
@@ -337,14 +333,14 @@ TEST(Osm, theMonacoSampleBuildsWithItsTaggedTreesWhereTheyAre) {
   EXPECT_GT(j["scatter"]["density"]["Pinus halepensis"]["placed"].get<double>(), 1000);
   EXPECT_NEAR(j["coast"]["land_area_km2"].get<double>(), 45.4, 2.0);
   for (const char* f : {"scene.glb", "terrain.glb", "classes.tif", "buildings.geojson"})
-    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   // Monaco's tagged water is garden ponds and pools of at most 0.08 ha: no lake.
   for (const auto& l : j["water"]["lakes"]["items"])
     EXPECT_NE(l["source"], "osm") << l.dump();
   EXPECT_EQ(j["scatter"]["osm_trees"]["tagged"], 212);
   EXPECT_EQ(j["scatter"]["osm_trees"]["placed"], 212);
   std::vector<InventoryPlant> trees;
-  for (auto& p : readPlantsCsv(dir / "out/plants.csv"))
+  for (auto& p : readPlantsCsv(out / "plants.csv"))
     if (p.kind == "tree") trees.push_back(std::move(p));
   GDALAllRegister();
   CPLPushErrorHandler(CPLQuietErrorHandler);

@@ -37,6 +37,19 @@ const fs::path& sampleBundle() {
   }();
   return p;
 }
+const fs::path& monacoBundle() {
+  static const fs::path p = [] {
+    const fs::path b(MACCHIA_MONACO_BUNDLE);
+    if (!fs::exists(b / "report.json")) {
+      const auto r =
+          runMacchia({"build", (sourceDir() / "data_samples/monaco_osm/scene.toml").string(), "-o",
+                      b.string(), "-q", "--inventory", "csv,geojson"});
+      EXPECT_EQ(r.exitCode, 0) << r.err;
+    }
+    return b;
+  }();
+  return p;
+}
 
 fs::path freshDir(const std::string& name) {
   // ctest runs tests in parallel processes: the test's own name keeps folders apart.

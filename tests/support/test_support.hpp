@@ -14,6 +14,8 @@ std::filesystem::path macchiaExe();
 // The sample built once per test run by the ctest fixture (tests/CMakeLists.txt):
 // read it, never write into it (copy it first).
 const std::filesystem::path& sampleBundle();
+// The Monaco sample (data_samples/monaco_osm), built the same way.
+const std::filesystem::path& monacoBundle();
 
 // A fresh empty folder under the build tree, removed at process exit? No: kept
 // for inspection after a failure; recreated on each call with the same name.

@@ -1,0 +1,261 @@
+// OpenStreetMap's buildings (issue 37). On Monaco, checked against the extract
+// read apart (OGR straight from the file, GDAL's own configuration): the
+// buildings whose centre is on land in the frame are in buildings.geojson with
+// their OSM id and their footprint area. On a fixture, the tags Monaco lacks:
+// heights in metres and feet, levels, roof shapes and colours, a courtyard,
+// building:parts, a tower past 300 m, a height that is no number.
+#include "support/test_support.hpp"
+#include "town/footprints.hpp"
+
+#include <cmath>
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ogrsf_frmts.h>
+#include <set>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Raster {
+  int w = 0, h = 0;
+  double gt[6]{};
+  std::vector<std::uint8_t> v;
+  OGRSpatialReference srs;
+  // The value at a point in the raster's CRS; -1 outside.
+  int at(double x, double y) const {
+    const int c = int(std::floor((x - gt[0]) / gt[1])), r = int(std::floor((y - gt[3]) / gt[5]));
+    return c < 0 || r < 0 || c >= w || r >= h ? -1 : v[std::size_t(r) * w + c];
+  }
+};
+
+Raster readMask(const fs::path& tif) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!ds) throw std::runtime_error("cannot open " + tif.string());
+  Raster g;
+  g.w = ds->GetRasterXSize(), g.h = ds->GetRasterYSize();
+  ds->GetGeoTransform(g.gt);
+  g.v.resize(std::size_t(g.w) * g.h);
+  if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, g.w, g.h, g.v.data(), g.w, g.h, GDT_Byte, 0,
+                                     0) != CE_None)
+    throw std::runtime_error("cannot read " + tif.string());
+  g.srs = *ds->GetSpatialRef();
+  g.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return g;
+}
+
+OGRSpatialReference wgs84() {
+  OGRSpatialReference s;
+  s.SetWellKnownGeogCS("WGS84");
+  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return s;
+}
+
+// buildings.geojson's OSM features by "way 123" / "relation 45": their
+// properties, and their area in `srs` (square metres).
+struct Feature {
+  nlohmann::json props;
+  double areaM2 = 0;
+};
+std::map<std::string, std::vector<Feature>> osmFeatures(const fs::path& geojson,
+                                                        const OGRSpatialReference& srs) {
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(geojson.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  if (!ds) throw std::runtime_error("cannot open " + geojson.string());
+  const OGRSpatialReference ll = wgs84();
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&ll, &srs));
+  std::map<std::string, std::vector<Feature>> out;
+  for (auto& f : *ds->GetLayer(0)) {
+    if (std::string(f->GetFieldAsString("source")) != "osm") continue;
+    Feature x;
+    for (const char* k : {"osm_type", "roof", "wall", "roof_colour"})
+      x.props[k] = f->GetFieldAsString(k);
+    for (const char* k : {"part", "drawn", "storeys", "height_tagged", "levels_tagged"})
+      x.props[k] = f->GetFieldAsInteger64(k);
+    for (const char* k : {"height_m", "base_m", "bottom_m", "eaves_m", "top_m", "area_m2"})
+      x.props[k] = f->GetFieldAsDouble(k);
+    std::unique_ptr<OGRGeometry> g(f->GetGeometryRef()->clone());
+    g->transform(ct.get());
+    x.areaM2 = g->toPolygon()->get_Area();
+    out[x.props["osm_type"].get<std::string>() + " " + f->GetFieldAsString("osm_id")].push_back(
+        std::move(x));
+  }
+  return out;
+}
+
+} // namespace
+
+// >= 98 % of the extract's buildings whose centre is on land in the frame are
+// in buildings.geojson with their OSM id, with >= 95 % of their footprint
+// area; footprints.bin draws them.
+TEST(OsmBuildings, monacosBuildingsAreInTheBundleWithTheirIdsAndArea) {
+  const fs::path out = test::monacoBundle();
+  const Raster sea = readMask(out / "sea_mask.tif");
+  const auto ours = osmFeatures(out / "buildings.geojson", sea.srs);
+  GDALAllRegister();
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open((test::sourceDir() / "data_samples/monaco_osm/monaco.osm.pbf").c_str(),
+                        GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  ASSERT_TRUE(ds);
+  const OGRSpatialReference ll = wgs84();
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&ll, &sea.srs));
+  std::size_t expected = 0, found = 0, all = 0;
+  double area = 0, foundArea = 0;
+  for (auto& f : *ds->GetLayerByName("multipolygons")) {
+    const int k = f->GetFieldIndex("building");
+    if (k < 0 || !f->IsFieldSetAndNotNull(k)) continue;
+    ++all;
+    std::unique_ptr<OGRGeometry> g(f->GetGeometryRef()->clone());
+    if (g->transform(ct.get()) != OGRERR_NONE) continue;
+    OGRPoint c;
+    if (g->Centroid(&c) != OGRERR_NONE || sea.at(c.getX(), c.getY()) != 0) continue;
+    const bool way = f->IsFieldSetAndNotNull(f->GetFieldIndex("osm_way_id"));
+    const std::string id = std::string(way ? "way " : "relation ") +
+                           f->GetFieldAsString(way ? "osm_way_id" : "osm_id");
+    ++expected;
+    const double a = wkbFlatten(g->getGeometryType()) == wkbMultiPolygon
+                         ? g->toMultiPolygon()->get_Area()
+                         : g->toPolygon()->get_Area();
+    area += a;
+    const auto it = ours.find(id);
+    if (it == ours.end()) continue;
+    ++found;
+    double mine = 0;
+    for (const Feature& x : it->second)
+      mine += x.areaM2;
+    foundArea += std::min(mine, a);
+  }
+  CPLPopErrorHandler();
+  std::printf("extract buildings %zu, on land in the frame %zu, in buildings.geojson %zu "
+              "(%.2f %% of %.1f ha)\n",
+              all, expected, found, 100 * foundArea / area, area / 1e4);
+  EXPECT_GT(expected, 20000u);
+  EXPECT_GE(double(found), 0.98 * double(expected));
+  EXPECT_GE(foundArea, 0.95 * area);
+  // Each drawn one has its mesh, standing on the ground: its walls from under
+  // the lowest ground to over the highest.
+  const auto fp = town::readFootprintsFile((out / "footprints.bin").string());
+  const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
+  std::size_t drawn = 0;
+  for (const auto& f : fp) {
+    if (!f.drawn) continue;
+    ++drawn;
+    ASSERT_FALSE(f.indices.empty()) << f.osmId;
+    float lo = 1e30f, hi = -1e30f;
+    for (const auto& v : f.vertices)
+      lo = std::min(lo, v.z), hi = std::max(hi, v.z);
+    EXPECT_NEAR(lo, f.bottomM, 1e-3) << f.osmId;
+    EXPECT_NEAR(hi, f.topM, 1e-3) << f.osmId;
+  }
+  EXPECT_EQ(j["buildings"]["osm"]["count"], drawn);
+  EXPECT_EQ(j["export"]["osm_buildings"], drawn);
+  // The generated town only where OSM has no building: none within a district of one.
+  EXPECT_LT(j["buildings"]["generated"]["count"].get<double>(), 0.01 * double(drawn));
+  EXPECT_GT(j["buildings"]["generated"]["districts_left_to_osm"].get<int>(), 100);
+}
+
+TEST(OsmBuildings, aFixturesTagsGiveHeightsRoofsColoursCourtyardsAndParts) {
+  const fs::path dir = test::freshDir("osm_buildings_fixture");
+  test::writeFile(dir / "s.toml",
+                  "[dem]\npath = \"" + (test::sampleDir() / "dem_srtm3_wgs84.tif").string() +
+                      "\"\n[osm]\npath = \"" +
+                      (test::sourceDir() / "tests/data/osm/buildings.osm").string() +
+                      "\"\n[frame]\ncell_m = 10\n");
+  const auto r =
+      test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Raster sea = readMask(dir / "out/sea_mask.tif");
+  auto ours = osmFeatures(dir / "out/buildings.geojson", sea.srs);
+  auto one = [&](const std::string& id) -> nlohmann::json {
+    EXPECT_EQ(ours[id].size(), 1u) << id;
+    return ours[id].empty() ? nlohmann::json() : ours[id][0].props;
+  };
+  // Heights count from the lowest ground (base_m + 0.3).
+  auto ground = [](const nlohmann::json& p) { return p["base_m"].get<double>() + 0.3; };
+  const auto flat = one("way 1001");
+  EXPECT_NEAR(flat["top_m"].get<double>() - ground(flat), 25.0, 0.01);
+  EXPECT_EQ(flat["roof"], "flat");
+  EXPECT_EQ(flat["wall"], "#aabbcc");
+  EXPECT_EQ(flat["height_tagged"], 1);
+  const auto gabled = one("way 1002");
+  EXPECT_EQ(gabled["roof"], "gabled");
+  EXPECT_EQ(gabled["storeys"], 4);
+  EXPECT_EQ(gabled["levels_tagged"], 1);
+  EXPECT_NEAR(gabled["top_m"].get<double>() - gabled["eaves_m"].get<double>(), 3.0, 0.01);
+  EXPECT_EQ(gabled["roof_colour"], "#b23c32"); // "red" in our table
+  EXPECT_EQ(one("way 1003")["roof"], "hipped");
+  // The courtyard: 40 x 30 m less 20 x 10 m.
+  const auto court = one("relation 2001");
+  EXPECT_NEAR(court["area_m2"].get<double>(), 1000.0, 10.0);
+  EXPECT_NEAR(ours["relation 2001"][0].areaM2, 1000.0, 10.0);
+  EXPECT_NEAR(court["top_m"].get<double>() - ground(court), 12.0, 0.01);
+  // The outline with parts is not drawn; the part on columns starts 10 m up.
+  EXPECT_EQ(one("way 1005")["drawn"], 0);
+  const auto tower = one("way 1006");
+  EXPECT_EQ(tower["part"], 1);
+  EXPECT_EQ(tower["drawn"], 1);
+  EXPECT_NEAR(tower["bottom_m"].get<double>() - ground(tower), 10.0, 0.01);
+  EXPECT_NEAR(tower["top_m"].get<double>() - ground(tower), 40.0, 0.01);
+  EXPECT_NEAR(one("way 1008")["top_m"].get<double>() - ground(one("way 1008")), 300.0, 0.01);
+  EXPECT_NEAR(one("way 1010")["top_m"].get<double>() - ground(one("way 1010")), 30.48, 0.01);
+  EXPECT_EQ(one("way 1009")["height_tagged"], 0);
+  const auto j = nlohmann::json::parse(test::readFile(dir / "out/report.json"));
+  const auto& o = j["buildings"]["osm"];
+  EXPECT_EQ(o["polygons"], 10);
+  EXPECT_EQ(o["count"], 9);
+  EXPECT_EQ(o["parts"], 2);
+  EXPECT_EQ(o["outlines_with_parts"], 1);
+  EXPECT_EQ(o["heights_clipped"], 1);
+  EXPECT_EQ(o["bad_tags"], 1);
+  EXPECT_EQ(o["roofs"]["gabled"], 1);
+  EXPECT_GE(o["roofs"]["hipped"].get<int>(), 1);
+
+  // The meshes: each roof over its walls, the gable's ridge along the long
+  // side at the top, the hip roof's apex at the top, walls facing out.
+  const auto fp = town::readFootprintsFile((dir / "out/footprints.bin").string());
+  std::map<std::int64_t, const town::Footprint*> byId;
+  for (const auto& f : fp)
+    byId[f.osmId] = &f;
+  ASSERT_TRUE(byId.count(1002) && byId.count(1003) && byId.count(2001));
+  for (const auto& f : fp) {
+    if (!f.drawn) continue;
+    const auto b = f.bounds();
+    const double cx = 0.5 * (b[0] + b[2]), cy = 0.5 * (b[1] + b[3]);
+    double roofArea = 0;
+    for (std::size_t t = 0; t < f.indices.size(); t += 3) {
+      const auto& a = f.vertices[f.indices[t]];
+      const auto& p = f.vertices[f.indices[t + 1]];
+      const auto& q = f.vertices[f.indices[t + 2]];
+      if (a.kind == town::FaceKind::Wall) {
+        // Outward: the normal points away from the centre (the fixture's are convex).
+        if (f.rings.size() == 1) EXPECT_GT((a.x - cx) * a.nx + (a.y - cy) * a.ny, 0) << f.osmId;
+        EXPECT_NEAR(a.nz, 0, 1e-5);
+        continue;
+      }
+      EXPECT_GT(a.nz, 0.1) << f.osmId; // roofs face up
+      roofArea += 0.5 * std::abs((p.x - a.x) * (q.y - a.y) - (p.y - a.y) * (q.x - a.x));
+    }
+    EXPECT_NEAR(roofArea, f.areaM2(), 0.01 * f.areaM2()) << f.osmId; // covers the footprint
+  }
+  const town::Footprint& g = *byId[1002];
+  double along = 0, across = 0;
+  for (const auto& v : g.vertices)
+    if (std::abs(v.z - g.topM) < 1e-3) {
+      along = std::max(along, std::abs(double(v.x) - 0.5 * (g.bounds()[0] + g.bounds()[2])));
+      across = std::max(across, std::abs(double(v.y) - 0.5 * (g.bounds()[1] + g.bounds()[3])));
+    }
+  EXPECT_NEAR(along, 8.0, 0.3); // the ridge runs the 16 m side, east-west
+  EXPECT_LT(across, 0.3);
+  const town::Footprint& h = *byId[1003];
+  EXPECT_GT(h.topM, h.eavesM + 1.0);
+  std::size_t apex = 0;
+  for (const auto& v : h.vertices)
+    apex += std::abs(v.z - h.topM) < 1e-3;
+  EXPECT_GT(apex, 0u); // the square's hip roof meets in a point at the top
+}
