@@ -156,6 +156,15 @@ ExportStats exportTiles(const ExportOptions& o) {
       if (bc >= 0 && bc < bcols && br >= 0 && br < brows)
         townOf[std::size_t(br) * bcols + bc].push_back(&b);
     }
+    std::vector<std::vector<const town::Footprint*>> footprintsOf(std::size_t(bcols) * brows);
+    for (const auto& f : scene.footprints) {
+      if (!f.drawn || f.indices.empty()) continue;
+      const auto bb = f.bounds();
+      const int bc = int(std::floor((0.5 * (bb[0] + bb[2]) - rg.xMinM) / blockM)),
+                br = int(std::floor((rg.yMaxM - 0.5 * (bb[1] + bb[3])) / blockM));
+      if (bc >= 0 && bc < bcols && br >= 0 && br < brows)
+        footprintsOf[std::size_t(br) * bcols + bc].push_back(&f);
+    }
     // A grass point's colour: its species' blade texture, averaged where
     // opaque (the species' own `colour` is for plots and legends).
     std::vector<std::array<std::uint8_t, 3>> grassColour(scene.species.size());
@@ -182,6 +191,7 @@ ExportStats exportTiles(const ExportOptions& o) {
       const int bc = bi % bcols, br = bi / bcols;
       CoverBlock block;
       block.buildings = townOf[std::size_t(bi)];
+      block.footprints = footprintsOf[std::size_t(bi)];
       std::vector<std::pair<int, scatter::GrassInstance>> grass;
       for (int r = br * per; r < std::min(rg.rows, (br + 1) * per); ++r)
         for (int c = bc * per; c < std::min(rg.cols, (bc + 1) * per); ++c) {
@@ -203,7 +213,9 @@ ExportStats exportTiles(const ExportOptions& o) {
         block.grass.push_back({float(xy[0]), float(xy[1]), float(ground.terrainM(xy[0], xy[1]))});
         block.grassColour.push_back(grassColour[std::size_t(s)]);
       }
-      if (block.plants.empty() && block.grass.empty() && block.buildings.empty()) return;
+      if (block.plants.empty() && block.grass.empty() && block.buildings.empty() &&
+          block.footprints.empty())
+        return;
       const double cx = rg.xMinM + (bc + 0.5) * blockM, cy = rg.yMaxM - (br + 0.5) * blockM;
       CoverCounts counts;
       const std::string uri = "tiles/c" + std::to_string(bc) + "_" + std::to_string(br) + ".glb";
@@ -213,6 +225,8 @@ ExportStats exportTiles(const ExportOptions& o) {
         tallest = std::max(tallest, p.heightM);
       for (const auto* bd : block.buildings)
         tallest = std::max(tallest, double(bd->eavesM - bd->baseM) + bd->ridgeM());
+      for (const auto* fp : block.footprints)
+        tallest = std::max(tallest, double(fp->topM - fp->baseM));
       // The leaf whose extent holds the block's centre (the nearest one else).
       int leaf = -1;
       double best = 1e300;

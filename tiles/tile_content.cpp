@@ -336,6 +336,8 @@ Box writeCoverContent(const std::string& path, const CoverBlock& block, const Mo
     z0 = std::min(z0, double(g[2]));
   for (const auto* b : block.buildings)
     z0 = std::min(z0, double(b->baseM));
+  for (const auto* b : block.footprints)
+    z0 = std::min(z0, double(b->baseM));
   EnuFrame f(globe, cx, cy, z0 < 1e299 ? z0 : 0);
   GltfDoc d;
   d.b.views() = lib.views;
@@ -399,6 +401,26 @@ Box writeCoverContent(const std::string& path, const CoverBlock& block, const Mo
          {"extensions", exporting::instancing(d.b, std::move(t), std::move(ang), std::move(up),
                                               std::move(across), std::move(depth))}});
     children.push_back(int(d.nodes.size() - 1));
+  }
+  // OSM's buildings: their own triangles, placed on the globe vertex by vertex.
+  if (!block.footprints.empty()) {
+    // Normals turned by the block centre's east, north and up (a block is a
+    // few hundred metres: the globe's curve under it is a hundredth of a degree).
+    const geo::GlobePlacement::Enu enu = globe.enuAt(cx, cy);
+    const int mesh = exporting::addFootprintMesh(
+        d, "osm_buildings", block.footprints,
+        [&](double x, double y, double z) { return place(x, y, z); },
+        [&](double x, double y, double z) {
+          geo::Ecef e{};
+          for (std::size_t k = 0; k < 3; ++k)
+            e[k] = x * enu.east[k] + y * enu.north[k] + z * enu.up[k];
+          return f.gltfDir(e);
+        });
+    if (mesh >= 0) {
+      counts.buildings += block.footprints.size();
+      d.nodes.push_back({{"name", "osm_buildings"}, {"mesh", mesh}});
+      children.push_back(int(d.nodes.size() - 1));
+    }
   }
   // Grass: points with their species' colour.
   if (!block.grass.empty()) {

@@ -91,6 +91,7 @@ struct CoverBlock {
   std::vector<std::array<float, 3>> grass; // x, y, z local
   std::vector<std::array<std::uint8_t, 3>> grassColour;
   std::vector<const town::Building*> buildings;
+  std::vector<const town::Footprint*> footprints; // OSM's, drawn ones only
 };
 struct CoverCounts {
   std::size_t plants = 0, grass = 0, buildings = 0;

@@ -198,7 +198,11 @@ int addPlainMesh(GltfDoc& d, const std::string& name, const std::vector<std::arr
 }
 
 int addFootprintMesh(GltfDoc& d, const std::string& name,
-                     const std::vector<const town::Footprint*>& footprints) {
+                     const std::vector<const town::Footprint*>& footprints, const PlaceFn& place,
+                     const PlaceFn& turn) {
+  const auto glOf = [](double x, double y, double z) { return gl(float(x), float(y), float(z)); };
+  const PlaceFn& at = place ? place : PlaceFn(glOf);
+  const PlaceFn& dir = turn ? turn : PlaceFn(glOf);
   std::vector<std::array<float, 3>> pos, nrm, col;
   std::vector<std::uint32_t> idx;
   for (const town::Footprint* f : footprints) {
@@ -210,8 +214,8 @@ int addFootprintMesh(GltfDoc& d, const std::string& name,
     const auto wall = lin(f->wall), roof = lin(f->roofColour);
     const auto base = std::uint32_t(pos.size());
     for (const town::FootprintVertex& v : f->vertices) {
-      pos.push_back(gl(v.x, v.y, v.z));
-      nrm.push_back(gl(v.nx, v.ny, v.nz));
+      pos.push_back(at(v.x, v.y, v.z));
+      nrm.push_back(dir(v.nx, v.ny, v.nz));
       col.push_back(v.kind == town::FaceKind::Wall ? wall : roof);
     }
     for (std::uint32_t k : f->indices)

@@ -79,9 +79,12 @@ int addPlainMesh(GltfDoc& d, const std::string& name, const std::vector<std::arr
                  const std::vector<std::uint32_t>& idx, int material);
 
 // Footprint buildings (OSM's) as one mesh of one primitive: their own
-// triangles in glTF axes, walls and roofs in their colours (COLOR_0, linear)
-// under a white material. -1 when none is drawn.
+// triangles, walls and roofs in their colours (COLOR_0, linear) under a white
+// material. `place` maps a local point (metres) and `turn` a local direction
+// to the document's axes; by default gl(). -1 when none is drawn.
+using PlaceFn = std::function<std::array<float, 3>(double, double, double)>;
 int addFootprintMesh(GltfDoc& d, const std::string& name,
-                     const std::vector<const town::Footprint*>& footprints);
+                     const std::vector<const town::Footprint*>& footprints,
+                     const PlaceFn& place = {}, const PlaceFn& turn = {});
 
 } // namespace macchia::exporting

@@ -4,6 +4,7 @@
 // their OSM id and their footprint area. On a fixture, the tags Monaco lacks:
 // heights in metres and feet, levels, roof shapes and colours, a courtyard,
 // building:parts, a tower past 300 m, a height that is no number.
+#include "support/gltf_check.hpp"
 #include "support/test_support.hpp"
 #include "town/footprints.hpp"
 
@@ -155,6 +156,7 @@ TEST(OsmBuildings, monacosBuildingsAreInTheBundleWithTheirIdsAndArea) {
   }
   EXPECT_EQ(j["buildings"]["osm"]["count"], drawn);
   EXPECT_EQ(j["export"]["osm_buildings"], drawn);
+  EXPECT_EQ(test::validateGltf(out / "scene.glb")["errors"], 0);
   // The generated town only where OSM has no building: none within a district of one.
   EXPECT_LT(j["buildings"]["generated"]["count"].get<double>(), 0.01 * double(drawn));
   EXPECT_GT(j["buildings"]["generated"]["districts_left_to_osm"].get<int>(), 100);

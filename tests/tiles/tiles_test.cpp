@@ -315,3 +315,21 @@ TEST(TilesTree, NoNodeCoversWater) {
   EXPECT_GT(checked, 10000u);
   EXPECT_EQ(covered, 0u) << "of " << checked << " sea cell centres under the nodes' triangles";
 }
+
+// Monaco's OpenStreetMap buildings are in the 3D Tiles, every one (their own
+// triangles, in their colours), and every content validates.
+TEST(TilesExport, MonacosOsmBuildingsAreInTheTilesAndValidate) {
+  const fs::path d = test::freshDir("tiles-monaco");
+  const auto r = test::runMacchia({"export-tiles", test::monacoBundle().string(), "-o",
+                                   (d / "t").string(), "--grass-per-block", "0"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json summary = json::parse(r.out);
+  const json report = json::parse(test::readFile(test::monacoBundle() / "report.json"));
+  EXPECT_EQ(summary["buildings"], report["buildings"]["count"]);
+  EXPECT_GT(summary["buildings"].get<int>(), 20000);
+  const std::string out =
+      run("node '" + (test::sourceDir() / "tools/gltf-validator/validate_tree.mjs").string() +
+          "' '" + (d / "t").string() + "'");
+  ASSERT_EQ(out.rfind("FAILED", 0), std::string::npos) << out.substr(0, 2000);
+  EXPECT_EQ(json::parse(out)["errors"], 0);
+}
