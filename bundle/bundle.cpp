@@ -208,6 +208,7 @@ BundleReader::BundleReader(const fs::path& dir)
     b.buildings = town::readBuildingsFile((dir / "buildings.bin").string());
   if (fs::exists(dir / "footprints.bin"))
     b.footprints = town::readFootprintsFile((dir / "footprints.bin").string());
+  if (fs::exists(dir / "roads.bin")) b.roads = town::readRoadsFile((dir / "roads.bin").string());
   b.waterMask = geo::Grid<std::uint16_t>(b.shoreDistanceM.spec(), 0);
   if (fs::is_regular_file(dir / "water_mask.tif") && report.contains("water")) {
     try {

@@ -11,6 +11,7 @@
 #include "scatter/plants.hpp"
 #include "town/buildings.hpp"
 #include "town/footprints.hpp"
+#include "town/roads.hpp"
 
 #include <array>
 #include <filesystem>
@@ -83,6 +84,8 @@ struct SceneBundle {
   std::vector<town::Building> buildings;
   // OpenStreetMap's buildings with their meshes (footprints.bin), when the scene has an extract.
   std::vector<town::Footprint> footprints;
+  // OpenStreetMap's streets and paths with their meshes (roads.bin).
+  std::vector<town::Road> roads;
   std::size_t triangles(int lod) const;
   // The drawn terrain (LOD 0 of the tiles, over the DEM where no tile is), with
   // the shore distance as its sea test: what cameras and walks stand on. Built

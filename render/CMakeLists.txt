@@ -23,6 +23,8 @@ add_library(macchia_render STATIC
   cover_renderer.cpp
   building_renderer.cpp
   footprint_renderer.cpp
+  road_renderer.cpp
+  mesh_chunks.cpp
   region_pager.cpp
   shadow_cascades.cpp
   ${SHADER_HEADER}

@@ -2,6 +2,7 @@
 // Footprint buildings (footprints.bin: OSM's, each its own mesh) in one
 // static vertex buffer, grouped into square chunks: a chunk is culled to the
 // view and drawn with detail (windows, roof tiles) when near, plain when far.
+#include "render/mesh_chunks.hpp"
 #include "render/shadow_cascades.hpp"
 #include "town/footprints.hpp"
 
@@ -31,14 +32,9 @@ public:
   static constexpr double kNearM = 700; // as the generated town's (building_renderer.hpp)
 
 private:
-  struct Chunk {
-    glm::dvec3 centre;
-    double radiusM = 0;
-    std::size_t firstIndex = 0, indexCount = 0, buildings = 0;
-  };
   struct Gpu;
   std::unique_ptr<Gpu> gpu_;
-  std::vector<Chunk> chunks_;
+  std::vector<MeshChunk> chunks_;
 };
 
 } // namespace macchia::render

@@ -8,6 +8,7 @@
 #include "render/footprint_renderer.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
+#include "render/road_renderer.hpp"
 #include "render/shader_sources.hpp"
 #include "render/shadow_cascades.hpp"
 #include "texturing/light_model.hpp"
@@ -104,6 +105,7 @@ struct Renderer::Gpu {
   std::unique_ptr<CoverRenderer> cover;
   std::unique_ptr<BuildingRenderer> buildings;
   std::unique_ptr<FootprintRenderer> footprints;
+  std::unique_ptr<RoadRenderer> roads;
   std::vector<TileGpu> tiles;
   std::uint64_t frame = 0;
   std::size_t terrainBytes = 0; // tile meshes on the GPU
@@ -338,6 +340,7 @@ Renderer::Renderer(const SceneBundle& scene, std::optional<Lighting> lighting, b
     gpu_->buildings = std::make_unique<BuildingRenderer>(scene.buildings);
   if (!scene.footprints.empty())
     gpu_->footprints = std::make_unique<FootprintRenderer>(scene.footprints);
+  if (!scene.roads.empty()) gpu_->roads = std::make_unique<RoadRenderer>(scene.roads);
   const float lit[2] = {1.0f, 1.0f};
   gpu_->shadowLit = shadowArray(1, lit);
 }
@@ -558,6 +561,7 @@ FrameStats Renderer::draw(const CameraPose& cam, int width, int height, bool com
     st.buildingsNear += fs.near;
     st.buildingsFar += fs.far;
   }
+  if (gpu_->roads) st.roads = gpu_->roads->draw(cam.position, vp, common);
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);

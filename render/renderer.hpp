@@ -52,6 +52,7 @@ struct FrameStats {
   std::size_t shadowCasters = 0;         // plant instances drawn into the shadow cascades
   std::size_t buildingShadowCasters = 0; // buildings drawn into them (per cascade)
   std::size_t buildingsNear = 0, buildingsFar = 0; // buildings drawn with and without detail
+  std::size_t roads = 0;                           // OSM's roads drawn (their chunks in view)
 };
 
 // Reversed depth (0 at the far plane, more precision far away): the depth

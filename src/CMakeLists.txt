@@ -74,6 +74,8 @@ add_library(macchia_core STATIC
   town/buildings.cpp
   town/building_meshes.cpp
   town/footprints.cpp
+  town/record_io.cpp
+  town/roads.cpp
 )
 target_include_directories(macchia_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_core
@@ -132,6 +134,8 @@ add_library(macchia_pipeline STATIC
   pipeline/canopy_check.cpp
   stages/town.cpp
   stages/osm_buildings.cpp
+  stages/osm_roads.cpp
+  stages/osm_values.cpp
   pipeline/test_island.cpp
   stages/coastline.cpp
   stages/sky_view.cpp

@@ -221,6 +221,14 @@ int addFootprintMesh(GltfDoc& d, const std::string& name,
     for (std::uint32_t k : f->indices)
       idx.push_back(base + k);
   }
+  return addColouredMesh(d, name, pos, nrm, col, idx);
+}
+
+int addColouredMesh(GltfDoc& d, const std::string& name,
+                    const std::vector<std::array<float, 3>>& pos,
+                    const std::vector<std::array<float, 3>>& nrm,
+                    const std::vector<std::array<float, 3>>& col,
+                    const std::vector<std::uint32_t>& idx) {
   if (idx.empty()) return -1;
   const int material = addColourMaterial(d, name, {255, 255, 255}, 0.85);
   const int colours =
@@ -235,6 +243,29 @@ int addFootprintMesh(GltfDoc& d, const std::string& name,
                          {"indices", indicesAccessor(d.b, idx)},
                          {"material", material}}}}});
   return int(d.meshes.size() - 1);
+}
+
+int addRoadMesh(GltfDoc& d, const std::string& name, const std::vector<const town::Road*>& roads,
+                const PlaceFn& place, const PlaceFn& turn) {
+  const auto glOf = [](double x, double y, double z) { return gl(float(x), float(y), float(z)); };
+  const PlaceFn& at = place ? place : PlaceFn(glOf);
+  const PlaceFn& dir = turn ? turn : PlaceFn(glOf);
+  std::vector<std::array<float, 3>> pos, nrm, col;
+  std::vector<std::uint32_t> idx;
+  for (const town::Road* r : roads) {
+    const auto c = town::surfaceColour(r->surface);
+    const std::array<float, 3> lin{geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]),
+                                   geo::srgb8ToLinear(c[2])};
+    const auto base = std::uint32_t(pos.size());
+    for (const town::RoadVertex& v : r->vertices) {
+      pos.push_back(at(v.x, v.y, v.z));
+      nrm.push_back(dir(v.nx, v.ny, v.nz));
+      col.push_back(lin);
+    }
+    for (std::uint32_t k : r->indices)
+      idx.push_back(base + k);
+  }
+  return addColouredMesh(d, name, pos, nrm, col, idx);
 }
 
 } // namespace macchia::exporting

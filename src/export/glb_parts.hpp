@@ -7,6 +7,7 @@
 #include "models/plant_models.hpp"
 #include "town/building_meshes.hpp"
 #include "town/footprints.hpp"
+#include "town/roads.hpp"
 
 #include <array>
 #include <functional>
@@ -86,5 +87,15 @@ using PlaceFn = std::function<std::array<float, 3>(double, double, double)>;
 int addFootprintMesh(GltfDoc& d, const std::string& name,
                      const std::vector<const town::Footprint*>& footprints,
                      const PlaceFn& place = {}, const PlaceFn& turn = {});
+
+// Roads likewise: one primitive, each surface its colour (COLOR_0). -1 when none.
+int addRoadMesh(GltfDoc& d, const std::string& name, const std::vector<const town::Road*>& roads,
+                const PlaceFn& place = {}, const PlaceFn& turn = {});
+// A mesh of one primitive with per-vertex colours (linear) under a white material.
+int addColouredMesh(GltfDoc& d, const std::string& name,
+                    const std::vector<std::array<float, 3>>& pos,
+                    const std::vector<std::array<float, 3>>& nrm,
+                    const std::vector<std::array<float, 3>>& col,
+                    const std::vector<std::uint32_t>& idx);
 
 } // namespace macchia::exporting

@@ -19,7 +19,8 @@ SceneGlbStats
 writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
               const Meshing& m, const Scattering& cover, const std::optional<Texturing>& texturing,
               const geo::TerrainSurface& surface, const std::vector<town::Building>& buildings,
-              const std::vector<town::Footprint>& footprints, std::size_t maxGrass, bool meshopt) {
+              const std::vector<town::Footprint>& footprints, const std::vector<town::Road>& roads,
+              std::size_t maxGrass, bool meshopt) {
   SceneGlbStats st;
   GltfDoc d;
   d.b.meshopt = meshopt;
@@ -231,6 +232,20 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
                        {"extras", {{"buildings", drawn}, {"source", "OpenStreetMap"}}}});
       scene0.push_back(int(nodes.size() - 1));
       st.footprintBuildings = drawn;
+    }
+  }
+
+  {
+    std::vector<const town::Road*> all;
+    for (const town::Road& r : roads)
+      all.push_back(&r);
+    const int mesh = addRoadMesh(d, "roads", all);
+    if (mesh >= 0) {
+      nodes.push_back({{"name", "roads"},
+                       {"mesh", mesh},
+                       {"extras", {{"roads", all.size()}, {"source", "OpenStreetMap"}}}});
+      scene0.push_back(int(nodes.size() - 1));
+      st.roads = all.size();
     }
   }
 

@@ -11,6 +11,7 @@
 #include "stages/texturing.hpp"
 #include "town/buildings.hpp"
 #include "town/footprints.hpp"
+#include "town/roads.hpp"
 
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ namespace macchia::exporting {
 struct SceneGlbStats {
   std::size_t plantInstances = 0, grassInstances = 0, grassTotal = 0, buildingInstances = 0;
   std::size_t footprintBuildings = 0; // OSM's, one mesh
+  std::size_t roads = 0;              // OSM's streets, one mesh
 };
 
 // Grass: every k-th instance, k the smallest that keeps at most `maxGrass`
@@ -32,6 +34,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                             const geo::TerrainSurface& ground,
                             const std::vector<town::Building>& buildings,
                             const std::vector<town::Footprint>& footprints,
-                            std::size_t maxGrass = 100000, bool meshopt = true);
+                            const std::vector<town::Road>& roads, std::size_t maxGrass = 100000,
+                            bool meshopt = true);
 
 } // namespace macchia::exporting

@@ -15,6 +15,7 @@
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/osm_buildings.hpp"
+#include "stages/osm_roads.hpp"
 #include "stages/scattering.hpp"
 #include "stages/sky_view.hpp"
 #include "stages/texturing.hpp"
@@ -282,6 +283,20 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     result.stages.push_back({"town", took, false, took, peakRssMb()});
   }
 
+  // OpenStreetMap's streets and paths: nothing stands on them.
+  std::optional<OsmRoads> roadsBuilt;
+  RoadsCleared roadsCleared;
+  if (geo.osm && !geo.osm->highways.empty() && scene.classify.osm && scene.classify.osm->roads &&
+      runs(BuildUntil::Town)) {
+    const auto start = std::chrono::steady_clock::now();
+    roadsBuilt = shown("roads", [&] { return osmRoads(*geo.osm, geo.elevationM.spec()); });
+    roadsCleared =
+        clearRoads(roadsBuilt->roads, scattered ? &*scattered : nullptr, &town, &geo.osm->trees);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.stages.push_back({"roads", took, false, took, peakRssMb()});
+  }
+
   std::optional<Meshing> meshed;
   if (runs(BuildUntil::Mesh))
     meshed = cachedStage<Meshing>(
@@ -301,7 +316,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     // The drawn surface (the finest LOD's triangles, indexed: 52 bytes a
     // triangle) is what plants and buildings stand on; a build with neither
     // never makes it.
-    const bool standsOnGround = meshed && (scattered || !town.buildings.empty() || osmBuilt);
+    const bool standsOnGround =
+        meshed && (scattered || !town.buildings.empty() || osmBuilt || roadsBuilt);
     const std::unique_ptr<geo::MeshSurface> drawn =
         standsOnGround ? drawnSurface(geo, *meshed, coast, scene.sea.seaLevelM) : nullptr;
     // The plant inventory (a GeoPackage's index is built on one thread) is
@@ -329,6 +345,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     }
     if (!town.buildings.empty() && drawn) standOnGround(town.buildings, *drawn, scene.town.storeyM);
     if (osmBuilt && drawn) standFootprintsOnGround(*osmBuilt, *drawn);
+    if (roadsBuilt && drawn) meshRoads(*roadsBuilt, *drawn);
     lap("surface");
     {
       ConcurrentWrites writes;
@@ -349,6 +366,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     if ((townRuns || osmBuilt) && meshed)
       writeTownOutputs(bundle, geo, town, scene.town.storeyM,
                        osmBuilt ? &osmBuilt->footprints : nullptr);
+    if (roadsBuilt && meshed) writeRoadOutputs(bundle, geo, roadsBuilt->roads);
     lap("cover");
     showProgress("write", 0.6);
     if (meshed) writeMeshOutputs(bundle, geo, *meshed, textured);
@@ -357,12 +375,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     if (scattered && drawn) {
       const auto st = exporting::writeSceneGlb(
           bundle.path("scene.glb"), scene, geo, *meshed, *scattered, textured, *drawn,
-          town.buildings, osmBuilt ? osmBuilt->footprints : std::vector<town::Footprint>{});
-      exported = {{"plant_instances", st.plantInstances},
-                  {"building_instances", st.buildingInstances},
-                  {"osm_buildings", st.footprintBuildings},
-                  {"grass_instances", st.grassInstances},
-                  {"grass_total", st.grassTotal}};
+          town.buildings, osmBuilt ? osmBuilt->footprints : std::vector<town::Footprint>{},
+          roadsBuilt ? roadsBuilt->roads : std::vector<town::Road>{});
+      exported = {
+          {"plant_instances", st.plantInstances},   {"building_instances", st.buildingInstances},
+          {"osm_buildings", st.footprintBuildings}, {"roads", st.roads},
+          {"grass_instances", st.grassInstances},   {"grass_total", st.grassTotal}};
     }
     lap("scene.glb");
     if (inventoryJob.valid()) {
@@ -432,6 +450,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if ((townRuns || osmBuilt) && meshed)
     report["buildings"] =
         townReport(scene, town, cleared, osmBuilt ? &*osmBuilt : nullptr, osmCleared);
+  if (roadsBuilt && meshed) report["roads"] = roadsReport(*roadsBuilt, roadsCleared);
   if (options.until != BuildUntil::Everything) {
     // A partial bundle says so: GIS reads it, the renderers refuse it.
     nlohmann::ordered_json ran = nlohmann::ordered_json::array();

@@ -314,6 +314,29 @@ void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
   geo::writeGeoJson(bundle.path("buildings.geojson"), features, geo.frame, "buildings");
 }
 
+void writeRoadOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
+                      const std::vector<town::Road>& roads) {
+  town::writeRoadsFile(bundle.path("roads.bin"), roads);
+  std::vector<geo::Feature> features;
+  features.reserve(roads.size());
+  const auto r2 = [](double v) { return std::round(v * 100.0) / 100.0; };
+  for (const town::Road& r : roads) {
+    geo::Feature f;
+    f.kind = geo::Feature::Kind::LineString;
+    f.parts.emplace_back();
+    for (const auto& p : r.line)
+      f.parts[0].push_back({p[0], p[1]});
+    f.properties = {{"osm_id", r.osmId},
+                    {"highway", r.highway},
+                    {"width_m", r2(r.widthM)},
+                    {"surface", std::string(town::surfaceName(r.surface))},
+                    {"bridge", std::int64_t(r.bridge)},
+                    {"length_m", r2(r.lengthM())}};
+    features.push_back(std::move(f));
+  }
+  geo::writeGeoJson(bundle.path("roads.geojson"), features, geo.frame, "roads");
+}
+
 InventoryPaths claimInventory(io::OutputBundle& bundle, const InventoryFormats& formats) {
   return {bundle.path("plants.gpkg"), formats.csv ? bundle.path("plants.csv") : "",
           formats.geojson ? bundle.path("plants.geojson") : ""};

@@ -1,5 +1,6 @@
 #pragma once
 #include "stages/town.hpp"
+#include "town/roads.hpp"
 // The files each stage adds to the bundle (docs/report.md lists them).
 #include "classify/coast.hpp"
 #include "io/image_file.hpp"
@@ -94,6 +95,11 @@ void writePlantInventory(const InventoryPaths& paths, const Scene& scene, const 
 // colours, and each OSM building's id, for GIS).
 void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Town& town,
                       double storeyM, const std::vector<town::Footprint>* osm);
+// roads.bin (OSM's streets with their meshes, for the renderer) and
+// roads.geojson (their centre lines in lon/lat with the OSM id, class,
+// width, surface, bridge and length, for GIS).
+void writeRoadOutputs(io::OutputBundle& bundle, const Georeferenced& geo,
+                      const std::vector<town::Road>& roads);
 void writeMeshOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const Meshing& m,
                       const std::optional<Texturing>& texturing);
 

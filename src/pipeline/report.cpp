@@ -304,6 +304,28 @@ nlohmann::ordered_json coverReport(const Scene& scene, const Scattering& s,
   return {{"canopy", canopy}, {"canopy_land_ha", area}, {"canopy_raster_m", 0.5}};
 }
 
+nlohmann::ordered_json roadsReport(const OsmRoads& roads, const RoadsCleared& cleared) {
+  const OsmRoadStats& s = roads.stats;
+  nlohmann::ordered_json byClass = nlohmann::ordered_json::object(),
+                         bySurface = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : s.lengthByClassM)
+    byClass[k] = r3(v);
+  for (const auto& [k, v] : s.lengthBySurfaceM)
+    bySurface[k] = r3(v);
+  return {{"count", s.drawn},
+          {"ways", s.ways},
+          {"tunnels_not_drawn", s.tunnels},
+          {"bridges", s.bridges},
+          {"bad_tags", s.badTags},
+          {"length_km", r3(s.lengthM / 1e3)},
+          {"length_m_by_class", byClass},
+          {"length_m_by_surface", bySurface},
+          {"plants_removed", cleared.plants},
+          {"grass_removed", cleared.grass},
+          {"generated_buildings_removed", cleared.buildings},
+          {"seconds", r3(s.seconds)}};
+}
+
 nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const CoverCleared& cleared,
                                   const OsmBuildings* osm, const CoverCleared& osmCleared) {
   nlohmann::ordered_json storeys = nlohmann::ordered_json::object();

@@ -5,9 +5,10 @@
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
+#include "stages/osm_buildings.hpp"
+#include "stages/osm_roads.hpp"
 #include "stages/scattering.hpp"
 #include "stages/texturing.hpp"
-#include "stages/osm_buildings.hpp"
 #include "stages/town.hpp"
 
 #include <nlohmann/json.hpp>
@@ -46,9 +47,9 @@ nlohmann::ordered_json builtCoverReport(const Scene& scene, const Scattering& s,
 nlohmann::ordered_json coverReport(const Scene& scene, const Scattering& s,
                                    const Classification& classes, const classify::Coast& coast);
 // "buildings": the town on built land (stages/town.hpp).
-nlohmann::ordered_json townReport(const Scene& scene, const Town& town,
-                                  const CoverCleared& cleared, const OsmBuildings* osm,
-                                  const CoverCleared& osmCleared);
+nlohmann::ordered_json roadsReport(const OsmRoads& roads, const RoadsCleared& cleared);
+nlohmann::ordered_json townReport(const Scene& scene, const Town& town, const CoverCleared& cleared,
+                                  const OsmBuildings* osm, const CoverCleared& osmCleared);
 // "mesh": triangles, vertices, tiles, lods, error_bound_m, max_error_m, rms_error_m, seconds.
 nlohmann::ordered_json meshReport(const Meshing& m);
 // "stages": per stage its seconds — the only place timings are written.

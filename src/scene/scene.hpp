@@ -144,6 +144,7 @@ struct OsmClassSettings {
   std::vector<std::pair<std::string, int>> classOfTag;
   bool overrideImage = false; // [osm] override: tagged areas win over the image's classes
   bool buildings = true;       // [osm] buildings: the extract's buildings stand in the scene
+  bool roads = true;           // [osm] roads: its highway lines are drawn as streets and paths
 };
 
 struct ClassifySettings {

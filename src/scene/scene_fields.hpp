@@ -260,6 +260,7 @@ template <class V> void fields(V& v, OsmClassSettings& o) {
   v.leaf("class_of.classes", classes);
   v.leaf("override", o.overrideImage);
   v.leaf("buildings", o.buildings);
+  v.leaf("roads", o.roads);
 }
 
 template <class V> void fields(V& v, classify::TerrainClassRules& r) {

@@ -319,6 +319,7 @@ void readOsm(TomlTable& t, Scene& s) {
   OsmClassSettings o;
   o.overrideImage = t.boolean("override", false);
   o.buildings = t.boolean("buildings", true);
+  o.roads = t.boolean("roads", true);
   const auto& classes = s.classify.classes.classes;
   if (auto own = t.isTable("classes") ? t.optTable("classes") : std::nullopt) {
     for (const std::string& key : own->keys()) {

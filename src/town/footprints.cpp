@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 #include "io/output_bundle.hpp"
+#include "town/record_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,40 +21,6 @@ constexpr std::size_t kHeader = 8 + 4 + 8;
 constexpr std::size_t kFixed = 8 + 8 + 8 + 16 + 4;
 // Beyond these a footprint is damage, not a building.
 constexpr std::uint32_t kMaxRings = 100'000, kMaxPoints = 1'000'000, kMaxVertices = 8'000'000;
-
-template <class T> void put(std::string& out, const T& v) {
-  const auto* p = reinterpret_cast<const char*>(&v);
-  out.append(p, sizeof(T));
-}
-
-class Cursor {
-public:
-  Cursor(const std::string& path, const std::string& bytes)
-      : path_(path)
-      , b_(bytes) {}
-  template <class T> T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, b_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  template <class T> void array(T* out, std::size_t n) {
-    if (n > (b_.size() - pos_) / sizeof(T)) truncated();
-    std::memcpy(static_cast<void*>(out), b_.data() + pos_, n * sizeof(T));
-    pos_ += n * sizeof(T);
-  }
-  void need(std::size_t n) const {
-    if (n > b_.size() - pos_) truncated();
-  }
-  bool done() const { return pos_ == b_.size(); }
-  [[noreturn]] void truncated() const { throw InputError(path_ + ": truncated"); }
-
-private:
-  const std::string& path_;
-  const std::string& b_;
-  std::size_t pos_ = 0;
-};
 
 bool finite(float v) {
   return std::isfinite(v);
@@ -148,17 +115,7 @@ void writeFootprintsFile(const std::string& path, const std::vector<Footprint>& 
 }
 
 std::vector<Footprint> readFootprintsFile(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
-    throw InputError(path + ": not a regular file");
-  if (std::uint64_t(st.st_size) < kHeader)
-    throw InputError(path + ": truncated (shorter than its header)");
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open");
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (bytes.size() != std::uint64_t(st.st_size)) throw InputError(path + ": cannot read it whole");
-  if (std::memcmp(bytes.data(), kMagic, 8) != 0)
-    throw InputError(path + ": not a Macchia footprints file (wrong magic)");
+  const std::string bytes = readRecordFile(path, kMagic, "footprints");
   Cursor c(path, bytes);
   for (int k = 0; k < 8; ++k)
     c.get<char>();
