@@ -165,6 +165,15 @@ ExportStats exportTiles(const ExportOptions& o) {
       if (bc >= 0 && bc < bcols && br >= 0 && br < brows)
         footprintsOf[std::size_t(br) * bcols + bc].push_back(&f);
     }
+    std::vector<std::vector<const town::Road*>> roadsOf(std::size_t(bcols) * brows);
+    for (const auto& r : scene.roads) {
+      if (r.indices.empty()) continue;
+      const auto& m = r.line[r.line.size() / 2];
+      const int bc = int(std::floor((m[0] - rg.xMinM) / blockM)),
+                br = int(std::floor((rg.yMaxM - m[1]) / blockM));
+      if (bc >= 0 && bc < bcols && br >= 0 && br < brows)
+        roadsOf[std::size_t(br) * bcols + bc].push_back(&r);
+    }
     // A grass point's colour: its species' blade texture, averaged where
     // opaque (the species' own `colour` is for plots and legends).
     std::vector<std::array<std::uint8_t, 3>> grassColour(scene.species.size());
@@ -192,6 +201,7 @@ ExportStats exportTiles(const ExportOptions& o) {
       CoverBlock block;
       block.buildings = townOf[std::size_t(bi)];
       block.footprints = footprintsOf[std::size_t(bi)];
+      block.roads = roadsOf[std::size_t(bi)];
       std::vector<std::pair<int, scatter::GrassInstance>> grass;
       for (int r = br * per; r < std::min(rg.rows, (br + 1) * per); ++r)
         for (int c = bc * per; c < std::min(rg.cols, (bc + 1) * per); ++c) {
@@ -214,7 +224,7 @@ ExportStats exportTiles(const ExportOptions& o) {
         block.grassColour.push_back(grassColour[std::size_t(s)]);
       }
       if (block.plants.empty() && block.grass.empty() && block.buildings.empty() &&
-          block.footprints.empty())
+          block.footprints.empty() && block.roads.empty())
         return;
       const double cx = rg.xMinM + (bc + 0.5) * blockM, cy = rg.yMaxM - (br + 0.5) * blockM;
       CoverCounts counts;
@@ -239,6 +249,7 @@ ExportStats exportTiles(const ExportOptions& o) {
       }
       std::lock_guard<std::mutex> l(lock);
       st.plants += counts.plants, st.grass += counts.grass, st.buildings += counts.buildings;
+      st.roads += counts.roads;
       ++st.coverContents;
       coverOf[leaf][bi] = json{{"boundingVolume", boxJson(b)},
                                {"geometricError", 0.0},
@@ -246,7 +257,8 @@ ExportStats exportTiles(const ExportOptions& o) {
                                {"extras",
                                 {{"plants", counts.plants},
                                  {"grass_points", counts.grass},
-                                 {"buildings", counts.buildings}}}};
+                                 {"buildings", counts.buildings},
+                                 {"roads", counts.roads}}}};
       coverHeight[leaf] = std::max(coverHeight[leaf], tallest);
     });
   }

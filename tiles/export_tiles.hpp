@@ -30,7 +30,7 @@ struct ExportOptions {
 
 struct ExportStats {
   std::size_t terrainContents = 0, coverContents = 0, bytes = 0;
-  std::size_t plants = 0, grass = 0, buildings = 0, triangles = 0;
+  std::size_t plants = 0, grass = 0, buildings = 0, roads = 0, triangles = 0;
   int levels = 0;
   double seconds = 0, rootErrorM = 0;
 };

@@ -338,6 +338,9 @@ Box writeCoverContent(const std::string& path, const CoverBlock& block, const Mo
     z0 = std::min(z0, double(b->baseM));
   for (const auto* b : block.footprints)
     z0 = std::min(z0, double(b->baseM));
+  for (const auto* r : block.roads)
+    for (const auto& v : r->vertices)
+      z0 = std::min(z0, double(v.z));
   EnuFrame f(globe, cx, cy, z0 < 1e299 ? z0 : 0);
   GltfDoc d;
   d.b.views() = lib.views;
@@ -402,20 +405,30 @@ Box writeCoverContent(const std::string& path, const CoverBlock& block, const Mo
                                               std::move(across), std::move(depth))}});
     children.push_back(int(d.nodes.size() - 1));
   }
-  // OSM's buildings: their own triangles, placed on the globe vertex by vertex.
+  // OSM's buildings and roads: their own triangles, placed on the globe vertex
+  // by vertex; normals turned by the block centre's east, north and up (a
+  // block is a few hundred metres: the globe curves a hundredth of a degree).
+  const geo::GlobePlacement::Enu enu = globe.enuAt(cx, cy);
+  const exporting::PlaceFn placeLocal = [&](double x, double y, double z) {
+    return place(x, y, z);
+  };
+  const exporting::PlaceFn turnLocal = [&](double x, double y, double z) {
+    geo::Ecef e{};
+    for (std::size_t k = 0; k < 3; ++k)
+      e[k] = x * enu.east[k] + y * enu.north[k] + z * enu.up[k];
+    return f.gltfDir(e);
+  };
+  if (!block.roads.empty()) {
+    const int mesh = exporting::addRoadMesh(d, "roads", block.roads, placeLocal, turnLocal);
+    if (mesh >= 0) {
+      counts.roads += block.roads.size();
+      d.nodes.push_back({{"name", "roads"}, {"mesh", mesh}});
+      children.push_back(int(d.nodes.size() - 1));
+    }
+  }
   if (!block.footprints.empty()) {
-    // Normals turned by the block centre's east, north and up (a block is a
-    // few hundred metres: the globe's curve under it is a hundredth of a degree).
-    const geo::GlobePlacement::Enu enu = globe.enuAt(cx, cy);
-    const int mesh = exporting::addFootprintMesh(
-        d, "osm_buildings", block.footprints,
-        [&](double x, double y, double z) { return place(x, y, z); },
-        [&](double x, double y, double z) {
-          geo::Ecef e{};
-          for (std::size_t k = 0; k < 3; ++k)
-            e[k] = x * enu.east[k] + y * enu.north[k] + z * enu.up[k];
-          return f.gltfDir(e);
-        });
+    const int mesh =
+        exporting::addFootprintMesh(d, "osm_buildings", block.footprints, placeLocal, turnLocal);
     if (mesh >= 0) {
       counts.buildings += block.footprints.size();
       d.nodes.push_back({{"name", "osm_buildings"}, {"mesh", mesh}});

@@ -92,9 +92,10 @@ struct CoverBlock {
   std::vector<std::array<std::uint8_t, 3>> grassColour;
   std::vector<const town::Building*> buildings;
   std::vector<const town::Footprint*> footprints; // OSM's, drawn ones only
+  std::vector<const town::Road*> roads;           // OSM's, by their middle point
 };
 struct CoverCounts {
-  std::size_t plants = 0, grass = 0, buildings = 0;
+  std::size_t plants = 0, grass = 0, buildings = 0, roads = 0;
 };
 // One block of cover: instanced plants and buildings, grass as points.
 Box writeCoverContent(const std::string& path, const CoverBlock& block, const ModelLibrary& lib,

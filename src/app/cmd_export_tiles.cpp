@@ -47,6 +47,7 @@ void addExportTilesCommand(CLI::App& app, int& exitCode) {
                                       {"plants", st.plants},
                                       {"grass_points", st.grass},
                                       {"buildings", st.buildings},
+                                      {"roads", st.roads},
                                       {"root_error_m", st.rootErrorM},
                                       {"bytes", st.bytes},
                                       {"seconds", st.seconds}};

@@ -1,11 +1,11 @@
 #include "stages/dem_nodata.hpp"
-#include "stages/osm_shore.hpp"
 
 #include "geo/terrain_params.hpp"
 #include "geo/warp.hpp"
 #include "stages/coast_fusion.hpp"
 #include "stages/dem_holes.hpp"
 #include "stages/lakes.hpp"
+#include "stages/osm_shore.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -172,13 +172,16 @@ OsmLayer osmLayer(const geo::OsmExtract& x, const geo::LocalFrame& frame,
   }
   for (const geo::OsmLine& l : x.lines)
     if (l.tags.get("highway")) {
+      // Kept when its box meets the frame (a way may cross it with no point inside).
       OsmWay w{l.id, l.tags, {}};
-      bool in = false;
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
       for (const geo::LonLat& q : l.points) {
         w.points.push_back(local(q));
-        in = in || dem.contains(w.points.back().x, w.points.back().y);
+        x0 = std::min(x0, w.points.back().x), x1 = std::max(x1, w.points.back().x);
+        y0 = std::min(y0, w.points.back().y), y1 = std::max(y1, w.points.back().y);
       }
-      if (in) out.highways.push_back(std::move(w));
+      if (x1 >= dem.xMinM && x0 <= dem.xMaxM() && y1 >= dem.yMinM() && y0 <= dem.yMaxM)
+        out.highways.push_back(std::move(w));
     }
   for (const geo::OsmLine& l : x.lines)
     if (const std::string* n = l.tags.get("natural"); n && *n == "coastline") {

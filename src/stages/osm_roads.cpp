@@ -85,8 +85,10 @@ bool clip(double& ax, double& ay, double& bx, double& by, double x0, double y0, 
       t1 = std::min(t1, t);
     if (t0 > t1) return false;
   }
-  const double nax = ax + t0 * dx, nay = ay + t0 * dy;
-  bx = ax + t1 * dx, by = ay + t1 * dy, ax = nax, ay = nay;
+  // Ends inside stay exactly as they are (the next segment starts there).
+  const double nax = t0 > 0 ? ax + t0 * dx : ax, nay = t0 > 0 ? ay + t0 * dy : ay;
+  if (t1 < 1) bx = ax + t1 * dx, by = ay + t1 * dy;
+  ax = nax, ay = nay;
   return true;
 }
 

@@ -316,8 +316,8 @@ TEST(TilesTree, NoNodeCoversWater) {
   EXPECT_EQ(covered, 0u) << "of " << checked << " sea cell centres under the nodes' triangles";
 }
 
-// Monaco's OpenStreetMap buildings are in the 3D Tiles, every one (their own
-// triangles, in their colours), and every content validates.
+// Monaco's OpenStreetMap buildings and roads are in the 3D Tiles, every one
+// (their own triangles, in their colours), and every content validates.
 TEST(TilesExport, MonacosOsmBuildingsAreInTheTilesAndValidate) {
   const fs::path d = test::freshDir("tiles-monaco");
   const auto r = test::runMacchia({"export-tiles", test::monacoBundle().string(), "-o",
@@ -327,6 +327,7 @@ TEST(TilesExport, MonacosOsmBuildingsAreInTheTilesAndValidate) {
   const json report = json::parse(test::readFile(test::monacoBundle() / "report.json"));
   EXPECT_EQ(summary["buildings"], report["buildings"]["count"]);
   EXPECT_GT(summary["buildings"].get<int>(), 20000);
+  EXPECT_EQ(summary["roads"], report["roads"]["count"]);
   const std::string out =
       run("node '" + (test::sourceDir() / "tools/gltf-validator/validate_tree.mjs").string() +
           "' '" + (d / "t").string() + "'");
