@@ -2,11 +2,75 @@
 
 #include "geo/rasterize.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <vector>
 
 namespace macchia {
+
+namespace {
+
+// Sub-cell placement: the shore is traced where the DEM crosses sea level,
+// linearly between cell centres; a sea cell next to land is set so that the
+// crossing towards each land neighbour falls where the ways pass between them
+// (its depth from the land's height and the two centres' distances to the
+// ways, the median over its land neighbours). Land keeps its heights.
+void placeShoreBetweenCells(const std::vector<std::vector<geo::LocalXY>>& lines, double seaLevel,
+                            const std::vector<std::int8_t>& side, geo::Grid<float>& z) {
+  const geo::GridSpec& g = z.spec();
+  const int w = g.width, h = g.height;
+  // Segments by cell, each in the cells within two of its box.
+  std::map<std::pair<int, int>, std::vector<std::array<geo::LocalXY, 2>>> near;
+  for (const auto& l : lines)
+    for (std::size_t i = 0; i + 1 < l.size(); ++i) {
+      const geo::LocalXY a = l[i], b = l[i + 1];
+      const int c0 = std::max(0, int(std::floor((std::min(a.x, b.x) - g.xMinM) / g.cellM)) - 2),
+                c1 = std::min(w - 1, int(std::floor((std::max(a.x, b.x) - g.xMinM) / g.cellM)) + 2),
+                r0 = std::max(0, int(std::floor((g.yMaxM - std::max(a.y, b.y)) / g.cellM)) - 2),
+                r1 = std::min(h - 1, int(std::floor((g.yMaxM - std::min(a.y, b.y)) / g.cellM)) + 2);
+      for (int r = r0; r <= r1; ++r)
+        for (int c = c0; c <= c1; ++c)
+          near[{c, r}].push_back({a, b});
+    }
+  auto distance = [&](int c, int r) {
+    const double x = g.centreX(c), y = g.centreY(r);
+    double best = 1e300;
+    const auto it = near.find({c, r});
+    if (it == near.end()) return best;
+    for (const auto& [a, b] : it->second) {
+      const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+      const double t = l2 > 0 ? std::clamp(((x - a.x) * dx + (y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(a.x + t * dx - x, a.y + t * dy - y));
+    }
+    return best;
+  };
+  const geo::Grid<float> before = z;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const std::size_t i = std::size_t(r) * std::size_t(w) + std::size_t(c);
+      if (side[i] != 0) continue;
+      const double dS = distance(c, r);
+      if (dS > 1.5 * g.cellM) continue;
+      std::vector<double> want;
+      for (auto [dc, dr] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int nc = c + dc, nr = r + dr;
+        if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
+        const std::size_t j = std::size_t(nr) * std::size_t(w) + std::size_t(nc);
+        if (side[j] != 1) continue;
+        const double dL = distance(nc, nr), up = double(before.values()[j]) - seaLevel;
+        // Only where the ways pass between the two centres.
+        if (dL > g.cellM || dS > g.cellM || dL + dS < 0.9 * g.cellM || !(up > 0)) continue;
+        want.push_back(seaLevel - up * dS / std::max(dL, 0.02 * g.cellM));
+      }
+      if (want.empty()) continue;
+      std::nth_element(want.begin(), want.begin() + std::ptrdiff_t(want.size() / 2), want.end());
+      z.values()[i] = float(std::clamp(want[want.size() / 2], seaLevel - 200.0, seaLevel - 1e-3));
+    }
+}
+
+} // namespace
 
 void applyOsmShore(const DemOptions& o, Georeferenced& geo) {
   if (!o.seaFromOsm || !geo.osm || geo.osm->coastline.empty()) return;
@@ -127,6 +191,7 @@ void applyOsmShore(const DemOptions& o, Georeferenced& geo) {
       geo.demSea.values()[i] = 0;
     }
   }
+  placeShoreBetweenCells(lines, o.seaLevelM, cellSide, z);
 }
 
 } // namespace macchia

@@ -6,8 +6,10 @@
 // left and right of every segment, the majority winning). A region no way
 // borders keeps the DEM's answer; so do open ends the extract cut: no ring
 // needs closing along its bounds. Sea cells are lowered under sea_level_m,
-// land cells raised above it, and the coast then follows the ways to within
-// a cell.
+// land cells raised above it; then each sea cell beside land is set so that
+// the sea-level crossing the coast is traced along falls where the ways pass
+// between the cell centres: on Monaco at 30 m the coast lies a median 12 m
+// from the ways (under half a cell; the DEM's own 89 m).
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 

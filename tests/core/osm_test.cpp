@@ -412,7 +412,7 @@ TEST(Osm, theCoastlineWaysDecideTheSea) {
               ref["dem_only_p90_distance_m"].get<double>(),
               j["coast"]["land_area_km2"].get<double>());
   EXPECT_EQ(j["coast"]["from"], "osm");
-  EXPECT_LT(ref["median_distance_m"].get<double>(), 20.0); // two thirds of a 30 m cell
+  EXPECT_LT(ref["median_distance_m"].get<double>(), 15.0); // half a 30 m cell
   EXPECT_LT(ref["median_distance_m"].get<double>(),
             0.25 * ref["dem_only_median_distance_m"].get<double>());
 
