@@ -1,5 +1,6 @@
 // Lit as the town's buildings are (building.frag): windows by storey on the
-// walls near, tile rows on pitched roofs, terraces half the image's colour.
+// walls near, tile rows on pitched roofs, terraces half the image's colour,
+// pools' water with the sun's glint.
 in vec3 vNormal;
 in vec3 vWorld;
 in vec4 vColour;
@@ -13,7 +14,12 @@ void main() {
   vec3 n = normalize(vNormal);
   vec3 albedo = vColour.rgb;
   float kind = vColour.a;
-  if (kind > 1.5) {
+  float glint = 0.0;
+  if (kind > 2.5) {
+    // A pool: its tiles' blue, and the sun's glint off the water.
+    vec3 view = normalize(uCamera - vWorld);
+    glint = pow(max(dot(reflect(-uSunDir, n), view), 0.0), 80.0) * 0.6;
+  } else if (kind > 1.5) {
     albedo = mix(albedo, texture(uColourMap, gridUv(vWorld.xy)).rgb, 0.5);
   } else if (kind > 0.5) {
     if (uDetail > 0.5) albedo *= 0.82 + 0.18 * smoothstep(0.0, 0.25, fract(vWorld.z * 4.0));
@@ -33,6 +39,7 @@ void main() {
   float sun = max(dot(n, uSunDir), 0.0);
   float shade = plantShadow(vWorld, n);
   vec3 c = albedo * (uSunColour * sun * vSeen.x * shade +
-                     uSkyAmbient * (0.55 + 0.45 * n.z) * vSeen.y);
+                     uSkyAmbient * (0.55 + 0.45 * n.z) * vSeen.y) +
+           uSunColour * glint * vSeen.x * shade;
   oColour = vec4(toneMap(applyHaze(c, vWorld)), 1.0);
 }

@@ -79,13 +79,15 @@ std::vector<char> encode(const Georeferenced& g) {
     for (const OsmTree& t : o.trees)
       w.pod(t.at), w.str(t.genus), w.str(t.species), w.str(t.leafType);
     w.pod(o.bounds);
-    w.pod(std::uint64_t(o.buildings.size()));
-    for (const OsmBuildingShape& b : o.buildings) {
-      w.pod(b.id), w.pod(std::uint8_t(b.relation)), w.pod(std::uint8_t(b.part));
-      putTags(w, b.tags);
-      w.pod(std::uint64_t(b.rings.size()));
-      for (const auto& r : b.rings)
-        w.vec(r);
+    for (const auto* shapes : {&o.buildings, &o.water}) {
+      w.pod(std::uint64_t(shapes->size()));
+      for (const OsmShape& b : *shapes) {
+        w.pod(b.id), w.pod(std::uint8_t(b.relation)), w.pod(std::uint8_t(b.part));
+        putTags(w, b.tags);
+        w.pod(std::uint64_t(b.rings.size()));
+        for (const auto& r : b.rings)
+          w.vec(r);
+      }
     }
     w.pod(std::uint64_t(o.highways.size()));
     for (const OsmWay& h : o.highways) {
@@ -152,14 +154,16 @@ Georeferenced decodeGeoreferenced(const std::vector<char>& bytes) {
       t.genus = r.str(), t.species = r.str(), t.leafType = r.str();
     }
     o.bounds = r.pod<geo::LonLatBox>();
-    o.buildings.resize(r.count(8 + 2 + 16));
-    for (OsmBuildingShape& b : o.buildings) {
-      b.id = r.pod<std::int64_t>();
-      b.relation = r.pod<std::uint8_t>() != 0, b.part = r.pod<std::uint8_t>() != 0;
-      b.tags = getTags(r);
-      b.rings.resize(r.count(8));
-      for (auto& ring : b.rings)
-        ring = r.vec<geo::LocalXY>();
+    for (auto* shapes : {&o.buildings, &o.water}) {
+      shapes->resize(r.count(8 + 2 + 16));
+      for (OsmShape& b : *shapes) {
+        b.id = r.pod<std::int64_t>();
+        b.relation = r.pod<std::uint8_t>() != 0, b.part = r.pod<std::uint8_t>() != 0;
+        b.tags = getTags(r);
+        b.rings.resize(r.count(8));
+        for (auto& ring : b.rings)
+          ring = r.vec<geo::LocalXY>();
+      }
     }
     o.highways.resize(r.count(8 + 16));
     for (OsmWay& h : o.highways) {

@@ -226,7 +226,7 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
     if (mesh >= 0) {
       std::size_t drawn = 0;
       for (const town::Footprint* f : all)
-        drawn += f->drawn && !f->indices.empty();
+        drawn += f->drawn && !f->indices.empty() && !f->pool;
       nodes.push_back({{"name", "osm_buildings"},
                        {"mesh", mesh},
                        {"extras", {{"buildings", drawn}, {"source", "OpenStreetMap"}}}});

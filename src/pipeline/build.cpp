@@ -264,7 +264,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (geo.osm && !geo.osm->buildings.empty() && scene.classify.osm &&
       scene.classify.osm->buildings && runs(BuildUntil::Town)) {
     const auto start = std::chrono::steady_clock::now();
-    osmBuilt = shown("osm buildings", [&] { return osmBuildings(*geo.osm, scene.town); });
+    osmBuilt = shown("osm buildings", [&] {
+      return osmBuildings(*geo.osm, scene.town, geo.elevationM.spec().cellM);
+    });
     if (scattered) osmCleared = clearFootprintsOfCover(*scattered, osmBuilt->footprints);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -451,6 +453,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     report["buildings"] =
         townReport(scene, town, cleared, osmBuilt ? &*osmBuilt : nullptr, osmCleared);
   if (roadsBuilt && meshed) report["roads"] = roadsReport(*roadsBuilt, roadsCleared);
+  if (osmBuilt && meshed)
+    report["water"]["pools"] = {{"count", osmBuilt->stats.pools},
+                                {"area_m2", std::round(osmBuilt->stats.poolM2 * 10) / 10},
+                                {"source", "osm: swimming pools and water under 4 DEM cells"}};
   if (options.until != BuildUntil::Everything) {
     // A partial bundle says so: GIS reads it, the renderers refuse it.
     nlohmann::ordered_json ran = nlohmann::ordered_json::array();

@@ -342,7 +342,7 @@ nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const Cover
   if (osm) {
     const OsmBuildingStats& s = osm->stats;
     for (const town::Footprint& f : osm->footprints)
-      osmDrawn += f.drawn;
+      osmDrawn += f.drawn && !f.pool;
     o = {{"count", osmDrawn},
          {"polygons", s.shapes},
          {"parts", s.parts},

@@ -152,11 +152,19 @@ OsmLayer osmLayer(const geo::OsmExtract& x, const geo::LocalFrame& frame,
         }
       }
     }
+  auto isWater = [](const geo::OsmTags& t) {
+    const std::string* n = t.get("natural");
+    const std::string* l = t.get("landuse");
+    const std::string* le = t.get("leisure");
+    return (n && *n == "water") || (l && (*l == "reservoir" || *l == "basin")) ||
+           (le && *le == "swimming_pool") || t.get("water");
+  };
   for (const geo::OsmArea& a : x.areas) {
     const bool part = a.tags.get("building:part") != nullptr;
-    if (!part && !a.tags.get("building")) continue;
+    const bool water = isWater(a.tags);
+    if (!part && !a.tags.get("building") && !water) continue;
     for (const auto& rings : a.polygons) {
-      OsmBuildingShape b{a.id, a.relation, part, a.tags, {}};
+      OsmShape b{a.id, a.relation, part, a.tags, {}};
       for (const auto& r : rings) {
         std::vector<geo::LocalXY> lr;
         for (const geo::LonLat& q : r)
@@ -167,7 +175,7 @@ OsmLayer osmLayer(const geo::OsmExtract& x, const geo::LocalFrame& frame,
       double cx = 0, cy = 0;
       for (const geo::LocalXY& p : b.rings[0])
         cx += p.x / double(b.rings[0].size()), cy += p.y / double(b.rings[0].size());
-      if (dem.contains(cx, cy)) out.buildings.push_back(std::move(b));
+      if (dem.contains(cx, cy)) (water ? out.water : out.buildings).push_back(std::move(b));
     }
   }
   for (const geo::OsmLine& l : x.lines)

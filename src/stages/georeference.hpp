@@ -57,9 +57,9 @@ struct OsmTree {
   std::string genus, species, leafType; // as tagged ("" when not)
 };
 
-// A building or building:part polygon whose outer ring's centre lies in the
-// frame, with its building keys.
-struct OsmBuildingShape {
+// A polygon whose outer ring's centre lies in the frame (a building, a
+// building:part, a pool or a pond), with its tags.
+struct OsmShape {
   std::int64_t id = 0;
   bool relation = false, part = false;
   geo::OsmTags tags;
@@ -77,7 +77,8 @@ struct OsmLayer {
   std::vector<std::string> tags; // "landuse=forest", "natural=scrub", "building", ...
   std::vector<std::vector<geo::LocalXY>> coastline; // natural=coastline ways
   std::vector<OsmTree> trees;                       // natural=tree nodes, tree_row lines
-  std::vector<OsmBuildingShape> buildings;
+  std::vector<OsmShape> buildings;
+  std::vector<OsmShape> water; // natural=water, reservoirs, basins, swimming pools
   std::vector<OsmWay> highways;
   std::size_t areas = 0, lines = 0, nodes = 0, landuseAreas = 0, coastlineWays = 0;
   geo::LonLatBox bounds; // the extract's

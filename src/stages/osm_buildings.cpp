@@ -103,11 +103,11 @@ double perimeterM(const town::Ring2& r) {
 }
 } // namespace
 
-OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
+OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o, double demCellM) {
   const auto t0 = std::chrono::steady_clock::now();
   OsmBuildings out;
   OsmBuildingStats& st = out.stats;
-  for (const OsmBuildingShape& s : osm.buildings) {
+  for (const OsmShape& s : osm.buildings) {
     ++st.shapes;
     st.parts += s.part;
     town::Footprint f;
@@ -208,6 +208,26 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
         st.roofTagged += f.roofTagged, st.colourTagged += f.colourTagged;
     out.footprints.push_back(std::move(f));
   }
+  // Pools and ponds under 4 DEM cells (the lakes take the larger ones).
+  constexpr double kRimM = 0.25;
+  for (const OsmShape& s : osm.water) {
+    town::Footprint f;
+    f.osmId = s.id, f.relation = s.relation, f.pool = true;
+    for (const auto& r : s.rings) {
+      town::Ring2 ring;
+      for (const geo::LocalXY& p : r)
+        ring.push_back({float(p.x), float(p.y)});
+      f.rings.push_back(std::move(ring));
+    }
+    f.rings = town::cleanRings(f.rings);
+    if (f.rings.empty() || f.areaM2() >= 4.0 * demCellM * demCellM) continue;
+    f.storeys = 1;
+    f.storeyDm = std::uint8_t(std::lround(o.storeyM * 10));
+    f.bottomM = 0, f.eavesM = float(kRimM), f.topM = float(kRimM);
+    f.wall = {226, 222, 210};      // the coping stones
+    f.roofColour = {64, 176, 206}; // the water, its tiles showing through
+    out.footprints.push_back(std::move(f));
+  }
   // Outlines with parts: the parts are drawn instead (a part's centre inside).
   constexpr double kCell = 64.0;
   std::map<std::pair<int, int>, std::vector<std::size_t>> parts;
@@ -219,7 +239,7 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o) {
     }
   if (!parts.empty())
     for (town::Footprint& f : out.footprints) {
-      if (f.part) continue;
+      if (f.part || f.pool) continue;
       const auto b = f.bounds();
       bool has = false;
       for (int r = int(std::floor(b[1] / kCell)); r <= int(std::floor(b[3] / kCell)) && !has; ++r)
@@ -271,7 +291,9 @@ void standFootprintsOnGround(OsmBuildings& b, const geo::TerrainSurface& ground)
       ++st.noArea;
       continue;
     }
-    if (f.drawn) {
+    if (f.pool) {
+      ++st.pools, st.poolM2 += f.areaM2();
+    } else if (f.drawn) {
       ++st.roofs[std::size_t(f.roof)];
       st.footprintM2 += f.areaM2();
     }

@@ -9,6 +9,8 @@
 // `building:colour` / `roof:colour` (CSS names, #rgb, #rrggbb), else by
 // `building:material` / `roof:material`, else [town]'s palette. An outline
 // with building:parts inside is not drawn: its parts are (Simple 3D Buildings).
+// Swimming pools and ponds too small for a lake are footprints too: a rim a
+// little over the ground round a flat top of water.
 #include "geo/terrain_surface.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
@@ -34,6 +36,10 @@ struct OsmBuildingStats {
   std::size_t skeletonFallbacks = 0;  // hipped roofs drawn flat (the skeleton failed)
   std::array<std::size_t, 3> roofs{}; // flat, hipped, gabled (drawn)
   double footprintM2 = 0;             // drawn footprints
+  // Pools and ponds smaller than a lake (kMinLakeCells DEM cells): basins of
+  // water at their rim's level, in gardens and on roofs.
+  std::size_t pools = 0;
+  double poolM2 = 0;
   double seconds = 0;
 };
 
@@ -44,7 +50,8 @@ struct OsmBuildings {
   OsmBuildingStats stats;
 };
 
-OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& town);
+// `demCellM`: water areas under 4 DEM cells are pools (larger ones are lakes).
+OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& town, double demCellM);
 
 // Sets each footprint's base, bottom, eaves and top over `ground` and meshes
 // it (town/footprint_mesh.hpp). Tagged heights count from the lowest ground

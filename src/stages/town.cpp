@@ -190,6 +190,7 @@ Town layOutTown(const TownOptions& o, const geo::Grid<float>& elevationM,
   std::map<std::pair<int, int>, std::vector<std::size_t>> osmCells;
   if (osm)
     for (std::size_t i = 0; i < osm->size(); ++i) {
+      if ((*osm)[i].pool) continue; // a garden's pool leaves its district to the town
       const auto b = (*osm)[i].bounds();
       const int c = int(std::floor((0.5 * (b[0] + b[2]) - g.xMinM) / o.districtM)),
                 r = int(std::floor((g.yMaxM - 0.5 * (b[1] + b[3])) / o.districtM));

@@ -343,7 +343,7 @@ bool meshFootprint(Footprint& f) {
     f.topM = f.eavesM;
     for (const auto& t : triangulate(rings))
       m.roofTriangle(
-          t, [&](double, double) { return eaves; }, FaceKind::Terrace);
+          t, [&](double, double) { return eaves; }, f.pool ? FaceKind::Water : FaceKind::Terrace);
   }
   return !f.indices.empty();
 }

@@ -88,7 +88,7 @@ void writeFootprintsFile(const std::string& path, const std::vector<Footprint>& 
   for (const Footprint& f : footprints) {
     put(out, f.osmId);
     const std::uint8_t flags = std::uint8_t(f.heightTagged | f.levelsTagged << 1 |
-                                            f.roofTagged << 2 | f.colourTagged << 3);
+                                            f.roofTagged << 2 | f.colourTagged << 3 | f.pool << 4);
     for (std::uint8_t v : {std::uint8_t(f.relation), std::uint8_t(f.part), std::uint8_t(f.drawn),
                            std::uint8_t(f.roof), f.storeys, f.storeyDm, flags, std::uint8_t(0)})
       put(out, v);
@@ -135,12 +135,12 @@ std::vector<Footprint> readFootprintsFile(const std::string& path) {
     f.osmId = c.get<std::int64_t>();
     std::uint8_t b[8];
     c.array(b, 8);
-    if (b[0] > 1 || b[1] > 1 || b[2] > 1 || b[3] > 2 || b[6] > 15)
+    if (b[0] > 1 || b[1] > 1 || b[2] > 1 || b[3] > 2 || b[6] > 31)
       throw bad(i, "flags out of range");
     f.relation = b[0], f.part = b[1], f.drawn = b[2], f.roof = RoofShape(b[3]);
     f.storeys = b[4], f.storeyDm = b[5];
     f.heightTagged = b[6] & 1, f.levelsTagged = b[6] & 2, f.roofTagged = b[6] & 4,
-    f.colourTagged = b[6] & 8;
+    f.colourTagged = b[6] & 8, f.pool = b[6] & 16;
     if (f.storeyDm < 20 || f.storeyDm > 60) throw bad(i, "a storey height out of 2..6 m");
     c.array(f.wall.data(), 3);
     c.array(f.roofColour.data(), 3);
@@ -181,7 +181,7 @@ std::vector<Footprint> readFootprintsFile(const std::string& path) {
     c.array(f.indices.data(), ni);
     for (const FootprintVertex& v : f.vertices)
       if (!finite(v.x) || !finite(v.y) || !finite(v.z) || !finite(v.nx) || !finite(v.ny) ||
-          !finite(v.nz) || !finite(v.along) || std::uint8_t(v.kind) > 2)
+          !finite(v.nz) || !finite(v.along) || std::uint8_t(v.kind) > 3)
         throw bad(i, "a mesh vertex not finite or of no known kind");
     for (std::uint32_t k : f.indices)
       if (k >= nv) throw bad(i, "a triangle index past its vertices");

@@ -17,7 +17,8 @@ namespace macchia::town {
 enum class RoofShape : std::uint8_t { Flat, Hipped, Gabled };
 const char* roofShapeName(RoofShape r);
 
-enum class FaceKind : std::uint8_t { Wall, Roof, Terrace }; // a wall, a pitched roof, a flat top
+// A wall, a pitched roof, a flat top, a pool's water.
+enum class FaceKind : std::uint8_t { Wall, Roof, Terrace, Water };
 
 // 32 bytes, little endian in footprints.bin.
 struct FootprintVertex {
@@ -36,6 +37,7 @@ struct Footprint {
   bool relation = false;    // a multipolygon relation's id, else a way's
   bool part = false;        // building:part
   bool drawn = true;        // false for an outline whose building:parts are drawn instead
+  bool pool = false;        // a pool or pond too small for a lake: a basin, its top water
   std::vector<Ring2> rings; // the outer ring counter-clockwise, then the holes clockwise
   float baseM = 0;          // the lowest drawn ground under it (metres, absolute)
   float bottomM = 0; // the walls' foot: the base, or over it by min_height (a part on columns)

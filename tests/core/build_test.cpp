@@ -182,25 +182,24 @@ TEST(Build, theLightIsTheSunOfTheImagesAcquisition) {
 TEST(Build, untilCoastWritesAPartialBundleThatTheRendererRefusesByName) {
   const fs::path dir = test::freshDir("build_until");
   const fs::path scene = test::writeSampleScene(dir / "scene", false);
-  const auto r = test::runMacchia({"build", scene.string(), "-o", (dir / "out").string(),
-                                   "--until", "coast", "-q", "--no-cache"});
+  const auto r = test::runMacchia({"build", scene.string(), "-o", (dir / "out").string(), "--until",
+                                   "coast", "-q", "--no-cache"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(test::readFile(dir / "out" / "report.json"));
   EXPECT_EQ(j["partial"]["until"], "coast");
-  EXPECT_EQ(j["partial"]["stages"].dump(),
-            R"(["georeference","classify","dem","coast","write"])");
+  EXPECT_EQ(j["partial"]["stages"].dump(), R"(["georeference","classify","dem","coast","write"])");
   for (const char* f : {"dem_local.tif", "classes.png", "sea_mask.tif", "water_mask.tif",
                         "coast.geojson", "coast.png", "hillshade.png"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   for (const char* f : {"terrain.glb", "plants.gpkg", "splat_0.png", "sky_view.tif", "scene.glb"})
     EXPECT_FALSE(fs::exists(dir / "out" / f)) << f;
   EXPECT_FALSE(j.contains("mesh"));
-  const auto render = test::runMacchia({"render", (dir / "out").string(), "-o",
-                                        (dir / "shot.png").string()});
+  const auto render =
+      test::runMacchia({"render", (dir / "out").string(), "-o", (dir / "shot.png").string()});
   EXPECT_EQ(render.exitCode, 2);
   EXPECT_NE(render.err.find("partial bundle (macchia build --until coast)"), std::string::npos)
       << render.err;
-  const auto bad = test::runMacchia({"build", scene.string(), "-o", (dir / "x").string(),
-                                     "--until", "coastline"});
+  const auto bad = test::runMacchia(
+      {"build", scene.string(), "-o", (dir / "x").string(), "--until", "coastline"});
   EXPECT_EQ(bad.exitCode, 2) << bad.err;
 }

@@ -81,9 +81,8 @@ Built build(const fs::path& sceneFile) {
 
 // A DEM-only scene (no image: only the rim decides) on `dem`.
 fs::path demScene(const fs::path& dir, const fs::path& dem, const std::string& demExtra = "") {
-  test::writeFile(dir / "scene.toml",
-                  "[scene]\npreset = \"none\"\n[dem]\npath = \"" + dem.string() + "\"\n" +
-                      demExtra + "\n[mesh]\n");
+  test::writeFile(dir / "scene.toml", "[scene]\npreset = \"none\"\n[dem]\npath = \"" +
+                                          dem.string() + "\"\n" + demExtra + "\n[mesh]\n");
   return dir / "scene.toml";
 }
 

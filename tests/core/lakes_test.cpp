@@ -38,7 +38,8 @@ Built build(const fs::path& scene) {
 
 fs::path demScene(const fs::path& dir, const std::string& demKeys, const std::string& extra = "") {
   fs::create_directories(dir);
-  test::writeFile(dir / "scene.toml", "[scene]\npreset = \"none\"\n[dem]\n" + demKeys + "\n" + extra + "\n[mesh]\n");
+  test::writeFile(dir / "scene.toml",
+                  "[scene]\npreset = \"none\"\n[dem]\n" + demKeys + "\n" + extra + "\n[mesh]\n");
   return dir / "scene.toml";
 }
 

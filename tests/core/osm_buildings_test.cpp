@@ -108,7 +108,28 @@ TEST(OsmBuildings, monacosBuildingsAreInTheBundleWithTheirIdsAndArea) {
   std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&ll, &sea.srs));
   std::size_t expected = 0, found = 0, all = 0;
   double area = 0, foundArea = 0;
+  std::set<std::string> pools; // swimming pools on land in the frame
+  std::set<std::string> ourPools;
+  {
+    std::unique_ptr<GDALDataset> p(
+        GDALDataset::Open((out / "pools.geojson").c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+    ASSERT_TRUE(p);
+    ASSERT_TRUE(p->GetLayer(0)->GetSpatialRef());
+    for (auto& f : *p->GetLayer(0))
+      ourPools.insert(std::string(f->GetFieldAsString("osm_type")) + " " +
+                      std::to_string(f->GetFieldAsInteger64("osm_id")));
+  }
   for (auto& f : *ds->GetLayerByName("multipolygons")) {
+    if (std::string(f->GetFieldAsString("leisure")) == "swimming_pool") {
+      std::unique_ptr<OGRGeometry> g(f->GetGeometryRef()->clone());
+      OGRPoint c;
+      if (g->transform(ct.get()) == OGRERR_NONE && g->Centroid(&c) == OGRERR_NONE &&
+          sea.at(c.getX(), c.getY()) == 0) {
+        const bool way = f->IsFieldSetAndNotNull(f->GetFieldIndex("osm_way_id"));
+        pools.insert(std::string(way ? "way " : "relation ") +
+                     f->GetFieldAsString(way ? "osm_way_id" : "osm_id"));
+      }
+    }
     const int k = f->GetFieldIndex("building");
     if (k < 0 || !f->IsFieldSetAndNotNull(k)) continue;
     ++all;
@@ -139,13 +160,32 @@ TEST(OsmBuildings, monacosBuildingsAreInTheBundleWithTheirIdsAndArea) {
   EXPECT_GT(expected, 20000u);
   EXPECT_GE(double(found), 0.98 * double(expected));
   EXPECT_GE(foundArea, 0.95 * area);
+  std::size_t poolsFound = 0;
+  for (const std::string& id : pools)
+    poolsFound += ourPools.count(id);
+  std::printf("swimming pools on land in the frame %zu (pools.geojson: %zu), in it %zu\n",
+              pools.size(), ourPools.size(), poolsFound);
+  EXPECT_GT(pools.size(), 300u);
+  EXPECT_GE(double(poolsFound), 0.95 * double(pools.size()));
   // Each drawn one has its mesh, standing on the ground: its walls from under
   // the lowest ground to over the highest.
   const auto fp = town::readFootprintsFile((out / "footprints.bin").string());
   const auto j = nlohmann::json::parse(test::readFile(out / "report.json"));
   std::size_t drawn = 0;
+  std::size_t poolMeshes = 0;
   for (const auto& f : fp) {
     if (!f.drawn) continue;
+    if (f.pool) {
+      // Flat water at its level, over the ground round it.
+      std::size_t water = 0;
+      for (const auto& v : f.vertices)
+        if (v.kind == town::FaceKind::Water) {
+          ++water;
+          EXPECT_NEAR(v.z, f.topM, 1e-4) << f.osmId;
+        }
+      poolMeshes += water > 0;
+      continue;
+    }
     ++drawn;
     ASSERT_FALSE(f.indices.empty()) << f.osmId;
     float lo = 1e30f, hi = -1e30f;
@@ -155,7 +195,8 @@ TEST(OsmBuildings, monacosBuildingsAreInTheBundleWithTheirIdsAndArea) {
     EXPECT_NEAR(hi, f.topM, 1e-3) << f.osmId;
   }
   EXPECT_EQ(j["buildings"]["osm"]["count"], drawn);
-  EXPECT_EQ(j["export"]["osm_buildings"], drawn);
+  EXPECT_EQ(j["water"]["pools"]["count"], poolMeshes);
+  EXPECT_EQ(j["export"]["osm_buildings"], drawn); // pools in the same mesh, not counted
   EXPECT_EQ(test::validateGltf(out / "scene.glb")["errors"], 0);
   // The generated town only where OSM has no building: none within a district of one.
   EXPECT_LT(j["buildings"]["generated"]["count"].get<double>(), 0.01 * double(drawn));

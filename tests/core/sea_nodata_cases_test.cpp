@@ -24,9 +24,8 @@ struct Built {
 
 Built build(const fs::path& dem, const fs::path& dir, const std::string& demExtra = "") {
   fs::create_directories(dir);
-  test::writeFile(dir / "scene.toml",
-                  "[scene]\npreset = \"none\"\n[dem]\npath = \"" + dem.string() + "\"\n" +
-                      demExtra + "\n[mesh]\n");
+  test::writeFile(dir / "scene.toml", "[scene]\npreset = \"none\"\n[dem]\npath = \"" +
+                                          dem.string() + "\"\n" + demExtra + "\n[mesh]\n");
   const Scene scene = loadScene(dir / "scene.toml");
   Built b;
   b.geo = Georeferencer(scene.georeference).run();
