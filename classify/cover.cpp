@@ -7,10 +7,10 @@ struct Info {
   std::string_view name;
   std::array<std::uint8_t, 3> colour;
 };
-constexpr Info kCovers[kCoverCount] = {{"water", {30, 80, 160}},  {"sand", {230, 210, 150}},
-                                       {"bare", {190, 140, 100}}, {"rock", {170, 170, 160}},
-                                       {"grass", {190, 200, 90}}, {"shrub", {90, 130, 50}},
-                                       {"trees", {30, 90, 40}},   {"built", {200, 60, 60}}};
+constexpr Info kCovers[kCoverCount] = {
+    {"water", {30, 80, 160}},  {"sand", {230, 210, 150}}, {"bare", {190, 140, 100}},
+    {"rock", {170, 170, 160}}, {"grass", {190, 200, 90}}, {"shrub", {90, 130, 50}},
+    {"trees", {30, 90, 40}},   {"built", {200, 60, 60}},  {"crops", {200, 170, 60}}};
 } // namespace
 
 std::string_view coverName(Cover c) {

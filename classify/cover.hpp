@@ -10,8 +10,9 @@ namespace macchia::classify {
 
 // The fixed list of cover types a class maps to; later stages refer to these
 // (a texture "on shrub", a species "on trees or shrub").
-enum class Cover : std::uint8_t { Water, Sand, Bare, Rock, Grass, Shrub, Trees, Built };
-inline constexpr int kCoverCount = 8;
+// Crops: fields, orchards, olive groves and vineyards (their plants in rows).
+enum class Cover : std::uint8_t { Water, Sand, Bare, Rock, Grass, Shrub, Trees, Built, Crops };
+inline constexpr int kCoverCount = 9;
 
 std::string_view coverName(Cover c);
 std::optional<Cover> coverFromName(std::string_view name);

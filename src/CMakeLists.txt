@@ -67,6 +67,7 @@ add_library(macchia_core STATIC
   scatter/weight_grid.cpp
   scatter/plot.cpp
   scatter/cover_files.cpp
+  scatter/crop_rows.cpp
   models/plant_models.cpp
   models/plant_textures.cpp
   models/species_params.cpp

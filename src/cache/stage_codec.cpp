@@ -340,6 +340,8 @@ std::vector<char> encode(const Scattering& s) {
   w.vec(s.expectedPerSpecies);
   w.vec(s.placedPerSpecies);
   w.pod(s.osmTrees);
+  w.vec(s.crops.perClass);
+  w.pod(s.crops.cleared);
   w.pod(s.gridSeconds);
   w.pod(s.collisionSeconds);
   w.pod(s.survivalSeconds);
@@ -362,6 +364,8 @@ Scattering decodeScattering(const std::vector<char>& bytes) {
   s.expectedPerSpecies = r.vec<std::size_t>();
   s.placedPerSpecies = r.vec<std::size_t>();
   s.osmTrees = r.pod<OsmTreeStats>();
+  s.crops.perClass = r.vec<scatter::CropRowStats>();
+  s.crops.cleared = r.pod<std::uint64_t>();
   s.gridSeconds = r.pod<double>();
   s.collisionSeconds = r.pod<double>();
   s.survivalSeconds = r.pod<double>();

@@ -436,6 +436,18 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (scattered && meshed) {
     report["plants"] = plantsReport(scene, *scattered);
     report["scatter"] = scatterReport(scene, *scattered);
+    if (!scene.scatter.crops.empty()) {
+      nlohmann::ordered_json crops = nlohmann::ordered_json::object();
+      for (std::size_t k = 0; k < scattered->crops.perClass.size(); ++k) {
+        const auto& c = scattered->crops.perClass[k];
+        const CropRowSpec& spec = scene.scatter.crops[k];
+        crops[spec.className] = {
+            {"species", spec.speciesName}, {"row_m", spec.rowM}, {"spacing_m", spec.spacingM},
+            {"fields", c.fields},          {"rows", c.rows},     {"plants", c.plants}};
+      }
+      report["scatter"]["crops"] = {{"classes", crops},
+                                    {"scattered_plants_cleared", scattered->crops.cleared}};
+    }
     if (geo.osm) {
       const OsmTreeStats& t = scattered->osmTrees;
       report["scatter"]["osm_trees"] = {{"tagged", t.tagged},

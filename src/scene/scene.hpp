@@ -143,8 +143,8 @@ struct LandcoverSettings {
 struct OsmClassSettings {
   std::vector<std::pair<std::string, int>> classOfTag;
   bool overrideImage = false; // [osm] override: tagged areas win over the image's classes
-  bool buildings = true;       // [osm] buildings: the extract's buildings stand in the scene
-  bool roads = true;           // [osm] roads: its highway lines are drawn as streets and paths
+  bool buildings = true;      // [osm] buildings: the extract's buildings stand in the scene
+  bool roads = true;          // [osm] roads: its highway lines are drawn as streets and paths
 };
 
 struct ClassifySettings {
@@ -213,6 +213,15 @@ struct SpeciesSpec {
   weights::WeightSpec weights;
 };
 
+// [[crops]]: a crops class's plants in rows along each field's long axis
+// (scatter/crop_rows.hpp).
+struct CropRowSpec {
+  std::string className, speciesName;
+  int classIndex = -1, species = -1; // into the scene's classes and species
+  double rowM = 7.0;                 // between rows
+  double spacingM = 6.0;             // along a row
+};
+
 // [scatter], [[species]].
 struct ScatterSettings {
   std::uint64_t seed = 1;           // copy of scene.seed
@@ -231,6 +240,7 @@ struct ScatterSettings {
   double gardenShare = 0.1;
   std::size_t maxPlants = 20'000'000;
   std::vector<SpeciesSpec> species;
+  std::vector<CropRowSpec> crops;
 };
 using ScatterOptions = ScatterSettings;
 

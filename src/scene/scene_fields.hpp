@@ -414,6 +414,13 @@ template <class V> void fields(V& v, SpeciesSpec& s) {
   v.object("", s.weights);
 }
 
+template <class V> void fields(V& v, CropRowSpec& c) {
+  v.leaf("class", c.className);
+  v.leaf("species", c.speciesName);
+  v.leaf("row_m", c.rowM);
+  v.leaf("spacing_m", c.spacingM);
+}
+
 template <class V> void fields(V& v, ScatterOptions& s) {
   v.copy("scene.seed", s.seed);
   v.copy("texturing.cell_m", s.splatCellM);
@@ -428,6 +435,7 @@ template <class V> void fields(V& v, ScatterOptions& s) {
   v.leaf("scatter.garden_share", s.gardenShare);
   v.leaf("scatter.max_plants", s.maxPlants);
   v.list("species", s.species, [](const SpeciesSpec& p) { return p.def.name; });
+  v.list("crops", s.crops, [](const CropRowSpec& c) { return c.className; });
 }
 
 // ---- Mesh ---------------------------------------------------------------------------

@@ -645,6 +645,29 @@ void readScatter(TomlTable& top, Scene& s) {
   if (grassCount > 16)
     top.fail("species", "at most 16 grass species (grass.bin holds 4 bits of species); got " +
                             std::to_string(grassCount));
+  for (TomlTable& t : top.tables("crops")) {
+    CropRowSpec c;
+    c.className = t.string("class");
+    c.classIndex = classNamed(s.classify.classes.classes, c.className);
+    if (c.classIndex < 0) t.fail("class", "no class is named \"" + c.className + "\"");
+    if (s.classify.classes.classes[std::size_t(c.classIndex)].cover != classify::Cover::Crops)
+      t.fail("class", "class \"" + c.className + "\" is not of cover \"crops\"");
+    c.speciesName = t.string("species");
+    for (std::size_t k = 0; k < sc.species.size(); ++k)
+      if (sc.species[k].def.name == c.speciesName) c.species = int(k);
+    if (c.species < 0) t.fail("species", "no species is named \"" + c.speciesName + "\"");
+    if (!sc.species[std::size_t(c.species)].def.highCover())
+      t.fail("species", "rows are of shrubs or trees, not grass");
+    c.rowM = t.number("row_m", c.rowM);
+    t.requireRange("row_m", c.rowM, 0.5, 100.0);
+    c.spacingM = t.number("spacing_m", c.spacingM);
+    t.requireRange("spacing_m", c.spacingM, 0.3, 100.0);
+    for (const CropRowSpec& o : sc.crops)
+      if (o.classIndex == c.classIndex)
+        t.fail("class", "class \"" + c.className + "\" has rows twice");
+    t.finish();
+    sc.crops.push_back(std::move(c));
+  }
   // Regions of one scatter pass must not reach each other (collision_scatter.hpp).
   if (sc.regionM < 8.0 * maxRadius)
     top.fail("scatter", "scatter.region_m (" + std::to_string(sc.regionM) +
@@ -836,13 +859,16 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   else if (const std::string m = defaultMethod(s); m != "hsv")
     s.classify.method = m == "landcover" ? ClassifyMethod::Landcover : ClassifyMethod::Osm;
   // A trained classifier learns the classes from labels: no HSV boxes needed.
+  // Crops have no colour of their own in an image (a grove is its trees and
+  // soil): their classes come from land-cover maps and OpenStreetMap.
   for (std::size_t i = 0; i < s.classify.classes.classes.size(); ++i)
     if (s.classify.method == ClassifyMethod::Hsv && s.classify.classes.classes[i].boxes.empty() &&
-        int(i) != s.classify.classes.fallback)
+        int(i) != s.classify.classes.fallback &&
+        s.classify.classes.classes[i].cover != classify::Cover::Crops)
       throw InputError(file.string() + " classes[" + std::to_string(i) + "] (" +
                        s.classify.classes.classes[i].name +
                        "): no hue/sat/val and no ranges, so it can never match; only the "
-                       "classify.fallback class may have none");
+                       "classify.fallback class and crops classes may have none");
   if (s.georeference.image && s.classify.classes.classes.empty())
     throw InputError(file.string() +
                      ": the scene has an [image] but no [[classes]]: give HSV class "

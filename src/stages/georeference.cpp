@@ -77,6 +77,9 @@ namespace {
 // An area's land-use tag: its natural, landuse, leisure or water value, else
 // "building" for a building; "" for none of these.
 std::string landuseTag(const geo::OsmTags& t) {
+  // An orchard of olive trees is an olive grove (the tag the table names).
+  if (const std::string* l = t.get("landuse"); l && *l == "orchard")
+    if (const std::string* k = t.get("trees"); k && *k == "olive_trees") return "trees=olive_trees";
   for (const char* key : {"natural", "landuse", "leisure", "water"})
     if (const std::string* v = t.get(key)) return std::string(key) + "=" + *v;
   if (t.get("building") || t.get("building:part")) return "building";

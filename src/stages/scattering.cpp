@@ -204,6 +204,18 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   const std::uint64_t seed = geo::mix64(options.seed ^ 0x53434154544552ull); // "SCATTER"
 
   Scattering out;
+  // Crop land's high cover: rows along each field (scatter/crop_rows.hpp).
+  const auto plantCrops = [&](std::vector<scatter::Plant>& plants) {
+    if (!classes || sc.crops.empty()) return;
+    std::vector<bool> isCrops;
+    for (const auto& k : classes->classes.classes)
+      isCrops.push_back(k.cover == classify::Cover::Crops);
+    std::vector<scatter::CropRows> rows;
+    for (const CropRowSpec& c : sc.crops)
+      rows.push_back({c.classIndex, c.species, c.rowM, c.spacingM});
+    out.crops = scatter::placeCropRows(plants, classes->classMap, isCrops, rows, defs,
+                                       geo::mix64(seed + 5));
+  };
   auto t = std::chrono::steady_clock::now();
   out.grass = scatter::scatterGrass(field, grass, regions, {sc.grassCellM, sc.grassDensity}, seed);
   out.gridSeconds = since(t);
@@ -245,6 +257,7 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     out.plants = scatter::simulateSurvival(field, defs, std::move(start), regions, capacity,
                                            {sc.survivalIterations}, geo::mix64(seed + 2),
                                            &out.survivalStats);
+    plantCrops(out.plants);
     if (geo.osm && !geo.osm->trees.empty())
       placeOsmTrees(out.plants, geo.osm->trees, defs, coast, field.extent, seed, out.osmTrees);
     // Region order, as the collision scatter gives it: the files keep
@@ -260,6 +273,8 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   out.collisionSeconds = since(t);
   if (!sc.survival) {
     out.plants = out.collisionOnly;
+    plantCrops(out.plants);
+    out.plants = byRegion(std::move(out.plants), regions);
     if (geo.osm && !geo.osm->trees.empty()) {
       placeOsmTrees(out.plants, geo.osm->trees, defs, coast, field.extent, seed, out.osmTrees);
       out.plants = byRegion(std::move(out.plants), regions);

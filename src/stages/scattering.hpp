@@ -2,6 +2,7 @@
 // Stage 5: terrain cover (PIPELINE.md §6).
 #include "classify/coast.hpp"
 #include "scatter/collision_scatter.hpp"
+#include "scatter/crop_rows.hpp"
 #include "scatter/plants.hpp"
 #include "scatter/survival.hpp"
 #include "scene/scene.hpp"
@@ -36,6 +37,7 @@ struct Scattering {
   // took their ground: report buildings.plants_removed).
   std::vector<std::size_t> placedPerSpecies;
   OsmTreeStats osmTrees;
+  scatter::CropRowsResult crops; // [[crops]]: rows on crop land
   double gridSeconds = 0, collisionSeconds = 0, survivalSeconds = 0;
 };
 
