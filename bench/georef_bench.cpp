@@ -6,8 +6,11 @@
 #include "scene/scene.hpp"
 #include "stages/dem_nodata.hpp"
 #include "stages/georeference.hpp"
+#include "stages/osm_buildings.hpp"
+#include "stages/osm_roads.hpp"
 
 #include <benchmark/benchmark.h>
+#include <cmath>
 #include <filesystem>
 #include <gdal_utils.h>
 
@@ -148,3 +151,72 @@ void osmGeoreferenceMonaco(benchmark::State& state) {
   state.counters["class_cells"] = double(cells);
 }
 BENCHMARK(osmGeoreferenceMonaco)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Placing Monaco's OSM (issue 37), stage by stage after the georeference
+// above: its 23,328 building polygons and 423 pools to footprints (tags,
+// heights, roofs, colours, parts), standing them on the ground and meshing
+// them (CGAL: triangulations, straight skeletons); its 2,903 highways to roads
+// (clipped, widths, surfaces) and their ribbon meshes.
+namespace {
+const macchia::Georeferenced& monaco() {
+  static const macchia::Georeferenced g = [] {
+    macchia::GeoreferenceOptions o;
+    const std::filesystem::path dir = std::string(MACCHIA_SAMPLES) + "/monaco_osm";
+    macchia::RasterInput dem;
+    dem.paths = {dir / "dem_srtm3_monaco.tif"};
+    dem.pathsAsWritten = {"dem_srtm3_monaco.tif"};
+    dem.bands = {1};
+    dem.options.what = "bench dem";
+    o.dem = dem;
+    o.osm = macchia::OsmInput{dir / "monaco.osm.pbf", "monaco.osm.pbf"};
+    macchia::Georeferencer r(o);
+    macchia::Georeferenced out = r.run();
+    for (float& v : out.elevationM.values())
+      if (!std::isfinite(v)) v = 0; // the sample's few voids: the benchmark needs no fill
+    return out;
+  }();
+  return g;
+}
+} // namespace
+
+void osmBuildingsMonaco(benchmark::State& state) {
+  const macchia::Georeferenced& g = monaco();
+  std::size_t n = 0;
+  for (auto _ : state) {
+    macchia::OsmBuildings b = macchia::osmBuildings(*g.osm, {}, g.elevationM.spec().cellM);
+    n = b.footprints.size();
+    benchmark::DoNotOptimize(b.footprints.data());
+  }
+  state.counters["footprints"] = double(n);
+}
+BENCHMARK(osmBuildingsMonaco)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void osmBuildingsStandAndMeshMonaco(benchmark::State& state) {
+  const macchia::Georeferenced& g = monaco();
+  const macchia::geo::DemSurface ground(g.elevationM, 0.5);
+  const macchia::OsmBuildings laid = macchia::osmBuildings(*g.osm, {}, g.elevationM.spec().cellM);
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    macchia::OsmBuildings b = laid;
+    macchia::standFootprintsOnGround(b, ground);
+    triangles = 0;
+    for (const auto& f : b.footprints)
+      triangles += f.indices.size() / 3;
+  }
+  state.counters["triangles"] = double(triangles);
+}
+BENCHMARK(osmBuildingsStandAndMeshMonaco)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void osmRoadsMonaco(benchmark::State& state) {
+  const macchia::Georeferenced& g = monaco();
+  const macchia::geo::DemSurface ground(g.elevationM, 0.5);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    macchia::OsmRoads r = macchia::osmRoads(*g.osm, g.elevationM.spec());
+    macchia::meshRoads(r, ground);
+    n = r.roads.size();
+    benchmark::DoNotOptimize(r.roads.data());
+  }
+  state.counters["roads"] = double(n);
+}
+BENCHMARK(osmRoadsMonaco)->Unit(benchmark::kMillisecond)->MinTime(2.0);

@@ -90,12 +90,11 @@ add_library(macchia_mesh STATIC
   mesh/gltf_writer.cpp
   mesh/glb_builder.cpp
   mesh/meshopt_glb.cpp
-  town/footprint_mesh.cpp
 )
 target_include_directories(macchia_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(macchia_mesh
   PUBLIC macchia::geo
-  PRIVATE macchia::core nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb meshoptimizer::meshoptimizer)
+  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb meshoptimizer::meshoptimizer)
 macchia_target_settings(macchia_mesh)
 add_library(macchia::mesh ALIAS macchia_mesh)
 
@@ -135,6 +134,7 @@ add_library(macchia_pipeline STATIC
   pipeline/canopy_check.cpp
   stages/town.cpp
   stages/osm_buildings.cpp
+  stages/footprint_mesh.cpp
   stages/osm_roads.cpp
   stages/osm_values.cpp
   pipeline/test_island.cpp

@@ -430,7 +430,8 @@ Box writeCoverContent(const std::string& path, const CoverBlock& block, const Mo
     const int mesh =
         exporting::addFootprintMesh(d, "osm_buildings", block.footprints, placeLocal, turnLocal);
     if (mesh >= 0) {
-      counts.buildings += block.footprints.size();
+      for (const town::Footprint* fp : block.footprints)
+        counts.buildings += !fp->pool;
       d.nodes.push_back({{"name", "osm_buildings"}, {"mesh", mesh}});
       children.push_back(int(d.nodes.size() - 1));
     }

@@ -416,7 +416,7 @@ nlohmann::ordered_json scatterReport(const Scene& scene, const Scattering& s) {
   nlohmann::ordered_json density = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < scene.scatter.species.size(); ++i) {
     const auto& d = scene.scatter.species[i].def;
-    if (!d.highCover()) continue;
+    if (!d.highCover() || scene.scatter.species[i].planted) continue; // scatter.crops has those
     const std::size_t want = i < s.expectedPerSpecies.size() ? s.expectedPerSpecies[i] : 0;
     density[d.name] = {{"density_per_ha", d.densityPerHa},
                        {"expected", want},

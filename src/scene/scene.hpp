@@ -211,6 +211,9 @@ struct SpeciesSpec {
   std::string
       model; // high cover: pine, oak, olive, arbutus, shrub, rock (default from name and kind)
   weights::WeightSpec weights;
+  // planted = true: only planted in rows by [[crops]], never scattered (no
+  // density_per_ha or weights needed).
+  bool planted = false;
 };
 
 // [[crops]]: a crops class's plants in rows along each field's long axis

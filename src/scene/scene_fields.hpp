@@ -399,6 +399,7 @@ template <class V> void fields(V& v, SpeciesSpec& s) {
   v.leaf("name", d.name);
   v.leaf("kind", d.kind);
   v.leaf("model", s.model);
+  v.leaf("planted", s.planted);
   v.leaf("height_m.0", d.heightMinM);
   v.leaf("height_m.1", d.heightMaxM);
   v.leaf("colour", d.colour);

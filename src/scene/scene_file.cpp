@@ -599,6 +599,9 @@ void readScatter(TomlTable& top, Scene& s) {
                             *m + "\"");
       sp.model = *m;
     }
+    sp.planted = t.boolean("planted", false);
+    if (sp.planted && !d.highCover())
+      t.fail("planted", "only shrubs and trees are planted in rows; grass is scattered");
     if (d.highCover()) {
       d.radiusM = t.number("radius_m");
       if (!(d.radiusM > 0 && d.radiusM <= 1000))
@@ -613,7 +616,7 @@ void readScatter(TomlTable& top, Scene& s) {
                                    "max <= 100 m and max >= radius_m (" +
                                        std::to_string(d.radiusM) + " m)");
       }
-      d.densityPerHa = t.number("density_per_ha");
+      d.densityPerHa = t.number("density_per_ha", sp.planted ? 1.0 : 0.0);
       if (!(d.densityPerHa > 0 && d.densityPerHa <= 1e6))
         t.fail("density_per_ha", "expected a density in (0, 1000000] plants per hectare");
       d.seedRadiusM = t.number("seed_radius_m", 4.0 * d.radiusM);
@@ -649,23 +652,29 @@ void readScatter(TomlTable& top, Scene& s) {
     CropRowSpec c;
     c.className = t.string("class");
     c.classIndex = classNamed(s.classify.classes.classes, c.className);
+    c.speciesName = t.string("species");
+    // The preset's rows for a class or species the scene's own lists lack: none.
+    const bool preset = scene::isPresetSource(t.sourceOf("class"));
+    const bool hasSpecies =
+        std::any_of(sc.species.begin(), sc.species.end(),
+                    [&](const SpeciesSpec& p) { return p.def.name == c.speciesName; });
+    c.rowM = t.number("row_m", c.rowM);
+    t.requireRange("row_m", c.rowM, 0.5, 100.0);
+    c.spacingM = t.number("spacing_m", c.spacingM);
+    t.requireRange("spacing_m", c.spacingM, 0.3, 100.0);
+    t.finish();
+    if (preset && (c.classIndex < 0 || !hasSpecies)) continue;
     if (c.classIndex < 0) t.fail("class", "no class is named \"" + c.className + "\"");
     if (s.classify.classes.classes[std::size_t(c.classIndex)].cover != classify::Cover::Crops)
       t.fail("class", "class \"" + c.className + "\" is not of cover \"crops\"");
-    c.speciesName = t.string("species");
     for (std::size_t k = 0; k < sc.species.size(); ++k)
       if (sc.species[k].def.name == c.speciesName) c.species = int(k);
     if (c.species < 0) t.fail("species", "no species is named \"" + c.speciesName + "\"");
     if (!sc.species[std::size_t(c.species)].def.highCover())
       t.fail("species", "rows are of shrubs or trees, not grass");
-    c.rowM = t.number("row_m", c.rowM);
-    t.requireRange("row_m", c.rowM, 0.5, 100.0);
-    c.spacingM = t.number("spacing_m", c.spacingM);
-    t.requireRange("spacing_m", c.spacingM, 0.3, 100.0);
     for (const CropRowSpec& o : sc.crops)
       if (o.classIndex == c.classIndex)
         t.fail("class", "class \"" + c.className + "\" has rows twice");
-    t.finish();
     sc.crops.push_back(std::move(c));
   }
   // Regions of one scatter pass must not reach each other (collision_scatter.hpp).

@@ -284,7 +284,11 @@ std::vector<std::string> classificationWarnings(const ClassifySettings& settings
                     name.c_str(), 100.0 * c.fractions[k]);
       out.emplace_back(b);
     }
-    if (count[k] == 0) {
+    // A crops class with no colour rule cannot come from the image's colours
+    // (it comes from maps): its absence from an HSV class map is no news.
+    const bool mapOnly = classes[k].cover == classify::Cover::Crops && classes[k].boxes.empty() &&
+                         settings.method == ClassifyMethod::Hsv;
+    if (count[k] == 0 && !mapOnly) {
       std::snprintf(b, sizeof b, "classify: class \"%s\" takes no pixel of the image%s",
                     name.c_str(),
                     settings.method == ClassifyMethod::Trained && k < c.trainingPerClass.size() &&

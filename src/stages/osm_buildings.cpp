@@ -1,8 +1,8 @@
 #include "stages/osm_buildings.hpp"
 
 #include "scatter/random.hpp"
+#include "stages/footprint_mesh.hpp"
 #include "stages/osm_values.hpp"
-#include "town/footprint_mesh.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -54,7 +54,7 @@ struct OsmBuildings {
 OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& town, double demCellM);
 
 // Sets each footprint's base, bottom, eaves and top over `ground` and meshes
-// it (town/footprint_mesh.hpp). Tagged heights count from the lowest ground
+// it (stages/footprint_mesh.hpp). Tagged heights count from the lowest ground
 // under the footprint, drawn ones from the highest (as the generated town's).
 void standFootprintsOnGround(OsmBuildings& b, const geo::TerrainSurface& ground);
 

@@ -197,6 +197,7 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   std::vector<int> grass, high;
   for (std::size_t i = 0; i < options.species.size(); ++i) {
     defs.push_back(options.species[i].def);
+    if (options.species[i].planted) continue; // [[crops]] plants it, in rows
     (defs.back().highCover() ? high : grass).push_back(int(i));
   }
   const auto& sc = options;

@@ -60,6 +60,8 @@ TEST(SampleClassification, everyDefaultCoverIsFoundAndFractionsSumToOne) {
   for (std::size_t k = 0; k < s.classes->classes.classes.size(); ++k) {
     const std::string& name = s.classes->classes.classes[k].name;
     if (name == "green_grass" || name == "beach_sand") continue; // thin here, but present
+    // Crops come from maps (OSM, CORINE), never from the image's colours.
+    if (s.classes->classes.classes[k].cover == classify::Cover::Crops) continue;
     EXPECT_GT(s.classes->fractions[k], 0.02) << name;
   }
   EXPECT_GT(s.classes->haze.haze[2], s.classes->haze.haze[0]); // blue shift removed more in blue

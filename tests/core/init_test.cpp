@@ -282,10 +282,11 @@ TEST(Init, aLandcoverMapIsTakenWithItsCodes) {
   EXPECT_EQ(j["classify"]["method"], "landcover");
   // Crete's largest covers, as shares of the map's valid pixels (sea
   // included) by its histogram: maquis (243, 322-324) 300,195 of 2,684,729;
-  // dry grass (211, 221, 222, 223 olive groves, 242, 321, 333) 464,904. The
-  // map read at 1 km by the most frequent class keeps them to 2 points.
+  // olive groves (223) 213,784; dry grass (321, 333) 180,449. The map read at
+  // 1 km by the most frequent class keeps them to 2 points.
   EXPECT_NEAR(j["classes"]["maquis"].get<double>(), 300195.0 / 2684729.0, 0.02);
-  EXPECT_NEAR(j["classes"]["dry_grass"].get<double>(), 464904.0 / 2684729.0, 0.02);
+  EXPECT_NEAR(j["classes"]["olive_grove"].get<double>(), 213784.0 / 2684729.0, 0.02);
+  EXPECT_NEAR(j["classes"]["dry_grass"].get<double>(), 180449.0 / 2684729.0, 0.02);
 }
 
 // The sample's other real rasters: the DEM in WGS 84 and in UTM 36N, the

@@ -83,9 +83,10 @@ TEST(Landcover, theCreteCorineRasterHasItsHistogramAndMapsToCovers) {
   EXPECT_EQ(cover[classify::Cover::Shrub], 65950 + 1295 + 201107 + 31843);
   // Forest: 244, 311, 312, 313.
   EXPECT_EQ(cover[classify::Cover::Trees], 123 + 7096 + 21883 + 1012);
-  // Grass, olive groves (223) and natural grassland (321) among it.
-  EXPECT_EQ(cover[classify::Cover::Grass],
-            2112 + 3227 + 5613 + 18029 + 5003 + 213784 + 5947 + 44412 + 146264 + 34185);
+  // Grass: sport grounds (142), pastures (231), natural grassland (321), sparse vegetation (333).
+  EXPECT_EQ(cover[classify::Cover::Grass], 2112 + 5947 + 146264 + 34185);
+  // Crops: arable (211, 212), vineyards (221), orchards (222), olive groves (223), mixed (242).
+  EXPECT_EQ(cover[classify::Cover::Crops], 3227 + 5613 + 18029 + 5003 + 213784 + 44412);
   EXPECT_EQ(cover[classify::Cover::Built], 910 + 10232 + 1939 + 655 + 204 + 1323 + 341);
   EXPECT_EQ(cover[classify::Cover::Sand], 437);
   EXPECT_EQ(cover[classify::Cover::Bare], 584 + 87 + 412 + 6427);

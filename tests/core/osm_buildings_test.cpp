@@ -4,9 +4,11 @@
 // their OSM id and their footprint area. On a fixture, the tags Monaco lacks:
 // heights in metres and feet, levels, roof shapes and colours, a courtyard,
 // building:parts, a tower past 300 m, a height that is no number.
+#include "geo/error.hpp"
 #include "support/gltf_check.hpp"
 #include "support/test_support.hpp"
 #include "town/footprints.hpp"
+#include "town/roads.hpp"
 
 #include <cmath>
 #include <gdal_priv.h>
@@ -301,4 +303,62 @@ TEST(OsmBuildings, aFixturesTagsGiveHeightsRoofsColoursCourtyardsAndParts) {
   for (const auto& v : h.vertices)
     apex += std::abs(v.z - h.topM) < 1e-3;
   EXPECT_GT(apex, 0u); // the square's hip roof meets in a point at the top
+}
+
+// footprints.bin and roads.bin read back as written, and a damaged file —
+// cut anywhere, a byte changed anywhere — is an InputError naming it, never a
+// crash or a read past its end.
+TEST(OsmBuildings, footprintsAndRoadsFilesRoundTripAndDamageIsAClearError) {
+  const fs::path out = test::monacoBundle();
+  const fs::path dir = test::freshDir("osm_files_damage");
+  // Small files cut from Monaco's: its first 60 footprints and roads.
+  {
+    auto f = town::readFootprintsFile((out / "footprints.bin").string());
+    EXPECT_GT(f.size(), 2000u);
+    f.resize(60);
+    town::writeFootprintsFile((dir / "small_footprints.bin").string(), f);
+    auto r = town::readRoadsFile((out / "roads.bin").string());
+    EXPECT_GT(r.size(), 2000u);
+    r.resize(60);
+    town::writeRoadsFile((dir / "small_roads.bin").string(), r);
+  }
+  for (const char* name : {"footprints.bin", "roads.bin"}) {
+    const fs::path small = dir / (std::string("small_") + name);
+    const std::string bytes = test::readFile(small);
+    ASSERT_GT(bytes.size(), 1000u);
+    auto read = [&](const fs::path& p) {
+      return std::string(name) == "footprints.bin" ? town::readFootprintsFile(p.string()).size()
+                                                   : town::readRoadsFile(p.string()).size();
+    };
+    EXPECT_EQ(read(small), 60u) << name;
+    // Written again from what was read: the same bytes.
+    if (std::string(name) == "footprints.bin") {
+      town::writeFootprintsFile((dir / name).string(), town::readFootprintsFile(small.string()));
+    } else {
+      town::writeRoadsFile((dir / name).string(), town::readRoadsFile(small.string()));
+    }
+    EXPECT_EQ(test::readFile(dir / name), bytes) << name;
+    auto errorOf = [&](const std::string& damaged) {
+      test::writeFile(dir / "damaged.bin", damaged);
+      try {
+        read(dir / "damaged.bin");
+        return std::string();
+      } catch (const InputError& e) {
+        return std::string(e.what());
+      }
+    };
+    EXPECT_NE(errorOf(bytes.substr(0, 10)).find("truncated"), std::string::npos) << name;
+    EXPECT_NE(errorOf("XX" + bytes.substr(2)).find("wrong magic"), std::string::npos) << name;
+    EXPECT_NE(errorOf(bytes + "x").find("after its last"), std::string::npos) << name;
+    // Cut at 200 places, and 200 bytes set to 0xff: an error or a file that reads.
+    for (int k = 1; k <= 200; ++k) {
+      const std::size_t at = bytes.size() * std::size_t(k) / 201;
+      const std::string cut = errorOf(bytes.substr(0, at));
+      EXPECT_NE(cut.find("damaged.bin"), std::string::npos) << name << " cut at " << at;
+      std::string flipped = bytes;
+      flipped[at] = char(0xff);
+      const std::string e = errorOf(flipped);
+      if (!e.empty()) EXPECT_NE(e.find("damaged.bin"), std::string::npos) << e;
+    }
+  }
 }

@@ -89,8 +89,9 @@ TEST(Preset, aListReplacesThePresetsWholeAndATablesKeysOverrideOneByOne) {
   EXPECT_EQ(s.scatter.species[0].def.name, "Only one");
   EXPECT_DOUBLE_EQ(s.sea.coastHeightM, 7.0);
   EXPECT_DOUBLE_EQ(s.sea.coastBlendM, 2.0);
-  EXPECT_EQ(s.texturing.textures.size(), 8u); // the preset's
-  EXPECT_EQ(s.classify.classes.classes.size(), 10u);
+  EXPECT_EQ(s.texturing.textures.size(), 9u); // the preset's
+  EXPECT_EQ(s.classify.classes.classes.size(), 14u);
+  EXPECT_EQ(s.scatter.crops.size(), 0u); // the preset's rows name species this scene lacks
   test::writeFile(dir / "n.toml", "[scene]\npreset = \"none\"\n" + dem);
   const Scene n = loadScene(dir / "n.toml");
   EXPECT_TRUE(n.scatter.species.empty());
@@ -102,7 +103,8 @@ TEST(Preset, aListReplacesThePresetsWholeAndATablesKeysOverrideOneByOne) {
                   dem + "[[classes]]\nname = \"scrub\"\ncover = \"shrub\"\nhue = [60, 120]\n"
                         "[[classes]]\nname = \"other\"\ncover = \"bare\"\n");
   const Scene c = loadScene(dir / "c.toml");
-  EXPECT_EQ(c.texturing.textures.size(), 8u);
+  EXPECT_EQ(c.texturing.textures.size(), 9u);
+  EXPECT_TRUE(c.scatter.crops.empty()); // nor its crops classes
   // An unknown preset is named with the ones there are.
   test::writeFile(dir / "u.toml", "[scene]\npreset = \"alpine\"\n" + dem);
   try {

@@ -57,7 +57,7 @@ TEST(SampleTexturing, splatChannelsSumTo255OnEveryTexel) {
   const fs::path out = test::sampleBundle();
   const auto j = report(out);
   const int maps = j["splat"]["maps"];
-  ASSERT_EQ(maps, 2); // 8 textures
+  ASSERT_EQ(maps, 3); // 9 textures
   std::vector<io::Image8> imgs;
   for (int m = 0; m < maps; ++m)
     imgs.push_back(io::readImage8((out / ("splat_" + std::to_string(m) + ".png")).string()));

@@ -1,4 +1,4 @@
-#include "town/footprint_mesh.hpp"
+#include "stages/footprint_mesh.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
