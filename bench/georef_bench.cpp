@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <gdal_utils.h>
+#include <ogr_spatialref.h>
 
 namespace {
 
@@ -95,6 +96,55 @@ void georeferenceHugeVrt(benchmark::State& state) {
   state.counters["source_pixels"] = 150000.0 * 150000.0;
 }
 BENCHMARK(georeferenceHugeVrt)->Unit(benchmark::kMillisecond);
+
+// Issue 39: a single 150,000 x 150,000 Float32 GeoTIFF over the sample's
+// extent (0.1 m pixels, 1024 x 1024 tiles, no overviews), every tile absent
+// but a 3 x 3 block of them at 100 m (sparse: 22,491 of 22,500 tiles read as
+// 0), onto the sample's 30 m grid. Absent tiles are never read.
+void georeferenceSparseTiff(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  macchia::geo::initGdal();
+  const fs::path dir = fs::path(MACCHIA_BENCH_OUT) / "sparse_tiff";
+  fs::create_directories(dir);
+  const fs::path tif = dir / "sparse.tif";
+  if (!fs::exists(tif)) {
+    const char* options[] = {"TILED=YES",      "BLOCKXSIZE=1024", "BLOCKYSIZE=1024",
+                             "SPARSE_OK=TRUE", "BIGTIFF=YES",     nullptr};
+    GDALDatasetH ds = GDALCreate(GDALGetDriverByName("GTiff"), tif.c_str(), 150000, 150000, 1,
+                                 GDT_Float32, const_cast<char**>(options));
+    const double gt[6] = {34.939, (35.0233 - 34.939) / 150000,  0, 32.8453,
+                          0,      -(32.8453 - 32.7788) / 150000};
+    GDALSetGeoTransform(ds, const_cast<double*>(gt));
+    OGRSpatialReference wgs;
+    wgs.SetWellKnownGeogCS("WGS84");
+    GDALSetSpatialRef(ds, OGRSpatialReference::ToHandle(&wgs));
+    std::vector<float> block(1024 * 1024, 100.0f);
+    for (int by = 72; by < 75; ++by)
+      for (int bx = 72; bx < 75; ++bx)
+        if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, bx * 1024, by * 1024, 1024, 1024,
+                         block.data(), 1024, 1024, GDT_Float32, 0, 0) != CE_None)
+          state.SkipWithError("cannot write the sparse GeoTIFF");
+    GDALClose(ds);
+  }
+  macchia::GeoreferenceOptions o;
+  macchia::RasterInput dem;
+  dem.paths = {tif};
+  dem.pathsAsWritten = {"sparse.tif"};
+  dem.bands = {1};
+  dem.options.what = "bench dem";
+  o.dem = dem;
+  o.frame.cellM = 30.0;
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    macchia::Georeferencer g(o);
+    macchia::Georeferenced out = g.run();
+    cells = out.elevationM.values().size();
+    benchmark::DoNotOptimize(out.elevationM.values().data());
+  }
+  state.counters["cells"] = double(cells);
+  state.counters["source_pixels"] = 150000.0 * 150000.0;
+}
+BENCHMARK(georeferenceSparseTiff)->Unit(benchmark::kMillisecond);
 
 void slopeAspectOnly(benchmark::State& state) {
   macchia::geo::Grid<float> z(macchia::geo::GridSpec{2401, 1201, 0, 1201 * 80.0, 80.0});

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <cstring>
 #include <filesystem>
 #include <gdal.h>
 #include <gdal_priv.h>
@@ -463,12 +464,20 @@ bool RasterSource::hasDataIn(const LonLatBox& box, int band) const {
   const int cmax = int(std::clamp(std::ceil(hi[0]), 0.0, double(width())));
   const int rmax = int(std::clamp(std::ceil(hi[1]), 0.0, double(height())));
   if (cmax <= cmin || rmax <= rmin) return false;
+  // A sparse file answers without a block read: its absent blocks read as
+  // the nodata value, else as 0 (a height). A decimated read would fill every
+  // absent block (150,000² pixels in 1024² tiles: 90 GB of memset).
+  const auto nd = nodata(band);
+  const int status = GDALGetDataCoverageStatus(GDALGetRasterBand(impl_->h(), band), cmin, rmin,
+                                               cmax - cmin, rmax - rmin, 0, nullptr);
+  if (!(status & GDAL_DATA_COVERAGE_STATUS_UNIMPLEMENTED) &&
+      (status & GDAL_DATA_COVERAGE_STATUS_EMPTY))
+    return !nd || (status & GDAL_DATA_COVERAGE_STATUS_DATA);
   const int bw = std::min(cmax - cmin, 2048), bh = std::min(rmax - rmin, 2048);
   std::vector<float> buf(static_cast<std::size_t>(bw) * bh);
   if (GDALRasterIO(GDALGetRasterBand(impl_->h(), band), GF_Read, cmin, rmin, cmax - cmin,
                    rmax - rmin, buf.data(), bw, bh, GDT_Float32, 0, 0) != CE_None)
     return true;
-  const auto nd = nodata(band);
   for (float v : buf)
     if (!std::isnan(v) && !(nd && double(v) == *nd)) return true;
   return false;
@@ -490,18 +499,67 @@ RasterSource RasterSource::decimatedWindow(int x0, int y0, int w, int h, int out
   INIT_RASTERIO_EXTRA_ARG(extra);
   extra.eResampleAlg = nearest ? GRIORA_NearestNeighbour : GRIORA_Average;
   std::vector<std::uint8_t> buf(std::size_t(outW) * outH * (byte ? 1 : 4));
+  const double sx = double(w) / outW, sy = double(h) / outH;
   for (int i = 0; i < n; ++i) {
     GDALRasterBand* src = GDALDataset::FromHandle(impl_->h())->GetRasterBand(bands[i]);
     CPLErrorReset();
-    detail::check(src->RasterIO(GF_Read, x0, y0, w, h, buf.data(), outW, outH, type, 0, 0, &extra),
-                  impl_->what + ": read error in " + impl_->paths[0]);
+    // A sparse file (most blocks absent, as a GeoTIFF written with SPARSE_OK
+    // leaves them) is read piece by piece, skipping the pieces GDAL says hold
+    // no data: they read as the nodata value (else 0) without a block touched.
+    const int status = GDALGetDataCoverageStatus(src, x0, y0, w, h, 0, nullptr);
+    if ((status & GDAL_DATA_COVERAGE_STATUS_EMPTY) &&
+        !(status & GDAL_DATA_COVERAGE_STATUS_UNIMPLEMENTED)) {
+      int bw = 0, bh = 0;
+      src->GetBlockSize(&bw, &bh);
+      // Output pieces whose source windows span about 4 x 4 blocks.
+      const int tw = std::max(1, int(std::floor(4.0 * std::max(bw, 1) / sx)));
+      const int th = std::max(1, int(std::floor(4.0 * std::max(bh, 1) / sy)));
+      const auto nd = nodata(bands[i]);
+      const double empty = nd ? *nd : 0.0;
+      const std::size_t px = byte ? 1 : 4;
+      std::vector<std::uint8_t> piece(std::size_t(tw) * std::size_t(th) * px);
+      for (int oy = 0; oy < outH; oy += th)
+        for (int ox = 0; ox < outW; ox += tw) {
+          const int pw = std::min(tw, outW - ox), ph = std::min(th, outH - oy);
+          const double fx = x0 + ox * sx, fy = y0 + oy * sy, fw = pw * sx, fh = ph * sy;
+          const int ix = int(std::floor(fx)), iy = int(std::floor(fy));
+          const int iw = std::min(x0 + w, int(std::ceil(fx + fw))) - ix,
+                    ih = std::min(y0 + h, int(std::ceil(fy + fh))) - iy;
+          const int here = GDALGetDataCoverageStatus(src, ix, iy, iw, ih, 0, nullptr);
+          if (here == GDAL_DATA_COVERAGE_STATUS_EMPTY) {
+            for (int r = 0; r < ph; ++r)
+              for (int c = 0; c < pw; ++c) {
+                std::uint8_t* p = buf.data() + (std::size_t(oy + r) * outW + ox + c) * px;
+                if (byte)
+                  *p = std::uint8_t(std::clamp(empty, 0.0, 255.0));
+                else {
+                  const float v = float(empty);
+                  std::memcpy(p, &v, 4);
+                }
+              }
+            continue;
+          }
+          GDALRasterIOExtraArg sub = extra;
+          sub.bFloatingPointWindowValidity = TRUE;
+          sub.dfXOff = fx, sub.dfYOff = fy, sub.dfXSize = fw, sub.dfYSize = fh;
+          detail::check(
+              src->RasterIO(GF_Read, ix, iy, iw, ih, piece.data(), pw, ph, type, 0, 0, &sub),
+              impl_->what + ": read error in " + impl_->paths[0]);
+          for (int r = 0; r < ph; ++r)
+            std::memcpy(buf.data() + (std::size_t(oy + r) * outW + ox) * px,
+                        piece.data() + std::size_t(r) * pw * px, std::size_t(pw) * px);
+        }
+    } else {
+      detail::check(
+          src->RasterIO(GF_Read, x0, y0, w, h, buf.data(), outW, outH, type, 0, 0, &extra),
+          impl_->what + ": read error in " + impl_->paths[0]);
+    }
     GDALRasterBandH dst = GDALGetRasterBand(mem.get(), i + 1);
     detail::check(GDALRasterIO(dst, GF_Write, 0, 0, outW, outH, buf.data(), outW, outH, type, 0, 0),
                   impl_->what + ": cannot stage a decimated copy");
     if (const auto nd = nodata(bands[i])) GDALSetRasterNoDataValue(dst, *nd);
   }
   const auto& g = impl_->gt;
-  const double sx = double(w) / outW, sy = double(h) / outH;
   double gt[6] = {g[0] + x0 * g[1] + y0 * g[2], g[1] * sx, g[2] * sy,
                   g[3] + x0 * g[4] + y0 * g[5], g[4] * sx, g[5] * sy};
   GDALSetGeoTransform(mem.get(), gt);

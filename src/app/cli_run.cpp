@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace macchia::app {
@@ -53,6 +54,16 @@ int runCommandLine(CLI::App& app, int argc, char** argv, const int& exitCode) {
     }
   }
   try {
+    // An empty output path is bad input for every command that takes one
+    // (std::filesystem would fail on it deep inside, as an internal error).
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const bool flag = a == "-o" || a == "--output";
+      if ((flag && i + 1 < argc && std::string(argv[i + 1]).empty()) || a == "--output=")
+        throw InputError(std::string(argc > 1 ? argv[1] : "macchia") +
+                         " -o: an empty path; give the output " +
+                         "folder or file (for example -o out/scene)");
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;

@@ -53,7 +53,8 @@ void addMeshCommand(CLI::App& app, int& exitCode, HeightmapLoader loadOther) {
   cmd->add_option("--zmax", *zmax, "Height of PNG value 65535, metres")->check(CLI::PositiveNumber);
   cmd->add_option("--error", *error, "Vertical error bound, metres")->check(CLI::PositiveNumber);
   cmd->add_option("--tile", *tile,
-                  "Tile side in samples (default: 256, or 8 tiles across if smaller)");
+                  "Tile side in samples, 8..4096; 0 (the default) chooses: 256, or 8 tiles "
+                  "across if smaller");
   cmd->add_option("--lods", *lods, "Levels of detail (bounds doubling)")->check(CLI::Range(1, 8));
   cmd->add_option("-o,--output", *out, "Output .glb")->required();
   cmd->callback([=, &exitCode, loadOther = std::move(loadOther)] {

@@ -110,3 +110,24 @@ TEST(Cli, cameraNumbersAreCheckedWithTheCommandsName) {
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
   }
 }
+
+// Issue 39: an empty output path is bad input (exit 2, naming -o) for every
+// command that takes one, never an internal error; `mesh --tile 0` is
+// documented as "choose for me".
+TEST(Cli, anEmptyOutputPathIsBadInputForEveryCommand) {
+  const std::string scene = test::sampleScene().string(), bundle = test::sampleBundle().string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"build", scene, "-o", ""},         {"build", scene, "--output="},
+      {"classify", scene, "-o", ""},      {"compare", bundle, "--output", ""},
+      {"export-tiles", bundle, "-o", ""}, {"mesh", scene, "-o", ""},
+      {"render", bundle, "-o", ""},       {"test-island", "-o", ""},
+      {"walk", bundle, "-o", ""}};
+  for (const auto& args : commands) {
+    const auto r = test::runMacchia(args);
+    EXPECT_EQ(r.exitCode, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("-o: an empty path"), std::string::npos) << args[0] << ": " << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  }
+  const auto help = test::runMacchia({"mesh", "--help"});
+  EXPECT_NE(help.out.find("0 (the default) chooses"), std::string::npos) << help.out;
+}

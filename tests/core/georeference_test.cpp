@@ -8,6 +8,7 @@
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
+#include <ogr_spatialref.h>
 
 using namespace macchia;
 namespace fs = std::filesystem;
@@ -224,6 +225,59 @@ TEST(Georeference, aHugeFineRasterIsReadAtTheGridsResolution) {
   // Both are the same 90 m heights; the fine one is averaged over 30 m first.
   EXPECT_LT(sumAbs / double(a.elevationM.values().size()), 1.0);
   EXPECT_GT(b.dem.maxM, 300.0);
+}
+
+// Issue 39: a 150,000 x 150,000 Float32 GeoTIFF over the sample's extent
+// (5 cm pixels), 1024 x 1024 tiles, every tile absent but 5 x 5 of them at
+// 100 m (written with SPARSE_OK: absent tiles read as 0). Read at the 30 m grid without
+// touching the absent tiles (bench georeferenceSparseTiff: 44.6 s before,
+// 0.3 s): 100 m under the present tiles, 0 elsewhere.
+TEST(Georeference, aSparseGeoTiffIsReadAtTheGridsResolutionWithItsAbsentTilesAsZero) {
+  geo::initGdal();
+  const fs::path dir = test::freshDir("geo_sparse");
+  const fs::path tif = dir / "sparse.tif";
+  const char* options[] = {"TILED=YES",      "BLOCKXSIZE=1024", "BLOCKYSIZE=1024",
+                           "SPARSE_OK=TRUE", "BIGTIFF=YES",     nullptr};
+  GDALDatasetH ds = GDALCreate(GDALGetDriverByName("GTiff"), tif.c_str(), 150000, 150000, 1,
+                               GDT_Float32, const_cast<char**>(options));
+  ASSERT_TRUE(ds);
+  const double dx = (35.0233 - 34.939) / 150000, dy = (32.8453 - 32.7788) / 150000;
+  const double gt[6] = {34.939, dx, 0, 32.8453, 0, -dy};
+  GDALSetGeoTransform(ds, const_cast<double*>(gt));
+  OGRSpatialReference wgs;
+  wgs.SetWellKnownGeogCS("WGS84");
+  GDALSetSpatialRef(ds, OGRSpatialReference::ToHandle(&wgs));
+  std::vector<float> block(1024 * 1024, 100.0f);
+  for (int by = 72; by < 77; ++by)
+    for (int bx = 72; bx < 77; ++bx)
+      ASSERT_EQ(GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, bx * 1024, by * 1024, 1024, 1024,
+                             block.data(), 1024, 1024, GDT_Float32, 0, 0),
+                CE_None);
+  GDALClose(ds);
+  EXPECT_LT(fs::file_size(tif), 110u << 20); // sparse: 25 tiles of 4 MB and the index
+  const Scene s = loadScene(writeScene("geo_sparse_scene", "[dem]\npath = \"" + tif.string() +
+                                                               "\"\n[frame]\ncell_m = 30\n"));
+  const Georeferenced g = Georeferencer(s.georeference).run();
+  // The present tiles' square in the frame, 45 m in from its edges.
+  const geo::LocalXY a = g.frame.toLocal(32.8453 - 72 * 1024 * dy, 34.939 + 72 * 1024 * dx),
+                     b = g.frame.toLocal(32.8453 - 77 * 1024 * dy, 34.939 + 77 * 1024 * dx);
+  const geo::GridSpec& grid = g.elevationM.spec();
+  std::size_t inside = 0, outside = 0;
+  for (int r = 0; r < grid.height; ++r)
+    for (int c = 0; c < grid.width; ++c) {
+      const double x = grid.centreX(c), y = grid.centreY(r);
+      const float z = g.elevationM(c, r);
+      if (x > a.x + 45 && x < b.x - 45 && y < a.y - 45 && y > b.y + 45) {
+        ++inside;
+        EXPECT_NEAR(z, 100.0f, 1e-3) << c << " " << r;
+      } else if (x < a.x - 45 || x > b.x + 45 || y > a.y + 45 || y < b.y - 45) {
+        ++outside;
+        ASSERT_NEAR(z, 0.0f, 1e-3) << c << " " << r;
+      }
+    }
+  EXPECT_GE(inside, 25u);
+  EXPECT_GT(outside, 10000u);
+  fs::remove(tif); // 100 MB of test data
 }
 
 namespace {
