@@ -378,7 +378,8 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       const auto st = exporting::writeSceneGlb(
           bundle.path("scene.glb"), scene, geo, *meshed, *scattered, textured, *drawn,
           town.buildings, osmBuilt ? osmBuilt->footprints : std::vector<town::Footprint>{},
-          roadsBuilt ? roadsBuilt->roads : std::vector<town::Road>{});
+          roadsBuilt ? roadsBuilt->roads : std::vector<town::Road>{}, 100000,
+          scene.output.sceneGlbMeshopt);
       exported = {
           {"plant_instances", st.plantInstances},   {"building_instances", st.buildingInstances},
           {"osm_buildings", st.footprintBuildings}, {"roads", st.roads},

@@ -276,6 +276,10 @@ struct MeshOptions {
 // [output].
 struct OutputSettings {
   bool hillshade = true;
+  // [output] scene_glb_meshopt: scene.glb's geometry compressed with
+  // EXT_meshopt_compression, a required extension that Blender's, assimp's
+  // and Unity's importers do not decode; off by default (the 3D Tiles keep it).
+  bool sceneGlbMeshopt = false;
   double plotWindowM = 300.0; // scatter.plot_window_m: the scatter_*.png window
 };
 

@@ -913,6 +913,7 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
 
   if (auto t = top.optTable("output")) {
     s.output.hillshade = t->boolean("hillshade", true);
+    s.output.sceneGlbMeshopt = t->boolean("scene_glb_meshopt", false);
     t->finish();
   }
   top.finish();

@@ -343,16 +343,14 @@ TEST(Gltf, sceneGlbHoldsEveryPlantAsAnInstanceOfItsSpecies) {
   const auto report = test::validateGltf(out / "scene.glb");
   EXPECT_EQ(report["errors"], 0) << report.dump();
   EXPECT_EQ(report["warnings"], 0) << report.dump();
-  // It is meshopt-compressed: the validator does not look inside the
-  // compressed views, so its plain twin is validated and read below.
+  // No required extension by default (issue 39): Blender's, assimp's and
+  // Unity's importers refuse EXT_meshopt_compression ([output]
+  // scene_glb_meshopt turns it on; the codec's own test is below).
   const std::string glbText = test::readFile(out / "scene.glb");
-  const std::vector<char> glb(glbText.begin(), glbText.end());
+  EXPECT_EQ(glbText.find("extensionsRequired"), std::string::npos);
+  EXPECT_EQ(glbText.find("EXT_meshopt_compression"), std::string::npos);
   const fs::path twin = test::freshDir("scene_glb_twin") / "scene_plain.glb";
-  {
-    const auto plain = mesh::decodeMeshoptGlb(glb, "scene.glb");
-    EXPECT_LT(glb.size(), plain.size() * 3 / 4); // compression pays
-    test::writeFile(twin, std::string(plain.begin(), plain.end()));
-  }
+  test::writeFile(twin, glbText);
   const auto twinReport = test::validateGltf(twin);
   EXPECT_EQ(twinReport["errors"], 0) << twinReport.dump();
   EXPECT_EQ(twinReport["warnings"], 0) << twinReport.dump();
