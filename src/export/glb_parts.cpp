@@ -197,21 +197,26 @@ int addPlainMesh(GltfDoc& d, const std::string& name, const std::vector<std::arr
   return int(d.meshes.size() - 1);
 }
 
+namespace {
+// The local-to-glTF mapping given, else gl().
+PlaceFn orGl(const PlaceFn& f) {
+  if (f) return f;
+  return [](double x, double y, double z) { return gl(float(x), float(y), float(z)); };
+}
+std::array<float, 3> linearOf(const std::array<std::uint8_t, 3>& c) {
+  return {geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]), geo::srgb8ToLinear(c[2])};
+}
+} // namespace
+
 int addFootprintMesh(GltfDoc& d, const std::string& name,
                      const std::vector<const town::Footprint*>& footprints, const PlaceFn& place,
                      const PlaceFn& turn) {
-  const auto glOf = [](double x, double y, double z) { return gl(float(x), float(y), float(z)); };
-  const PlaceFn& at = place ? place : PlaceFn(glOf);
-  const PlaceFn& dir = turn ? turn : PlaceFn(glOf);
+  const PlaceFn at = orGl(place), dir = orGl(turn);
   std::vector<std::array<float, 3>> pos, nrm, col;
   std::vector<std::uint32_t> idx;
   for (const town::Footprint* f : footprints) {
     if (!f->drawn || f->indices.empty()) continue;
-    const auto lin = [](const std::array<std::uint8_t, 3>& c) {
-      return std::array<float, 3>{geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]),
-                                  geo::srgb8ToLinear(c[2])};
-    };
-    const auto wall = lin(f->wall), roof = lin(f->roofColour);
+    const auto wall = linearOf(f->wall), roof = linearOf(f->roofColour);
     const auto base = std::uint32_t(pos.size());
     for (const town::FootprintVertex& v : f->vertices) {
       pos.push_back(at(v.x, v.y, v.z));
@@ -247,15 +252,11 @@ int addColouredMesh(GltfDoc& d, const std::string& name,
 
 int addRoadMesh(GltfDoc& d, const std::string& name, const std::vector<const town::Road*>& roads,
                 const PlaceFn& place, const PlaceFn& turn) {
-  const auto glOf = [](double x, double y, double z) { return gl(float(x), float(y), float(z)); };
-  const PlaceFn& at = place ? place : PlaceFn(glOf);
-  const PlaceFn& dir = turn ? turn : PlaceFn(glOf);
+  const PlaceFn at = orGl(place), dir = orGl(turn);
   std::vector<std::array<float, 3>> pos, nrm, col;
   std::vector<std::uint32_t> idx;
   for (const town::Road* r : roads) {
-    const auto c = town::surfaceColour(r->surface);
-    const std::array<float, 3> lin{geo::srgb8ToLinear(c[0]), geo::srgb8ToLinear(c[1]),
-                                   geo::srgb8ToLinear(c[2])};
+    const std::array<float, 3> lin = linearOf(town::surfaceColour(r->surface));
     const auto base = std::uint32_t(pos.size());
     for (const town::RoadVertex& v : r->vertices) {
       pos.push_back(at(v.x, v.y, v.z));

@@ -286,27 +286,20 @@ void writeTownOutputs(io::OutputBundle& bundle, const Georeferenced& geo, const 
   }
   std::vector<geo::Feature> pools;
   for (const town::Footprint& b : osm ? *osm : std::vector<town::Footprint>{}) {
-    if (b.pool) {
-      geo::Feature f;
-      f.kind = geo::Feature::Kind::Polygon;
-      for (const town::Ring2& r : b.rings) {
-        f.parts.emplace_back();
-        for (const auto& p : r)
-          f.parts.back().push_back({p[0], p[1]});
-      }
-      f.properties = {{"osm_id", b.osmId},
-                      {"osm_type", std::string(b.relation ? "relation" : "way")},
-                      {"level_m", r2(b.topM)},
-                      {"area_m2", r2(b.areaM2())}};
-      pools.push_back(std::move(f));
-      continue;
-    }
     geo::Feature f;
     f.kind = geo::Feature::Kind::Polygon;
     for (const town::Ring2& r : b.rings) {
       f.parts.emplace_back();
       for (const auto& p : r)
         f.parts.back().push_back({p[0], p[1]});
+    }
+    if (b.pool) {
+      f.properties = {{"osm_id", b.osmId},
+                      {"osm_type", std::string(b.relation ? "relation" : "way")},
+                      {"level_m", r2(b.topM)},
+                      {"area_m2", r2(b.areaM2())}};
+      pools.push_back(std::move(f));
+      continue;
     }
     f.properties = {{"source", std::string("osm")},
                     {"osm_id", b.osmId},

@@ -63,14 +63,19 @@ std::optional<Rgb> colour(const std::string& value) {
   return std::nullopt;
 }
 
+// A tag value (any case, spaces round it) in a material's colour table.
+std::optional<Rgb> lookUp(const std::map<std::string, Rgb>& table, const std::string& value) {
+  const auto it = table.find(lower(trim(value)));
+  return it == table.end() ? std::nullopt : std::optional(it->second);
+}
+
 std::optional<Rgb> wallMaterial(const std::string& m) {
   static const std::map<std::string, Rgb> table{
       {"brick", {160, 82, 60}},       {"stone", {214, 202, 178}},    {"limestone", {222, 210, 182}},
       {"sandstone", {212, 180, 130}}, {"concrete", {190, 188, 182}}, {"plaster", {236, 232, 222}},
       {"wood", {150, 110, 70}},       {"glass", {120, 150, 165}},    {"metal", {170, 172, 175}},
       {"steel", {170, 172, 175}},     {"marble", {235, 232, 226}}};
-  const auto it = table.find(lower(trim(m)));
-  return it == table.end() ? std::nullopt : std::optional(it->second);
+  return lookUp(table, m);
 }
 
 std::optional<Rgb> roofMaterial(const std::string& m) {
@@ -79,8 +84,7 @@ std::optional<Rgb> roofMaterial(const std::string& m) {
       {"metal", {160, 164, 168}},    {"concrete", {200, 196, 188}}, {"tar_paper", {70, 70, 72}},
       {"glass", {130, 160, 175}},    {"stone", {180, 170, 150}},    {"copper", {110, 160, 130}},
       {"gravel", {180, 176, 168}},   {"grass", {110, 140, 80}}};
-  const auto it = table.find(lower(trim(m)));
-  return it == table.end() ? std::nullopt : std::optional(it->second);
+  return lookUp(table, m);
 }
 
 std::optional<town::RoofShape> roofShape(const std::string& s) {

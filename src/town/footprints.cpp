@@ -16,7 +16,6 @@ namespace macchia::town {
 namespace {
 constexpr char kMagic[8] = {'M', 'A', 'C', 'F', 'O', 'O', 'T', 'P'};
 constexpr std::uint32_t kVersion = 1;
-constexpr std::size_t kHeader = 8 + 4 + 8;
 // Per footprint: id, 8 flag bytes, 8 colour bytes, 4 heights, the ring count.
 constexpr std::size_t kFixed = 8 + 8 + 8 + 16 + 4;
 // Beyond these a footprint is damage, not a building.
@@ -82,9 +81,7 @@ bool footprintNear(const Footprint& f, double x, double y, double marginM) {
 }
 
 void writeFootprintsFile(const std::string& path, const std::vector<Footprint>& footprints) {
-  std::string out(kMagic, 8);
-  put(out, kVersion);
-  put(out, std::uint64_t(footprints.size()));
+  std::string out = recordHeader(kMagic, kVersion, std::uint64_t(footprints.size()));
   for (const Footprint& f : footprints) {
     put(out, f.osmId);
     const std::uint8_t flags = std::uint8_t(f.heightTagged | f.levelsTagged << 1 |
@@ -117,15 +114,7 @@ void writeFootprintsFile(const std::string& path, const std::vector<Footprint>& 
 std::vector<Footprint> readFootprintsFile(const std::string& path) {
   const std::string bytes = readRecordFile(path, kMagic, "footprints");
   Cursor c(path, bytes);
-  for (int k = 0; k < 8; ++k)
-    c.get<char>();
-  const auto version = c.get<std::uint32_t>();
-  if (version != kVersion)
-    throw InputError(path + ": version " + std::to_string(version) + ", expected " +
-                     std::to_string(kVersion));
-  const auto n = c.get<std::uint64_t>();
-  if (n > (bytes.size() - kHeader) / kFixed)
-    throw InputError(path + ": says " + std::to_string(n) + " footprints, more than it can hold");
+  const auto n = readRecordHeader(c, path, kVersion, bytes.size(), kFixed, "footprints");
   std::vector<Footprint> out(n);
   auto bad = [&](std::size_t i, const std::string& what) {
     return InputError(path + ": footprint " + std::to_string(i) + ": " + what);

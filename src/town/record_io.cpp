@@ -22,4 +22,25 @@ std::string readRecordFile(const std::string& path, const char (&magic)[8], cons
   return bytes;
 }
 
+std::string recordHeader(const char (&magic)[8], std::uint32_t version, std::uint64_t count) {
+  std::string out(magic, 8);
+  put(out, version);
+  put(out, count);
+  return out;
+}
+
+std::uint64_t readRecordHeader(Cursor& c, const std::string& path, std::uint32_t version,
+                               std::size_t fileBytes, std::size_t minBytes, const char* what) {
+  for (int k = 0; k < 8; ++k)
+    c.get<char>();
+  const auto v = c.get<std::uint32_t>();
+  if (v != version)
+    throw InputError(path + ": version " + std::to_string(v) + ", expected " +
+                     std::to_string(version));
+  const auto n = c.get<std::uint64_t>();
+  if (n > (fileBytes - (8 + 4 + 8)) / minBytes)
+    throw InputError(path + ": says " + std::to_string(n) + " " + what + ", more than it can hold");
+  return n;
+}
+
 } // namespace macchia::town

@@ -5,6 +5,7 @@
 // file is an InputError naming it, never a read past its end).
 #include "geo/error.hpp"
 
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -47,5 +48,12 @@ private:
 // Reads a whole regular file whose first 8 bytes must be `magic`; throws
 // InputError naming it otherwise.
 std::string readRecordFile(const std::string& path, const char (&magic)[8], const char* what);
+
+// The header every record file starts with: magic, u32 version, u64 count.
+std::string recordHeader(const char (&magic)[8], std::uint32_t version, std::uint64_t count);
+// Reads it past the magic: checks the version and that `count` records of at
+// least `minBytes` each fit in what is left; returns the count.
+std::uint64_t readRecordHeader(Cursor& c, const std::string& path, std::uint32_t version,
+                               std::size_t fileBytes, std::size_t minBytes, const char* what);
 
 } // namespace macchia::town

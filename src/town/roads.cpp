@@ -12,7 +12,6 @@ namespace macchia::town {
 namespace {
 constexpr char kMagic[8] = {'M', 'A', 'C', 'R', 'O', 'A', 'D', 'S'};
 constexpr std::uint32_t kVersion = 1;
-constexpr std::size_t kHeader = 8 + 4 + 8;
 // Per road: id, 4 flag bytes, width, the class name's length, 3 counts.
 constexpr std::size_t kFixed = 8 + 4 + 4 + 4 + 12;
 constexpr std::uint32_t kMaxPoints = 1'000'000, kMaxVertices = 8'000'000;
@@ -65,9 +64,7 @@ double distanceToLine(const Road& r, double x, double y) {
 }
 
 void writeRoadsFile(const std::string& path, const std::vector<Road>& roads) {
-  std::string out(kMagic, 8);
-  put(out, kVersion);
-  put(out, std::uint64_t(roads.size()));
+  std::string out = recordHeader(kMagic, kVersion, std::uint64_t(roads.size()));
   for (const Road& r : roads) {
     put(out, r.osmId);
     for (std::uint8_t v :
@@ -90,15 +87,7 @@ void writeRoadsFile(const std::string& path, const std::vector<Road>& roads) {
 std::vector<Road> readRoadsFile(const std::string& path) {
   const std::string bytes = readRecordFile(path, kMagic, "roads");
   Cursor c(path, bytes);
-  for (int k = 0; k < 8; ++k)
-    c.get<char>();
-  const auto version = c.get<std::uint32_t>();
-  if (version != kVersion)
-    throw InputError(path + ": version " + std::to_string(version) + ", expected " +
-                     std::to_string(kVersion));
-  const auto n = c.get<std::uint64_t>();
-  if (n > (bytes.size() - kHeader) / kFixed)
-    throw InputError(path + ": says " + std::to_string(n) + " roads, more than it can hold");
+  const auto n = readRecordHeader(c, path, kVersion, bytes.size(), kFixed, "roads");
   std::vector<Road> out(n);
   auto bad = [&](std::size_t i, const std::string& what) {
     return InputError(path + ": road " + std::to_string(i) + ": " + what);
