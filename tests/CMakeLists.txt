@@ -19,7 +19,7 @@ set(MACCHIA_TEST_ENV
   MACCHIA_CACHE_DIR=${MACCHIA_TEST_TMP}/stage-cache GDAL_PAM_ENABLED=NO)
 
 add_library(macchia_test_support STATIC support/test_support.cpp support/gltf_check.cpp support/image_compare.cpp
-  support/dem_edit.cpp)
+  support/dem_edit.cpp support/osm_support.cpp)
 target_include_directories(macchia_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(macchia_test_support PUBLIC
   MACCHIA_SAMPLES="${PROJECT_SOURCE_DIR}/data_samples"

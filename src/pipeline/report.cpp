@@ -348,6 +348,7 @@ nlohmann::ordered_json townReport(const Scene& scene, const Town& t, const Cover
          {"parts", s.parts},
          {"outlines_with_parts", s.outlinesHidden},
          {"no_area", s.noArea},
+         {"on_too_steep_ground", s.steepGround},
          {"footprint_ha", ha(s.footprintM2)},
          {"height_tagged", s.heightTagged},
          {"levels_tagged", s.levelsTagged},

@@ -264,13 +264,20 @@ OsmBuildings osmBuildings(const OsmLayer& osm, const TownOptions& o, double demC
 
 void standFootprintsOnGround(OsmBuildings& b, const geo::TerrainSurface& ground) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<char> meshed(b.footprints.size(), 0), fellBack(b.footprints.size(), 0);
+  std::vector<char> meshed(b.footprints.size(), 0), fellBack(b.footprints.size(), 0),
+      steep(b.footprints.size(), 0);
   tbb::parallel_for(std::size_t(0), b.footprints.size(), [&](std::size_t i) {
     town::Footprint& f = b.footprints[i];
     double lo = 1e30, hi = -1e30;
     for (const auto& p : f.rings[0]) {
       const double h = ground.terrainM(p[0], p[1]);
       lo = std::min(lo, h), hi = std::max(hi, h);
+    }
+    // A polygon over more ground than a building stands on (a mistagged
+    // district over a hillside) is not drawn: its walls would be cliffs.
+    if (hi - lo > kMaxOsmGroundSpanM) {
+      steep[i] = 1;
+      return;
     }
     // A tagged height counts from the lowest ground (OSM's definition); drawn
     // ones from the highest, as the generated town's, so every wall shows.
@@ -291,6 +298,10 @@ void standFootprintsOnGround(OsmBuildings& b, const geo::TerrainSurface& ground)
   for (std::size_t i = 0; i < b.footprints.size(); ++i) {
     town::Footprint& f = b.footprints[i];
     st.skeletonFallbacks += std::size_t(fellBack[i]);
+    if (steep[i]) {
+      ++st.steepGround;
+      continue;
+    }
     if (f.drawn && !meshed[i]) {
       ++st.noArea;
       continue;

@@ -23,13 +23,15 @@
 
 namespace macchia {
 
-constexpr double kMaxOsmBuildingM = 300.0; // taller tags are clipped (and counted)
+constexpr double kMaxOsmBuildingM = 300.0;   // taller tags are clipped (and counted)
+constexpr double kMaxOsmGroundSpanM = 200.0; // more ground rise under one: not drawn
 
 struct OsmBuildingStats {
   std::size_t shapes = 0;         // building and building:part polygons in the frame
   std::size_t parts = 0;          // of them, building:parts
   std::size_t outlinesHidden = 0; // outlines whose parts are drawn instead
   std::size_t noArea = 0;         // polygons too small or broken to draw
+  std::size_t steepGround = 0;    // over more than kMaxOsmGroundSpanM of ground rise
   std::size_t heightTagged = 0, levelsTagged = 0, roofTagged = 0, colourTagged = 0;
   std::size_t badTags = 0;            // values that are not a number, colour or shape
   std::size_t heightsClipped = 0;     // tags above kMaxOsmBuildingM

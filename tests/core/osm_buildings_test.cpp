@@ -5,7 +5,10 @@
 // heights in metres and feet, levels, roof shapes and colours, a courtyard,
 // building:parts, a tower past 300 m, a height that is no number.
 #include "geo/error.hpp"
+#include "geo/terrain_surface.hpp"
+#include "stages/osm_buildings.hpp"
 #include "support/gltf_check.hpp"
+#include "support/osm_support.hpp"
 #include "support/test_support.hpp"
 #include "town/footprints.hpp"
 #include "town/roads.hpp"
@@ -22,35 +25,6 @@ using namespace macchia;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Raster {
-  int w = 0, h = 0;
-  double gt[6]{};
-  std::vector<std::uint8_t> v;
-  OGRSpatialReference srs;
-  // The value at a point in the raster's CRS; -1 outside.
-  int at(double x, double y) const {
-    const int c = int(std::floor((x - gt[0]) / gt[1])), r = int(std::floor((y - gt[3]) / gt[5]));
-    return c < 0 || r < 0 || c >= w || r >= h ? -1 : v[std::size_t(r) * w + c];
-  }
-};
-
-Raster readMask(const fs::path& tif) {
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-  if (!ds) throw std::runtime_error("cannot open " + tif.string());
-  Raster g;
-  g.w = ds->GetRasterXSize(), g.h = ds->GetRasterYSize();
-  ds->GetGeoTransform(g.gt);
-  g.v.resize(std::size_t(g.w) * g.h);
-  if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, g.w, g.h, g.v.data(), g.w, g.h, GDT_Byte, 0,
-                                     0) != CE_None)
-    throw std::runtime_error("cannot read " + tif.string());
-  g.srs = *ds->GetSpatialRef();
-  g.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  return g;
-}
 
 OGRSpatialReference wgs84() {
   OGRSpatialReference s;
@@ -98,14 +72,10 @@ std::map<std::string, std::vector<Feature>> osmFeatures(const fs::path& geojson,
 // area; footprints.bin draws them.
 TEST(OsmBuildings, monacosBuildingsAreInTheBundleWithTheirIdsAndArea) {
   const fs::path out = test::monacoBundle();
-  const Raster sea = readMask(out / "sea_mask.tif");
+  const test::ByteRaster sea = test::readByteRaster(out / "sea_mask.tif");
   const auto ours = osmFeatures(out / "buildings.geojson", sea.srs);
-  GDALAllRegister();
+  const std::unique_ptr<GDALDataset> ds = test::openExtract(test::monacoExtract());
   CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open((test::sourceDir() / "data_samples/monaco_osm/monaco.osm.pbf").c_str(),
-                        GDAL_OF_VECTOR | GDAL_OF_READONLY));
-  ASSERT_TRUE(ds);
   const OGRSpatialReference ll = wgs84();
   std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&ll, &sea.srs));
   std::size_t expected = 0, found = 0, all = 0;
@@ -215,7 +185,7 @@ TEST(OsmBuildings, aFixturesTagsGiveHeightsRoofsColoursCourtyardsAndParts) {
   const auto r =
       test::runMacchia({"build", (dir / "s.toml").string(), "-o", (dir / "out").string(), "-q"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  const Raster sea = readMask(dir / "out/sea_mask.tif");
+  const test::ByteRaster sea = test::readByteRaster(dir / "out/sea_mask.tif");
   auto ours = osmFeatures(dir / "out/buildings.geojson", sea.srs);
   auto one = [&](const std::string& id) -> nlohmann::json {
     EXPECT_EQ(ours[id].size(), 1u) << id;
@@ -361,4 +331,30 @@ TEST(OsmBuildings, footprintsAndRoadsFilesRoundTripAndDamageIsAClearError) {
       if (!e.empty()) EXPECT_NE(e.find("damaged.bin"), std::string::npos) << e;
     }
   }
+}
+
+// A polygon over more ground rise than a building stands on (200 m) is not
+// drawn, so footprints.bin stays within its reader's limits; a building
+// beside it on the same slope is.
+TEST(OsmBuildings, aPolygonOverAHillsideIsNotDrawnAndTheFileStaysReadable) {
+  struct Slope final : geo::TerrainSurface {
+    Slope()
+        : TerrainSurface(0.0) {}
+    double terrainM(double x, double) const override { return 0.5 * x; } // 50 % grade
+  };
+  OsmLayer layer;
+  auto square = [](double x0, double side) {
+    return std::vector<geo::LocalXY>{{x0, 0}, {x0 + side, 0}, {x0 + side, side}, {x0, side}};
+  };
+  layer.buildings.push_back({1, false, false, {{{"building", "yes"}}}, {square(0, 20)}});
+  layer.buildings.push_back({2, false, false, {{{"building", "yes"}}}, {square(100, 600)}});
+  OsmBuildings b = osmBuildings(layer, {}, 30.0);
+  ASSERT_EQ(b.footprints.size(), 2u);
+  standFootprintsOnGround(b, Slope());
+  ASSERT_EQ(b.footprints.size(), 1u);
+  EXPECT_EQ(b.footprints[0].osmId, 1);
+  EXPECT_EQ(b.stats.steepGround, 1u);
+  const fs::path dir = test::freshDir("osm_steep");
+  town::writeFootprintsFile((dir / "f.bin").string(), b.footprints);
+  EXPECT_EQ(town::readFootprintsFile((dir / "f.bin").string()).size(), 1u);
 }

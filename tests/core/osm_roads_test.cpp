@@ -5,6 +5,7 @@
 // frame, and no plant, grass or generated building stands on one. On a
 // fixture, the tags Monaco lacks: width, lanes, surfaces, a bridge.
 #include "bundle/bundle.hpp"
+#include "support/osm_support.hpp"
 #include "support/test_support.hpp"
 #include "town/roads.hpp"
 
@@ -30,17 +31,11 @@ struct Frame {
 
 // The bundle's grid as a polygon in its own CRS (sea_mask.tif).
 Frame frameOf(const fs::path& bundle) {
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open((bundle / "sea_mask.tif").c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-  if (!ds) throw std::runtime_error("cannot open sea_mask.tif");
-  double gt[6];
-  ds->GetGeoTransform(gt);
-  const double x0 = gt[0], y1 = gt[3], x1 = gt[0] + gt[1] * ds->GetRasterXSize(),
-               y0 = gt[3] + gt[5] * ds->GetRasterYSize();
+  const test::ByteRaster sea = test::readByteRaster(bundle / "sea_mask.tif");
+  const double x0 = sea.gt[0], y1 = sea.gt[3], x1 = sea.gt[0] + sea.gt[1] * sea.w,
+               y0 = sea.gt[3] + sea.gt[5] * sea.h;
   Frame f;
-  f.srs = *ds->GetSpatialRef();
-  f.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  f.srs = sea.srs;
   OGRLinearRing ring;
   for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}})
     ring.addPoint(x, y);
@@ -84,10 +79,8 @@ struct Way {
 // The extract's highway lines, clipped to the frame (OGR).
 std::vector<Way> extractWays(const fs::path& osm, const Frame& f,
                              const bundle::SceneBundle* local) {
+  const std::unique_ptr<GDALDataset> ds = test::openExtract(osm);
   CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(osm.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
-  if (!ds) throw std::runtime_error("cannot open " + osm.string());
   const auto ct = fromLonLat(f.srs);
   std::vector<Way> out;
   for (auto& feat : *ds->GetLayerByName("lines")) {
@@ -154,8 +147,7 @@ TEST(OsmRoads, monacosHighwaysAreAllDrawnAtTheirLengthAndNothingStandsOnThem) {
   const fs::path out = test::monacoBundle();
   const Frame frame = frameOf(out);
   const bundle::SceneBundle s = bundle::openBundle(out);
-  const auto ways =
-      extractWays(test::sourceDir() / "data_samples/monaco_osm/monaco.osm.pbf", frame, &s);
+  const auto ways = extractWays(test::monacoExtract(), frame, &s);
   const auto ours = ourRoads(out / "roads.geojson", frame);
   double extractM = 0, oursM = 0;
   std::size_t expected = 0, found = 0, hiddenDrawn = 0;
@@ -210,10 +202,8 @@ TEST(OsmRoads, monacosHighwaysAreAllDrawnAtTheirLengthAndNothingStandsOnThem) {
   // The tagged trees (natural=tree) stand where they are, on pavements too.
   std::set<std::pair<long, long>> tagged;
   {
+    const std::unique_ptr<GDALDataset> ds = test::openExtract(test::monacoExtract());
     CPLPushErrorHandler(CPLQuietErrorHandler);
-    std::unique_ptr<GDALDataset> ds(
-        GDALDataset::Open((test::sourceDir() / "data_samples/monaco_osm/monaco.osm.pbf").c_str(),
-                          GDAL_OF_VECTOR | GDAL_OF_READONLY));
     for (auto& f : *ds->GetLayerByName("points")) {
       const std::string other = f->GetFieldAsString("other_tags");
       if (other.find("\"natural\"=>\"tree\"") == std::string::npos) continue;

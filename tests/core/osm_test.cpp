@@ -5,6 +5,7 @@
 // fixture's areas as the forest's training labels.
 #include "scene/preset.hpp"
 #include "support/dem_edit.hpp"
+#include "support/osm_support.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -33,33 +34,6 @@ void writeSampleDemScene(const fs::path& dir, const std::string& fixture) {
                                       "\"\n[frame]\ncell_m = 30\n");
 }
 
-struct ClassGrid {
-  int w = 0, h = 0;
-  double gt[6]{};
-  std::vector<std::uint8_t> v;
-  std::vector<std::string> names;
-  OGRSpatialReference srs;
-};
-
-ClassGrid readClasses(const fs::path& tif) {
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-  if (!ds) throw std::runtime_error("cannot open " + tif.string());
-  ClassGrid g;
-  g.w = ds->GetRasterXSize(), g.h = ds->GetRasterYSize();
-  ds->GetGeoTransform(g.gt);
-  g.v.resize(std::size_t(g.w) * g.h);
-  if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, g.w, g.h, g.v.data(), g.w, g.h, GDT_Byte, 0,
-                                     0) != CE_None)
-    throw std::runtime_error("cannot read " + tif.string());
-  for (char** c = ds->GetRasterBand(1)->GetCategoryNames(); c && *c; ++c)
-    g.names.emplace_back(*c);
-  g.srs = *ds->GetSpatialRef();
-  g.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  return g;
-}
-
 } // namespace
 
 // Every cell's class is the class of the smallest tagged area holding its
@@ -83,7 +57,7 @@ TEST(Osm, monacosLandUseIsTheClassMapAndTheFrameItsOverlap) {
   EXPECT_GE(j["osm"]["landuse_areas"].get<int>(), 23000);
   EXPECT_EQ(j["coast"]["reference_shoreline"]["source"], "osm natural=coastline");
 
-  const ClassGrid g = readClasses(dir / "out/classes.tif");
+  const test::ByteRaster g = test::readByteRaster(dir / "out/classes.tif");
   // The class names in index order (report.json classes; the tests run with
   // GDAL's .aux.xml files off).
   std::map<std::string, int> classIndex;
@@ -100,9 +74,7 @@ TEST(Osm, monacosLandUseIsTheClassMapAndTheFrameItsOverlap) {
   // The extract apart, with GDAL's own osmconf.ini (quiet: the extract's edge
   // leaves rings GDAL warns of).
   CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open((monacoDir() / "monaco.osm.pbf").c_str(),
-                                                    GDAL_OF_VECTOR | GDAL_OF_READONLY));
-  ASSERT_TRUE(ds);
+  const std::unique_ptr<GDALDataset> ds = test::openExtract(test::monacoExtract());
   OGRSpatialReference ll;
   ll.importFromEPSG(4326);
   ll.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -344,9 +316,7 @@ TEST(Osm, theMonacoSampleBuildsWithItsTaggedTreesWhereTheyAre) {
     if (p.kind == "tree") trees.push_back(std::move(p));
   GDALAllRegister();
   CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open((monacoDir() / "monaco.osm.pbf").c_str(),
-                                                    GDAL_OF_VECTOR | GDAL_OF_READONLY));
-  ASSERT_TRUE(ds);
+  const std::unique_ptr<GDALDataset> ds = test::openExtract(test::monacoExtract());
   std::size_t tagged = 0, standing = 0;
   for (auto& f : *ds->GetLayerByName("points")) {
     const int k = f->GetFieldIndex("other_tags");

@@ -6,6 +6,7 @@
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
 #include "render/renderer.hpp"
+#include "support/osm_support.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -19,12 +20,8 @@ TEST(OsmRender, aNadirViewShowsABuildingAtTheExtractsBuildingCentroids) {
   const bundle::SceneBundle s = bundle::openBundle(test::monacoBundle());
   ASSERT_FALSE(s.footprints.empty());
   // The centroids, in the frame.
-  GDALAllRegister();
+  const std::unique_ptr<GDALDataset> ds = test::openExtract(test::monacoExtract());
   CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open((test::sourceDir() / "data_samples/monaco_osm/monaco.osm.pbf").c_str(),
-                        GDAL_OF_VECTOR | GDAL_OF_READONLY));
-  ASSERT_TRUE(ds);
   std::vector<geo::LocalXY> centres;
   for (auto& f : *ds->GetLayerByName("multipolygons")) {
     const int k = f->GetFieldIndex("building");
