@@ -59,16 +59,26 @@ CameraPose resolveCamera(const SceneBundle& s, const CameraRequest& r) {
   return p;
 }
 
+namespace {
+// The heading as an azimuth in the frame (its +y is grid north, headings are true).
+double frameAzimuthRad(const SceneBundle& s, const CameraPose& p) {
+  return glm::radians(p.headingDeg - s.frame.gridNorthToTrueDeg(p.position.x, p.position.y));
+}
+} // namespace
+
 glm::dvec3 forwardOf(const SceneBundle& s, const CameraPose& p) {
-  // Headings are true; the frame's +y is grid north.
-  const double az =
-      glm::radians(p.headingDeg - s.frame.gridNorthToTrueDeg(p.position.x, p.position.y));
-  const double pitch = glm::radians(std::clamp(p.pitchDeg, -89.9, 89.9));
+  const double az = frameAzimuthRad(s, p), pitch = glm::radians(p.pitchDeg);
   return {std::sin(az) * std::cos(pitch), std::cos(az) * std::cos(pitch), std::sin(pitch)};
 }
 
 glm::dmat4 viewMatrix(const SceneBundle& s, const CameraPose& p) {
-  return glm::lookAt(p.position, p.position + forwardOf(s, p), glm::dvec3(0, 0, 1));
+  // The camera's own up (the forward tilted a quarter turn up along the heading), not
+  // the world's +z: a view straight down (pitch -90) is exactly nadir, with the heading
+  // at the top of the image, where lookAt with +z up is undefined.
+  const double az = frameAzimuthRad(s, p), pitch = glm::radians(p.pitchDeg);
+  const glm::dvec3 up(-std::sin(az) * std::sin(pitch), -std::cos(az) * std::sin(pitch),
+                      std::cos(pitch));
+  return glm::lookAt(p.position, p.position + forwardOf(s, p), up);
 }
 
 double verticalFovRad(const CameraPose& p, double aspect) {

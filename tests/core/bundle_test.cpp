@@ -62,6 +62,39 @@ TEST(TerrainSurface, plantsAndCamerasStandOnTheDrawnTerrain) {
   EXPECT_NEAR(pose.position.z - ground.groundM(pose.position.x, pose.position.y), 1.7, 1e-9);
 }
 
+// Straight down (pitch -90) is exactly nadir, with the heading at the top of the
+// image: the point under the camera is the image centre (it was 21 m off at 12 km,
+// when the pitch was clamped to -89.9 for lookAt's sake), and views just off the
+// vertical turn smoothly into it.
+TEST(Camera, pitchMinusNinetyLooksStraightDownWithTheHeadingUp) {
+  const bundle::SceneBundle b = bundle::loadBundle(test::sampleBundle());
+  for (const double heading : {0.0, 90.0, 217.0}) {
+    bundle::CameraPose p;
+    p.position = {120.0, -340.0, 12000.0};
+    p.headingDeg = heading, p.pitchDeg = -90, p.fovDeg = 30;
+    const glm::dmat4 vp = bundle::projectionMatrix(p, 1.0, 0.5) * bundle::viewMatrix(b, p);
+    auto ndc = [&](glm::dvec3 w) {
+      const glm::dvec4 c = vp * glm::dvec4(w, 1.0);
+      return glm::dvec2(c.x / c.w, c.y / c.w);
+    };
+    const glm::dvec2 centre = ndc({p.position.x, p.position.y, 50.0});
+    EXPECT_NEAR(centre.x, 0.0, 1e-9) << heading;
+    EXPECT_NEAR(centre.y, 0.0, 1e-9) << heading;
+    bundle::CameraPose level = p;
+    level.pitchDeg = 0;
+    const glm::dvec3 ahead = bundle::forwardOf(b, level);
+    const glm::dvec2 top = ndc(glm::dvec3(p.position.x, p.position.y, 50.0) + 1000.0 * ahead);
+    EXPECT_NEAR(top.x, 0.0, 1e-9) << heading;
+    EXPECT_GT(top.y, 0.3) << heading; // up the image
+    bundle::CameraPose near = p;
+    near.pitchDeg = -89.99;
+    const glm::dmat4 vpNear =
+        bundle::projectionMatrix(near, 1.0, 0.5) * bundle::viewMatrix(b, near);
+    const glm::dvec4 c = vpNear * glm::dvec4(p.position.x, p.position.y, 50.0, 1.0);
+    EXPECT_LT(glm::length(glm::dvec2(c.x / c.w, c.y / c.w)), 0.01) << heading;
+  }
+}
+
 // plants.bin and grass.bin as a stranger may hand them over: every header,
 // index or size that does not hold is a clear error naming the file, never a
 // read past the end or an allocation the file cannot back.

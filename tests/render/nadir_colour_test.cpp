@@ -4,9 +4,11 @@
 #include "bundle/camera.hpp"
 #include "geo/geotiff.hpp"
 #include "geo/horizon.hpp"
+#include "io/image_file.hpp"
 #include "render/renderer.hpp"
 #include "support/test_support.hpp"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -15,6 +17,7 @@
 #include <tuple>
 
 using namespace macchia;
+namespace fs = std::filesystem;
 
 namespace {
 const bundle::SceneBundle& sample() {
@@ -37,7 +40,7 @@ constexpr int kSize = 1024;
 // Per land cell of the DEM grid (shore distance > 0) the mean render colour
 // over the cell's footprint, in sRGB 0..1; cells the frame does not show are
 // left out (NaN).
-std::vector<cv::Vec3f> cellColours(const render::RenderedImage& img) {
+std::vector<cv::Vec3f> cellColours(const std::vector<std::uint8_t>& rgb) {
   const auto& s = sample();
   const auto& g = s.grid;
   const glm::dmat4 vp =
@@ -60,7 +63,7 @@ std::vector<cv::Vec3f> cellColours(const render::RenderedImage& img) {
       cv::Vec3f sum(0, 0, 0);
       for (int py = y0; py <= y1; ++py)
         for (int px = x0; px <= x1; ++px) {
-          const std::uint8_t* p = &img.rgb[(std::size_t(py) * kSize + px) * 3];
+          const std::uint8_t* p = &rgb[(std::size_t(py) * kSize + px) * 3];
           sum += cv::Vec3f(p[0], p[1], p[2]) / 255.0f;
         }
       out[std::size_t(r) * g.width + c] = sum / float((x1 - x0 + 1) * (y1 - y0 + 1));
@@ -102,18 +105,23 @@ Agreement against(const std::vector<cv::Vec3f>& render, const std::vector<cv::Ve
   return g;
 }
 
+// The image on the frame's grid, from image_local.tif: its alpha says where the
+// product has data (image_local.png paints the rest magenta, not black).
 std::vector<cv::Vec3f> imageColours() {
-  const io::Image8 im = io::readImage8((test::sampleBundle() / "image_local.png").string());
-  const auto& g = sample().grid;
-  EXPECT_EQ(im.width, g.width);
-  EXPECT_EQ(im.height, g.height);
+  const auto& s = sample();
+  const auto& g = s.grid;
+  const std::string path = (test::sampleBundle() / "image_local.tif").string();
+  std::array<geo::Grid<float>, 4> band;
+  for (int b = 0; b < 4; ++b)
+    band[b] = geo::readLocalGeoTiff(path, s.frame, b + 1);
+  EXPECT_EQ(band[0].width(), g.width);
+  EXPECT_EQ(band[0].height(), g.height);
   std::vector<cv::Vec3f> out(std::size_t(g.width) * g.height, cv::Vec3f(NAN, NAN, NAN));
   for (int r = 0; r < g.height; ++r)
-    for (int c = 0; c < g.width; ++c) {
-      const std::uint8_t* p = im.at(c, r);
-      if (p[0] || p[1] || p[2]) // the product's nodata wedges are black
-        out[std::size_t(r) * g.width + c] = cv::Vec3f(p[0], p[1], p[2]) / 255.0f;
-    }
+    for (int c = 0; c < g.width; ++c)
+      if (band[3](c, r) > 0)
+        out[std::size_t(r) * g.width + c] =
+            cv::Vec3f(band[0](c, r), band[1](c, r), band[2](c, r)) / 255.0f;
   return out;
 }
 } // namespace
@@ -123,17 +131,19 @@ TEST(NadirColour, theSampleFromAboveHasItsImagesColours) {
   render::Lighting light = render::sceneLighting(sample());
   light.aerialPerspective = false;
   const auto img = render::renderOffscreen(sample(), nadir(), kSize, kSize, light);
-  const Agreement g = against(cellColours(img), imageColours());
+  const Agreement g = against(cellColours(img.rgb), imageColours());
   std::printf("nadir vs image: mean dE76 %.2f, lightness r %.3f over %zu land cells\n",
               g.meanDeltaE, g.lightnessR, g.cells);
   EXPECT_GT(g.cells, 20000u);
   // Issue 19 asks for 6 and 0.9; before the de-lit albedo this was 10.9 and
-  // 0.85, now 6.5 and 0.98 (docs/benchmarks.md, "Colour from above").
-  EXPECT_LE(g.meanDeltaE, 7.0);
+  // 0.85. A check written apart (issue 39) gave 6.68 where this gave 3.80: its
+  // camera was true nadir, the renderer's was clamped to -89.9°, 21 m north at
+  // 12 km. With pitch -90 exact both give 3.78 (docs/benchmarks.md).
+  EXPECT_LE(g.meanDeltaE, 6.0);
   EXPECT_GE(g.lightnessR, 0.95);
   // The same in the northern and southern thirds alone (the port and city; the
   // wadis and the beach): the whole-sample figure is not one part's average.
-  const auto cells = cellColours(img);
+  const auto cells = cellColours(img.rgb);
   const auto image = imageColours();
   const int H = sample().grid.height, W = sample().grid.width;
   for (const auto& [name, r0, r1] :
@@ -146,11 +156,41 @@ TEST(NadirColour, theSampleFromAboveHasItsImagesColours) {
     std::printf("  %s third: mean dE76 %.2f, lightness r %.3f over %zu cells\n", name, b.meanDeltaE,
                 b.lightnessR, b.cells);
     EXPECT_GT(b.cells, 3000u) << name;
-    EXPECT_LE(b.meanDeltaE, 7.5) << name;
+    EXPECT_LE(b.meanDeltaE, 6.0) << name;
     // The city's buildings are drawn since issue 20: from above their walls and
     // roofs, not only the image's colours, make the north (0.969 -> 0.949).
     EXPECT_GE(b.lightnessR, 0.93) << name;
   }
+}
+
+// The same view as a user asks for it (macchia render over the frame origin,
+// --pitch -90): the same pixels, so the same figure.
+TEST(NadirColour, theRenderCommandGivesTheSameNadirView) {
+  const auto& s = sample();
+  const fs::path dir = test::freshDir("nadir_cli");
+  const std::string png = (dir / "nadir.png").string();
+  const auto o = s.frame.toLonLat(0.0, 0.0);
+  auto deg = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9f", v);
+    return std::string(b);
+  };
+  const auto r =
+      test::runMacchia({"render", test::sampleBundle().string(), "--lat", deg(o.lat), "--lon",
+                        deg(o.lon), "--alt", "12000", "--pitch", "-90", "--heading", "0", "--fov",
+                        "30", "--size", "1024x1024", "--no-air", "-o", png});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const io::Image8 cli = io::readImage8(png);
+  ASSERT_EQ(cli.width, kSize);
+  ASSERT_EQ(cli.channels, 3);
+  render::Lighting light = render::sceneLighting(s);
+  light.aerialPerspective = false;
+  const auto api = render::renderOffscreen(s, nadir(), kSize, kSize, light);
+  const Agreement a = against(cellColours(api.rgb), imageColours()),
+                  b = against(cellColours(cli.pixels), imageColours());
+  std::printf("nadir dE76: renderer %.2f, macchia render %.2f\n", a.meanDeltaE, b.meanDeltaE);
+  EXPECT_NEAR(a.meanDeltaE, b.meanDeltaE, 0.5);
+  EXPECT_LE(b.meanDeltaE, 6.0);
 }
 
 TEST(NadirColour, theDeLitAlbedoHoldsLittleOfTheAcquisitionShading) {
@@ -175,7 +215,7 @@ TEST(NadirColour, morningLightsEastFacingSlopesAndAfternoonWestFacingOnes) {
       geo::readLocalGeoTiff((test::sampleBundle() / "slope.tif").string(), s.frame);
   auto meanLuma = [&](const geo::UtcTime& t, double fromDeg, double toDeg) {
     const auto img = render::renderOffscreen(s, nadir(), kSize, kSize, render::lightingAt(s, t));
-    const auto cells = cellColours(img);
+    const auto cells = cellColours(img.rgb);
     double sum = 0;
     std::size_t n = 0;
     for (int r = 0; r < s.grid.height; ++r)
@@ -209,7 +249,7 @@ TEST(NadirColour, aLowSunCastsTheRidgesShadowsIntoTheValleys) {
   ASSERT_GT(light.sunElevationDeg, 2);
   const geo::Grid<std::uint8_t> seen =
       geo::sunVisibility(s.elevationM, light.sunAzimuthDeg, light.sunElevationDeg);
-  const auto cells = cellColours(render::renderOffscreen(s, nadir(), kSize, kSize, light));
+  const auto cells = cellColours(render::renderOffscreen(s, nadir(), kSize, kSize, light).rgb);
   const double a = glm::radians(light.sunAzimuthDeg), e = glm::radians(light.sunElevationDeg);
   const glm::dvec3 sun(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
   const auto& g = s.grid;
