@@ -152,7 +152,7 @@ macchia_add_test(models_tests
 
 find_package(TinyGLTF CONFIG REQUIRED)
 macchia_add_test(mesh_tests FIXTURE sample
-  SOURCES mesh/mesh_test.cpp
+  SOURCES mesh/mesh_test.cpp mesh/blender_import_test.cpp
   LIBS macchia::pipeline macchia::bundle OpenImageIO::OpenImageIO PNG::PNG GDAL::GDAL)
 
 macchia_add_test(render_tests FIXTURE sample monaco

@@ -95,6 +95,63 @@ json instancing(GlbBuilder& b, std::vector<std::array<float, 3>>&& t, std::vecto
            {{"attributes", {{"TRANSLATION", at}, {"ROTATION", ar}, {"SCALE", as}}}}}};
 }
 
+namespace {
+struct InstanceScale {
+  float x, y, z;
+};
+InstanceScale scaleOf(std::size_t i, const std::vector<float>& scale,
+                      const std::vector<float>& across, const std::vector<float>& depth) {
+  const float x = across.empty() ? scale[i] : across[i];
+  return {x, scale[i], depth.empty() ? x : depth[i]};
+}
+} // namespace
+
+json plainInstanceNodes(GltfDoc& d, int mesh, const std::string& name,
+                        const std::vector<std::array<float, 3>>& t, const std::vector<float>& angle,
+                        const std::vector<float>& scale, const std::vector<float>& across,
+                        const std::vector<float>& depth) {
+  json children = json::array();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const InstanceScale s = scaleOf(i, scale, across, depth);
+    d.nodes.push_back(
+        {{"name", name + " " + std::to_string(i + 1)},
+         {"mesh", mesh},
+         {"translation", {t[i][0], t[i][1], t[i][2]}},
+         {"rotation", {0.0f, std::sin(angle[i] * 0.5f), 0.0f, std::cos(angle[i] * 0.5f)}},
+         {"scale", {s.x, s.y, s.z}}});
+    children.push_back(int(d.nodes.size() - 1));
+  }
+  return children;
+}
+
+void bakeInstances(const std::vector<std::array<float, 3>>& pos,
+                   const std::vector<std::array<float, 3>>& nrm,
+                   const std::vector<std::uint32_t>& idx,
+                   const std::vector<std::array<float, 3>>& t, const std::vector<float>& angle,
+                   const std::vector<float>& scale, const std::vector<float>& across,
+                   const std::vector<float>& depth, std::vector<std::array<float, 3>>& outPos,
+                   std::vector<std::array<float, 3>>& outNrm, std::vector<std::uint32_t>& outIdx) {
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const InstanceScale s = scaleOf(i, scale, across, depth);
+    // The quaternion (0, sin a/2, 0, cos a/2) of instancing(): a turn about +Y.
+    const float c = std::cos(angle[i]), sn = std::sin(angle[i]);
+    auto turn = [&](float x, float y, float z) {
+      return std::array<float, 3>{c * x + sn * z, y, -sn * x + c * z};
+    };
+    const auto first = std::uint32_t(outPos.size());
+    for (std::size_t k = 0; k < pos.size(); ++k) {
+      const auto p = turn(pos[k][0] * s.x, pos[k][1] * s.y, pos[k][2] * s.z);
+      outPos.push_back({p[0] + t[i][0], p[1] + t[i][1], p[2] + t[i][2]});
+      // Normals by the inverse scale (the inverse transpose of a diagonal), renormalised.
+      auto n = turn(nrm[k][0] / s.x, nrm[k][1] / s.y, nrm[k][2] / s.z);
+      const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      outNrm.push_back(len > 0 ? std::array<float, 3>{n[0] / len, n[1] / len, n[2] / len} : nrm[k]);
+    }
+    for (const std::uint32_t v : idx)
+      outIdx.push_back(first + v);
+  }
+}
+
 void inGltfAxes(const town::UnitMesh& m, std::vector<std::array<float, 3>>& pos,
                 std::vector<std::array<float, 3>>& nrm, std::vector<std::uint32_t>& idx) {
   for (std::size_t k = 0; k < m.positions.size(); ++k) {

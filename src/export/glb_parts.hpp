@@ -57,6 +57,25 @@ json instancing(mesh::GlbBuilder& b, std::vector<std::array<float, 3>>&& t,
                 std::vector<float>&& angle, std::vector<float>&& scale,
                 std::vector<float>&& across = {}, std::vector<float>&& depth = {});
 
+// The same transforms for importers without EXT_mesh_gpu_instancing: one plain
+// node per instance, each naming `mesh` (glTF's own mesh reuse); returns their
+// indices, for a parent's "children".
+json plainInstanceNodes(GltfDoc& d, int mesh, const std::string& name,
+                        const std::vector<std::array<float, 3>>& t, const std::vector<float>& angle,
+                        const std::vector<float>& scale, const std::vector<float>& across = {},
+                        const std::vector<float>& depth = {});
+
+// The same transforms applied to a mesh's vertices (pos, nrm, idx in glTF axes),
+// all instances in one plain mesh: for small meshes with many instances (the
+// town's boxes), where a node each would be thousands of importer objects.
+void bakeInstances(const std::vector<std::array<float, 3>>& pos,
+                   const std::vector<std::array<float, 3>>& nrm,
+                   const std::vector<std::uint32_t>& idx,
+                   const std::vector<std::array<float, 3>>& t, const std::vector<float>& angle,
+                   const std::vector<float>& scale, const std::vector<float>& across,
+                   const std::vector<float>& depth, std::vector<std::array<float, 3>>& outPos,
+                   std::vector<std::array<float, 3>>& outNrm, std::vector<std::uint32_t>& outIdx);
+
 // A unit building mesh in glTF axes.
 void inGltfAxes(const town::UnitMesh& m, std::vector<std::array<float, 3>>& pos,
                 std::vector<std::array<float, 3>>& nrm, std::vector<std::uint32_t>& idx);

@@ -15,15 +15,38 @@ namespace macchia::exporting {
 using mesh::kArrayBuffer;
 using mesh::kFloat;
 
-SceneGlbStats
-writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
-              const Meshing& m, const Scattering& cover, const std::optional<Texturing>& texturing,
-              const geo::TerrainSurface& surface, const std::vector<town::Building>& buildings,
-              const std::vector<town::Footprint>& footprints, const std::vector<town::Road>& roads,
-              std::size_t maxGrass, bool meshopt) {
+SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& geo,
+                            const Meshing& m, const Scattering& cover,
+                            const std::optional<Texturing>& texturing,
+                            const geo::TerrainSurface& surface,
+                            const std::vector<town::Building>& buildings,
+                            const std::vector<town::Footprint>& footprints,
+                            const std::vector<town::Road>& roads, const SceneGlbOptions& opt) {
   SceneGlbStats st;
   GltfDoc d;
-  d.b.meshopt = meshopt;
+  d.b.meshopt = opt.meshopt;
+  // Plain nodes: a fifth of the budget to the grass, the rest to the plants.
+  const std::size_t plantBudget = std::max<std::size_t>(1, opt.plainNodes - opt.plainNodes / 5);
+  const std::size_t maxGrass =
+      opt.plain ? std::max<std::size_t>(1, opt.plainNodes / 5) : opt.maxGrass;
+  auto everyKth = [](std::size_t total, std::size_t atMost) {
+    return std::max<std::size_t>(1, (total + atMost - 1) / std::max<std::size_t>(1, atMost));
+  };
+  // An instanced node, or (plain) a parent of plain nodes sharing the mesh.
+  auto placeInstances = [&](json node, int mesh, std::vector<std::array<float, 3>>&& t,
+                            std::vector<float>&& ang, std::vector<float>&& sc,
+                            std::vector<float>&& across = {}, std::vector<float>&& depth = {}) {
+    if (opt.plain) {
+      node["children"] =
+          plainInstanceNodes(d, mesh, node["name"].get<std::string>(), t, ang, sc, across, depth);
+    } else {
+      node["mesh"] = mesh;
+      node["extensions"] = instancing(d.b, std::move(t), std::move(ang), std::move(sc),
+                                      std::move(across), std::move(depth));
+    }
+    d.nodes.push_back(std::move(node));
+    return int(d.nodes.size() - 1);
+  };
   auto& b = d.b;
   auto& meshes = d.meshes;
   auto& nodes = d.nodes;
@@ -76,6 +99,18 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
   // renderer's choice: models::variantOf the plant's rotation).
   const auto ground = [&](double x, double y) { return float(surface.terrainM(x, y)); };
   json coverChildren = json::array();
+  for (const auto& p : cover.plants)
+    st.plantsTotal += scene.scatter.species[p.species].def.highCover();
+  const std::size_t plantStep = opt.plain ? everyKth(st.plantsTotal, plantBudget) : 1;
+  st.plantSubsetEvery = plantStep;
+  // The k-th plant of every high-cover plant in the list's order, whatever its species.
+  std::vector<std::uint8_t> kept(cover.plants.size(), 1);
+  if (plantStep > 1) {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < cover.plants.size(); ++i)
+      if (scene.scatter.species[cover.plants[i].species].def.highCover())
+        kept[i] = k++ % plantStep == 0;
+  }
   for (std::size_t s = 0; s < scene.scatter.species.size(); ++s) {
     const auto& sp = scene.scatter.species[s];
     if (!sp.def.highCover()) continue;
@@ -89,8 +124,9 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
       std::vector<std::array<float, 3>> t;
       std::vector<float> ang, sc, wide;
       const auto model = models::makePlantModel(sp.def, archetype, seed, variant);
-      for (const auto& p : cover.plants) {
-        if (p.species != s || models::variantOf(p.rotation) != variant) continue;
+      for (std::size_t i = 0; i < cover.plants.size(); ++i) {
+        const auto& p = cover.plants[i];
+        if (p.species != s || !kept[i] || models::variantOf(p.rotation) != variant) continue;
         t.push_back(gl(p.x, p.y, ground(p.x, p.y)));
         ang.push_back(float(p.rotation * 2.0 * M_PI / 256.0));
         sc.push_back(float(p.heightM * (p.radiusM / sp.def.radiusM) / model.heightM));
@@ -101,24 +137,22 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
           sp.def.name + (variant ? " (variant " + std::to_string(variant + 1) + ")" : "");
       addPlantMesh(d, name, model.lods[0], mats);
       const std::size_t instances = t.size();
-      nodes.push_back({{"name", name},
-                       {"mesh", int(meshes.size() - 1)},
-                       {"extensions", instancing(b, std::move(t), std::move(ang), std::move(sc),
-                                                 std::move(wide))},
-                       {"extras",
-                        {{"species", sp.def.name},
-                         {"model", models::archetypeName(archetype)},
-                         {"variant", variant + 1},
-                         {"instances", instances}}}});
-      coverChildren.push_back(int(nodes.size() - 1));
+      coverChildren.push_back(placeInstances({{"name", name},
+                                              {"extras",
+                                               {{"species", sp.def.name},
+                                                {"model", models::archetypeName(archetype)},
+                                                {"variant", variant + 1},
+                                                {"instances", instances},
+                                                {"subset_every", plantStep}}}},
+                                             int(meshes.size() - 1), std::move(t), std::move(ang),
+                                             std::move(sc), std::move(wide)));
       st.plantInstances += instances;
     }
   }
 
   // Grass: a documented subset, as crossed textured quads.
   st.grassTotal = cover.grass.total();
-  const std::size_t step =
-      std::max<std::size_t>(1, (st.grassTotal + maxGrass - 1) / std::max<std::size_t>(1, maxGrass));
+  const std::size_t step = everyKth(st.grassTotal, maxGrass);
   for (std::size_t s = 0; s < scene.scatter.species.size(); ++s) {
     const auto& sp = scene.scatter.species[s];
     if (sp.def.highCover()) continue;
@@ -163,12 +197,10 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
             {"indices", indicesAccessor(b, idx)},
             {"material", int(materials.size() - 1)}}}}});
     const std::size_t instances = t.size();
-    nodes.push_back(
+    coverChildren.push_back(placeInstances(
         {{"name", sp.def.name + " (grass, every " + std::to_string(step) + ". instance)"},
-         {"mesh", int(meshes.size() - 1)},
-         {"extensions", instancing(b, std::move(t), std::move(ang), std::move(sc))},
-         {"extras", {{"species", sp.def.name}, {"instances", instances}, {"subset_every", step}}}});
-    coverChildren.push_back(int(nodes.size() - 1));
+         {"extras", {{"species", sp.def.name}, {"instances", instances}, {"subset_every", step}}}},
+        int(meshes.size() - 1), std::move(t), std::move(ang), std::move(sc)));
     st.grassInstances += instances;
   }
   nodes.push_back({{"name", "cover"}, {"children", coverChildren}});
@@ -198,13 +230,23 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
         depth.push_back(bd.depthM);
       }
       if (t.empty()) return std::size_t(0);
-      addPlainMesh(d, name, pos, nrm, idx, addColourMaterial(d, name, colour, 0.85));
       const std::size_t n = t.size();
-      nodes.push_back({{"name", name},
-                       {"mesh", int(meshes.size() - 1)},
-                       {"extensions", instancing(b, std::move(t), std::move(ang), std::move(up),
-                                                 std::move(across), std::move(depth))},
-                       {"extras", {{"town", roof ? "tiled roofs" : "walls"}, {"instances", n}}}});
+      const int material = addColourMaterial(d, name, colour, 0.85);
+      const json extras = {{"town", roof ? "tiled roofs" : "walls"}, {"instances", n}};
+      if (opt.plain) { // every box in one plain mesh
+        std::vector<std::array<float, 3>> bp, bn;
+        std::vector<std::uint32_t> bi;
+        bakeInstances(pos, nrm, idx, t, ang, up, across, depth, bp, bn, bi);
+        addPlainMesh(d, name, bp, bn, bi, material);
+        nodes.push_back({{"name", name}, {"mesh", int(meshes.size() - 1)}, {"extras", extras}});
+      } else {
+        addPlainMesh(d, name, pos, nrm, idx, material);
+        nodes.push_back({{"name", name},
+                         {"mesh", int(meshes.size() - 1)},
+                         {"extensions", instancing(b, std::move(t), std::move(ang), std::move(up),
+                                                   std::move(across), std::move(depth))},
+                         {"extras", extras}});
+      }
       townChildren.push_back(int(nodes.size() - 1));
       return n;
     };
@@ -259,8 +301,11 @@ writeSceneGlb(const std::string& path, const Scene& scene, const Georeferenced& 
                    {"units", "metres"},
                    {"axes", "x east, y up, z south of the frame origin"},
                    {"grass_subset_every", step},
-                   {"grass_total", st.grassTotal}}}}}};
-  root["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+                   {"grass_total", st.grassTotal},
+                   {"plants", opt.plain ? "nodes" : "instanced"},
+                   {"plant_subset_every", plantStep},
+                   {"plants_total", st.plantsTotal}}}}}};
+  if (!opt.plain) root["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
   root["scene"] = 0;
   root["scenes"] = {{{"name", scene.name}, {"nodes", scene0}}};
   d.write(path, root);

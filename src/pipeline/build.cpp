@@ -378,12 +378,18 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
       const auto st = exporting::writeSceneGlb(
           bundle.path("scene.glb"), scene, geo, *meshed, *scattered, textured, *drawn,
           town.buildings, osmBuilt ? osmBuilt->footprints : std::vector<town::Footprint>{},
-          roadsBuilt ? roadsBuilt->roads : std::vector<town::Road>{}, 100000,
-          scene.output.sceneGlbMeshopt);
-      exported = {
-          {"plant_instances", st.plantInstances},   {"building_instances", st.buildingInstances},
-          {"osm_buildings", st.footprintBuildings}, {"roads", st.roads},
-          {"grass_instances", st.grassInstances},   {"grass_total", st.grassTotal}};
+          roadsBuilt ? roadsBuilt->roads : std::vector<town::Road>{},
+          exporting::SceneGlbOptions{100000, scene.output.sceneGlbMeshopt,
+                                     scene.output.sceneGlbPlainNodes,
+                                     std::size_t(scene.output.sceneGlbPlantNodes)});
+      exported = {{"plant_instances", st.plantInstances},
+                  {"building_instances", st.buildingInstances},
+                  {"osm_buildings", st.footprintBuildings},
+                  {"roads", st.roads},
+                  {"grass_instances", st.grassInstances},
+                  {"grass_total", st.grassTotal},
+                  {"plants", scene.output.sceneGlbPlainNodes ? "nodes" : "instanced"},
+                  {"plant_subset_every", st.plantSubsetEvery}};
     }
     lap("scene.glb");
     if (inventoryJob.valid()) {

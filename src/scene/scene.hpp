@@ -280,6 +280,12 @@ struct OutputSettings {
   // EXT_meshopt_compression, a required extension that Blender's, assimp's
   // and Unity's importers do not decode; off by default (the 3D Tiles keep it).
   bool sceneGlbMeshopt = false;
+  // [output] scene_glb_plants: "instanced" (every plant, EXT_mesh_gpu_instancing:
+  // three.js, Babylon.js, Cesium) or "nodes" (for importers without it, Blender 3.4
+  // and assimp among them: at most scene_glb_plant_nodes plants and grass tufts as
+  // plain nodes sharing their meshes, the town's boxes as plain meshes).
+  bool sceneGlbPlainNodes = false;
+  int sceneGlbPlantNodes = 20000;
   double plotWindowM = 300.0; // scatter.plot_window_m: the scatter_*.png window
 };
 

@@ -914,6 +914,12 @@ Scene loadSceneTable(const toml::table& root, const std::filesystem::path& file)
   if (auto t = top.optTable("output")) {
     s.output.hillshade = t->boolean("hillshade", true);
     s.output.sceneGlbMeshopt = t->boolean("scene_glb_meshopt", false);
+    s.output.sceneGlbPlainNodes =
+        t->choice("scene_glb_plants", {"instanced", "nodes"}, "instanced") == "nodes";
+    const std::int64_t nodes = t->integer("scene_glb_plant_nodes", s.output.sceneGlbPlantNodes);
+    if (nodes < 1 || nodes > 200000)
+      t->fail("scene_glb_plant_nodes", "expected an integer in 1..200000");
+    s.output.sceneGlbPlantNodes = int(nodes);
     t->finish();
   }
   top.finish();

@@ -58,4 +58,13 @@ TEST(SceneFile, invalidValuesNameTheirKey) {
                 .find("image.bands: expected an array of 3 numbers, got 2"),
             std::string::npos);
   EXPECT_NE(errorOf("this is = not toml =").find("TOML syntax error"), std::string::npos);
+  for (const char* n : {"0", "-5", "200001"})
+    EXPECT_NE(errorOf(std::string("[dem]\npath = \"x.tif\"\n[output]\nscene_glb_plant_nodes = ") +
+                      n + "\n")
+                  .find("output.scene_glb_plant_nodes: expected an integer in 1..200000"),
+              std::string::npos)
+        << n;
+  EXPECT_NE(errorOf("[dem]\npath = \"x.tif\"\n[output]\nscene_glb_plants = \"all\"\n")
+                .find("output.scene_glb_plants: expected one of \"instanced\", \"nodes\""),
+            std::string::npos);
 }
