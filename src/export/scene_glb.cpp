@@ -142,8 +142,7 @@ SceneGlbStats writeSceneGlb(const std::string& path, const Scene& scene, const G
                                                {{"species", sp.def.name},
                                                 {"model", models::archetypeName(archetype)},
                                                 {"variant", variant + 1},
-                                                {"instances", instances},
-                                                {"subset_every", plantStep}}}},
+                                                {"instances", instances}}}},
                                              int(meshes.size() - 1), std::move(t), std::move(ang),
                                              std::move(sc), std::move(wide)));
       st.plantInstances += instances;

@@ -54,7 +54,9 @@ SpeciesTargets speciesTargets(const CoverField& field, const std::vector<Species
       for (int c = 0; c < wg.width; ++c) {
         const double x = wg.centreX(c), y = wg.centreY(r);
         if (!field.inside(x, y) || !field.onLand(x, y)) continue;
-        double* at = &want[std::size_t(regions.indexOf(x, y)) * ns];
+        const int region = regions.windowIndexOf(x, y);
+        if (region < 0) continue; // a tile's field may reach past its regions
+        double* at = &want[std::size_t(region) * ns];
         for (int q : high)
           at[q] += (*field.weights[std::size_t(q)])(c, r) * perM2[std::size_t(q)] * cellM2;
       }
@@ -62,16 +64,22 @@ SpeciesTargets speciesTargets(const CoverField& field, const std::vector<Species
   SpeciesTargets out;
   out.speciesCount = int(ns);
   out.perRegion.assign(nr * ns, 0);
-  for (std::size_t q = 0; q < ns; ++q) {
-    double sum = 0;
-    std::int64_t given = 0;
-    for (std::size_t r = 0; r < nr; ++r) {
-      sum += want[r * ns + q];
-      const auto upTo = std::int64_t(std::floor(sum + 0.5));
-      out.perRegion[r * ns + q] = std::uint32_t(std::max<std::int64_t>(0, upTo - given));
-      given = std::max(given, upTo);
+  // Each region's own integral, rounded up with the probability of its
+  // fraction (a draw keyed to the region's place on the island and the
+  // species): unbiased, so a sparse species is not rounded away region by
+  // region, and local, so a tile's regions get the island's targets.
+  for (std::size_t r = 0; r < nr; ++r)
+    for (std::size_t q = 0; q < ns; ++q) {
+      const double v = want[r * ns + q];
+      if (!(v > 0)) continue;
+      const double whole = std::floor(v);
+      const double u = double(streamOf(settings.targetSeed, 0x544152474554ull /* TARGET */,
+                                       regions.islandIndex(int(r)), q) >>
+                              11) *
+                       0x1.0p-53;
+      out.perRegion[r * ns + q] =
+          std::uint32_t(std::min(whole + (u < v - whole ? 1.0 : 0.0), 4.0e9));
     }
-  }
   return out;
 }
 
@@ -117,15 +125,15 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
 
   auto runRegion = [&](int region) {
     const int rc = region % regions.cols, rr = region / regions.cols;
-    const double x0 = std::max(e.xMinM, regions.x0(rc)),
-                 x1 = std::min(e.xMaxM(), regions.x0(rc) + regions.regionM);
-    const double y1 = std::min(e.yMaxM, regions.y1(rr)),
-                 y0 = std::max(e.yMinM(), regions.y1(rr) - regions.regionM);
+    // Clipped to the island, not to this field's extent: a tile's regions have
+    // the island's bounds to the last bit.
+    const double x0 = regions.clippedX0(rc), x1 = regions.clippedX1(rc);
+    const double y1 = regions.clippedY1(rr), y0 = regions.clippedY0(rr);
     const std::size_t goal = want[std::size_t(region)];
     if (goal == 0 || x1 <= x0 || y1 <= y0) return;
     const auto budget =
         std::size_t(std::ceil(s.attemptsPerPlant * lambdaMax * (x1 - x0) * (y1 - y0))) + 16;
-    Pcg32 rng(streamOf(seed, 0x48494748ull /* HIGH */, std::uint64_t(region)));
+    Pcg32 rng(streamOf(seed, 0x48494748ull /* HIGH */, regions.islandIndex(region)));
     std::vector<double> w(static_cast<std::size_t>(k));
     std::size_t n = 0, a = 0, c = 0;
     for (; a < budget && n < goal; ++a) {
@@ -172,7 +180,8 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
     std::vector<int> list;
     for (int r = 0; r < regions.rows; ++r)
       for (int c = 0; c < regions.cols; ++c)
-        if ((r % 2) * 2 + (c % 2) == pass) list.push_back(r * regions.cols + c);
+        if (((regions.row0 + r) % 2) * 2 + ((regions.col0 + c) % 2) == pass)
+          list.push_back(r * regions.cols + c);
     tbb::parallel_for(std::size_t(0), list.size(), [&](std::size_t i) { runRegion(list[i]); });
   }
 

@@ -11,6 +11,7 @@ struct CollisionSettings {
   double densityScale = 1.0;     // scales every species' density (the survival run starts sparse)
   double attemptsPerPlant = 4.0; // budget: attempts per plant the region could hold at most
   std::size_t maxPlants = 20'000'000;
+  std::uint64_t targetSeed = 0; // the draws that round each region's targets
 };
 
 struct CollisionStats {
@@ -34,9 +35,10 @@ std::vector<Plant> scatterHighCover(const CoverField& field, const std::vector<S
 // The number of plants of each species each region should hold: its weight x
 // density integrated over the region's land (the survival run's carrying
 // capacity, and with it what density_per_ha means: the density at the end of
-// the simulation). Each species' fractions are carried from region to region
-// in row order, so its total is its integral over the whole extent, rounded
-// once: a sparse species is not rounded away region by region.
+// the simulation). Each region's fraction is rounded up with its own
+// probability (a draw keyed to the region's place on the island): a sparse
+// species keeps its integral on average, and a region's target does not depend
+// on any other region, so a tile computes the island's targets for its own.
 struct SpeciesTargets {
   int speciesCount = 0;                 // per region: one slot per scene species
   std::vector<std::uint32_t> perRegion; // [region * speciesCount + species]

@@ -121,6 +121,9 @@ RegionFile::RegionFile(const std::string& path, const char magic[8], std::uint32
   regions_.regionM = get(double());
   regions_.cols = get(std::int32_t());
   regions_.rows = get(std::int32_t());
+  regions_.islandCols = regions_.cols;
+  regions_.widthM = regions_.cols * regions_.regionM;
+  regions_.heightM = regions_.rows * regions_.regionM;
   if (!std::isfinite(regions_.xMinM) || !std::isfinite(regions_.yMaxM) ||
       !(regions_.regionM >= 1 && regions_.regionM <= 1e5))
     fail("bad region grid origin or size");

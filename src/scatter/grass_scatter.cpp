@@ -15,8 +15,11 @@ GrassField scatterGrass(const CoverField& field, const std::vector<int>& grassSp
   out.perRegion.resize(std::size_t(regions.count()));
   out.species = grassSpecies;
   if (grassSpecies.empty()) return out;
-  const geo::GridSpec& g = field.extent;
-  const int nx = int(std::floor(g.widthM() / s.cellM)), ny = int(std::floor(g.heightM() / s.cellM));
+  // The lattice is the island's, from its north-west corner: a window of it
+  // (a tile) draws the same cells with the same streams.
+  const double gx = regions.xMinM, gy = regions.yMaxM;
+  const int nx = int(std::floor(regions.widthM / s.cellM)),
+            ny = int(std::floor(regions.heightM / s.cellM));
   std::vector<std::size_t> candidates(std::size_t(regions.count()), 0);
   const int k = int(grassSpecies.size());
   if (k > 16) throw std::invalid_argument("scatterGrass: at most 16 grass species (4 bits)");
@@ -24,18 +27,18 @@ GrassField scatterGrass(const CoverField& field, const std::vector<int>& grassSp
     const int rc = region % regions.cols, rr = region / regions.cols;
     // The grass cells whose centres lie in this region.
     const double x0 = regions.x0(rc), y1 = regions.y1(rr);
-    const int i0 = std::max(0, int(std::ceil((x0 - g.xMinM) / s.cellM - 0.5)));
-    const int i1 = std::min(nx, int(std::ceil((x0 + regions.regionM - g.xMinM) / s.cellM - 0.5)));
-    const int j0 = std::max(0, int(std::ceil((g.yMaxM - y1) / s.cellM - 0.5)));
-    const int j1 = std::min(ny, int(std::ceil((g.yMaxM - y1 + regions.regionM) / s.cellM - 0.5)));
-    Pcg32 rng(streamOf(seed, 0x4752415353ull /* GRASS */, std::uint64_t(region)));
+    const int i0 = std::max(0, int(std::ceil((x0 - gx) / s.cellM - 0.5)));
+    const int i1 = std::min(nx, int(std::ceil((x0 + regions.regionM - gx) / s.cellM - 0.5)));
+    const int j0 = std::max(0, int(std::ceil((gy - y1) / s.cellM - 0.5)));
+    const int j1 = std::min(ny, int(std::ceil((gy - y1 + regions.regionM) / s.cellM - 0.5)));
+    Pcg32 rng(streamOf(seed, 0x4752415353ull /* GRASS */, regions.islandIndex(region)));
     std::vector<double> w(static_cast<std::size_t>(k));
     auto& dst = out.perRegion[std::size_t(region)];
     const double step = GrassInstance::kSteps / regions.regionM;
     for (int j = j0; j < j1; ++j)
       for (int i = i0; i < i1; ++i) {
-        const double x = g.xMinM + (i + rng.uniform()) * s.cellM;
-        const double y = g.yMaxM - (j + rng.uniform()) * s.cellM;
+        const double x = gx + (i + rng.uniform()) * s.cellM;
+        const double y = gy - (j + rng.uniform()) * s.cellM;
         const double u = rng.uniform();
         const std::uint32_t bits = rng.next();
         ++candidates[std::size_t(region)];

@@ -24,15 +24,37 @@ RegionGrid RegionGrid::over(const geo::GridSpec& g, double regionM) {
   RegionGrid r;
   r.xMinM = g.xMinM;
   r.yMaxM = g.yMaxM;
+  r.widthM = g.widthM();
+  r.heightM = g.heightM();
   r.regionM = regionM;
   r.cols = std::max(1, int(std::ceil(g.widthM() / regionM - 1e-9)));
   r.rows = std::max(1, int(std::ceil(g.heightM() / regionM - 1e-9)));
+  r.islandCols = r.cols;
   return r;
 }
 
+RegionGrid RegionGrid::window(int c0, int r0, int nc, int nr) const {
+  RegionGrid w = *this;
+  w.col0 = std::clamp(col0 + c0, 0, islandCols);
+  w.row0 = std::clamp(row0 + r0, 0, row0 + rows);
+  w.cols = std::max(0, std::min(col0 + c0 + nc, col0 + cols) - w.col0);
+  w.rows = std::max(0, std::min(row0 + r0 + nr, row0 + rows) - w.row0);
+  return w;
+}
+
 int RegionGrid::indexOf(double x, double y) const {
-  const int c = std::clamp(int(std::floor((x - xMinM) / regionM)), 0, cols - 1);
-  const int r = std::clamp(int(std::floor((yMaxM - y) / regionM)), 0, rows - 1);
+  const int c = std::clamp(int(std::floor((x - xMinM) / regionM)) - col0, 0, cols - 1);
+  const int r = std::clamp(int(std::floor((yMaxM - y) / regionM)) - row0, 0, rows - 1);
+  return r * cols + c;
+}
+
+int RegionGrid::windowIndexOf(double x, double y) const {
+  const int nc = islandCols ? islandCols : cols;
+  const int c = std::clamp(int(std::floor((x - xMinM) / regionM)), 0, nc - 1) - col0;
+  const int r = std::clamp(int(std::floor((yMaxM - y) / regionM)), 0,
+                           std::max(0, int(std::ceil(heightM / regionM - 1e-9)) - 1)) -
+                row0;
+  if (c < 0 || c >= cols || r < 0 || r >= rows) return -1;
   return r * cols + c;
 }
 

@@ -3,6 +3,7 @@
 // more. Lat/lon are derived on export.
 #include "geo/grid.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -54,14 +55,37 @@ inline double crownRadiusM(const SpeciesDef& s, const Plant& p) {
 
 // Square regions of region_m aligned to the DEM grid's north-west corner: the
 // renderer culls them as a whole; terrain tiles are whole multiples of them.
+// A tile of a tiled build scatters over a window of the island's grid: its
+// regions are numbered from 0 here, but their corners, random streams and pass
+// parity come from their place on the island's grid, so the window gives the
+// same plants as the whole island (docs/tiling.md).
 struct RegionGrid {
-  double xMinM = 0, yMaxM = 0, regionM = 128;
-  int cols = 0, rows = 0;
+  double xMinM = 0, yMaxM = 0, regionM = 128; // the island's north-west corner
+  double widthM = 0, heightM = 0;             // the island's extent
+  int cols = 0, rows = 0;                     // this grid's (a window's) regions
+  int col0 = 0, row0 = 0, islandCols = 0;     // the window's first region; the island's columns
   static RegionGrid over(const geo::GridSpec& g, double regionM);
+  // Regions [col0, col0 + cols) x [row0, row0 + rows) of this (island) grid, clipped to it.
+  RegionGrid window(int col0, int row0, int cols, int rows) const;
   int count() const { return cols * rows; }
-  int indexOf(double x, double y) const;
-  double x0(int col) const { return xMinM + col * regionM; }
-  double y1(int row) const { return yMaxM - row * regionM; }
+  int indexOf(double x, double y) const; // this grid's region, clamped to it
+  // The same, or -1 where the point lies in an island region outside this window
+  // (points off the island are clamped to its edge regions, as by indexOf).
+  int windowIndexOf(double x, double y) const;
+  double x0(int col) const { return xMinM + (col0 + col) * regionM; }
+  double y1(int row) const { return yMaxM - (row0 + row) * regionM; }
+  // A region's bounds clipped to the island's extent, the same bits in every window.
+  double clippedX0(int col) const { return std::max(xMinM, x0(col)); }
+  double clippedX1(int col) const { return std::min(xMinM + widthM, x0(col) + regionM); }
+  double clippedY1(int row) const { return std::min(yMaxM, y1(row)); }
+  double clippedY0(int row) const { return std::max(yMaxM - heightM, y1(row) - regionM); }
+  int islandCol(int region) const { return col0 + region % cols; }
+  int islandRow(int region) const { return row0 + region / cols; }
+  // The region's index on the island's grid: what keys its random streams.
+  std::uint64_t islandIndex(int region) const {
+    return std::uint64_t(islandRow(region)) * std::uint64_t(islandCols ? islandCols : cols) +
+           std::uint64_t(islandCol(region));
+  }
 };
 
 // A grass billboard in 4 bytes: its position inside its region in 1/4096

@@ -230,6 +230,7 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
   scatter::CollisionSettings cs;
   cs.attemptsPerPlant = sc.attemptsPerPlant;
   cs.maxPlants = sc.maxPlants;
+  cs.targetSeed = geo::mix64(seed ^ 0x54415247455453ull); // "TARGETS"
   if (sc.survival) {
     t = std::chrono::steady_clock::now();
     // The simulation starts sparse; rocks, which never seed, start (and end)

@@ -2,10 +2,13 @@
 #include "scatter/grass_scatter.hpp"
 #include "scatter/survival.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <tuple>
 
 using namespace macchia;
 using namespace macchia::scatter;
@@ -251,4 +254,121 @@ TEST(Scatter, sameSeedSamePlantsWithOneAndTwoThreads) {
   EXPECT_GT(one.size(), 1000u);
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, run(2));
+}
+
+// A tiled build (issue 38): the island scattered whole, and scattered again as
+// 2 x 2 and 3 x 3 tiles, each over its core and a halo of regions on the
+// island's region grid, keeping what lies in its core, gives the same grass and
+// the same high cover to the last bit. The halo the collision passes need is 3
+// regions east and west and 1 north and south (docs/tiling.md); with none the
+// seams differ.
+namespace {
+struct Island {
+  geo::GridSpec dem{150, 112, 0, 896, 8}; // 1200 x 896 m
+  geo::Grid<std::uint8_t> sea{dem, 0};
+  geo::Grid<float> shore{dem, 100.0f};
+  geo::Grid<float> elevation{dem, 10.0f};
+  geo::DemSurface surface{elevation, 0.5, &shore};
+  std::vector<WeightGrid> w;
+  Island() {
+    for (int r = 0; r < dem.height; ++r)
+      for (int c = 0; c < dem.width; ++c)
+        if (std::hypot(c - 20.0, r - 90.0) < 25) sea(c, r) = 1, shore(c, r) = -20; // a cove
+    const geo::GridSpec wg{300, 224, 0, 896, 4};
+    geo::Grid<float> a(wg, 0.0f), b(wg, 0.0f), g(wg, 0.0f);
+    for (int r = 0; r < wg.height; ++r)
+      for (int c = 0; c < wg.width; ++c) {
+        const double x = wg.centreX(c), y = wg.centreY(r);
+        a(c, r) = float(0.5 + 0.5 * std::sin(x / 97.0) * std::cos(y / 61.0));
+        b(c, r) = 1.0f - a(c, r);
+        g(c, r) = float(0.5 + 0.5 * std::cos(x / 41.0 + y / 73.0));
+      }
+    w.push_back(WeightGrid::from(a));
+    w.push_back(WeightGrid::from(b));
+    w.push_back(WeightGrid::from(g));
+  }
+  // The field over `extent` (the island's, or a tile's window of it).
+  CoverField field(const geo::GridSpec& extent) const {
+    CoverField f;
+    f.extent = extent;
+    f.sea = &sea;
+    f.surface = &surface;
+    for (const auto& g : w)
+      f.weights.push_back(&g);
+    return f;
+  }
+};
+
+using PlantKey = std::tuple<float, float, std::uint16_t, float, float, std::uint8_t>;
+std::vector<PlantKey> keys(const std::vector<Plant>& plants) {
+  std::vector<PlantKey> k;
+  for (const Plant& p : plants)
+    k.emplace_back(p.x, p.y, p.species, p.radiusM, p.heightM, p.rotation);
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+struct Tiled {
+  std::vector<PlantKey> plants;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> grass; // island region, instance bits
+};
+
+// `n` x `n` tiles of the island's regions, each scattered over its core and a
+// halo of `haloCols` x `haloRows` regions.
+Tiled scatterTiled(const Island& is, int n, int haloCols, int haloRows) {
+  const std::vector<SpeciesDef> species{shrub(1.0, 900), shrub(2.5, 140), shrub(0.1, 0)};
+  const RegionGrid island = RegionGrid::over(is.dem, 32);
+  Tiled out;
+  std::vector<Plant> all;
+  for (int tr = 0; tr < n; ++tr)
+    for (int tc = 0; tc < n; ++tc) {
+      const int c0 = island.cols * tc / n, c1 = island.cols * (tc + 1) / n;
+      const int r0 = island.rows * tr / n, r1 = island.rows * (tr + 1) / n;
+      const RegionGrid core = island.window(c0, r0, c1 - c0, r1 - r0);
+      const RegionGrid halo = island.window(c0 - haloCols, r0 - haloRows, c1 - c0 + 2 * haloCols,
+                                            r1 - r0 + 2 * haloRows);
+      // The tile's DEM window: its regions' cells (8 m cells, 32 m regions).
+      const int dc0 = halo.col0 * 4, dr0 = halo.row0 * 4;
+      const geo::GridSpec ext{std::min(is.dem.width, (halo.col0 + halo.cols) * 4) - dc0,
+                              std::min(is.dem.height, (halo.row0 + halo.rows) * 4) - dr0,
+                              is.dem.xMinM + dc0 * is.dem.cellM, is.dem.yMaxM - dr0 * is.dem.cellM,
+                              is.dem.cellM};
+      const CoverField f = is.field(ext);
+      CollisionSettings cs;
+      cs.targetSeed = 99;
+      for (const Plant& p : scatterHighCover(f, species, {0, 1}, halo, cs, 17))
+        if (core.windowIndexOf(p.x, p.y) >= 0) all.push_back(p);
+      // Grass needs no halo: each region is its own.
+      const GrassField g = scatterGrass(f, {2}, core, {1.5, 1.0}, 23);
+      for (int r = 0; r < core.count(); ++r)
+        for (const GrassInstance& gi : g.perRegion[std::size_t(r)])
+          out.grass.emplace_back(core.islandIndex(r), gi.bits);
+    }
+  out.plants = keys(all);
+  std::sort(out.grass.begin(), out.grass.end());
+  return out;
+}
+} // namespace
+
+TEST(TiledScatter, tilesWithTheirHaloGiveTheIslandsPlantsAndGrass) {
+  const Island is;
+  const Tiled whole = scatterTiled(is, 1, 0, 0);
+  ASSERT_GT(whole.plants.size(), 50000u);
+  ASSERT_GT(whole.grass.size(), 100000u);
+  for (const int n : {2, 3}) {
+    const Tiled t = scatterTiled(is, n, 3, 1);
+    EXPECT_EQ(t.plants.size(), whole.plants.size()) << n;
+    EXPECT_TRUE(t.plants == whole.plants) << n << " x " << n << " tiles";
+    EXPECT_TRUE(t.grass == whole.grass) << n << " x " << n << " tiles";
+  }
+  // The halo is needed: without it the plants along the seams differ.
+  const Tiled bare = scatterTiled(is, 2, 0, 0);
+  EXPECT_FALSE(bare.plants == whole.plants);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < std::min(bare.plants.size(), whole.plants.size()); ++i)
+    differ += bare.plants[i] != whole.plants[i];
+  EXPECT_GT(differ, 0u);
+  std::printf("island: %zu plants, %zu grass; 2 x 2 tiles with no halo: %zu plants (%zu of the "
+              "sorted list differ)\n",
+              whole.plants.size(), whole.grass.size(), bare.plants.size(), differ);
 }
