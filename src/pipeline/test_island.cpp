@@ -11,6 +11,7 @@
 #include "scene/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -109,33 +110,76 @@ TestIsland makeTestIsland(const std::filesystem::path& templateScene,
   geo::FbmParams f;
   f.scaleM = 2000.0;
   f.octaves = 5;
-  geo::Grid<std::uint8_t> r(spec), g(spec), b(spec);
+  // First the classes height and slope decide (-1: the natural cover's, by the noise m).
+  std::vector<int> cls(std::size_t(n) * std::size_t(n), -1);
+  std::vector<double> noise(cls.size(), 0.0);
   std::size_t land = 0;
   for (int row = 0; row < n; ++row)
     for (int col = 0; col < n; ++col) {
+      const std::size_t i = std::size_t(row) * std::size_t(n) + std::size_t(col);
       const float h = z(col, row), s = t.slopeDeg(col, row);
-      const double m = geo::fbm(o.seed ^ 0xC0FFEEull, spec.centreX(col), spec.centreY(row), f);
+      noise[i] = geo::fbm(o.seed ^ 0xC0FFEEull, spec.centreX(col), spec.centreY(row), f);
       // Towns are their own field: they grow on low, gentle land anywhere.
       const double town = geo::fbm(o.seed ^ 0x70E17ull, spec.centreX(col), spec.centreY(row), f);
-      int k;
-      if (h <= 0.5f)
-        k = sea;
-      else if (h < 6.0f && s < 12.0f)
-        k = sand;
-      else if (s > 32.0f)
-        k = bare;
-      else if (h < 80.0f && s < 8.0f && town > 0.2)
-        k = built;
-      else if (m > 0.18)
-        k = trees;
-      else if (m > -0.05)
-        k = shrub;
-      else if (m > -0.22)
-        k = dry;
-      else
-        k = m > -0.32 ? green : bare;
       land += h > 0.5f;
-      const geo::Rgb8 c = colour[std::size_t(k)];
+      if (h <= 0.5f)
+        cls[i] = sea;
+      else if (h < 6.0f && s < 12.0f)
+        cls[i] = sand;
+      else if (s > 32.0f)
+        cls[i] = bare;
+      else if (h < 80.0f && s < 8.0f && town > 0.2)
+        cls[i] = built;
+    }
+  // The natural cover by the noise, highest first: woods, maquis, dry grass,
+  // green grass, then bare ground. Each takes the cells above its threshold,
+  // or, given a --share, that share of the land, in the noise's order.
+  const std::array<int, 4> natural{trees, shrub, dry, green};
+  const std::array<double, 4> threshold{0.18, -0.05, -0.22, -0.32};
+  std::array<double, 4> share{-1, -1, -1, -1};
+  for (const auto& [name, v] : o.shares) {
+    int at = -1;
+    for (int q = 0; q < 4; ++q)
+      if (cs.classes[std::size_t(natural[std::size_t(q)])].name == name) at = q;
+    if (at < 0) {
+      std::string names;
+      for (int k : natural)
+        names += (names.empty() ? "" : ", ") + cs.classes[std::size_t(k)].name;
+      throw InputError("test island: --share " + name + ": expected one of " + names);
+    }
+    if (!(v >= 0 && v <= 1))
+      throw InputError("test island: --share " + name + ": expected a land share in 0..1");
+    share[std::size_t(at)] = v;
+  }
+  std::vector<std::size_t> order; // the free cells, by the noise, highest first
+  for (std::size_t i = 0; i < cls.size(); ++i)
+    if (cls[i] < 0) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return noise[a] > noise[b]; });
+  std::size_t taken = 0;
+  for (std::size_t q = 0; q < 4; ++q) {
+    std::size_t end = taken;
+    if (share[q] >= 0)
+      end = taken + std::size_t(std::llround(share[q] * double(land)));
+    else
+      while (end < order.size() && noise[order[end]] > threshold[q])
+        ++end;
+    if (end > order.size())
+      throw InputError("test island: the --share values ask for more land than the sea, beaches, "
+                       "rock and towns leave (" +
+                       std::to_string(std::llround(100.0 * double(order.size()) /
+                                                   double(std::max<std::size_t>(1, land)))) +
+                       " % of the land)");
+    for (; taken < end; ++taken)
+      cls[order[taken]] = natural[q];
+  }
+  for (; taken < order.size(); ++taken)
+    cls[order[taken]] = bare;
+  geo::Grid<std::uint8_t> r(spec), g(spec), b(spec);
+  for (int row = 0; row < n; ++row)
+    for (int col = 0; col < n; ++col) {
+      const geo::Rgb8 c =
+          colour[std::size_t(cls[std::size_t(row) * std::size_t(n) + std::size_t(col)])];
       r(col, row) = c.r, g(col, row) = c.g, b(col, row) = c.b;
     }
   std::filesystem::create_directories(dir);

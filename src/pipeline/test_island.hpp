@@ -5,6 +5,9 @@
 // a scene that reuses the template's classes, textures and species.
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace macchia {
 
@@ -14,6 +17,10 @@ struct TestIslandOptions {
   double gridShare = 0.5; // land / grid area (the sea around it)
   std::uint64_t seed = 1;
   double originLat = 38.0, originLon = 15.0; // the frame's origin (a Mediterranean latitude)
+  // --share CLASS=F: the land share of the template's woodland, maquis, dry or
+  // green grass class, in place of the noise's own (e.g. the sample's 21 %
+  // maquis); the classes not named keep theirs, bare ground takes what is left.
+  std::vector<std::pair<std::string, double>> shares;
 };
 
 struct TestIsland {

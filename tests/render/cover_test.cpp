@@ -192,17 +192,20 @@ TEST(CoverRender, plantsSwayWithTheWindClockAndAFrameRepeatsAtOneMoment) {
   const std::vector<float> depth = target.readDepth(); // where nothing was drawn: the sky
   EXPECT_EQ(frame(0, 1), still);
   const auto later = frame(1.7, 1);
+  const std::vector<float> depthLater = target.readDepth();
   // A breeze moves a visible share of the thicket's pixels, not the sky.
   EXPECT_GT(changed(still, later), 0.02);
   EXPECT_LT(changed(still, later), 0.6);
-  // Sky pixels away from any plant's edge (multisampled: an edge pixel mixes both).
+  // Sky pixels away from any plant's edge in both frames (multisampled: an edge
+  // pixel mixes both; a near bush sways more than 2 pixels into the sky).
   std::size_t sky = 0;
   for (std::size_t p = 0; p < depth.size(); ++p) {
     const int x = int(p % 320), y = int(p / 320);
     bool open = x > 1 && y > 1 && x < 318 && y < 178;
     for (int dy = -2; dy <= 2 && open; ++dy)
       for (int dx = -2; dx <= 2 && open; ++dx)
-        open = depth[std::size_t((y + dy) * 320 + x + dx)] == kSkyDepth;
+        open = depth[std::size_t((y + dy) * 320 + x + dx)] == kSkyDepth &&
+               depthLater[std::size_t((y + dy) * 320 + x + dx)] == kSkyDepth;
     if (!open) continue;
     ++sky;
     for (std::size_t k = 0; k < 3; ++k)

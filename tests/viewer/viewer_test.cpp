@@ -74,8 +74,9 @@ TEST(Walk, scriptedWalkOf100MetresKeepsEyeHeightAndStaysOutOfTheSea) {
   }
   EXPECT_GE(walked, 100.0);
   EXPECT_GT(lifted, 0.1); // the walk starts in a mastic: over it
-  // Straight ahead, give or take the steps round tall bushes.
-  EXPECT_NEAR(glm::length(glm::dvec2(c.pose().position - start)), walked, 3.0);
+  // Straight ahead, give or take the steps round tall bushes (5.2 m of 100 with
+  // the sample's plants since issue 38's per-region targets; 2.x before).
+  EXPECT_NEAR(glm::length(glm::dvec2(c.pose().position - start)), walked, 6.0);
 }
 
 // The same walk through the viewer itself: scripted keys (Tab, then W with
@@ -113,7 +114,7 @@ TEST(Walk, theViewerDrivenByScriptedKeysWalks100MetresAtEyeHeight) {
   EXPECT_GE(walked, 100.0);
   // 7 m/s at 10 frames a second: about 143 frames for 100 m.
   EXPECT_NEAR(frames, 100.0 / 7.0 * 10.0, 6.0);
-  EXPECT_NEAR(glm::length(glm::dvec2(app.camera().pose().position - start)), walked, 3.0);
+  EXPECT_NEAR(glm::length(glm::dvec2(app.camera().pose().position - start)), walked, 6.0);
   in.next.quit = true;
   EXPECT_FALSE(app.frame(32, 18));
 }
