@@ -156,6 +156,7 @@ add_library(macchia_pipeline STATIC
   pipeline/accuracy_report.cpp
   pipeline/size_checks.cpp
   pipeline/build_estimate.cpp
+  pipeline/tile_plan.cpp
   pipeline/init_scene.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}

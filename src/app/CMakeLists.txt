@@ -33,6 +33,7 @@ add_executable(macchia_program
   cmd_view.cpp
   cmd_compare.cpp
   cmd_test_island.cpp
+  cmd_plan.cpp
   cmd_walk.cpp
   cmd_export_tiles.cpp
 )

@@ -10,6 +10,7 @@ namespace macchia::app {
 // Each subcommand registers its options and a callback that returns the exit code.
 void addInfoCommand(CLI::App& app, int& exitCode);
 void addBuildCommand(CLI::App& app, int& exitCode);
+void addPlanCommand(CLI::App& app, int& exitCode);
 void addClassifyCommand(CLI::App& app, int& exitCode);
 // `mesh` reads PNG heightmaps itself and any other raster through this.
 using HeightmapLoader = std::function<geo::Grid<float>(const std::string& path, double cellM)>;

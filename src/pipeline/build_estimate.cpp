@@ -149,6 +149,34 @@ BuildEstimate estimateBuild(const Scene& scene, const GeorefPlan& plan) {
   return e;
 }
 
+BuildEstimate estimatePart(const Scene& scene, const GeorefPlan& plan, const BuildEstimate& island,
+                           double cellShare, double landShare) {
+  auto part = [](std::size_t n, double share) {
+    return std::size_t(std::llround(double(n) * share));
+  };
+  BuildEstimate e = island;
+  e.demCells = part(island.demCells, cellShare);
+  e.imagePixels = part(island.imagePixels, cellShare);
+  e.splatTexels = part(island.splatTexels, cellShare);
+  e.grassCandidates = part(island.grassCandidates, cellShare);
+  e.landKm2 = island.landKm2 * landShare;
+  e.highCoverPlants = part(island.highCoverPlants, landShare);
+  e.grassInstances = part(island.grassInstances, landShare);
+  for (std::size_t& n : e.plantsPerSpecies)
+    n = part(n, landShare);
+  e.memoryBytes = gridBytes(scene, plan) * cellShare + double(e.highCoverPlants) * kBytesPerPlant +
+                  double(e.grassInstances) * kBytesPerGrass;
+  e.seconds =
+      kSecondsFixed + kSecondsPerDemCell * double(e.demCells) +
+      kSecondsPerImagePixel * double(e.imagePixels) +
+      kSecondsPerSplatTexelTexture * double(e.splatTexels) *
+          double(scene.texturing.textures.size()) +
+      kSecondsPerPlant * double(e.highCoverPlants) * scene.scatter.survivalIterations / 12.0 +
+      kSecondsPerGrassCandidate * double(e.grassCandidates) +
+      kSecondsPerGrassInstance * double(e.grassInstances);
+  return e;
+}
+
 void checkBuildLimits(const Scene& scene, const GeorefPlan& plan, std::size_t budgetBytes) {
   checkSizes(scene, plan, budgetBytes); // the grids alone
   if (budgetBytes == 0) budgetBytes = physicalMemoryBytes();

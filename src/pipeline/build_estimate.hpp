@@ -35,6 +35,13 @@ struct BuildEstimate {
 // The estimate (runs the coarse scene: ~0.5 s). Throws InputError as a build would.
 BuildEstimate estimateBuild(const Scene& scene, const GeorefPlan& plan);
 
+// A part of the island's estimate: `cellShare` of its cells and `landShare` of
+// its land (a tile of a tiled build: docs/tiling.md). The plants and grass
+// follow the land, the grids the cells; densities vary over an island, so a
+// tile's plants are the island's average for its land.
+BuildEstimate estimatePart(const Scene& scene, const GeorefPlan& plan, const BuildEstimate& island,
+                           double cellShare, double landShare);
+
 // Throws InputError when the estimate is over a limit: scatter.max_plants, the
 // machine's memory (`budgetBytes`, default its physical memory). Cheap upper
 // bounds first: a scene they clear is not run coarse at all.

@@ -1,0 +1,215 @@
+// `macchia plan SCENE -o JOB [--tile-km K]`: the first step of a tiled build
+// (issue 38, docs/tiling.md): the stages that need the whole island, once, into
+// JOB/global (the sea decided once), and JOB/plan.json, the tile grid with each
+// tile's core, halo and estimate.
+#include "app/commands.hpp"
+#include "app/progress_line.hpp"
+#include "geo/error.hpp"
+#include "geo/files.hpp"
+#include "geo/geotiff.hpp"
+#include "pipeline/build.hpp"
+#include "pipeline/build_estimate.hpp"
+#include "pipeline/size_checks.hpp"
+#include "pipeline/tile_plan.hpp"
+#include "scene/scene.hpp"
+#include "stages/georeference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace macchia::app {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json windowJson(const geo::GridSpec& island, double regionM, const RegionWindow& w) {
+  const WindowM m = windowMetres(island, regionM, w);
+  return {{"regions", {w.col0, w.row0, w.cols, w.rows}}, {"extent_m", {m.x0, m.y0, m.x1, m.y1}}};
+}
+
+json estimateJson(const BuildEstimate& e) {
+  return {{"dem_cells", e.demCells},
+          {"land_km2", std::round(e.landKm2 * 1e4) / 1e4},
+          {"high_cover_plants", e.highCoverPlants},
+          {"grass_instances", e.grassInstances},
+          {"memory_mb", std::llround(e.memoryBytes / 1048576.0)},
+          {"seconds", std::round(e.seconds * 10) / 10}};
+}
+
+// JOB may be new, empty, or a plan this command wrote (replaced).
+void checkJobFolder(const fs::path& job) {
+  std::error_code ec;
+  if (!fs::exists(job, ec)) return;
+  if (!fs::is_directory(job, ec))
+    throw InputError("plan -o: " + job.string() + " exists and is not a folder");
+  if (fs::is_empty(job, ec)) return;
+  if (!fs::is_regular_file(job / "plan.json", ec))
+    throw InputError("plan -o: " + job.string() +
+                     " is neither empty nor a plan (no plan.json); give a new folder");
+}
+
+} // namespace
+
+void addPlanCommand(CLI::App& app, int& exitCode) {
+  auto* cmd = app.add_subcommand(
+      "plan", "Plan a tiled build: the whole-island stages once into JOB/global (DEM, classes, "
+              "sea, coast) and JOB/plan.json, the tile grid with each tile's core, halo and "
+              "estimate (docs/tiling.md)");
+  auto scenePath = std::make_shared<std::string>();
+  auto job = std::make_shared<std::string>();
+  auto tileKm = std::make_shared<double>(8.0);
+  auto quiet = std::make_shared<bool>(false);
+  auto noCache = std::make_shared<bool>(false);
+  auto cacheDir = std::make_shared<std::string>();
+  cmd->add_option("SCENE", *scenePath, "Scene file (TOML)")->required();
+  cmd->add_option("-o,--output", *job, "The job folder: global/ and plan.json")->required();
+  cmd->add_option("--tile-km", *tileKm,
+                  "A tile's side in km, 0.5..1000, rounded to whole mesh tiles (default 8)");
+  cmd->add_flag("-q,--quiet", *quiet, "No progress or summary");
+  cmd->add_flag("--no-cache", *noCache, "Recompute every stage and store nothing");
+  cmd->add_option("--cache-dir", *cacheDir, "Stage cache folder (as for build)");
+  cmd->callback([=, &exitCode] {
+    const fs::path dir(*job);
+    checkJobFolder(dir);
+    const Scene scene = loadScene(*scenePath);
+    const Georeferencer georeferencer(scene.georeference);
+    const GeorefPlan& plan = georeferencer.plan();
+    const geo::GridSpec& island = plan.demGrid;
+    // The mesh tiles as the mesher makes them (stages/meshing.cpp): whole multiples
+    // of mesh.tile_m of at least 16 cells.
+    const double meshTileM =
+        scene.mesh.tileM * std::max(1.0, std::ceil(16.0 * island.cellM / scene.mesh.tileM));
+    const TileGrid grid = planTileGrid(island, scene.scatter.regionM, meshTileM, *tileKm);
+
+    // The whole island's stages, once.
+    ProgressLine line;
+    BuildOptions options;
+    options.until = BuildUntil::Coast;
+    if (!*noCache)
+      options.cache =
+          cacheDir->empty() ? cache::StageCache::defaultLocation() : cache::StageCache(*cacheDir);
+    if (!*quiet) options.progress = [&line](const std::string& s, double f) { line.update(s, f); };
+    fs::create_directories(dir);
+    const BuildResult global = buildScene(scene, dir / "global", options);
+    line.done();
+
+    // Land per tile from the one sea mask.
+    const geo::Grid<float> sea =
+        geo::readLocalGeoTiff((dir / "global" / "sea_mask.tif").string(), plan.frame);
+    if (sea.spec().width != island.width || sea.spec().height != island.height)
+      throw std::logic_error("plan: global/sea_mask.tif is not on the island's grid");
+    std::size_t islandLand = 0;
+    for (const float v : sea.values())
+      islandLand += v == 0.0f;
+    // The cells whose centres lie in a window: the cores share none.
+    auto cellsIn = [&](const RegionWindow& w, std::size_t& land) {
+      const WindowM m = windowMetres(island, grid.regionM, w);
+      auto first = [](double d, int n) { return std::clamp(int(std::ceil(d - 0.5)), 0, n); };
+      const int c0 = first((m.x0 - island.xMinM) / island.cellM, island.width),
+                c1 = first((m.x1 - island.xMinM) / island.cellM, island.width);
+      const int r0 = first((island.yMaxM - m.y1) / island.cellM, island.height),
+                r1 = first((island.yMaxM - m.y0) / island.cellM, island.height);
+      land = 0;
+      for (int r = r0; r < r1; ++r)
+        for (int c = c0; c < c1; ++c)
+          land += sea(c, r) == 0.0f;
+      return std::size_t(std::max(0, c1 - c0)) * std::size_t(std::max(0, r1 - r0));
+    };
+
+    const BuildEstimate whole = estimateBuild(scene, plan);
+    const double cells = double(island.width) * double(island.height);
+    json tiles = json::array();
+    std::size_t coreLand = 0, corePlants = 0, taskPlants = 0, taskCells = 0;
+    for (const PlannedTile& t : grid.tiles) {
+      std::size_t land = 0, haloLand = 0;
+      const std::size_t coreCells = cellsIn(t.core, land), haloCells = cellsIn(t.halo, haloLand);
+      const double landShare = islandLand ? double(haloLand) / double(islandLand) : 0.0;
+      const BuildEstimate task =
+          estimatePart(scene, plan, whole, double(haloCells) / cells, landShare);
+      // The limits hold per task: a tile's build is a build.
+      if (task.highCoverPlants > scene.scatter.maxPlants)
+        throw InputError("plan: tile " + t.id + " would ask for about " +
+                         std::to_string(task.highCoverPlants) +
+                         " high-cover plants, over scatter.max_plants = " +
+                         std::to_string(scene.scatter.maxPlants) + "; lower --tile-km");
+      const BuildEstimate core = estimatePart(scene, plan, whole, double(coreCells) / cells,
+                                              islandLand ? double(land) / double(islandLand) : 0.0);
+      coreLand += land;
+      corePlants += core.highCoverPlants;
+      taskPlants += task.highCoverPlants;
+      taskCells += haloCells;
+      tiles.push_back({{"id", t.id},
+                       {"col", t.col},
+                       {"row", t.row},
+                       {"core", windowJson(island, grid.regionM, t.core)},
+                       {"halo", windowJson(island, grid.regionM, t.halo)},
+                       {"core_land_km2",
+                        std::round(double(land) * island.cellM * island.cellM / 1e6 * 1e4) / 1e4},
+                       {"estimate", estimateJson(task)}});
+    }
+    json j = {{"format", "macchia-plan"},
+              {"version", 1},
+              {"scene", fs::absolute(*scenePath).lexically_normal().string()},
+              {"frame",
+               {{"crs", plan.frame.crsName()},
+                {"origin_lat", plan.frame.originLat()},
+                {"origin_lon", plan.frame.originLon()},
+                {"cell_m", island.cellM},
+                {"width", island.width},
+                {"height", island.height},
+                {"x_min_m", island.xMinM},
+                {"y_max_m", island.yMaxM}}},
+              {"grids",
+               {{"region_m", grid.regionM},
+                {"mesh_tile_m", grid.meshTileM},
+                {"island_regions", {grid.islandCols, grid.islandRows}}}},
+              {"tile",
+               {{"regions", grid.tileRegions},
+                {"side_m", grid.tileRegions * grid.regionM},
+                {"cols", grid.cols},
+                {"rows", grid.rows}}},
+              // docs/tiling.md: what each layer's halo is, and what is not yet local.
+              {"halo",
+               {{"regions_east_west", grid.halo.cols},
+                {"regions_north_south", grid.halo.rows},
+                {"exact", {"grass", "collision scatter"}},
+                {"not_yet_local", {"survival", "crop rows", "town", "texturing", "meshing"}}}},
+              {"global", {{"dir", "global"}, {"files", global.files}}},
+              {"island",
+               {{"land_km2",
+                 std::round(double(islandLand) * island.cellM * island.cellM / 1e6 * 1e4) / 1e4},
+                {"estimate", estimateJson(whole)},
+                // The work the tasks do over the island's: the halos' share on top.
+                {"tasks_over_island",
+                 {{"dem_cells", std::round(double(taskCells) / cells * 1000) / 1000},
+                  {"high_cover_plants",
+                   corePlants ? std::round(double(taskPlants) / double(corePlants) * 1000) / 1000
+                              : 1.0}}}}},
+              {"tiles", tiles}};
+    if (coreLand != islandLand)
+      throw std::logic_error("plan: the tiles' cores do not cover the island's land once");
+    const std::string text = j.dump(1) + "\n";
+    const fs::path tmp = dir / "plan.json.tmp";
+    geo::writeWholeFile(tmp.string(), text.data(), text.size());
+    fs::rename(tmp, dir / "plan.json");
+    if (!*quiet) {
+      std::printf("planned %s: %d x %d tiles of %.3g km (%d regions) over %d x %d regions, halo %d "
+                  "regions east-west and %d north-south; about %zu high-cover plants in the "
+                  "cores\n",
+                  scene.name.c_str(), grid.cols, grid.rows, grid.tileRegions * grid.regionM / 1000,
+                  grid.tileRegions, grid.islandCols, grid.islandRows, grid.halo.cols,
+                  grid.halo.rows, corePlants);
+      std::printf("  %s\n  %s\n", (dir / "plan.json").string().c_str(),
+                  (dir / "global/").string().c_str());
+    }
+    exitCode = 0;
+  });
+}
+
+} // namespace macchia::app
