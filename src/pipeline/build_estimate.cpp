@@ -66,6 +66,19 @@ Scene coarseScene(const Scene& scene, const GeorefPlan& plan) {
 
 } // namespace
 
+namespace {
+// The time model (docs/benchmarks.md): a fixed cost and one per unit of work.
+double secondsOf(const Scene& scene, const BuildEstimate& e) {
+  return kSecondsFixed + kSecondsPerDemCell * double(e.demCells) +
+         kSecondsPerImagePixel * double(e.imagePixels) +
+         kSecondsPerSplatTexelTexture * double(e.splatTexels) *
+             double(scene.texturing.textures.size()) +
+         kSecondsPerPlant * double(e.highCoverPlants) * scene.scatter.survivalIterations / 12.0 +
+         kSecondsPerGrassCandidate * double(e.grassCandidates) +
+         kSecondsPerGrassInstance * double(e.grassInstances);
+}
+} // namespace
+
 BuildEstimate estimateBuild(const Scene& scene, const GeorefPlan& plan) {
   BuildEstimate e;
   const geo::GridSpec& g = plan.demGrid;
@@ -138,14 +151,7 @@ BuildEstimate estimateBuild(const Scene& scene, const GeorefPlan& plan) {
   }
   e.memoryBytes = gridBytes(scene, plan) + double(e.highCoverPlants) * kBytesPerPlant +
                   double(e.grassInstances) * kBytesPerGrass;
-  e.seconds =
-      kSecondsFixed + kSecondsPerDemCell * double(e.demCells) +
-      kSecondsPerImagePixel * double(e.imagePixels) +
-      kSecondsPerSplatTexelTexture * double(e.splatTexels) *
-          double(scene.texturing.textures.size()) +
-      kSecondsPerPlant * double(e.highCoverPlants) * scene.scatter.survivalIterations / 12.0 +
-      kSecondsPerGrassCandidate * double(e.grassCandidates) +
-      kSecondsPerGrassInstance * double(e.grassInstances);
+  e.seconds = secondsOf(scene, e);
   return e;
 }
 
@@ -166,14 +172,7 @@ BuildEstimate estimatePart(const Scene& scene, const GeorefPlan& plan, const Bui
     n = part(n, landShare);
   e.memoryBytes = gridBytes(scene, plan) * cellShare + double(e.highCoverPlants) * kBytesPerPlant +
                   double(e.grassInstances) * kBytesPerGrass;
-  e.seconds =
-      kSecondsFixed + kSecondsPerDemCell * double(e.demCells) +
-      kSecondsPerImagePixel * double(e.imagePixels) +
-      kSecondsPerSplatTexelTexture * double(e.splatTexels) *
-          double(scene.texturing.textures.size()) +
-      kSecondsPerPlant * double(e.highCoverPlants) * scene.scatter.survivalIterations / 12.0 +
-      kSecondsPerGrassCandidate * double(e.grassCandidates) +
-      kSecondsPerGrassInstance * double(e.grassInstances);
+  e.seconds = secondsOf(scene, e);
   return e;
 }
 
