@@ -16,11 +16,12 @@ struct RegionWindow {
   bool operator==(const RegionWindow&) const = default;
 };
 
-// The halo a tile's core needs, in regions (docs/tiling.md derives it): the
-// collision scatter's four passes reach 3 regions east and west and 1 north and
-// south; the grass reaches none.
+// The halo a tile's core needs, in regions (docs/tiling.md): the collision
+// scatter's four passes reach 3 regions east and west and 1 north and south
+// (derived); the survival run, measured, 3 and 2 on the test island; the grass
+// none. The default doubles the survival's measure.
 struct TileHalo {
-  int cols = 3, rows = 1;
+  int cols = 6, rows = 3;
 };
 
 struct PlannedTile {

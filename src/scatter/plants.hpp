@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,16 @@ struct Plant {
   std::uint8_t age = 0;      // iterations survived
   std::uint8_t rotation = 0; // heading, 256 steps per turn
 };
+
+// What keys a plant's own random draws: its position's bits and its sort. Two
+// plants never share both (they would overlap), and the key does not depend
+// on where the plant is in any list, so a tile draws what the island draws.
+inline std::uint64_t placeKey(const Plant& p) {
+  std::uint32_t bx, by;
+  std::memcpy(&bx, &p.x, 4);
+  std::memcpy(&by, &p.y, 4);
+  return (std::uint64_t(bx) << 32 | by) ^ (std::uint64_t(p.species) * 0x9E3779B97F4A7C15ull);
+}
 
 // A plant's crown radius as drawn, full-grown: within its species' range, from
 // its height's place in the height range (a taller plant is wider) and as much

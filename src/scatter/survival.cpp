@@ -174,7 +174,9 @@ std::vector<Plant> simulateSurvival(const CoverField& field, const std::vector<S
         const Plant& p = pool[i].plant;
         const SpeciesDef& s = species[p.species];
         if (s.kind == SpeciesKind::Rock || p.age < s.maturityAge) continue;
-        Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), i));
+        // Keyed to the parent's place and sort, not its index in the pool: a
+        // tile's pool holds other plants in another order (docs/tiling.md).
+        Pcg32 rng(streamOf(seed, 0x5345454453ull /* SEEDS */, std::uint64_t(it), placeKey(p)));
         for (int k = 0; k < s.seedsPerIteration; ++k) {
           const double a = 2 * M_PI * rng.uniform(), r = s.seedRadiusM * std::sqrt(rng.uniform());
           const std::uint32_t bits = rng.next();

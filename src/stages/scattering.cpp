@@ -250,8 +250,8 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     // Start from a population of mixed ages, as in a grown landscape.
     for (std::size_t i = 0; i < start.size(); ++i) {
       const auto& d = defs[start[i].species];
-      start[i].age =
-          std::uint8_t((geo::mix64(seed ^ i) % std::uint64_t(std::max(1, d.maxAge / 2))));
+      start[i].age = std::uint8_t((geo::mix64(seed ^ scatter::placeKey(start[i])) %
+                                   std::uint64_t(std::max(1, d.maxAge / 2))));
     }
     const scatter::SpeciesTargets capacity =
         scatter::speciesTargets(field, defs, high, regions, cs);

@@ -12,7 +12,7 @@ using namespace macchia;
 namespace fs = std::filesystem;
 
 // The cores partition the island's regions; each is whole mesh tiles; its halo
-// is the core and 3 regions east and west, 1 north and south, clipped.
+// is the core and 6 regions east and west, 3 north and south, clipped.
 TEST(TilePlan, coresPartitionTheRegionsAndHalosAddTheScattersReach) {
   const geo::GridSpec island{263, 246, -3945.0, 3690.4, 30.0};
   for (const double km : {0.5, 3.0, 5.0, 100.0}) {
@@ -28,10 +28,10 @@ TEST(TilePlan, coresPartitionTheRegionsAndHalosAddTheScattersReach) {
       for (int r = t.core.row0; r < t.core.row0 + t.core.rows; ++r)
         for (int c = t.core.col0; c < t.core.col0 + t.core.cols; ++c)
           ++owner[std::size_t(r * g.islandCols + c)];
-      EXPECT_EQ(t.halo.col0, std::max(0, t.core.col0 - 3)) << t.id;
-      EXPECT_EQ(t.halo.row0, std::max(0, t.core.row0 - 1)) << t.id;
-      EXPECT_EQ(t.halo.col0 + t.halo.cols, std::min(62, t.core.col0 + t.core.cols + 3)) << t.id;
-      EXPECT_EQ(t.halo.row0 + t.halo.rows, std::min(58, t.core.row0 + t.core.rows + 1)) << t.id;
+      EXPECT_EQ(t.halo.col0, std::max(0, t.core.col0 - 6)) << t.id;
+      EXPECT_EQ(t.halo.row0, std::max(0, t.core.row0 - 3)) << t.id;
+      EXPECT_EQ(t.halo.col0 + t.halo.cols, std::min(62, t.core.col0 + t.core.cols + 6)) << t.id;
+      EXPECT_EQ(t.halo.row0 + t.halo.rows, std::min(58, t.core.row0 + t.core.rows + 3)) << t.id;
     }
     EXPECT_EQ(ids.size(), g.tiles.size());
     EXPECT_EQ(std::count(owner.begin(), owner.end(), 1), std::ptrdiff_t(owner.size())) << km;

@@ -1,5 +1,6 @@
 #include "scatter/collision_scatter.hpp"
 #include "scatter/grass_scatter.hpp"
+#include "scatter/random.hpp"
 #include "scatter/survival.hpp"
 
 #include <algorithm>
@@ -315,7 +316,7 @@ struct Tiled {
 
 // `n` x `n` tiles of the island's regions, each scattered over its core and a
 // halo of `haloCols` x `haloRows` regions.
-Tiled scatterTiled(const Island& is, int n, int haloCols, int haloRows) {
+Tiled scatterTiled(const Island& is, int n, int haloCols, int haloRows, bool survival = false) {
   const std::vector<SpeciesDef> species{shrub(1.0, 900), shrub(2.5, 140), shrub(0.1, 0)};
   const RegionGrid island = RegionGrid::over(is.dem, 32);
   Tiled out;
@@ -336,7 +337,19 @@ Tiled scatterTiled(const Island& is, int n, int haloCols, int haloRows) {
       const CoverField f = is.field(ext);
       CollisionSettings cs;
       cs.targetSeed = 99;
-      for (const Plant& p : scatterHighCover(f, species, {0, 1}, halo, cs, 17))
+      std::vector<Plant> placed;
+      if (survival) { // as the pipeline runs it (stages/scattering.cpp)
+        CollisionSettings start = cs;
+        start.densityScale = 0.3;
+        std::vector<Plant> pool = scatterHighCover(f, species, {0, 1}, halo, start, 19);
+        for (Plant& p : pool)
+          p.age = std::uint8_t(geo::mix64(5 ^ placeKey(p)) % 30);
+        placed = simulateSurvival(f, species, std::move(pool), halo,
+                                  speciesTargets(f, species, {0, 1}, halo, cs), {12}, 29);
+      } else {
+        placed = scatterHighCover(f, species, {0, 1}, halo, cs, 17);
+      }
+      for (const Plant& p : placed)
         if (core.windowIndexOf(p.x, p.y) >= 0) all.push_back(p);
       // Grass needs no halo: each region is its own.
       const GrassField g = scatterGrass(f, {2}, core, {1.5, 1.0}, 23);
@@ -371,4 +384,28 @@ TEST(TiledScatter, tilesWithTheirHaloGiveTheIslandsPlantsAndGrass) {
   std::printf("island: %zu plants, %zu grass; 2 x 2 tiles with no halo: %zu plants (%zu of the "
               "sorted list differ)\n",
               whole.plants.size(), whole.grass.size(), bare.plants.size(), differ);
+}
+
+// Survival (the pipeline's default) with its seeds and starting ages keyed to
+// each plant's place, not its index in the pool: the competition is still one
+// greedy pass in viability order, whose reach is not bounded in principle, but
+// it is local in practice. On this island 3 regions east-west and 2 north-south
+// already give the island's plants to the bit; the plan's halo is 6 and 3
+// (docs/tiling.md). The collision scatter's 3 and 1 are not enough here.
+TEST(TiledScatter, survivalWithSeedsKeyedToPlaceGivesTheIslandsPlantsInTiles) {
+  const Island is;
+  const Tiled whole = scatterTiled(is, 1, 0, 0, true);
+  ASSERT_GT(whole.plants.size(), 40000u);
+  for (const auto& [n, hc, hr] : {std::tuple{2, 3, 2}, std::tuple{2, 6, 3}, std::tuple{3, 6, 3}}) {
+    const Tiled t = scatterTiled(is, n, hc, hr, true);
+    EXPECT_TRUE(t.plants == whole.plants) << n << " x " << n << ", halo " << hc << ", " << hr;
+  }
+  const Tiled thin = scatterTiled(is, 3, 3, 1, true);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < std::min(thin.plants.size(), whole.plants.size()); ++i)
+    differ += thin.plants[i] != whole.plants[i];
+  std::printf("survival: %zu plants; 3 x 3 tiles with the collision halo (3, 1): %zu of the "
+              "sorted list differ\n",
+              whole.plants.size(), differ);
+  EXPECT_GT(differ, 0u);
 }
