@@ -35,8 +35,8 @@ RegionGrid RegionGrid::over(const geo::GridSpec& g, double regionM) {
 
 RegionGrid RegionGrid::window(int c0, int r0, int nc, int nr) const {
   RegionGrid w = *this;
-  w.col0 = std::clamp(col0 + c0, 0, islandCols);
-  w.row0 = std::clamp(row0 + r0, 0, row0 + rows);
+  w.col0 = std::clamp(col0 + c0, col0, col0 + cols);
+  w.row0 = std::clamp(row0 + r0, row0, row0 + rows);
   w.cols = std::max(0, std::min(col0 + c0 + nc, col0 + cols) - w.col0);
   w.rows = std::max(0, std::min(row0 + r0 + nr, row0 + rows) - w.row0);
   return w;
