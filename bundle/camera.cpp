@@ -2,6 +2,7 @@
 
 #include "geo/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
@@ -64,10 +65,15 @@ namespace {
 double frameAzimuthRad(const SceneBundle& s, const CameraPose& p) {
   return glm::radians(p.headingDeg - s.frame.gridNorthToTrueDeg(p.position.x, p.position.y));
 }
+// Straight up or down at most: a walk's pitch plus the slope under it, or a photo
+// fit's refinement, can ask for more, which would turn the view over.
+double pitchRad(const CameraPose& p) {
+  return glm::radians(std::clamp(p.pitchDeg, -90.0, 90.0));
+}
 } // namespace
 
 glm::dvec3 forwardOf(const SceneBundle& s, const CameraPose& p) {
-  const double az = frameAzimuthRad(s, p), pitch = glm::radians(p.pitchDeg);
+  const double az = frameAzimuthRad(s, p), pitch = pitchRad(p);
   return {std::sin(az) * std::cos(pitch), std::cos(az) * std::cos(pitch), std::sin(pitch)};
 }
 
@@ -75,7 +81,7 @@ glm::dmat4 viewMatrix(const SceneBundle& s, const CameraPose& p) {
   // The camera's own up (the forward tilted a quarter turn up along the heading), not
   // the world's +z: a view straight down (pitch -90) is exactly nadir, with the heading
   // at the top of the image, where lookAt with +z up is undefined.
-  const double az = frameAzimuthRad(s, p), pitch = glm::radians(p.pitchDeg);
+  const double az = frameAzimuthRad(s, p), pitch = pitchRad(p);
   const glm::dvec3 up(-std::sin(az) * std::sin(pitch), -std::cos(az) * std::sin(pitch),
                       std::cos(pitch));
   return glm::lookAt(p.position, p.position + forwardOf(s, p), up);

@@ -49,9 +49,18 @@ void checkJobFolder(const fs::path& job) {
   if (!fs::is_directory(job, ec))
     throw InputError("plan -o: " + job.string() + " exists and is not a folder");
   if (fs::is_empty(job, ec)) return;
-  if (!fs::is_regular_file(job / "plan.json", ec))
+  bool plan = false;
+  if (fs::is_regular_file(job / "plan.json", ec)) try {
+      const std::string text =
+          geo::readRegularFile((job / "plan.json").string(), 1u << 30, "plan -o");
+      plan = nlohmann::json::parse(text).value("format", "") == "macchia-plan";
+    } catch (const std::exception&) {
+      plan = false;
+    }
+  if (!plan)
     throw InputError("plan -o: " + job.string() +
-                     " is neither empty nor a plan (no plan.json); give a new folder");
+                     " is neither empty nor a plan (no plan.json of macchia plan); give a new "
+                     "folder");
 }
 
 } // namespace
@@ -96,6 +105,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
           cacheDir->empty() ? cache::StageCache::defaultLocation() : cache::StageCache(*cacheDir);
     if (!*quiet) options.progress = [&line](const std::string& s, double f) { line.update(s, f); };
     fs::create_directories(dir);
+    // An older plan goes first: never a plan over another plan's global pass.
+    fs::remove(dir / "plan.json");
     const BuildResult global = buildScene(scene, dir / "global", options);
     line.done();
 

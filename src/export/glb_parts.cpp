@@ -145,7 +145,9 @@ void bakeInstances(const std::vector<std::array<float, 3>>& pos,
       // Normals by the inverse scale (the inverse transpose of a diagonal), renormalised.
       auto n = turn(nrm[k][0] / s.x, nrm[k][1] / s.y, nrm[k][2] / s.z);
       const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      outNrm.push_back(len > 0 ? std::array<float, 3>{n[0] / len, n[1] / len, n[2] / len} : nrm[k]);
+      outNrm.push_back(std::isfinite(len) && len > 0
+                           ? std::array<float, 3>{n[0] / len, n[1] / len, n[2] / len}
+                           : nrm[k]);
     }
     for (const std::uint32_t v : idx)
       outIdx.push_back(first + v);

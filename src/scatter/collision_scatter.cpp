@@ -50,16 +50,23 @@ SpeciesTargets speciesTargets(const CoverField& field, const std::vector<Species
       perM2[std::size_t(q)] = species[std::size_t(q)].densityPerHa * settings.densityScale / 1e4;
     const geo::GridSpec& wg = field.weights[std::size_t(high[0])]->spec();
     const double cellM2 = wg.cellM * wg.cellM;
-    for (int r = 0; r < wg.height; ++r)
+    for (int r = 0; r < wg.height; ++r) {
+      // A tile's field may reach past its regions: cells outside them count for none.
+      const int rowAt = regions.windowIndexOf(regions.x0(0) + 0.5 * regions.regionM, wg.centreY(r));
+      if (rowAt < 0) continue;
+      const int row = rowAt / regions.cols;
       for (int c = 0; c < wg.width; ++c) {
         const double x = wg.centreX(c), y = wg.centreY(r);
         if (!field.inside(x, y) || !field.onLand(x, y)) continue;
-        const int region = regions.windowIndexOf(x, y);
-        if (region < 0) continue; // a tile's field may reach past its regions
-        double* at = &want[std::size_t(region) * ns];
+        const int col = std::clamp(int(std::floor((x - regions.xMinM) / regions.regionM)), 0,
+                                   (regions.islandCols ? regions.islandCols : regions.cols) - 1) -
+                        regions.col0;
+        if (col < 0 || col >= regions.cols) continue;
+        double* at = &want[std::size_t(row * regions.cols + col) * ns];
         for (int q : high)
           at[q] += (*field.weights[std::size_t(q)])(c, r) * perM2[std::size_t(q)] * cellM2;
       }
+    }
   }
   SpeciesTargets out;
   out.speciesCount = int(ns);

@@ -122,6 +122,7 @@ RegionFile::RegionFile(const std::string& path, const char magic[8], std::uint32
   regions_.cols = get(std::int32_t());
   regions_.rows = get(std::int32_t());
   regions_.islandCols = regions_.cols;
+  regions_.islandRows = regions_.rows;
   regions_.widthM = regions_.cols * regions_.regionM;
   regions_.heightM = regions_.rows * regions_.regionM;
   if (!std::isfinite(regions_.xMinM) || !std::isfinite(regions_.yMaxM) ||

@@ -30,6 +30,7 @@ RegionGrid RegionGrid::over(const geo::GridSpec& g, double regionM) {
   r.cols = std::max(1, int(std::ceil(g.widthM() / regionM - 1e-9)));
   r.rows = std::max(1, int(std::ceil(g.heightM() / regionM - 1e-9)));
   r.islandCols = r.cols;
+  r.islandRows = r.rows;
   return r;
 }
 
@@ -49,11 +50,10 @@ int RegionGrid::indexOf(double x, double y) const {
 }
 
 int RegionGrid::windowIndexOf(double x, double y) const {
-  const int nc = islandCols ? islandCols : cols;
+  if (count() <= 0) return -1;
+  const int nc = islandCols ? islandCols : col0 + cols, nr = islandRows ? islandRows : row0 + rows;
   const int c = std::clamp(int(std::floor((x - xMinM) / regionM)), 0, nc - 1) - col0;
-  const int r = std::clamp(int(std::floor((yMaxM - y) / regionM)), 0,
-                           std::max(0, int(std::ceil(heightM / regionM - 1e-9)) - 1)) -
-                row0;
+  const int r = std::clamp(int(std::floor((yMaxM - y) / regionM)), 0, nr - 1) - row0;
   if (c < 0 || c >= cols || r < 0 || r >= rows) return -1;
   return r * cols + c;
 }

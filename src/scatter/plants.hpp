@@ -74,7 +74,8 @@ struct RegionGrid {
   double xMinM = 0, yMaxM = 0, regionM = 128; // the island's north-west corner
   double widthM = 0, heightM = 0;             // the island's extent
   int cols = 0, rows = 0;                     // this grid's (a window's) regions
-  int col0 = 0, row0 = 0, islandCols = 0;     // the window's first region; the island's columns
+  int col0 = 0, row0 = 0;                     // the window's first region on the island
+  int islandCols = 0, islandRows = 0;         // the island's regions (0: this grid's)
   static RegionGrid over(const geo::GridSpec& g, double regionM);
   // Regions [col0, col0 + cols) x [row0, row0 + rows) of this (island) grid, clipped to it.
   RegionGrid window(int col0, int row0, int cols, int rows) const;

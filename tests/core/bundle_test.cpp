@@ -92,6 +92,13 @@ TEST(Camera, pitchMinusNinetyLooksStraightDownWithTheHeadingUp) {
         bundle::projectionMatrix(near, 1.0, 0.5) * bundle::viewMatrix(b, near);
     const glm::dvec4 c = vpNear * glm::dvec4(p.position.x, p.position.y, 50.0, 1.0);
     EXPECT_LT(glm::length(glm::dvec2(c.x / c.w, c.y / c.w)), 0.01) << heading;
+    // Past the vertical (a walk's pitch plus its slope) is straight down, not over.
+    bundle::CameraPose over = p;
+    over.pitchDeg = -130;
+    const glm::dmat4 a = bundle::viewMatrix(b, over), z = bundle::viewMatrix(b, p);
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(a[i][k], z[i][k], 1e-9) << heading;
   }
 }
 

@@ -97,4 +97,8 @@ TEST(TilePlan, planWritesTheGlobalPassAndATileGridThatHoldsTheIsland) {
   EXPECT_EQ(taken.exitCode, 2);
   EXPECT_NE(taken.err.find("neither empty nor a plan"), std::string::npos) << taken.err;
   EXPECT_EQ(test::readFile(dir / "notajob" / "x.txt"), "mine");
+  test::writeFile(dir / "notours" / "plan.json", "{\"format\": \"someone else's\"}");
+  const auto other = test::runMacchia({"plan", scene.string(), "-o", (dir / "notours").string()});
+  EXPECT_EQ(other.exitCode, 2);
+  EXPECT_FALSE(fs::exists(dir / "notours" / "global"));
 }

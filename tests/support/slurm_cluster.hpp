@@ -29,6 +29,7 @@ public:
   void stop();
 
 private:
+  void start(int cpus, int memoryMb);
   std::filesystem::path dir_, conf_, socket_;
   std::string error_;
   bool munge_ = false, slurm_ = false;
