@@ -9,7 +9,6 @@
 #include "geo/geotiff.hpp"
 #include "pipeline/build.hpp"
 #include "pipeline/build_estimate.hpp"
-#include "pipeline/size_checks.hpp"
 #include "pipeline/tile_plan.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
