@@ -135,6 +135,32 @@ BundleReader::BundleReader(const fs::path& dir)
   if (report.contains("scatter") && report["scatter"].contains("region_m"))
     regionM_ = report["scatter"]["region_m"].get<double>();
   regions_ = scatter::RegionGrid::over(b.grid, regionM_);
+  if (report.contains("tile")) {
+    // A tile of a tiled build: its regions are its core's on the island's
+    // grid, whose corner is not its DEM grid's (docs/tiling.md).
+    const auto bad = [&](const char* what) {
+      return InputError("render: " + (dir / "report.json").string() + " tile." + what);
+    };
+    try {
+      const auto& t = report["tile"];
+      const double x = t.at("regions_corner_m").at(0).get<double>();
+      const double y = t.at("regions_corner_m").at(1).get<double>();
+      const int cols = t.at("core_regions").at(2).get<int>();
+      const int rows = t.at("core_regions").at(3).get<int>();
+      if (!(std::abs(x - b.grid.xMinM) <= regionM_ && std::abs(y - b.grid.yMaxM) <= regionM_))
+        throw bad("regions_corner_m: within a region of the DEM grid's corner expected");
+      if (!(cols >= 1 && rows >= 1 && cols * regionM_ <= b.grid.widthM() + regionM_ &&
+            rows * regionM_ <= b.grid.heightM() + regionM_))
+        throw bad("core_regions: the regions over the DEM grid expected");
+      regions_.xMinM = x, regions_.yMaxM = y;
+      regions_.cols = regions_.islandCols = cols;
+      regions_.rows = regions_.islandRows = rows;
+      regions_.widthM = cols * regionM_, regions_.heightM = rows * regionM_;
+    } catch (const nlohmann::json::exception& e) {
+      throw bad((std::string("regions_corner_m, core_regions: numbers expected (") + e.what() + ")")
+                    .c_str());
+    }
+  }
   if (report.contains("splat")) {
     const auto& s = report["splat"];
     // Sizes are checked from the headers before any pixel is decoded: a

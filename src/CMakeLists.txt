@@ -157,6 +157,8 @@ add_library(macchia_pipeline STATIC
   pipeline/size_checks.cpp
   pipeline/build_estimate.cpp
   pipeline/tile_plan.cpp
+  pipeline/tile_input.cpp
+  pipeline/tile_build.cpp
   pipeline/init_scene.cpp
   pipeline/build.cpp
   ${CODE_HASH_CPP}

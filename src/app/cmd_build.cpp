@@ -1,7 +1,9 @@
 // `macchia build SCENE -o DIR`: every stage that exists, into one bundle.
 #include "app/commands.hpp"
 #include "app/progress_line.hpp"
+#include "geo/error.hpp"
 #include "pipeline/build.hpp"
+#include "pipeline/tile_build.hpp"
 #include "scene/scene.hpp"
 
 #include <cstdio>
@@ -38,7 +40,18 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
                   "in report.json (partial): coast (the DEM, classes, sea, lakes, coast: a "
                   "whole island's previews in seconds), texture, scatter, town, mesh")
       ->check(CLI::IsMember({"coast", "texture", "scatter", "town", "mesh"}));
+  auto tile = std::make_shared<std::string>();
+  auto planDir = std::make_shared<std::string>();
+  cmd->add_option("--tile", *tile,
+                  "Build one tile of a plan (macchia plan): its id in plan.json, t<row>_<col>; "
+                  "needs --plan. A tile whose DIR/tile.json matches its inputs is skipped");
+  cmd->add_option("--plan", *planDir, "The plan's job folder (macchia plan -o JOB)");
   cmd->callback([=, &exitCode] {
+    if (tile->empty() != planDir->empty())
+      throw InputError("build: --tile and --plan go together (the tile's id and the plan's "
+                       "folder)");
+    if (!tile->empty() && !until->empty())
+      throw InputError("build --tile: --until is not for tiles (plan runs the coast)");
     const Scene scene = loadScene(*scenePath);
     ProgressLine line;
     BuildOptions options;
@@ -49,7 +62,21 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
       options.cache =
           cacheDir->empty() ? cache::StageCache::defaultLocation() : cache::StageCache(*cacheDir);
     if (!*quiet) options.progress = [&line](const std::string& s, double f) { line.update(s, f); };
-    const BuildResult r = buildScene(scene, *outDir, options);
+    BuildResult r;
+    if (!tile->empty()) {
+      TileBuild t = buildTile(scene, *planDir, *tile, *outDir, options);
+      line.done();
+      if (t.skipped) {
+        if (!*quiet)
+          std::printf("tile %s: %s/ holds it, built from the same inputs (skipped)\n",
+                      tile->c_str(), t.build.dir.string().c_str());
+        exitCode = 0;
+        return;
+      }
+      r = std::move(t.build);
+    } else {
+      r = buildScene(scene, *outDir, options);
+    }
     line.done();
     for (const auto& w : r.warnings)
       std::fprintf(stderr, "macchia: warning: %s\n", w.c_str());

@@ -4,11 +4,13 @@
 // tile's core, halo and estimate.
 #include "app/commands.hpp"
 #include "app/progress_line.hpp"
+#include "cache/hasher.hpp"
 #include "geo/error.hpp"
 #include "geo/files.hpp"
 #include "geo/geotiff.hpp"
 #include "pipeline/build.hpp"
 #include "pipeline/build_estimate.hpp"
+#include "pipeline/tile_input.hpp"
 #include "pipeline/tile_plan.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
@@ -48,6 +50,13 @@ void checkJobFolder(const fs::path& job) {
   if (!fs::is_directory(job, ec))
     throw InputError("plan -o: " + job.string() + " exists and is not a folder");
   if (fs::is_empty(job, ec)) return;
+  // A plan that stopped before its plan.json holds only what plan writes.
+  bool ours = true;
+  for (const auto& e : fs::directory_iterator(job, ec)) {
+    const std::string n = e.path().filename().string();
+    ours = ours && (n == "global" || n == "inputs" || n == "plan.json.tmp");
+  }
+  if (ours) return;
   bool plan = false;
   if (fs::is_regular_file(job / "plan.json", ec)) try {
       const std::string text =
@@ -106,8 +115,26 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     fs::create_directories(dir);
     // An older plan goes first: never a plan over another plan's global pass.
     fs::remove(dir / "plan.json");
+    fs::remove_all(dir / "inputs");
+    fs::create_directories(dir / "inputs");
+    // Each tile's share of the island's results, cut while the island is in
+    // memory: a task reads its own and nothing else.
+    std::vector<std::uint64_t> inputKeys;
+    options.atCoast = [&](const Georeferenced& geo, const std::optional<Classification>& classes,
+                          const classify::Coast& coast) {
+      if (!(geo.elevationM.spec() == island))
+        throw std::logic_error("plan: the global pass is not on the island's grid");
+      for (const PlannedTile& t : grid.tiles) {
+        if (!*quiet) line.update("tile inputs", double(inputKeys.size()) / grid.tiles.size());
+        inputKeys.push_back(writeTileInput(
+            dir / "inputs" / (t.id + ".bin"),
+            cutTileInput(t.id, island, grid.regionM, t.core, t.halo, geo, classes, coast)));
+      }
+    };
     const BuildResult global = buildScene(scene, dir / "global", options);
     line.done();
+    if (inputKeys.size() != grid.tiles.size())
+      throw std::logic_error("plan: the global pass wrote no tile inputs");
 
     // Land per tile from the one sea mask.
     const geo::Grid<float> sea =
@@ -132,11 +159,15 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
       return std::size_t(std::max(0, c1 - c0)) * std::size_t(std::max(0, r1 - r0));
     };
 
+    std::error_code ec;
     const BuildEstimate whole = estimateBuild(scene, plan);
     const double cells = double(island.width) * double(island.height);
     json tiles = json::array();
     std::size_t coreLand = 0, corePlants = 0, taskPlants = 0, taskCells = 0;
-    for (const PlannedTile& t : grid.tiles) {
+    const std::string sceneAbs = fs::weakly_canonical(fs::absolute(*scenePath), ec).string();
+    const std::string jobAbs = fs::absolute(dir).lexically_normal().string();
+    for (std::size_t k = 0; k < grid.tiles.size(); ++k) {
+      const PlannedTile& t = grid.tiles[k];
       std::size_t land = 0, haloLand = 0;
       const std::size_t coreCells = cellsIn(t.core, land), haloCells = cellsIn(t.halo, haloLand);
       const double landShare = islandLand ? double(haloLand) / double(islandLand) : 0.0;
@@ -161,11 +192,17 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                        {"halo", windowJson(island, grid.regionM, t.halo)},
                        {"core_land_km2",
                         std::round(double(land) * island.cellM * island.cellM / 1e6 * 1e4) / 1e4},
-                       {"estimate", estimateJson(task)}});
+                       {"estimate", estimateJson(task)},
+                       {"input", "inputs/" + t.id + ".bin"},
+                       {"input_key", cache::hex(inputKeys[k])},
+                       {"dir", "tiles/" + t.id},
+                       {"command",
+                        {"build", sceneAbs, "--tile", t.id, "--plan", jobAbs, "-o",
+                         jobAbs + "/tiles/" + t.id}}});
     }
     json j = {{"format", "macchia-plan"},
-              {"version", 1},
-              {"scene", fs::absolute(*scenePath).lexically_normal().string()},
+              {"version", 2},
+              {"scene", fs::weakly_canonical(fs::absolute(*scenePath), ec).string()},
               {"frame",
                {{"crs", plan.frame.crsName()},
                 {"origin_lat", plan.frame.originLat()},

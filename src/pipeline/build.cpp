@@ -150,11 +150,15 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     return r;
   };
 
-  // Validation before any work: inputs open, overlap, limits.
-  Georeferencer georeferencer(scene.georeference);
-  for (const std::string& w : georeferencer.plan().warnings)
-    result.warnings.push_back(w);
-  {
+  const TileStart* tile = options.tile;
+  // Validation before any work: inputs open, overlap, limits (a tile's were
+  // checked by its plan, per task).
+  std::optional<Georeferencer> georeferencer;
+  if (!tile) georeferencer.emplace(scene.georeference);
+  if (georeferencer)
+    for (const std::string& w : georeferencer->plan().warnings)
+      result.warnings.push_back(w);
+  if (georeferencer) {
     // Only the stages that will run count: --until coast on a whole island
     // needs no memory for its plants.
     Scene runs = scene;
@@ -163,28 +167,33 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     };
     if (before(BuildUntil::Texture)) runs.texturing.textures.clear();
     if (before(BuildUntil::Scatter)) runs.scatter.species.clear();
-    checkBuildLimits(runs, georeferencer.plan());
+    checkBuildLimits(runs, georeferencer->plan());
   }
   refuseOutputHoldingInputs(scene, dir);
   io::OutputBundle bundle(dir, "bundle", options.force);
 
   const StageKeys keys = stageKeys(scene);
-  const cache::StageCache& cache = options.cache;
+  const cache::StageCache noCache;
+  const cache::StageCache& cache = tile ? noCache : options.cache;
 
-  Georeferenced geo = cachedStage<Georeferenced>(
-      "georeference", keys.georeference, cache, result.stages,
-      [&] { return georeferencer.run(progressOf("georeference")); }, cache::decodeGeoreferenced);
+  Georeferenced geo = tile ? tile->geo
+                           : cachedStage<Georeferenced>(
+                                 "georeference", keys.georeference, cache, result.stages,
+                                 [&] { return georeferencer->run(progressOf("georeference")); },
+                                 cache::decodeGeoreferenced);
   // Names as this scene writes them (the cached entry may come from a copy elsewhere).
   if (scene.georeference.dem) geo.dem.sources = scene.georeference.dem->pathsAsWritten;
 
   std::optional<Classification> classes;
-  if (classifies(scene.classify, geo))
+  if (tile)
+    classes = tile->classes;
+  else if (classifies(scene.classify, geo))
     classes = cachedStage<Classification>(
         "classify", keys.classify, cache, result.stages,
         [&] { return shown("classify", [&] { return *classifyImage(scene.classify, geo); }); },
         [&](const std::vector<char>& b) { return cache::decodeClassification(b, scene.classify); });
 
-  if (classes)
+  if (classes && !tile)
     for (std::string& w :
          classificationWarnings(scene.classify, *classes, geo, scene.sea.seaLevelM))
       result.warnings.push_back(std::move(w));
@@ -194,8 +203,10 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   std::optional<ShorelineDistance> demOnly;
   std::vector<std::vector<geo::LocalXY>> reference;
   // The extract's coastline ways are the reference where no file is given.
-  const bool osmShore = !scene.referenceShoreline && geo.osm && !geo.osm->coastline.empty();
-  if (scene.referenceShoreline || osmShore) {
+  // A tile's coast is the island's: its comparison is the plan's.
+  const bool osmShore =
+      !tile && !scene.referenceShoreline && geo.osm && !geo.osm->coastline.empty();
+  if (!tile && (scene.referenceShoreline || osmShore)) {
     reference = osmShore ? geo.osm->coastline
                          : readReferenceShoreline(scene.referenceShoreline->string(), geo.frame);
     Georeferenced plain = geo;
@@ -207,7 +218,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
                                 plain.elevationM.spec());
   }
 
-  {
+  if (!tile) {
     // Cheap next to the stages around it, so not cached: holes, fill, slope.
     const auto start = std::chrono::steady_clock::now();
     for (std::string& w : resolveDem(scene.dem, geo, classes))
@@ -229,11 +240,17 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         "sky", keys.sky, cache, result.stages,
         [&] { return shown("sky", [&] { return computeSkyView(geo); }); }, cache::decodeSkyView);
 
-  const classify::Coast coast = cachedStage<classify::Coast>(
-      "coast", keys.coast, cache, result.stages,
-      [&] { return shown("coast", [&] { return reconstructCoastline(scene.sea, geo, classes); }); },
-      cache::decodeCoast);
+  const classify::Coast coast = tile ? tile->coast
+                                     : cachedStage<classify::Coast>(
+                                           "coast", keys.coast, cache, result.stages,
+                                           [&] {
+                                             return shown("coast", [&] {
+                                               return reconstructCoastline(scene.sea, geo, classes);
+                                             });
+                                           },
+                                           cache::decodeCoast);
   geo.lakes.ids = {}; // the coast holds the lakes' cells from here on
+  if (options.atCoast) options.atCoast(geo, classes, coast);
 
   std::optional<Texturing> textured;
   if (!scene.texturing.textures.empty() && runs(BuildUntil::Texture))
@@ -246,7 +263,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         cache::decodeTexturing);
 
   std::optional<Scattering> scattered;
-  if (!scene.scatter.species.empty() && runs(BuildUntil::Scatter))
+  if (tile && runs(BuildUntil::Scatter))
+    scattered = tile->scattered;
+  else if (!tile && !scene.scatter.species.empty() && runs(BuildUntil::Scatter))
     scattered = cachedStage<Scattering>(
         "scatter", keys.scatter, cache, result.stages,
         [&] {
@@ -404,6 +423,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   }
 
   nlohmann::ordered_json report = georefReport(scene, geo);
+  if (tile) report["tile"] = nlohmann::ordered_json::parse(tile->reportJson);
   if (classes) {
     report["classes"] = classesReport(*classes);
     if (geo.image) report["haze"] = hazeReport(scene, *classes);

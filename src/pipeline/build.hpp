@@ -1,7 +1,11 @@
 #pragma once
 // `macchia build`: runs the stages of a scene and writes the DIR bundle.
 #include "cache/stage_cache.hpp"
+#include "classify/coast.hpp"
 #include "scene/scene.hpp"
+#include "stages/classification.hpp"
+#include "stages/georeference.hpp"
+#include "stages/scattering.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -25,6 +29,18 @@ enum class BuildUntil { Everything, Coast, Texture, Scatter, Town, Mesh };
 std::optional<BuildUntil> buildUntilNamed(const std::string& name);
 const char* buildUntilName(BuildUntil until);
 
+// A tile of a tiled build (`build --tile`, docs/tiling.md): the whole
+// island's stages come from the plan, cut to the tile's core, and its cover
+// was scattered over core and halo and kept in the core.
+struct TileStart {
+  std::string id;
+  Georeferenced geo; // cut to the core
+  std::optional<Classification> classes;
+  classify::Coast coast;
+  std::optional<Scattering> scattered;
+  std::string reportJson; // report.json "tile"
+};
+
 struct BuildOptions {
   // Progress of the named stage in [0, 1]; empty: silent.
   std::function<void(const std::string& stage, double fraction)> progress;
@@ -39,6 +55,14 @@ struct BuildOptions {
   // Stop after a stage: a partial bundle (report.json "partial"), which GIS
   // reads and the renderers refuse, naming what it lacks.
   BuildUntil until = BuildUntil::Everything;
+  // Called with the island's results once its coast is reconstructed (plan
+  // cuts each tile's input from them).
+  std::function<void(const Georeferenced&, const std::optional<Classification>&,
+                     const classify::Coast&)>
+      atCoast;
+  // Set: build this tile, not the scene's whole extent (the cache is not used:
+  // its keys are the island's).
+  const TileStart* tile = nullptr;
 };
 
 struct BuildResult {

@@ -33,8 +33,8 @@ void writeRegionFile(const std::string& path, const char magic[8], std::uint32_t
   std::string head(magic, 8);
   put(head, version);
   put(head, std::uint32_t(sizeof(Record)));
-  put(head, g.xMinM);
-  put(head, g.yMaxM);
+  put(head, g.x0(0)); // a window's own first region (the island's corner on the island)
+  put(head, g.y1(0));
   put(head, g.regionM);
   put(head, std::int32_t(g.cols));
   put(head, std::int32_t(g.rows));

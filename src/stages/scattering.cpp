@@ -80,7 +80,7 @@ std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
       for (std::size_t i = 0; i < w.size(); ++i)
         w[i] *= kept[i];
     }
-    out.push_back(scatter::WeightGrid::from(g));
+    out.push_back(scatter::WeightGrid::from(g, weights::upperBound(specs[k])));
     g = geo::Grid<float>();
   });
   return out;
@@ -183,7 +183,9 @@ void placeOsmTrees(std::vector<scatter::Plant>& plants, const std::vector<OsmTre
 
 std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,
                                        const std::optional<Classification>& classes,
-                                       const classify::Coast& coast) {
+                                       const classify::Coast& coast,
+                                       const scatter::RegionGrid* regionsIn,
+                                       const scatter::RegionGrid* keep) {
   if (options.species.empty()) return std::nullopt;
   std::vector<scatter::WeightGrid> w = speciesWeights(options, geo, classes, coast);
   scatter::CoverField field;
@@ -201,7 +203,8 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     (defs.back().highCover() ? high : grass).push_back(int(i));
   }
   const auto& sc = options;
-  const scatter::RegionGrid regions = scatter::RegionGrid::over(field.extent, sc.regionM);
+  const scatter::RegionGrid regions =
+      regionsIn ? *regionsIn : scatter::RegionGrid::over(field.extent, sc.regionM);
   const std::uint64_t seed = geo::mix64(options.seed ^ 0x53434154544552ull); // "SCATTER"
 
   Scattering out;
@@ -283,6 +286,22 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
     }
     out.expectedPerSpecies =
         scatter::speciesTargets(field, defs, high, regions, cs).speciesTotals();
+  }
+  if (keep) {
+    // A tile keeps its core: the halo was there for the core's neighbours.
+    const auto outside = [&](const scatter::Plant& p) { return keep->windowIndexOf(p.x, p.y) < 0; };
+    std::erase_if(out.plants, outside);
+    std::erase_if(out.collisionOnly, outside);
+    out.plants = byRegion(std::move(out.plants), *keep);
+    std::vector<std::vector<scatter::GrassInstance>> perRegion(std::size_t(keep->count()));
+    for (int r = 0; r < keep->count(); ++r) {
+      const int c = keep->islandCol(r) - regions.col0, row = keep->islandRow(r) - regions.row0;
+      perRegion[std::size_t(r)] =
+          std::move(out.grass.perRegion[std::size_t(row * regions.cols + c)]);
+    }
+    out.grass.perRegion = std::move(perRegion);
+    out.grass.regions = *keep;
+    out.expectedPerSpecies = scatter::speciesTargets(field, defs, high, *keep, cs).speciesTotals();
   }
   out.placedPerSpecies.assign(defs.size(), 0);
   for (const auto& p : out.plants)

@@ -55,9 +55,15 @@ std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
                                                 const std::optional<Classification>& classes,
                                                 const classify::Coast& coast);
 
-// nullopt when the scene declares no species.
+// nullopt when the scene declares no species. `regions`: a tile's window of
+// the island's region grid, core and halo (docs/tiling.md), the grids of `geo`
+// and `coast` covering it; null: the regions over geo's own grid. `keep`: the
+// tile's core, a window of `regions`: what lies outside it is dropped, and the
+// result's regions and expected figures are the core's.
 std::optional<Scattering> scatterCover(const ScatterOptions& options, const Georeferenced& geo,
                                        const std::optional<Classification>& classes,
-                                       const classify::Coast& coast);
+                                       const classify::Coast& coast,
+                                       const scatter::RegionGrid* regions = nullptr,
+                                       const scatter::RegionGrid* keep = nullptr);
 
 } // namespace macchia

@@ -32,4 +32,12 @@ double Curve::operator()(double t) const {
   return 1.0;
 }
 
+double Curve::maxValue() const {
+  if (kind != Kind::Points || points.empty()) return 1.0;
+  double most = 0;
+  for (const auto& [t, w] : points)
+    most = std::max(most, w); // piecewise linear: the most is at a point
+  return most;
+}
+
 } // namespace macchia::weights

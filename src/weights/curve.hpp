@@ -18,6 +18,7 @@ struct Curve {
   std::vector<std::pair<double, double>> points; // points: t in [0, 1] strictly increasing, w >= 0
 
   double operator()(double t) const; // t must be in [0, 1]
+  double maxValue() const;           // the most it gives anywhere on [0, 1]
 };
 
 } // namespace macchia::weights

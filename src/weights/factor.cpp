@@ -67,4 +67,11 @@ double Factor::operator()(double v) const {
   return curve(t);
 }
 
+double upperBound(const WeightSpec& spec) {
+  double most = 1.0;
+  for (const Factor& f : spec.factors)
+    if (!f.param.direct()) most *= f.curve.maxValue(); // NaN gives 1: never above the curve's 1
+  return most;
+}
+
 } // namespace macchia::weights

@@ -51,4 +51,10 @@ struct WeightSpec {
   std::vector<Factor> factors;
 };
 
+// The most Eq. (1) can give for `spec` anywhere, from the scene alone: the
+// product of its factors' most (a class membership is at most 1). The weight
+// rasters are quantised against it, so every tile of an island quantises
+// alike (docs/tiling.md).
+double upperBound(const WeightSpec& spec);
+
 } // namespace macchia::weights

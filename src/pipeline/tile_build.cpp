@@ -1,0 +1,115 @@
+#include "pipeline/tile_build.hpp"
+
+#include "cache/hasher.hpp"
+#include "geo/error.hpp"
+#include "geo/files.hpp"
+#include "io/output_bundle.hpp"
+#include "pipeline/code_hash.hpp"
+#include "pipeline/stage_keys.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace macchia {
+
+std::optional<Scattering> scatterTile(const Scene& scene, const TileInput& in) {
+  const scatter::RegionGrid halo = in.haloRegions(), core = in.coreRegions();
+  return scatterCover(scene.scatter, in.geo, in.classes, in.coast, &halo, &core);
+}
+
+TileStart tileStart(const Scene& scene, const TileInput& in) {
+  TileStart t;
+  t.id = in.id;
+  t.scattered = scatterTile(scene, in);
+  const WindowM core = windowMetres(in.island, in.regionM, in.core);
+  t.geo = cutGeoreferenced(in.geo, core, 0);
+  if (in.classes) t.classes = cutClassification(*in.classes, core, 0);
+  t.coast = cutCoast(in.coast, core, 0);
+  const WindowM halo = windowMetres(in.island, in.regionM, in.halo);
+  const scatter::RegionGrid regions = in.coreRegions();
+  t.reportJson = nlohmann::ordered_json{
+      {"id", in.id},
+      {"core_regions", {in.core.col0, in.core.row0, in.core.cols, in.core.rows}},
+      {"halo_regions", {in.halo.col0, in.halo.row0, in.halo.cols, in.halo.rows}},
+      // What grass.bin and plants.bin begin at: the core's first region.
+      {"regions_corner_m", {regions.x0(0), regions.y1(0)}},
+      {"core_extent_m", {core.x0, core.y0, core.x1, core.y1}},
+      {"halo_extent_m",
+       {halo.x0, halo.y0, halo.x1,
+        halo.y1}}}.dump();
+  return t;
+}
+
+std::uint64_t tileKey(const Scene& scene, std::uint64_t inputKey) {
+  const StageKeys k = stageKeys(scene);
+  cache::Hasher h;
+  h.str(codeHash()).u64(k.texture).u64(k.scatter).u64(k.mesh).file(scene.file).u64(inputKey);
+  return h.digest();
+}
+
+namespace {
+
+nlohmann::json readJson(const fs::path& p, const char* what) {
+  const std::string text = geo::readRegularFile(p.string(), 1u << 30, what);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const std::exception& e) {
+    throw InputError(p.string() + ": not JSON (" + e.what() + ")");
+  }
+}
+
+} // namespace
+
+TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& id,
+                    const fs::path& dir, BuildOptions options) {
+  const fs::path planPath = job / "plan.json";
+  const nlohmann::json plan = readJson(planPath, "build --plan");
+  if (plan.value("format", "") != "macchia-plan" || plan.value("version", 0) != 2)
+    throw InputError(planPath.string() + ": not a plan of this macchia (format macchia-plan, "
+                                         "version 2 expected): run macchia plan again");
+  std::error_code ec;
+  if (plan.value("scene", "") != fs::weakly_canonical(fs::absolute(scene.file), ec).string())
+    throw InputError(planPath.string() + ": planned for the scene " +
+                     plan.value("scene", std::string("?")) + ", not " + scene.file.string());
+  const nlohmann::json* entry = nullptr;
+  for (const auto& t : plan.at("tiles"))
+    if (t.value("id", "") == id) entry = &t;
+  if (!entry)
+    throw InputError("build --tile: " + planPath.string() + " holds no tile " + id +
+                     " (its ids are t<row>_<col>, as in plan.json \"tiles\")");
+  const std::uint64_t inputKey =
+      std::stoull(entry->at("input_key").get<std::string>(), nullptr, 16);
+  const std::string key = cache::hex(tileKey(scene, inputKey));
+
+  TileBuild out;
+  const fs::path marker = dir / "tile.json";
+  if (fs::is_regular_file(marker, ec) && fs::is_regular_file(dir / "report.json", ec)) try {
+      const nlohmann::json m = readJson(marker, "tile marker");
+      if (m.value("format", "") == "macchia-tile" && m.value("id", "") == id &&
+          m.value("key", "") == key) {
+        out.skipped = true;
+        out.build.dir = dir;
+        return out;
+      }
+    } catch (const InputError&) {
+      // A damaged marker is no marker: the tile is built again.
+    }
+
+  const TileInput in =
+      readTileInput(job / entry->at("input").get<std::string>(), scene.classify, inputKey);
+  if (in.id != id) throw InputError("build --tile: the input of " + id + " is " + in.id + "'s");
+  const TileStart start = tileStart(scene, in);
+  options.tile = &start;
+  options.cache = {};
+  out.build = buildScene(scene, dir, options);
+  // The marker last: a tile killed before it is built again.
+  io::writeFileAtomic(
+      marker,
+      nlohmann::ordered_json{{"format", "macchia-tile"}, {"version", 1}, {"id", id}, {"key", key}}
+              .dump(1) +
+          "\n");
+  return out;
+}
+
+} // namespace macchia

@@ -1,0 +1,189 @@
+// One tile of a planned island (`build --tile`, issue 38, docs/tiling.md):
+// the tiles' cover is the island's, and a tile is a bundle of its core.
+#include "cache/stage_cache.hpp"
+#include "geo/error.hpp"
+#include "pipeline/build.hpp"
+#include "pipeline/tile_build.hpp"
+#include "pipeline/tile_plan.hpp"
+#include "support/test_support.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <tuple>
+
+using namespace macchia;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Island {
+  Georeferenced geo;
+  std::optional<Classification> classes;
+  classify::Coast coast;
+};
+
+// The whole island's stages to the coast, as plan runs them.
+Island globalPass(const Scene& scene, const fs::path& dir) {
+  Island out;
+  BuildOptions o;
+  o.until = BuildUntil::Coast;
+  o.atCoast = [&](const Georeferenced& g, const std::optional<Classification>& c,
+                  const classify::Coast& k) {
+    out.geo = g;
+    out.classes = c;
+    out.coast = k;
+  };
+  buildScene(scene, dir, o);
+  return out;
+}
+
+using PlantKey = std::tuple<std::uint32_t, std::uint32_t, int, float, float, int, int>;
+PlantKey keyOf(const scatter::Plant& p) {
+  std::uint32_t x, y;
+  std::memcpy(&x, &p.x, 4);
+  std::memcpy(&y, &p.y, 4);
+  return {x, y, p.species, p.radiusM, p.heightM, p.age, p.rotation};
+}
+std::vector<PlantKey> keys(const std::vector<scatter::Plant>& ps) {
+  std::vector<PlantKey> k;
+  for (const auto& p : ps)
+    k.push_back(keyOf(p));
+  std::sort(k.begin(), k.end());
+  return k;
+}
+using GrassKey = std::tuple<double, double, std::uint32_t>;
+std::vector<GrassKey> grassKeys(const scatter::GrassField& g) {
+  std::vector<GrassKey> k;
+  for (int r = 0; r < g.regions.count(); ++r)
+    for (const auto& i : g.perRegion[std::size_t(r)]) {
+      const auto p = g.position(r, i);
+      k.emplace_back(p[0], p[1], i.bits);
+    }
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+} // namespace
+
+// The light sample scattered whole, and in 2 x 2, 3 x 3 and 4 x 4 tiles from
+// their inputs (cut from the island's results, written and read back): the
+// plants (survival, the default) and the grass are the island's to the bit.
+TEST(TileBuild, tilesFromTheirInputsScatterTheIslandsPlantsAndGrass) {
+  const fs::path dir = test::freshDir("tile_build_scatter");
+  const Scene scene = loadScene(test::writeSampleScene(dir, true));
+  const Island island = globalPass(scene, dir / "global");
+  const auto whole = scatterCover(scene.scatter, island.geo, island.classes, island.coast);
+  ASSERT_TRUE(whole);
+  ASSERT_GT(whole->plants.size(), 10000u);
+  const auto wholePlants = keys(whole->plants);
+  const auto wholeGrass = grassKeys(whole->grass);
+  const geo::GridSpec& g = island.geo.elevationM.spec();
+  const double regionM = scene.scatter.regionM;
+  // Tile sides of 16, 9 and 7 regions over the light sample's; and with no
+  // halo, which must differ (or the test could not fail).
+  for (const auto [side, halo] : {std::pair{16, TileHalo{}}, std::pair{9, TileHalo{}},
+                                  std::pair{7, TileHalo{}}, std::pair{9, TileHalo{0, 0}}}) {
+    const bool exact = halo.cols > 0;
+    const TileGrid grid = planTileGrid(g, regionM, side * regionM, side * regionM / 1000.0, halo);
+    ASSERT_GE(grid.cols, 2);
+    ASSERT_GE(grid.rows, 2);
+    std::vector<scatter::Plant> plants;
+    std::vector<GrassKey> grass;
+    std::size_t expected = 0;
+    for (const PlannedTile& t : grid.tiles) {
+      const fs::path file = dir / ("input_" + t.id + ".bin");
+      writeTileInput(file, cutTileInput(t.id, g, regionM, t.core, t.halo, island.geo,
+                                        island.classes, island.coast));
+      const TileInput in = readTileInput(file, scene.classify);
+      EXPECT_EQ(in.id, t.id);
+      const auto s = scatterTile(scene, in);
+      ASSERT_TRUE(s);
+      EXPECT_EQ(s->grass.regions.count(), t.core.cols * t.core.rows);
+      plants.insert(plants.end(), s->plants.begin(), s->plants.end());
+      const auto gk = grassKeys(s->grass);
+      grass.insert(grass.end(), gk.begin(), gk.end());
+      for (const auto n : s->expectedPerSpecies)
+        expected += n;
+    }
+    std::sort(grass.begin(), grass.end());
+    const auto tiled = keys(plants);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < std::min(tiled.size(), wholePlants.size()); ++i)
+      differ += tiled[i] != wholePlants[i];
+    // The grass needs no halo: exact either way.
+    EXPECT_TRUE(grass == wholeGrass) << grid.cols << " x " << grid.rows << ": " << grass.size()
+                                     << " against " << wholeGrass.size();
+    if (!exact) {
+      EXPECT_GT(differ + (tiled.size() != wholePlants.size()), 0u);
+      continue;
+    }
+    EXPECT_EQ(tiled.size(), wholePlants.size()) << grid.cols << " x " << grid.rows;
+    EXPECT_EQ(differ, 0u) << grid.cols << " x " << grid.rows;
+    std::size_t wholeExpected = 0;
+    for (const auto n : whole->expectedPerSpecies)
+      wholeExpected += n;
+    EXPECT_EQ(expected, wholeExpected) << grid.cols << " x " << grid.rows;
+  }
+}
+
+// `plan` then `build --tile` for every tile: each a bundle of its core with
+// report.json "tile"; their plants as scattered add up to the whole build's;
+// a tile built again from the same inputs is skipped; bad ids, a plan that is
+// not one and a damaged input are exit 2, naming what is wrong.
+TEST(TileBuild, buildTileMakesABundleOfTheCoreAndSkipsATileAlreadyBuilt) {
+  const fs::path dir = test::freshDir("tile_build_cli");
+  const fs::path scene = test::writeSampleScene(dir, true);
+  const fs::path job = dir / "job";
+  const auto p =
+      test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"});
+  ASSERT_EQ(p.exitCode, 0) << p.err;
+  const auto plan = nlohmann::json::parse(test::readFile(job / "plan.json"));
+  EXPECT_EQ(plan["version"], 2);
+  ASSERT_EQ(plan["tiles"].size(), 4u);
+  const auto whole =
+      test::runMacchia({"build", scene.string(), "-o", (dir / "whole").string(), "-q"});
+  ASSERT_EQ(whole.exitCode, 0) << whole.err;
+  const auto wr = nlohmann::json::parse(test::readFile(dir / "whole" / "report.json"));
+  std::map<std::string, long> placed;
+  for (const auto& t : plan["tiles"]) {
+    const auto& cmd = t["command"];
+    std::vector<std::string> args(cmd.begin(), cmd.end());
+    const auto r = test::runMacchia(args);
+    ASSERT_EQ(r.exitCode, 0) << t["id"] << r.err;
+    const fs::path out = job / t["dir"].get<std::string>();
+    const auto report = nlohmann::json::parse(test::readFile(out / "report.json"));
+    EXPECT_EQ(report["tile"]["id"], t["id"]);
+    EXPECT_EQ(report["tile"]["core_regions"], t["core"]["regions"]);
+    for (const char* f : {"terrain.glb", "plants.bin", "grass.bin", "dem_local.tif", "tile.json"})
+      EXPECT_TRUE(fs::is_regular_file(out / f)) << t["id"] << " " << f;
+    for (const auto& [name, d] : report["scatter"]["density"].items())
+      placed[name] += d["placed"].get<long>();
+  }
+  for (const auto& [name, d] : wr["scatter"]["density"].items())
+    EXPECT_EQ(placed[name], d["placed"].get<long>()) << name;
+
+  const auto& first = plan["tiles"][0];
+  std::vector<std::string> again(first["command"].begin(), first["command"].end());
+  const auto skip = test::runMacchia(again);
+  EXPECT_EQ(skip.exitCode, 0) << skip.err;
+  EXPECT_NE(skip.out.find("skipped"), std::string::npos) << skip.out;
+
+  auto failsWith = [&](std::vector<std::string> args, const std::string& words) {
+    const auto r = test::runMacchia(args);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+  };
+  const std::string s = scene.string(), j = job.string(), o = (dir / "bad").string();
+  failsWith({"build", s, "--tile", "t9_9", "--plan", j, "-o", o}, "holds no tile t9_9");
+  failsWith({"build", s, "--tile", "t00_00", "-o", o}, "--tile and --plan go together");
+  failsWith({"build", s, "--tile", "t00_00", "--plan", (dir / "whole").string(), "-o", o},
+            "plan.json");
+  const fs::path input = job / first["input"].get<std::string>();
+  std::string bytes = test::readFile(input);
+  test::writeFile(input, bytes.substr(0, bytes.size() / 2));
+  fs::remove(job / first["dir"].get<std::string>() / "tile.json");
+  failsWith(again, "damaged");
+  EXPECT_FALSE(fs::exists(o));
+}
