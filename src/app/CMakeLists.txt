@@ -34,6 +34,10 @@ add_executable(macchia_program
   cmd_compare.cpp
   cmd_test_island.cpp
   cmd_plan.cpp
+  cmd_run.cpp
+  tiled_run.cpp
+  tiled_merge.cpp
+  child_process.cpp
   cmd_walk.cpp
   cmd_export_tiles.cpp
 )

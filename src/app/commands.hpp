@@ -11,6 +11,7 @@ namespace macchia::app {
 void addInfoCommand(CLI::App& app, int& exitCode);
 void addBuildCommand(CLI::App& app, int& exitCode);
 void addPlanCommand(CLI::App& app, int& exitCode);
+void addRunCommand(CLI::App& app, int& exitCode);
 void addClassifyCommand(CLI::App& app, int& exitCode);
 // `mesh` reads PNG heightmaps itself and any other raster through this.
 using HeightmapLoader = std::function<geo::Grid<float>(const std::string& path, double cellM)>;

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   macchia::app::addInfoCommand(app, exitCode);
   macchia::app::addBuildCommand(app, exitCode);
   macchia::app::addPlanCommand(app, exitCode);
+  macchia::app::addRunCommand(app, exitCode);
   macchia::app::addClassifyCommand(app, exitCode);
   macchia::app::addMeshCommand(app, exitCode, macchia::app::loadRasterHeightmap);
   macchia::app::addRenderCommand(app, exitCode);
