@@ -30,6 +30,10 @@ void addRunCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--cpus-per-task", o->cpusPerTask, "slurm: CPUs per task, 1..1024 (default 2)");
   cmd->add_flag("--dry-run", o->dryRun,
                 "Print what would run (slurm: the sbatch script) and run nothing");
+  cmd->add_option(
+      "--merge-to", o->mergeTo,
+      "Where the merge writes the island once every tile is built (default JOB/island)");
+  cmd->add_flag("--no-merge", o->noMerge, "Build the tiles only");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary");
   cmd->callback([=, &exitCode] { exitCode = runJob(*job, *o); });
 

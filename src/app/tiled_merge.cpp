@@ -101,12 +101,6 @@ MergeResult mergeJob(const fs::path& jobIn, const fs::path& out, bool force) {
                      "): run macchia run " + jobIn.string() + " first");
   }
   const fs::path outAbs = fs::absolute(out).lexically_normal();
-  {
-    const auto [a, b] = std::mismatch(job.begin(), job.end(), outAbs.begin(), outAbs.end());
-    if (a == job.end())
-      throw InputError("merge -o: " + out.string() + " lies inside the job " + job.string() +
-                       ": give a folder beside it");
-  }
   GDALAllRegister();
   io::OutputBundle bundle(outAbs, "merge", force);
   MergeResult result;

@@ -137,7 +137,15 @@ struct Tracker {
   }
 };
 
-int finish(const Tracker& t, const std::string& engine, double seconds, bool quiet) {
+struct MergeRun {
+  bool ran = false;
+  int status = 0;
+  double seconds = 0;
+  fs::path dir;
+};
+
+int finish(const Tracker& t, const std::string& engine, double seconds, bool quiet,
+           const MergeRun& merge = {}) {
   json tasks = json::array();
   int failed = 0;
   double peak = 0;
@@ -156,18 +164,32 @@ int finish(const Tracker& t, const std::string& engine, double seconds, bool qui
                    t.plan.tasks[k].id.c_str(), statusWords(t.status[k]).c_str(), t.log(k).c_str());
     }
   }
-  io::writeFileAtomic(t.job / "run.json", json{{"engine", engine},
-                                               {"tiles", t.status.size()},
-                                               {"failed", failed},
-                                               {"seconds", std::round(seconds * 100) / 100},
-                                               {"largest_task_peak_rss_mb", peak},
-                                               {"tasks", tasks}}
-                                                  .dump(1) +
-                                              "\n");
-  if (!quiet && failed == 0)
+  json j{{"engine", engine},
+         {"tiles", t.status.size()},
+         {"failed", failed},
+         {"seconds", std::round(seconds * 100) / 100},
+         {"largest_task_peak_rss_mb", peak},
+         {"tasks", tasks}};
+  if (merge.ran) {
+    j["merge"] = {{"dir", merge.dir.string()},
+                  {"status", merge.status},
+                  {"seconds", std::round(merge.seconds * 100) / 100}};
+    if (merge.status != 0)
+      std::fprintf(stderr, "macchia: run: the merge failed: %s; its log: %s\n",
+                   statusWords(merge.status).c_str(), (t.job / "logs" / "merge.log").c_str());
+  }
+  io::writeFileAtomic(t.job / "run.json", j.dump(1) + "\n");
+  if (!quiet && failed == 0) {
     std::printf("ran %zu tiles of %s (%s) in %.1f s; the largest task's peak %.0f MB\n",
                 t.status.size(), t.job.c_str(), engine.c_str(), seconds, peak);
-  return failed ? 1 : 0;
+    if (merge.ran && merge.status == 0)
+      std::printf("merged them into %s/ in %.1f s\n", merge.dir.c_str(), merge.seconds);
+  }
+  return failed || merge.status ? 1 : 0;
+}
+
+fs::path mergeDir(const JobPlan& plan, const RunOptions& o) {
+  return o.mergeTo.empty() ? plan.job / "island" : fs::absolute(o.mergeTo).lexically_normal();
 }
 
 int runLocal(const JobPlan& plan, const RunOptions& o) {
@@ -208,7 +230,19 @@ int runLocal(const JobPlan& plan, const RunOptions& o) {
     if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   line.end();
-  return finish(t, "local", since(start), o.quiet);
+  MergeRun merge;
+  if (!o.noMerge && t.done() == plan.tasks.size()) {
+    // The merge is light (VRTs over the tiles' files): in its own process,
+    // as a task is, with its log beside theirs.
+    const auto m = std::chrono::steady_clock::now();
+    merge.ran = true;
+    merge.dir = mergeDir(plan, o);
+    merge.status = waitProcess(
+        startProcess({program, "merge", plan.job.string(), "-o", merge.dir.string(), "-q"},
+                     plan.job / "logs" / "merge.log"));
+    merge.seconds = since(m);
+  }
+  return finish(t, "local", since(start), o.quiet, merge);
 }
 
 // squeue's view of an array: task index -> state, for the tasks still queued.
@@ -226,6 +260,12 @@ std::map<std::size_t, std::string> queued(const std::string& id, const fs::path&
     if (std::sscanf(row.c_str(), "%zu %63s", &k, state) == 2) out[k] = state;
   }
   return out;
+}
+
+// Whether a (non-array) job is still pending or running.
+bool stillQueued(const std::string& id, const fs::path& scratch) {
+  const Captured q = runCaptured({"squeue", "-h", "-j", id, "-o", "%T"}, scratch);
+  return q.status == 0 && q.out.find_first_not_of(" \n") != std::string::npos;
 }
 
 // Slurm's exit code of a task that left no record (killed, out of memory or time).
@@ -289,7 +329,43 @@ int runSlurm(const JobPlan& plan, const RunOptions& o) {
     }
   }
   line.end();
-  return finish(t, "slurm", since(start), o.quiet);
+  MergeRun merge;
+  if (!o.noMerge && t.done() == plan.tasks.size()) {
+    // The merge as a job of its own, once every tile is built; it writes its
+    // exit status where run reads it (no accounting needed).
+    const auto m = std::chrono::steady_clock::now();
+    merge.ran = true;
+    merge.dir = mergeDir(plan, o);
+    const fs::path status = plan.job / "tasks" / "merge.status";
+    std::error_code ec;
+    fs::remove(status, ec);
+    std::string sh = "#!/bin/sh\n#SBATCH --job-name=macchia-merge\n#SBATCH --cpus-per-task=1\n"
+                     "#SBATCH --mem=2000M\n";
+    if (!o.time.empty()) sh += "#SBATCH --time=" + o.time + "\n";
+    if (!o.partition.empty()) sh += "#SBATCH --partition=" + o.partition + "\n";
+    if (!o.account.empty()) sh += "#SBATCH --account=" + o.account + "\n";
+    sh += "#SBATCH --output=" + (plan.job / "logs" / "merge.log").string() + "\n";
+    sh += quoted(macchiaProgram().string()) + " merge " + quoted(plan.job.string()) + " -o " +
+          quoted(merge.dir.string()) + " -q\ns=$?\necho $s > " + quoted(status.string()) +
+          "\nexit $s\n";
+    io::writeFileAtomic(scratch / "merge.sh", sh);
+    const Captured s =
+        runCaptured({"sbatch", "--parsable", (scratch / "merge.sh").string()}, scratch);
+    if (s.status != 0)
+      throw InputError("run: sbatch refused the merge job (" + statusWords(s.status) +
+                       "): " + s.err);
+    const std::string id = s.out.substr(0, s.out.find_first_of(";\n"));
+    while (stillQueued(id, scratch))
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    merge.status = -1;
+    try {
+      merge.status = std::stoi(geo::readRegularFile(status.string(), 64, "run"));
+    } catch (const std::exception&) {
+      // No status: the job was killed before it could write one.
+    }
+    merge.seconds = since(m);
+  }
+  return finish(t, "slurm", since(start), o.quiet, merge);
 }
 
 } // namespace tiled

@@ -45,6 +45,10 @@ struct RunOptions {
   int cpusPerTask = 2;
   bool dryRun = false;
   bool quiet = false;
+  // When every tile is built: `macchia merge JOB -o mergeTo` (here, or as a
+  // Slurm job); empty: JOB/island. noMerge: the tiles only.
+  std::string mergeTo;
+  bool noMerge = false;
 };
 
 // The sbatch script of the job array (--dry-run prints it).

@@ -61,6 +61,8 @@ TEST(TileRun, localEngineBuildsEveryTileAndRunsAKilledTaskAgainToTheSameTiles) {
   }
   const auto files = tileFiles(job);
   ASSERT_EQ(files.size(), 20u);
+  EXPECT_EQ(first["merge"]["status"], 0); // once every tile is built
+  EXPECT_TRUE(fs::is_regular_file(job / "island" / "dem_local.vrt"));
 
   // One island out: the mosaics are the island's grids cell for cell, the
   // union layer holds every tile's plants.
@@ -194,4 +196,10 @@ TEST(TileRun, slurmEngineRunsThePlanAsAJobArrayToTheLocalEnginesTiles) {
   for (int k = 0; k < 4; ++k)
     EXPECT_TRUE(fs::exists(job / "logs" / ("task_" + std::to_string(k) + ".log"))) << k;
   EXPECT_TRUE(tileFiles(job) == tileFiles(local));
+  // The merge ran as a job of its own once the tiles were built.
+  EXPECT_EQ(ran["merge"]["status"], 0) << ran;
+  const auto merged = nlohmann::json::parse(test::readFile(job / "island" / "report.json"));
+  const auto mergedHere = nlohmann::json::parse(test::readFile(local / "island" / "report.json"));
+  EXPECT_EQ(merged["plants"], mergedHere["plants"]);
+  EXPECT_TRUE(fs::exists(job / "logs" / "merge.log"));
 }
