@@ -150,32 +150,36 @@ MergeResult mergeJob(const fs::path& jobIn, const fs::path& out, bool force) {
   std::map<std::string, std::uint64_t> plants, expected, placed;
   std::uint64_t buildings = 0, triangles = 0, removed = 0, grass = 0;
   json tiles = json::array();
-  for (std::size_t k = 0; k < reports.size(); ++k) {
-    const json& r = reports[k];
-    std::uint64_t tilePlants = 0;
-    if (r.contains("plants"))
-      for (const auto& [name, n] : r["plants"].items())
-        plants[name] += n.get<std::uint64_t>(), tilePlants += n.get<std::uint64_t>();
-    if (r.contains("scatter") && r["scatter"].contains("density"))
-      for (const auto& [name, d] : r["scatter"]["density"].items()) {
-        expected[name] += d.value("expected", std::uint64_t(0));
-        placed[name] += d.value("placed", std::uint64_t(0));
+  for (std::size_t k = 0; k < reports.size(); ++k)
+    try {
+      const json& r = reports[k];
+      std::uint64_t tilePlants = 0;
+      if (r.contains("plants"))
+        for (const auto& [name, n] : r["plants"].items())
+          plants[name] += n.get<std::uint64_t>(), tilePlants += n.get<std::uint64_t>();
+      if (r.contains("scatter") && r["scatter"].contains("density"))
+        for (const auto& [name, d] : r["scatter"]["density"].items()) {
+          expected[name] += d.value("expected", std::uint64_t(0));
+          placed[name] += d.value("placed", std::uint64_t(0));
+        }
+      if (r.contains("scatter") && r["scatter"].contains("grid"))
+        grass += r["scatter"]["grid"].value("instances", std::uint64_t(0));
+      if (r.contains("buildings")) {
+        buildings += r["buildings"].value("count", std::uint64_t(0));
+        removed += r["buildings"].value("plants_removed", std::uint64_t(0));
       }
-    if (r.contains("scatter") && r["scatter"].contains("grid"))
-      grass += r["scatter"]["grid"].value("instances", std::uint64_t(0));
-    if (r.contains("buildings")) {
-      buildings += r["buildings"].value("count", std::uint64_t(0));
-      removed += r["buildings"].value("plants_removed", std::uint64_t(0));
+      if (r.contains("mesh")) triangles += r["mesh"].value("triangles", std::uint64_t(0));
+      tiles.push_back(
+          {{"id", plan.tasks[k].id},
+           {"dir", (job / "tiles" / plan.tasks[k].id).string()},
+           {"tile", r.value("tile", json::object())},
+           {"plants", tilePlants},
+           {"mesh_triangles", r.contains("mesh") ? r["mesh"].value("triangles", 0) : 0},
+           {"buildings", r.contains("buildings") ? r["buildings"].value("count", 0) : 0}});
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("merge: " + (job / "tiles" / plan.tasks[k].id / "report.json").string() +
+                       ": a figure of another type than a build writes (" + e.what() + ")");
     }
-    if (r.contains("mesh")) triangles += r["mesh"].value("triangles", std::uint64_t(0));
-    tiles.push_back(
-        {{"id", plan.tasks[k].id},
-         {"dir", (job / "tiles" / plan.tasks[k].id).string()},
-         {"tile", r.value("tile", json::object())},
-         {"plants", tilePlants},
-         {"mesh_triangles", r.contains("mesh") ? r["mesh"].value("triangles", 0) : 0},
-         {"buildings", r.contains("buildings") ? r["buildings"].value("count", 0) : 0}});
-  }
   report["plants"] = plants;
   json density = json::object();
   for (const auto& [name, e] : expected)

@@ -376,7 +376,8 @@ JobPlan readJobPlan(const fs::path& job) {
   if (!fs::is_regular_file(p, ec))
     throw InputError("run: " + job.string() + " holds no plan.json (make one with macchia plan)");
   const auto j = tiled::readJson(p, "run");
-  if (j.value("format", "") != "macchia-plan" || j.value("version", 0) != 2)
+  if (!j.is_object() || !j.contains("format") || j["format"] != "macchia-plan" ||
+      !j.contains("version") || j["version"] != 2)
     throw InputError(p.string() + ": not a plan of this macchia (format macchia-plan, version 2 "
                                   "expected): run macchia plan again");
   JobPlan plan;

@@ -65,21 +65,40 @@ TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& 
                     const fs::path& dir, BuildOptions options) {
   const fs::path planPath = job / "plan.json";
   const nlohmann::json plan = readJson(planPath, "build --plan");
-  if (plan.value("format", "") != "macchia-plan" || plan.value("version", 0) != 2)
+  if (!plan.is_object() || !plan.contains("format") || plan["format"] != "macchia-plan" ||
+      !plan.contains("version") || plan["version"] != 2 || !plan.contains("scene") ||
+      !plan["scene"].is_string())
     throw InputError(planPath.string() + ": not a plan of this macchia (format macchia-plan, "
                                          "version 2 expected): run macchia plan again");
   std::error_code ec;
   if (plan.value("scene", "") != fs::weakly_canonical(fs::absolute(scene.file), ec).string())
     throw InputError(planPath.string() + ": planned for the scene " +
                      plan.value("scene", std::string("?")) + ", not " + scene.file.string());
-  const nlohmann::json* entry = nullptr;
-  for (const auto& t : plan.at("tiles"))
-    if (t.value("id", "") == id) entry = &t;
-  if (!entry)
-    throw InputError("build --tile: " + planPath.string() + " holds no tile " + id +
-                     " (its ids are t<row>_<col>, as in plan.json \"tiles\")");
-  const std::uint64_t inputKey =
-      std::stoull(entry->at("input_key").get<std::string>(), nullptr, 16);
+  std::string inputName;
+  std::uint64_t inputKey = 0;
+  try {
+    const nlohmann::json* entry = nullptr;
+    for (const auto& t : plan.at("tiles"))
+      if (t.value("id", "") == id) entry = &t;
+    if (!entry)
+      throw InputError("build --tile: " + planPath.string() + " holds no tile " + id +
+                       " (its ids are t<row>_<col>, as in plan.json \"tiles\")");
+    inputName = entry->at("input").get<std::string>();
+    const std::string hexKey = entry->at("input_key").get<std::string>();
+    std::size_t used = 0;
+    inputKey = std::stoull(hexKey, &used, 16);
+    if (used != hexKey.size()) throw std::invalid_argument("input_key");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(planPath.string() + ": tile " + id + ": input and input_key expected (" +
+                     e.what() + ")");
+  } catch (const std::logic_error&) { // stoull's
+    throw InputError(planPath.string() + ": tile " + id + ": input_key: a hex key expected");
+  }
+  // The input lies in the job: a plan naming a path out of it is not plan's.
+  const fs::path rel = fs::path(inputName).lexically_normal();
+  if (rel.is_absolute() || rel.empty() || *rel.begin() == "..")
+    throw InputError(planPath.string() + ": tile " + id +
+                     ": input: a path inside the job folder expected");
   const std::string key = cache::hex(tileKey(scene, inputKey));
 
   TileBuild out;
@@ -96,8 +115,7 @@ TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& 
       // A damaged marker is no marker: the tile is built again.
     }
 
-  const TileInput in =
-      readTileInput(job / entry->at("input").get<std::string>(), scene.classify, inputKey);
+  const TileInput in = readTileInput(job / rel, scene.classify, inputKey);
   if (in.id != id) throw InputError("build --tile: the input of " + id + " is " + in.id + "'s");
   const TileStart start = tileStart(scene, in);
   options.tile = &start;

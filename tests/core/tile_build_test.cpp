@@ -186,4 +186,16 @@ TEST(TileBuild, buildTileMakesABundleOfTheCoreAndSkipsATileAlreadyBuilt) {
   fs::remove(job / first["dir"].get<std::string>() / "tile.json");
   failsWith(again, "damaged");
   EXPECT_FALSE(fs::exists(o));
+  // A plan edited by hand: exit 2, naming what is wrong.
+  auto edited = plan;
+  edited["tiles"][0]["input"] = "../../elsewhere.bin";
+  test::writeFile(job / "plan.json", edited.dump());
+  failsWith(again, "a path inside the job folder");
+  edited["tiles"][0]["input"] = first["input"];
+  edited["tiles"][0]["input_key"] = "not hex";
+  test::writeFile(job / "plan.json", edited.dump());
+  failsWith(again, "input_key");
+  test::writeFile(job / "plan.json", "[1, 2]");
+  failsWith(again, "not a plan");
+  failsWith({"run", j, "--dry-run"}, "not a plan");
 }
