@@ -3,6 +3,7 @@
 #include "app/tiled_run.hpp"
 #include "geo/error.hpp"
 #include "geo/files.hpp"
+#include "io/json_file.hpp"
 #include "io/output_bundle.hpp"
 
 #include <cmath>
@@ -18,15 +19,6 @@ namespace macchia::app {
 
 namespace merging {
 using json = nlohmann::ordered_json;
-
-json readReport(const fs::path& p) {
-  const std::string text = geo::readRegularFile(p.string(), 1u << 30, "merge");
-  try {
-    return json::parse(text);
-  } catch (const std::exception& e) {
-    throw InputError(p.string() + ": not JSON (" + e.what() + ")");
-  }
-}
 
 std::string xmlEscaped(const std::string& s) {
   std::string o;
@@ -109,7 +101,7 @@ MergeResult mergeJob(const fs::path& jobIn, const fs::path& out, bool force) {
 
   std::vector<json> reports;
   for (const auto& t : plan.tasks)
-    reports.push_back(merging::readReport(job / "tiles" / t.id / "report.json"));
+    reports.push_back(io::readJsonFile(job / "tiles" / t.id / "report.json", "merge"));
 
   // What the staging folder's paths are relative to: OUT's place (a sibling).
   const fs::path staging = fs::path(bundle.path("report.json")).parent_path();
@@ -142,7 +134,7 @@ MergeResult mergeJob(const fs::path& jobIn, const fs::path& out, bool force) {
     fs::copy_file(job / "global" / "coast.geojson", bundle.path("coast.geojson"));
 
   // The island's figures: sums where they sum, shares recomputed.
-  const json global = merging::readReport(job / "global" / "report.json");
+  const json global = io::readJsonFile(job / "global" / "report.json", "merge");
   json report = json::object();
   report["merged"] = {{"job", job.string()}, {"tiles", plan.tasks.size()}};
   for (const char* key : {"scene", "seed", "frame", "classes", "coast", "water"})

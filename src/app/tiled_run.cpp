@@ -3,6 +3,7 @@
 #include "app/child_process.hpp"
 #include "geo/error.hpp"
 #include "geo/files.hpp"
+#include "io/json_file.hpp"
 #include "io/output_bundle.hpp"
 #include "pipeline/tile_build.hpp"
 #include "scene/scene.hpp"
@@ -26,15 +27,6 @@ namespace macchia::app {
 
 namespace tiled {
 using json = nlohmann::ordered_json;
-
-json readJson(const fs::path& p, const char* what) {
-  const std::string text = geo::readRegularFile(p.string(), 1u << 30, what);
-  try {
-    return json::parse(text);
-  } catch (const std::exception& e) {
-    throw InputError(p.string() + ": not JSON (" + e.what() + ")");
-  }
-}
 
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -375,7 +367,7 @@ JobPlan readJobPlan(const fs::path& job) {
   std::error_code ec;
   if (!fs::is_regular_file(p, ec))
     throw InputError("run: " + job.string() + " holds no plan.json (make one with macchia plan)");
-  const auto j = tiled::readJson(p, "run");
+  const auto j = io::readJsonFile(p, "run");
   if (!j.is_object() || !j.contains("format") || j["format"] != "macchia-plan" ||
       !j.contains("version") || j["version"] != 2)
     throw InputError(p.string() + ": not a plan of this macchia (format macchia-plan, version 2 "
@@ -406,7 +398,7 @@ std::optional<TaskRecord> readTaskRecord(const fs::path& job, const std::string&
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return std::nullopt;
   try {
-    const auto j = tiled::readJson(p, "task record");
+    const auto j = io::readJsonFile(p, "task record");
     TaskRecord r;
     r.status = j.at("exit_status").get<int>();
     r.wallS = j.at("wall_s").get<double>();

@@ -3,6 +3,7 @@
 #include "cache/hasher.hpp"
 #include "geo/error.hpp"
 #include "geo/files.hpp"
+#include "io/json_file.hpp"
 #include "io/output_bundle.hpp"
 #include "pipeline/code_hash.hpp"
 #include "pipeline/stage_keys.hpp"
@@ -48,23 +49,11 @@ std::uint64_t tileKey(const Scene& scene, std::uint64_t inputKey) {
   return h.digest();
 }
 
-namespace {
-
-nlohmann::json readJson(const fs::path& p, const char* what) {
-  const std::string text = geo::readRegularFile(p.string(), 1u << 30, what);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const std::exception& e) {
-    throw InputError(p.string() + ": not JSON (" + e.what() + ")");
-  }
-}
-
-} // namespace
 
 TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& id,
                     const fs::path& dir, BuildOptions options) {
   const fs::path planPath = job / "plan.json";
-  const nlohmann::json plan = readJson(planPath, "build --plan");
+  const auto plan = io::readJsonFile(planPath, "build --plan");
   if (!plan.is_object() || !plan.contains("format") || plan["format"] != "macchia-plan" ||
       !plan.contains("version") || plan["version"] != 2 || !plan.contains("scene") ||
       !plan["scene"].is_string())
@@ -77,7 +66,7 @@ TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& 
   std::string inputName;
   std::uint64_t inputKey = 0;
   try {
-    const nlohmann::json* entry = nullptr;
+    const nlohmann::ordered_json* entry = nullptr;
     for (const auto& t : plan.at("tiles"))
       if (t.value("id", "") == id) entry = &t;
     if (!entry)
@@ -104,7 +93,7 @@ TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& 
   TileBuild out;
   const fs::path marker = dir / "tile.json";
   if (fs::is_regular_file(marker, ec) && fs::is_regular_file(dir / "report.json", ec)) try {
-      const nlohmann::json m = readJson(marker, "tile marker");
+      const auto m = io::readJsonFile(marker, "tile marker");
       if (m.value("format", "") == "macchia-tile" && m.value("id", "") == id &&
           m.value("key", "") == key) {
         out.skipped = true;
