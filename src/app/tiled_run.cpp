@@ -274,6 +274,10 @@ int slurmExit(const std::string& id, std::size_t k, const fs::path& scratch) {
 int runSlurm(const JobPlan& plan, const RunOptions& o) {
   const fs::path scratch = plan.job / "slurm";
   fs::create_directories(scratch);
+  // Slurm is there before any record is touched (a missing sbatch is exit 2).
+  if (const Captured v = runCaptured({"sbatch", "--version"}, scratch); v.status != 0)
+    throw InputError("run --engine slurm: sbatch --version failed (" + statusWords(v.status) +
+                     "): " + v.err);
   const std::string script = sbatchScript(plan, o);
   io::writeFileAtomic(scratch / "array.sh", script);
   const auto start = std::chrono::steady_clock::now();

@@ -159,6 +159,11 @@ TEST(TileRun, localEngineBuildsEveryTileAndRunsAKilledTaskAgainToTheSameTiles) {
     EXPECT_EQ(b.exitCode, 2) << bad[0] << " " << bad[1];
     EXPECT_NE(b.err.find(bad[0]), std::string::npos) << b.err;
   }
+  // No Slurm on PATH: exit 2, saying what is missing.
+  const auto noSlurm = test::runMacchiaUnder("env PATH=/nonexistent ",
+                                             {"run", job.string(), "--engine", "slurm", "-q"});
+  EXPECT_EQ(noSlurm.exitCode, 2);
+  EXPECT_NE(noSlurm.err.find("cannot run sbatch"), std::string::npos) << noSlurm.err;
   const auto badTask = test::runMacchia({"run-task", job.string(), "--index", "9"});
   EXPECT_EQ(badTask.exitCode, 2);
   EXPECT_NE(badTask.err.find("0..3"), std::string::npos) << badTask.err;
