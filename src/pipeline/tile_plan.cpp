@@ -31,9 +31,13 @@ TileGrid planTileGrid(const geo::GridSpec& island, double regionM, double meshTi
       PlannedTile t;
       t.col = c;
       t.row = r;
-      char id[32];
-      std::snprintf(id, sizeof id, "t%0*d_%0*d", idDigits, r, idDigits, c);
-      t.id = id;
+      // Zero-padded to the grid's widest index, so that the ids sort as the grid.
+      auto padded = [&](int v) {
+        const std::string d = std::to_string(v);
+        return std::string(std::size_t(idDigits) - std::min(d.size(), std::size_t(idDigits)), '0') +
+               d;
+      };
+      t.id = "t" + padded(r) + "_" + padded(c);
       t.core.col0 = c * g.tileRegions;
       t.core.row0 = r * g.tileRegions;
       t.core.cols = std::min(g.tileRegions, g.islandCols - t.core.col0);

@@ -83,8 +83,8 @@ TEST(TileBuild, tilesFromTheirInputsScatterTheIslandsPlantsAndGrass) {
   const double regionM = scene.scatter.regionM;
   // Tile sides of 16, 9 and 7 regions over the light sample's; and with no
   // halo, which must differ (or the test could not fail).
-  for (const auto [side, halo] : {std::pair{16, TileHalo{}}, std::pair{9, TileHalo{}},
-                                  std::pair{7, TileHalo{}}, std::pair{9, TileHalo{0, 0}}}) {
+  for (const auto& [side, halo] : {std::pair{16, TileHalo{}}, std::pair{9, TileHalo{}},
+                                   std::pair{7, TileHalo{}}, std::pair{9, TileHalo{0, 0}}}) {
     const bool exact = halo.cols > 0;
     const TileGrid grid = planTileGrid(g, regionM, side * regionM, side * regionM / 1000.0, halo);
     ASSERT_GE(grid.cols, 2);
