@@ -207,4 +207,26 @@ TEST(TileRun, slurmEngineRunsThePlanAsAJobArrayToTheLocalEnginesTiles) {
   const auto mergedHere = nlohmann::json::parse(test::readFile(local / "island" / "report.json"));
   EXPECT_EQ(merged["plants"], mergedHere["plants"]);
   EXPECT_TRUE(fs::exists(job / "logs" / "merge.log"));
+
+  // A task killed under Slurm leaves no record: its exit comes from scontrol,
+  // it is submitted once more, and the tiles are the same bytes.
+  const auto files = tileFiles(job);
+  fs::remove_all(job / "tiles");
+  auto run = std::async(std::launch::async, [&] {
+    return test::runMacchiaUnder(cluster.envPrefix(),
+                                 {"run", job.string(), "--engine", "slurm", "--cpus-per-task", "1",
+                                  "--mem", "1500M", "--no-merge", "-q"});
+  });
+  long pid = 0;
+  for (int i = 0; i < 1500 && pid == 0; ++i) {
+    std::ifstream(job / "tasks" / "t00_00.pid") >> pid;
+    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(pid, 0) << "the first task never started";
+  EXPECT_EQ(::kill(pid_t(pid), SIGKILL), 0);
+  const auto resumed = run.get();
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+  const auto again = runJson(job);
+  EXPECT_EQ(again["tasks"][0]["attempts"], 2) << again;
+  EXPECT_TRUE(tileFiles(job) == files);
 }
