@@ -220,6 +220,16 @@ TileInput readTileInput(const std::filesystem::path& path, const ClassifyOptions
     in.regionM = r.pod<double>();
     in.core = r.pod<RegionWindow>();
     in.halo = r.pod<RegionWindow>();
+    const geo::GridSpec& g = in.island;
+    if (!(g.width >= 1 && g.width <= 1'000'000 && g.height >= 1 && g.height <= 1'000'000 &&
+          std::isfinite(g.xMinM) && std::isfinite(g.yMaxM) && g.cellM > 0 && g.cellM <= 1e5 &&
+          in.regionM >= 1 && in.regionM <= 1e5))
+      throw bad("its island grid or region size is not a plan's");
+    const scatter::RegionGrid regions = in.islandRegions();
+    for (const RegionWindow* w : {&in.core, &in.halo})
+      if (!(w->col0 >= 0 && w->row0 >= 0 && w->cols >= 1 && w->rows >= 1 &&
+            w->cols <= regions.cols - w->col0 && w->rows <= regions.rows - w->row0))
+        throw bad("its core or halo is not a window of the island's regions");
     in.geo = cache::decodeGeoreferenced(r.vec<char>());
     in.geo.terrain.slopeDeg = r.grid<float>();
     in.geo.terrain.aspectDeg = r.grid<float>();
