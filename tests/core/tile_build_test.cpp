@@ -199,3 +199,34 @@ TEST(TileBuild, buildTileMakesABundleOfTheCoreAndSkipsATileAlreadyBuilt) {
   failsWith(again, "not a plan");
   failsWith({"run", j, "--dry-run"}, "not a plan");
 }
+
+// A tile input whose windows are not the island's (written by hand): refused
+// by name before anything reads it.
+TEST(TileBuild, anInputWhoseWindowIsNotTheIslandsIsRefused) {
+  const fs::path dir = test::freshDir("tile_input_forged");
+  TileInput in;
+  in.id = "t00_00";
+  in.island = geo::GridSpec{40, 30, 0.0, 900.0, 30.0}; // 10 x 8 regions of 128 m
+  in.regionM = 128;
+  in.core = {0, 0, 10, 8};
+  in.halo = {0, 0, 10, 8};
+  writeTileInput(dir / "ok.bin", in);
+  EXPECT_NO_THROW(readTileInput(dir / "ok.bin", {}));
+  for (const RegionWindow bad : {RegionWindow{0, 0, 11, 8}, RegionWindow{-1, 0, 2, 2},
+                                 RegionWindow{9, 7, 2, 1}, RegionWindow{0, 0, 0, 1}}) {
+    in.halo = bad;
+    writeTileInput(dir / "bad.bin", in);
+    try {
+      readTileInput(dir / "bad.bin", {});
+      ADD_FAILURE() << bad.col0 << " " << bad.row0 << " " << bad.cols << " " << bad.rows;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a window of the island's regions"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  in.halo = in.core;
+  in.regionM = 0;
+  writeTileInput(dir / "bad.bin", in);
+  EXPECT_THROW(readTileInput(dir / "bad.bin", {}), InputError);
+}
