@@ -180,8 +180,17 @@ int finish(const Tracker& t, const std::string& engine, double seconds, bool qui
   return failed || merge.status ? 1 : 0;
 }
 
-fs::path mergeDir(const JobPlan& plan, const RunOptions& o) {
-  return o.mergeTo.empty() ? plan.job / "island" : fs::absolute(o.mergeTo).lexically_normal();
+// The merge once every tile is built (unless --no-merge): `merge(dir)` runs
+// it and answers its exit status.
+template <class Merge> MergeRun mergeWhenBuilt(const Tracker& t, const RunOptions& o, Merge merge) {
+  MergeRun m;
+  if (o.noMerge || t.done() != t.plan.tasks.size()) return m;
+  const auto start = std::chrono::steady_clock::now();
+  m.ran = true;
+  m.dir = o.mergeTo.empty() ? t.job / "island" : fs::absolute(o.mergeTo).lexically_normal();
+  m.status = merge(m.dir);
+  m.seconds = since(start);
+  return m;
 }
 
 int runLocal(const JobPlan& plan, const RunOptions& o) {
@@ -222,18 +231,12 @@ int runLocal(const JobPlan& plan, const RunOptions& o) {
     if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   line.end();
-  MergeRun merge;
-  if (!o.noMerge && t.done() == plan.tasks.size()) {
-    // The merge is light (VRTs over the tiles' files): in its own process,
-    // as a task is, with its log beside theirs.
-    const auto m = std::chrono::steady_clock::now();
-    merge.ran = true;
-    merge.dir = mergeDir(plan, o);
-    merge.status = waitProcess(
-        startProcess({program, "merge", plan.job.string(), "-o", merge.dir.string(), "-q"},
-                     plan.job / "logs" / "merge.log"));
-    merge.seconds = since(m);
-  }
+  // The merge is light (VRTs over the tiles' files): in its own process, as a
+  // task is, with its log beside theirs.
+  const MergeRun merge = mergeWhenBuilt(t, o, [&](const fs::path& dir) {
+    return waitProcess(startProcess({program, "merge", plan.job.string(), "-o", dir.string(), "-q"},
+                                    plan.job / "logs" / "merge.log"));
+  });
   return finish(t, "local", since(start), o.quiet, merge);
 }
 
@@ -325,13 +328,9 @@ int runSlurm(const JobPlan& plan, const RunOptions& o) {
     }
   }
   line.end();
-  MergeRun merge;
-  if (!o.noMerge && t.done() == plan.tasks.size()) {
-    // The merge as a job of its own, once every tile is built; it writes its
-    // exit status where run reads it (no accounting needed).
-    const auto m = std::chrono::steady_clock::now();
-    merge.ran = true;
-    merge.dir = mergeDir(plan, o);
+  // The merge as a job of its own, once every tile is built; it writes its exit
+  // status where run reads it (no accounting needed).
+  const MergeRun merge = mergeWhenBuilt(t, o, [&](const fs::path& dir) {
     const fs::path status = plan.job / "tasks" / "merge.status";
     std::error_code ec;
     fs::remove(status, ec);
@@ -342,8 +341,7 @@ int runSlurm(const JobPlan& plan, const RunOptions& o) {
     if (!o.account.empty()) sh += "#SBATCH --account=" + o.account + "\n";
     sh += "#SBATCH --output=" + (plan.job / "logs" / "merge.log").string() + "\n";
     sh += quoted(macchiaProgram().string()) + " merge " + quoted(plan.job.string()) + " -o " +
-          quoted(merge.dir.string()) + " -q\ns=$?\necho $s > " + quoted(status.string()) +
-          "\nexit $s\n";
+          quoted(dir.string()) + " -q\ns=$?\necho $s > " + quoted(status.string()) + "\nexit $s\n";
     io::writeFileAtomic(scratch / "merge.sh", sh);
     const Captured s =
         runCaptured({"sbatch", "--parsable", (scratch / "merge.sh").string()}, scratch);
@@ -353,14 +351,12 @@ int runSlurm(const JobPlan& plan, const RunOptions& o) {
     const std::string id = s.out.substr(0, s.out.find_first_of(";\n"));
     while (stillQueued(id, scratch))
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    merge.status = -1;
     try {
-      merge.status = std::stoi(geo::readRegularFile(status.string(), 64, "run"));
+      return std::stoi(geo::readRegularFile(status.string(), 64, "run"));
     } catch (const std::exception&) {
-      // No status: the job was killed before it could write one.
+      return -1; // no status: the job was killed before it could write one
     }
-    merge.seconds = since(m);
-  }
+  });
   return finish(t, "slurm", since(start), o.quiet, merge);
 }
 

@@ -39,6 +39,17 @@ std::map<std::string, std::string> tileFiles(const fs::path& job) {
   return out;
 }
 
+// Kills the job's first task (SIGKILL) as soon as it has started; false when
+// it never did within 30 s.
+bool killFirstTaskWhenItStarts(const fs::path& job) {
+  long pid = 0;
+  for (int i = 0; i < 1500 && pid == 0; ++i) {
+    std::ifstream(job / "tasks" / "t00_00.pid") >> pid;
+    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return pid > 0 && ::kill(pid_t(pid), SIGKILL) == 0;
+}
+
 nlohmann::json runJson(const fs::path& job) {
   return nlohmann::json::parse(test::readFile(job / "run.json"));
 }
@@ -129,14 +140,7 @@ TEST(TileRun, localEngineBuildsEveryTileAndRunsAKilledTaskAgainToTheSameTiles) {
   auto run = std::async(std::launch::async, [&] {
     return test::runMacchia({"run", job.string(), "--engine", "local", "-j", "1", "-q"});
   });
-  const fs::path pidFile = job / "tasks" / "t00_00.pid";
-  long pid = 0;
-  for (int i = 0; i < 600 && pid == 0; ++i) {
-    std::ifstream(pidFile) >> pid;
-    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_GT(pid, 0) << "the first task never started";
-  EXPECT_EQ(::kill(pid_t(pid), SIGKILL), 0);
+  ASSERT_TRUE(killFirstTaskWhenItStarts(job)) << "the first task never started";
   const auto resumed = run.get();
   ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
   const auto again = runJson(job);
@@ -217,13 +221,7 @@ TEST(TileRun, slurmEngineRunsThePlanAsAJobArrayToTheLocalEnginesTiles) {
                                  {"run", job.string(), "--engine", "slurm", "--cpus-per-task", "1",
                                   "--mem", "1500M", "--no-merge", "-q"});
   });
-  long pid = 0;
-  for (int i = 0; i < 1500 && pid == 0; ++i) {
-    std::ifstream(job / "tasks" / "t00_00.pid") >> pid;
-    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_GT(pid, 0) << "the first task never started";
-  EXPECT_EQ(::kill(pid_t(pid), SIGKILL), 0);
+  ASSERT_TRUE(killFirstTaskWhenItStarts(job)) << "the first task never started";
   const auto resumed = run.get();
   ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
   const auto again = runJson(job);
