@@ -62,15 +62,32 @@ geo::Grid<float> highCoverKept(const ScatterOptions& options,
   return out;
 }
 
+geo::GridSpec weightGrid(const ScatterOptions& options, const geo::GridSpec& dem,
+                         const scatter::RegionGrid* island) {
+  const geo::GridSpec whole = splatGrid(options.splatCellM, dem);
+  if (!island) return whole;
+  // The island's splat cells (anchored at its corner, as splatGrid anchors
+  // them on the island) that cover this DEM grid, within the island's.
+  const double cell = whole.cellM;
+  const int w = std::max(1, int(std::ceil(island->widthM / cell - 1e-6)));
+  const int h = std::max(1, int(std::ceil(island->heightM / cell - 1e-6)));
+  const int c0 = std::clamp(int(std::floor((dem.xMinM - island->xMinM) / cell + 1e-9)), 0, w - 1);
+  const int c1 = std::clamp(int(std::ceil((dem.xMaxM() - island->xMinM) / cell - 1e-9)), c0 + 1, w);
+  const int r0 = std::clamp(int(std::floor((island->yMaxM - dem.yMaxM) / cell + 1e-9)), 0, h - 1);
+  const int r1 = std::clamp(int(std::ceil((island->yMaxM - dem.yMinM()) / cell - 1e-9)), r0 + 1, h);
+  return {c1 - c0, r1 - r0, island->xMinM + c0 * cell, island->yMaxM - r0 * cell, cell};
+}
+
 std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
                                                 const Georeferenced& geo,
                                                 const std::optional<Classification>& classes,
-                                                const classify::Coast& coast) {
+                                                const classify::Coast& coast,
+                                                const scatter::RegionGrid* island) {
   std::vector<weights::WeightSpec> specs;
   for (const SpeciesSpec& s : options.species)
     specs.push_back(s.weights);
   const weights::Parameters params(parameterInputs(geo, classes, coast));
-  const geo::GridSpec grid = splatGrid(options.splatCellM, geo.elevationM.spec());
+  const geo::GridSpec grid = weightGrid(options, geo.elevationM.spec(), island);
   const geo::Grid<float> keep = highCoverKept(options, classes, grid);
   std::vector<scatter::WeightGrid> out;
   weights::streamObjectGrids(specs, params, grid, [&](std::size_t k, geo::Grid<float>&& g) {
@@ -187,7 +204,7 @@ std::optional<Scattering> scatterCover(const ScatterOptions& options, const Geor
                                        const scatter::RegionGrid* regionsIn,
                                        const scatter::RegionGrid* keep) {
   if (options.species.empty()) return std::nullopt;
-  std::vector<scatter::WeightGrid> w = speciesWeights(options, geo, classes, coast);
+  std::vector<scatter::WeightGrid> w = speciesWeights(options, geo, classes, coast, regionsIn);
   scatter::CoverField field;
   field.extent = geo.elevationM.spec();
   field.sea = &coast.wet(); // nothing grows in the sea or a lake

@@ -48,12 +48,20 @@ geo::Grid<float> highCoverKept(const ScatterOptions& options,
                                const std::optional<Classification>& classes,
                                const geo::GridSpec& grid);
 
-// Per-species weight rasters (Eq. 1) on the splat grid, one per scene species,
+// The splat grid the weights are computed on: over geo's DEM grid, or for a
+// tile (`island`: a window of the island's regions, which hold the island's
+// corner and extent) the cells of the island's splat grid that cover it, so
+// that a tile samples the island's cells whatever the DEM's spacing.
+geo::GridSpec weightGrid(const ScatterOptions& options, const geo::GridSpec& dem,
+                         const scatter::RegionGrid* island = nullptr);
+
+// Per-species weight rasters (Eq. 1) on weightGrid, one per scene species,
 // high cover times highCoverKept.
 std::vector<scatter::WeightGrid> speciesWeights(const ScatterOptions& options,
                                                 const Georeferenced& geo,
                                                 const std::optional<Classification>& classes,
-                                                const classify::Coast& coast);
+                                                const classify::Coast& coast,
+                                                const scatter::RegionGrid* island = nullptr);
 
 // nullopt when the scene declares no species. `regions`: a tile's window of
 // the island's region grid, core and halo (docs/tiling.md), the grids of `geo`

@@ -1,5 +1,6 @@
 #include "weights/factor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -69,8 +70,10 @@ double Factor::operator()(double v) const {
 
 double upperBound(const WeightSpec& spec) {
   double most = 1.0;
+  // An unknown value (flat ground's aspect) gives 1 whatever the curve: a
+  // factor's most is never under 1.
   for (const Factor& f : spec.factors)
-    if (!f.param.direct()) most *= f.curve.maxValue(); // NaN gives 1: never above the curve's 1
+    if (!f.param.direct()) most *= std::max(1.0, f.curve.maxValue());
   return most;
 }
 

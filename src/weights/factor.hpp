@@ -52,7 +52,8 @@ struct WeightSpec {
 };
 
 // The most Eq. (1) can give for `spec` anywhere, from the scene alone: the
-// product of its factors' most (a class membership is at most 1). The weight
+// product of its factors' most (at least 1, which an unknown value gives; a
+// class membership is at most 1). The weight
 // rasters are quantised against it, so every tile of an island quantises
 // alike (docs/tiling.md).
 double upperBound(const WeightSpec& spec);

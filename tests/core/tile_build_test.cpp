@@ -70,21 +70,38 @@ std::vector<GrassKey> grassKeys(const scatter::GrassField& g) {
 // The light sample scattered whole, and in 2 x 2, 3 x 3 and 4 x 4 tiles from
 // their inputs (cut from the island's results, written and read back): the
 // plants (survival, the default) and the grass are the island's to the bit.
+// Also with weight cells of 7 m, which the DEM's 30 m do not hold a whole
+// number of times (as Monaco's 67.1 m and 10 m): a tile's corner is then off
+// the island's weight cells, and it must sample the island's all the same.
 TEST(TileBuild, tilesFromTheirInputsScatterTheIslandsPlantsAndGrass) {
   const fs::path dir = test::freshDir("tile_build_scatter");
-  const Scene scene = loadScene(test::writeSampleScene(dir, true));
+  Scene scene = loadScene(test::writeSampleScene(dir, true));
   const Island island = globalPass(scene, dir / "global");
-  const auto whole = scatterCover(scene.scatter, island.geo, island.classes, island.coast);
-  ASSERT_TRUE(whole);
-  ASSERT_GT(whole->plants.size(), 10000u);
-  const auto wholePlants = keys(whole->plants);
-  const auto wholeGrass = grassKeys(whole->grass);
   const geo::GridSpec& g = island.geo.elevationM.spec();
   const double regionM = scene.scatter.regionM;
+  struct Case {
+    int side;
+    TileHalo halo;
+    std::optional<double> splatCellM;
+  };
   // Tile sides of 16, 9 and 7 regions over the light sample's; and with no
   // halo, which must differ (or the test could not fail).
-  for (const auto& [side, halo] : {std::pair{16, TileHalo{}}, std::pair{9, TileHalo{}},
-                                   std::pair{7, TileHalo{}}, std::pair{9, TileHalo{0, 0}}}) {
+  std::optional<double> wholeOf = -1.0;
+  std::optional<Scattering> whole;
+  std::vector<PlantKey> wholePlants;
+  std::vector<GrassKey> wholeGrass;
+  for (const Case& c : {Case{16, {}, {}}, Case{9, {}, {}}, Case{7, {}, {}}, Case{9, {0, 0}, {}},
+                        Case{9, {}, 7.0}}) {
+    const auto [side, halo, splat] = c;
+    if (wholeOf != splat) {
+      scene.scatter.splatCellM = splat;
+      whole = scatterCover(scene.scatter, island.geo, island.classes, island.coast);
+      ASSERT_TRUE(whole);
+      ASSERT_GT(whole->plants.size(), 10000u);
+      wholePlants = keys(whole->plants);
+      wholeGrass = grassKeys(whole->grass);
+      wholeOf = splat;
+    }
     const bool exact = halo.cols > 0;
     const TileGrid grid = planTileGrid(g, regionM, side * regionM, side * regionM / 1000.0, halo);
     ASSERT_GE(grid.cols, 2);
@@ -113,14 +130,15 @@ TEST(TileBuild, tilesFromTheirInputsScatterTheIslandsPlantsAndGrass) {
     for (std::size_t i = 0; i < std::min(tiled.size(), wholePlants.size()); ++i)
       differ += tiled[i] != wholePlants[i];
     // The grass needs no halo: exact either way.
-    EXPECT_TRUE(grass == wholeGrass) << grid.cols << " x " << grid.rows << ": " << grass.size()
-                                     << " against " << wholeGrass.size();
+    EXPECT_TRUE(grass == wholeGrass)
+        << grid.cols << " x " << grid.rows << ", splat " << splat.value_or(0) << ": "
+        << grass.size() << " against " << wholeGrass.size();
     if (!exact) {
       EXPECT_GT(differ + (tiled.size() != wholePlants.size()), 0u);
       continue;
     }
     EXPECT_EQ(tiled.size(), wholePlants.size()) << grid.cols << " x " << grid.rows;
-    EXPECT_EQ(differ, 0u) << grid.cols << " x " << grid.rows;
+    EXPECT_EQ(differ, 0u) << grid.cols << " x " << grid.rows << ", splat " << splat.value_or(0);
     std::size_t wholeExpected = 0;
     for (const auto n : whole->expectedPerSpecies)
       wholeExpected += n;

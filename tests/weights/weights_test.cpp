@@ -106,6 +106,31 @@ TEST(Factors, areZeroOutsideTheirRangeAndScaleTheRangeOntoTheCurve) {
   EXPECT_DOUBLE_EQ(northBump(0.0), 1.0); // the middle of 300..60 is north
 }
 
+// The bound the scatter quantises against holds every weight, from the scene
+// alone: a points curve above 1 raises it, one below 1 does not lower it (an
+// unknown value still gives 1).
+TEST(Weights, theUpperBoundHoldsEveryWeightTheSpecCanGive) {
+  Curve low, high;
+  low.kind = high.kind = Curve::Kind::Points;
+  low.points = {{0.0, 0.2}, {1.0, 0.5}};
+  high.points = {{0.0, 0.0}, {0.5, 3.0}, {1.0, 1.0}};
+  WeightSpec spec;
+  spec.factors = {factor(ParamRef::Kind::Aspect, 0, 360, low),
+                  factor(ParamRef::Kind::Slope, 0, 40, high)};
+  const double bound = upperBound(spec);
+  EXPECT_DOUBLE_EQ(bound, 3.0);
+  double most = 0;
+  for (const double aspect : {std::nan(""), 0.0, 180.0, 360.0})
+    for (double slope = 0; slope <= 40; slope += 0.5)
+      most = std::max(most, spec.factors[0](aspect) * spec.factors[1](slope));
+  EXPECT_DOUBLE_EQ(most, 3.0); // NaN aspect (1) x the slope curve's 3
+  EXPECT_LE(most, bound);
+  WeightSpec plain;
+  plain.factors = {factor(ParamRef::Kind::Slope, 0, 40, trapezoid(0.2, 0.2))};
+  EXPECT_DOUBLE_EQ(upperBound(plain), 1.0);
+  EXPECT_DOUBLE_EQ(upperBound(WeightSpec{}), 1.0);
+}
+
 TEST(Weights, equationOneIsTheProductOfTheFactorsOnHandComputedCases) {
   Fixture fx;
   const Parameters params(fx.inputs());
