@@ -14,6 +14,7 @@
 #include "pipeline/tile_plan.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -98,11 +99,9 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     const Georeferencer georeferencer(scene.georeference);
     const GeorefPlan& plan = georeferencer.plan();
     const geo::GridSpec& island = plan.demGrid;
-    // The mesh tiles as the mesher makes them (stages/meshing.cpp): whole multiples
-    // of mesh.tile_m of at least 16 cells.
-    const double meshTileM =
-        scene.mesh.tileM * std::max(1.0, std::ceil(16.0 * island.cellM / scene.mesh.tileM));
-    const TileGrid grid = planTileGrid(island, scene.scatter.regionM, meshTileM, *tileKm);
+    // The mesh tiles as the mesher makes them.
+    const TileGrid grid =
+        planTileGrid(island, scene.scatter.regionM, meshTileM(scene.mesh, island.cellM), *tileKm);
 
     // The whole island's stages, once.
     ProgressLine line;

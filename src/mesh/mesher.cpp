@@ -36,7 +36,9 @@ constexpr double kCeilingTolM = 1e-4;
 // Heights on the sample lattice (u = column, v = row, both continuous).
 struct Lattice {
   const geo::Grid<float>& g;
-  int w, h;
+  int w, h; // the lattice's size: the island's for a window of it
+  // Where g's first sample is on the lattice (a window: a tile's heights).
+  int du = 0, dv = 0;
   // MeshSettings' water.
   const geo::Grid<std::uint8_t>* sea = nullptr;
   float seaCeiling = kNoCeiling;
@@ -44,14 +46,19 @@ struct Lattice {
   const std::vector<float>* lakeCeilings = nullptr;
   bool water() const { return sea || lakes; }
   float ceilingAt(int u, int v) const {
-    if (sea && (*sea)(u, v)) return seaCeiling;
+    if (sea && (*sea)(u - du, v - dv)) return seaCeiling;
     if (lakes)
-      if (const std::uint16_t id = (*lakes)(u, v); id && id <= lakeCeilings->size())
+      if (const std::uint16_t id = (*lakes)(u - du, v - dv); id && id <= lakeCeilings->size())
         return (*lakeCeilings)[id - 1u];
     return kNoCeiling;
   }
   // The height meshed: a water sample no higher than its ceiling.
-  float at(int u, int v) const { return water() ? std::min(g(u, v), ceilingAt(u, v)) : g(u, v); }
+  float at(int u, int v) const {
+    const float z = g(u - du, v - dv);
+    return water() ? std::min(z, ceilingAt(u, v)) : z;
+  }
+  // Row v's samples from lattice column u on.
+  const float* row(int v, int u) const { return g.row(v - dv) + (u - du); }
   // At a point between samples (a tile border's): the lowest ceiling of the
   // samples round it, but never under the point's own height.
   double ceilingNear(double u, double v) const {
@@ -190,7 +197,7 @@ ScanResult scanTriangle(const Lattice& L, const Window& win, const Pt& a, const 
     const int u0 = std::max(win.u0, int(std::ceil(lo - eps)));
     const int u1 = std::min(win.u1, int(std::floor(hi + eps)));
     if (u1 < u0) continue;
-    const float* row = L.g.row(v);
+    const float* row = L.row(v, u0); // row[k]: column u0 + k
     const double z0 = A * u0 + B * v + C;
     if (L.water()) {
       // The meshed height (water under its ceiling); a surface above a
@@ -200,7 +207,7 @@ ScanResult scanTriangle(const Lattice& L, const Window& win, const Pt& a, const 
       // from picking it again.
       for (int u = u0; u <= u1; ++u) {
         const double p = z0 + A * (u - u0);
-        const double top = L.ceilingAt(u, v), z = std::min(double(row[u]), top);
+        const double top = L.ceilingAt(u, v), z = std::min(double(row[u - u0]), top);
         double e = std::abs(z - p);
         if constexpr (kStats) {
           r.sumSq += e * e;
@@ -214,7 +221,7 @@ ScanResult scanTriangle(const Lattice& L, const Window& win, const Pt& a, const 
     }
     if constexpr (kStats) {
       for (int u = u0; u <= u1; ++u) {
-        const double e = std::abs(double(row[u]) - (z0 + A * (u - u0)));
+        const double e = std::abs(double(row[u - u0]) - (z0 + A * (u - u0)));
         r.sumSq += e * e;
         ++r.count;
         if (e > r.maxError) r.maxError = e, r.u = u, r.v = v;
@@ -223,10 +230,10 @@ ScanResult scanTriangle(const Lattice& L, const Window& win, const Pt& a, const 
       // The row's maximum first (a reduction the compiler vectorises), then where.
       double m = -1;
       for (int u = u0; u <= u1; ++u)
-        m = std::max(m, std::abs(double(row[u]) - (z0 + A * (u - u0))));
+        m = std::max(m, std::abs(double(row[u - u0]) - (z0 + A * (u - u0))));
       if (m > r.maxError) {
         for (int u = u0; u <= u1; ++u)
-          if (std::abs(double(row[u]) - (z0 + A * (u - u0))) == m) {
+          if (std::abs(double(row[u - u0]) - (z0 + A * (u - u0))) == m) {
             r.maxError = m, r.u = u, r.v = v;
             break;
           }
@@ -349,11 +356,24 @@ std::size_t TerrainMesh::vertices(int lod) const {
 
 TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings& s,
                              const std::vector<ForcedPoint>& forced) {
-  const geo::GridSpec& g = heights.spec();
-  if ((s.sea && !(s.sea->spec() == g)) || (s.lakeIds && !(s.lakeIds->spec() == g)))
+  const geo::GridSpec& hs = heights.spec();
+  if ((s.sea && !(s.sea->spec() == hs)) || (s.lakeIds && !(s.lakeIds->spec() == hs)))
     throw std::logic_error("buildTerrainMesh: water grids differ from the heights'");
-  const Lattice L{heights,   g.width,         g.height, s.sea, s.sea ? s.seaCeilingM : kNoCeiling,
-                  s.lakeIds, &s.lakeCeilingsM};
+  // The lattice: the heights' own grid, or the island's for a window of it.
+  const geo::GridSpec& g = s.window ? s.window->island : hs;
+  Lattice L{heights,   g.width,         g.height, 0, 0, s.sea, s.sea ? s.seaCeilingM : kNoCeiling,
+            s.lakeIds, &s.lakeCeilingsM};
+  int uvCol = 0, uvRow = 0, uvW = g.width, uvH = g.height;
+  if (s.window) {
+    const auto cellsFrom = [&](double a, double b) { return int(std::lround((a - b) / g.cellM)); };
+    L.du = cellsFrom(hs.xMinM, g.xMinM), L.dv = cellsFrom(g.yMaxM, hs.yMaxM);
+    const geo::GridSpec& uv = s.window->uvGrid;
+    uvCol = cellsFrom(uv.xMinM, g.xMinM), uvRow = cellsFrom(g.yMaxM, uv.yMaxM);
+    uvW = uv.width, uvH = uv.height;
+    if (std::abs(hs.cellM - g.cellM) > 1e-9 * g.cellM ||
+        std::abs(uv.cellM - g.cellM) > 1e-9 * g.cellM)
+      throw std::logic_error("buildTerrainMesh: a window's cells are not the island's");
+  }
   const double U0 = s.pixelIsArea ? -0.5 : 0.0, U1 = s.pixelIsArea ? g.width - 0.5 : g.width - 1.0;
   const double V0 = s.pixelIsArea ? -0.5 : 0.0,
                V1 = s.pixelIsArea ? g.height - 0.5 : g.height - 1.0;
@@ -362,10 +382,28 @@ TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings
   m.tileM = s.tileM;
   m.cols = std::max(1, int(std::ceil((U1 - U0) / ts - 1e-9)));
   m.rows = std::max(1, int(std::ceil((V1 - V0) / ts - 1e-9)));
+  // The tiles meshed: all, or a window's.
+  int i0 = 0, i1 = m.cols, j0 = 0, j1 = m.rows;
+  if (s.window) {
+    const auto& w = *s.window;
+    i0 = std::clamp(w.tileCol0, 0, m.cols), i1 = std::clamp(w.tileCol0 + w.tileCols, i0, m.cols);
+    j0 = std::clamp(w.tileRow0, 0, m.rows), j1 = std::clamp(w.tileRow0 + w.tileRows, j0, m.rows);
+  }
   for (int k = 0; k < std::max(1, s.lods); ++k)
     m.boundsM.push_back(s.errorBoundM * std::pow(2.0, k));
   auto uAt = [&](int i) { return std::min(U1, U0 + i * ts); };
   auto vAt = [&](int j) { return std::min(V1, V0 + j * ts); };
+  if (s.window) {
+    // Every sample the tiles read (borders' bilinear heights, normals' half
+    // cells, the scan) must be in the window: a sample clamped by the window,
+    // not by the island, would differ from the island's.
+    const int needU0 = std::max(0, int(std::floor(uAt(i0))) - 1),
+              needU1 = std::min(g.width - 1, int(std::ceil(uAt(i1))) + 1);
+    const int needV0 = std::max(0, int(std::floor(vAt(j0))) - 1),
+              needV1 = std::min(g.height - 1, int(std::ceil(vAt(j1))) + 1);
+    if (needU0 < L.du || needU1 >= L.du + hs.width || needV0 < L.dv || needV1 >= L.dv + hs.height)
+      throw std::logic_error("buildTerrainMesh: the window's heights do not cover its tiles");
+  }
 
   // Forced points in lattice units, with their heights.
   std::vector<Pt> forcedPts;
@@ -405,21 +443,22 @@ TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings
     return out;
   };
   // vert[i][j]: the vertical line u = uAt(i) between rows j and j+1; horiz[j][i] likewise.
-  std::vector<std::vector<std::vector<Pt>>> vert(std::size_t(m.cols) + 1),
-      horiz(std::size_t(m.rows) + 1);
-  tbb::parallel_for(0, m.cols + 1, [&](int i) {
-    for (int j = 0; j < m.rows; ++j)
-      vert[std::size_t(i)].push_back(border(true, uAt(i), vAt(j), vAt(j + 1)));
+  // Indexed from the first tile meshed (i0, j0).
+  const int nc = i1 - i0, nr = j1 - j0;
+  std::vector<std::vector<std::vector<Pt>>> vert(std::size_t(nc) + 1), horiz(std::size_t(nr) + 1);
+  tbb::parallel_for(0, nc + 1, [&](int i) {
+    for (int j = j0; j < j1; ++j)
+      vert[std::size_t(i)].push_back(border(true, uAt(i0 + i), vAt(j), vAt(j + 1)));
   });
-  tbb::parallel_for(0, m.rows + 1, [&](int j) {
-    for (int i = 0; i < m.cols; ++i)
-      horiz[std::size_t(j)].push_back(border(false, vAt(j), uAt(i), uAt(i + 1)));
+  tbb::parallel_for(0, nr + 1, [&](int j) {
+    for (int i = i0; i < i1; ++i)
+      horiz[std::size_t(j)].push_back(border(false, vAt(j0 + j), uAt(i), uAt(i + 1)));
   });
 
   std::vector<TileJob> jobs;
-  for (int j = 0; j < m.rows; ++j)
-    for (int i = 0; i < m.cols; ++i) {
-      TileJob job{i, j, uAt(i), uAt(i + 1), vAt(j), vAt(j + 1), {}};
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i < nc; ++i) {
+      TileJob job{i0 + i, j0 + j, uAt(i0 + i), uAt(i0 + i + 1), vAt(j0 + j), vAt(j0 + j + 1), {}};
       // Corners come with the borders; each border's ends are dropped where
       // another border already brings them.
       for (const Pt& p : horiz[std::size_t(j)][std::size_t(i)])
@@ -468,7 +507,7 @@ TerrainMesh buildTerrainMesh(const geo::Grid<float>& heights, const MeshSettings
         const double dzdv = (L.height(u, v + 0.5) - L.height(u, v - 0.5)) / g.cellM; // v runs south
         const double nx = -dzdu, ny = dzdv, nz = 1.0, len = std::sqrt(nx * nx + ny * ny + nz * nz);
         lod.normals[i] = {float(nx / len), float(ny / len), float(nz / len)};
-        lod.uvs[i] = {float((u + 0.5) / g.width), float((v + 0.5) / g.height)};
+        lod.uvs[i] = {float((u + 0.5 - uvCol) / uvW), float((v + 0.5 - uvRow) / uvH)};
         p = {float(g.xMinM + (u + 0.5) * g.cellM), float(g.yMaxM - (v + 0.5) * g.cellM), p[2]};
       }
     }

@@ -3,6 +3,7 @@
 #include "mesh/terrain_mesh.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace macchia::mesh {
@@ -28,6 +29,18 @@ struct MeshSettings {
   float seaCeilingM = 0;
   const geo::Grid<std::uint16_t>* lakeIds = nullptr;
   std::vector<float> lakeCeilingsM;
+  // A tile of a tiled build (docs/tiling.md): the heights (and water) are a
+  // window of the island's grid, offset by whole cells. The lattice, its mesh
+  // tiles and their borders are the island's, and only the island's tiles
+  // [tileCol0, tileCol0 + tileCols) x [tileRow0, tileRow0 + tileRows) are
+  // meshed: their vertices are the island's to the bit, so two tiles share
+  // their border vertices. The heights must cover those tiles and a cell
+  // more (else std::logic_error). UVs span `uvGrid` (the tile's own maps).
+  struct IslandWindow {
+    geo::GridSpec island, uvGrid;
+    int tileCol0 = 0, tileRow0 = 0, tileCols = 0, tileRows = 0;
+  };
+  std::optional<IslandWindow> window;
 };
 
 // Greedy insertion (Garland & Heckbert): per tile, start from the tile's

@@ -322,7 +322,12 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (runs(BuildUntil::Mesh))
     meshed = cachedStage<Meshing>(
         "mesh", keys.mesh, cache, result.stages,
-        [&] { return shown("mesh", [&] { return meshTerrain(scene.mesh, geo, coast); }); },
+        [&] {
+          return shown("mesh", [&] {
+            return tile ? meshTerrain(scene.mesh, tile->meshGeo, tile->meshCoast, tile->meshWindow)
+                        : meshTerrain(scene.mesh, geo, coast);
+          });
+        },
         cache::decodeMeshing);
 
   nlohmann::ordered_json exported, inventory, writeSeconds = nlohmann::ordered_json::object();

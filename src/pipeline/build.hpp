@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 
 #include <filesystem>
@@ -38,6 +39,11 @@ struct TileStart {
   std::optional<Classification> classes;
   classify::Coast coast;
   std::optional<Scattering> scattered;
+  // What the mesh reads: the core and a few cells more, on the island's mesh
+  // tiles (so that neighbours share their border vertices).
+  Georeferenced meshGeo;
+  classify::Coast meshCoast;
+  mesh::MeshSettings::IslandWindow meshWindow;
   std::string reportJson; // report.json "tile"
 };
 

@@ -8,6 +8,7 @@
 #include "pipeline/code_hash.hpp"
 #include "pipeline/stage_keys.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -27,6 +28,27 @@ TileStart tileStart(const Scene& scene, const TileInput& in) {
   t.geo = cutGeoreferenced(in.geo, core, 0);
   if (in.classes) t.classes = cutClassification(*in.classes, core, 0);
   t.coast = cutCoast(in.coast, core, 0);
+  // The mesh: the island's mesh tiles in the core (the core begins on one:
+  // a tile is whole mesh tiles), from the core and its margin.
+  t.meshGeo = cutGeoreferenced(in.geo, core, kTileMarginCells);
+  t.meshCoast = cutCoast(in.coast, core, kTileMarginCells * in.island.cellM);
+  const int meshRegions =
+      std::max(1, int(std::lround(meshTileM(scene.mesh, in.island.cellM) / in.regionM)));
+  const scatter::RegionGrid island = in.islandRegions();
+  const auto onMeshTiles = [&](int first, int count, int all) {
+    return first % meshRegions == 0 && ((first + count) % meshRegions == 0 || first + count == all);
+  };
+  if (!onMeshTiles(in.core.col0, in.core.cols, island.islandCols) ||
+      !onMeshTiles(in.core.row0, in.core.rows, island.islandRows))
+    throw InputError("build --tile: tile " + in.id +
+                     ": its core is not whole mesh tiles of the island (mesh.tile_m changed since "
+                     "the plan? plan it again)");
+  t.meshWindow.island = in.island;
+  t.meshWindow.uvGrid = t.geo.elevationM.spec();
+  t.meshWindow.tileCol0 = in.core.col0 / meshRegions;
+  t.meshWindow.tileRow0 = in.core.row0 / meshRegions;
+  t.meshWindow.tileCols = (in.core.cols + meshRegions - 1) / meshRegions;
+  t.meshWindow.tileRows = (in.core.rows + meshRegions - 1) / meshRegions;
   const WindowM halo = windowMetres(in.island, in.regionM, in.halo);
   const scatter::RegionGrid regions = in.coreRegions();
   t.reportJson = nlohmann::ordered_json{
@@ -48,7 +70,6 @@ std::uint64_t tileKey(const Scene& scene, std::uint64_t inputKey) {
   h.str(codeHash()).u64(k.texture).u64(k.scatter).u64(k.mesh).file(scene.file).u64(inputKey);
   return h.digest();
 }
-
 
 TileBuild buildTile(const Scene& scene, const fs::path& job, const std::string& id,
                     const fs::path& dir, BuildOptions options) {

@@ -22,22 +22,28 @@ geo::Grid<float> meshedHeights(const Georeferenced& geo, const classify::Coast& 
   return z;
 }
 
+// A tile of a few cells is all overhead (a coarse DEM under the default 1 km
+// tile gave a million glTF meshes): tiles hold at least 16 cells a side, a
+// whole multiple of tile_m so they stay on the scatter regions.
+double meshTileM(const MeshOptions& options, double cellM) {
+  return options.tileM * std::max(1.0, std::ceil(16.0 * cellM / options.tileM));
+}
+
 Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
-                    const classify::Coast& coast) {
+                    const classify::Coast& coast,
+                    const std::optional<mesh::MeshSettings::IslandWindow>& window) {
   const auto t0 = std::chrono::steady_clock::now();
   mesh::MeshSettings s;
   s.errorBoundM = options.errorM;
   s.lods = options.lods;
-  // A tile of a few cells is all overhead (a coarse DEM under the default
-  // 1 km tile gave a million glTF meshes): tiles hold at least 16 cells a
-  // side, a whole multiple of tile_m so they stay on the scatter regions.
-  const double cellM = geo.elevationM.spec().cellM;
-  s.tileM = options.tileM * std::max(1.0, std::ceil(16.0 * cellM / options.tileM));
+  s.tileM = meshTileM(options, geo.elevationM.spec().cellM);
   s.pixelIsArea = true;
+  s.window = window;
   // The shoreline's vertices, at sea level: sea meets land where the coast is.
   std::vector<mesh::ForcedPoint> forced;
   if (options.keepShoreline) {
-    const geo::GridSpec& g = geo.elevationM.spec();
+    // The coast runs along the island's edge are no shore (a tile's edge cuts none).
+    const geo::GridSpec& g = window ? window->island : geo.elevationM.spec();
     for (const geo::RegionPolygon& p : coast.land) {
       for (const auto& part : classify::coastParts(p.outer, g))
         for (const geo::LocalXY& q : part)

@@ -2,6 +2,7 @@
 // Stage 6: the terrain mesh (PIPELINE.md §7).
 #include "classify/coast.hpp"
 #include "geo/terrain_surface.hpp"
+#include "mesh/mesher.hpp"
 #include "mesh/terrain_mesh.hpp"
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
@@ -30,7 +31,14 @@ constexpr double kWaterClearanceM = 0.1;
 geo::Grid<float> meshedHeights(const Georeferenced& geo, const classify::Coast& coast,
                                double seaLevelM);
 
+// The side of the mesh's tiles: mesh.tile_m, or a whole multiple of it that
+// holds at least 16 DEM cells.
+double meshTileM(const MeshOptions& options, double cellM);
+
+// `window`: a tile's mesh, on the island's mesh tiles (mesher.hpp); `geo` and
+// `coast` then cover those tiles and a few cells more.
 Meshing meshTerrain(const MeshOptions& options, const Georeferenced& geo,
-                    const classify::Coast& coast);
+                    const classify::Coast& coast,
+                    const std::optional<mesh::MeshSettings::IslandWindow>& window = std::nullopt);
 
 } // namespace macchia

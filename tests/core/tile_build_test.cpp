@@ -1,5 +1,6 @@
 // One tile of a planned island (`build --tile`, issue 38, docs/tiling.md):
 // the tiles' cover is the island's, and a tile is a bundle of its core.
+#include "bundle/bundle.hpp"
 #include "cache/stage_cache.hpp"
 #include "geo/error.hpp"
 #include "pipeline/build.hpp"
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cstring>
 #include <gtest/gtest.h>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -63,6 +65,38 @@ std::vector<GrassKey> grassKeys(const scatter::GrassField& g) {
     }
   std::sort(k.begin(), k.end());
   return k;
+}
+
+// The terrain: each tile meshes the island's mesh tiles in its core, whose
+// vertices are the island's to the bit (so neighbours share their border
+// vertices: no crack at a seam), every LOD.
+void expectTheIslandsTerrain(const fs::path& whole, const fs::path& job,
+                             const nlohmann::json& plan) {
+  const bundle::BundleReader islandMesh(whole);
+  std::map<std::pair<int, int>, const bundle::TileData*> wholeTiles;
+  for (const auto& t : islandMesh.terrainTiles())
+    wholeTiles[{t.col, t.row}] = &t;
+  std::size_t seen = 0;
+  for (const auto& t : plan["tiles"]) {
+    const bundle::BundleReader tileMesh(job / t["dir"].get<std::string>());
+    for (const auto& mt : tileMesh.terrainTiles()) {
+      ASSERT_TRUE(wholeTiles.count({mt.col, mt.row})) << t["id"] << " " << mt.col << "," << mt.row;
+      const auto& w = *wholeTiles[{mt.col, mt.row}];
+      ASSERT_EQ(mt.lods.size(), w.lods.size());
+      for (std::size_t l = 0; l < w.lods.size(); ++l) {
+        const auto &a = mt.lods[l], &b = w.lods[l];
+        ASSERT_EQ(a.indices, b.indices) << t["id"] << " lod " << l;
+        ASSERT_EQ(a.vertices.size(), b.vertices.size());
+        for (std::size_t i = 0; i < a.vertices.size(); i += 8)
+          for (std::size_t k = 0; k < 6; ++k) // positions and normals (UVs span the tile's maps)
+            ASSERT_EQ(a.vertices[i + k], b.vertices[i + k])
+                << t["id"] << " tile " << mt.col << "," << mt.row << " lod " << l << " vertex "
+                << i / 8;
+      }
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, wholeTiles.size()); // every mesh tile in one tile, once
 }
 
 } // namespace
@@ -181,6 +215,7 @@ TEST(TileBuild, buildTileMakesABundleOfTheCoreAndSkipsATileAlreadyBuilt) {
   }
   for (const auto& [name, d] : wr["scatter"]["density"].items())
     EXPECT_EQ(placed[name], d["placed"].get<long>()) << name;
+  expectTheIslandsTerrain(dir / "whole", job, plan);
 
   const auto& first = plan["tiles"][0];
   std::vector<std::string> again(first["command"].begin(), first["command"].end());
@@ -216,6 +251,29 @@ TEST(TileBuild, buildTileMakesABundleOfTheCoreAndSkipsATileAlreadyBuilt) {
   test::writeFile(job / "plan.json", "[1, 2]");
   failsWith(again, "not a plan");
   failsWith({"run", j, "--dry-run"}, "not a plan");
+}
+
+// 3 x 3 tiles of three 512 m mesh tiles a side (the 2 x 2 above hold two
+// 1,024 m mesh tiles a side): the terrain is the island's vertex for vertex.
+TEST(TileBuild, tilesOfAThreeByThreePlanMeshTheIslandsTerrain) {
+  const fs::path dir = test::freshDir("tile_mesh_3x3");
+  const fs::path scene = test::writeSampleScene(dir, true);
+  test::writeFile(scene, test::readFile(scene) + "\n[mesh]\ntile_m = 512\n");
+  const fs::path job = dir / "job";
+  const auto p =
+      test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "1.5", "-q"});
+  ASSERT_EQ(p.exitCode, 0) << p.err;
+  const auto plan = nlohmann::json::parse(test::readFile(job / "plan.json"));
+  ASSERT_EQ(plan["tiles"].size(), 9u);
+  const auto whole =
+      test::runMacchia({"build", scene.string(), "-o", (dir / "whole").string(), "-q"});
+  ASSERT_EQ(whole.exitCode, 0) << whole.err;
+  for (const auto& t : plan["tiles"]) {
+    std::vector<std::string> args(t["command"].begin(), t["command"].end());
+    const auto r = test::runMacchia(args);
+    ASSERT_EQ(r.exitCode, 0) << t["id"] << r.err;
+  }
+  expectTheIslandsTerrain(dir / "whole", job, plan);
 }
 
 // A tile input whose windows are not the island's (written by hand): refused
