@@ -4,6 +4,7 @@
 find_package(TinyGLTF CONFIG REQUIRED)
 add_library(macchia_bundle STATIC
   bundle.cpp
+  merged_bundle.cpp
   camera.cpp
   camera_clearance.cpp
   walk_path.cpp

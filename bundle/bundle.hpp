@@ -106,6 +106,13 @@ private:
   mutable SurfaceCache surface_;
 };
 
+// A merged island's index (`macchia merge`, docs/tiling.md): its tiles'
+// bundles, each with its core's regions on the island's grid. A bundle
+// directory holding it is read as one island from the tiles' own files.
+inline constexpr const char* kMergedIndexFile = "bundle.json";
+inline constexpr const char* kMergedIndexFormat = "macchia-merged-bundle";
+inline constexpr int kMergedIndexVersion = 1;
+
 // A bundle read region by region — a region is a scatter.region_m square of
 // the DEM grid, and a terrain tile covers whole regions — so that a viewer can
 // page in what is near and drop what is far. The constructor reads the index
@@ -130,6 +137,8 @@ public:
   const scatter::GrassField& grassField() const;
 
 private:
+  // DIR/bundle.json: a merged island (merged_bundle.cpp).
+  void openMerged(const std::filesystem::path& dir);
   friend SceneBundle loadBundle(const std::filesystem::path& dir);
   friend SceneBundle openBundle(const std::filesystem::path& dir);
   void openCover() const;

@@ -195,7 +195,7 @@ set_tests_properties(GeoPackage.sampleInventoryPassesGdalsValidator PROPERTIES
 macchia_add_test(core_tests FIXTURE sample monaco
   SOURCES core/scene_file_test.cpp core/georeference_test.cpp core/build_test.cpp core/stage_keys_test.cpp core/cli_test.cpp core/bundle_test.cpp core/output_test.cpp core/hostile_input_test.cpp core/dem_nodata_test.cpp core/sea_nodata_cases_test.cpp core/lakes_test.cpp core/preset_test.cpp core/build_estimate_test.cpp core/fuzz_regressions_test.cpp core/trained_classification_test.cpp core/coast_fusion_test.cpp core/test_island_test.cpp
           core/bad_input_test.cpp core/canopy_test.cpp core/town_test.cpp core/classification_test.cpp core/texturing_test.cpp core/scattering_test.cpp
-          core/png_file_test.cpp core/landcover_test.cpp core/init_test.cpp core/osm_test.cpp core/osm_buildings_test.cpp core/osm_roads_test.cpp core/crops_test.cpp core/slurm_cluster_test.cpp core/tile_plan_test.cpp core/tile_build_test.cpp core/tile_run_test.cpp
+          core/png_file_test.cpp core/landcover_test.cpp core/init_test.cpp core/osm_test.cpp core/osm_buildings_test.cpp core/osm_roads_test.cpp core/crops_test.cpp core/slurm_cluster_test.cpp core/tile_plan_test.cpp core/tile_build_test.cpp core/tile_run_test.cpp core/merged_bundle_test.cpp
   LIBS macchia::pipeline macchia::bundle GDAL::GDAL OpenImageIO::OpenImageIO)
 # The stage cache test runs cmake/CodeHash.cmake itself.
 target_compile_definitions(core_tests PRIVATE MACCHIA_CMAKE="${CMAKE_COMMAND}")

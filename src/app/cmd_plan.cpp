@@ -15,6 +15,7 @@
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
+#include "stages/sky_view.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -123,11 +124,14 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                           const classify::Coast& coast) {
       if (!(geo.elevationM.spec() == island))
         throw std::logic_error("plan: the global pass is not on the island's grid");
+      // The sky view is the island's: a cell's horizon reaches beyond a halo.
+      if (!*quiet) line.update("sky", 0.0);
+      const SkyView sky = computeSkyView(geo);
       for (const PlannedTile& t : grid.tiles) {
         if (!*quiet) line.update("tile inputs", double(inputKeys.size()) / grid.tiles.size());
-        inputKeys.push_back(writeTileInput(
-            dir / "inputs" / (t.id + ".bin"),
-            cutTileInput(t.id, island, grid.regionM, t.core, t.halo, geo, classes, coast)));
+        inputKeys.push_back(writeTileInput(dir / "inputs" / (t.id + ".bin"),
+                                           cutTileInput(t.id, island, grid.regionM, t.core, t.halo,
+                                                        geo, classes, coast, sky.open)));
       }
     };
     const BuildResult global = buildScene(scene, dir / "global", options);
@@ -226,7 +230,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                 {"regions_north_south", grid.halo.rows},
                 {"exact", {"grass", "collision scatter"}},
                 {"exact_as_measured", {"survival"}},
-                {"not_yet_local", {"crop rows", "town", "texturing", "meshing"}}}},
+                {"not_yet_local", {"crop rows", "town", "texturing"}}}},
               {"global", {{"dir", "global"}, {"files", global.files}}},
               {"island",
                {{"land_km2",

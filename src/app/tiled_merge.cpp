@@ -1,6 +1,7 @@
 #include "app/tiled_merge.hpp"
 
 #include "app/tiled_run.hpp"
+#include "bundle/bundle.hpp"
 #include "geo/error.hpp"
 #include "geo/files.hpp"
 #include "io/json_file.hpp"
@@ -184,6 +185,30 @@ MergeResult mergeJob(const fs::path& jobIn, const fs::path& out, bool force) {
   report["mesh"] = {{"triangles", triangles}};
   report["tiles"] = tiles;
   io::writeFileAtomic(bundle.path("report.json"), report.dump(2) + "\n");
+
+  // The index that makes OUT a bundle (bundle/bundle.hpp): the tiles' own
+  // bundles by relative path, each with its core's regions on the island's.
+  const json planJson = io::readJsonFile(job / "plan.json", "merge");
+  json index;
+  try {
+    const auto& f = planJson.at("frame");
+    const auto& g = planJson.at("grids");
+    index = {{"format", macchia::bundle::kMergedIndexFormat},
+             {"version", macchia::bundle::kMergedIndexVersion},
+             {"region_m", g.at("region_m")},
+             {"regions", g.at("island_regions")},
+             {"regions_corner_m", {f.at("x_min_m"), f.at("y_max_m")}},
+             {"tiles", json::array()}};
+    for (std::size_t k = 0; k < reports.size(); ++k)
+      index["tiles"].push_back(
+          {{"id", plan.tasks[k].id},
+           {"dir", (job / "tiles" / plan.tasks[k].id).lexically_relative(staging).string()},
+           {"core_regions", reports[k].at("tile").at("core_regions")}});
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("merge: " + (job / "plan.json").string() +
+                     " or a tile's report.json tile: " + e.what());
+  }
+  io::writeFileAtomic(bundle.path(macchia::bundle::kMergedIndexFile), index.dump(2) + "\n");
   bundle.commit();
   result.files = bundle.files();
   return result;

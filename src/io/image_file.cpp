@@ -7,6 +7,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
 
 namespace macchia::io {
 
@@ -87,6 +88,18 @@ Image16 readImage16(const std::string& path) {
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, img.pixels.data()))
     throw InputError("image: cannot decode " + path + " (" + in->geterror() + ")");
   return img;
+}
+
+Image8 shrinkImage(const Image8& image, int factor) {
+  if (factor <= 1 || image.pixels.empty()) return image;
+  const cv::Mat in(image.height, image.width, CV_8UC(image.channels),
+                   const_cast<std::uint8_t*>(image.pixels.data()));
+  const int w = (image.width + factor - 1) / factor, h = (image.height + factor - 1) / factor;
+  cv::Mat out;
+  cv::resize(in, out, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  Image8 o{w, h, image.channels, {}};
+  o.pixels.assign(out.data, out.data + std::size_t(w) * h * image.channels);
+  return o;
 }
 
 } // namespace macchia::io

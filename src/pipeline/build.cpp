@@ -235,7 +235,9 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   // The sky view serves the textures, the renderer and sky_view.tif: a build
   // stopped at the coast has none.
   std::optional<SkyView> sky;
-  if (runs(BuildUntil::Texture))
+  if (tile && runs(BuildUntil::Texture))
+    sky = tile->sky;
+  else if (runs(BuildUntil::Texture))
     sky = cachedStage<SkyView>(
         "sky", keys.sky, cache, result.stages,
         [&] { return shown("sky", [&] { return computeSkyView(geo); }); }, cache::decodeSkyView);

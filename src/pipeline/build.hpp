@@ -7,6 +7,7 @@
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
+#include "stages/sky_view.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -39,6 +40,7 @@ struct TileStart {
   std::optional<Classification> classes;
   classify::Coast coast;
   std::optional<Scattering> scattered;
+  SkyView sky; // the island's, cut to the core
   // What the mesh reads: the core and a few cells more, on the island's mesh
   // tiles (so that neighbours share their border vertices).
   Georeferenced meshGeo;

@@ -26,6 +26,7 @@ TileStart tileStart(const Scene& scene, const TileInput& in) {
   t.scattered = scatterTile(scene, in);
   const WindowM core = windowMetres(in.island, in.regionM, in.core);
   t.geo = cutGeoreferenced(in.geo, core, 0);
+  t.sky.open = cutBytes(in.skyView, core, 0);
   if (in.classes) t.classes = cutClassification(*in.classes, core, 0);
   t.coast = cutCoast(in.coast, core, 0);
   // The mesh: the island's mesh tiles in the core (the core begins on one:

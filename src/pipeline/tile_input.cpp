@@ -59,7 +59,7 @@ std::vector<geo::RegionPolygon> reachingPolygons(const std::vector<geo::RegionPo
 }
 
 constexpr char kMagic[8] = {'M', 'A', 'C', 'T', 'I', 'L', 'E', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: the sky view
 
 } // namespace
 
@@ -134,6 +134,11 @@ Classification cutClassification(const Classification& c, const WindowM& window,
   return out;
 }
 
+geo::Grid<std::uint8_t> cutBytes(const geo::Grid<std::uint8_t>& g, const WindowM& window,
+                                 double marginM) {
+  return cut(g, grown(window, marginM));
+}
+
 classify::Coast cutCoast(const classify::Coast& c, const WindowM& window, double marginM) {
   const WindowM m = grown(window, marginM);
   classify::Coast out;
@@ -157,7 +162,8 @@ classify::Coast cutCoast(const classify::Coast& c, const WindowM& window, double
 
 TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, double regionM,
                        const RegionWindow& core, const RegionWindow& halo, const Georeferenced& geo,
-                       const std::optional<Classification>& classes, const classify::Coast& coast) {
+                       const std::optional<Classification>& classes, const classify::Coast& coast,
+                       const geo::Grid<std::uint8_t>& skyView) {
   TileInput in;
   in.id = id;
   in.island = island;
@@ -169,6 +175,9 @@ TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, doubl
   in.geo = cutGeoreferenced(geo, m, kTileMarginCells);
   if (classes) in.classes = cutClassification(*classes, m, marginM);
   in.coast = cutCoast(coast, m, marginM);
+  in.skyView = cutBytes(skyView, m, marginM);
+  if (!(in.skyView.spec() == in.geo.elevationM.spec()))
+    throw std::logic_error("cutTileInput: the sky view is not on the DEM's cells");
   return in;
 }
 
@@ -186,6 +195,7 @@ std::uint64_t writeTileInput(const std::filesystem::path& path, const TileInput&
   w.vec(cache::encode(in.geo));
   w.grid(in.geo.terrain.slopeDeg);
   w.grid(in.geo.terrain.aspectDeg);
+  w.grid(in.skyView);
   w.pod(std::uint8_t(in.classes ? 1 : 0));
   if (in.classes) w.vec(cache::encode(*in.classes));
   w.vec(cache::encode(in.coast));
@@ -233,6 +243,7 @@ TileInput readTileInput(const std::filesystem::path& path, const ClassifyOptions
     in.geo = cache::decodeGeoreferenced(r.vec<char>());
     in.geo.terrain.slopeDeg = r.grid<float>();
     in.geo.terrain.aspectDeg = r.grid<float>();
+    in.skyView = r.grid<std::uint8_t>();
     if (r.pod<std::uint8_t>()) in.classes = cache::decodeClassification(r.vec<char>(), classify);
     in.coast = cache::decodeCoast(r.vec<char>());
     if (!r.atEnd()) throw bad("bytes after its end");

@@ -24,6 +24,9 @@ struct TileInput {
   Georeferenced geo;
   std::optional<Classification> classes;
   classify::Coast coast;
+  // The island's sky view (its horizons reach 1.5 km: more than a halo),
+  // on geo's DEM cells.
+  geo::Grid<std::uint8_t> skyView;
 
   // The island's region grid, and the tile's windows of it.
   scatter::RegionGrid islandRegions() const;
@@ -41,11 +44,14 @@ constexpr int kTileMarginCells = 3;
 Georeferenced cutGeoreferenced(const Georeferenced& geo, const WindowM& m, int marginCells);
 Classification cutClassification(const Classification& c, const WindowM& m, double marginM);
 classify::Coast cutCoast(const classify::Coast& c, const WindowM& m, double marginM);
+geo::Grid<std::uint8_t> cutBytes(const geo::Grid<std::uint8_t>& g, const WindowM& m,
+                                 double marginM);
 
 // The tile's input from the island's results (the halo and its margin).
 TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, double regionM,
                        const RegionWindow& core, const RegionWindow& halo, const Georeferenced& geo,
-                       const std::optional<Classification>& classes, const classify::Coast& coast);
+                       const std::optional<Classification>& classes, const classify::Coast& coast,
+                       const geo::Grid<std::uint8_t>& skyView);
 
 // JOB/tiles/ID/input.bin, written atomically. Only this build of Macchia reads
 // it back (the code's hash is in the header: another build asks for a new plan).

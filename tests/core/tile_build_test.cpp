@@ -143,12 +143,15 @@ TEST(TileBuild, tilesFromTheirInputsScatterTheIslandsPlantsAndGrass) {
     std::vector<scatter::Plant> plants;
     std::vector<GrassKey> grass;
     std::size_t expected = 0;
+    // The scatter reads no sky view; its cut comes back on the DEM's cells.
+    const geo::Grid<std::uint8_t> sky(island.geo.elevationM.spec(), 200);
     for (const PlannedTile& t : grid.tiles) {
       const fs::path file = dir / ("input_" + t.id + ".bin");
       writeTileInput(file, cutTileInput(t.id, g, regionM, t.core, t.halo, island.geo,
-                                        island.classes, island.coast));
+                                        island.classes, island.coast, sky));
       const TileInput in = readTileInput(file, scene.classify);
       EXPECT_EQ(in.id, t.id);
+      EXPECT_TRUE(in.skyView.spec() == in.geo.elevationM.spec());
       const auto s = scatterTile(scene, in);
       ASSERT_TRUE(s);
       EXPECT_EQ(s->grass.regions.count(), t.core.cols * t.core.rows);
