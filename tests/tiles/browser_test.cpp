@@ -24,43 +24,52 @@ using json = nlohmann::json;
 using test::run;
 using test::sampleTiles;
 
-TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
-  const fs::path dir = sampleTiles();
-  const int w = 640, h = 360;
-  // macchia render's view and its resolved pose: over the town's west end
-  // towards the Carmel, so that the skyline is the land's (a sea horizon is
-  // not: the page's Earth curves and it dips 0.6 degrees from 70 m, the
-  // renderer's flat sea does not).
-  const fs::path scratch = test::freshDir("tiles-browser");
-  const auto r = test::runMacchia({"render", test::sampleBundle().string(), "-o",
-                                   (scratch / "render.png").string(), "--lat", "32.81", "--lon",
-                                   "34.96", "--agl", "40", "--heading", "110", "--pitch", "3",
-                                   "--size", "640x360", "--stats"});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
+namespace {
+
+struct PageCheck {
+  json camera; // macchia render's resolved pose
+  io::Image8 page, mask;
+  double meanDe = 0;   // CIE76, page against render
+  double colourSd = 0; // the page's, summed over R, G, B
+};
+
+// `macchia render BUNDLE` from `view` (its arguments) and the page of `tiles`
+// in headless Chromium from the pose it resolved; w x h pixels.
+PageCheck pageAgainstRender(const fs::path& bundle, const fs::path& tiles, const fs::path& scratch,
+                            std::vector<std::string> view, int w, int h) {
+  PageCheck out;
+  std::vector<std::string> args{"render", bundle.string(),
+                                "-o",     (scratch / "render.png").string(),
+                                "--size", std::to_string(w) + "x" + std::to_string(h),
+                                "--stats"};
+  args.insert(args.end(), view.begin(), view.end());
+  const auto r = test::runMacchia(args);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  if (r.exitCode != 0) return out;
   const json stats = json::parse(r.out);
-  const auto c = stats.at("camera");
+  const auto c = out.camera = stats.at("camera");
   char query[512];
   std::snprintf(query, sizeof query, "x=%.3f&y=%.3f&z=%.3f&heading=%.4f&pitch=%.4f&fov=%.4f",
                 c[0].get<double>(), c[1].get<double>(), c[2].get<double>(), c[3].get<double>(),
                 c[4].get<double>(), c[5].get<double>());
   // Chromium: headless, software WebGL2 (flags in browser_check.mjs).
-  const std::string out =
+  const std::string page =
       run("node '" + (test::sourceDir() / "tools/web-viewer/browser_check.mjs").string() + "' '" +
-          dir.string() + "' '" + (scratch / "browser").string() + "' '" + query + "&aa=0' " +
+          tiles.string() + "' '" + (scratch / "browser").string() + "' '" + query + "&aa=0' " +
           std::to_string(w) + " " + std::to_string(h));
-  ASSERT_EQ(out.rfind("FAILED", 0), std::string::npos) << out.substr(0, 3000);
-  const io::Image8 page = io::readImage8((scratch / "browser/page.png").string());
-  const io::Image8 mask = io::readImage8((scratch / "browser/mask.png").string());
+  EXPECT_EQ(page.rfind("FAILED", 0), std::string::npos) << page.substr(0, 3000);
+  if (page.rfind("FAILED", 0) == 0) return out;
+  out.page = io::readImage8((scratch / "browser/page.png").string());
+  out.mask = io::readImage8((scratch / "browser/mask.png").string());
   const io::Image8 ours = io::readImage8((scratch / "render.png").string());
-  ASSERT_EQ(page.width, w);
-  ASSERT_EQ(page.height, h);
-  ASSERT_EQ(ours.width, w);
-  // Not a uniform frame.
-  cv::Mat pm(h, w, CV_8UC(page.channels), const_cast<std::uint8_t*>(page.pixels.data()));
+  EXPECT_EQ(out.page.width, w);
+  EXPECT_EQ(out.page.height, h);
+  EXPECT_EQ(ours.width, w);
+  if (out.page.width != w || out.page.height != h || ours.width != w) return out;
+  cv::Mat pm(h, w, CV_8UC(out.page.channels), out.page.pixels.data());
   cv::Scalar mean, sd;
   cv::meanStdDev(pm, mean, sd);
-  EXPECT_GT(sd[0] + sd[1] + sd[2], 15.0);
-  // Mean CIE76 colour difference.
+  out.colourSd = sd[0] + sd[1] + sd[2];
   auto lab = [&](const io::Image8& im) {
     cv::Mat m(im.height, im.width, CV_8UC(im.channels),
               const_cast<std::uint8_t*>(im.pixels.data())),
@@ -73,7 +82,7 @@ TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
     cv::cvtColor(f, l, cv::COLOR_RGB2Lab);
     return l;
   };
-  const cv::Mat a = lab(page), b = lab(ours);
+  const cv::Mat a = lab(out.page), b = lab(ours);
   double de = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -81,7 +90,41 @@ TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
       de += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
                       (p[2] - q[2]) * (p[2] - q[2]));
     }
-  de /= double(w) * h;
+  out.meanDe = de / (double(w) * h);
+  return out;
+}
+
+// The contents the page fetched, and all the tileset has.
+std::pair<int, int> contentsFetched(const fs::path& scratch, const fs::path& tiles) {
+  const json req = json::parse(test::readFile(scratch / "browser/requests.json"));
+  int glbs = 0, total = 0;
+  for (const auto& p : req["requests"])
+    glbs += p.get<std::string>().find(".glb") != std::string::npos;
+  for (const auto& e : fs::directory_iterator(tiles / "tiles"))
+    total += e.path().extension() == ".glb";
+  return {glbs, total};
+}
+
+} // namespace
+
+TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
+  const fs::path dir = sampleTiles();
+  const int w = 640, h = 360;
+  // macchia render's view and its resolved pose: over the town's west end
+  // towards the Carmel, so that the skyline is the land's (a sea horizon is
+  // not: the page's Earth curves and it dips 0.6 degrees from 70 m, the
+  // renderer's flat sea does not).
+  const fs::path scratch = test::freshDir("tiles-browser");
+  const PageCheck check = pageAgainstRender(
+      test::sampleBundle(), dir, scratch,
+      {"--lat", "32.81", "--lon", "34.96", "--agl", "40", "--heading", "110", "--pitch", "3"}, w,
+      h);
+  ASSERT_FALSE(check.page.pixels.empty());
+  const json c = check.camera;
+  const io::Image8& mask = check.mask;
+  // Not a uniform frame.
+  EXPECT_GT(check.colourSd, 15.0);
+  const double de = check.meanDe;
   EXPECT_LE(de, 10.0) << "mean dE76";
   // Skylines: the page's from its mask, ours from the depth buffer.
   std::vector<int> pageSky(std::size_t(w), h);
@@ -114,19 +157,45 @@ TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
   ASSERT_GT(cols, w / 2);
   EXPECT_LE(sum / cols, 3.0) << "mean skyline difference, px";
   // Streaming: the page fetched some contents, not all, and none wholly behind the camera.
-  const json req = json::parse(test::readFile(scratch / "browser/requests.json"));
-  int glbs = 0;
-  for (const auto& p : req["requests"])
-    glbs += p.get<std::string>().find(".glb") != std::string::npos;
-  int total = 0;
-  for (const auto& e : fs::directory_iterator(dir / "tiles"))
-    total += e.path().extension() == ".glb";
+  const auto [glbs, total] = contentsFetched(scratch, dir);
   EXPECT_GT(glbs, 0);
   EXPECT_LT(glbs, total / 2) << "fetched " << glbs << " of " << total;
   std::fprintf(stderr,
                "page vs render: mean dE76 %.2f, skyline %.2f px over %d columns, %d of %d contents "
                "fetched\n",
                de, sum / cols, cols, glbs, total);
+}
+
+// A merged island's tileset (2 x 2 tiles of the light sample, run and
+// merged, exported from the merged bundle): the page loads it and draws what
+// `macchia render` draws of the merged island from a camera over its seams.
+TEST(TilesBrowser, AMergedIslandsTilesetLoadsAcrossItsSeams) {
+  const fs::path scratch = test::freshDir("tiles-merged");
+  const fs::path scene = test::writeSampleScene(scratch, true);
+  const fs::path job = scratch / "job";
+  ASSERT_EQ(test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"})
+                .exitCode,
+            0);
+  const auto ran = test::runMacchia({"run", job.string(), "-j", "2", "-q"});
+  ASSERT_EQ(ran.exitCode, 0) << ran.err;
+  const fs::path tiles = scratch / "tiles";
+  const auto exported =
+      test::runMacchia({"export-tiles", (job / "island").string(), "-o", tiles.string()});
+  ASSERT_EQ(exported.exitCode, 0) << exported.err;
+  // Over the seams' crossing (2,048 m from the north-west corner), looking
+  // south-east across both.
+  const PageCheck check = pageAgainstRender(job / "island", tiles, scratch,
+                                            {"--lat", "32.8153", "--lon", "34.9545", "--agl", "150",
+                                             "--heading", "135", "--pitch", "-35"},
+                                            480, 270);
+  ASSERT_FALSE(check.page.pixels.empty());
+  EXPECT_GT(check.colourSd, 15.0);
+  EXPECT_LE(check.meanDe, 10.0) << "mean dE76";
+  const auto [glbs, total] = contentsFetched(scratch, tiles);
+  EXPECT_GT(glbs, 0);
+  EXPECT_LT(glbs, total);
+  std::fprintf(stderr, "merged island: page vs render mean dE76 %.2f, %d of %d contents fetched\n",
+               check.meanDe, glbs, total);
 }
 
 // The tileset alone in a generic 3D Tiles client (CesiumJS, no globe, no
