@@ -15,7 +15,9 @@
 #include "scene/scene.hpp"
 #include "stages/georeference.hpp"
 #include "stages/meshing.hpp"
+#include "stages/osm_buildings.hpp"
 #include "stages/sky_view.hpp"
+#include "stages/town.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -120,6 +122,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     // Each tile's share of the island's results, cut while the island is in
     // memory: a task reads its own and nothing else.
     std::vector<std::uint64_t> inputKeys;
+    std::optional<Town> town;
     options.atCoast = [&](const Georeferenced& geo, const std::optional<Classification>& classes,
                           const classify::Coast& coast) {
       if (!(geo.elevationM.spec() == island))
@@ -127,11 +130,23 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
       // The sky view is the island's: a cell's horizon reaches beyond a halo.
       if (!*quiet) line.update("sky", 0.0);
       const SkyView sky = computeSkyView(geo);
+      // So is the town: its districts, streets and overlaps span tiles. It
+      // leaves OpenStreetMap's buildings their districts, as a build does.
+      if (classes && scene.town.enabled) {
+        if (!*quiet) line.update("town", 0.0);
+        std::optional<OsmBuildings> osm;
+        if (geo.osm && !geo.osm->buildings.empty() && scene.classify.osm &&
+            scene.classify.osm->buildings)
+          osm = osmBuildings(*geo.osm, scene.town, geo.elevationM.spec().cellM);
+        town = layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast,
+                          osm ? &osm->footprints : nullptr);
+      }
       for (const PlannedTile& t : grid.tiles) {
         if (!*quiet) line.update("tile inputs", double(inputKeys.size()) / grid.tiles.size());
-        inputKeys.push_back(writeTileInput(dir / "inputs" / (t.id + ".bin"),
-                                           cutTileInput(t.id, island, grid.regionM, t.core, t.halo,
-                                                        geo, classes, coast, sky.open)));
+        inputKeys.push_back(
+            writeTileInput(dir / "inputs" / (t.id + ".bin"),
+                           cutTileInput(t.id, island, grid.regionM, t.core, t.halo, geo, classes,
+                                        coast, sky.open, town ? &town->buildings : nullptr)));
       }
     };
     const BuildResult global = buildScene(scene, dir / "global", options);
@@ -228,10 +243,19 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
               {"halo",
                {{"regions_east_west", grid.halo.cols},
                 {"regions_north_south", grid.halo.rows},
-                {"exact", {"grass", "collision scatter"}},
+                {"exact", {"grass", "collision scatter", "mesh"}},
                 {"exact_as_measured", {"survival"}},
-                {"not_yet_local", {"crop rows", "town", "texturing"}}}},
+                {"island_wide", {"sky view", "town"}},
+                {"not_yet_local", {"crop rows", "texturing"}}}},
               {"global", {{"dir", "global"}, {"files", global.files}}},
+              // The island's town, laid out here: the tiles draw its buildings.
+              {"town", town ? nlohmann::ordered_json{{"buildings", town->buildings.size()},
+                                                     {"districts", town->districts},
+                                                     {"blocks", town->blocks},
+                                                     {"lots", town->lots},
+                                                     {"dropped_overlapping", town->overlapping},
+                                                     {"dropped_on_osm", town->onOsm}}
+                            : nlohmann::ordered_json(nullptr)},
               {"island",
                {{"land_km2",
                  std::round(double(islandLand) * island.cellM * island.cellM / 1e6 * 1e4) / 1e4},

@@ -293,13 +293,18 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.stages.push_back({"osm_buildings", took, false, took, peakRssMb()});
   }
-  const bool townRuns = classes && scene.town.enabled && runs(BuildUntil::Town);
+  const bool townRuns = (tile ? tile->buildings.has_value() : classes && scene.town.enabled) &&
+                        runs(BuildUntil::Town);
   if (townRuns) {
     const auto start = std::chrono::steady_clock::now();
-    town = shown("town", [&] {
-      return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast,
-                        osmBuilt ? &osmBuilt->footprints : nullptr);
-    });
+    // A tile's town is the island's, laid out by plan.
+    if (tile)
+      town.buildings = *tile->buildings;
+    else
+      town = shown("town", [&] {
+        return layOutTown(scene.town, geo.elevationM, *classes, coast.wet(), &coast,
+                          osmBuilt ? &osmBuilt->footprints : nullptr);
+      });
     if (scattered) cleared = clearBuildingsOfCover(*scattered, town.buildings);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -318,6 +323,23 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.stages.push_back({"roads", took, false, took, peakRssMb()});
+  }
+
+  // A tile draws its own buildings, those whose centre is in its core: each
+  // building (and each OSM footprint, from the tile's extract) stands in one
+  // tile. All of them cleared the cover above.
+  if (tile) {
+    std::erase_if(town.buildings, [&](const town::Building& b) { return !tile->inCore(b.x, b.y); });
+    for (const town::Building& b : town.buildings) {
+      town.footprintM2 += b.areaM2();
+      ++town.storeys[std::size_t(b.storeys - 1)];
+      town.tiled += b.roof == town::Roof::Tiled;
+    }
+    if (osmBuilt)
+      std::erase_if(osmBuilt->footprints, [&](const town::Footprint& f) {
+        const auto b = f.bounds();
+        return !tile->inCore(0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3]));
+      });
   }
 
   std::optional<Meshing> meshed;

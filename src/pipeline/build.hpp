@@ -8,6 +8,7 @@
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/sky_view.hpp"
+#include "town/buildings.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -41,6 +42,13 @@ struct TileStart {
   classify::Coast coast;
   std::optional<Scattering> scattered;
   SkyView sky; // the island's, cut to the core
+  // The island's town (laid out by plan), the buildings that reach the tile:
+  // all clear its cover, those whose centre is in `core` are its own.
+  std::optional<std::vector<town::Building>> buildings;
+  double coreX0 = 0, coreY0 = 0, coreX1 = 0, coreY1 = 0;
+  bool inCore(double x, double y) const {
+    return x >= coreX0 && x < coreX1 && y > coreY0 && y <= coreY1;
+  }
   // What the mesh reads: the core and a few cells more, on the island's mesh
   // tiles (so that neighbours share their border vertices).
   Georeferenced meshGeo;

@@ -27,6 +27,8 @@ TileStart tileStart(const Scene& scene, const TileInput& in) {
   const WindowM core = windowMetres(in.island, in.regionM, in.core);
   t.geo = cutGeoreferenced(in.geo, core, 0);
   t.sky.open = cutBytes(in.skyView, core, 0);
+  if (in.town) t.buildings = in.buildings;
+  t.coreX0 = core.x0, t.coreY0 = core.y0, t.coreX1 = core.x1, t.coreY1 = core.y1;
   if (in.classes) t.classes = cutClassification(*in.classes, core, 0);
   t.coast = cutCoast(in.coast, core, 0);
   // The mesh: the island's mesh tiles in the core (the core begins on one:

@@ -59,7 +59,7 @@ std::vector<geo::RegionPolygon> reachingPolygons(const std::vector<geo::RegionPo
 }
 
 constexpr char kMagic[8] = {'M', 'A', 'C', 'T', 'I', 'L', 'E', '\0'};
-constexpr std::uint32_t kVersion = 2; // 2: the sky view
+constexpr std::uint32_t kVersion = 3; // 2: the sky view; 3: the town
 
 } // namespace
 
@@ -163,7 +163,8 @@ classify::Coast cutCoast(const classify::Coast& c, const WindowM& window, double
 TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, double regionM,
                        const RegionWindow& core, const RegionWindow& halo, const Georeferenced& geo,
                        const std::optional<Classification>& classes, const classify::Coast& coast,
-                       const geo::Grid<std::uint8_t>& skyView) {
+                       const geo::Grid<std::uint8_t>& skyView,
+                       const std::vector<town::Building>* buildings) {
   TileInput in;
   in.id = id;
   in.island = island;
@@ -176,6 +177,16 @@ TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, doubl
   if (classes) in.classes = cutClassification(*classes, m, marginM);
   in.coast = cutCoast(coast, m, marginM);
   in.skyView = cutBytes(skyView, m, marginM);
+  in.town = buildings != nullptr;
+  if (buildings) {
+    const WindowM reach = grown(m, marginM);
+    for (const town::Building& b : *buildings) {
+      std::vector<geo::LocalXY> corners;
+      for (const auto& k : b.corners())
+        corners.push_back({k[0], k[1]});
+      if (boxReaches(corners, reach)) in.buildings.push_back(b);
+    }
+  }
   if (!(in.skyView.spec() == in.geo.elevationM.spec()))
     throw std::logic_error("cutTileInput: the sky view is not on the DEM's cells");
   return in;
@@ -196,6 +207,8 @@ std::uint64_t writeTileInput(const std::filesystem::path& path, const TileInput&
   w.grid(in.geo.terrain.slopeDeg);
   w.grid(in.geo.terrain.aspectDeg);
   w.grid(in.skyView);
+  w.pod(std::uint8_t(in.town));
+  w.vec(in.buildings);
   w.pod(std::uint8_t(in.classes ? 1 : 0));
   if (in.classes) w.vec(cache::encode(*in.classes));
   w.vec(cache::encode(in.coast));
@@ -244,6 +257,14 @@ TileInput readTileInput(const std::filesystem::path& path, const ClassifyOptions
     in.geo.terrain.slopeDeg = r.grid<float>();
     in.geo.terrain.aspectDeg = r.grid<float>();
     in.skyView = r.grid<std::uint8_t>();
+    in.town = r.pod<std::uint8_t>() != 0;
+    in.buildings = r.vec<town::Building>();
+    for (const town::Building& b : in.buildings)
+      if (!(std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.headingRad) &&
+            b.widthM > 0 && b.widthM < 1000 && b.depthM > 0 && b.depthM < 1000 &&
+            b.wall < town::kWallColours.size() && std::uint8_t(b.roof) <= 1 && b.storeys >= 1 &&
+            b.storeys <= 6))
+        throw bad("a building with sizes out of range");
     if (r.pod<std::uint8_t>()) in.classes = cache::decodeClassification(r.vec<char>(), classify);
     in.coast = cache::decodeCoast(r.vec<char>());
     if (!r.atEnd()) throw bad("bytes after its end");

@@ -9,6 +9,7 @@
 #include "scatter/plants.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "town/buildings.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -27,6 +28,10 @@ struct TileInput {
   // The island's sky view (its horizons reach 1.5 km: more than a halo),
   // on geo's DEM cells.
   geo::Grid<std::uint8_t> skyView;
+  // The island's town (laid out once by plan: its districts, streets and
+  // overlaps are the island's), the buildings whose footprints reach the cut.
+  bool town = false;
+  std::vector<town::Building> buildings;
 
   // The island's region grid, and the tile's windows of it.
   scatter::RegionGrid islandRegions() const;
@@ -51,7 +56,8 @@ geo::Grid<std::uint8_t> cutBytes(const geo::Grid<std::uint8_t>& g, const WindowM
 TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, double regionM,
                        const RegionWindow& core, const RegionWindow& halo, const Georeferenced& geo,
                        const std::optional<Classification>& classes, const classify::Coast& coast,
-                       const geo::Grid<std::uint8_t>& skyView);
+                       const geo::Grid<std::uint8_t>& skyView,
+                       const std::vector<town::Building>* buildings);
 
 // JOB/tiles/ID/input.bin, written atomically. Only this build of Macchia reads
 // it back (the code's hash is in the header: another build asks for a new plan).

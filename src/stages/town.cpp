@@ -431,14 +431,15 @@ CoverCleared clearCover(Scattering& cover, std::size_t count,
     reach = std::max(reach, double(p.radiusM));
   for (std::size_t i = 0; i < count; ++i) {
     const auto [xlo, ylo, xhi, yhi] = bounds(i);
-    const int c0 = std::clamp(int(std::floor((xlo - reach - rg.xMinM) / rg.regionM)), 0,
-                              rg.cols - 1),
-              c1 = std::clamp(int(std::floor((xhi + reach - rg.xMinM) / rg.regionM)), 0,
-                              rg.cols - 1),
-              r0 = std::clamp(int(std::floor((rg.yMaxM - yhi - reach) / rg.regionM)), 0,
-                              rg.rows - 1),
-              r1 = std::clamp(int(std::floor((rg.yMaxM - ylo + reach) / rg.regionM)), 0,
-                              rg.rows - 1);
+    // As RegionGrid::indexOf: a tile's window starts inside the island.
+    const auto col = [&](double x) {
+      return std::clamp(int(std::floor((x - rg.xMinM) / rg.regionM)) - rg.col0, 0, rg.cols - 1);
+    };
+    const auto row = [&](double y) {
+      return std::clamp(int(std::floor((rg.yMaxM - y) / rg.regionM)) - rg.row0, 0, rg.rows - 1);
+    };
+    const int c0 = col(xlo - reach), c1 = col(xhi + reach), r0 = row(yhi + reach),
+              r1 = row(ylo - reach);
     for (int r = r0; r <= r1; ++r)
       for (int c = c0; c <= c1; ++c)
         inRegion[std::size_t(r * rg.cols + c)].push_back(std::uint32_t(i));

@@ -4,9 +4,11 @@
 #include "bundle/bundle.hpp"
 #include "io/image_file.hpp"
 #include "support/test_support.hpp"
+#include "town/buildings.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <gtest/gtest.h>
 #include <map>
@@ -52,14 +54,10 @@ double meanAbsDifference(const io::Image8& a, const io::Image8& b) {
 
 } // namespace
 
-// The light sample (without its town) in 2 x 2 tiles, run and merged, against
-// its whole build.
+// The light sample in 2 x 2 tiles, run and merged, against its whole build.
 TEST(MergedBundle, aMergedIslandIsTheWholeIslandsGridsCoverAndTerrain) {
   const fs::path dir = test::freshDir("merged_bundle");
   const fs::path scene = test::writeSampleScene(dir, true);
-  // The town is not yet local (docs/tiling.md): it clears other plants in
-  // tiles than on the island. Without it the cover is exact.
-  test::writeFile(scene, test::readFile(scene) + "\n[town]\nenabled = false\n");
   const fs::path job = dir / "job";
   ASSERT_EQ(test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"})
                 .exitCode,
@@ -117,6 +115,46 @@ TEST(MergedBundle, aMergedIslandIsTheWholeIslandsGridsCoverAndTerrain) {
   EXPECT_EQ(grassDiffer, 0u) << "regions whose grass differs";
   // A region out of the island: none (as in a bundle).
   EXPECT_TRUE(m.cover->plants(mr.count() + 5).empty());
+
+  // The town: the island's buildings, each in one tile, to the bit. They
+  // stand on the drawn ground, which a tile holds over its core: a building
+  // across a seam finds the DEM beyond it (docs/tiling.md).
+  ASSERT_EQ(m.buildings.size(), w.buildings.size());
+  EXPECT_GT(m.buildings.size(), 500u);
+  auto shapes = [](std::vector<town::Building> v) {
+    for (auto& b : v)
+      b.baseM = b.eavesM = 0;
+    std::sort(v.begin(), v.end(),
+              [](const auto& a, const auto& b) { return std::memcmp(&a, &b, sizeof a) < 0; });
+    return v;
+  };
+  const auto ms = shapes(m.buildings), ws = shapes(w.buildings);
+  EXPECT_EQ(std::memcmp(ms.data(), ws.data(), ms.size() * sizeof(town::Building)), 0);
+  std::map<std::pair<float, float>, const town::Building*> at;
+  for (const auto& b : w.buildings)
+    at[{b.x, b.y}] = &b;
+  // The 2 x 2 tiles meet 16 regions from the island's north-west corner.
+  const double seamX = mr.x0(16), seamY = mr.y1(16);
+  double seamError = 0;
+  std::size_t nearSeam = 0;
+  for (const auto& b : m.buildings) {
+    const town::Building& o = *at.at({b.x, b.y});
+    double reach = 0; // how far its corners lie from its centre
+    for (const auto& k : b.corners())
+      reach = std::max(reach, std::hypot(k[0] - b.x, k[1] - b.y));
+    if (std::abs(b.x - seamX) > reach && std::abs(b.y - seamY) > reach) {
+      EXPECT_EQ(b.baseM, o.baseM) << b.x << "," << b.y;
+      EXPECT_EQ(b.eavesM, o.eavesM) << b.x << "," << b.y;
+    } else {
+      ++nearSeam;
+      seamError = std::max(
+          {seamError, double(std::abs(b.baseM - o.baseM)), double(std::abs(b.eavesM - o.eavesM))});
+    }
+  }
+  EXPECT_LT(nearSeam, m.buildings.size() / 10);
+  EXPECT_LE(seamError, 3.0) << "across a seam, metres";
+  std::fprintf(stderr, "buildings: %zu, %zu across a seam, within %.2f m there\n",
+               m.buildings.size(), nearSeam, seamError);
 
   // The terrain: the island's mesh tiles, vertex for vertex; UVs over the
   // island's maps.
