@@ -36,6 +36,10 @@ add_executable(macchia_program
   cmd_plan.cpp
   cmd_run.cpp
   tiled_run.cpp
+  tiled_engine.cpp
+  tiled_local.cpp
+  tiled_slurm.cpp
+  tiled_task.cpp
   tiled_merge.cpp
   child_process.cpp
   cmd_walk.cpp

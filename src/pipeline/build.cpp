@@ -9,6 +9,7 @@
 #include "pipeline/report.hpp"
 #include "pipeline/shoreline_check.hpp"
 #include "pipeline/stage_keys.hpp"
+#include "pipeline/tile_plan.hpp"
 #include "stages/classification.hpp"
 #include "stages/coastline.hpp"
 #include "stages/dem_nodata.hpp"
@@ -317,9 +318,23 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
   if (geo.osm && !geo.osm->highways.empty() && scene.classify.osm && scene.classify.osm->roads &&
       runs(BuildUntil::Town)) {
     const auto start = std::chrono::steady_clock::now();
-    roadsBuilt = shown("roads", [&] { return osmRoads(*geo.osm, geo.elevationM.spec()); });
-    roadsCleared =
-        clearRoads(roadsBuilt->roads, scattered ? &*scattered : nullptr, &town, &geo.osm->trees);
+    if (tile) {
+      // A tile draws the streets over its core (a street across a seam is two
+      // pieces that meet there) but clears its cover and the town's buildings
+      // with those a little beyond it, as the island does.
+      const double m = kTileRoadReachM;
+      const OsmRoads reach = osmRoads(*geo.osm, tile->coreX0 - m, tile->coreY0 - m,
+                                      tile->coreX1 + m, tile->coreY1 + m);
+      roadsCleared =
+          clearRoads(reach.roads, scattered ? &*scattered : nullptr, &town, &geo.osm->trees);
+      roadsBuilt = shown("roads", [&] {
+        return osmRoads(*geo.osm, tile->coreX0, tile->coreY0, tile->coreX1, tile->coreY1);
+      });
+    } else {
+      roadsBuilt = shown("roads", [&] { return osmRoads(*geo.osm, geo.elevationM.spec()); });
+      roadsCleared =
+          clearRoads(roadsBuilt->roads, scattered ? &*scattered : nullptr, &town, &geo.osm->trees);
+    }
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.stages.push_back({"roads", took, false, took, peakRssMb()});

@@ -108,8 +108,11 @@ Georeferenced cutGeoreferenced(const Georeferenced& geo, const WindowM& window, 
       if (!b.rings.empty() && boxReaches(b.rings[0], m)) c.buildings.push_back(b);
     for (const auto& b : o.water)
       if (!b.rings.empty() && boxReaches(b.rings[0], m)) c.water.push_back(b);
+    // The streets that clear a tile reach beyond it (kTileRoadReachM).
+    const WindowM streets =
+        grown(window, std::max(marginCells * geo.elevationM.spec().cellM, kTileRoadReachM));
     for (const auto& h : o.highways)
-      if (boxReaches(h.points, m)) c.highways.push_back(h);
+      if (boxReaches(h.points, streets)) c.highways.push_back(h);
     c.areas = o.areas, c.lines = o.lines, c.nodes = o.nodes;
     c.landuseAreas = o.landuseAreas, c.coastlineWays = o.coastlineWays;
     c.bounds = o.bounds;

@@ -10,6 +10,12 @@
 
 namespace macchia {
 
+// How far beyond its core the streets that clear a tile's cover and town
+// reach (they are clipped to the core for drawing): more than half the widest
+// street (16 lanes) with the widest crown, and the reach of a generated
+// building across the core's edge.
+constexpr double kTileRoadReachM = 100.0;
+
 // A window of the island's scatter regions: [col0, col0 + cols) x [row0, row0 + rows).
 struct RegionWindow {
   int col0 = 0, row0 = 0, cols = 0, rows = 0;

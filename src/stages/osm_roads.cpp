@@ -126,10 +126,13 @@ town::Surface highwaySurface(const std::string& highway) {
 }
 
 OsmRoads osmRoads(const OsmLayer& osm, const geo::GridSpec& g) {
+  return osmRoads(osm, g.xMinM, g.yMinM(), g.xMaxM(), g.yMaxM);
+}
+
+OsmRoads osmRoads(const OsmLayer& osm, double x0, double y0, double x1, double y1) {
   const auto t0 = std::chrono::steady_clock::now();
   OsmRoads out;
   OsmRoadStats& st = out.stats;
-  const double x0 = g.xMinM, x1 = g.xMaxM(), y0 = g.yMinM(), y1 = g.yMaxM;
   for (const OsmWay& w : osm.highways) {
     ++st.ways;
     const std::string highway = *w.tags.get("highway");

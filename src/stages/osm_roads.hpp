@@ -50,6 +50,8 @@ struct OsmRoads {
 
 // The ways clipped to `frame`'s extent, with their widths and surfaces.
 OsmRoads osmRoads(const OsmLayer& osm, const geo::GridSpec& frame);
+// The same clipped to [x0, x1] x [y0, y1] (a tile's core, or more).
+OsmRoads osmRoads(const OsmLayer& osm, double x0, double y0, double x1, double y1);
 // Each road's mesh over `ground`.
 void meshRoads(OsmRoads& roads, const geo::TerrainSurface& ground);
 
