@@ -26,6 +26,14 @@ TileStart tileStart(const Scene& scene, const TileInput& in) {
   t.scattered = scatterTile(scene, in);
   const WindowM core = windowMetres(in.island, in.regionM, in.core);
   t.geo = cutGeoreferenced(in.geo, core, 0);
+  // OSM's shapes as the input holds them (reaching the halo): a building or
+  // street just beyond the core still clears the core's plants. Each is drawn
+  // by the tile that holds its centre.
+  if (t.geo.osm && in.geo.osm) {
+    geo::Grid<float> landuse = std::move(t.geo.osm->landuse);
+    t.geo.osm = in.geo.osm;
+    t.geo.osm->landuse = std::move(landuse);
+  }
   t.sky.open = cutBytes(in.skyView, core, 0);
   if (in.town) t.buildings = in.buildings;
   t.coreX0 = core.x0, t.coreY0 = core.y0, t.coreX1 = core.x1, t.coreY1 = core.y1;
