@@ -57,13 +57,7 @@ double meanAbsDifference(const io::Image8& a, const io::Image8& b) {
 // The light sample in 2 x 2 tiles, run and merged, against its whole build.
 TEST(MergedBundle, aMergedIslandIsTheWholeIslandsGridsCoverAndTerrain) {
   const fs::path dir = test::freshDir("merged_bundle");
-  const fs::path scene = test::writeSampleScene(dir, true);
-  const fs::path job = dir / "job";
-  ASSERT_EQ(test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"})
-                .exitCode,
-            0);
-  const auto run = test::runMacchia({"run", job.string(), "-j", "2", "-q"});
-  ASSERT_EQ(run.exitCode, 0) << run.err;
+  const fs::path job = test::fourTileSampleJob(dir, true), scene = dir / "scene.toml";
   const fs::path island = job / "island"; // run merges here
   ASSERT_TRUE(fs::is_regular_file(island / bundle::kMergedIndexFile));
   const auto whole =
@@ -208,12 +202,7 @@ TEST(MergedBundle, aMergedIslandIsTheWholeIslandsGridsCoverAndTerrain) {
 // naming the file and what is wrong.
 TEST(MergedBundle, aBrokenIndexIsNamed) {
   const fs::path dir = test::freshDir("merged_bad");
-  const fs::path scene = test::writeSampleScene(dir, true);
-  const fs::path job = dir / "job";
-  ASSERT_EQ(test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"})
-                .exitCode,
-            0);
-  ASSERT_EQ(test::runMacchia({"run", job.string(), "-j", "2", "-q"}).exitCode, 0);
+  const fs::path job = test::fourTileSampleJob(dir, true);
   const fs::path index = job / "island" / bundle::kMergedIndexFile;
   const auto good = nlohmann::json::parse(test::readFile(index));
   auto failsWith = [&](const nlohmann::json& edited, const std::string& words) {

@@ -22,12 +22,7 @@ namespace {
 
 // A 4-tile plan of the light sample.
 fs::path planFourTiles(const fs::path& dir) {
-  const fs::path scene = test::writeSampleScene(dir, true);
-  const fs::path job = dir / "job";
-  const auto p =
-      test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"});
-  EXPECT_EQ(p.exitCode, 0) << p.err;
-  return job;
+  return test::fourTileSampleJob(dir, false);
 }
 
 // The bytes of what a tile's bundle draws, by tile and file.

@@ -178,6 +178,17 @@ fs::path writeSampleScene(const fs::path& dir, bool light) {
   return dir / "scene.toml";
 }
 
+fs::path fourTileSampleJob(const fs::path& dir, bool run) {
+  const fs::path scene = writeSampleScene(dir, true), job = dir / "job";
+  const auto p = runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"});
+  EXPECT_EQ(p.exitCode, 0) << p.err;
+  if (run && p.exitCode == 0) {
+    const auto r = runMacchia({"run", job.string(), "-j", "2", "-q"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+  }
+  return job;
+}
+
 std::string sceneErrorOf(const std::string& toml, const std::string& dirName) {
   const fs::path dir = freshDir(dirName);
   writeFile(dir / "s.toml", toml);

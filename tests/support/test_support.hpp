@@ -56,6 +56,10 @@ std::string sampleSceneText(bool light);
 std::string presetList(const std::string& header);
 // Writes it as `dir`/scene.toml and returns that path.
 std::filesystem::path writeSampleScene(const std::filesystem::path& dir, bool light);
+// The light sample planned in 2 x 2 tiles (`plan --tile-km 2`) as `dir`/job and,
+// with `run`, built and merged there (`run -j 2`: `dir`/job/island); returns
+// the job. Fails the test on a non-zero exit.
+std::filesystem::path fourTileSampleJob(const std::filesystem::path& dir, bool run);
 
 // Writes `toml` as s.toml in a fresh folder `dirName` and loads it: the
 // InputError's message, or "" when the scene is valid.

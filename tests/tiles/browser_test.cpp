@@ -171,13 +171,7 @@ TEST(TilesBrowser, PageMatchesTheRenderFromTheSameCamera) {
 // `macchia render` draws of the merged island from a camera over its seams.
 TEST(TilesBrowser, AMergedIslandsTilesetLoadsAcrossItsSeams) {
   const fs::path scratch = test::freshDir("tiles-merged");
-  const fs::path scene = test::writeSampleScene(scratch, true);
-  const fs::path job = scratch / "job";
-  ASSERT_EQ(test::runMacchia({"plan", scene.string(), "-o", job.string(), "--tile-km", "2", "-q"})
-                .exitCode,
-            0);
-  const auto ran = test::runMacchia({"run", job.string(), "-j", "2", "-q"});
-  ASSERT_EQ(ran.exitCode, 0) << ran.err;
+  const fs::path job = test::fourTileSampleJob(scratch, true);
   const fs::path tiles = scratch / "tiles";
   const auto exported =
       test::runMacchia({"export-tiles", (job / "island").string(), "-o", tiles.string()});
