@@ -220,8 +220,10 @@ void BundleReader::openMerged(const fs::path& dir) {
         const int maps_ = s.at("maps").get<int>();
         if (!(splatCell > 0) || maps_ != reports.front()["splat"].at("maps").get<int>())
           throw InputError("render: " + rp + " splat: the first tile's maps expected");
-        const std::array<int, 2> at{int(std::lround((x - b.grid.xMinM) / splatCell)),
-                                    int(std::lround((b.grid.yMaxM - y) / splatCell))};
+        // Where its texels begin (older reports: at its DEM grid's corner).
+        const double sx = s.value("x_min_m", x), sy = s.value("y_max_m", y);
+        const std::array<int, 2> at{int(std::lround((sx - b.grid.xMinM) / splatCell)),
+                                    int(std::lround((b.grid.yMaxM - sy) / splatCell))};
         const int w = s.at("width").get<int>(), h = s.at("height").get<int>();
         auto read = [&](const std::string& name) {
           const fs::path p = need(e.dir, name);

@@ -17,6 +17,7 @@
 #include "stages/meshing.hpp"
 #include "stages/osm_buildings.hpp"
 #include "stages/sky_view.hpp"
+#include "stages/texturing.hpp"
 #include "stages/town.hpp"
 
 #include <algorithm>
@@ -130,6 +131,11 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
       // The sky view is the island's: a cell's horizon reaches beyond a halo.
       if (!*quiet) line.update("sky", 0.0);
       const SkyView sky = computeSkyView(geo);
+      // And the de-lit image: its sun's shadows reach 6 km, its sun is the
+      // island's centre's.
+      const std::optional<Texturing::DeLit> delit =
+          scene.texturing.textures.empty() ? std::nullopt
+                                           : deLitImage(scene.texturing, geo, classes, coast, sky);
       // So is the town: its districts, streets and overlaps span tiles. It
       // leaves OpenStreetMap's buildings their districts, as a build does.
       if (classes && scene.town.enabled) {
@@ -143,10 +149,10 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
       }
       for (const PlannedTile& t : grid.tiles) {
         if (!*quiet) line.update("tile inputs", double(inputKeys.size()) / grid.tiles.size());
-        inputKeys.push_back(
-            writeTileInput(dir / "inputs" / (t.id + ".bin"),
-                           cutTileInput(t.id, island, grid.regionM, t.core, t.halo, geo, classes,
-                                        coast, sky.open, town ? &town->buildings : nullptr)));
+        inputKeys.push_back(writeTileInput(dir / "inputs" / (t.id + ".bin"),
+                                           cutTileInput(t.id, island, grid.regionM, t.core, t.halo,
+                                                        geo, classes, coast, sky.open,
+                                                        town ? &town->buildings : nullptr, delit)));
       }
     };
     const BuildResult global = buildScene(scene, dir / "global", options);
@@ -245,8 +251,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                 {"regions_north_south", grid.halo.rows},
                 {"exact", {"grass", "collision scatter", "mesh"}},
                 {"exact_as_measured", {"survival"}},
-                {"island_wide", {"sky view", "town"}},
-                {"not_yet_local", {"crop rows", "texturing"}}}},
+                {"island_wide", {"sky view", "de-lit image", "town"}},
+                {"not_yet_local", {"crop rows"}}}},
               {"global", {{"dir", "global"}, {"files", global.files}}},
               // The island's town, laid out here: the tiles draw its buildings.
               {"town", town ? nlohmann::ordered_json{{"buildings", town->buildings.size()},

@@ -260,8 +260,18 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
     textured = cachedStage<Texturing>(
         "texture", keys.texture, cache, result.stages,
         [&] {
-          return shown("texture",
-                       [&] { return *textureTerrain(scene.texturing, geo, classes, coast, *sky); });
+          return shown("texture", [&] {
+            if (!tile) return *textureTerrain(scene.texturing, geo, classes, coast, *sky);
+            // A tile's maps are the island's texels over its core's cells,
+            // from the wider cut's rasters (the image's bicubic at the core's
+            // edge reads the island's cells); its albedo is the core's.
+            const geo::GridSpec on = texelsOver(
+                splatGrid(scene.texturing.cellM, tile->meshWindow.island), geo.elevationM.spec());
+            Texturing t = *textureTerrain(scene.texturing, tile->wideGeo, tile->wideClasses,
+                                          tile->wideCoast, tile->wideSky, &tile->wideDelit, &on);
+            t.delit = tile->delit;
+            return t;
+          });
         },
         cache::decodeTexturing);
 
@@ -363,7 +373,7 @@ BuildResult buildScene(const Scene& scene, const std::filesystem::path& dir,
         "mesh", keys.mesh, cache, result.stages,
         [&] {
           return shown("mesh", [&] {
-            return tile ? meshTerrain(scene.mesh, tile->meshGeo, tile->meshCoast, tile->meshWindow)
+            return tile ? meshTerrain(scene.mesh, tile->wideGeo, tile->wideCoast, tile->meshWindow)
                         : meshTerrain(scene.mesh, geo, coast);
           });
         },

@@ -8,6 +8,7 @@
 #include "stages/meshing.hpp"
 #include "stages/scattering.hpp"
 #include "stages/sky_view.hpp"
+#include "stages/texturing.hpp"
 #include "town/buildings.hpp"
 
 #include <filesystem>
@@ -41,7 +42,8 @@ struct TileStart {
   std::optional<Classification> classes;
   classify::Coast coast;
   std::optional<Scattering> scattered;
-  SkyView sky; // the island's, cut to the core
+  SkyView sky;                           // the island's, cut to the core
+  std::optional<Texturing::DeLit> delit; // the island's, cut to the core
   // The island's town (laid out by plan), the buildings that reach the tile:
   // all clear its cover, those whose centre is in `core` are its own.
   std::optional<std::vector<town::Building>> buildings;
@@ -49,10 +51,15 @@ struct TileStart {
   bool inCore(double x, double y) const {
     return x >= coreX0 && x < coreX1 && y > coreY0 && y <= coreY1;
   }
-  // What the mesh reads: the core and a few cells more, on the island's mesh
-  // tiles (so that neighbours share their border vertices).
-  Georeferenced meshGeo;
-  classify::Coast meshCoast;
+  // What the mesh and the textures read: the core and a few cells more, so
+  // that a mesh border, a normal or the image's bicubic at the core's edge
+  // reads the island's cells, not the edge of a cut. The mesh is the island's
+  // mesh tiles in the core (neighbours share their border vertices).
+  Georeferenced wideGeo;
+  std::optional<Classification> wideClasses;
+  classify::Coast wideCoast;
+  SkyView wideSky;
+  std::optional<Texturing::DeLit> wideDelit;
   mesh::MeshSettings::IslandWindow meshWindow;
   std::string reportJson; // report.json "tile"
 };

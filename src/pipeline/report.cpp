@@ -188,6 +188,8 @@ nlohmann::ordered_json splatReport(const Scene& scene, const Texturing& t) {
   j["cell_m"] = t.splat.grid.cellM;
   j["width"] = t.splat.grid.width;
   j["height"] = t.splat.grid.height;
+  j["x_min_m"] = t.splat.grid.xMinM;
+  j["y_max_m"] = t.splat.grid.yMaxM;
   j["maps"] = t.splat.maps.size();
   j["image_blend"] = scene.texturing.imageBlend;
   j["detail_tint"] = scene.texturing.detailTint;

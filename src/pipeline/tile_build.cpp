@@ -35,14 +35,20 @@ TileStart tileStart(const Scene& scene, const TileInput& in) {
     t.geo.osm->landuse = std::move(landuse);
   }
   t.sky.open = cutBytes(in.skyView, core, 0);
+  t.delit = cutDeLit(in.delit, core, 0);
   if (in.town) t.buildings = in.buildings;
   t.coreX0 = core.x0, t.coreY0 = core.y0, t.coreX1 = core.x1, t.coreY1 = core.y1;
   if (in.classes) t.classes = cutClassification(*in.classes, core, 0);
   t.coast = cutCoast(in.coast, core, 0);
-  // The mesh: the island's mesh tiles in the core (the core begins on one:
-  // a tile is whole mesh tiles), from the core and its margin.
-  t.meshGeo = cutGeoreferenced(in.geo, core, kTileMarginCells);
-  t.meshCoast = cutCoast(in.coast, core, kTileMarginCells * in.island.cellM);
+  // The mesh and the textures: from the core and its margin. The mesh is the
+  // island's mesh tiles in the core (the core begins on one: a tile is whole
+  // mesh tiles).
+  const double marginM = kTileMarginCells * in.island.cellM;
+  t.wideGeo = cutGeoreferenced(in.geo, core, kTileMarginCells);
+  if (in.classes) t.wideClasses = cutClassification(*in.classes, core, marginM);
+  t.wideCoast = cutCoast(in.coast, core, marginM);
+  t.wideSky.open = cutBytes(in.skyView, core, marginM);
+  t.wideDelit = cutDeLit(in.delit, core, marginM);
   const int meshRegions =
       std::max(1, int(std::lround(meshTileM(scene.mesh, in.island.cellM) / in.regionM)));
   const scatter::RegionGrid island = in.islandRegions();

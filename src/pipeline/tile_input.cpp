@@ -59,7 +59,7 @@ std::vector<geo::RegionPolygon> reachingPolygons(const std::vector<geo::RegionPo
 }
 
 constexpr char kMagic[8] = {'M', 'A', 'C', 'T', 'I', 'L', 'E', '\0'};
-constexpr std::uint32_t kVersion = 3; // 2: the sky view; 3: the town
+constexpr std::uint32_t kVersion = 4; // 2: the sky view; 3: the town; 4: the de-lit image
 
 } // namespace
 
@@ -142,6 +142,14 @@ geo::Grid<std::uint8_t> cutBytes(const geo::Grid<std::uint8_t>& g, const WindowM
   return cut(g, grown(window, marginM));
 }
 
+std::optional<Texturing::DeLit> cutDeLit(const std::optional<Texturing::DeLit>& d,
+                                         const WindowM& window, double marginM) {
+  if (!d) return std::nullopt;
+  Texturing::DeLit out = *d; // the island's sun and figures
+  out.albedo = cut(d->albedo, grown(window, marginM));
+  return out;
+}
+
 classify::Coast cutCoast(const classify::Coast& c, const WindowM& window, double marginM) {
   const WindowM m = grown(window, marginM);
   classify::Coast out;
@@ -167,7 +175,8 @@ TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, doubl
                        const RegionWindow& core, const RegionWindow& halo, const Georeferenced& geo,
                        const std::optional<Classification>& classes, const classify::Coast& coast,
                        const geo::Grid<std::uint8_t>& skyView,
-                       const std::vector<town::Building>* buildings) {
+                       const std::vector<town::Building>* buildings,
+                       const std::optional<Texturing::DeLit>& delit) {
   TileInput in;
   in.id = id;
   in.island = island;
@@ -180,6 +189,9 @@ TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, doubl
   if (classes) in.classes = cutClassification(*classes, m, marginM);
   in.coast = cutCoast(coast, m, marginM);
   in.skyView = cutBytes(skyView, m, marginM);
+  in.delit = cutDeLit(delit, m, marginM);
+  if (in.delit && !(in.delit->albedo.spec() == in.geo.elevationM.spec()))
+    throw std::logic_error("cutTileInput: the de-lit image is not on the DEM's cells");
   in.town = buildings != nullptr;
   if (buildings) {
     const WindowM reach = grown(m, marginM);
@@ -212,6 +224,14 @@ std::uint64_t writeTileInput(const std::filesystem::path& path, const TileInput&
   w.grid(in.skyView);
   w.pod(std::uint8_t(in.town));
   w.vec(in.buildings);
+  w.pod(std::uint8_t(in.delit.has_value()));
+  if (in.delit) {
+    const auto& d = *in.delit;
+    for (double v : {d.sunAzimuthDeg, d.sunElevationDeg, d.imageHillshadeR, d.albedoHillshadeR,
+                     d.albedoHillshadeRWithinClass})
+      w.pod(v);
+    w.grid(d.albedo);
+  }
   w.pod(std::uint8_t(in.classes ? 1 : 0));
   if (in.classes) w.vec(cache::encode(*in.classes));
   w.vec(cache::encode(in.coast));
@@ -268,6 +288,16 @@ TileInput readTileInput(const std::filesystem::path& path, const ClassifyOptions
             b.wall < town::kWallColours.size() && std::uint8_t(b.roof) <= 1 && b.storeys >= 1 &&
             b.storeys <= 6))
         throw bad("a building with sizes out of range");
+    if (r.pod<std::uint8_t>() != 0) {
+      Texturing::DeLit d;
+      for (double* v : {&d.sunAzimuthDeg, &d.sunElevationDeg, &d.imageHillshadeR,
+                        &d.albedoHillshadeR, &d.albedoHillshadeRWithinClass})
+        *v = r.pod<double>();
+      d.albedo = r.grid<geo::Rgb8>();
+      if (!(d.albedo.spec() == in.geo.elevationM.spec()))
+        throw bad("its de-lit image is not on its DEM's cells");
+      in.delit = std::move(d);
+    }
     if (r.pod<std::uint8_t>()) in.classes = cache::decodeClassification(r.vec<char>(), classify);
     in.coast = cache::decodeCoast(r.vec<char>());
     if (!r.atEnd()) throw bad("bytes after its end");

@@ -9,6 +9,7 @@
 #include "scatter/plants.hpp"
 #include "stages/classification.hpp"
 #include "stages/georeference.hpp"
+#include "stages/texturing.hpp"
 #include "town/buildings.hpp"
 
 #include <filesystem>
@@ -32,6 +33,10 @@ struct TileInput {
   // overlaps are the island's), the buildings whose footprints reach the cut.
   bool town = false;
   std::vector<town::Building> buildings;
+  // The island's de-lit image (its acquisition sun's shadows reach 6 km, its
+  // sun is at the island's centre), on geo's DEM cells; none when the scene
+  // de-lights nothing.
+  std::optional<Texturing::DeLit> delit;
 
   // The island's region grid, and the tile's windows of it.
   scatter::RegionGrid islandRegions() const;
@@ -57,7 +62,11 @@ TileInput cutTileInput(const std::string& id, const geo::GridSpec& island, doubl
                        const RegionWindow& core, const RegionWindow& halo, const Georeferenced& geo,
                        const std::optional<Classification>& classes, const classify::Coast& coast,
                        const geo::Grid<std::uint8_t>& skyView,
-                       const std::vector<town::Building>* buildings);
+                       const std::vector<town::Building>* buildings,
+                       const std::optional<Texturing::DeLit>& delit);
+// The island's de-lit image cut as the DEM is.
+std::optional<Texturing::DeLit> cutDeLit(const std::optional<Texturing::DeLit>& d, const WindowM& m,
+                                         double marginM);
 
 // JOB/tiles/ID/input.bin, written atomically. Only this build of Macchia reads
 // it back (the code's hash is in the header: another build asks for a new plan).

@@ -6,6 +6,7 @@
 #include "texturing/albedo.hpp"
 #include "weights/weighting.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
@@ -38,12 +39,68 @@ geo::GridSpec splatGrid(std::optional<double> cellM, const geo::GridSpec& dem) {
   return g;
 }
 
+geo::GridSpec texelsOver(const geo::GridSpec& t, const geo::GridSpec& dem) {
+  // A hair of tolerance: a tile's corner is the island's moved by whole DEM
+  // cells, which are whole texels where the DEM cell is (a third by default).
+  const double eps = 1e-6;
+  const int c0 = std::clamp(int(std::floor((dem.xMinM - t.xMinM) / t.cellM + eps)), 0, t.width);
+  const int c1 = std::clamp(int(std::ceil((dem.xMaxM() - t.xMinM) / t.cellM - eps)), c0, t.width);
+  const int r0 = std::clamp(int(std::floor((t.yMaxM - dem.yMaxM) / t.cellM + eps)), 0, t.height);
+  const int r1 = std::clamp(int(std::ceil((t.yMaxM - dem.yMinM()) / t.cellM - eps)), r0, t.height);
+  return {std::max(1, c1 - c0), std::max(1, r1 - r0), t.xMinM + c0 * t.cellM,
+          t.yMaxM - r0 * t.cellM, t.cellM};
+}
+
+namespace {
+// The colours the colour map leans to: the image's own when it is surface
+// reflectance (the air already out of it); else the haze-corrected ones. A
+// land-cover map's classes without an image have none.
+const geo::Grid<geo::Rgb8>* imageColours(const TextureOptions& options, const Georeferenced& geo,
+                                         const std::optional<Classification>& classes) {
+  if (!(classes && geo.image && !classes->corrected.empty())) return nullptr;
+  if (options.imageSurfaceReflectance && geo.image->rgb.spec() == geo.elevationM.spec())
+    return &geo.image->rgb;
+  return &classes->corrected;
+}
+} // namespace
+
+std::optional<Texturing::DeLit> deLitImage(const TextureOptions& options, const Georeferenced& geo,
+                                           const std::optional<Classification>& classes,
+                                           const classify::Coast& coast, const SkyView& sky) {
+  const geo::GridSpec& dem = geo.elevationM.spec();
+  const geo::Grid<geo::Rgb8>* colours = imageColours(options, geo, classes);
+  if (!(colours && options.delight && options.imageAcquiredS && colours->spec() == dem &&
+        coast.sea.spec() == dem))
+    return std::nullopt;
+  const geo::LonLat c =
+      geo.frame.toLonLat(0.5 * (dem.xMinM + dem.xMaxM()), 0.5 * (dem.yMinM() + dem.yMaxM));
+  const geo::SunPosition sun =
+      geo::sunPosition({std::int64_t(*options.imageAcquiredS)}, c.lat, c.lon);
+  geo::Grid<std::uint8_t> valid(dem, 0), land(dem, 0);
+  for (int r = 0; r < dem.height; ++r)
+    for (int cc = 0; cc < dem.width; ++cc) {
+      valid(cc, r) = classes->classMap(cc, r) != classify::kNoClass;
+      land(cc, r) = coast.sea(cc, r) == 0;
+    }
+  texturing::DeLitAlbedo d =
+      texturing::deLight(*colours, valid, geo.elevationM, sky.open, land, sun.azimuthDeg,
+                         sun.elevationDeg, &classes->classMap);
+  return Texturing::DeLit{sun.azimuthDeg,
+                          sun.elevationDeg,
+                          d.imageHillshadeR,
+                          d.albedoHillshadeR,
+                          d.albedoHillshadeRWithinClass,
+                          std::move(d.albedo)};
+}
+
 std::optional<Texturing> textureTerrain(const TextureOptions& options, const Georeferenced& geo,
                                         const std::optional<Classification>& classes,
-                                        const classify::Coast& coast, const SkyView& sky) {
+                                        const classify::Coast& coast, const SkyView& sky,
+                                        const std::optional<Texturing::DeLit>* delit,
+                                        const geo::GridSpec* splatOn) {
   const auto& defs = options.textures;
   if (defs.empty()) return std::nullopt;
-  const geo::GridSpec grid = splatGrid(options.cellM, geo.elevationM.spec());
+  const geo::GridSpec grid = splatOn ? *splatOn : splatGrid(options.cellM, geo.elevationM.spec());
   if (grid.cells() > options.maxImagePixels)
     throw InputError(options.fileLabel + " texturing.cell_m: the splat maps would be " +
                      std::to_string(grid.width) + " x " + std::to_string(grid.height) +
@@ -71,37 +128,11 @@ std::optional<Texturing> textureTerrain(const TextureOptions& options, const Geo
   // Beyond the paper: the colour map (distant terrain) can lean towards the real
   // image's colour, so the place reads as itself from the air. Mixed in linear
   // light, where the image has data and shows land on land.
-  const geo::GridSpec& dem = geo.elevationM.spec();
-  // The image's own colours when it is surface reflectance (the air already
-  // out of it); else the haze-corrected ones.
-  // A land-cover map's classes without an image have no colours to lean on.
-  const bool imageColours = classes && geo.image && !classes->corrected.empty();
-  const geo::Grid<geo::Rgb8>* colours = imageColours ? &classes->corrected : nullptr;
-  if (imageColours && options.imageSurfaceReflectance && geo.image && geo.image->rgb.spec() == dem)
-    colours = &geo.image->rgb;
-  if (imageColours && options.delight && options.imageAcquiredS && colours->spec() == dem &&
-      coast.sea.spec() == dem) {
-    const geo::LonLat c =
-        geo.frame.toLonLat(0.5 * (dem.xMinM + dem.xMaxM()), 0.5 * (dem.yMinM() + dem.yMaxM));
-    const geo::SunPosition sun =
-        geo::sunPosition({std::int64_t(*options.imageAcquiredS)}, c.lat, c.lon);
-    geo::Grid<std::uint8_t> valid(dem, 0), land(dem, 0);
-    for (int r = 0; r < dem.height; ++r)
-      for (int cc = 0; cc < dem.width; ++cc) {
-        valid(cc, r) = classes->classMap(cc, r) != classify::kNoClass;
-        land(cc, r) = coast.sea(cc, r) == 0;
-      }
-    texturing::DeLitAlbedo d =
-        texturing::deLight(*colours, valid, geo.elevationM, sky.open, land, sun.azimuthDeg,
-                           sun.elevationDeg, &classes->classMap);
-    out.delit = Texturing::DeLit{sun.azimuthDeg,
-                                 sun.elevationDeg,
-                                 d.imageHillshadeR,
-                                 d.albedoHillshadeR,
-                                 d.albedoHillshadeRWithinClass,
-                                 std::move(d.albedo)};
-  }
-  if (imageColours && options.imageBlend > 0) {
+  const geo::Grid<geo::Rgb8>* colours = imageColours(options, geo, classes);
+  out.delit = delit ? *delit : deLitImage(options, geo, classes, coast, sky);
+  if (out.delit && !(out.delit->albedo.spec() == geo.elevationM.spec()))
+    throw std::logic_error("textureTerrain: the de-lit image is not on the DEM grid");
+  if (colours && options.imageBlend > 0) {
     const auto lin = geo::srgb8ToLinear;
     const auto srgb = geo::linearToSrgb8;
     const auto& img = out.delit ? out.delit->albedo : *colours;

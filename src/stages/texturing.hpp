@@ -35,9 +35,23 @@ weights::ParameterInputs parameterInputs(const Georeferenced& geo,
 // The splat grid: the DEM grid's extent at texturing.cell_m (default: a third of the DEM cell).
 geo::GridSpec splatGrid(std::optional<double> cellM, const geo::GridSpec& dem);
 
-// nullopt when the scene declares no textures.
+// The image de-lit with its acquisition sun, when the scene asks for it (the
+// sun at the grid's centre; its shadows reach 6 km): nullopt otherwise.
+std::optional<Texturing::DeLit> deLitImage(const TextureOptions& options, const Georeferenced& geo,
+                                           const std::optional<Classification>& classes,
+                                           const classify::Coast& coast, const SkyView& sky);
+
+// The texels of `texels` (a grid of them) that cover `dem`'s extent: an
+// island's texels over a tile's cells.
+geo::GridSpec texelsOver(const geo::GridSpec& texels, const geo::GridSpec& dem);
+
+// nullopt when the scene declares no textures. A tile of a tiled build gives
+// `delit` (the island's, cut to geo's DEM grid) instead of deLitImage's own,
+// and `splatOn`, the maps' grid (its core's splatGrid), inside geo's extent.
 std::optional<Texturing> textureTerrain(const TextureOptions& options, const Georeferenced& geo,
                                         const std::optional<Classification>& classes,
-                                        const classify::Coast& coast, const SkyView& sky);
+                                        const classify::Coast& coast, const SkyView& sky,
+                                        const std::optional<Texturing::DeLit>* delit = nullptr,
+                                        const geo::GridSpec* splatOn = nullptr);
 
 } // namespace macchia

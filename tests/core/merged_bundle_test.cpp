@@ -170,12 +170,15 @@ TEST(MergedBundle, aMergedIslandIsTheWholeIslandsGridsCoverAndTerrain) {
     }
   }
   EXPECT_LT(uvError, 1e-6);
-  // The maps: the island's size; the tiles texture their own cores (not yet
-  // local: docs/tiling.md), so the colours may differ a little near seams.
+  // The maps: the island's, texel for texel (each tile textures its core's
+  // texels from rasters cut wider, with the island's de-lit image).
   ASSERT_EQ(m.colourMap.width, w.colourMap.width);
   ASSERT_EQ(m.colourMap.height, w.colourMap.height);
+  EXPECT_TRUE(m.colourMap.pixels == w.colourMap.pixels)
+      << "colour map: mean difference " << meanAbsDifference(m.colourMap, w.colourMap);
   ASSERT_EQ(m.splatMaps.size(), w.splatMaps.size());
-  EXPECT_LT(meanAbsDifference(m.colourMap, w.colourMap), 1.0);
+  for (std::size_t k = 0; k < m.splatMaps.size(); ++k)
+    EXPECT_TRUE(m.splatMaps[k].pixels == w.splatMaps[k].pixels) << "splat map " << k;
 
   // Rendered from the same camera across the seams (the tiles meet 2,048 m
   // from the island's north-west corner): the same picture.

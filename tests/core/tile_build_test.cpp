@@ -148,7 +148,7 @@ TEST(TileBuild, tilesFromTheirInputsScatterTheIslandsPlantsAndGrass) {
     for (const PlannedTile& t : grid.tiles) {
       const fs::path file = dir / ("input_" + t.id + ".bin");
       writeTileInput(file, cutTileInput(t.id, g, regionM, t.core, t.halo, island.geo,
-                                        island.classes, island.coast, sky, nullptr));
+                                        island.classes, island.coast, sky, nullptr, std::nullopt));
       const TileInput in = readTileInput(file, scene.classify);
       EXPECT_EQ(in.id, t.id);
       EXPECT_TRUE(in.skyView.spec() == in.geo.elevationM.spec());
