@@ -5,13 +5,13 @@
 #include "bundle/bundle.hpp"
 #include "bundle/bundle_files.hpp"
 #include "geo/error.hpp"
+#include "geo/files.hpp"
 #include "geo/geotiff.hpp"
 #include "io/image_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <fstream>
-#include <map>
 #include <set>
 #include <tuple>
 
@@ -68,7 +68,8 @@ void BundleReader::openMerged(const fs::path& dir) {
   const std::string where = "render: " + indexPath.string();
   json index;
   try {
-    index = json::parse(std::ifstream(indexPath));
+    // A regular file of a sane size (a FIFO or a 10 GB file is refused by name).
+    index = json::parse(geo::readRegularFile(indexPath.string(), 64u << 20, "render"));
   } catch (const json::exception& e) {
     throw InputError(where + " is not JSON (" + e.what() + ")");
   }

@@ -235,6 +235,14 @@ TEST(MergedBundle, aBrokenIndexIsNamed) {
   e["regions_corner_m"] = {0, "x"};
   failsWith(e, "another type");
   failsWith(nlohmann::json::array({1, 2}), "format \"macchia-merged-bundle\" expected");
+  // Not a regular file: named, never read.
+  fs::remove(index);
+  fs::create_directory(index);
+  const auto folder = test::runMacchia(
+      {"render", (job / "island").string(), "--size", "64x36", "-o", (dir / "bad.png").string()});
+  EXPECT_EQ(folder.exitCode, 2);
+  EXPECT_NE(folder.err.find("is not a regular file"), std::string::npos) << folder.err;
+  fs::remove(index);
   test::writeFile(index, good.dump());
   EXPECT_EQ(test::runMacchia({"render", (job / "island").string(), "--size", "64x36", "-o",
                               (dir / "good.png").string()})
