@@ -31,30 +31,40 @@ bool plainId(const std::string& id) {
   });
 }
 
-// The island's map: each tile's pasted where its corner lies (the tiles'
-// maps are on the island's splat cells: their corners are whole DEM cells
-// from the island's, a whole number of splat cells where the DEM cell is).
-io::Image8 pasteMaps(const std::vector<std::pair<io::Image8, std::array<int, 2>>>& parts, int w,
-                     int h, const std::string& what) {
-  if (parts.empty()) return {};
-  const int channels = parts.front().first.channels;
-  if (double(w) * h * channels > double(1u << 31))
-    throw InputError("render: the merged island's " + what + " would be " + std::to_string(w) +
-                     " x " + std::to_string(h) + " pixels: over 2 GB");
-  io::Image8 out{w, h, channels, std::vector<std::uint8_t>(std::size_t(w) * h * channels, 0)};
-  for (const auto& [img, at] : parts) {
-    if (img.channels != channels)
-      throw InputError("render: the tiles' " + what + " have different channel counts");
-    for (int y = 0; y < img.height && at[1] + y < h; ++y) {
-      if (at[1] + y < 0) continue;
-      const int x0 = std::max(0, -at[0]), x1 = std::min(img.width, w - at[0]);
+// The island's map, a tile's at a time, each pasted where its texels begin
+// (they are the island's texels). Over kMaxMapPx a side, each tile's map is
+// shrunk by the island's whole factor before it is pasted at its corner over
+// the factor: the island's map is never held at full size.
+class MapMosaic {
+public:
+  MapMosaic(int w, int h, std::string what)
+      : factor_((std::max(w, h) + kMaxMapPx - 1) / kMaxMapPx)
+      , w_((w + factor_ - 1) / factor_)
+      , h_((h + factor_ - 1) / factor_)
+      , what_(std::move(what)) {}
+  void paste(const io::Image8& full, std::array<int, 2> at) {
+    const io::Image8 img = factor_ > 1 ? io::shrinkImage(full, factor_) : io::Image8{};
+    const io::Image8& src = factor_ > 1 ? img : full;
+    at = {at[0] / factor_, at[1] / factor_};
+    if (out_.pixels.empty())
+      out_ = {w_, h_, src.channels,
+              std::vector<std::uint8_t>(std::size_t(w_) * std::size_t(h_) * src.channels, 0)};
+    if (src.channels != out_.channels)
+      throw InputError("render: the tiles' " + what_ + "s have different channel counts");
+    for (int y = std::max(0, -at[1]); y < src.height && at[1] + y < h_; ++y) {
+      const int x0 = std::max(0, -at[0]), x1 = std::min(src.width, w_ - at[0]);
       if (x1 > x0)
-        std::copy_n(img.at(x0, y), std::size_t(x1 - x0) * channels, out.at(at[0] + x0, at[1] + y));
+        std::copy_n(src.at(x0, y), std::size_t(x1 - x0) * src.channels,
+                    out_.at(at[0] + x0, at[1] + y));
     }
   }
-  const int factor = (std::max(w, h) + kMaxMapPx - 1) / kMaxMapPx;
-  return factor > 1 ? io::shrinkImage(out, factor) : out;
-}
+  io::Image8 take() { return std::move(out_); }
+
+private:
+  int factor_, w_, h_;
+  std::string what_;
+  io::Image8 out_;
+};
 
 } // namespace
 
@@ -189,8 +199,13 @@ void BundleReader::openMerged(const fs::path& dir) {
   readSplat(reports.front(), entries.front().dir, b, false);
   b.species = readSpecies(entries.front().dir / "species.json");
   const double cell = b.grid.cellM;
-  std::vector<std::vector<std::pair<io::Image8, std::array<int, 2>>>> maps;
-  std::vector<std::pair<io::Image8, std::array<int, 2>>> colour;
+  // Where each tile's maps go; they are read once the island's size is known.
+  struct MapPlace {
+    fs::path dir;
+    std::array<int, 2> at;
+  };
+  std::vector<MapPlace> mapPlaces;
+  int mapCount = 0;
   int mapW = 0, mapH = 0;
   std::set<std::tuple<std::int64_t, bool, bool>> footprintsSeen;
   for (std::size_t k = 0; k < entries.size(); ++k) {
@@ -226,17 +241,19 @@ void BundleReader::openMerged(const fs::path& dir) {
         const std::array<int, 2> at{int(std::lround((sx - b.grid.xMinM) / splatCell)),
                                     int(std::lround((b.grid.yMaxM - sy) / splatCell))};
         const int w = s.at("width").get<int>(), h = s.at("height").get<int>();
-        auto read = [&](const std::string& name) {
-          const fs::path p = need(e.dir, name);
+        // Sizes from the headers, before any pixel is decoded.
+        for (int m = 0; m <= maps_; ++m) {
+          const fs::path p =
+              need(e.dir, m < maps_ ? "splat_" + std::to_string(m) + ".png" : "colormap.png");
           const io::ImageSize z = io::imageSize(p.string());
           if (z.width != w || z.height != h)
             throw InputError("render: " + p.string() + " is not report.json splat's size");
-          return io::readImage8(p.string());
-        };
-        maps.resize(std::size_t(maps_));
-        for (int m = 0; m < maps_; ++m)
-          maps[std::size_t(m)].emplace_back(read("splat_" + std::to_string(m) + ".png"), at);
-        colour.emplace_back(read("colormap.png"), at);
+        }
+        if (!(at[0] >= 0 && at[1] >= 0 && w <= 65536 && h <= 65536 && at[0] <= 1'000'000 - w &&
+              at[1] <= 1'000'000 - h))
+          throw InputError("render: " + rp + " splat: texels within the island expected");
+        mapCount = maps_;
+        mapPlaces.push_back({e.dir, at});
         mapW = std::max(mapW, at[0] + w), mapH = std::max(mapH, at[1] + h);
       }
     } catch (const json::exception& ex) {
@@ -255,9 +272,19 @@ void BundleReader::openMerged(const fs::path& dir) {
         b.roads.push_back(std::move(v));
     files_->parts.push_back(std::move(part));
   }
-  for (std::size_t m = 0; m < maps.size(); ++m)
-    b.splatMaps.push_back(pasteMaps(maps[m], mapW, mapH, "splat map " + std::to_string(m)));
-  b.colourMap = pasteMaps(colour, mapW, mapH, "colour map");
+  if (mapPlaces.empty()) return;
+  if (mapPlaces.size() != entries.size())
+    throw InputError("render: " + indexPath.string() + ": some tiles have splat maps, some not");
+  for (int m = 0; m <= mapCount; ++m) { // the splat maps, then the colour map
+    const std::string name = m < mapCount ? "splat_" + std::to_string(m) + ".png" : "colormap.png";
+    MapMosaic mosaic(mapW, mapH, m < mapCount ? "splat map" : "colour map");
+    for (const MapPlace& p : mapPlaces)
+      mosaic.paste(io::readImage8((p.dir / name).string()), p.at);
+    if (m < mapCount)
+      b.splatMaps.push_back(mosaic.take());
+    else
+      b.colourMap = mosaic.take();
+  }
 }
 
 } // namespace macchia::bundle

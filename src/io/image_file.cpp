@@ -95,8 +95,12 @@ Image8 shrinkImage(const Image8& image, int factor) {
   const cv::Mat in(image.height, image.width, CV_8UC(image.channels),
                    const_cast<std::uint8_t*>(image.pixels.data()));
   const int w = (image.width + factor - 1) / factor, h = (image.height + factor - 1) / factor;
-  cv::Mat out;
-  cv::resize(in, out, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  // Padded to whole blocks (the edge pixels repeated): area resampling by a
+  // whole factor is each block's mean.
+  cv::Mat padded, out;
+  cv::copyMakeBorder(in, padded, 0, h * factor - image.height, 0, w * factor - image.width,
+                     cv::BORDER_REPLICATE);
+  cv::resize(padded, out, cv::Size(w, h), 0, 0, cv::INTER_AREA);
   Image8 o{w, h, image.channels, {}};
   o.pixels.assign(out.data, out.data + std::size_t(w) * h * image.channels);
   return o;

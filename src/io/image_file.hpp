@@ -36,7 +36,7 @@ ImageSize imageSize(const std::string& path);
 // Reads any image as 8-bit (integer data scaled by OIIO) with its channel count.
 Image8 readImage8(const std::string& path);
 // Each `factor` x `factor` block of pixels averaged into one (OpenCV's area
-// resampling); the last partial blocks too.
+// resampling); the last partial blocks with their edge pixels repeated.
 Image8 shrinkImage(const Image8& image, int factor);
 // Reads an image keeping 16-bit integer values as they are (heightmaps).
 // Both read only regular files, of at most 2^30 values.

@@ -79,3 +79,25 @@ TEST(PngFile, refusesImpossibleSizes) {
   EXPECT_THROW(io::encodePng(0, 1, 3, px), OutputError);
   EXPECT_THROW(io::encodePng(1, 1, 5, px), OutputError);
 }
+
+// A merged island's maps past a GPU's largest texture are shrunk by a whole
+// factor: each block's mean, the last partial blocks too, the channels apart.
+TEST(PngFile, shrinkImageAveragesEachBlock) {
+  io::Image8 img{5, 3, 2, std::vector<std::uint8_t>(5 * 3 * 2)};
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 5; ++x) {
+      img.at(x, y)[0] = std::uint8_t(x < 2 && y < 2 ? 100 : 20); // the first block: 100
+      img.at(x, y)[1] = 200;
+    }
+  const io::Image8 s = io::shrinkImage(img, 2);
+  ASSERT_EQ(s.width, 3);
+  ASSERT_EQ(s.height, 2);
+  ASSERT_EQ(s.channels, 2);
+  EXPECT_EQ(s.at(0, 0)[0], 100);
+  EXPECT_EQ(s.at(1, 0)[0], 20);
+  EXPECT_EQ(s.at(2, 1)[0], 20); // a partial block (1 x 1)
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x)
+      EXPECT_EQ(s.at(x, y)[1], 200);
+  EXPECT_EQ(io::shrinkImage(img, 1).pixels, img.pixels);
+}
